@@ -1,0 +1,64 @@
+"""mdof: equations of motion of planar lumped systems, derived twice and proven to agree.
+
+The engine has one module per concept: :mod:`mdof.model` (the description),
+:mod:`mdof.fbd` (free-body diagrams, Newton–Euler), :mod:`mdof.lagrange`
+(Lagrange's equations), :mod:`mdof.compare` (their agreement), :mod:`mdof.linear`
+(linearisation, frequencies and modes), :mod:`mdof.influence` (stiffness and
+flexibility influence coefficients) and :mod:`mdof.draw` (figures). :func:`derive`
+runs them all on one model.
+
+Example::
+
+    >>> import mdof
+    >>> d = mdof.derive("derivations/systems/sistema_1.yaml")   # doctest: +SKIP
+    >>> d.agreement.holds, d.linear.K                           # doctest: +SKIP
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import sympy as sp
+
+from .compare import Agreement, MethodsDisagree, agree, compare
+from .fbd import FreeBodyMethod
+from .lagrange import LagrangeMethod
+from .linear import LinearSystem, check_symmetric, linearize
+from .model import Model, ModelError, load_model, model_from_dict
+
+__all__ = ["Derivation", "derive", "Model", "ModelError", "load_model", "model_from_dict",
+           "FreeBodyMethod", "LagrangeMethod", "Agreement", "MethodsDisagree", "agree", "compare",
+           "LinearSystem", "linearize"]
+
+
+@dataclass
+class Derivation:
+    """Everything the engine derives for one model."""
+    model: Model
+    fbd: FreeBodyMethod
+    lagrange: LagrangeMethod
+    agreement: Agreement
+    linear: LinearSystem          # from the Lagrange route (symmetric M, C, K)
+    linear_fbd: LinearSystem      # from the free-body route
+
+    @property
+    def nonlinear(self) -> bool:
+        lin = self.linear
+        M, f = self.lagrange.mass_matrix, self.lagrange.forcing
+        q, qd = self.model.q, self.model.qd
+        linear_f = lin.F + (-(lin.K * sp.Matrix(q)) - lin.C * sp.Matrix(qd))
+        return M != lin.M or any(sp.expand(f[i] - linear_f[i]) != 0 for i in range(len(q)))
+
+
+def derive(source: str | Path | Model, exact: bool = True) -> Derivation:
+    """Load (if needed), derive by both routes, compare and linearise.
+
+    Raises :class:`ModelError` on bad input; the agreement is returned, not raised
+    (``derivation.agreement.holds``).
+    """
+    model = source if isinstance(source, Model) else load_model(source)
+    fbd, lag = FreeBodyMethod(model), LagrangeMethod(model)
+    lin = linearize(model, lag)
+    check_symmetric(model, lin)
+    agreement = compare(fbd, lag, exact=exact)
+    return Derivation(model, fbd, lag, agreement, lin, linearize(model, fbd))

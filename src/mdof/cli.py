@@ -1,0 +1,141 @@
+"""Command line: ``python -m mdof derive FILE.yaml --json [--params m=1,k=100]``.
+
+Exit status: 0 when the two methods agree, 1 when they do not, 2 on bad input.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import sympy as sp
+
+from . import derive
+from .model import ModelError
+
+_EPILOG = """\
+The JSON object has the keys:
+  system, title, coordinates, velocities, parameters, inputs
+  mass_matrix, damping_matrix, stiffness_matrix, force_vector
+      the linearised M q'' + C q' + K q = F(t) about q = 0, in the symmetric form of the
+      Lagrange route, as lists of strings that sympy.sympify reads back; the file's names
+      appear as plain symbols (m, k, x1, theta), prescribed inputs as F(t), y1(t)
+  methods_agree, agreement (the checks run and the matrix T with M_fbd = T M_lag)
+  reactions (each reaction of the free-body route as an expression of q, q', q'')
+  nonlinear_mass_matrix, nonlinear_forcing (only for a nonlinear model: M(q) q'' = f(q, q', t),
+      rates written <q>_dot)
+  natural_frequencies (rad/s, ascending) and mode_shapes (columns), with --params
+
+exit status: 0 the methods agree, 1 they do not, 2 bad input (the message names the
+file, the entry and the field).
+
+example:
+  python -m mdof derive derivations/systems/sistema_1.yaml --json --params m=1,k=100
+"""
+
+
+def _strings(X: sp.Matrix) -> list:
+    return [[sp.sstr(X[i, j]) for j in range(X.shape[1])] for i in range(X.shape[0])]
+
+
+def _column(X: sp.Matrix) -> list:
+    return [sp.sstr(X[i, 0]) for i in range(X.shape[0])]
+
+
+def _parse_params(text: str | None) -> dict[str, float] | None:
+    if not text:
+        return None
+    out: dict[str, float] = {}
+    for item in text.split(","):
+        if not item.strip():
+            continue
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise ModelError(f"expected NAME=VALUE, got {item!r}", entry="--params")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise ModelError(f"the value of {name.strip()} is not a number: {value!r}", entry="--params") from None
+    return out
+
+
+def derivation_json(d, params: dict[str, float] | None = None) -> dict:
+    """The JSON-ready summary of a :class:`mdof.Derivation`."""
+    m = d.model
+    out = {
+        "system": m.name,
+        "title": dict(m.title),
+        "coordinates": [c.name for c in m.coordinates],
+        "velocities": [c.qd.name for c in m.coordinates],
+        "parameters": [p.name for p in m.parameters],
+        "inputs": [f"{i.name}(t)" for i in m.inputs],
+        "mass_matrix": _strings(d.linear.M),
+        "damping_matrix": _strings(d.linear.C),
+        "stiffness_matrix": _strings(d.linear.K),
+        "force_vector": _column(d.linear.F),
+        "methods_agree": bool(d.agreement.holds),
+        "agreement": {
+            "checks": [{"check": name, "passed": ok, "detail": detail} for name, ok, detail in d.agreement.checks],
+            "relation": _strings(d.agreement.relation) if d.agreement.relation is not None else None,
+            "message": d.agreement.message,
+        },
+        "reactions": {str(R): sp.sstr(v) for R, v in d.fbd.reactions.items()},
+    }
+    if d.nonlinear:
+        out["nonlinear_mass_matrix"] = _strings(d.lagrange.mass_matrix)
+        out["nonlinear_forcing"] = _column(d.lagrange.forcing)
+    if params is not None:
+        ω, Φ = d.linear.modes(params)
+        out["params"] = params
+        out["natural_frequencies"] = [float(w) for w in ω]
+        out["mode_shapes"] = [[float(x) for x in row] for row in Φ]
+    return out
+
+
+def _derive(args) -> int:
+    params = _parse_params(args.params)
+    d = derive(args.file)
+    data = derivation_json(d, params)
+    if args.json:
+        print(json.dumps(data, indent=2, ensure_ascii=False))
+    else:
+        print(f"{m_title(d)}: coordinates {', '.join(data['coordinates'])}")
+        for key, title in (("mass_matrix", "M"), ("damping_matrix", "C"), ("stiffness_matrix", "K")):
+            print(f"{title} = {sp.Matrix(d.linear.M.shape[0], d.linear.M.shape[1], sum(data[key], []))}")
+        print(f"F = {data['force_vector']}")
+        if "natural_frequencies" in data:
+            print("natural frequencies (rad/s): " + ", ".join(f"{w:.6g}" for w in data["natural_frequencies"]))
+        print("the methods agree" if d.agreement.holds else "THE METHODS DISAGREE: " + d.agreement.message)
+    if not d.agreement.holds:
+        print(f"mdof: {args.file}: {d.agreement.message}", file=sys.stderr)
+    return 0 if d.agreement.holds else 1
+
+
+def m_title(d) -> str:
+    return d.model.title.get("en", d.model.name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m mdof",
+        description="Derive the equations of motion of a planar lumped system by free-body diagrams "
+                    "and by Lagrange's equations, and check that both agree.",
+        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("derive", help="derive one model file", epilog=_EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="the model file (YAML)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--params", help="numeric values, e.g. m=1,k=100 (gives natural frequencies)")
+    args = parser.parse_args(argv)
+    try:
+        return _derive(args)
+    except ModelError as exc:
+        if exc.file is None:
+            exc.file = args.file
+        print(f"mdof: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,336 @@
+"""Route 1: free-body diagrams and Newton–Euler, with explicit reactions.
+
+For every body, :class:`FreeBodyMethod` lists every force that acts on it (spring
+and damper forces with their elongation and direction, weight, applied loads and
+the unknown joint reactions) as :class:`Force` records. The same records give the
+balance equations, the drawing of the diagram and the text of the derivation, so a
+picture can never show a force the equations did not use.
+
+The balances are ΣF = m a_G (x and y) for every body and ΣM = I α for a rigid
+body, about a fixed pivot O when the body is pinned to the ground there (with
+I_O = I_G + m d²) and about G otherwise. The reactions are then eliminated one at
+a time, as a student does: each step solves the simplest equation that holds a
+reaction for it and puts it into the others (a sparse Gaussian elimination; never
+``solve`` on the whole system). What is left are n equations of motion,
+``mass_matrix * q̈ = forcing``, and every reaction as an expression of q, q̇, q̈.
+
+Example::
+
+    >>> from mdof.model import load_model
+    >>> from mdof.fbd import FreeBodyMethod
+    >>> fbd = FreeBodyMethod(load_model("derivations/systems/sistema_1.yaml"))  # doctest: +SKIP
+    >>> fbd.mass_matrix                                                         # doctest: +SKIP
+    Matrix([[m, 0, 0], [0, m, 0], [0, 0, m]])
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import sympy as sp
+
+from .model import Model, ModelError, cross, rotation
+
+
+@dataclass(frozen=True)
+class Force:
+    """One force (or couple) on one body, as a free-body diagram shows it.
+
+    The force is ``magnitude * direction`` acting at ``position`` (the point named
+    ``point``); ``direction`` is the arrow drawn when the magnitude is positive.
+    A couple (``kind='moment'``) has ``direction=None`` and a counter-clockwise
+    ``magnitude``. ``kind`` is one of spring, damper, weight, applied, moment,
+    reaction; ``source`` names the element or joint it comes from.
+    """
+    body: str
+    kind: str
+    source: str
+    point: str
+    position: sp.Matrix
+    magnitude: sp.Expr
+    direction: sp.Matrix | None
+    label: str = ""
+
+    @property
+    def vector(self) -> sp.Matrix:
+        return self.magnitude * self.direction if self.direction is not None else sp.zeros(2, 1)
+
+
+@dataclass
+class Balance:
+    """One balance equation of one body: ``external`` = ``effective``.
+
+    ``axis`` is ``'x'``, ``'y'`` or ``'M'``; ``about`` names the moment centre
+    (``'G'`` or a pivot point). ``terms`` pairs each force with its contribution.
+    """
+    body: str
+    axis: str
+    about: str | None
+    terms: list[tuple[Force, sp.Expr]]
+    effective: sp.Expr
+
+    @property
+    def external(self) -> sp.Expr:
+        return sp.Add(*[c for _, c in self.terms])
+
+    @property
+    def residual(self) -> sp.Expr:
+        """effective − external, zero on every motion."""
+        return self.effective - self.external
+
+
+@dataclass
+class EliminationStep:
+    """The reaction solved from one balance and put into the others."""
+    reaction: sp.Symbol
+    balance: int
+    value: sp.Expr
+
+
+@dataclass
+class EquationOfMotion:
+    """A balance left after the elimination: ``lhs = 0``; it came from ``balance``."""
+    balance: int
+    lhs: sp.Expr
+    substituted: list[sp.Symbol] = field(default_factory=list)
+
+
+def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    return sp.expand(sp.diff(expr, s))
+
+
+class FreeBodyMethod:
+    """Newton–Euler on free-body diagrams of every body of a :class:`Model`.
+
+    Results (properties): ``forces`` (dict body → list of :class:`Force`),
+    ``balances`` (list of :class:`Balance`), ``steps`` (the elimination),
+    ``equations`` (n :class:`EquationOfMotion`, one per coordinate, in the order
+    of the coordinates they mainly govern), ``mass_matrix`` (n × n),
+    ``forcing`` (n × 1), ``reactions`` (dict symbol → expression of q, q̇, q̈, t).
+    """
+
+    def __init__(self, model: Model):
+        self.model = model
+
+    # -- forces --------------------------------------------------------------------------
+    @cached_property
+    def forces(self) -> dict[str, list[Force]]:
+        m = self.model
+        out: dict[str, list[Force]] = {b.name: [] for b in m.bodies}
+        for e in m.springs + m.dampers:
+            δ = m.elongation(e)
+            size = e.coefficient * (δ if e.kind == "spring" else m.dt(δ))
+            # A positive elongation is tension: it pulls each end towards the other.
+            for end, sign in ((e.a, 1), (e.b, -1)):
+                owner = m.owner(end)
+                if owner is not None:
+                    out[owner].append(Force(owner, e.kind, e.name, end, m.position(end),
+                                            size, sign * e.axis, e.latex))
+        if m.gravity is not None:
+            for b in m.bodies:
+                out[b.name].append(Force(b.name, "weight", "g", b.name, b.position,
+                                         b.mass * m.gravity, sp.Matrix([0, -1])))
+        for load in m.loads:
+            if load.kind == "force":
+                out[load.body].append(Force(load.body, "applied", load.name, load.point,
+                                            m.position(load.point), load.magnitude, load.direction,
+                                            load.latex))
+            else:
+                out[load.body].append(Force(load.body, "moment", load.name, load.body,
+                                            m.body(load.body).position, load.magnitude, None,
+                                            load.latex))
+        for j in m.joints:
+            r = m.position(j.at)
+            other = m.owner(j.at)
+            if j.kind == "pin":
+                pairs = [(j.reactions[0], sp.Matrix([1, 0])), (j.reactions[1], sp.Matrix([0, 1]))]
+            else:
+                pairs = [(j.reactions[0], j.normal)]
+            for R, d in pairs:
+                out[j.body].append(Force(j.body, "reaction", j.name, j.at, r, R, d))
+                if other is not None and other != j.body:
+                    out[other].append(Force(other, "reaction", j.name, j.at, r, R, -d))
+        return out
+
+    def pivot(self, body: str) -> str | None:
+        """The fixed ground point a body is pinned at, if any (moments are taken there)."""
+        m = self.model
+        for j in m.joints:
+            if j.kind == "pin" and j.body == body and m.owner(j.at) is None:
+                p = m.points.get(j.at)
+                if p is not None and p.moves is None:
+                    return j.at
+        return None
+
+    # -- balances ----------------------------------------------------------------------------
+    @cached_property
+    def balances(self) -> list[Balance]:
+        m = self.model
+        out: list[Balance] = []
+        for b in m.bodies:
+            forces = self.forces[b.name]
+            a = m.dt(m.dt(b.position))
+            for i, axis in enumerate("xy"):
+                terms = [(f, sp.expand(f.vector[i])) for f in forces if f.direction is not None]
+                terms = [(f, c) for f, c in terms if c != 0]
+                out.append(Balance(b.name, axis, None, terms, sp.expand(b.mass * a[i])))
+            if b.kind == "rigid":
+                α = m.dt(m.dt(b.angle))
+                pivot = self.pivot(b.name)
+                if pivot is None:
+                    centre, inertia = b.position, b.inertia
+                else:
+                    centre = m.position(pivot)
+                    d = b.position - centre
+                    inertia = sp.simplify(b.inertia + b.mass * sp.trigsimp(d[0] ** 2 + d[1] ** 2))
+                terms = []
+                for f in forces:
+                    c = f.magnitude if f.direction is None else cross(f.position - centre, f.vector)
+                    c = sp.expand(sp.trigsimp(sp.expand(c)))
+                    if c != 0:
+                        terms.append((f, c))
+                out.append(Balance(b.name, "M", pivot or "G", terms, sp.expand(inertia * α)))
+        n_reactions = sum(len(j.reactions) for j in m.joints)
+        n = len(m.coordinates)
+        if len(out) != n + n_reactions:
+            raise ModelError(
+                f"{len(out)} balance equations for {n} coordinates and {n_reactions} reactions: "
+                f"the joints do not match the bodies' freedom (each body needs one reaction per "
+                f"direction its kinematics forbid)", file=m.source, entry="joints")
+        return out
+
+    # -- elimination of the reactions --------------------------------------------------------------
+    @cached_property
+    def _elimination(self):
+        m = self.model
+        reactions = [R for j in m.joints for R in j.reactions]
+        rows = {i: b.residual for i, b in enumerate(self.balances)}
+        used: set[int] = set()
+        steps: list[EliminationStep] = []
+        substituted = {i: [] for i in rows}
+        remaining = list(reactions)
+        while remaining:
+            best = None
+            for R in remaining:
+                for i, row in rows.items():
+                    if i in used or R not in row.free_symbols:
+                        continue
+                    coef = _linear_coefficient(row, R)
+                    if coef == 0:
+                        continue
+                    others = sum(1 for S in remaining if S is not R and S in row.free_symbols)
+                    key = (others, sp.count_ops(coef), i)
+                    if best is None or key < best[0]:
+                        best = (key, R, i, coef)
+            if best is None:
+                raise ModelError(
+                    "the reactions " + ", ".join(map(str, remaining)) + " cannot be found from the "
+                    "balances (a joint is redundant, or a body has no equation that holds it)",
+                    file=m.source, entry="joints")
+            _, R, i, coef = best
+            value = sp.expand(-(rows[i].subs(R, 0)) / coef) if coef.is_number else -(rows[i].subs(R, 0)) / coef
+            if not coef.is_number:
+                value = sp.expand(sp.trigsimp(value))
+            used.add(i)
+            steps.append(EliminationStep(R, i, value))
+            for k in rows:
+                if k not in used and R in rows[k].free_symbols:
+                    rows[k] = sp.expand(rows[k].subs(R, value))
+                    substituted[k].append(R)
+            remaining.remove(R)
+        # Back-substitute so that every reaction is free of the others.
+        solved: dict[sp.Symbol, sp.Expr] = {}
+        for step in reversed(steps):
+            solved[step.reaction] = sp.expand(step.value.subs(solved))
+        left = [EquationOfMotion(i, rows[i], substituted[i]) for i in rows if i not in used]
+        return steps, solved, left
+
+    @property
+    def steps(self) -> list[EliminationStep]:
+        return self._elimination[0]
+
+    @property
+    def reactions(self) -> dict[sp.Symbol, sp.Expr]:
+        return self._elimination[1]
+
+    @cached_property
+    def equations(self) -> list[EquationOfMotion]:
+        m = self.model
+        left = self._elimination[2]
+        # Give each left-over balance to the coordinate whose acceleration it carries most,
+        # and orient it so that this acceleration has a positive coefficient.
+        qdd = m.qdd
+        weights = [[_weight(eq.lhs, s, m) for s in qdd] for eq in left]
+        order = _assignment(weights)
+        out = []
+        for j in range(len(qdd)):
+            eq = left[order[j]]
+            c = _linear_coefficient(eq.lhs, qdd[j])
+            sign = -1 if _sign_at_point(c, m) < 0 else 1
+            out.append(EquationOfMotion(eq.balance, sp.expand(sign * eq.lhs), eq.substituted))
+        return out
+
+    @cached_property
+    def _matrices(self):
+        m = self.model
+        n = len(m.coordinates)
+        M = sp.zeros(n, n)
+        f = sp.zeros(n, 1)
+        zero = {s: 0 for s in m.qdd}
+        for i, eq in enumerate(self.equations):
+            present = eq.lhs.free_symbols
+            for j, s in enumerate(m.qdd):
+                if s in present:
+                    M[i, j] = _linear_coefficient(eq.lhs, s)
+            f[i] = sp.expand(-eq.lhs.subs(zero))
+        return M, f
+
+    @property
+    def mass_matrix(self) -> sp.Matrix:
+        """M_fbd(q), n × n, with ``mass_matrix * q̈ = forcing``."""
+        return self._matrices[0]
+
+    @property
+    def forcing(self) -> sp.Matrix:
+        """f_fbd(q, q̇, t), n × 1."""
+        return self._matrices[1]
+
+
+def _numeric_point(model: Model, seed: int = 7) -> dict:
+    import random
+    rng = random.Random(seed)
+    point = {p.symbol: sp.Rational(rng.randint(60, 140), 100) for p in model.parameters}
+    for c in model.coordinates:
+        point[c.q] = sp.Rational(rng.randint(-30, 30), 100)
+        point[c.qd] = sp.Rational(rng.randint(-30, 30), 100)
+    return point
+
+
+def _weight(expr: sp.Expr, s: sp.Symbol, model: Model) -> float:
+    if s not in expr.free_symbols:
+        return 0.0
+    c = _linear_coefficient(expr, s)
+    try:
+        return abs(float(c.xreplace(_numeric_point(model)).subs(sp.Symbol("t", real=True), 0)))
+    except TypeError:
+        return 1.0
+
+
+def _sign_at_point(c: sp.Expr, model: Model) -> float:
+    try:
+        return float(c.xreplace(_numeric_point(model)))
+    except TypeError:
+        return 1.0
+
+
+def _assignment(weights: list[list[float]]) -> list[int]:
+    """For each column j, the row it is given: greedy on the largest weight, rows used once."""
+    n = len(weights[0]) if weights else 0
+    pairs = sorted(((-weights[i][j], j, i) for i in range(len(weights)) for j in range(n)))
+    row_of: dict[int, int] = {}
+    taken: set[int] = set()
+    for w, j, i in pairs:
+        if j not in row_of and i not in taken:
+            row_of[j] = i
+            taken.add(i)
+    return [row_of[j] for j in range(n)]

@@ -1,0 +1,173 @@
+"""Route 2: Lagrange's equations.
+
+:class:`LagrangeMethod` builds the kinetic energy T, the potential energy V
+(springs from equilibrium, gravity where a mass centre's height changes), Rayleigh's
+dissipation function D and the generalized forces Q by virtual work, then writes,
+for every coordinate q_i,
+
+    d/dt(∂L/∂q̇_i) − ∂L/∂q_i + ∂D/∂q̇_i = Q_i,      L = T − V,
+
+keeping every intermediate term for display (:class:`LagrangeTerms`). The energies
+are kept as sums of per-body and per-element terms so that each derivative only
+touches the terms that hold its variable: that is what keeps a 100-mass chain fast.
+
+Example::
+
+    >>> from mdof.model import load_model
+    >>> from mdof.lagrange import LagrangeMethod
+    >>> lag = LagrangeMethod(load_model("derivations/systems/sistema_1.yaml"))  # doctest: +SKIP
+    >>> lag.kinetic_energy                                                      # doctest: +SKIP
+    m*x1_dot**2/2 + m*x2_dot**2/2 + m*x3_dot**2/2
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import sympy as sp
+
+from .model import Model
+
+
+@dataclass
+class LagrangeTerms:
+    """Every piece of the Lagrange equation of one coordinate."""
+    coordinate: str
+    dL_dqd: sp.Expr        # ∂L/∂q̇
+    ddt_dL_dqd: sp.Expr    # d/dt ∂L/∂q̇
+    dL_dq: sp.Expr         # ∂L/∂q
+    dD_dqd: sp.Expr        # ∂D/∂q̇
+    Q: sp.Expr             # generalized force
+    Q_parts: list[tuple[str, sp.Expr]]
+
+    @property
+    def lhs(self) -> sp.Expr:
+        """d/dt ∂L/∂q̇ − ∂L/∂q + ∂D/∂q̇ − Q, zero on every motion."""
+        return sp.expand(self.ddt_dL_dqd - self.dL_dq + self.dD_dqd - self.Q)
+
+
+def _diff_sum(terms: list[sp.Expr], s: sp.Symbol) -> sp.Expr:
+    return sp.expand(sp.Add(*[sp.diff(e, s) for e in terms if s in e.free_symbols]))
+
+
+class LagrangeMethod:
+    """Lagrange's equations of a :class:`Model`.
+
+    Results (properties): ``kinetic_energy`` T, ``potential_energy`` V (zero at
+    equilibrium), ``dissipation`` D, ``lagrangian`` L, ``terms`` (one
+    :class:`LagrangeTerms` per coordinate), ``equations`` (n expressions equal to
+    zero), ``mass_matrix`` (n × n, symmetric) and ``forcing`` (n × 1) with
+    ``mass_matrix * q̈ = forcing``.
+    """
+
+    def __init__(self, model: Model):
+        self.model = model
+
+    # -- energies, as lists of terms -------------------------------------------------------------
+    @cached_property
+    def kinetic_terms(self) -> list[tuple[str, sp.Expr]]:
+        m = self.model
+        out = []
+        for b in m.bodies:
+            v = m.dt(b.position)
+            T = sp.Rational(1, 2) * b.mass * (v[0] ** 2 + v[1] ** 2)
+            if b.kind == "rigid":
+                T += sp.Rational(1, 2) * b.inertia * m.dt(b.angle) ** 2
+            out.append((b.name, sp.expand(sp.trigsimp(sp.expand(T)))))
+        return out
+
+    @cached_property
+    def potential_terms(self) -> list[tuple[str, sp.Expr]]:
+        m = self.model
+        out = [(e.name, sp.expand(e.coefficient * m.elongation(e) ** 2 / 2)) for e in m.springs]
+        if m.gravity is not None:
+            for b in m.bodies:
+                h = b.position[1] - m.at_rest(b.position[1])
+                if h != 0:
+                    out.append((b.name, sp.expand(b.mass * m.gravity * h)))
+        return out
+
+    @cached_property
+    def dissipation_terms(self) -> list[tuple[str, sp.Expr]]:
+        m = self.model
+        return [(e.name, sp.expand(e.coefficient * m.dt(m.elongation(e)) ** 2 / 2)) for e in m.dampers]
+
+    @property
+    def kinetic_energy(self) -> sp.Expr:
+        return sp.Add(*[e for _, e in self.kinetic_terms])
+
+    @property
+    def potential_energy(self) -> sp.Expr:
+        return sp.Add(*[e for _, e in self.potential_terms])
+
+    @property
+    def dissipation(self) -> sp.Expr:
+        return sp.Add(*[e for _, e in self.dissipation_terms])
+
+    @property
+    def lagrangian(self) -> sp.Expr:
+        return self.kinetic_energy - self.potential_energy
+
+    # -- generalized forces by virtual work ---------------------------------------------------------
+    def generalized_force(self, i: int) -> list[tuple[str, sp.Expr]]:
+        """Q_i, load by load: F · ∂r/∂q_i for forces, M ∂φ/∂q_i for couples."""
+        m = self.model
+        q = m.q[i]
+        parts = []
+        for load in m.loads:
+            if load.kind == "force":
+                dr = sp.diff(m.position(load.point), q)
+                c = (load.direction.T * dr)[0] * load.magnitude
+            else:
+                c = load.magnitude * sp.diff(m.body(load.body).angle, q)
+            c = sp.expand(c)
+            if c != 0:
+                parts.append((load.name, c))
+        return parts
+
+    # -- the equations ----------------------------------------------------------------------------
+    @cached_property
+    def terms(self) -> list[LagrangeTerms]:
+        m = self.model
+        T = [e for _, e in self.kinetic_terms]
+        V = [e for _, e in self.potential_terms]
+        D = [e for _, e in self.dissipation_terms]
+        out = []
+        for i, c in enumerate(m.coordinates):
+            dL_dqd = _diff_sum(T, c.qd)
+            ddt = sp.expand(m.dt(dL_dqd))
+            dL_dq = sp.expand(_diff_sum(T, c.q) - _diff_sum(V, c.q))
+            dD = _diff_sum(D, c.qd)
+            parts = self.generalized_force(i)
+            Q = sp.Add(*[e for _, e in parts])
+            out.append(LagrangeTerms(c.name, dL_dqd, ddt, dL_dq, dD, Q, parts))
+        return out
+
+    @property
+    def equations(self) -> list[sp.Expr]:
+        return [term.lhs for term in self.terms]
+
+    @cached_property
+    def _matrices(self):
+        m = self.model
+        n = len(m.coordinates)
+        M = sp.zeros(n, n)
+        f = sp.zeros(n, 1)
+        zero = {s: 0 for s in m.qdd}
+        for i, e in enumerate(self.equations):
+            present = e.free_symbols
+            for j, s in enumerate(m.qdd):
+                if s in present:
+                    M[i, j] = sp.expand(sp.diff(e, s))
+            f[i] = sp.expand(-e.subs(zero))
+        return M, f
+
+    @property
+    def mass_matrix(self) -> sp.Matrix:
+        """M(q) = ∂²T/∂q̇∂q̇ᵀ, n × n."""
+        return self._matrices[0]
+
+    @property
+    def forcing(self) -> sp.Matrix:
+        """f(q, q̇, t), n × 1, with ``mass_matrix * q̈ = forcing``."""
+        return self._matrices[1]

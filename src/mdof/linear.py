@@ -1,0 +1,160 @@
+"""Linear analysis about the equilibrium q = 0.
+
+:func:`linearize` turns ``M(q) q̈ = f(q, q̇, t)`` into ``M q̈ + C q̇ + K q = F(t)``
+the way the chapter does: coordinates from equilibrium, static forces that
+balance each other already gone (the model measures spring elongations from
+equilibrium), gravity on a rotating body kept through its potential. It checks
+that q = 0 is an equilibrium. :class:`LinearSystem` holds the matrices and gives
+natural frequencies and mode shapes for numeric values (``scipy.linalg.eigh``)
+and, where sympy manages, in closed form.
+
+Example::
+
+    >>> from mdof.model import load_model
+    >>> from mdof.lagrange import LagrangeMethod
+    >>> from mdof.linear import linearize
+    >>> model = load_model("derivations/systems/sistema_1.yaml")            # doctest: +SKIP
+    >>> lin = linearize(model, LagrangeMethod(model))                       # doctest: +SKIP
+    >>> lin.natural_frequencies({"m": 1, "k": 100})                         # doctest: +SKIP
+    array([10.        , 13.2...,  24.2...])
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+import scipy.linalg
+import sympy as sp
+
+from .model import Model, ModelError
+
+
+@dataclass
+class LinearSystem:
+    """``M q̈ + C q̇ + K q = F(t)``: M, C, K are n × n, F is n × 1."""
+    model: Model
+    M: sp.Matrix
+    C: sp.Matrix
+    K: sp.Matrix
+    F: sp.Matrix
+
+    def values(self, params: Mapping[str, float]) -> dict:
+        """Substitution from parameter names; every parameter the matrices use must be given."""
+        names = {p.name: p.symbol for p in self.model.parameters}
+        unknown = sorted(set(params) - set(names))
+        if unknown:
+            raise ModelError(f"unknown parameter(s) {', '.join(unknown)} (known: {', '.join(names)})",
+                             file=self.model.source, entry="--params")
+        sub = {names[k]: sp.nsimplify(v) for k, v in params.items()}
+        needed = (self.M.free_symbols | self.K.free_symbols) & set(names.values())
+        missing = sorted(str(s) for s in needed - set(sub))
+        if missing:
+            raise ModelError(f"give a value for {', '.join(missing)}", file=self.model.source,
+                             entry="--params")
+        for k, v in params.items():
+            if not float(v) > 0:
+                raise ModelError(f"parameter {k} must be positive, got {v}", file=self.model.source,
+                                 entry="--params")
+        return sub
+
+    def numeric(self, params: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M, C, K as float arrays for the given parameter values."""
+        sub = self.values(params)
+        return tuple(np.array(X.subs(sub), dtype=float) for X in (self.M, self.C, self.K))
+
+    def modes(self, params: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
+        """Natural frequencies ω (rad/s, ascending) and mode shapes (columns, largest entry +1)."""
+        M, _, K = self.numeric(params)
+        λ, Φ = scipy.linalg.eigh(K, M)
+        if np.any(λ < -1e-9 * max(1.0, np.abs(λ).max())):
+            raise ModelError("the stiffness matrix is not positive semi-definite: the equilibrium is "
+                             "unstable for these values", file=self.model.source, entry="--params")
+        λ = np.clip(λ, 0, None)
+        for j in range(Φ.shape[1]):
+            i = int(np.argmax(np.abs(Φ[:, j])))
+            Φ[:, j] /= Φ[i, j]
+        return np.sqrt(λ), Φ
+
+    def natural_frequencies(self, params: Mapping[str, float]) -> np.ndarray:
+        return self.modes(params)[0]
+
+    def characteristic_polynomial(self, ω2: sp.Symbol | None = None) -> sp.Expr:
+        """det(K − ω² M), factored."""
+        ω2 = ω2 or sp.Symbol("omega2", positive=True)
+        return sp.factor((self.K - ω2 * self.M).det(method="berkowitz"))
+
+    def symbolic_frequencies(self) -> list[sp.Expr] | None:
+        """ω² in closed form when the characteristic polynomial factors into degrees ≤ 2."""
+        n = self.M.shape[0]
+        if n > 4:
+            return None
+        ω2 = sp.Symbol("omega2", positive=True)
+        poly = self.characteristic_polynomial(ω2)
+        roots: list[sp.Expr] = []
+        for factor, mult in sp.factor_list(poly)[1]:
+            if not factor.has(ω2):
+                continue
+            deg = sp.degree(factor, ω2)
+            if deg > 2:
+                return None
+            for r in sp.solve(factor, ω2):
+                roots.extend([sp.simplify(r)] * mult)
+        if len(roots) != n:
+            return None
+        return roots
+
+
+def linearize(model: Model, route) -> LinearSystem:
+    """Linearise a route's ``M(q) q̈ = f(q, q̇, t)`` about q = 0, q̇ = 0, inputs at zero.
+
+    Raises :class:`ModelError` when q = 0 is not an equilibrium or the mass
+    matrix is singular there.
+    """
+    M0 = model.at_rest(route.mass_matrix)
+    f = route.forcing
+    q, qd = model.q, model.qd
+    rest = {s: 0 for s in q + qd}
+    inputs = {i.expr: 0 for i in model.inputs}
+    n = len(q)
+    K = sp.zeros(n, n)
+    C = sp.zeros(n, n)
+    F = sp.zeros(n, 1)
+    for i in range(n):
+        fi = f[i]
+        if fi == 0:
+            continue
+        free = fi.free_symbols
+        static = sp.expand(fi.subs(rest).subs(inputs))
+        if static != 0:
+            raise ModelError(f"q = 0 is not an equilibrium: the equation of {model.coordinates[i].name} "
+                             f"keeps {sp.sstr(static)} there (a static force that nothing balances)",
+                             file=model.source, entry=f"coordinates.{model.coordinates[i].name}")
+        for j in range(n):
+            if q[j] in free:
+                K[i, j] = sp.expand(-sp.diff(fi, q[j]).subs(rest).subs(inputs))
+            if qd[j] in free:
+                C[i, j] = sp.expand(-sp.diff(fi, qd[j]).subs(rest).subs(inputs))
+        F[i] = sp.expand(fi.subs(rest))
+    _check_mass(model, M0)
+    return LinearSystem(model, M0, C, K, F)
+
+
+def _check_mass(model: Model, M: sp.Matrix) -> None:
+    from .compare import numeric_points, evaluate
+    p = numeric_points(model, 1)[0]
+    A = np.array([[evaluate(e, p) if e != 0 else 0.0 for e in M.row(i)] for i in range(M.shape[0])])
+    if np.linalg.matrix_rank(A) < M.shape[0]:
+        dead = [model.coordinates[i].name for i in range(M.shape[0]) if not np.any(A[i])]
+        hint = f" (no inertia moves with {', '.join(dead)})" if dead else ""
+        raise ModelError("the mass matrix is singular" + hint, file=model.source, entry="bodies")
+
+
+def check_symmetric(model: Model, lin: LinearSystem) -> None:
+    """M, C and K from the Lagrange route must be symmetric; raise if not."""
+    for name, X in (("mass", lin.M), ("damping", lin.C), ("stiffness", lin.K)):
+        D = (X - X.T).applyfunc(sp.expand)
+        if D != sp.zeros(*X.shape):
+            (i, j), _ = next(iter(D.todok().items()))
+            raise ModelError(f"the {name} matrix is not symmetric (entries {i + 1},{j + 1} and {j + 1},{i + 1})",
+                             file=model.source, entry="bodies")
