@@ -25,7 +25,15 @@ test: $(STAMP) ## Run every test (engine, CLI, literate sources, site)
 bench: $(STAMP) ## Time an n-mass chain through both routes against sympy.physics.mechanics
 	$(PY) tools/bench.py
 
+report: $(STAMP) ## Build the bilingual site into site/ (runs derivations/*.py, cached; REPORT_ARGS=--force ...)
+	$(PY) tools/build_report.py $(REPORT_ARGS)
+
+PORT ?= 8000
+serve: report ## Build, then serve site/ at http://127.0.0.1:8000/ (another port: PORT=8080)
+	@echo "==> serving site/ at http://127.0.0.1:$(PORT)/ (Ctrl-C stops)"
+	$(PY) -m http.server --bind 127.0.0.1 --directory site $(PORT)
+
 clean: ## Remove generated files (site, build, figures); keeps the virtual environment
 	rm -rf site build figures/*/ 
 
-.PHONY: help venv test bench clean
+.PHONY: help venv test bench report serve clean

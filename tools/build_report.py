@@ -427,7 +427,7 @@ def run_mkdocs(config: Path, docs: Path, site: Path, strict: bool) -> None:
     from mkdocs.exceptions import MkDocsException
 
     logger = logging.getLogger("mkdocs")
-    handler = logging.StreamHandler(sys.stdout)
+    handler = logging.StreamHandler(sys.stderr)
     handler.setLevel(logging.WARNING)
     handler.setFormatter(logging.Formatter("report: mkdocs %(levelname)s %(message)s"))
     logger.addHandler(handler)
