@@ -11,7 +11,9 @@ The checks run cheapest first and stop at the first failure:
 
 1. the accelerations of both routes at random numeric points (floats);
 2. the mass matrices and forcings entry by entry after ``expand`` (T = I);
-3. otherwise T = M_fbd M_lag⁻¹, simplified, and ``f_fbd − T f_lag`` simplified to zero.
+3. otherwise each free-body row must lie in the row space of ``[M_lag | f_lag]``: an
+   exact determinant test, polynomial in sines and cosines; T = M_fbd M_lag⁻¹ is then
+   reported (and ``relation_at_rest``, T at q = 0, which relates the linear equations).
 
 :func:`agree` raises :class:`MethodsDisagree` with the equation and the terms that
 differ; :func:`compare` returns an :class:`Agreement` either way.
@@ -47,6 +49,7 @@ class Agreement:
     relation: sp.Matrix | None            # T with M_fbd = T M_lag, f_fbd = T f_lag
     checks: list[tuple[str, bool, str]] = field(default_factory=list)
     message: str = ""
+    relation_at_rest: sp.Matrix | None = None   # T at q = 0: relates the linearised equations
 
     @property
     def identity(self) -> bool:
@@ -88,14 +91,38 @@ def _evaluate_matrix(M: sp.Matrix, point: dict) -> np.ndarray:
     return out
 
 
+def _even_cos_to_sin(e: sp.Expr) -> sp.Expr:
+    """cosⁿ → cos^(n mod 2) (1 − sin²)^(n div 2): with single angles, a normal form."""
+    return e.replace(lambda x: x.is_Pow and isinstance(x.base, sp.cos) and x.exp.is_Integer and x.exp > 1,
+                     lambda x: x.base ** (x.exp % 2) * (1 - sp.sin(x.base.args[0]) ** 2) ** (x.exp // 2))
+
+
+def _canonical(e: sp.Expr) -> sp.Expr:
+    """Single angles, cosines to the first power at most, expanded: zero iff e is zero."""
+    return sp.expand(_even_cos_to_sin(sp.expand(sp.expand_trig(e))))
+
+
+def _tidy(e: sp.Expr) -> sp.Expr:
+    """Simplify a small expression: cancel, trigsimp, and cos²→1−sin² (which trigsimp misses
+    inside fractions); the shortest form wins."""
+    e = sp.cancel(e)
+    if not e.has(sp.sin, sp.cos):
+        return e
+    # Canonical form: single angles, cosines to the first power at most, one fraction.
+    canon = sp.factor(sp.cancel(_canonical(e)))
+    forms = [canon, sp.trigsimp(canon)]
+    return min(forms, key=sp.count_ops)
+
+
 def _is_zero(e: sp.Expr) -> bool:
+    """Exact zero test, cheapest first: expand, then trigsimp, then the full simplification."""
     e = sp.expand(e)
     if e == 0:
         return True
     e = sp.expand(sp.trigsimp(e))
     if e == 0:
         return True
-    return sp.simplify(e) == 0
+    return _tidy(e) == 0
 
 
 def _describe_row(model: Model, i: int, fbd_row: sp.Expr, lag_row: sp.Expr) -> str:
@@ -142,23 +169,22 @@ def compare(fbd, lag, points: int = 3, exact: bool = True, tol: float = 1e-9) ->
         all(sp.expand(ff[i] - fl[i]) == 0 for i in range(n))
     if same:
         checks.append(("M and f equal after expand (T = I)", True, ""))
-        return Agreement(True, sp.eye(n), checks, "each free-body equation is the Lagrange equation of its coordinate")
-    # 3. Rows related by an invertible T(q).
-    T = (Ml.T.LUsolve(Mf.T)).T.applyfunc(lambda e: sp.simplify(sp.trigsimp(e)))
-    for (i, j), e in (Mf - T * Ml).todok().items():
-        if not _is_zero(e):
-            msg = f"the methods disagree: no row combination maps the Lagrange mass matrix to the free-body one (entry {i + 1},{j + 1})"
-            checks.append(("M_fbd = T M_lag", False, msg))
-            return Agreement(False, T, checks, msg)
-    checks.append(("M_fbd = T M_lag", True, f"T = {sp.sstr(T)}"))
-    r = ff - T * fl
+        return Agreement(True, sp.eye(n), checks, "each free-body equation is the Lagrange equation of its coordinate",
+                         sp.eye(n))
+    # 3. Rows related by an invertible T(q): every free-body row [M_fbd,i | f_fbd,i] lies in the
+    #    row space of [M_lag | f_lag], i.e. det([[M_lag, f_lag], [M_fbd,i, f_fbd,i]]) = 0. This is a
+    #    polynomial in sines and cosines, so the zero test needs no division.
+    A = Ml.row_join(fl)
     for i in range(n):
-        if not _is_zero(r[i]):
-            msg = "the methods disagree: " + _describe_row(model, i, fbd.equations[i].lhs, sp.expand((T * sp.Matrix(lag.equations))[i]))
-            checks.append(("f_fbd = T f_lag", False, msg))
-            return Agreement(False, T, checks, msg)
-    checks.append(("f_fbd = T f_lag", True, "simplified to zero"))
-    return Agreement(True, T, checks, "the free-body equations are combinations T of the Lagrange equations")
+        det = A.col_join(Mf.row(i).row_join(ff.row(i))).det(method="berkowitz")
+        if not (_canonical(det) == 0 or _is_zero(det)):
+            msg = "the methods disagree: " + _describe_row(model, i, fbd.equations[i].lhs, lag.equations[i])
+            checks.append((f"row {i + 1} of the free-body equations is a combination of the Lagrange rows", False, msg))
+            return Agreement(False, None, checks, msg)
+    checks.append(("each free-body row is a combination of the Lagrange rows (exact determinant test)", True, ""))
+    T = (Ml.T.LUsolve(Mf.T)).T.applyfunc(_tidy)
+    T0 = model.at_rest(T).applyfunc(sp.simplify)
+    return Agreement(True, T, checks, "the free-body equations are combinations T of the Lagrange equations", T0)
 
 
 def agree(fbd, lag, **kwargs) -> Agreement:

@@ -257,10 +257,13 @@ class FreeBodyMethod:
     def equations(self) -> list[EquationOfMotion]:
         m = self.model
         left = self._elimination[2]
-        # Give each left-over balance to the coordinate whose acceleration it carries most,
-        # and orient it so that this acceleration has a positive coefficient.
+        # Give each left-over balance to a coordinate of its own body (the body's angle for a
+        # moment balance, a coordinate that moves G along the balance's axis at a constant rate
+        # for a force balance), else to the one whose acceleration it carries most; orient it so
+        # that this acceleration has a positive coefficient.
         qdd = m.qdd
-        weights = [[_weight(eq.lhs, s, m) for s in qdd] for eq in left]
+        weights = [[(self._owns(eq.balance, c), _weight(eq.lhs, c.qdd, m)) for c in m.coordinates]
+                    for eq in left]
         order = _assignment(weights)
         out = []
         for j in range(len(qdd)):
@@ -269,6 +272,15 @@ class FreeBodyMethod:
             sign = -1 if _sign_at_point(c, m) < 0 else 1
             out.append(EquationOfMotion(eq.balance, sp.expand(sign * eq.lhs), eq.substituted))
         return out
+
+    def _owns(self, index: int, c) -> int:
+        balance = self.balances[index]
+        body = self.model.body(balance.body)
+        if balance.axis == "M":
+            return int(c.q in sp.sympify(body.angle).free_symbols)
+        component = body.position[0 if balance.axis == "x" else 1]
+        rate = sp.diff(component, c.q)
+        return int(rate != 0 and not rate.free_symbols & set(self.model.q))
 
     @cached_property
     def _matrices(self):
@@ -323,10 +335,10 @@ def _sign_at_point(c: sp.Expr, model: Model) -> float:
         return 1.0
 
 
-def _assignment(weights: list[list[float]]) -> list[int]:
+def _assignment(weights: list[list[tuple]]) -> list[int]:
     """For each column j, the row it is given: greedy on the largest weight, rows used once."""
     n = len(weights[0]) if weights else 0
-    pairs = sorted(((-weights[i][j], j, i) for i in range(len(weights)) for j in range(n)))
+    pairs = sorted(((tuple(-w for w in weights[i][j]), j, i) for i in range(len(weights)) for j in range(n)))
     row_of: dict[int, int] = {}
     taken: set[int] = set()
     for w, j, i in pairs:
