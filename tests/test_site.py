@@ -1,0 +1,336 @@
+"""The report build pipeline (tools/build_report.py, src/mdof/literate.py, mkdocs.yml).
+
+The builds run on the fixture sources of tests/fixtures/report/ (the real derivations are not
+needed): a source with Spanish and English cells, three pages, Markdown displayed for one
+language only, a table and a figure; and failing sources (a failing assert, stderr output, a
+warning). The fixture's mkdocs.yml inherits the project's and only replaces the navigation.
+"""
+
+from __future__ import annotations
+
+import gzip
+import html.parser
+import importlib.util
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path, PurePosixPath
+from types import SimpleNamespace
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+FIXTURES = ROOT / "tests" / "fixtures" / "report"
+BUILDER = ROOT / "tools" / "build_report.py"
+MATHJAX = "assets/javascripts/mathjax/tex-svg.js"
+
+
+def load_builder():
+    spec = importlib.util.spec_from_file_location("build_report", BUILDER)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def run_builder(tmp: Path, sources: Path, *extra: str, docs: Path = FIXTURES / "docs", site: str = "site"):
+    command = [
+        sys.executable, str(BUILDER),
+        "--sources", str(sources),
+        "--docs", str(docs),
+        "--config", str(FIXTURES / "mkdocs.yml"),
+        "--site", str(tmp / site),
+        "--build", str(tmp / "build"),
+        "--figures", str(tmp / "figures"),
+        *extra,
+    ]  # fmt: skip
+    return subprocess.run(command, capture_output=True, text=True, cwd=ROOT, timeout=600)
+
+
+def tree(root: Path) -> dict[str, bytes]:
+    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def html_pages(site: Path) -> list[Path]:
+    return sorted(p for p in site.rglob("*.html") if "assets" not in p.relative_to(site).parts)
+
+
+class Refs(html.parser.HTMLParser):
+    """The src/href of <script>, <link> and <img> elements, with their attributes."""
+
+    def __init__(self):
+        super().__init__()
+        self.refs: list[tuple[str, dict[str, str]]] = []
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag in ("script", "img") and attrs.get("src"):
+            self.refs.append((tag, attrs))
+        elif tag == "link" and attrs.get("href"):
+            self.refs.append((tag, attrs))
+
+
+def refs(page: Path) -> list[tuple[str, dict[str, str]]]:
+    parser = Refs()
+    parser.feed(page.read_text(encoding="utf-8"))
+    return parser.refs
+
+
+def resolve(page: Path, url: str, site: Path | None = None) -> Path:
+    """The file ``url`` points at from ``page``; an absolute path (404.html) starts at ``site``."""
+    url = url.split("#")[0].split("?")[0]
+    if url.startswith("/") and site is not None:
+        return (site / url.lstrip("/")).resolve()
+    return (page.parent / url).resolve()
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("report")
+    first = run_builder(tmp, FIXTURES / "sources")
+    assert first.returncode == 0, first.stdout + first.stderr
+    site, figures = tree(tmp / "site"), tree(tmp / "figures")
+    second = run_builder(tmp, FIXTURES / "sources")
+    assert second.returncode == 0, second.stdout + second.stderr
+    return SimpleNamespace(tmp=tmp, site_dir=tmp / "site", first=first, second=second, site=site, figures=figures)
+
+
+# --------------------------------------------------------------------------- pages
+
+
+def test_both_languages_get_their_own_text(built):
+    es = (built.site_dir / "fbd" / "sistema_1.html").read_text(encoding="utf-8")
+    en = (built.site_dir / "en" / "fbd" / "sistema_1.html").read_text(encoding="utf-8")
+    assert "Sistema de prueba" in es and "Test system" not in es
+    assert "Test system" in en and "Sistema de prueba" not in en
+    assert "Párrafo solo en español." in es and "Paragraph in English only." not in es
+    assert "Paragraph in English only." in en and "Párrafo solo en español." not in en
+    for page in (es, en):  # untagged cells and md() go to both
+        assert r"\omega_n = \sqrt{\frac{k}{m}}" in page
+        assert 'class="arithmatex"' in page
+        assert "plain stdout is not shown" not in page  # print() output is not on the page
+    assert "La ecuación de movimiento es:" in es and "The equation of motion is:" in en
+    results = (built.site_dir / "en" / "results" / "index.html").read_text(encoding="utf-8")
+    assert "<table>" in results and "Results" in results
+
+
+def test_every_page_exists_in_both_languages(built):
+    site = built.site_dir
+    es = {p.relative_to(site).as_posix() for p in html_pages(site) if p.relative_to(site).parts[0] != "en"}
+    en = {p.relative_to(site / "en").as_posix() for p in html_pages(site / "en")}
+    es.discard("404.html")
+    assert es == en == {"index.html", "fbd/sistema_1.html", "results/index.html", "comparison.html"}
+    staged = built.tmp / "build" / "docs"
+    assert {p.name for p in staged.rglob("*.es.md")} == {p.name.replace(".en.", ".es.") for p in staged.rglob("*.en.md")}
+
+
+def test_language_switcher_leads_to_the_same_page(built):
+    es_page = built.site_dir / "fbd" / "sistema_1.html"
+    en_page = built.site_dir / "en" / "fbd" / "sistema_1.html"
+    for page, other, lang in [(es_page, en_page, "en"), (en_page, es_page, "es")]:
+        text = page.read_text(encoding="utf-8")
+        assert "md-select" in text  # Material's language selector
+        links = re.findall(rf'<a href="([^"]+)" hreflang="{lang}" class="md-select__link">', text)
+        assert links and all(resolve(page, link) == other.resolve() for link in links)
+    en_index = (built.site_dir / "en" / "index.html").read_text(encoding="utf-8")
+    assert "Introduction" in en_index and "Free-body diagram method" in en_index  # nav_translations
+    assert "Introducción" in (built.site_dir / "index.html").read_text(encoding="utf-8")
+
+
+def test_every_referenced_figure_exists(built):
+    images = 0
+    for page in html_pages(built.site_dir):
+        for tag, attrs in refs(page):
+            if tag == "img":
+                images += 1
+                assert resolve(page, attrs["src"], built.site_dir).is_file(), f"{page}: missing {attrs['src']}"
+    assert images >= 4  # the figure on fbd/sistema_1 and comparison, in both languages
+    figures = built.tmp / "figures" / "demo"
+    es, en = (figures / "respuesta.es.svg").read_bytes(), (figures / "respuesta.en.svg").read_bytes()
+    assert es != en  # the axis label is in each language
+    for svg in (es, en):
+        assert b"<dc:date>" not in svg and b'id="demo-respuesta-' in svg
+    caption = re.search(r"<figcaption>(.*?)</figcaption>", (built.site_dir / "en" / "fbd" / "sistema_1.html").read_text())
+    assert caption and "Free response" in caption.group(1) and "arithmatex" in caption.group(1)
+
+
+# --------------------------------------------------------------------------- cache and reproducibility
+
+
+def test_second_build_is_cached_and_identical(built):
+    assert "running" not in built.second.stdout
+    assert "demo.py: cached" in built.second.stdout
+    assert "mkdocs skipped" in built.second.stdout
+    assert tree(built.site_dir) == built.site
+    assert tree(built.tmp / "figures") == built.figures
+
+
+def test_forced_rebuild_gives_the_same_bytes(built):
+    again = run_builder(built.tmp, FIXTURES / "sources", "--force")
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert "demo.py: ran in" in again.stdout and "mkdocs build --strict" in again.stdout
+    assert tree(built.site_dir) == built.site  # sitemap.xml.gz included
+    assert tree(built.tmp / "figures") == built.figures
+    with gzip.open(built.site_dir / "sitemap.xml.gz") as sitemap:
+        assert b"<lastmod>2000-01-01</lastmod>" in sitemap.read()
+
+
+# --------------------------------------------------------------------------- failures
+
+
+def test_failing_cells_stop_the_build_and_keep_the_site(built):
+    before_site, before_figures = tree(built.site_dir), tree(built.tmp / "figures")
+    result = run_builder(built.tmp, FIXTURES / "failing")
+    assert result.returncode != 0
+    errors = result.stderr
+    assert re.search(r"failing/bad\.py: cell 2 \(line 4: x = 1\) failed at line 6: assert False: AssertionError", errors), errors
+    assert re.search(r"failing/noisy\.py: cell 2 .*wrote to stderr", errors) and "something went sideways" in errors
+    assert re.search(r"failing/warns\.py: cell 2 .*UserWarning: this is only a warning", errors), errors
+    assert "Traceback" not in result.stdout + result.stderr  # no traceback of the builder
+    assert "left as it was" in errors
+    assert tree(built.site_dir) == before_site
+    assert tree(built.tmp / "figures") == before_figures
+
+
+def test_mkdocs_is_strict_by_default(built, tmp_path):
+    docs = tmp_path / "docs"
+    docs.mkdir()
+    for lang in ("es", "en"):
+        text = (FIXTURES / "docs" / f"index.{lang}.md").read_text(encoding="utf-8")
+        (docs / f"index.{lang}.md").write_text(text + "\n[roto](no_such_page.md)\n", encoding="utf-8")
+    result = run_builder(built.tmp, FIXTURES / "sources", docs=docs, site="strict-site")
+    assert result.returncode != 0
+    assert "no_such_page.md" in result.stderr and "strict" in result.stderr
+    assert not (built.tmp / "strict-site").exists()
+    assert load_builder().parse_args([]).strict is True
+
+
+def test_cell_before_any_page_marker_is_an_error(tmp_path):
+    builder = load_builder()
+    source = tmp_path / "orphan.py"
+    source.write_text('# %%\nx = 1\n\n# %% [markdown] page="a"\n# # A\n', encoding="utf-8")
+    with pytest.raises(builder.BuildError, match=r"orphan\.py: cell 1 \(line 1: x = 1\) comes before any page= marker"):
+        builder.Source(source)
+    source.write_text('# %% [markdown] page="a.md"\n# # A\n', encoding="utf-8")
+    with pytest.raises(builder.BuildError, match="is not a page name"):
+        builder.Source(source)
+    source.write_text('# %% [markdown] page="a" tags=["fr"]\n# # A\n', encoding="utf-8")
+    with pytest.raises(builder.BuildError, match="language tag 'fr'"):
+        builder.Source(source)
+
+
+# --------------------------------------------------------------------------- offline pages
+
+
+def test_no_script_link_or_image_from_outside(built):
+    for page in html_pages(built.site_dir):
+        for tag, attrs in refs(page):
+            url = attrs.get("src") or attrs.get("href")
+            assert not re.match(r"(https?:)?//", url), f"{page}: <{tag}> loads {url}"
+    assert "fonts.googleapis" not in built.site["index.html"].decode()
+
+
+def test_mathjax_is_served_from_the_site(built):
+    spec = importlib.util.find_spec("mathjax")
+    shipped = Path(list(spec.submodule_search_locations)[0]) / "static" / "mathjax" / "es5" / "tex-svg.js"
+    assert built.site[MATHJAX] == shipped.read_bytes()
+    for page in html_pages(built.site_dir):
+        scripts = [attrs["src"] for tag, attrs in refs(page) if tag == "script"]
+        names = [PurePosixPath(s).name for s in scripts]
+        assert "tex-svg.js" in names and names.index("mathjax-config.js") < names.index("tex-svg.js"), page
+        for src in scripts:
+            assert resolve(page, src, built.site_dir).is_file(), f"{page}: missing {src}"
+
+
+# --------------------------------------------------------------------------- configuration and helpers
+
+
+def test_mkdocs_yml_navigation_and_languages():
+    config = yaml.safe_load((ROOT / "mkdocs.yml").read_text(encoding="utf-8"))
+    assert config["docs_dir"] == "build/docs" and config["theme"]["font"] is False
+    nav = config["nav"]
+    assert [next(iter(item)) for item in nav] == [
+        "Introducción",
+        "Método del diagrama de cuerpo libre",
+        "Método de las ecuaciones de Lagrange",
+        "Comparación de los métodos",
+        "Resultados",
+    ]
+    assert nav[1]["Método del diagrama de cuerpo libre"] == [
+        {"Procedimiento": "fbd/index.md"}, {"Sistema 1": "fbd/sistema_1.md"}, {"Sistema 2": "fbd/sistema_2.md"}
+    ]
+    assert nav[4]["Resultados"][0] == "results/index.md"
+    i18n = next(p["i18n"] for p in config["plugins"] if isinstance(p, dict) and "i18n" in p)
+    assert i18n["docs_structure"] == "suffix"
+    es, en = i18n["languages"]
+    assert (es["locale"], es["name"], es["default"]) == ("es", "Español", True)
+    assert (en["locale"], en["name"]) == ("en", "English")
+    titles = set()
+
+    def walk(items):
+        for item in items:
+            if isinstance(item, dict):
+                (title, value), = item.items()
+                titles.add(title)
+                if isinstance(value, list):
+                    walk(value)
+
+    walk(nav)
+    assert titles <= set(en["nav_translations"])
+
+
+def test_builder_and_literate_agree_on_the_contract():
+    from mdof import literate
+
+    builder = load_builder()
+    assert (builder.ENV_FIGURES, builder.ENV_STEM, builder.FIGURE_PREFIX, builder.LANGS) == (
+        literate.ENV_FIGURES, literate.ENV_STEM, literate.FIGURE_PREFIX, literate.LANGS
+    )  # fmt: skip
+    assert builder.rewrite_figures("![a](@figures/s/f.es.svg)", "fbd/sistema_1") == "![a](../figures/s/f.es.svg)"
+    assert builder.rewrite_figures("![a](@figures/s/f.es.svg)", "comparison") == "![a](figures/s/f.es.svg)"
+
+
+def test_literate_formatting_helpers():
+    import sympy as sp
+
+    from mdof.literate import eq, im, latex, table
+
+    x = sp.Symbol("x")
+    assert latex("\\alpha") == "\\alpha" and latex(x**2) == "x^{2}"
+    assert im(x) == "$x$"
+    assert eq(x, 1) == "$$\nx = 1\n$$"
+    assert table([["$|x|$", "a|b"]], ["v", "w"], align="cr") == (
+        "| v | w |\n| :-: | --: |\n| $\\vert x\\vert $ | a\\|b |"
+    )
+    with pytest.raises(ValueError):
+        table([[1]], ["a", "b"])
+
+
+def test_literate_figure_is_reproducible(tmp_path, monkeypatch, capsys):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from mdof import literate
+
+    monkeypatch.setenv(literate.ENV_FIGURES, str(tmp_path))
+    monkeypatch.setenv(literate.ENV_STEM, "unit")
+
+    def draw(lang):
+        fig = Figure(figsize=(2, 2))
+        fig.add_subplot().plot([0, 1], [1, 0], label={"es": "uno", "en": "one"}[lang])
+        return fig
+
+    saved = []
+    for name in ("a", "b"):
+        literate.figure(name, draw, caption={"es": "Caso $1$", "en": "Case $1$"})
+        saved.append((tmp_path / "unit" / f"{name}.en.svg").read_bytes().replace(b"unit-b-en", b"unit-a-en"))
+    assert saved[0] == saved[1]
+    out = capsys.readouterr().out
+    assert "![Case 1](@figures/unit/a.en.svg)" in out and "<figcaption markdown=\"span\">Caso $1$</figcaption>" in out
+    with pytest.raises(ValueError, match="drawn twice"):
+        literate.figure("a", draw, caption="x")
+    with pytest.raises(ValueError, match="caption missing for en"):
+        literate.figure("c", draw, caption={"es": "solo"})
