@@ -12,7 +12,6 @@ theme:
   language: es
   font: false   # no Google Fonts: nothing is fetched from outside when a page is read
   features:
-    - navigation.indexes
     - navigation.sections
     - navigation.footer
     - navigation.top

@@ -220,6 +220,14 @@ def test_cell_before_any_page_marker_is_an_error(tmp_path):
         builder.Source(source)
 
 
+def test_a_page_needs_both_languages(tmp_path):
+    builder = load_builder()
+    source = tmp_path / "half.py"
+    source.write_text('# %% [markdown] page="a" tags=["es"]\n# # Solo español\n', encoding="utf-8")
+    with pytest.raises(builder.BuildError, match=r"half\.py: page 'a' has no content in 'en'"):
+        builder.convert(builder.Source(source))
+
+
 # --------------------------------------------------------------------------- offline pages
 
 

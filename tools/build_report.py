@@ -217,6 +217,7 @@ def run_source(job: dict[str, Any]) -> dict[str, Any]:
     ``{"ok": False, "error": message}``; never raises.
     """
     started = time.monotonic()
+    say(f"{job['name']}: running ...")
     entry_tmp = Path(job["entry"]).with_name(f".tmp-{Path(job['entry']).name}-{os.getpid()}")
     try:
         source = Source(Path(job["path"]))
@@ -347,8 +348,6 @@ def run_all(jobs: list[dict[str, Any]], workers: int) -> list[str]:
             say(f"{job['name']}: FAILED")
             errors.append(result["error"])
 
-    for job in jobs:
-        say(f"{job['name']}: running ...")
     if workers <= 1 or len(jobs) <= 1:
         for job in jobs:
             done(job, run_source(job))
