@@ -29,7 +29,7 @@ from functools import cached_property
 
 import sympy as sp
 
-from .model import Model, ModelError, cross, rotation
+from .model import Model, ModelError, cross, derivative
 
 
 @dataclass(frozen=True)
@@ -96,7 +96,7 @@ class EquationOfMotion:
 
 
 def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
-    return sp.expand(sp.diff(expr, s))
+    return sp.expand(derivative(expr, s))
 
 
 class FreeBodyMethod:
@@ -209,39 +209,43 @@ class FreeBodyMethod:
         steps: list[EliminationStep] = []
         substituted = {i: [] for i in rows}
         remaining = list(reactions)
+        holds = {i: row.free_symbols & set(reactions) for i, row in rows.items()}
         while remaining:
             best = None
-            for R in remaining:
-                for i, row in rows.items():
-                    if i in used or R not in row.free_symbols:
-                        continue
+            for i, row in rows.items():
+                if i in used or not holds[i]:
+                    continue
+                for R in sorted(holds[i], key=reactions.index):
                     coef = _linear_coefficient(row, R)
                     if coef == 0:
                         continue
-                    others = sum(1 for S in remaining if S is not R and S in row.free_symbols)
-                    key = (others, sp.count_ops(coef), i)
+                    key = (len(holds[i]) - 1, sp.count_ops(coef), i)
                     if best is None or key < best[0]:
                         best = (key, R, i, coef)
+                if best is not None and best[0][0] == 0 and best[0][1] == 0:
+                    break  # a row with one reaction and a plain ±1 coefficient: take it
             if best is None:
                 raise ModelError(
                     "the reactions " + ", ".join(map(str, remaining)) + " cannot be found from the "
                     "balances (a joint is redundant, or a body has no equation that holds it)",
                     file=m.source, entry="joints")
             _, R, i, coef = best
-            value = sp.expand(-(rows[i].subs(R, 0)) / coef) if coef.is_number else -(rows[i].subs(R, 0)) / coef
+            value = -(rows[i].xreplace({R: 0})) / coef
+            value = sp.expand(value) if coef.is_number else value
             if not coef.is_number:
                 value = sp.expand(sp.trigsimp(value))
             used.add(i)
             steps.append(EliminationStep(R, i, value))
             for k in rows:
-                if k not in used and R in rows[k].free_symbols:
-                    rows[k] = sp.expand(rows[k].subs(R, value))
+                if k not in used and R in holds[k]:
+                    rows[k] = sp.expand(rows[k].xreplace({R: value}))
+                    holds[k] = rows[k].free_symbols & set(reactions)
                     substituted[k].append(R)
             remaining.remove(R)
         # Back-substitute so that every reaction is free of the others.
         solved: dict[sp.Symbol, sp.Expr] = {}
         for step in reversed(steps):
-            solved[step.reaction] = sp.expand(step.value.subs(solved))
+            solved[step.reaction] = sp.expand(step.value.xreplace(solved))
         left = [EquationOfMotion(i, rows[i], substituted[i]) for i in rows if i not in used]
         return steps, solved, left
 
@@ -262,14 +266,18 @@ class FreeBodyMethod:
         # for a force balance), else to the one whose acceleration it carries most; orient it so
         # that this acceleration has a positive coefficient.
         qdd = m.qdd
-        weights = [[(self._owns(eq.balance, c), _weight(eq.lhs, c.qdd, m)) for c in m.coordinates]
-                    for eq in left]
+        point = _numeric_point(m)
+        weights = []
+        for eq in left:
+            present = eq.lhs.free_symbols
+            weights.append([(self._owns(eq.balance, c), _weight(eq.lhs, c.qdd, point)) if c.qdd in present
+                            else (0, 0.0) for c in m.coordinates])
         order = _assignment(weights)
         out = []
         for j in range(len(qdd)):
             eq = left[order[j]]
             c = _linear_coefficient(eq.lhs, qdd[j])
-            sign = -1 if _sign_at_point(c, m) < 0 else 1
+            sign = -1 if _sign_at_point(c, point) < 0 else 1
             out.append(EquationOfMotion(eq.balance, sp.expand(sign * eq.lhs), eq.substituted))
         return out
 
@@ -294,7 +302,7 @@ class FreeBodyMethod:
             for j, s in enumerate(m.qdd):
                 if s in present:
                     M[i, j] = _linear_coefficient(eq.lhs, s)
-            f[i] = sp.expand(-eq.lhs.subs(zero))
+            f[i] = sp.expand(-eq.lhs.xreplace(zero))
         return M, f
 
     @property
@@ -318,31 +326,27 @@ def _numeric_point(model: Model, seed: int = 7) -> dict:
     return point
 
 
-def _weight(expr: sp.Expr, s: sp.Symbol, model: Model) -> float:
-    if s not in expr.free_symbols:
-        return 0.0
-    c = _linear_coefficient(expr, s)
-    try:
-        return abs(float(c.xreplace(_numeric_point(model)).subs(sp.Symbol("t", real=True), 0)))
-    except TypeError:
-        return 1.0
+def _weight(expr: sp.Expr, s: sp.Symbol, point: dict) -> float:
+    return abs(_sign_at_point(_linear_coefficient(expr, s), point))
 
 
-def _sign_at_point(c: sp.Expr, model: Model) -> float:
+def _sign_at_point(c: sp.Expr, point: dict) -> float:
     try:
-        return float(c.xreplace(_numeric_point(model)))
-    except TypeError:
+        return float(c.xreplace(point))
+    except TypeError:  # a coefficient with an input or t in it: only its presence counts
         return 1.0
 
 
 def _assignment(weights: list[list[tuple]]) -> list[int]:
     """For each column j, the row it is given: greedy on the largest weight, rows used once."""
     n = len(weights[0]) if weights else 0
-    pairs = sorted(((tuple(-w for w in weights[i][j]), j, i) for i in range(len(weights)) for j in range(n)))
+    pairs = sorted(((tuple(-w for w in weights[i][j]), j, i) for i in range(len(weights)) for j in range(n)
+                    if weights[i][j][1] != 0))
     row_of: dict[int, int] = {}
     taken: set[int] = set()
     for w, j, i in pairs:
         if j not in row_of and i not in taken:
             row_of[j] = i
             taken.add(i)
-    return [row_of[j] for j in range(n)]
+    spare = iter(i for i in range(len(weights)) if i not in taken)
+    return [row_of[j] if j in row_of else next(spare) for j in range(n)]

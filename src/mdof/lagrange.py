@@ -26,7 +26,7 @@ from functools import cached_property
 
 import sympy as sp
 
-from .model import Model
+from .model import Model, derivative
 
 
 @dataclass
@@ -46,8 +46,9 @@ class LagrangeTerms:
         return sp.expand(self.ddt_dL_dqd - self.dL_dq + self.dD_dqd - self.Q)
 
 
-def _diff_sum(terms: list[sp.Expr], s: sp.Symbol) -> sp.Expr:
-    return sp.expand(sp.Add(*[sp.diff(e, s) for e in terms if s in e.free_symbols]))
+def _diff_sum(terms: list[tuple[sp.Expr, set]], s: sp.Symbol) -> sp.Expr:
+    """∂/∂s of a sum given as (term, its free symbols): only the terms that hold s are touched."""
+    return sp.expand(sp.Add(*[derivative(e, s) for e, free in terms if s in free]))
 
 
 class LagrangeMethod:
@@ -129,9 +130,9 @@ class LagrangeMethod:
     @cached_property
     def terms(self) -> list[LagrangeTerms]:
         m = self.model
-        T = [e for _, e in self.kinetic_terms]
-        V = [e for _, e in self.potential_terms]
-        D = [e for _, e in self.dissipation_terms]
+        T = [(e, e.free_symbols) for _, e in self.kinetic_terms]
+        V = [(e, e.free_symbols) for _, e in self.potential_terms]
+        D = [(e, e.free_symbols) for _, e in self.dissipation_terms]
         out = []
         for i, c in enumerate(m.coordinates):
             dL_dqd = _diff_sum(T, c.qd)
@@ -158,8 +159,8 @@ class LagrangeMethod:
             present = e.free_symbols
             for j, s in enumerate(m.qdd):
                 if s in present:
-                    M[i, j] = sp.expand(sp.diff(e, s))
-            f[i] = sp.expand(-e.subs(zero))
+                    M[i, j] = sp.expand(derivative(e, s))
+            f[i] = sp.expand(-e.xreplace(zero))
         return M, f
 
     @property

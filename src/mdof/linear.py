@@ -27,7 +27,7 @@ import numpy as np
 import scipy.linalg
 import sympy as sp
 
-from .model import Model, ModelError
+from .model import Model, ModelError, derivative
 
 
 @dataclass
@@ -125,17 +125,17 @@ def linearize(model: Model, route) -> LinearSystem:
         if fi == 0:
             continue
         free = fi.free_symbols
-        static = sp.expand(fi.subs(rest).subs(inputs))
+        static = sp.expand(fi.xreplace(rest).xreplace(inputs))
         if static != 0:
             raise ModelError(f"q = 0 is not an equilibrium: the equation of {model.coordinates[i].name} "
                              f"keeps {sp.sstr(static)} there (a static force that nothing balances)",
                              file=model.source, entry=f"coordinates.{model.coordinates[i].name}")
         for j in range(n):
             if q[j] in free:
-                K[i, j] = sp.expand(-sp.diff(fi, q[j]).subs(rest).subs(inputs))
+                K[i, j] = sp.expand(-derivative(fi, q[j]).xreplace(rest).xreplace(inputs))
             if qd[j] in free:
-                C[i, j] = sp.expand(-sp.diff(fi, qd[j]).subs(rest).subs(inputs))
-        F[i] = sp.expand(fi.subs(rest))
+                C[i, j] = sp.expand(-derivative(fi, qd[j]).xreplace(rest).xreplace(inputs))
+        F[i] = sp.expand(fi.xreplace(rest))
     _check_mass(model, M0)
     return LinearSystem(model, M0, C, K, F)
 

@@ -64,6 +64,19 @@ class ModelError(ValueError):
         return ": ".join(where + [self.message])
 
 
+def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    """∂e/∂s for a plain symbol s. It calls the expression's own rule directly: sympy's
+    ``diff`` builds and checks a ``Derivative`` object first, which dominates the cost on
+    the many small terms of a long chain."""
+    if s not in e.free_symbols:
+        return sp.S.Zero
+    try:
+        out = e._eval_derivative(s)
+    except (AttributeError, NotImplementedError, TypeError):
+        out = None
+    return sp.diff(e, s) if out is None else out
+
+
 def rotation(φ: sp.Expr) -> sp.Matrix:
     """Counter-clockwise rotation matrix of angle φ (2 × 2)."""
     return sp.Matrix([[sp.cos(φ), -sp.sin(φ)], [sp.sin(φ), sp.cos(φ)]])
@@ -243,9 +256,9 @@ class Model:
         out = sp.diff(expr, t) if (t in free) else sp.S.Zero
         for c in self.coordinates:
             if c.q in free:
-                out += sp.diff(expr, c.q) * c.qd
+                out += derivative(expr, c.q) * c.qd
             if c.qd in free:
-                out += sp.diff(expr, c.qd) * c.qdd
+                out += derivative(expr, c.qd) * c.qdd
         return out
 
     def position(self, point: str) -> sp.Matrix:
@@ -272,9 +285,10 @@ class Model:
         """The value at the equilibrium: q = 0 and every input at zero."""
         zero = {s: 0 for s in self.q}
         zero.update({i.expr: 0 for i in self.inputs})
+        # xreplace rebuilds (and so evaluates: sin(0) → 0) and is far faster than subs.
         if isinstance(expr, sp.MatrixBase):
-            return expr.applyfunc(lambda e: e.subs(zero))
-        return sp.sympify(expr).subs(zero)
+            return expr.applyfunc(lambda e: e.xreplace(zero))
+        return sp.sympify(expr).xreplace(zero)
 
     def elongation(self, element: Element) -> sp.Expr:
         """δ = axis · (Δr_b − Δr_a), measured from the equilibrium."""
@@ -532,8 +546,8 @@ class _Reader:
             else:
                 b = self.bodies_by_name[p.body]
                 r = b.position + rotation(b.angle) * p.local
-        r = r.subs(zero)
-        return r.subs({f: 0 for f in r.atoms(sp.core.function.AppliedUndef)})
+        r = r.xreplace(zero)
+        return r.xreplace({f: 0 for f in r.atoms(sp.core.function.AppliedUndef)})
 
     def read_point(self, name: str, raw: Any, bodies: list[Body]) -> Point:
         entry = f"points.{name}"
