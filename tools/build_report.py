@@ -472,7 +472,7 @@ def swap(new: Path, target: Path) -> None:
         return
     except (OSError, AttributeError):
         pass
-    old = target.with_name(f".{target.name}.old-{os.getpid()}")
+    old = new.with_name(f"{new.name}.old")
     target.rename(old)
     new.rename(target)
     shutil.rmtree(old, ignore_errors=True)
@@ -625,7 +625,11 @@ def build_report(args: argparse.Namespace) -> None:
         say(f"done in {time.monotonic() - started:.1f} s")
         return
 
-    tmp = site.with_name(f".{site.name}.tmp-{os.getpid()}")
+    # Build next to the cache when it is on the same file system as site/ (renames stay atomic
+    # and an interrupted build leaves nothing beside site/); otherwise beside site/.
+    site.parent.mkdir(parents=True, exist_ok=True)
+    same_fs = os.stat(build).st_dev == os.stat(site.parent).st_dev
+    tmp = (build if same_fs else site.parent) / f".{site.name}.tmp-{os.getpid()}"
     shutil.rmtree(tmp, ignore_errors=True)
     t0 = time.monotonic()
     say(f"mkdocs build{' --strict' if args.strict else ''} ({rel(config)}) ...")
@@ -673,6 +677,14 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
+    import importlib.util
+
+    missing = [name for name in ("jupytext", "nbclient", "mkdocs", "material", "mkdocs_static_i18n")
+               if importlib.util.find_spec(name) is None]
+    if missing:
+        print(f"report: error: {', '.join(missing)} not installed for {sys.executable}; "
+              "run the builder with the project's environment (make report)", file=sys.stderr)
+        return 1
     try:
         with locked(args.build.resolve()):
             build_report(args)
