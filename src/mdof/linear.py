@@ -158,3 +158,43 @@ def check_symmetric(model: Model, lin: LinearSystem) -> None:
             (i, j), _ = next(iter(D.todok().items()))
             raise ModelError(f"the {name} matrix is not symmetric (entries {i + 1},{j + 1} and {j + 1},{i + 1})",
                              file=model.source, entry="bodies")
+
+
+# -- responses (numbers in, numbers out; plotting lives in mdof.draw) -------------------------
+
+def modal_free_response(M: np.ndarray, K: np.ndarray, q0, v0, time: np.ndarray) -> np.ndarray:
+    """Undamped free response by modal superposition, q(t) as an n × len(time) array.
+
+    q(t) = Σ_r φ_r (a_r cos ω_r t + b_r/ω_r sin ω_r t) with mass-normalised modes φ_r,
+    a = Φᵀ M q0 and b = Φᵀ M v0.
+    """
+    λ, Φ = scipy.linalg.eigh(K, M)          # Φᵀ M Φ = I
+    ω = np.sqrt(np.clip(λ, 0, None))
+    a = Φ.T @ M @ np.asarray(q0, float)
+    b = Φ.T @ M @ np.asarray(v0, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(ω[:, None] > 0, np.sin(np.outer(ω, time)) / np.where(ω > 0, ω, 1)[:, None],
+                     time[None, :])
+    η = a[:, None] * np.cos(np.outer(ω, time)) + b[:, None] * s
+    return Φ @ η
+
+
+def integrate_free_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, q0, v0, time: np.ndarray,
+                            rtol: float = 1e-10, atol: float = 1e-12) -> np.ndarray:
+    """Free response by numerical integration (scipy ``solve_ivp``, DOP853), n × len(time)."""
+    from scipy.integrate import solve_ivp
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+    sol = solve_ivp(lambda _t, y: A @ y, (time[0], time[-1]), np.concatenate([q0, v0]),
+                    t_eval=time, method="DOP853", rtol=rtol, atol=atol)
+    return sol.y[:n]
+
+
+def frequency_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, force, ω: np.ndarray) -> np.ndarray:
+    """Steady-state amplitudes |X(ω)| (n × len(ω)) for the harmonic force F(t) = force · cos ωt."""
+    force = np.asarray(force, float)
+    out = np.empty((M.shape[0], len(ω)))
+    for j, w in enumerate(ω):
+        out[:, j] = np.abs(np.linalg.solve(K - w ** 2 * M + 1j * w * C, force))
+    return out

@@ -1,0 +1,73 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+# ---
+
+# %% [markdown] page="comparison" tags=["es"]
+# # Comparación de los métodos
+#
+# Los dos métodos parten del mismo modelo y llegan a las mismas ecuaciones; lo que cambia es el
+# camino y lo que se obtiene por el camino.
+#
+# | | Diagrama de cuerpo libre | Ecuaciones de Lagrange |
+# | --- | --- | --- |
+# | Qué se escribe | Todas las fuerzas de cada cuerpo, también las reacciones | Dos escalares, $T$ y $V$ (y $D$), y el trabajo virtual de las cargas |
+# | Cinemática | Aceleraciones $a_G$ y $\alpha$ | Sólo velocidades |
+# | Reacciones | Aparecen y hay que eliminarlas; se obtienen como resultado | No aparecen (no trabajan) |
+# | Ecuaciones | Una por dirección y por cuerpo; luego se combinan | Una por coordenada, directamente |
+# | Matrices lineales | Pueden salir no simétricas si se toman momentos en un punto móvil | Siempre simétricas |
+# | Errores típicos | Signos de las fuerzas de resorte, momentos en un punto móvil | Olvidar términos de energía, derivar mal $T$ |
+#
+# El diagrama de cuerpo libre es más directo en cadenas de bloques y da las fuerzas en los
+# apoyos; Lagrange escala mejor con el número de cuerpos y con la geometría (barras, péndulos).
+#
+# ## Resultados de la concordancia
+#
+# Para cada sistema del informe, el motor compara las aceleraciones de ambas rutas en puntos
+# numéricos al azar y después hace la prueba simbólica exacta:
+
+# %% [markdown] tags=["en"]
+# # Comparison of the methods
+#
+# Both methods start from the same model and reach the same equations; what changes is the path
+# and what is obtained along the way.
+#
+# | | Free-body diagrams | Lagrange's equations |
+# | --- | --- | --- |
+# | What is written | Every force on every body, reactions included | Two scalars, $T$ and $V$ (and $D$), and the virtual work of the loads |
+# | Kinematics | Accelerations $a_G$ and $\alpha$ | Velocities only |
+# | Reactions | They appear and must be eliminated; they come out as results | They do not appear (they do no work) |
+# | Equations | One per direction and body, combined afterwards | One per coordinate, directly |
+# | Linear matrices | May come out non-symmetric if moments are taken about a moving point | Always symmetric |
+# | Typical mistakes | Signs of spring forces, moments about a moving point | Forgetting energy terms, differentiating $T$ wrongly |
+#
+# Free-body diagrams are more direct for chains of blocks and give the support forces; Lagrange
+# scales better with the number of bodies and with geometry (rods, pendulums).
+#
+# ## Agreement results
+#
+# For each system of the report, the engine compares both routes' accelerations at random
+# numeric points and then runs the exact symbolic test:
+
+# %%
+from pathlib import Path
+
+import mdof
+from mdof.literate import say, table
+
+rows = {"es": [], "en": []}
+for path in sorted(Path("systems").glob("*.yaml")):
+    d = mdof.derive(path)
+    assert d.agreement.holds, (path, d.agreement.message)
+    n_checks = sum(ok for _, ok, _ in d.agreement.checks)
+    reactions = ", ".join(f"${d.model.symbol_names.get(R, str(R))}$" for R in d.fbd.reactions)
+    for lang in rows:
+        relation = ("$T = I$" if d.agreement.identity else
+                    ("combinación $T(q)$" if lang == "es" else "combination $T(q)$"))
+        rows[lang].append([d.model.title[lang], str(len(d.model.coordinates)), reactions, relation,
+                           f"{n_checks}/{len(d.agreement.checks)} ✔"])
+say(es=table(rows["es"], ["sistema", "n", "reacciones eliminadas", "relación", "comprobaciones"]),
+    en=table(rows["en"], ["system", "n", "reactions eliminated", "relation", "checks"]))

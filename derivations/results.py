@@ -1,0 +1,40 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+# ---
+
+# %% [markdown] page="results/index" tags=["es"]
+# # Resultados
+#
+# Matrices de masa y de rigidez de cada sistema (ruta de Lagrange, linealizadas alrededor del
+# equilibrio). El detalle de cada sistema, con valores numéricos, frecuencias naturales, modos
+# y respuestas, está en su página: [sistema 1](sistema_1.md), [sistema 2](sistema_2.md).
+
+# %% [markdown] tags=["en"]
+# # Results
+#
+# Mass and stiffness matrices of every system (Lagrange route, linearised about equilibrium).
+# Each system's details, with numeric values, natural frequencies, modes and responses, are on
+# its page: [system 1](sistema_1.md), [system 2](sistema_2.md).
+
+# %%
+from pathlib import Path
+
+import sympy as sp
+
+import mdof
+from mdof.literate import md, say
+
+for path in sorted(Path("systems").glob("*.yaml")):
+    d = mdof.derive(path)
+    assert d.agreement.holds
+    names = d.model.symbol_names
+    lin = d.linear
+    say(es=f"## {d.model.title['es']}", en=f"## {d.model.title['en']}")
+    md(f"$$ \\mathbf{{M}} = {sp.latex(lin.M, symbol_names=names)}, \\qquad "
+       f"\\mathbf{{K}} = {sp.latex(lin.K, symbol_names=names)} $$")
+    if lin.F != sp.zeros(*lin.F.shape):
+        md(f"$$ \\mathbf{{F}}(t) = {sp.latex(lin.F, symbol_names=names)} $$")

@@ -1,0 +1,88 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+# ---
+
+# %% [markdown] page="fbd/sistema_1" tags=["es"]
+# # Sistema 1: cadena de tres masas — diagrama de cuerpo libre
+#
+# Este es el primer sistema del trabajo. Todo lo que sigue lo calcula el motor a partir del
+# archivo `derivations/systems/sistema_1.yaml`; esta página sólo lo narra.
+
+# %% [markdown] tags=["en"]
+# # System 1: three-mass chain — free-body diagrams
+#
+# This is the first system of the assignment. Everything below is computed by the engine from
+# the file `derivations/systems/sistema_1.yaml`; this page only narrates it.
+
+# %%
+import mdof
+import _report as R
+
+d = mdof.derive("systems/sistema_1.yaml")
+R.model_section(d)
+
+# %% [markdown] tags=["es"]
+# !!! note "Hipótesis"
+#     Superficie horizontal sin fricción, resortes lineales sin masa, vibración libre (sin
+#     amortiguamiento ni fuerzas aplicadas). Las coordenadas se miden desde el equilibrio
+#     estático, donde ningún resorte está precargado. El peso de cada bloque lo equilibra la
+#     reacción normal del piso, que el método entrega como resultado.
+#
+# ## Diagramas de cuerpo libre
+#
+# Cada bloque se aísla en un instante arbitrario con todas las fuerzas que actúan sobre él. La
+# fuerza de un resorte es su rigidez por su alargamiento, el desplazamiento de su extremo
+# derecho menos el de su extremo izquierdo.
+
+# %% [markdown] tags=["en"]
+# !!! note "Assumptions"
+#     Frictionless horizontal surface, massless linear springs, free vibration (no damping, no
+#     applied force). Coordinates are measured from static equilibrium, where no spring is
+#     preloaded. Each block's weight is carried by the floor's normal reaction, which the method
+#     returns as a result.
+#
+# ## Free-body diagrams
+#
+# Each block is isolated at an arbitrary instant with every force acting on it. A spring's force
+# is its stiffness times its elongation, the displacement of its right end minus that of its
+# left end.
+
+# %%
+R.fbd_section(d)
+
+# %% [markdown] page="lagrange/sistema_1" tags=["es"]
+# # Sistema 1: cadena de tres masas — ecuaciones de Lagrange
+#
+# El mismo modelo ([descripción y esquema](../fbd/sistema_1.md)), ahora por energías. No hacen
+# falta reacciones: la normal del piso no trabaja en ningún desplazamiento virtual horizontal.
+
+# %% [markdown] tags=["en"]
+# # System 1: three-mass chain — Lagrange's equations
+#
+# The same model ([description and sketch](../fbd/sistema_1.md)), now by energies. No reactions
+# are needed: the floor's normal force does no work in any horizontal virtual displacement.
+
+# %%
+R.lagrange_section(d)
+R.agreement_section(d)
+
+# %% [markdown] page="results/sistema_1" tags=["es"]
+# # Sistema 1: resultados
+#
+# Análisis lineal del sistema 1 con valores numéricos: frecuencias naturales, formas modales,
+# vibración libre y respuesta en frecuencia. Las matrices vienen de la ruta de Lagrange y
+# coinciden con las del diagrama de cuerpo libre.
+
+# %% [markdown] tags=["en"]
+# # System 1: results
+#
+# Linear analysis of system 1 with numeric values: natural frequencies, mode shapes, free
+# vibration and frequency response. The matrices come from the Lagrange route and match those of
+# the free-body diagrams.
+
+# %%
+ω, Φ = R.results_section(d, {"m": 2.0, "k": 800.0, "g": 9.81}, [0.01, 0.0, 0.0], force_on=0, duration=1.5)
