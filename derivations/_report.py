@@ -23,16 +23,34 @@ def tex(d, expr) -> str:
     return sp.latex(expr, symbol_names=d.model.symbol_names)
 
 
-def signed_sum(d, parts) -> str:
-    """Terms written one by one (each factored), as a student adds them up."""
+def _element(d, f):
+    return next((e for e in d.model.springs + d.model.dampers if e.name == f.source), None)
+
+
+def term(d, f, c) -> tuple[bool, str]:
+    """(negative?, LaTeX) of one force's contribution; a spring's as k·(elongation)."""
+    e = _element(d, f) if f is not None and f.kind in ("spring", "damper") else None
+    if e is not None:
+        inner = sp.expand(c / e.coefficient)
+        sign = 1
+        if inner.could_extract_minus_sign() and not isinstance(inner, sp.Add):
+            inner, sign = -inner, -1
+        k = tex(d, e.coefficient)
+        body = rf"{k}\left({tex(d, inner)}\right)" if isinstance(inner, sp.Add) else f"{k} {tex(d, inner)}"
+        return sign < 0, body
+    c = sp.factor(c)
+    if c.could_extract_minus_sign():
+        return True, tex(d, -c)
+    return False, tex(d, c)
+
+
+def signed_sum(d, parts, forces=None) -> str:
+    """Terms written one by one, as a student adds them up."""
     out = ""
-    for c in parts:
-        c = sp.factor(c)
-        if c.could_extract_minus_sign():
-            out += " - " + tex(d, -c)
-        else:
-            out += (" + " if out else "") + tex(d, c)
-    return out.lstrip(" +") or "0"
+    for i, c in enumerate(parts):
+        negative, body = term(d, forces[i] if forces else None, c)
+        out += (" - " if negative else (" + " if out else "")) + body
+    return out or "0"
 
 
 def equation(d, expr) -> str:
@@ -101,7 +119,8 @@ def fbd_section(d):
     for b in m.bodies:
         forces = fbd.forces[b.name]
         rows = {lang: [[_KIND[lang][f.kind] + (f" ${f.label}$" if f.label and f.kind in ("spring", "damper") else ""),
-                        f"${tex(d, sp.factor(f.magnitude))}$", _direction(f, lang)] for f in forces] for lang in LANG}
+                        "$" + ("-" if term(d, f, f.magnitude)[0] else "") + term(d, f, f.magnitude)[1] + "$",
+                        _direction(f, lang)] for f in forces] for lang in LANG}
         say(es=f"### {name(d, b.name, 'es').capitalize()}\n\nFuerzas sobre el cuerpo (la flecha indica el sentido "
                "cuando la magnitud es positiva; un resorte estirado tira de cada extremo hacia el otro):\n\n"
                + table(rows["es"], ["fuerza", "magnitud", "sentido"], align="llc"),
@@ -111,7 +130,7 @@ def fbd_section(d):
         for bal in (x for x in fbd.balances if x.body == b.name):
             if not bal.terms and bal.effective == 0:
                 continue
-            lhs = signed_sum(d, [c for _, c in bal.terms])
+            lhs = signed_sum(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
             if bal.axis in "xy":
                 head = rf"\sum F_{bal.axis} = m\,a_{{G{bal.axis}}}:"
             elif bal.about == "G":

@@ -1,0 +1,62 @@
+"""The real report: every literate source of derivations/ executes (its agreement
+assertions hold) and the site builds with --strict in both languages; a source with a
+deliberately flipped sign stops the build."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from test_site import FIXTURES, ROOT, html_pages, refs, resolve, run_builder
+
+DERIVATIONS = ROOT / "derivations"
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("real")
+    result = run_builder(tmp, DERIVATIONS, "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
+    assert result.returncode == 0, result.stdout + result.stderr
+    return tmp / "site"
+
+
+def test_every_source_runs_and_the_site_builds(report):
+    sources = sorted(p.stem for p in DERIVATIONS.glob("*.py") if not p.name.startswith("_"))
+    assert {"sistema_1", "sistema_2"} <= set(sources)
+    for stem in ("sistema_1", "sistema_2"):
+        for part in ("fbd", "lagrange", "results"):
+            assert (report / part / f"{stem}.html").is_file()
+            assert (report / "en" / part / f"{stem}.html").is_file()
+
+
+def test_both_languages_have_the_same_pages(report):
+    es = {p.relative_to(report).as_posix() for p in html_pages(report) if p.relative_to(report).parts[0] != "en"}
+    en = {p.relative_to(report / "en").as_posix() for p in html_pages(report / "en")}
+    assert es - {"404.html"} == en
+
+
+def test_every_figure_a_page_references_exists(report):
+    count = 0
+    for page in html_pages(report):
+        for tag, attrs in refs(page):
+            if tag == "img":
+                assert resolve(page, attrs["src"], report).is_file(), (page, attrs["src"])
+                count += 1
+    # schematic, free-body diagrams, modes, free response, frequency response, per system and language
+    assert count >= 2 * 2 * 5
+
+
+def test_pages_show_the_agreement_and_the_equations(report):
+    es = (report / "lagrange" / "sistema_2.html").read_text(encoding="utf-8")
+    en = (report / "en" / "lagrange" / "sistema_2.html").read_text(encoding="utf-8")
+    assert "Concordancia de los dos métodos" in es and "Agreement of the two methods" in en
+    assert r"\frac{\partial L}" in es and "\\ddot{\\theta}" in en
+
+
+def test_a_flipped_sign_fails_the_build(tmp_path):
+    result = run_builder(tmp_path, FIXTURES / "flipped")
+    assert result.returncode != 0
+    message = result.stdout + result.stderr
+    assert "flipped_sign.py" in message and "cell" in message
+    assert "the methods disagree" in message and "equation of x2" in message
+    assert not (tmp_path / "site").exists()
