@@ -1,0 +1,111 @@
+"""The command line: JSON, exit codes, and one clear message for every kind of bad input."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+import sympy as sp
+
+from mdof import cli
+from conftest import SYSTEMS
+
+GOOD = (SYSTEMS / "sistema_1.yaml").read_text()
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "mdof", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd, timeout=300)
+
+
+@pytest.mark.parametrize("stem", ["sistema_1", "sistema_2", "example_7_1", "example_7_2", "example_7_3"])
+def test_json_of_every_system(stem, capsys):
+    assert cli.main(["derive", str(SYSTEMS / f"{stem}.yaml"), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("system", "coordinates", "mass_matrix", "damping_matrix", "stiffness_matrix",
+                "force_vector", "methods_agree"):
+        assert key in data
+    assert data["system"] == stem and data["methods_agree"] is True
+    n = len(data["coordinates"])
+    M = sp.Matrix([[sp.sympify(e) for e in row] for row in data["mass_matrix"]])
+    assert M.shape == (n, n) and M == M.T
+    # sin θ in the rotating bodies makes the exact equations nonlinear; the chains are linear.
+    assert ("nonlinear_mass_matrix" in data) == (stem in ("sistema_2", "example_7_2", "example_7_3"))
+
+
+def test_json_reads_back_with_plain_names(capsys):
+    cli.main(["derive", str(SYSTEMS / "example_7_2.yaml"), "--json"])
+    data = json.loads(capsys.readouterr().out)
+    F = [sp.sympify(e) for e in data["force_vector"]]
+    k1, k2, y1, y2 = sp.Symbol("k1"), sp.Symbol("k2"), sp.Function("y1")(sp.Symbol("t")), sp.Function("y2")(sp.Symbol("t"))
+    assert sp.expand(F[0] - (k1 * y1 + k2 * y2)) == 0
+    K = [[sp.sympify(e) for e in row] for row in data["stiffness_matrix"]]
+    assert K[0][0] == sp.Symbol("k1") + sp.Symbol("k2") + sp.Symbol("k3")
+
+
+def test_params_give_ascending_natural_frequencies(capsys):
+    assert cli.main(["derive", str(SYSTEMS / "sistema_2.yaml"), "--json", "--params", "m=2,k=500,L=1.2,g=9.81"]) == 0
+    ω = json.loads(capsys.readouterr().out)["natural_frequencies"]
+    assert len(ω) == 3 and ω == sorted(ω) and ω[0] > 0
+
+
+def test_exit_1_when_the_methods_disagree(monkeypatch, capsys):
+    import mdof
+    from mdof.fbd import FreeBodyMethod
+
+    class Missing(FreeBodyMethod):
+        @property
+        def forces(self):
+            out = {b: list(fs) for b, fs in super().forces.items()}
+            out["b1"] = [f for f in out["b1"] if f.source != "k1"]
+            return out
+
+    monkeypatch.setattr(mdof, "FreeBodyMethod", Missing)
+    assert cli.main(["derive", str(SYSTEMS / "sistema_1.yaml"), "--json"]) == 1
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["methods_agree"] is False
+    assert "disagree" in captured.err and "equation of x1" in captured.err
+
+
+def test_help_explains_it():
+    out = run("derive", "--help").stdout
+    assert "exit status" in out and "--params" in out and "mass_matrix" in out
+
+
+BAD = {
+    "malformed YAML": ("name: [unclosed", "malformed YAML at line"),
+    "unknown symbol": (GOOD.replace("stiffness: 2*k", "stiffness: 2*kk"), "springs.k2: field 'stiffness': unknown symbol 'kk'"),
+    "unused coordinate": (GOOD.replace("coordinates:\n", "coordinates:\n  x9: {latex: x_9}\n"), "coordinates.x9: no body moves with this coordinate"),
+    "spring to an unknown point": (GOOD.replace("between: [b3, B]", "between: [b3, Q]"), "springs.k4: field 'between': unknown point 'Q'"),
+    "non-positive mass": (GOOD.replace("b2: {mass: m,", "b2: {mass: -m,"), "bodies.b2: field 'mass': the mass must be positive"),
+    "zero stiffness": (GOOD.replace("stiffness: 2*k", "stiffness: 0"), "springs.k2: field 'stiffness': the stiffness must be positive"),
+    "singular mass matrix": (GOOD.replace("b3: {mass: m, block: {coordinate: x3, at: [7, 0]}", "b3: {mass: m, block: {coordinate: x2, at: [7, 0]}")
+                             .replace("  k4: {between: [b3, B], stiffness: k}", "  k4: {between: [b3, B], stiffness: k}\n  k5: {between: [B, W], stiffness: k}")
+                             .replace("  B: {at: [9, 0]}", "  B: {at: [9, 0]}\n  W: {at: [11, 0], moves: [x3, 0]}"),
+                             "the mass matrix is singular (no inertia moves with x3)"),
+    "not an equilibrium": (GOOD + "forces:\n  P: {point: b1, magnitude: m*g, direction: [1, 0]}\n",
+                           "coordinates.x1: q = 0 is not an equilibrium"),
+    "unknown section": (GOOD + "sprongs: {}\n", "unknown section 'sprongs'"),
+    "not a mapping": ("- 1\n- 2\n", "the file must hold a mapping"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_input_one_clear_message(case, tmp_path):
+    text, expected = BAD[case]
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    result = run("derive", path, "--json")
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "Traceback" not in result.stderr and result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: ")
+    assert expected in lines[0], lines[0]
+
+
+def test_missing_file_and_bad_params(tmp_path):
+    r = run("derive", tmp_path / "nope.yaml")
+    assert r.returncode == 2 and "cannot read the file" in r.stderr
+    r = run("derive", SYSTEMS / "sistema_1.yaml", "--params", "m=1,kk=3")
+    assert r.returncode == 2 and "unknown parameter(s) kk" in r.stderr and "Traceback" not in r.stderr
