@@ -109,3 +109,14 @@ def test_missing_file_and_bad_params(tmp_path):
     assert r.returncode == 2 and "cannot read the file" in r.stderr
     r = run("derive", SYSTEMS / "sistema_1.yaml", "--params", "m=1,kk=3")
     assert r.returncode == 2 and "unknown parameter(s) kk" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_readme_example_model_derives(tmp_path):
+    import re
+    from conftest import ROOT
+    text = re.search(r"```yaml\n(.*?)```", (ROOT / "README.md").read_text(), re.S).group(1)
+    path = tmp_path / "my_system.yaml"
+    path.write_text("\n".join(line[3:] for line in text.splitlines()))
+    r = run("derive", path, "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["coordinates"] == ["x", "theta"]
