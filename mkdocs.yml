@@ -75,6 +75,7 @@ plugins:
             Sistema 2: System 2
             Comparación de los métodos: Comparison of the methods
             Resultados: Results
+            Resumen: Summary
 
 nav:
   - Introducción: index.md
@@ -88,6 +89,6 @@ nav:
       - Sistema 2: lagrange/sistema_2.md
   - Comparación de los métodos: comparison.md
   - Resultados:
-      - results/index.md
+      - Resumen: results/index.md
       - Sistema 1: results/sistema_1.md
       - Sistema 2: results/sistema_2.md

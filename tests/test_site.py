@@ -268,7 +268,7 @@ def test_mkdocs_yml_navigation_and_languages():
     assert nav[1]["Método del diagrama de cuerpo libre"] == [
         {"Procedimiento": "fbd/index.md"}, {"Sistema 1": "fbd/sistema_1.md"}, {"Sistema 2": "fbd/sistema_2.md"}
     ]
-    assert nav[4]["Resultados"][0] == "results/index.md"
+    assert nav[4]["Resultados"][0] == {"Resumen": "results/index.md"}
     i18n = next(p["i18n"] for p in config["plugins"] if isinstance(p, dict) and "i18n" in p)
     assert i18n["docs_structure"] == "suffix"
     es, en = i18n["languages"]
