@@ -29,7 +29,7 @@ from functools import cached_property
 
 import sympy as sp
 
-from .model import Model, ModelError, cross, derivative
+from .model import Model, ModelError, cross, derivative, split_accelerations
 
 
 @dataclass(frozen=True)
@@ -292,18 +292,7 @@ class FreeBodyMethod:
 
     @cached_property
     def _matrices(self):
-        m = self.model
-        n = len(m.coordinates)
-        M = sp.zeros(n, n)
-        f = sp.zeros(n, 1)
-        zero = {s: 0 for s in m.qdd}
-        for i, eq in enumerate(self.equations):
-            present = eq.lhs.free_symbols
-            for j, s in enumerate(m.qdd):
-                if s in present:
-                    M[i, j] = _linear_coefficient(eq.lhs, s)
-            f[i] = sp.expand(-eq.lhs.xreplace(zero))
-        return M, f
+        return split_accelerations([eq.lhs for eq in self.equations], self.model.qdd)
 
     @property
     def mass_matrix(self) -> sp.Matrix:

@@ -26,7 +26,7 @@ from functools import cached_property
 
 import sympy as sp
 
-from .model import Model, derivative
+from .model import Model, derivative, split_accelerations
 
 
 @dataclass
@@ -150,18 +150,7 @@ class LagrangeMethod:
 
     @cached_property
     def _matrices(self):
-        m = self.model
-        n = len(m.coordinates)
-        M = sp.zeros(n, n)
-        f = sp.zeros(n, 1)
-        zero = {s: 0 for s in m.qdd}
-        for i, e in enumerate(self.equations):
-            present = e.free_symbols
-            for j, s in enumerate(m.qdd):
-                if s in present:
-                    M[i, j] = sp.expand(derivative(e, s))
-            f[i] = sp.expand(-e.xreplace(zero))
-        return M, f
+        return split_accelerations(self.equations, self.model.qdd)
 
     @property
     def mass_matrix(self) -> sp.Matrix:

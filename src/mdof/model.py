@@ -77,6 +77,20 @@ def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
     return sp.diff(e, s) if out is None else out
 
 
+def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.Matrix, sp.Matrix]:
+    """Rows linear in the accelerations, ``row_i = Σ_j M_ij q̈_j − f_i``, as (M, f)."""
+    n = len(qdd)
+    M, f = sp.zeros(len(rows), n), sp.zeros(len(rows), 1)
+    zero = {s: 0 for s in qdd}
+    for i, row in enumerate(rows):
+        present = row.free_symbols
+        for j, s in enumerate(qdd):
+            if s in present:
+                M[i, j] = sp.expand(derivative(row, s))
+        f[i] = sp.expand(-row.xreplace(zero))
+    return M, f
+
+
 def rotation(φ: sp.Expr) -> sp.Matrix:
     """Counter-clockwise rotation matrix of angle φ (2 × 2)."""
     return sp.Matrix([[sp.cos(φ), -sp.sin(φ)], [sp.sin(φ), sp.cos(φ)]])
