@@ -40,6 +40,7 @@ Example::
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -140,6 +141,13 @@ class _Printer(LatexPrinter):
 def _names(model: Model) -> tuple[dict, dict]:
     """LaTeX names of every symbol, and the substitution of inputs y(t) by named symbols."""
     names = dict(model.symbol_names)
+    for c in model.coordinates:  # \dot{x}_{2} rather than \dot{x_2}: the dot over the letter
+        m = re.fullmatch(r"([A-Za-z]|\\[A-Za-z]+)_(\{[^{}]*\}|[A-Za-z0-9])", c.latex.strip())
+        if m:
+            base, sub = m.groups()
+            sub = sub if sub.startswith("{") else "{" + sub + "}"
+            names[c.qd] = rf"\dot{{{base}}}_{sub}"
+            names[c.qdd] = rf"\ddot{{{base}}}_{sub}"
     inputs = {}
     for i in model.inputs:
         s = sp.Symbol(f"_input_{i.name}")
@@ -396,7 +404,9 @@ def _shape(model: Model, frame: _Frame, name: str, block_scale: float = 1.0) -> 
             return _Shape(name, "block", c, 0.0, 0.8 * block_scale, 0.8 * block_scale)
         return _Shape(name, "disk", c, φ, r=0.3)
     P = np.array(pts) - c
-    e = _unit(P[np.argmax(np.hypot(P[:, 0], P[:, 1]))])
+    e = _rot(φ)[:, 0]  # the body's own x axis, if its points lie on it
+    if np.abs(P @ _perp(e)).max() > 1e-6 * max(1.0, float(np.abs(P).max())):
+        e = _unit(P[np.argmax(np.hypot(P[:, 0], P[:, 1]))])
     off = np.abs(P @ _perp(e))
     if off.max() < 1e-6 * max(1.0, float(np.abs(P).max())):
         along = P @ e
@@ -509,6 +519,7 @@ class _Canvas:
     def arrow(self, tail, head, color=_INK, lw=1.6, gid=None, zorder=6, style="-|>", scale=13):
         a = FancyArrowPatch(tuple(tail), tuple(head), arrowstyle=style, mutation_scale=scale,
                             color=color, lw=lw, shrinkA=0, shrinkB=0, zorder=zorder)
+        a.mdof_ends = (np.asarray(tail, float), np.asarray(head, float))  # for tests and readers
         if gid:
             a.set_gid(gid)
         self.ax.add_patch(a)
@@ -558,16 +569,21 @@ class _Canvas:
                 lab.artist.set_va(lab.kw.get("va", "center"))
                 placed.append(lab.artist.get_window_extent(renderer))
                 continue
+            # The size of the text does not depend on where it goes: measure it once.
+            lab.artist.set_ha("left")
+            lab.artist.set_va("bottom")
+            lab.artist.xyann = (0.0, 0.0)
+            bb0 = lab.artist.get_window_extent(renderer)
+            w, h = bb0.width, bb0.height
             best = None
             dirs = lab.prefer + _COMPASS
             for i, u in enumerate(dirs):
                 for j, r in enumerate((3.0, 7.0, 13.0, 22.0)):
                     ha = "left" if u[0] > 0.35 else "right" if u[0] < -0.35 else "center"
                     va = "bottom" if u[1] > 0.35 else "top" if u[1] < -0.35 else "center"
-                    lab.artist.set_ha(ha)
-                    lab.artist.set_va(va)
-                    lab.artist.xyann = (r * u[0], r * u[1])
-                    bb = lab.artist.get_window_extent(renderer)
+                    x0 = bb0.x0 + r * u[0] * pt - {"left": 0.0, "center": w / 2, "right": w}[ha]
+                    y0 = bb0.y0 + r * u[1] * pt - {"bottom": 0.0, "center": h / 2, "top": h}[va]
+                    bb = Bbox.from_bounds(x0, y0, w, h)
                     box = bb.padded(1.5 * pt)
                     hits = 0
                     for P, rad in obst:
@@ -575,15 +591,16 @@ class _Canvas:
                                   & (P[:, 1] > box.y0 - rad) & (P[:, 1] < box.y1 + rad))
                         hits += int(inside.sum())
                     over = sum(_overlap(box, b) for b in placed) / max(box.width * box.height, 1.0)
-                    out = 0.0
-                    if not (axbox.x0 <= bb.x0 and bb.x1 <= axbox.x1 and axbox.y0 <= bb.y0 and bb.y1 <= axbox.y1):
-                        out = 0.01
-                    score = 50.0 * over + hits + out + 0.02 * i + 0.05 * j
+                    inside_axes = (axbox.x0 <= bb.x0 and bb.x1 <= axbox.x1
+                                   and axbox.y0 <= bb.y0 and bb.y1 <= axbox.y1)
+                    score = 50.0 * over + hits + (0.0 if inside_axes else 0.01) + 0.02 * i + 0.05 * j
                     if best is None or score < best[0]:
-                        best = (score, ha, va, (r * u[0], r * u[1]), bb)
-                if best is not None and best[0] < 0.02 * (len(lab.prefer) or 1):
+                        best = (score, ha, va, (r * u[0], r * u[1]))
+                    if hits == 0 and over == 0 and inside_axes:
+                        break
+                if best[0] < 0.02 * len(dirs) + 0.2 and hits == 0 and over == 0 and inside_axes:
                     break
-            _, ha, va, off, bb = best
+            _, ha, va, off = best
             lab.artist.set_ha(ha)
             lab.artist.set_va(va)
             lab.artist.xyann = off
@@ -891,7 +908,8 @@ def plot_schematic(model: Model, ax=None, lang: str = "es"):
         for i, e in enumerate(members):
             pa, pb = frame.pos(e.a), frame.pos(e.b)
             axis = _unit(pb - pa)
-            off = (i - (len(members) - 1) / 2) * 0.5 * u * _perp(axis)
+            off = (i - (len(members) - 1) / 2) * 0.56 * u * _perp(axis)
+            amp = 0.16 * u if len(members) == 1 else 0.1 * u
             pa, pb = pa + off, pb + off
             oa, ob = model.owner(e.a), model.owner(e.b)
             if oa is not None:
@@ -1317,7 +1335,7 @@ def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool) -> _Canvas:
         φ0, φ = _Frame(model).num(b.angle), frame.num(b.angle)
         if abs(φ - φ0) > 1e-3:
             centre = s.ends[0] if (s.kind == "bar" and s.pin) else s.center
-            u1 = along if s.kind == "bar" else _rot(φ)[:, 0]
+            u1 = along if (s.kind == "bar" and s.pin) else _rot(φ)[:, 0]
             u0 = _rot(φ0 - φ) @ u1
             size = float(np.hypot(*(s.ends[1] - s.ends[0]))) if s.kind == "bar" else 2 * ref
             r_ref = 0.75 * size if (s.kind == "bar" and s.pin) else 0.45 * size
@@ -1345,6 +1363,8 @@ def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool) -> _Canvas:
             p = frame.pos(f.point)
             if any(j.kind == "pin" and j.at == f.point for j in model.joints):
                 _pin(cv, p, 0.05 * ell)
+            else:
+                cv.ax.add_patch(Circle(tuple(p), 0.03 * ell, facecolor=_INK, edgecolor=_INK, zorder=7))
             cv.label(f"${f.point}$", p, prefer=[side], fontsize=_FONT - 1)
 
     # The forces: the weight first (at G), then the others, each where it overlaps least.
@@ -1452,6 +1472,7 @@ def _axes(ax, size=(6.4, 3.8)):
         return ax
     fig = _new_figure()
     fig.set_size_inches(*size)
+    fig.set_layout_engine("constrained")
     return fig.add_subplot(1, 1, 1)
 
 
@@ -1493,9 +1514,7 @@ def plot_modes(ω, Φ, coordinate_labels: Sequence[str], ax=None, lang: str = "e
     ax.set_xlabel(words("coordinate", lang))
     ax.set_ylabel(words("modal", lang) if normalize else words("amplitude", lang))
     ax.grid(axis="y", alpha=0.3, zorder=0)
-    lo, hi = ax.get_ylim()
-    ax.set_ylim(lo, hi + 0.35 * (hi - lo))
-    ax.legend(fontsize=_FONT - 2, loc="upper center", ncol=min(nm, 3), frameon=False)
+    ax.legend(fontsize=_FONT - 2, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     return ax
 
 
@@ -1530,7 +1549,8 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[s
             style["markevery"] = (k * every // 3, every)
         for i in range(n):
             ax.plot(t, X[i], color=f"C{i}", zorder=3 + k, **style)
-    handles = [Line2D([], [], color=f"C{i}", lw=2, label=labels[i]) for i in range(n)]
+    coords = [Line2D([], [], color=f"C{i}", lw=2, label=labels[i]) for i in range(n)]
+    methods = []
     ref = data[first_key]
     for k, (name, X) in enumerate(data.items()):
         style = {kk: v for kk, v in _STYLES[k % len(_STYLES)].items()}
@@ -1538,14 +1558,17 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[s
         if k > 0:
             diff = float(np.max(np.abs(X - ref)))
             text = f"{name} ({words('maxdiff', lang)} {first_key}: {diff:.2g})"
-        handles.append(Line2D([], [], color="#555555", label=text, **style))
+        methods.append(Line2D([], [], color="#555555", label=text, **style))
     ax.axhline(0, color=_INK, lw=0.6, zorder=1)
     ax.set_xlabel(words("time", lang))
     ax.set_ylabel(words("response", lang))
     ax.set_xlim(t[0], t[-1])
     ax.grid(alpha=0.3)
-    ax.legend(handles=handles, fontsize=_FONT - 3, loc="upper center", bbox_to_anchor=(0.5, -0.17),
-              ncol=min(len(handles), 4), frameon=False)
+    rows = max(len(coords), len(methods))
+    blank = [Line2D([], [], ls="none", label=" ") for _ in range(rows)]
+    handles = (coords + blank)[:rows] + (methods + blank)[:rows]  # coordinates | computations
+    ax.legend(handles=handles, fontsize=_FONT - 2, loc="upper center", bbox_to_anchor=(0.5, -0.16),
+              ncol=2, frameon=False)
     return ax
 
 

@@ -1,0 +1,217 @@
+"""Figures: every force of the equations is drawn (and no other), saves are reproducible,
+plots return their axes, words follow the language, labels do not overlap."""
+from __future__ import annotations
+
+import re
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+from matplotlib.figure import Figure
+
+from mdof import draw
+from mdof.fbd import FreeBodyMethod
+from mdof.model import load_model, model_from_dict
+
+ROOT = Path(__file__).resolve().parents[1]
+SYSTEMS = ROOT / "derivations" / "systems"
+
+# The chapter's cart carrying a double pendulum: pins between bodies, a pin on a block.
+PENDULUM = {
+    "name": "pendulo_doble",
+    "parameters": {"m": {}, "k": {}, "L": {}, "g": {}},
+    "coordinates": {"x": {}, "theta1": {"latex": r"\theta_1"}, "theta2": {"latex": r"\theta_2"}},
+    "gravity": "g",
+    "bodies": {
+        "cart": {"mass": "m", "block": {"coordinate": "x", "at": [0, 0], "width": 1.2, "height": 0.6},
+                 "es": "carro", "en": "cart"},
+        "bar1": {"mass": "m", "rod": {"length": "L", "pin": "A", "angle": "theta1"}},
+        "bar2": {"mass": "m", "rod": {"length": "L", "pin": "B", "angle": "theta2"}},
+    },
+    "points": {"W": {"at": [-2, 0]}, "A": {"body": "cart", "at": [0, 0]}, "B": {"body": "bar1", "along": "L"}},
+    "springs": {"k1": {"between": ["W", "cart"], "stiffness": "k"}},
+}
+
+
+@pytest.fixture(scope="module")
+def systems():
+    out = {}
+    for name in ("sistema_1", "sistema_2"):
+        model = load_model(SYSTEMS / f"{name}.yaml")
+        out[name] = (model, FreeBodyMethod(model))
+    model = model_from_dict(PENDULUM)
+    out["pendulo"] = (model, FreeBodyMethod(model))
+    return out
+
+
+def _gids(ax, prefix: str) -> Counter:
+    return Counter(a.get_gid() for a in ax.get_children() if (a.get_gid() or "").startswith(prefix))
+
+
+def _texts(fig) -> list[str]:
+    out = []
+    for ax in fig.axes:
+        out += [t.get_text() for t in ax.texts if t.get_text()]
+        out += [x for x in (ax.get_title(), ax.get_xlabel(), ax.get_ylabel()) if x]
+        leg = ax.get_legend()
+        if leg is not None:
+            out += [t.get_text() for t in leg.get_texts()]
+    for leg in fig.legends:
+        out += [t.get_text() for t in leg.get_texts()]
+    return out
+
+
+def _words(text: str) -> str:
+    """The words of a label, without its mathematics and numbers."""
+    return " ".join(re.sub(r"\$[^$]*\$|[0-9.:()=/+-]", " ", text).split())
+
+
+def _overlapping_texts(fig) -> list[tuple[str, str]]:
+    r = fig.canvas.get_renderer()
+    bad = []
+    for ax in fig.axes:
+        texts = [t for t in ax.texts if t.get_text()] + ([ax.title] if ax.get_title() else [])
+        boxes = [(t.get_text(), t.get_window_extent(r)) for t in texts]
+        for i in range(len(boxes)):
+            for j in range(i + 1, len(boxes)):
+                if boxes[i][1].overlaps(boxes[j][1]):
+                    bad.append((boxes[i][0], boxes[j][0]))
+    return bad
+
+
+@pytest.mark.parametrize("name", ["sistema_1", "sistema_2", "pendulo"])
+def test_every_force_of_the_equations_is_drawn_and_no_other(systems, name):
+    model, fbd = systems[name]
+    fig = draw.plot_free_bodies(fbd, lang="es")
+    assert len(fig.axes) == len(model.bodies)
+    for ax, body in zip(fig.axes, model.bodies):
+        expected = Counter(f"force:{f.source}" for f in fbd.forces[body.name])
+        assert _gids(ax, "force:") == expected, body.name
+    # One body alone, too.
+    body = model.bodies[0].name
+    ax = draw.plot_free_body(fbd, body, lang="en")
+    assert _gids(ax, "force:") == Counter(f"force:{f.source}" for f in fbd.forces[body])
+
+
+def test_block_1_of_sistema_1_reads_as_the_chapter_draws_it(systems):
+    model, fbd = systems["sistema_1"]
+    ax = draw.plot_free_body(fbd, "b1")
+    arrows = {a.get_gid(): a.mdof_ends for a in ax.patches if hasattr(a, "mdof_ends")}
+
+    def direction(gid):
+        tail, head = arrows[gid]
+        return np.sign(np.round(head - tail, 9))
+
+    assert list(direction("force:k1")) == [-1, 0]      # spring k pulls left: k x_1
+    assert list(direction("force:k2")) == [1, 0]       # spring 2k pulls right: 2k(x_2 - x_1)
+    assert list(direction("force:g")) == [0, -1]       # weight down
+    assert list(direction("force:N_b1")) == [0, 1]     # normal reaction up
+    texts = [t.get_text() for t in ax.texts]
+    for label in ("$k x_1$", r"$2 k \left(x_2 - x_1\right)$", "$m g$", "$N_{b1}$"):
+        assert label in texts
+    # The spring k from the right wall on block 3: -k x3 to the right is drawn as k x3 to the left.
+    ax = draw.plot_free_body(fbd, "b3")
+    arrows = {a.get_gid(): a.mdof_ends for a in ax.patches if hasattr(a, "mdof_ends")}
+    tail, head = arrows["force:k4"]
+    assert head[0] < tail[0] and "$k x_3$" in [t.get_text() for t in ax.texts]
+
+
+def test_rigid_body_shows_its_effective_forces(systems):
+    _, fbd = systems["sistema_2"]
+    ax = draw.plot_free_body(fbd, "rod")
+    assert set(_gids(ax, "effective:")) == {"effective:x", "effective:y", "effective:M"}
+    assert "=" in "".join(t.get_text() for t in ax.texts)
+    ax = draw.plot_free_body(fbd, "rod", effective=False)
+    assert not _gids(ax, "effective:")
+
+
+def test_schematic_draws_every_element_and_coordinate(systems):
+    for name, (model, _) in systems.items():
+        ax = draw.plot_schematic(model)
+        elements = {e.name for e in model.springs + model.dampers}
+        assert {g.split(":", 1)[1] for g in _gids(ax, "element:")} == elements, name
+        assert {g.split(":", 1)[1] for g in _gids(ax, "coordinate:")} == {c.name for c in model.coordinates}
+        assert {g.split(":", 1)[1] for g in _gids(ax, "body:")} == {b.name for b in model.bodies}
+
+
+def test_dimensions_of_the_rod_come_from_its_points(systems):
+    model, _ = systems["sistema_2"]
+    texts = [t.get_text() for t in draw.plot_schematic(model).texts]
+    assert "$2 L/3$" in texts and "$L/3$" in texts
+
+
+@pytest.mark.parametrize("name", ["sistema_1", "sistema_2", "pendulo"])
+def test_labels_do_not_overlap(systems, name):
+    model, fbd = systems[name]
+    assert _overlapping_texts(draw.plot_schematic(model).figure) == []
+    assert _overlapping_texts(draw.plot_free_bodies(fbd)) == []
+
+
+def test_svg_is_reproducible(systems, tmp_path):
+    model, fbd = systems["sistema_2"]
+    a = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "a.svg", svg_id="s2")
+    b = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "b.svg", svg_id="s2")
+    assert a.read_bytes() == b.read_bytes()
+    fig = draw.plot_free_bodies(fbd)
+    draw.save_svg(fig, tmp_path / "c.svg", svg_id="f")
+    draw.save_svg(fig, tmp_path / "d.svg", svg_id="f")
+    assert (tmp_path / "c.svg").read_bytes() == (tmp_path / "d.svg").read_bytes()
+    assert b"<dc:date>" not in a.read_bytes()
+
+
+def test_each_plot_returns_the_axes_it_drew_on(systems):
+    model, fbd = systems["sistema_1"]
+    labels = [c.latex for c in model.coordinates]
+    ω = np.array([1.0, 2.0, 3.0])
+    Φ = np.eye(3)
+    t = np.linspace(0, 1, 50)
+    X = np.vstack([np.sin(t), np.cos(t), t])
+    calls = [
+        lambda ax: draw.plot_schematic(model, ax=ax),
+        lambda ax: draw.plot_free_body(fbd, "b2", ax=ax),
+        lambda ax: draw.plot_modes(ω, Φ, labels, ax=ax),
+        lambda ax: draw.plot_response(t, {"a": X, "b": X + 1e-9}, labels, ax=ax),
+        lambda ax: draw.plot_frequency_response(ω, np.abs(Φ) + 0.1, labels, ax=ax, natural=ω),
+    ]
+    for call in calls:
+        fig = Figure()
+        ax = fig.add_subplot(1, 1, 1)
+        assert call(ax) is ax
+        assert call(None) is not None
+
+
+def test_words_follow_the_language(systems):
+    model, fbd = systems["sistema_2"]
+    for make in (lambda lang: draw.plot_schematic(model, lang=lang).figure,
+                 lambda lang: draw.plot_free_bodies(fbd, lang=lang),
+                 lambda lang: draw.plot_modes([1.0, 2.0, 3.0], np.eye(3), ["x_1", "x_2", r"\theta"],
+                                              lang=lang).figure):
+        es, en = set(_texts(make("es"))), set(_texts(make("en")))
+        assert es != en
+        words_es = {_words(w) for w in es} - {""}
+        words_en = {_words(w) for w in en} - {""}
+        assert words_es and words_en and not (words_es & words_en)
+    assert "pared" in _texts(draw.plot_schematic(systems["sistema_1"][0], lang="es").figure)
+    assert "wall" in _texts(draw.plot_schematic(systems["sistema_1"][0], lang="en").figure)
+    with pytest.raises(ValueError):
+        draw.plot_schematic(model, lang="fr")
+
+
+def test_displayed_magnitude_reads_positive():
+    k, x1, x2, x3 = sp.symbols("k x1 x2 x3")
+    mag, d = draw._display(-k * x3, np.array([1.0, 0.0]))
+    assert mag == k * x3 and list(d) == [-1.0, 0.0]
+    mag, d = draw._display(2 * k * (x2 - x1), np.array([1.0, 0.0]))
+    assert sp.expand(mag - 2 * k * (x2 - x1)) == 0 and list(d) == [1.0, 0.0]
+
+
+def test_drawing_values_from_the_model_file(tmp_path):
+    text = (SYSTEMS / "sistema_2.yaml").read_text(encoding="utf-8") + "drawing: {values: {L: 3}}\n"
+    path = tmp_path / "s2.yaml"
+    path.write_text(text, encoding="utf-8")
+    model = load_model(path)
+    ax = draw.plot_schematic(model)
+    rod = next(a for a in ax.lines if a.get_gid() == "body:rod")
+    assert np.isclose(abs(np.diff(rod.get_ydata())[0]), 3.0)
