@@ -50,3 +50,5 @@ points:
 springs:
   k1: {between: [P, b1], stiffness: k}
   k2: {between: [b1, b2], stiffness: 2*k}
+drawing:
+  values: {L: 3}
