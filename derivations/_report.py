@@ -169,8 +169,16 @@ def fbd_section(d):
 
 def lagrange_section(d):
     m, lag = d.model, d.lagrange
-    say(es="Energía cinética, potencial (desde el equilibrio) y función de disipación en un instante arbitrario:",
-        en="Kinetic energy, potential energy (from equilibrium) and dissipation function at an arbitrary instant:")
+    if lag.dissipation_terms:
+        say(es="Energía cinética, energía potencial (desde el equilibrio) y función de disipación en un "
+               "instante arbitrario:",
+            en="Kinetic energy, potential energy (from equilibrium) and dissipation function at an "
+               "arbitrary instant:")
+    else:
+        say(es="Energía cinética y energía potencial (desde el equilibrio) en un instante arbitrario; sin "
+               "amortiguadores no hay función de disipación:",
+            en="Kinetic energy and potential energy (from equilibrium) at an arbitrary instant; with no "
+               "dampers there is no dissipation function:")
     md(f"$$ T = {signed_sum(d, [e for _, e in lag.kinetic_terms])} $$")
     md(f"$$ V = {signed_sum(d, [e for _, e in lag.potential_terms])} $$")
     if lag.dissipation_terms:

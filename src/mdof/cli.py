@@ -99,7 +99,7 @@ def _derive(args) -> int:
     if args.json:
         print(json.dumps(data, indent=2, ensure_ascii=False))
     else:
-        print(f"{m_title(d)}: coordinates {', '.join(data['coordinates'])}")
+        print(f"{d.model.title.get('en', d.model.name)}: coordinates {', '.join(data['coordinates'])}")
         for key, title in (("mass_matrix", "M"), ("damping_matrix", "C"), ("stiffness_matrix", "K")):
             print(f"{title} = {sp.Matrix(d.linear.M.shape[0], d.linear.M.shape[1], sum(data[key], []))}")
         print(f"F = {data['force_vector']}")
@@ -109,10 +109,6 @@ def _derive(args) -> int:
     if not d.agreement.holds:
         print(f"mdof: {args.file}: {d.agreement.message}", file=sys.stderr)
     return 0 if d.agreement.holds else 1
-
-
-def m_title(d) -> str:
-    return d.model.title.get("en", d.model.name)
 
 
 def main(argv: list[str] | None = None) -> int:

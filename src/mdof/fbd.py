@@ -231,9 +231,8 @@ class FreeBodyMethod:
                     file=m.source, entry="joints")
             _, R, i, coef = best
             value = -(rows[i].xreplace({R: 0})) / coef
-            value = sp.expand(value) if coef.is_number else value
-            if not coef.is_number:
-                value = sp.expand(sp.trigsimp(value))
+            # A lever-arm pivot (cos θ …) leaves a fraction worth simplifying; ±1 needs none.
+            value = sp.expand(value if coef.is_number else sp.trigsimp(value))
             used.add(i)
             steps.append(EliminationStep(R, i, value))
             for k in rows:

@@ -56,8 +56,6 @@ ENV_STEM = "MDOF_SOURCE_STEM"
 #: Prefix of figure links in the emitted Markdown; the builder rewrites it per page depth.
 FIGURE_PREFIX = "@figures/"
 
-#: ``svg.hashsalt`` used for every figure, so that SVG ids do not change between builds.
-SVG_HASHSALT = "mdof-report"
 
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
 _saved: set[tuple[str, str]] = set()
@@ -169,9 +167,9 @@ def figure(
         raise ValueError(f"figure {name!r} is drawn twice in {stem}; give each figure its own name")
     _saved.add((stem, name))
 
-    import matplotlib
-    import matplotlib.pyplot as plt
     from matplotlib.figure import Figure
+
+    from .draw import save_svg
 
     folder = _figures_dir() / stem
     folder.mkdir(parents=True, exist_ok=True)
@@ -182,13 +180,8 @@ def figure(
                 f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
                 "expected a matplotlib Figure"
             )
-        path = folder / f"{name}.{lang}.svg"
-        rc = {"svg.hashsalt": SVG_HASHSALT, "svg.id": f"{stem}-{name}-{lang}", "svg.fonttype": "path"}
-        try:
-            with matplotlib.rc_context(rc):
-                fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight")
-        finally:
-            plt.close(fig)
+        # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
+        save_svg(fig, folder / f"{name}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}")
         src = f"{FIGURE_PREFIX}{stem}/{name}.{lang}.svg"
         attrs = f'{{ width="{width}" }}' if width else ""
         _emit(

@@ -22,7 +22,6 @@ Example — the three-mass chain of the assignment::
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
@@ -471,7 +470,8 @@ class _Reader:
         if d.get("gravity") is not None:
             gravity = self.positive(d["gravity"], "gravity", "gravity", "gravity")
 
-        bodies, points, joints = self.read_bodies()
+        bodies, joints = self.read_bodies()
+        points: dict[str, Point] = {}
         for name, raw in self.mapping("points", required=False).items():
             points[name] = self.read_point(name, raw, bodies)
         self.bodies_by_name = {b.name: b for b in bodies}
@@ -550,16 +550,12 @@ class _Reader:
         return (d / n).applyfunc(sp.simplify)
 
     def rest_position(self, point: str) -> sp.Matrix:
+        """Where a point sits at equilibrium: q = 0, inputs at zero."""
         zero = {s: 0 for s in self.coord_syms}
         if point in self.bodies_by_name:
             r = self.bodies_by_name[point].position
         else:
-            p = self.points[point]
-            if p.body is None:
-                r = p.local
-            else:
-                b = self.bodies_by_name[p.body]
-                r = b.position + rotation(b.angle) * p.local
+            r = self._point_position(self.points[point], list(self.bodies_by_name.values()))
         r = r.xreplace(zero)
         return r.xreplace({f: 0 for f in r.atoms(sp.core.function.AppliedUndef)})
 
@@ -593,7 +589,6 @@ class _Reader:
 
     def read_bodies(self):
         bodies: list[Body] = []
-        points: dict[str, Point] = {}
         joints: list[Joint] = []
         raw_bodies = self.mapping("bodies")
         if not raw_bodies:
@@ -608,17 +603,14 @@ class _Reader:
                     self.fail("expected a mapping", entry)
                 rod = raw.get("rod")
                 if isinstance(rod, dict) and isinstance(rod.get("pin"), str):
-                    pin = rod["pin"]
-                    owner = raw_bodies.get(pin) is not None and pin or self._point_owner(pin)
-                    if owner is not None and owner != "ground" and owner not in {b.name for b in bodies}:
+                    owner = self._point_owner(rod["pin"])
+                    if owner is not None and owner not in {b.name for b in bodies}:
                         if owner not in raw_bodies:
-                            self.fail(f"unknown point {pin!r}", entry, "rod.pin")
-                        continue
-                body, extra_points, extra_joints = self.read_body(name, raw, bodies, points)
+                            self.fail(f"unknown body {owner!r} for point {rod['pin']!r}", entry, "rod.pin")
+                        continue  # its pin's body is read first
+                body, extra_joints = self.read_body(name, raw, bodies)
                 bodies.append(body)
-                points.update(extra_points)
                 joints.extend(extra_joints)
-                self.names.setdefault("__bodies__", set())
                 del pending[name]
             if not pending:
                 break
@@ -626,18 +618,15 @@ class _Reader:
             self.fail("rods pinned to each other in a loop", f"bodies.{next(iter(pending))}", "rod.pin")
         order = {n: i for i, n in enumerate(raw_bodies)}
         bodies.sort(key=lambda b: order[b.name])
-        return bodies, points, joints
+        return bodies, joints
 
     def _point_owner(self, pin: str) -> str | None:
-        raw_points = self.data.get("points") or {}
-        if isinstance(raw_points, dict) and pin in raw_points:
-            raw = raw_points[pin]
-            if isinstance(raw, dict) and raw.get("body"):
-                return str(raw["body"])
-            return "ground"
-        return None
+        """The body a declared point is on (None for the ground or an undeclared point)."""
+        raw = (self.data.get("points") or {}).get(pin) if isinstance(self.data.get("points"), dict) else None
+        return str(raw["body"]) if isinstance(raw, dict) and raw.get("body") else None
 
-    def read_body(self, name, raw, bodies, points):
+    def read_body(self, name, raw, bodies):
+        """One body, and the joint its helper (block, rod) brings with it."""
         entry = f"bodies.{name}"
         if not name.isidentifier():
             self.fail(f"'{name}' is not a valid name", entry)
@@ -645,7 +634,6 @@ class _Reader:
             self.fail("missing the mass", entry, "mass")
         m = self.positive(raw["mass"], entry, "mass", "mass")
         text = self.text(raw)
-        new_points: dict[str, Point] = {}
         new_joints: list[Joint] = []
         if "block" in raw:
             blk = raw["block"]
@@ -664,7 +652,7 @@ class _Reader:
             latex = str(blk.get("surface_latex", _latex_name(jname)))
             new_joints.append(Joint(jname, "surface", name, name, normal,
                                     (sp.Symbol(jname, real=True),), (latex,)))
-            return body, new_points, new_joints
+            return body, new_joints
         if "rod" in raw:
             rod = raw["rod"]
             if not isinstance(rod, dict):
@@ -675,14 +663,10 @@ class _Reader:
             Lr = self.positive(rod["length"], entry, "rod.length", "length")
             φ = self.expr(rod["angle"], entry, "rod.angle")
             pin = str(rod["pin"])
-            if pin in points:
-                r_pin = self._point_position(points[pin], bodies)
-            else:
-                raw_points = self.data.get("points") or {}
-                if not (isinstance(raw_points, dict) and pin in raw_points):
-                    self.fail(f"unknown point {pin!r}", entry, "rod.pin")
-                p = self.read_point(pin, raw_points[pin], bodies)
-                r_pin = self._point_position(p, bodies)
+            raw_points = self.data.get("points") or {}
+            if not (isinstance(raw_points, dict) and pin in raw_points):
+                self.fail(f"unknown point {pin!r} (declare it under points)", entry, "rod.pin")
+            r_pin = self._point_position(self.read_point(pin, raw_points[pin], bodies), bodies)
             # Hanging rod: from the pin, the rod points along (sin φ, −cos φ).
             u = sp.Matrix([sp.sin(φ), -sp.cos(φ)])
             position = (r_pin + Lr / 2 * u).applyfunc(sp.expand)
@@ -696,7 +680,7 @@ class _Reader:
             new_joints.append(Joint(jname, "pin", name, pin, None,
                                     (sp.Symbol(f"{jname}_x", real=True), sp.Symbol(f"{jname}_y", real=True)),
                                     (f"{latex}_x", f"{latex}_y")))
-            return body, new_points, new_joints
+            return body, new_joints
         if "position" not in raw:
             self.fail("give 'position' (and 'angle', 'inertia'), or use a helper: block, rod", entry, "position")
         position = self.vector(raw["position"], entry, "position")
@@ -706,9 +690,9 @@ class _Reader:
                 self.fail("a rotating body needs its centroidal moment of inertia", entry, "inertia")
             inertia = self.positive(raw["inertia"], entry, "inertia", "moment of inertia")
             shape = dict(raw.get("shape") or {"type": "plate"})
-            return Body(name, "rigid", m, inertia, position, φ, shape, text), new_points, new_joints
+            return Body(name, "rigid", m, inertia, position, φ, shape, text), new_joints
         shape = dict(raw.get("shape") or {"type": "block"})
-        return Body(name, "particle", m, sp.S.Zero, position, sp.S.Zero, shape, text), new_points, new_joints
+        return Body(name, "particle", m, sp.S.Zero, position, sp.S.Zero, shape, text), new_joints
 
     def _point_position(self, p: Point, bodies: list[Body]) -> sp.Matrix:
         if p.body is None:
