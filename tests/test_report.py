@@ -60,3 +60,20 @@ def test_a_flipped_sign_fails_the_build(tmp_path):
     assert "flipped_sign.py" in message and "cell" in message
     assert "the methods disagree" in message and "equation of x2" in message
     assert not (tmp_path / "site").exists()
+
+
+def test_each_page_says_the_same_in_both_languages(report):
+    """Same headings, formulas and figures on the Spanish page and its English twin."""
+    import re
+    for es in html_pages(report):
+        rel = es.relative_to(report)
+        if rel.parts[0] == "en" or rel.name == "404.html":
+            continue
+        en = report / "en" / rel
+        counts = []
+        for page in (es, en):
+            text = page.read_text(encoding="utf-8")
+            article = text[text.index("<article"):text.index("</article>")]
+            counts.append((len(re.findall(r"<h[1-6]", article)), article.count('class="arithmatex"'),
+                           article.count("<img")))
+        assert counts[0] == counts[1], (rel, counts)
