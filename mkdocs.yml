@@ -76,6 +76,10 @@ plugins:
             Comparación de los métodos: Comparison of the methods
             Resultados: Results
             Resumen: Summary
+            Ejemplos del capítulo: Chapter examples
+            Ejemplos 7.1 y 7.4: Examples 7.1 and 7.4
+            Ejemplos 7.2 y 7.5: Examples 7.2 and 7.5
+            Ejemplos 7.3 y 7.6: Examples 7.3 and 7.6
 
 nav:
   - Introducción: index.md
@@ -92,3 +96,7 @@ nav:
       - Resumen: results/index.md
       - Sistema 1: results/sistema_1.md
       - Sistema 2: results/sistema_2.md
+  - Ejemplos del capítulo:
+      - Ejemplos 7.1 y 7.4: examples/example_7_1.md
+      - Ejemplos 7.2 y 7.5: examples/example_7_2.md
+      - Ejemplos 7.3 y 7.6: examples/example_7_3.md

@@ -287,3 +287,96 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
            caption={"es": "Respuesta en frecuencia (amplitudes estacionarias, sin amortiguamiento). " + note["es"],
                     "en": "Frequency response (steady-state amplitudes, no damping). " + note["en"]})
     return ω, Φ
+
+
+# -- printed versus derived -------------------------------------------------------------------------
+
+_STATUS = {
+    "es": {"equal": "coincide", "multiple": "coincide (múltiplo {f})", "combination": "combinación de filas",
+           "differs": "no coincide"},
+    "en": {"equal": "matches", "multiple": "matches (multiple {f})", "combination": "combination of rows",
+           "differs": "differs"},
+}
+
+
+def printed_section(d, items: list[dict]):
+    """A computed table: each item the chapter prints beside the engine's result.
+
+    Each item: ``label``, ``printed`` (a string in the model file's names: an expression, a
+    ``Matrix([...])`` or an equation ``lhs = rhs``), ``derived`` (the engine's expression or
+    matrix; an equation is compared as lhs − rhs, up to a constant factor), optional ``rows``
+    (derived equations a printed one may combine), and for an expected mismatch ``why``
+    (``{"es": …, "en": …}``). Asserts that exactly the items with ``why`` mismatch, so a slip
+    in the transcription shows up as a failure, not as a silent "differs".
+    """
+    from mdof.compare import match_printed
+
+    m = d.model
+    variables = m.qdd + m.qd + m.q + [i.expr for i in m.inputs]
+    results = []
+    for item in items:
+        text = item["printed"]
+        if "=" in text and not text.lstrip().startswith("Matrix"):
+            lhs, rhs = text.split("=")
+            printed = sp.expand(m.read(lhs) - m.read(rhs))
+        else:
+            printed = m.read(text)
+        derived = item["derived"]
+        if isinstance(printed, sp.MatrixBase):
+            diff = (printed - derived).applyfunc(sp.simplify)
+            bad = [(i, j) for i in range(diff.rows) for j in range(diff.cols) if diff[i, j] != 0]
+            status = "differs" if bad else "equal"
+            results.append((item, printed, derived, status, None, bad))
+        else:
+            r = match_printed(item["label"], printed, derived, rows=item.get("rows"), variables=variables)
+            results.append((item, printed, derived, r.status, r.factor, None))
+    tables = {}
+    for lang in LANG:
+        rows = []
+        for item, printed, derived, status, factor, bad in results:
+            word = _STATUS[lang][status].format(f=f"${tex(d, factor)}$" if factor is not None else "")
+            if bad:
+                where = ", ".join(f"({i + 1},{j + 1})" for i, j in bad)
+                word += f" {where}"
+            mark = "✘" if status == "differs" else "✔"
+            text = item["printed"]
+            if "=" in text and not text.lstrip().startswith("Matrix"):
+                lhs, rhs = (tex(d, m.read(side, evaluate=False)) for side in text.split("="))
+                shown_p, shown_d = f"${lhs} = {rhs}$", f"${equation(d, derived).strip('$ ')}$"
+            else:
+                shown_p, shown_d = f"${tex(d, m.read(text, evaluate=False))}$", f"${tex(d, derived)}$"
+            rows.append([item["label"], shown_p, shown_d, f"{mark} {word}"])
+        head = (["ecuación", "impreso en el capítulo", "derivado por el motor", "resultado"] if lang == "es"
+                else ["equation", "printed in the chapter", "derived by the engine", "result"])
+        tables[lang] = table(rows, head)
+    say(es="### Impreso frente a derivado\n\nLo que el capítulo imprime está transcrito como datos en esta "
+           "fuente; la tabla se calcula al construir el informe (las ecuaciones se comparan como "
+           "«lado izquierdo − lado derecho», admitiendo un factor constante):\n\n" + tables["es"],
+        en="### Printed versus derived\n\nWhat the chapter prints is transcribed as data in this source; "
+           "the table is computed when the report is built (equations are compared as "
+           "\"left side − right side\", allowing a constant factor):\n\n" + tables["en"])
+    unexpected = [item["label"] for item, _, _, status, _, _ in results if (status == "differs") != ("why" in item)]
+    assert not unexpected, f"printed and derived disagree where no explanation expects it (or agree where one does): {unexpected}"
+    for item, printed, derived, status, factor, bad in results:
+        if status == "differs":
+            say(es=f"!!! warning \"{item['label']}\"\n    " + item["why"]["es"],
+                en=f"!!! warning \"{item['label']}\"\n    " + item["why"]["en"])
+    return results
+
+
+def influence_section(d):
+    """K from unit-displacement states and A from unit-force states, asserted against the routes."""
+    from mdof.influence import flexibility_influence, stiffness_influence
+
+    K = stiffness_influence(d.model)
+    assert (K - d.linear.K).applyfunc(sp.simplify) == sp.zeros(*K.shape), "influence K differs from Lagrange's"
+    assert (K - d.linear_fbd.K).applyfunc(sp.simplify) == sp.zeros(*K.shape) or not d.agreement.identity
+    A = flexibility_influence(d.model, K)
+    assert (A * d.linear.K).applyfunc(sp.simplify) == sp.eye(K.shape[0]), "A K is not the identity"
+    md(f"$$ \\mathbf{{K}} = {tex(d, K)}, \\qquad \\mathbf{{A}} = \\mathbf{{K}}^{{-1}} = {tex(d, A)} $$")
+    say(es="La matriz de rigidez de los coeficientes de influencia es idéntica a la de Lagrange (y a la "
+           "del diagrama de cuerpo libre), y $\\mathbf{A}\\mathbf{K} = \\mathbf{I}$: comprobado al "
+           "construir esta página.",
+        en="The stiffness matrix from influence coefficients is identical to Lagrange's (and to the "
+           "free-body one), and $\\mathbf{A}\\mathbf{K} = \\mathbf{I}$: checked when this page is built.")
+    return K, A

@@ -86,3 +86,21 @@ R.agreement_section(d)
 
 # %%
 ω, Φ = R.results_section(d, {"m": 2.0, "k": 800.0, "g": 9.81}, [0.01, 0.0, 0.0], force_on=0, duration=1.5)
+
+# %% [markdown] tags=["es"]
+# ## Coeficientes de influencia
+#
+# Una tercera ruta para el modelo lineal: la columna $j$ de $\mathbf{K}$ son las fuerzas que
+# mantienen en equilibrio el estado $q_j = 1$ (las demás coordenadas en cero); la columna $j$ de
+# la matriz de flexibilidad $\mathbf{A}$ son los desplazamientos que causa una fuerza unitaria
+# en $q_j$.
+
+# %% [markdown] tags=["en"]
+# ## Influence coefficients
+#
+# A third route for the linear model: column $j$ of $\mathbf{K}$ lists the forces that hold the
+# state $q_j = 1$ (every other coordinate at zero) in equilibrium; column $j$ of the flexibility
+# matrix $\mathbf{A}$ lists the displacements that a unit force at $q_j$ causes.
+
+# %%
+R.influence_section(d)

@@ -77,3 +77,20 @@ def test_each_page_says_the_same_in_both_languages(report):
             counts.append((len(re.findall(r"<h[1-6]", article)), article.count('class="arithmatex"'),
                            article.count("<img")))
         assert counts[0] == counts[1], (rel, counts)
+
+
+@pytest.mark.parametrize("stem", ["example_7_1", "example_7_2", "example_7_3"])
+def test_chapter_examples_are_pages_with_their_printed_tables(report, stem):
+    es = (report / "examples" / f"{stem}.html").read_text(encoding="utf-8")
+    en = (report / "en" / "examples" / f"{stem}.html").read_text(encoding="utf-8")
+    assert "Impreso frente a derivado" in es and "Printed versus derived" in en
+    assert es.count("✘") == en.count("✘") >= 1          # every example has an explained mismatch
+    assert es.count("admonition warning") == en.count("admonition warning") == es.count("✘")
+
+
+def test_nonlinear_example_has_its_figures(report):
+    for page in (report / "examples" / "example_7_3.html", report / "en" / "examples" / "example_7_3.html"):
+        images = [attrs["src"] for tag, attrs in refs(page) if tag == "img"]
+        for name in ("no_lineal", "error_lineal", "esquema", "dcl"):
+            src = next(s for s in images if name in s)
+            assert resolve(page, src, report).is_file()

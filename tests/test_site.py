@@ -264,6 +264,7 @@ def test_mkdocs_yml_navigation_and_languages():
         "Método de las ecuaciones de Lagrange",
         "Comparación de los métodos",
         "Resultados",
+        "Ejemplos del capítulo",
     ]
     assert nav[1]["Método del diagrama de cuerpo libre"] == [
         {"Procedimiento": "fbd/index.md"}, {"Sistema 1": "fbd/sistema_1.md"}, {"Sistema 2": "fbd/sistema_2.md"}

@@ -60,7 +60,7 @@ from .model import Model
 from .model import t as _t
 
 __all__ = ["plot_schematic", "plot_free_body", "plot_free_bodies", "plot_modes", "plot_response",
-           "plot_frequency_response", "save_svg", "words", "SVG_HASHSALT"]
+           "plot_frequency_response", "plot_linearity_error", "save_svg", "words", "SVG_HASHSALT"]
 
 #: Salt of the SVG ids, so that two saves of one figure give the same bytes.
 SVG_HASHSALT = "mdof-figures"
@@ -90,6 +90,8 @@ _WORDS: dict[str, tuple[str, str]] = {
     "amplitude": ("amplitud", "amplitude"),
     "natural": ("frecuencia natural", "natural frequency"),
     "maxdiff": ("máx. |diferencia| con", "max. |difference| from"),
+    "initial_amplitude": ("amplitud inicial", "initial amplitude"),
+    "linear_error": ("error del modelo lineal (%)", "error of the linear model (%)"),
 }
 _LANGS = ("es", "en")
 
@@ -1564,11 +1566,9 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[s
     ax.set_ylabel(words("response", lang))
     ax.set_xlim(t[0], t[-1])
     ax.grid(alpha=0.3)
-    rows = max(len(coords), len(methods))
-    blank = [Line2D([], [], ls="none", label=" ") for _ in range(rows)]
-    handles = (coords + blank)[:rows] + (methods + blank)[:rows]  # coordinates | computations
-    ax.legend(handles=handles, fontsize=_FONT - 2, loc="upper center", bbox_to_anchor=(0.5, -0.16),
-              ncol=2, frameon=False)
+    # Beside the axes, so that it never meets the x label whatever the axes' height.
+    ax.legend(handles=coords + methods, fontsize=_FONT - 2, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              frameon=False)
     return ax
 
 
@@ -1629,3 +1629,24 @@ def save_svg(fig, path, svg_id: str | None = None) -> Path:
             if manager.canvas.figure is fig:
                 Gcf.destroy(num)
     return path
+
+
+def plot_linearity_error(amplitudes, errors, threshold: float = 0.05, ax=None, lang: str = "es",
+                         quantity: str = r"$\theta_0$"):
+    """Relative error of the linear model against the amplitude, with the amplitude at which
+    it first exceeds ``threshold`` marked. ``amplitudes`` in degrees, ``errors`` as fractions."""
+    amplitudes, errors = np.asarray(amplitudes, float), np.asarray(errors, float)
+    ax = _axes(ax)
+    ax.plot(amplitudes, 100 * errors, color="C0", lw=1.8)
+    ax.axhline(100 * threshold, color="0.4", ls="--", lw=1)
+    from .simulate import first_crossing
+    a = first_crossing(amplitudes, errors, threshold)
+    if a is not None:
+        ax.axvline(a, color="C3", ls=":", lw=1.2)
+        ax.plot([a], [100 * threshold], "o", color="C3", zorder=5)
+        ax.annotate(f"{a:.1f}°", (a, 100 * threshold), xytext=(8, -16), textcoords="offset points",
+                    color="C3", fontsize=_FONT)
+    ax.set_xlabel(f"{words('initial_amplitude', lang)} {quantity} (°)")
+    ax.set_ylabel(words("linear_error", lang))
+    ax.grid(alpha=0.3)
+    return ax

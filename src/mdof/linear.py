@@ -105,6 +105,23 @@ class LinearSystem:
         return roots
 
 
+def rows(lin: LinearSystem) -> list[sp.Expr]:
+    """The linear equations as expressions equal to zero: (M q̈ + C q̇ + K q − F)_i."""
+    m = lin.model
+    e = lin.M * sp.Matrix(m.qdd) + lin.C * sp.Matrix(m.qd) + lin.K * sp.Matrix(m.q) - lin.F
+    return [sp.expand(x) for x in e]
+
+
+def quadratic_part(model: Model, expr: sp.Expr) -> sp.Expr:
+    """The small-motion form of an energy: its Taylor polynomial of order 2 in q, q̇ and
+    the inputs about the equilibrium (what T and V become when sin θ ≈ θ, cos θ ≈ 1 − θ²/2)."""
+    ε = sp.Symbol("epsilon")
+    small = {s: ε * s for s in model.q + model.qd}
+    small.update({i.expr: ε * i.expr for i in model.inputs})
+    e = sp.sympify(expr).xreplace(small)
+    return sp.expand(sp.series(e, ε, 0, 3).removeO().subs(ε, 1))
+
+
 def linearize(model: Model, route) -> LinearSystem:
     """Linearise a route's ``M(q) q̈ = f(q, q̇, t)`` about q = 0, q̇ = 0, inputs at zero.
 
@@ -198,3 +215,20 @@ def frequency_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, force, ω: n
     for j, w in enumerate(ω):
         out[:, j] = np.abs(np.linalg.solve(K - w ** 2 * M + 1j * w * C, force))
     return out
+
+
+def integrate_forced_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, force, q0, v0, time: np.ndarray,
+                              method: str = "DOP853", rtol: float = 1e-9, atol: float = 1e-12,
+                              max_step: float = np.inf) -> np.ndarray:
+    """Response to a force vector ``force(t)`` (a callable returning n values), n × len(time)."""
+    from scipy.integrate import solve_ivp
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+
+    def rhs(t, y):
+        q, v = y[:n], y[n:]
+        return np.concatenate([v, Minv @ (np.asarray(force(t), float) - C @ v - K @ q)])
+
+    sol = solve_ivp(rhs, (time[0], time[-1]), np.concatenate([q0, v0]), t_eval=time, method=method,
+                    rtol=rtol, atol=atol, max_step=max_step)
+    return sol.y[:n]

@@ -248,6 +248,23 @@ class Model:
         self._positions: dict[str, sp.Matrix] = {}
 
     @property
+    def namespace(self) -> dict[str, Any]:
+        """Names → sympy objects, for reading expressions written with the file's names
+        (``x1``, ``x1_dot``, ``x1_ddot``, ``F`` as a function of ``t``)."""
+        names: dict[str, Any] = dict(_FUNCTIONS)
+        names["t"] = t
+        names.update({p.name: p.symbol for p in self.parameters})
+        for c in self.coordinates:
+            names.update({c.name: c.q, c.qd.name: c.qd, c.qdd.name: c.qdd})
+        names.update({i.name: i.function for i in self.inputs})
+        return names
+
+    def read(self, text: str, evaluate: bool = True) -> sp.Expr:
+        """An expression (or ``Matrix([...])``) written with the file's names; with
+        ``evaluate=False`` it keeps the written form, for display."""
+        return sp.sympify(text, locals={**self.namespace, "Matrix": sp.Matrix}, evaluate=evaluate)
+
+    @property
     def symbol_names(self) -> dict[sp.Basic, str]:
         """LaTeX names of every symbol, for ``sympy.latex(expr, symbol_names=…)``."""
         names: dict[sp.Basic, str] = {p.symbol: p.latex for p in self.parameters}
