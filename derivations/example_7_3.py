@@ -179,7 +179,7 @@ def draw_cases(lang):
                            ax=ax, lang=lang)
         ax.set_title(f"$\\theta_0 = {np.degrees(θ0):.0f}°$", fontsize=10)
     axes[0].set_xlabel("")
-    fig.subplots_adjust(hspace=0.3)
+    fig.subplots_adjust(hspace=0.75)
     return fig
 
 

@@ -73,7 +73,9 @@ class BuildError(Exception):
 
 
 def say(message: str) -> None:
-    print(f"report: {message}", flush=True)
+    # One write per line: parallel jobs must not interleave a message and its newline.
+    sys.stdout.write(f"report: {message}\n")
+    sys.stdout.flush()
 
 
 def rel(path: Path) -> str:

@@ -1566,9 +1566,13 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[s
     ax.set_ylabel(words("response", lang))
     ax.set_xlim(t[0], t[-1])
     ax.grid(alpha=0.3)
-    # Beside the axes, so that it never meets the x label whatever the axes' height.
-    ax.legend(handles=coords + methods, fontsize=_FONT - 2, loc="upper left", bbox_to_anchor=(1.01, 1.0),
-              frameon=False)
+    rows = max(len(coords), len(methods))
+    blank = [Line2D([], [], ls="none", label=" ") for _ in range(rows)]
+    handles = (coords + blank)[:rows] + (methods + blank)[:rows]  # coordinates | computations
+    # Below the x label at a distance in font sizes, not in axes fractions, so that a short
+    # axes (a panel of a larger figure) does not bring it onto its label.
+    ax.legend(handles=handles, fontsize=_FONT - 2, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+              borderaxespad=3.6, ncol=2, frameon=False)
     return ax
 
 
