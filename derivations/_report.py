@@ -23,6 +23,11 @@ def tex(d, expr) -> str:
     return sp.latex(expr, symbol_names=d.model.symbol_names)
 
 
+def termwise(terms, each=lambda e: e) -> sp.Expr:
+    """An energy kept as the sum of its element terms, each factored: short enough to read."""
+    return sp.Add(*[sp.factor(each(e)) for _, e in terms])
+
+
 def _element(d, f):
     return next((e for e in d.model.springs + d.model.dampers if e.name == f.source), None)
 

@@ -78,7 +78,7 @@ PRINTED = [
     dict(label="7.1 (d) F", printed="Matrix([0, 0, F(t)])", derived=d.linear_fbd.F),
     dict(label="7.4 (a) T", printed="m*x1_dot**2/2 + 2*m*x2_dot**2/2 + m*x3_dot**2/2", derived=lag.kinetic_energy),
     dict(label="7.4 (b) V", printed="k*x1**2/2 + 2*k*(x2 - x1)**2/2 + k*(x3 - x2)**2/2 + 3*k*x3**2/2",
-         derived=lag.potential_energy),
+         derived=R.termwise(lag.potential_terms)),
     dict(label="7.4 (f)", printed="m*x1_ddot + 3*k*x1 - 2*k*x2 = 0", derived=lag.equations[0]),
     dict(label="7.4 (i)", printed="2*m*x2_ddot - 2*k*x1 + 3*k*x2 - k*x3 = 0", derived=lag.equations[1]),
     dict(label="7.4 (l)", printed="m*x3_ddot - k*x2 + 4*k*x3 = 0", derived=lag.equations[2], why=F3),

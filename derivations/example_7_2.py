@@ -91,7 +91,7 @@ PRINTED = [
     dict(label="7.2 (d) F", printed="Matrix([k1*y1(t) + k2*y2(t), k1*a*y1(t) - k2*b*y2(t), 0])", derived=d.linear_fbd.F),
     dict(label="7.5 (a) T", printed="m1*x1_dot**2/2 + I*theta_dot**2/2 + m2*x2_dot**2/2", derived=d.lagrange.kinetic_energy),
     dict(label="7.5 (b) V", printed="k1*(y1(t) - (x1 + a*theta))**2/2 + k2*(y2(t) - (x1 - b*theta))**2/2 + k3*(x1 + c*theta - x2)**2/2",
-         derived=quadratic_part(d.model, d.lagrange.potential_energy)),
+         derived=R.termwise(d.lagrange.potential_terms, lambda e: quadratic_part(d.model, e))),
     dict(label="7.5 (g) M", printed="Matrix([[m1, 0, 0], [0, I, 0], [0, 0, m2]])", derived=d.linear.M),
     dict(label="7.5 (g) K", printed="Matrix([[k1 + k2 + k3, k1*a - k2*b + k3*c, -k3], [k1*a - k2*b + k3*b, k1*a**2 + k2*b**2 + k3*c**2, -k3*c], [-k3, -k3*c, k3]])",
          derived=d.linear.K, why=K33),

@@ -116,7 +116,7 @@ PRINTED = [
     dict(label="7.3 (p)", printed="m*L/2*x_ddot + m*L**2/2*theta1_ddot + m*L**2/3*theta2_ddot + m*g*L/2*theta2 = 0",
          derived=lag_lin[2], rows=lag_lin),
     dict(label="7.6 (e) V", printed="k*x**2/2 + m*g*L/2*cos(theta1) + m*g*(L*cos(theta1) + L/2*cos(theta2))",
-         derived=d.lagrange.potential_energy, why=VE),
+         derived=R.termwise(d.lagrange.potential_terms), why=VE),
     dict(label="7.6 M", printed="Matrix([[3*m, 3*m*L/2, m*L/2], [3*m*L/2, 4*m*L**2/3, m*L**2/2], [m*L/2, m*L**2/2, m*L**2/3]])",
          derived=d.linear.M),
 ]
