@@ -13,11 +13,8 @@ DERIVATIONS = ROOT / "derivations"
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("real")
-    result = run_builder(tmp, DERIVATIONS, "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
-    assert result.returncode == 0, result.stdout + result.stderr
-    return tmp / "site"
+def report(real_build):
+    return real_build / "site"
 
 
 def test_every_source_runs_and_the_site_builds(report):
@@ -94,3 +91,57 @@ def test_nonlinear_example_has_its_figures(report):
         for name in ("no_lineal", "error_lineal", "esquema", "dcl"):
             src = next(s for s in images if name in s)
             assert resolve(page, src, report).is_file()
+
+
+def test_two_clean_builds_give_the_same_bytes(real_build, tmp_path):
+    from test_site import tree
+    again = run_builder(tmp_path, DERIVATIONS, "--config", str(ROOT / "mkdocs.yml"), "--force", docs=ROOT / "docs")
+    assert again.returncode == 0, again.stdout + again.stderr
+    for part in ("site", "figures"):
+        first, second = tree(real_build / part), tree(tmp_path / part)
+        assert first.keys() == second.keys()
+        changed = [name for name in first if first[name] != second[name]]
+        assert not changed, changed[:5]
+
+
+def test_no_broken_internal_link_or_anchor(report):
+    import html.parser
+    from urllib.parse import unquote, urlsplit
+
+    class Links(html.parser.HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.hrefs, self.ids = [], set()
+
+        def handle_starttag(self, tag, attrs):
+            attrs = dict(attrs)
+            if attrs.get("id"):
+                self.ids.add(attrs["id"])
+            if tag == "a" and attrs.get("href"):
+                self.hrefs.append(attrs["href"])
+
+    parsed = {}
+
+    def parse(page):
+        if page not in parsed:
+            p = Links()
+            p.feed(page.read_text(encoding="utf-8"))
+            parsed[page] = p
+        return parsed[page]
+
+    broken, checked = [], 0
+    for page in html_pages(report):
+        for href in parse(page).hrefs:
+            parts = urlsplit(href)
+            if parts.scheme or parts.netloc or href.startswith(("mailto:", "javascript:")):
+                continue
+            target = resolve(page, parts.path, report) if parts.path else page
+            if target.is_dir():
+                target = target / "index.html"
+            checked += 1
+            if not target.exists():
+                broken.append((page.relative_to(report).as_posix(), href))
+            elif parts.fragment and target.suffix == ".html" and unquote(parts.fragment) not in parse(target).ids:
+                broken.append((page.relative_to(report).as_posix(), href))
+    assert checked > 200
+    assert not broken, broken[:10]

@@ -457,6 +457,25 @@ def run_mkdocs(config: Path, docs: Path, site: Path, strict: bool) -> None:
         logger.removeHandler(counter)
 
 
+def share_sitemap(site: Path) -> None:
+    """Put a copy of the sitemap in every folder that holds pages.
+
+    Material's language selector fetches ``sitemap.xml`` relative to each
+    ``<link rel="alternate">`` of a page. mkdocs-static-i18n points those links at the same page
+    in the other language (``../en/fbd/sistema_1.html``), so the browser asks for
+    ``en/fbd/sitemap.xml``; mkdocs writes one sitemap, at the root. Without the copies every page
+    logs a 404 in the console; with them the lookup succeeds (the sitemap lists every page of
+    every language).
+    """
+    sitemap = site / "sitemap.xml"
+    if not sitemap.is_file():
+        return
+    folders = {p.parent for p in site.rglob("*.html")} - {site}
+    for folder in sorted(folders):
+        if "assets" not in folder.relative_to(site).parts:
+            shutil.copyfile(sitemap, folder / "sitemap.xml")
+
+
 def swap(new: Path, target: Path) -> None:
     """Put the folder ``new`` in place of ``target``: one atomic exchange where the OS allows it."""
     if not target.exists():
@@ -610,6 +629,7 @@ def build_report(args: argparse.Namespace) -> None:
     digest.update(f"\nstrict={args.strict}\n".encode())
     for path in mkdocs_inputs(config):
         digest.update(path.read_bytes())
+    digest.update(Path(__file__).read_bytes())  # what happens after mkdocs (share_sitemap) too
     inputs = digest.hexdigest()
     stamp_path = build / "site.stamp"
     try:
@@ -637,6 +657,7 @@ def build_report(args: argparse.Namespace) -> None:
     say(f"mkdocs build{' --strict' if args.strict else ''} ({rel(config)}) ...")
     try:
         run_mkdocs(config, staged, tmp, args.strict)
+        share_sitemap(tmp)
         stamp_path.unlink(missing_ok=True)
         swap(tmp, site)
     finally:

@@ -1,0 +1,149 @@
+"""The site in a real browser: Debian's Chromium driven by Playwright, over a local server.
+
+For every page of both languages: no console error, every formula typeset by MathJax (no raw
+TeX left, no MathJax error), every image loaded, the language switcher leading to the same page
+in the other language, and no request leaving the local server. The navigation reaches every
+page; search finds a Spanish and an English term. Two screenshots per language are kept in
+build/test-artifacts/. Without Chromium these tests skip, except in CI (CI=true), where a missing
+browser is a failure: .ci/run installs it.
+"""
+from __future__ import annotations
+
+import functools
+import http.server
+import os
+import shutil
+import threading
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT
+
+CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
+ARTIFACTS = ROOT / "build" / "test-artifacts"
+FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"]
+
+
+def pages_of(site: Path, lang: str) -> list[str]:
+    """Site-relative paths of the HTML pages of one language (404 left out)."""
+    root = site / "en" if lang == "en" else site
+    out = []
+    for p in sorted(root.rglob("*.html")):
+        rel = p.relative_to(site).as_posix()
+        if "assets/" in rel or rel.endswith("404.html") or (lang == "es" and rel.startswith("en/")):
+            continue
+        out.append(rel)
+    return out
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if CHROMIUM is None:
+        if os.environ.get("CI"):
+            pytest.fail("Chromium is missing in CI: .ci/run must install Debian's chromium")
+        pytest.skip("Debian's chromium is not installed (apt-get install chromium); browser tests skipped")
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="module")
+def server(real_build):
+    site = real_build / "site"
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(site)))
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}/", site
+    httpd.shutdown()
+    httpd.server_close()
+
+
+def visit(browser, url: str):
+    """Open a page, wait for MathJax, and return the page with its console errors and requests."""
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    errors, requests = [], []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("request", lambda r: requests.append(r.url))
+    page.goto(url, wait_until="load")
+    page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
+    page.evaluate("MathJax.startup.promise")
+    return page, errors, requests
+
+
+MATH_STATE = """() => {
+  const blocks = [...document.querySelectorAll('article .arithmatex')];
+  const text = document.querySelector('article').innerText;
+  return {
+    blocks: blocks.length,
+    typeset: blocks.filter(b => b.querySelector('mjx-container')).length,
+    errors: document.querySelectorAll('mjx-merror, [data-mjx-error]').length,
+    raw: /\\$\\$|\\\\frac|\\\\begin\\{/.test(text),
+  };
+}"""
+
+IMAGES = """() => [...document.querySelectorAll('article img')].map(i => [i.getAttribute('src'), i.complete && i.naturalWidth > 0])"""
+
+SWITCHER = """() => [...document.querySelectorAll('a[hreflang]')].map(a => [a.getAttribute('hreflang'), a.href])"""
+
+
+@pytest.mark.parametrize("lang", ["es", "en"])
+def test_every_page_in_the_browser(browser, server, lang):
+    base, site = server
+    other = "en" if lang == "es" else "es"
+    shots = 0
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    pages = pages_of(site, lang)
+    assert len(pages) >= 14
+    for rel in pages:
+        page, errors, requests = visit(browser, base + rel)
+        try:
+            assert not errors, (rel, errors)
+            math = page.evaluate(MATH_STATE)
+            assert math["typeset"] == math["blocks"] and math["errors"] == 0 and not math["raw"], (rel, math)
+            images = page.evaluate(IMAGES)
+            assert all(ok for _, ok in images), (rel, [s for s, ok in images if not ok])
+            links = dict(page.evaluate(SWITCHER))
+            same = rel[3:] if lang == "en" else rel
+            expected = base + (same if other == "es" else "en/" + same)
+            assert links.get(other) == expected, (rel, links)
+            outside = [u for u in requests if not u.startswith((base, "data:", "blob:", "about:"))]
+            assert not outside, (rel, outside)
+            if same in ("index.html", "fbd/sistema_2.html"):  # the home page and a derivation
+                page.screenshot(path=str(ARTIFACTS / f"{lang}-{shots + 1}-{rel.replace('/', '_')}.png"), full_page=False)
+                shots += 1
+        finally:
+            page.close()
+    assert shots == 2
+
+
+@pytest.mark.parametrize("lang", ["es", "en"])
+def test_navigation_reaches_every_page(browser, server, lang):
+    base, site = server
+    page, _, _ = visit(browser, base + ("index.html" if lang == "es" else "en/index.html"))
+    hrefs = page.evaluate("() => [...document.querySelectorAll('nav.md-nav--primary a.md-nav__link[href]')].map(a => a.href)")
+    page.close()
+    reached = {h.split("#")[0][len(base):] for h in hrefs if h.startswith(base)}
+    assert set(pages_of(site, lang)) <= reached
+
+
+@pytest.mark.parametrize("lang, term", [("es", "rigidez"), ("en", "stiffness")])
+def test_search_finds_a_term(browser, server, lang, term):
+    base, _ = server
+    page, errors, requests = visit(browser, base + ("index.html" if lang == "es" else "en/index.html"))
+    page.click("input.md-search__input")
+    page.keyboard.type(term)  # key events, as a reader types: the search box listens to them
+    page.wait_for_selector(".md-search-result__item", timeout=15000)
+    results = page.locator(".md-search-result__item").count()
+    outside = [u for u in requests if not u.startswith((base, "data:", "blob:", "about:"))]
+    page.close()
+    assert results > 0 and not outside and not errors
