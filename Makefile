@@ -29,6 +29,9 @@ report: $(STAMP) ## Build the bilingual site into site/ (runs derivations/*.py, 
 	$(PY) tools/build_report.py $(REPORT_ARGS)
 
 PORT ?= 8000
+pdf: report ## Print the whole report to report-es.pdf and report-en.pdf (needs Debian's chromium)
+	$(PY) tools/make_pdf.py
+
 serve: report ## Build, then serve site/ at http://127.0.0.1:8000/ (another port: PORT=8080)
 	@echo "==> serving site/ at http://127.0.0.1:$(PORT)/ (Ctrl-C stops)"
 	$(PY) -m http.server --bind 127.0.0.1 --directory site $(PORT)
@@ -36,4 +39,4 @@ serve: report ## Build, then serve site/ at http://127.0.0.1:8000/ (another port
 clean: ## Remove generated files (site, build, figures); keeps the virtual environment
 	rm -rf site build figures/*/ 
 
-.PHONY: help venv test bench report serve clean
+.PHONY: help venv test bench report pdf serve clean

@@ -156,7 +156,7 @@ def fbd_section(d):
     rows = {lang: [] for lang in LANG}
     for step in fbd.steps:
         bal = fbd.balances[step.balance]
-        what = {"x": "ΣF_x", "y": "ΣF_y", "M": "ΣM"}[bal.axis]
+        what = {"x": r"$\sum F_x$", "y": r"$\sum F_y$", "M": r"$\sum M$"}[bal.axis]
         for lang in LANG:
             rows[lang].append([f"${tex(d, step.reaction)}$", f"{what}, {name(d, bal.body, lang)}",
                                f"${tex(d, fbd.reactions[step.reaction])}$"])

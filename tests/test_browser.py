@@ -133,7 +133,8 @@ def test_navigation_reaches_every_page(browser, server, lang):
     hrefs = page.evaluate("() => [...document.querySelectorAll('nav.md-nav--primary a.md-nav__link[href]')].map(a => a.href)")
     page.close()
     reached = {h.split("#")[0][len(base):] for h in hrefs if h.startswith(base)}
-    assert set(pages_of(site, lang)) <= reached
+    printable = {"print.html", "en/print.html"}  # the whole report on one page, for make pdf: not in the nav
+    assert set(pages_of(site, lang)) - printable <= reached
 
 
 @pytest.mark.parametrize("lang, term", [("es", "rigidez"), ("en", "stiffness")])

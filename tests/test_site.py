@@ -120,7 +120,7 @@ def test_every_page_exists_in_both_languages(built):
     es = {p.relative_to(site).as_posix() for p in html_pages(site) if p.relative_to(site).parts[0] != "en"}
     en = {p.relative_to(site / "en").as_posix() for p in html_pages(site / "en")}
     es.discard("404.html")
-    assert es == en == {"index.html", "fbd/sistema_1.html", "results/index.html", "comparison.html"}
+    assert es == en == {"index.html", "fbd/sistema_1.html", "results/index.html", "comparison.html", "print.html"}
     staged = built.tmp / "build" / "docs"
     assert {p.name for p in staged.rglob("*.es.md")} == {p.name.replace(".en.", ".es.") for p in staged.rglob("*.en.md")}
 

@@ -390,6 +390,79 @@ def rewrite_figures(text: str, page: str) -> str:
     return text.replace(FIGURE_PREFIX, "../" * page.count("/") + "figures/")
 
 
+PRINT_PAGE = "print"
+_LINK = re.compile(r"(!?)\[([^\]\n]*)\]\(([^)\s]+)\)")
+
+
+def nav_pages(config: Path) -> list[str]:
+    """The pages of ``nav`` (first config of the INHERIT chain that has one), in order, no suffix."""
+    import yaml
+
+    for path in mkdocs_inputs(config):
+        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        if "nav" in data:
+            out: list[str] = []
+
+            def walk(items):
+                for item in items:
+                    value = next(iter(item.values())) if isinstance(item, dict) else item
+                    if isinstance(value, list):
+                        walk(value)
+                    elif isinstance(value, str) and value.endswith(".md"):
+                        out.append(value[:-3])
+
+            walk(data["nav"])
+            return out
+    return []
+
+
+def site_names(config: Path) -> dict[str, str]:
+    """The site's title in each language (site_name, and the i18n plugin's per-language ones)."""
+    import yaml
+
+    names: dict[str, str] = {}
+    for path in reversed(mkdocs_inputs(config)):
+        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        if "site_name" in data:
+            names = {lang: data["site_name"] for lang in LANGS}
+        for plugin in data.get("plugins") or []:
+            if isinstance(plugin, dict) and "i18n" in plugin:
+                for language in plugin["i18n"].get("languages", []):
+                    if language.get("site_name") and language.get("locale") in LANGS:
+                        names[language["locale"]] = language["site_name"]
+    return names
+
+
+def print_page(staged: Path, pages: list[str], lang: str, title: str) -> str:
+    """The whole report in one Markdown page, in the order of the navigation, for printing.
+
+    Each page starts on a new sheet; images are re-pointed from the page's folder to the root,
+    and links between pages become plain text (their targets are in the same document).
+    """
+    parts = ["---\nsearch:\n  exclude: true\n---\n", f"# {title}\n", "[TOC]\n"]
+    for name in pages:
+        path = staged / f"{name}.{lang}.md"
+        if not path.is_file():
+            continue
+        folder = Path(name).parent
+
+        def repoint(match: re.Match) -> str:
+            bang, text, target = match.groups()
+            if bang:
+                if "://" in target:
+                    return match.group(0)
+                return f"![{text}]({os.path.normpath(folder / target).replace(os.sep, '/')})"
+            if "://" in target or target.startswith("mailto:"):
+                return match.group(0)
+            return text  # a link to another page or an anchor: the reader has it in hand
+
+        body = _LINK.sub(repoint, path.read_text(encoding="utf-8"))
+        # One level down, so that the document's title is the only level-1 heading.
+        body = re.sub(r"^(#{1,5}) ", r"#\1 ", body, flags=re.M)
+        parts.append(f'<div class="print-page" markdown>\n\n{body}\n\n</div>\n')
+    return "\n".join(parts)
+
+
 def mathjax_root() -> Path:
     import importlib.util
 
@@ -597,6 +670,14 @@ def build_report(args: argparse.Namespace) -> None:
         if set(langs) != set(LANGS):
             missing = ", ".join(sorted(set(LANGS) - set(langs)))
             raise BuildError(f"{rel(docs)}: page {name!r} has no {missing} version ({name}.{missing}.md)")
+
+    # The whole report on one page per language, for `make pdf` (not in the navigation).
+    order = nav_pages(config)
+    if order:
+        titles = site_names(config)
+        for lang in LANGS:
+            (staged / f"{PRINT_PAGE}.{lang}.md").write_text(
+                print_page(staged, order, lang, titles.get(lang, "")), encoding="utf-8")
 
     figures_dir.mkdir(parents=True, exist_ok=True)
     stems = {entry.name for entry in entries.values()}

@@ -1,0 +1,84 @@
+"""make pdf: print the whole report, one PDF per language, with headless Chromium.
+
+Serves site/ on 127.0.0.1 (a free port), opens print.html of each language, waits for MathJax to
+typeset every formula, and prints it (A4, page numbers in the footer) to report-es.pdf and
+report-en.pdf. Needs Debian's chromium (apt-get install chromium); Playwright drives it.
+
+    .venv/bin/python tools/make_pdf.py [--site site] [--out .]
+"""
+from __future__ import annotations
+
+import argparse
+import functools
+import http.server
+import shutil
+import sys
+import threading
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+LANGS = ("es", "en")
+FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"]
+FOOTER = ('<div style="font-size:8px;width:100%;text-align:center;color:#555">'
+          '<span class="pageNumber"></span> / <span class="totalPages"></span></div>')
+
+
+def chromium() -> str:
+    path = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
+    if path is None:
+        raise SystemExit("pdf: Chromium is missing: apt-get install chromium (Debian's package)")
+    return path
+
+
+def print_pdfs(site: Path, out: Path) -> list[Path]:
+    from playwright.sync_api import sync_playwright
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(site)))
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    base = f"http://127.0.0.1:{httpd.server_address[1]}/"
+    written = []
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=chromium(), args=FLAGS)
+            for lang in LANGS:
+                started = time.monotonic()
+                page = browser.new_page()
+                page.goto(base + ("print.html" if lang == "es" else f"{lang}/print.html"), wait_until="load")
+                page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30000)
+                page.evaluate("MathJax.startup.promise")
+                page.emulate_media(media="print")
+                target = out / f"report-{lang}.pdf"
+                page.pdf(path=str(target), format="A4", print_background=True, display_header_footer=True,
+                         header_template="<span></span>", footer_template=FOOTER,
+                         margin={"top": "16mm", "bottom": "16mm", "left": "14mm", "right": "14mm"})
+                page.close()
+                print(f"pdf: {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target} "
+                      f"({time.monotonic() - started:.1f} s)", flush=True)
+                written.append(target)
+            browser.close()
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+    return written
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="make_pdf.py", description=__doc__.splitlines()[0])
+    parser.add_argument("--site", type=Path, default=ROOT / "site", help="the built site (default: site/)")
+    parser.add_argument("--out", type=Path, default=ROOT, help="where the PDFs go (default: the project root)")
+    args = parser.parse_args(argv)
+    if not (args.site / "print.html").is_file():
+        print(f"pdf: {args.site}/print.html is missing: run make report first", file=sys.stderr)
+        return 2
+    print_pdfs(args.site, args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
