@@ -9,11 +9,8 @@ browser is a failure: .ci/run installs it.
 """
 from __future__ import annotations
 
-import functools
-import http.server
 import os
 import shutil
-import threading
 from pathlib import Path
 
 import pytest
@@ -38,12 +35,17 @@ def pages_of(site: Path, lang: str) -> list[str]:
     return out
 
 
-@pytest.fixture(scope="module")
-def browser():
+def need_chromium() -> None:
+    """Skip without Chromium on a user's machine; fail in CI, where .ci/run installs it."""
     if CHROMIUM is None:
         if os.environ.get("CI"):
             pytest.fail("Chromium is missing in CI: .ci/run must install Debian's chromium")
         pytest.skip("Debian's chromium is not installed (apt-get install chromium); browser tests skipped")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    need_chromium()
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
@@ -53,18 +55,13 @@ def browser():
 
 @pytest.fixture(scope="module")
 def server(real_build):
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("make_pdf", ROOT / "tools" / "make_pdf.py")
+    make_pdf = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make_pdf)
     site = real_build / "site"
-
-    class Quiet(http.server.SimpleHTTPRequestHandler):
-        def log_message(self, *args):
-            pass
-
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(site)))
-    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}/", site
-    httpd.shutdown()
-    httpd.server_close()
+    with make_pdf.serve(site) as base:
+        yield base, site
 
 
 def visit(browser, url: str):

@@ -2,12 +2,11 @@
 from __future__ import annotations
 
 import importlib.util
-import os
 
 import pytest
 
 from conftest import ROOT
-from test_browser import CHROMIUM
+from test_browser import need_chromium
 
 
 def load(name):
@@ -19,10 +18,7 @@ def load(name):
 
 @pytest.fixture(scope="module")
 def pdfs(real_build, tmp_path_factory):
-    if CHROMIUM is None:
-        if os.environ.get("CI"):
-            pytest.fail("Chromium is missing in CI: .ci/run must install Debian's chromium")
-        pytest.skip("Debian's chromium is not installed (apt-get install chromium); PDF tests skipped")
+    need_chromium()
     out = tmp_path_factory.mktemp("pdf")
     return load("make_pdf").print_pdfs(real_build / "site", out)
 

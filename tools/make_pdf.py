@@ -9,6 +9,7 @@ report-en.pdf. Needs Debian's chromium (apt-get install chromium); Playwright dr
 from __future__ import annotations
 
 import argparse
+import contextlib
 import functools
 import http.server
 import shutil
@@ -32,8 +33,9 @@ def chromium() -> str:
     return path
 
 
-def print_pdfs(site: Path, out: Path) -> list[Path]:
-    from playwright.sync_api import sync_playwright
+@contextlib.contextmanager
+def serve(site: Path):
+    """Serve a folder on 127.0.0.1 at a free port, quietly; yields the base URL."""
 
     class Quiet(http.server.SimpleHTTPRequestHandler):
         def log_message(self, *args):
@@ -41,9 +43,18 @@ def print_pdfs(site: Path, out: Path) -> list[Path]:
 
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(site)))
     threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{httpd.server_address[1]}/"
-    written = []
     try:
+        yield f"http://127.0.0.1:{httpd.server_address[1]}/"
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+
+
+def print_pdfs(site: Path, out: Path) -> list[Path]:
+    from playwright.sync_api import sync_playwright
+
+    written = []
+    with serve(site) as base:
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=chromium(), args=FLAGS)
             for lang in LANGS:
@@ -62,9 +73,6 @@ def print_pdfs(site: Path, out: Path) -> list[Path]:
                       f"({time.monotonic() - started:.1f} s)", flush=True)
                 written.append(target)
             browser.close()
-    finally:
-        httpd.shutdown()
-        httpd.server_close()
     return written
 
 
