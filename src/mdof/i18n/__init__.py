@@ -1,0 +1,92 @@
+"""The report's languages and every word it shows, kept by name, one folder per language.
+
+A language is a folder ``mdof/i18n/<code>/`` holding ``language.yaml`` (its name, its place in
+the order, the site's title in it) and any number of catalogues ``<area>.yaml``
+(``figures.yaml``, ``report.yaml`` …), each a flat mapping from a key to a text. Adding a
+language is adding a folder; adding a word is adding one key to every language's catalogue
+of that area (:func:`missing` names what a language lacks, and a test fails on it).
+
+Example::
+
+    >>> from mdof import i18n
+    >>> i18n.LANGUAGES
+    ('es', 'en')
+    >>> i18n.DEFAULT
+    'es'
+    >>> i18n.language('en')['name']
+    'English'
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+from typing import Mapping
+
+import yaml
+
+_HERE = Path(__file__).parent
+
+
+def _folders() -> list[Path]:
+    return [p for p in _HERE.iterdir() if (p / "language.yaml").is_file()]
+
+
+@lru_cache(maxsize=None)
+def _language_file(code: str) -> Mapping:
+    return yaml.safe_load((_HERE / code / "language.yaml").read_text(encoding="utf-8")) or {}
+
+
+#: Language codes, the default (first) one first: the folders' ``order`` fields, ascending.
+LANGUAGES: tuple[str, ...] = tuple(
+    p.name for p in sorted(_folders(), key=lambda p: (_language_file(p.name).get("order", 99), p.name)))
+#: The default language: the site's root and the language a word falls back to nowhere.
+DEFAULT: str = LANGUAGES[0]
+
+
+def language(code: str) -> Mapping:
+    """The description of one language (``name``, ``order``, ``site_name`` …)."""
+    check(code)
+    return _language_file(code)
+
+
+def check(code: str) -> str:
+    """``code`` itself when it is a known language; a ValueError naming the known ones otherwise."""
+    if code not in LANGUAGES:
+        raise ValueError(f"unknown language {code!r}; expected one of {', '.join(LANGUAGES)}")
+    return code
+
+
+@lru_cache(maxsize=None)
+def catalogue(area: str, code: str) -> Mapping[str, str]:
+    """Every word of one area (``figures``, ``report`` …) in one language."""
+    check(code)
+    path = _HERE / code / f"{area}.yaml"
+    if not path.is_file():
+        return {}
+    data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    return {str(k): str(v) for k, v in data.items()}
+
+
+def areas() -> list[str]:
+    """The names of the catalogues found in any language."""
+    return sorted({p.stem for code in LANGUAGES for p in (_HERE / code).glob("*.yaml")} - {"language"})
+
+
+def word(area: str, key: str, lang: str) -> str:
+    """The text named ``key`` in area ``area``, in ``lang``; a KeyError naming both when absent."""
+    words = catalogue(area, lang)
+    if key not in words:
+        raise KeyError(f"no word '{key}' in mdof/i18n/{lang}/{area}.yaml")
+    return words[key]
+
+
+def missing() -> dict[str, list[str]]:
+    """For each language, the ``area:key`` names that another language has and it lacks."""
+    out: dict[str, list[str]] = {}
+    for area in areas():
+        every = set().union(*(catalogue(area, c) for c in LANGUAGES))
+        for code in LANGUAGES:
+            lack = sorted(every - set(catalogue(area, code)))
+            if lack:
+                out.setdefault(code, []).extend(f"{area}:{k}" for k in lack)
+    return out

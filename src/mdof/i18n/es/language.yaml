@@ -1,0 +1,5 @@
+# The default language: the site's root. `order` sets the place in the language switcher.
+name: Español
+order: 1
+site_name: Modelación de sistemas de n grados de libertad
+site_description: Ecuaciones de movimiento de sistemas discretos por diagramas de cuerpo libre y por Lagrange
