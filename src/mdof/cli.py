@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 import sympy as sp
@@ -53,9 +54,13 @@ def _parse_params(text: str | None) -> dict[str, float] | None:
         if not sep:
             raise ModelError(f"expected NAME=VALUE, got {item!r}", entry="--params")
         try:
-            out[name.strip()] = float(value)
+            number = float(value)
         except ValueError:
             raise ModelError(f"the value of {name.strip()} is not a number: {value!r}", entry="--params") from None
+        if not math.isfinite(number):
+            raise ModelError(f"the value of {name.strip()} is not a finite number: {value.strip()!r}",
+                             entry="--params")
+        out[name.strip()] = number
     return out
 
 

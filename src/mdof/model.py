@@ -22,25 +22,19 @@ Example — the three-mass chain of the assignment::
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
 import sympy as sp
 import yaml
-from sympy.parsing.sympy_parser import auto_number, parse_expr
+from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
 
 t = sp.Symbol("t", real=True)
 
-#: The functions a model file may call by name.
-_FUNCTIONS = {
-    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "sqrt": sp.sqrt, "exp": sp.exp,
-    "pi": sp.pi, "Rational": sp.Rational, "Abs": sp.Abs,
-}
-
-
-_PARSER_GLOBALS = {"__builtins__": {}, "Integer": sp.Integer, "Float": sp.Float,
-                   "Rational": sp.Rational}
+#: Largest model file read (bytes): a description of a lumped system is a few kilobytes.
+MAX_FILE_BYTES = 256 * 1024
 
 
 class ModelError(ValueError):
@@ -262,7 +256,7 @@ class Model:
     def read(self, text: str, evaluate: bool = True) -> sp.Expr:
         """An expression (or ``Matrix([...])``) written with the file's names; with
         ``evaluate=False`` it keeps the written form, for display."""
-        return sp.sympify(text, locals={**self.namespace, "Matrix": sp.Matrix}, evaluate=evaluate)
+        return parse(text, self.namespace, evaluate=evaluate, matrices=True)
 
     @property
     def symbol_names(self) -> dict[sp.Basic, str]:
@@ -336,17 +330,46 @@ def load_model(path: str | Path) -> Model:
     path = Path(path)
     name = str(path)
     try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise ModelError(f"the file is {size} bytes long (a model file is at most "
+                             f"{MAX_FILE_BYTES} bytes)", file=name)
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ModelError(f"cannot read the file ({exc.strerror})", file=name) from None
+    except UnicodeDecodeError:
+        raise ModelError("the file is not UTF-8 text", file=name) from None
+    return model_from_text(text, name, path.stem)
+
+
+class _DataLoader(yaml.SafeLoader):
+    """PyYAML's safe loader without aliases: ``*name`` can repeat a node so that a short file
+    expands to millions of nodes, and a model file has no use for it."""
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None, None, "YAML aliases (*name) are not allowed in a model file", event.start_mark)
+        return super().compose_node(parent, index)
+
+
+def model_from_text(text: str, source: str = "<model>", default_name: str = "model") -> Model:
+    """Read a model description from YAML text (the file's content). Raises :class:`ModelError`."""
+    name = source
+    if len(text.encode("utf-8")) > MAX_FILE_BYTES:
+        raise ModelError(f"the text is longer than {MAX_FILE_BYTES} bytes", file=name)
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_DataLoader)
+    except RecursionError:
+        raise ModelError("the YAML is nested too deeply", file=name) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ModelError(f"malformed YAML at {where}: {problem}", file=name) from None
-    return model_from_dict(data, source=name, default_name=path.stem)
+        what = "YAML" if "not allowed" in problem else "malformed YAML"
+        raise ModelError(f"{what} at {where}: {problem}", file=name) from None
+    return model_from_dict(data, source=name, default_name=default_name)
 
 
 class _Reader:
@@ -367,20 +390,20 @@ class _Reader:
     def expr(self, value: Any, entry: str, field: str) -> sp.Expr:
         if isinstance(value, bool) or value is None:
             self.fail(f"expected an expression, got {value!r}", entry, field)
+        if isinstance(value, float) and not math.isfinite(value):
+            self.fail(f"the number {value!r} is not finite", entry, field)
         if isinstance(value, (int, float)):
             return sp.nsimplify(value) if isinstance(value, float) else sp.Integer(value)
         if not isinstance(value, str):
             self.fail(f"expected an expression, got {type(value).__name__}", entry, field)
         try:
-            # No auto_symbol: an undeclared name must be an error, not a new symbol.
-            out = parse_expr(value, local_dict=dict(self.names), global_dict=dict(_PARSER_GLOBALS),
-                             transformations=(auto_number,), evaluate=True)
-        except NameError as exc:
-            unknown = str(exc).split("'")[1] if "'" in str(exc) else str(exc)
-            self.fail(f"unknown symbol '{unknown}' in {value!r} (declare it under parameters, "
+            # A whitelist reader: nothing of the text is run, and the work is bounded.
+            out = parse(value, self.names)
+        except UnknownName as exc:
+            self.fail(f"unknown symbol '{exc.name}' in {_short(value)} (declare it under parameters, "
                       "coordinates or inputs)", entry, field)
-        except (SyntaxError, TypeError, ValueError, AttributeError, sp.SympifyError) as exc:
-            self.fail(f"cannot read {value!r} as an expression ({type(exc).__name__})", entry, field)
+        except ExpressionError as exc:
+            self.fail(f"{exc} in {_short(value)}", entry, field)
         if not isinstance(out, sp.Expr):
             self.fail(f"{value!r} is not a scalar expression", entry, field)
         return out
@@ -769,6 +792,11 @@ class _Reader:
                 slip = sp.simplify((j.normal.T * v)[0])
                 if slip != 0:
                     self.fail(f"'{j.body}' moves across the surface (normal velocity {slip})", entry, "normal")
+
+
+def _short(text: str, limit: int = 60) -> str:
+    """A text quoted for a message, cut when long (a message stays one readable line)."""
+    return repr(text) if len(text) <= limit else repr(text[:limit]) + f"… ({len(text)} characters)"
 
 
 def _latex_name(name: str) -> str:

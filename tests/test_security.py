@@ -1,0 +1,185 @@
+"""A model file is data: reading one never runs code and never hangs.
+
+Each hostile class of the issue gets a case: the CLI answers exit 2 with one line naming the
+file, the entry and the field, in well under a second of reading, and nothing is evaluated (a
+payload that would create a file leaves no file behind).
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+
+import pytest
+import sympy as sp
+import yaml
+
+from mdof import expression
+from mdof.expression import ExpressionError, parse
+from mdof.model import ModelError, load_model, model_from_dict, model_from_text
+
+#: A one-block model whose mass is the expression under test.
+BASE = """\
+name: hostile
+parameters: {m: {latex: m}, k: {latex: k}}
+coordinates: {x: {latex: x}}
+inputs: {F: {latex: F}}
+bodies:
+  b: {mass: MASS, block: {coordinate: x, at: [0, 0]}}
+points: {W: {at: [-1, 0]}}
+springs: {k1: {between: [W, b], stiffness: k}}
+"""
+
+
+def model_text(mass: str) -> str:
+    return BASE.replace("MASS", yaml.safe_dump(mass, default_style='"').strip())
+
+
+HOSTILE = {
+    "attribute": "m.__class__.__mro__[1].__subclasses__()",
+    "attribute-of-call": "sin(m).func",
+    "subscript": "m[0]",
+    "string": "'abc'",
+    "lambda": "(lambda: m)()",
+    "comprehension": "[m for m in (1, 2)]",
+    "generator": "sum(m for m in (1, 2))",
+    "keyword": "sin(x=m)",
+    "dunder-call": "__import__('os').system('true')",
+    "builtin-call": "open('x', 'w')",
+    "comparison": "m < k",
+    "conditional": "m if k else k",
+    "walrus": "(y := m)",
+    "tuple": "(m, k)",
+    "star": "sin(*[m])",
+    "function-as-value": "sin",
+    "call-of-symbol": "m(1)",
+    "tower-of-powers": "9**9**9",
+    "symbolic-exponent": "m**k",
+    "huge-power-of-sum": "(m + k)**100000",
+    "expansion-bomb": "(m + k + 1 + 2*m)**12 * (m + k + 3)**12 * (k + m + 5)**12",
+    "very-long": "+".join(["m"] * 3000),
+    "deep-parentheses": "(" * 300 + "m" + ")" * 300,
+    "not-finite": "1e400*m",
+    "bitwise": "m ^ k",
+    "floor-division": "m // k",
+}
+
+
+@pytest.mark.parametrize("kind", sorted(HOSTILE))
+def test_hostile_expression_is_refused_by_the_reader(kind):
+    names = {"m": sp.Symbol("m", positive=True), "k": sp.Symbol("k", positive=True)}
+    start = time.perf_counter()
+    with pytest.raises(ExpressionError):
+        parse(HOSTILE[kind], names)
+    assert time.perf_counter() - start < 0.5
+
+
+@pytest.mark.parametrize("kind", sorted(HOSTILE))
+def test_hostile_expression_in_a_model_names_file_entry_and_field(kind):
+    start = time.perf_counter()
+    with pytest.raises(ModelError) as err:
+        model_from_text(model_text(HOSTILE[kind]), "hostile.yaml")
+    assert time.perf_counter() - start < 0.5
+    e = err.value
+    assert (e.file, e.entry, e.field) == ("hostile.yaml", "bodies.b", "mass")
+    assert "\n" not in str(e) and len(str(e)) < 300
+
+
+def test_payload_that_would_create_a_file_does_not(tmp_path):
+    target = tmp_path / "pwned"
+    payloads = [
+        f"open({str(target)!r}, 'w')",
+        f"__import__('pathlib').Path({str(target)!r}).touch()",
+        "m.__class__.__init__.__globals__['__builtins__']['open']('" + str(target) + "', 'w')",
+        f"[c for c in ().__class__.__base__.__subclasses__() if c.__name__ == 'Popen'][0](['touch', {str(target)!r}])",
+    ]
+    for p in payloads:
+        path = tmp_path / "model.yaml"
+        path.write_text(model_text(p), encoding="utf-8")
+        run = subprocess.run([sys.executable, "-m", "mdof", "derive", str(path)],
+                             capture_output=True, text=True, timeout=60)
+        assert run.returncode == 2, run.stderr
+        assert run.stderr.count("\n") == 1 and "Traceback" not in run.stderr
+        assert str(path) in run.stderr and "bodies.b" in run.stderr and "'mass'" in run.stderr
+    assert not target.exists()
+
+
+def test_yaml_aliases_that_expand_to_millions_of_nodes_are_refused(tmp_path):
+    lines = ["a: &a [x, x, x, x, x, x, x, x, x]"]
+    for prev, name in zip("abcdefghi", "bcdefghij"):
+        lines.append(f"{name}: &{name} [" + ", ".join([f"*{prev}"] * 9) + "]")  # 9**10 leaves
+    path = tmp_path / "bomb.yaml"
+    path.write_text("\n".join(lines) + "\nname: bomb\n", encoding="utf-8")
+    start = time.perf_counter()
+    with pytest.raises(ModelError, match="aliases"):
+        load_model(path)
+    assert time.perf_counter() - start < 0.5
+
+
+def test_deeply_nested_yaml_is_refused(tmp_path):
+    path = tmp_path / "deep.yaml"
+    path.write_text("name: " + "[" * 50000 + "]" * 50000 + "\n", encoding="utf-8")
+    with pytest.raises(ModelError, match="nested too deeply"):
+        load_model(path)
+
+
+def test_an_oversized_model_file_is_refused_before_it_is_parsed(tmp_path):
+    path = tmp_path / "big.yaml"
+    path.write_text("name: big\n# " + "x" * (300 * 1024) + "\n", encoding="utf-8")
+    with pytest.raises(ModelError, match="bytes"):
+        load_model(path)
+
+
+def test_a_file_that_is_not_text_is_refused(tmp_path):
+    path = tmp_path / "binary.yaml"
+    path.write_bytes(b"\xff\xfe\x00name: x")
+    with pytest.raises(ModelError, match="UTF-8"):
+        load_model(path)
+
+
+@pytest.mark.parametrize("value", ["1e400", "nan", "-inf", "inf"])
+def test_params_that_are_not_finite_exit_2(value):
+    run = subprocess.run([sys.executable, "-m", "mdof", "derive", "derivations/systems/sistema_1.yaml",
+                          "--params", f"m={value},k=100"], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2
+    assert "--params" in run.stderr and "finite" in run.stderr and "Traceback" not in run.stderr
+
+
+@pytest.mark.parametrize("value", [".inf", "-.inf", ".nan"])
+def test_a_yaml_number_that_is_not_finite_is_refused(value):
+    text = BASE.replace('MASS', value)
+    with pytest.raises(ModelError, match="not finite") as err:
+        model_from_text(text, "x.yaml")
+    assert err.value.field == "mass"
+
+
+def test_what_a_model_may_write_still_reads():
+    m, k, L = sp.symbols("m k L", positive=True)
+    θ = sp.Symbol("theta")
+    F = sp.Function("F")
+    t = sp.Symbol("t", real=True)
+    names = {"m": m, "k": k, "L": L, "theta": θ, "F": F, "t": t}
+    assert parse("2*m + k/3 - -L", names) == 2 * m + k / 3 + L
+    assert parse("m*L**2/12 + m*(L/2)**2", names) == m * L ** 2 / 3
+    assert parse("Rational(1, 3)*m*L**2", names) == m * L ** 2 / 3
+    assert parse("L/2*sin(theta) + sqrt(k/m)*cos(pi/4)", names) == \
+        L / 2 * sp.sin(θ) + sp.sqrt(k / m) * sp.cos(sp.pi / 4)
+    assert parse("F(t)*exp(-t)", names) == F(t) * sp.exp(-t)
+    assert parse("0.5*m", names) == sp.Float("0.5") * m
+    assert parse("(m + k)**12", names) == (m + k) ** 12
+    assert parse("m**-2", names) == m ** -2
+    assert parse("Matrix([[m, 0], [0, k]])", names, matrices=True) == sp.diag(m, k)
+
+
+def test_an_unknown_symbol_is_named():
+    with pytest.raises(expression.UnknownName) as err:
+        parse("m*q", {"m": sp.Symbol("m")})
+    assert err.value.name == "q"
+    data = yaml.safe_load(model_text("m*q"))
+    with pytest.raises(ModelError, match="unknown symbol 'q'"):
+        model_from_dict(data, "x.yaml")
+
+
+def test_the_matrix_form_is_only_for_the_report():
+    with pytest.raises(ExpressionError):
+        parse("Matrix([[1]])", {})
