@@ -101,6 +101,8 @@ def parse(text: str, names: Mapping[str, Any], *, evaluate: bool = True,
 class _Builder:
     def __init__(self, names: Mapping[str, Any], evaluate: bool, matrices: bool):
         self.names, self.evaluate, self.matrices = names, evaluate, matrices
+        self.chains: dict[type, set[int]] = {}  # sums and products built from a chain of + - or * /
+        self._keep: list = []
 
     def build(self, node: ast.AST):
         method = getattr(self, f"_{type(node).__name__}", None)
@@ -135,7 +137,7 @@ class _Builder:
     def _UnaryOp(self, node: ast.UnaryOp):
         v = self.build(node.operand)
         if isinstance(node.op, ast.USub):
-            return -v if self.evaluate else sp.Mul(sp.S.NegativeOne, v, evaluate=False)
+            return -v if (self.evaluate or isinstance(v, sp.Number)) else sp.Mul(sp.S.NegativeOne, v, evaluate=False)
         if isinstance(node.op, ast.UAdd):
             return v
         raise ExpressionError(f"the operator '{type(node.op).__name__}' is not allowed in an expression")
@@ -150,14 +152,21 @@ class _Builder:
             return self._power(a, b)
         if isinstance(a, sp.MatrixBase) or isinstance(b, sp.MatrixBase):
             raise ExpressionError("arithmetic on matrices is not allowed in an expression")
-        ev = self.evaluate
-        if op is ast.Add:
-            return sp.Add(a, b, evaluate=ev)
+        if self.evaluate:
+            return {ast.Add: lambda: a + b, ast.Sub: lambda: a - b,
+                    ast.Mult: lambda: a * b, ast.Div: lambda: a / b}[op]()
+        # The written form, flattened as sympy's own evaluate=False reader does:
+        # a + b - c is one sum of three terms, a*b/c one product of three factors.
         if op is ast.Sub:
-            return sp.Add(a, sp.Mul(sp.S.NegativeOne, b, evaluate=ev), evaluate=ev)
-        if op is ast.Mult:
-            return sp.Mul(a, b, evaluate=ev)
-        return sp.Mul(a, sp.Pow(b, sp.S.NegativeOne, evaluate=ev), evaluate=ev)
+            b = sp.Mul(sp.S.NegativeOne, b, evaluate=False)
+        if op is ast.Div:
+            b = sp.Pow(b, sp.S.NegativeOne, evaluate=False)
+        kind = sp.Add if op in (ast.Add, ast.Sub) else sp.Mul
+        args = [x for e in (a, b) for x in (e.args if id(e) in self.chains.get(kind, ()) else (e,))]
+        out = kind(*args, evaluate=False)
+        self.chains.setdefault(kind, set()).add(id(out))
+        self._keep.append(out)  # the ids stay valid while the builder lives
+        return out
 
     def _power(self, base, exponent):
         # Only small numeric exponents: a tower (9**9**9) or a huge power of a sum would
