@@ -1,0 +1,57 @@
+"""What a reader sees, measured: formulas as large as the text around them, at every width.
+
+At 390, 768 and 1280 px, on every page of both languages, every display formula has a
+non-zero box and glyphs about the size of the body text (MathJax draws 1 em as 1000 SVG units,
+so the rendered em is height × 1000 / viewBox height), and nothing makes the page itself
+scroll sideways (a wide formula scrolls inside its own box). A screenshot of the assignment's
+first Lagrange page at each width is kept in build/test-artifacts/ to look at.
+"""
+from __future__ import annotations
+
+import pytest
+
+from test_browser import ARTIFACTS, browser, pages_of, server  # noqa: F401  (fixtures)
+
+WIDTHS = (390, 768, 1280)
+
+MEASURE = """() => {
+  const body = parseFloat(getComputedStyle(document.querySelector('article p') || document.body).fontSize);
+  const out = [];
+  for (const d of document.querySelectorAll('article div.arithmatex')) {
+    const svg = d.querySelector('mjx-container > svg');
+    if (!svg) { out.push({tex: d.textContent.slice(0, 60), missing: true}); continue; }
+    const r = svg.getBoundingClientRect();
+    const vb = svg.viewBox.baseVal;
+    const em = vb && vb.height ? r.height * 1000 / vb.height : 0;
+    out.push({tex: (d.querySelector('mjx-assistive-mml') || d).textContent.slice(0, 60),
+              width: r.width, height: r.height, em: em});
+  }
+  return {body: body, formulas: out,
+          overflow: document.documentElement.scrollWidth - document.documentElement.clientWidth};
+}"""
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+@pytest.mark.parametrize("lang", ["es", "en"])
+def test_every_display_formula_is_legible(browser, server, lang, width):
+    base, site = server
+    page = browser.new_page(viewport={"width": width, "height": 900})
+    bad, seen = [], 0
+    try:
+        for rel in pages_of(site, lang):
+            page.goto(base + rel, wait_until="load")
+            page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
+            page.evaluate("MathJax.startup.promise")
+            m = page.evaluate(MEASURE)
+            assert m["overflow"] <= 1, (rel, width, "the page scrolls sideways by", m["overflow"])
+            for f in m["formulas"]:
+                seen += 1
+                if f.get("missing") or f["width"] < 4 or f["height"] < 4 or f["em"] < 0.85 * m["body"]:
+                    bad.append((rel, f))
+            if rel.endswith("lagrange/sistema_1.html"):
+                ARTIFACTS.mkdir(parents=True, exist_ok=True)
+                page.screenshot(path=str(ARTIFACTS / f"legible-{lang}-{width}.png"), full_page=False)
+    finally:
+        page.close()
+    assert seen > 100
+    assert not bad, f"{len(bad)} of {seen} display formulas illegible at {width} px: {bad[:5]}"
