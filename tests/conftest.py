@@ -6,11 +6,28 @@ ROOT = Path(__file__).resolve().parents[1]
 SYSTEMS = ROOT / "derivations" / "systems"
 
 
+def discover_systems(folder: Path = SYSTEMS) -> list[str]:
+    """The stems of every model file (``*.yaml``) in ``folder``, sorted: what "every shipped
+    system" means for the tests, so that a new file in derivations/systems/ is tested without
+    editing a list."""
+    return sorted(p.stem for p in Path(folder).glob("*.yaml") if p.is_file())
+
+
+#: The shipped systems, as found on disk when the tests are collected.
+SYSTEM_STEMS = discover_systems()
+
+
+@pytest.fixture(params=SYSTEM_STEMS)
+def system(request) -> str:
+    """The stem of one shipped model file; a test that takes it runs once per file on disk."""
+    return request.param
+
+
 @pytest.fixture(scope="session")
 def derivations():
     """Every shipped model, derived once per test session."""
     import mdof
-    return {p.stem: mdof.derive(p) for p in sorted(SYSTEMS.glob("*.yaml"))}
+    return {stem: mdof.derive(SYSTEMS / f"{stem}.yaml") for stem in SYSTEM_STEMS}
 
 
 @pytest.fixture(scope="session")

@@ -19,8 +19,8 @@ def run(*args, cwd=None):
                           cwd=cwd, timeout=300)
 
 
-@pytest.mark.parametrize("stem", ["sistema_1", "sistema_2", "example_7_1", "example_7_2", "example_7_3"])
-def test_json_of_every_system(stem, capsys):
+def test_json_of_every_system(system, derivations, capsys):
+    stem = system
     assert cli.main(["derive", str(SYSTEMS / f"{stem}.yaml"), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     for key in ("system", "coordinates", "mass_matrix", "damping_matrix", "stiffness_matrix",
@@ -30,8 +30,9 @@ def test_json_of_every_system(stem, capsys):
     n = len(data["coordinates"])
     M = sp.Matrix([[sp.sympify(e) for e in row] for row in data["mass_matrix"]])
     assert M.shape == (n, n) and M == M.T
-    # sin θ in the rotating bodies makes the exact equations nonlinear; the chains are linear.
-    assert ("nonlinear_mass_matrix" in data) == (stem in ("sistema_2", "example_7_2", "example_7_3"))
+    # The exact equations are given besides the linear ones only when they differ from them.
+    assert ("nonlinear_mass_matrix" in data) == derivations[stem].nonlinear
+
 
 
 def test_json_reads_back_with_plain_names(capsys):

@@ -123,19 +123,23 @@ def test_example_7_3_cart_with_double_pendulum_nonlinear(derivations):
     assert T0.det() != 0
 
 
-@pytest.mark.parametrize("stem", ["sistema_1", "sistema_2", "example_7_1", "example_7_2", "example_7_3"])
-def test_third_route_sympy_mechanics(derivations, stem):
-    d = derivations[stem]
+def test_third_route_sympy_mechanics(derivations, system):
+    d = derivations[system]
     M, f = lagranges_method(d.model)
     assert zero(M - d.lagrange.mass_matrix)
     assert (f - d.lagrange.forcing).applyfunc(lambda e: sp.simplify(sp.expand(e))) == sp.zeros(*f.shape)
 
 
-@pytest.mark.parametrize("stem", ["sistema_1", "sistema_2", "example_7_1", "example_7_2", "example_7_3"])
-def test_lagrange_matrices_symmetric_and_equilibrium(derivations, stem):
-    lin = derivations[stem].linear
+def test_lagrange_matrices_symmetric_and_equilibrium(derivations, system):
+    lin = derivations[system].linear
     assert zero(lin.M - lin.M.T) and zero(lin.K - lin.K.T) and zero(lin.C - lin.C.T)
 
+
+@pytest.mark.parametrize("stem, nonlinear", [("sistema_1", False), ("sistema_2", True), ("example_7_1", False),
+                                             ("example_7_2", True), ("example_7_3", True)])
+def test_rotating_bodies_make_nonlinear_equations_chains_linear_ones(derivations, stem, nonlinear):
+    # sin θ in the rotating bodies makes the exact equations nonlinear; the chains are linear.
+    assert derivations[stem].nonlinear is nonlinear
 
 def test_natural_frequencies_sistema_1(derivations):
     ω, Φ = derivations["sistema_1"].linear.modes({"m": 1, "k": 100})

@@ -18,12 +18,12 @@ from conftest import ROOT, SYSTEMS
 k, m = sp.symbols("k m", positive=True)
 
 
-@pytest.mark.parametrize("stem", ["sistema_1", "sistema_2", "example_7_1", "example_7_2", "example_7_3"])
-def test_influence_coefficients_give_the_same_stiffness(derivations, stem):
-    d = derivations[stem]
+def test_influence_coefficients_give_the_same_stiffness(derivations, system):
+    d = derivations[system]
+    n = len(d.model.coordinates)
     K = stiffness_influence(d.model)
-    assert (K - d.linear.K).applyfunc(sp.simplify) == sp.zeros(3, 3)
-    assert (flexibility_influence(d.model, K) * K).applyfunc(sp.simplify) == sp.eye(3)
+    assert (K - d.linear.K).applyfunc(sp.simplify) == sp.zeros(n, n)
+    assert (flexibility_influence(d.model, K) * K).applyfunc(sp.simplify) == sp.eye(n)
 
 
 def test_flexibility_of_sistema_1(derivations):
