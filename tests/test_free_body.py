@@ -138,6 +138,9 @@ def test_rod_on_a_moving_pin_linearises_with_the_base_acceleration_as_force():
 # -- reactions ------------------------------------------------------------------------------------
 
 def test_every_reaction_is_free_of_the_other_reactions(derivations, system):
+    # The documented property. Note: on today's models every elimination step is taken from a
+    # balance with one reaction left, so this holds even without the final back-substitution; a
+    # model whose every remaining balance holds two reactions would be needed to test that step.
     reactions = derivations[system].fbd.reactions
     symbols = set(reactions)
     for R, value in reactions.items():

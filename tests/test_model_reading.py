@@ -5,7 +5,6 @@ entry and the field."""
 from __future__ import annotations
 
 import copy
-import json
 
 import pytest
 import yaml
