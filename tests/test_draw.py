@@ -12,6 +12,7 @@ import sympy as sp
 from matplotlib.figure import Figure
 
 from mdof import draw
+from mdof.draw.tex import display
 from mdof.fbd import FreeBodyMethod
 from mdof.model import load_model, model_from_dict
 
@@ -201,9 +202,9 @@ def test_words_follow_the_language(systems):
 
 def test_displayed_magnitude_reads_positive():
     k, x1, x2, x3 = sp.symbols("k x1 x2 x3")
-    mag, d = draw._display(-k * x3, np.array([1.0, 0.0]))
+    mag, d = display(-k * x3, np.array([1.0, 0.0]))
     assert mag == k * x3 and list(d) == [-1.0, 0.0]
-    mag, d = draw._display(2 * k * (x2 - x1), np.array([1.0, 0.0]))
+    mag, d = display(2 * k * (x2 - x1), np.array([1.0, 0.0]))
     assert sp.expand(mag - 2 * k * (x2 - x1)) == 0 and list(d) == [1.0, 0.0]
 
 

@@ -1,0 +1,299 @@
+"""Free-body diagrams: one body apart with exactly the forces the equations use.
+
+:func:`plot_free_body` draws one body of a :class:`~mdof.fbd.FreeBodyMethod` at a generic
+displaced configuration with every force of ``fbd.forces[body]`` (each arrow tagged
+``gid = "force:<source>"``, so a drawn force the equations did not use cannot exist) and,
+for a rigid body, its effective forces beside it after an "="; :func:`plot_free_bodies`
+draws every body side by side. Each arrow goes where it overlaps least.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from ..model import Model
+from .canvas import Canvas, dot, pin
+from .frame import Frame, displaced
+from .geometry import densify, perp, rot, unit
+from .layout import finish, new_axes, new_figure
+from .shapes import Bar, Block, Shape, shape_of
+from .style import COLOURS, FONT, INK, LEGEND_KEYS, words
+from .tex import display, mathtext, negative, tex
+
+_THICK = 7.0  # width of a bar (points)
+
+
+@dataclass
+class _Arrow:
+    tail: np.ndarray
+    head: np.ndarray
+    free: np.ndarray  # the end away from the body, where the label goes
+
+    def away(self) -> np.ndarray:
+        """The unit direction from the body towards the free end."""
+        other = self.head if np.allclose(self.free, self.tail) else self.tail
+        return unit(self.free - other)
+
+
+def _candidates(s: Shape, p: np.ndarray, d: np.ndarray, ell: float, push_first: bool) -> list[_Arrow]:
+    """Arrows of length ``ell`` along ``d`` for a force at ``p``: pulling away from the body
+    or pushing onto it, at p or shifted a little across it."""
+    t = perp(d)
+    out = []
+    shifts = [0.0, 0.32, -0.32]
+    size = s.half_along(t) if isinstance(s, Block) else 0.4 * ell
+    for mode in (("push", "pull") if push_first else ("pull", "push")):
+        for k in shifts:
+            q = p + k * size * t
+            if isinstance(s, Block) and not s.contains(q):
+                continue
+            if mode == "pull":
+                a = s.exit(q, d)
+                out.append(_Arrow(a, a + ell * d, a + ell * d))
+            else:
+                a = s.exit(q, -d)
+                out.append(_Arrow(a - ell * d, a, a - ell * d))
+    return out
+
+
+def _arrow_cost(a: _Arrow, s: Shape, others: list[np.ndarray], tol: float) -> float:
+    """How much an arrow crosses the body and what is drawn already."""
+    pts = a.tail + np.outer(np.linspace(0.12, 0.98, 14), a.head - a.tail)
+    if a is not None and np.allclose(a.free, a.tail):
+        pts = a.head + np.outer(np.linspace(0.12, 0.98, 14), a.tail - a.head)
+    cost = 0.0
+    cost += s.hits(pts, tol)
+    for o in others:
+        if len(o):
+            dist = np.min(np.hypot(*(pts[:, None, :] - o[None, :, :]).transpose(2, 0, 1)), axis=1)
+            cost += 2.0 * float(np.sum(dist < tol))
+    return cost
+
+
+def _best(cands: list[_Arrow], s: Shape, placed: list[np.ndarray], tol: float) -> _Arrow:
+    costs = [_arrow_cost(a, s, placed, tol) for a in cands]
+    return cands[int(np.argmin(costs))]
+
+
+def _fbd_frame(fbd, body: str):
+    """The displaced configuration, the body's outline there and the arrow length."""
+    model = fbd.model
+    frame = Frame(model, displaced(model))
+    s = shape_of(model, frame, body)
+    ref = s.span()
+    return model, frame, s, ref, 0.6 * ref
+
+
+def plot_free_body(fbd, body: str, ax=None, lang: str = "es", effective: bool = True, legend: bool = True):
+    """The free-body diagram of one body of a :class:`~mdof.fbd.FreeBodyMethod`; returns the axes.
+
+    The body is drawn apart at a generic displaced configuration (rotations of a few
+    tenths of a radian, so that angles show) with every force of ``fbd.forces[body]``
+    and nothing else: an arrow at its point of application, in its direction (turned
+    when that makes its label read positive: ``k x_3`` to the left rather than
+    ``-k x_3`` to the right), labelled with its magnitude; reactions in red. Each arrow
+    has ``gid = "force:<source>"``. For a rigid body, with ``effective=True``, the
+    effective forces m a_G (x and y components, at G) and I_G α are drawn beside it,
+    after an "=" (gids ``effective:x``, ``effective:y``, ``effective:M``).
+    """
+    words("wall", lang)
+    ax, own = new_axes(ax)
+    cv = _draw_free_body(fbd, body, ax, lang, effective)
+    finish([cv], own, 0.8 / cv.ell, top=0.4, bottom=0.1, legend=0.4 if legend else 0.0)
+    if legend:
+        handles = _legend_handles(fbd, [body], effective, lang)
+        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=len(handles),
+                  frameon=False, fontsize=FONT - 2, handlelength=1.5)
+    return ax
+
+
+def plot_free_bodies(fbd, lang: str = "es", effective: bool = True) -> Figure:
+    """Every body's free-body diagram side by side (one axes per body, in model order)."""
+    words("wall", lang)
+    fig = new_figure()
+    names = [b.name for b in fbd.model.bodies]
+    canvases = []
+    for name in names:
+        ax = fig.add_axes([0, 0, 1, 1])
+        canvases.append(_draw_free_body(fbd, name, ax, lang, effective))
+    finish(canvases, True, [0.8 / c.ell for c in canvases], top=0.4, bottom=0.1, gap=0.45, legend=0.4)
+    handles = _legend_handles(fbd, names, effective, lang)
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), frameon=False,
+               fontsize=FONT - 2, handlelength=1.5)
+    return fig
+
+
+def _legend_handles(fbd, bodies, effective, lang):
+    kinds = []
+    for name in bodies:
+        for f in fbd.forces[name]:
+            k = LEGEND_KEYS[f.kind]
+            if k not in kinds:
+                kinds.append(k)
+        if effective and fbd.model.body(name).kind == "rigid" and "effective" not in kinds:
+            kinds.append("effective")
+    colour = {v: COLOURS[k] for k, v in LEGEND_KEYS.items()}
+    order = ["weight", "elastic", "applied", "reactions", "effective"]
+    return [Line2D([], [], color=colour[k], lw=2.0, label=words(k, lang)) for k in order if k in kinds]
+
+
+def _force_tex(f, mag: sp.Expr, model: Model) -> str:
+    """The label of a force; a weight reads ``m g`` (mass first), as it is written by hand."""
+    b = model.body(f.body)
+    if f.kind == "weight" and model.gravity is not None and sp.expand(mag - b.mass * model.gravity) == 0:
+        return f"{tex(b.mass, model)} {tex(model.gravity, model)}"
+    return tex(mag, model)
+
+
+def _label_arrow(cv: Canvas, arrow: _Arrow, text: str, colour) -> None:
+    away = arrow.away()
+    cv.label(mathtext(text), arrow.free, prefer=[away, perp(away), -perp(away)], color=colour)
+
+
+# ----------------------------------------------------------------------------------------
+# The steps of one diagram
+# ----------------------------------------------------------------------------------------
+
+
+def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool) -> Canvas:
+    model, frame, s, ref, ell = _fbd_frame(fbd, body)
+    b = model.body(body)
+    cv = Canvas(ax, ref / 25)
+    cv.ell = ell
+    s.draw(cv, _THICK, gid=f"body:{body}")
+    placed: list[np.ndarray] = [s.samples(cv.step)]
+    ax.set_title(b.text.get(lang) or body, fontsize=FONT + 1)
+    bar = isinstance(s, Bar)
+    along = unit(s.ends[1] - s.ends[0]) if bar else np.array([1.0, 0.0])
+    side = -perp(along) if bar else np.array([-1.0, 1.0])
+    if bar and side[0] > 0:
+        side = -side
+    if b.kind == "rigid":
+        _rotation(cv, model, frame, s, b, along, ref, placed)
+    _points(cv, fbd, model, frame, s, b, side, ell)
+    _forces(cv, fbd, model, frame, s, ell, placed)
+    if effective and b.kind == "rigid":
+        _effective(cv, fbd, model, s, b, side, ell, lang)
+    return cv
+
+
+def _rotation(cv, model, frame, s, b, along, ref, placed) -> None:
+    """The reference line and the angle of a rotated body."""
+    φ0, φ = Frame(model).num(b.angle), frame.num(b.angle)
+    if abs(φ - φ0) <= 1e-3:
+        return
+    hung = isinstance(s, Bar) and s.pin
+    centre = s.ends[0] if hung else s.center
+    u1 = along if hung else rot(φ)[:, 0]
+    u0 = rot(φ0 - φ) @ u1
+    size = s.length if isinstance(s, Bar) else 2 * ref
+    r_ref = 0.75 * size if hung else 0.45 * size
+    cv.line([centre, centre + r_ref * u0], color="#777777", lw=0.9, ls="--", zorder=1)
+    a0 = math.atan2(u0[1], u0[0])
+    a1 = a0 + (φ - φ0)
+    _, pts = cv.arc(centre, 0.55 * r_ref, a0, a1, color="#555555", lw=1.0)
+    placed.append(pts)
+    mid = centre + 0.55 * r_ref * np.array([math.cos((a0 + a1) / 2), math.sin((a0 + a1) / 2)])
+    rel = sp.expand(b.angle - sp.nsimplify(φ0)) if abs(φ0) > 1e-12 else b.angle
+    cv.label(mathtext(tex(rel, model)), mid, prefer=[unit(mid - centre)], color="#555555")
+
+
+def _points(cv, fbd, model, frame, s, b, side, ell) -> None:
+    """The mass centre (or the mass of a particle) and the named points forces act at."""
+    G = s.center
+    if b.kind == "rigid":
+        dot(cv, G, 0.05 * ell)
+        cv.label("$G$", G, prefer=[side], fontsize=FONT - 1)
+    elif isinstance(s, Block):
+        cv.label(mathtext(tex(b.mass, model)), G + np.array([0, 0.25 * s.h]), fixed=True,
+                 fontsize=FONT, ha="center", va="center", color="#444444")
+    named = []
+    for f in fbd.forces[b.name]:
+        if b.kind == "rigid" and f.point != b.name and f.point not in named:
+            named.append(f.point)
+            p = frame.pos(f.point)
+            if any(j.kind == "pin" and j.at == f.point for j in model.joints):
+                pin(cv, p, 0.05 * ell)
+            else:
+                dot(cv, p, 0.03 * ell, filled=True)
+            cv.label(f"${f.point}$", p, prefer=[side], fontsize=FONT - 1)
+
+
+def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
+    """The forces: the weight first (at G), then the others, each where it overlaps least."""
+    G = s.center
+    tol = 0.09 * ell
+    elements = {e.name: e for e in model.springs + model.dampers}
+    forces = sorted(fbd.forces[s.body], key=lambda f: 0 if f.kind == "weight" else 1)
+    for f in forces:
+        colour = COLOURS[f.kind]
+        gid = f"force:{f.source}"
+        if f.kind == "moment":
+            mag = sp.expand(f.magnitude)
+            ccw = not negative(mag)
+            mag = sp.factor_terms(mag if ccw else -mag)
+            a0, a1 = (-0.8, 3.4) if ccw else (3.4, -0.8)
+            _, pts = cv.arc(G, 0.4 * ell, a0, a1, color=colour, gid=gid)
+            placed.append(pts)
+            q = pts[len(pts) // 3]
+            cv.label(mathtext(tex(mag, model)), q, prefer=[unit(q - G)], color=colour)
+            continue
+        mag, d = display(f.magnitude, frame.vec(f.direction))
+        d = unit(d)
+        p = frame.pos(f.point)
+        if f.kind == "weight":
+            arrow = _Arrow(G, G + ell * d, G + ell * d)
+        else:
+            if f.source in elements:
+                e = elements[f.source]
+                toward = frame.vec(e.axis) * (1 if f.point == e.a else -1)
+                push_first = float(d @ toward) < 0  # a compression pushes on the element's side
+            else:
+                push_first = f.kind == "reaction" and isinstance(s, Block)
+            arrow = _best(_candidates(s, p, d, ell, push_first), s, placed, tol)
+        cv.arrow(arrow.tail, arrow.head, color=colour, gid=gid)
+        placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))
+        _label_arrow(cv, arrow, _force_tex(f, mag, model), colour)
+
+
+def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
+    """The effective forces m a_G and I_G α, on a faint copy of the body beside it, after "="."""
+    G = s.center
+    tol = 0.09 * ell
+    x0, x1, y0, y1 = cv.bounds
+    gap = 3.2 * ell
+    s2 = s.moved(np.array([x1 + gap - (s.extent()[0]), 0.0]))
+    shift = s2.center - s.center
+    s2.draw(cv, _THICK, alpha=0.55)
+    G2 = G + shift
+    dot(cv, G2, 0.05 * ell)
+    cv.label("$G$", G2, prefer=[side], fontsize=FONT - 1)
+    cv.label("$=$", np.array([x1 + gap / 2, G[1]]), fixed=True, fontsize=FONT + 9, ha="center", va="center")
+    colour = COLOURS["effective"]
+    eff_placed = [s2.samples(cv.step)]
+    for bal in fbd.balances:
+        if bal.body != b.name or bal.axis not in ("x", "y") or sp.expand(bal.effective) == 0:
+            continue
+        e_dir = np.array([1.0, 0.0]) if bal.axis == "x" else np.array([0.0, 1.0])
+        mag, d = display(bal.effective, e_dir)
+        cands = [_Arrow(G2, G2 + ell * d, G2 + ell * d), _Arrow(G2 - ell * d, G2, G2 - ell * d)]
+        arrow = _best(cands, s2, eff_placed, tol)
+        cv.arrow(arrow.tail, arrow.head, color=colour, gid=f"effective:{bal.axis}")
+        eff_placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))
+        _label_arrow(cv, arrow, tex(mag, model), colour)
+    Iα = sp.expand(b.inertia * model.dt(model.dt(b.angle)))
+    if Iα != 0:
+        ccw = not negative(Iα)
+        Iα = sp.factor_terms(Iα if ccw else -Iα)
+        a0, a1 = (-2.4, 1.4) if ccw else (1.4, -2.4)
+        _, pts = cv.arc(G2, 0.35 * ell, a0, a1, color=colour, gid="effective:M")
+        cv.label(mathtext(tex(Iα, model)), pts[-1], prefer=[unit(pts[-1] - G2)], color=colour)
+    bottom = min(y0, s2.extent()[2]) - 0.15 * ell
+    for text, xc in ((words("external", lang), (x0 + x1) / 2), (words("effective", lang), G2[0])):
+        cv.label(text, np.array([xc, bottom]), prefer=[(0, -1)], fontsize=FONT - 1, color="#555555",
+                 style="italic")

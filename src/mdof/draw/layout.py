@@ -1,0 +1,107 @@
+"""Laying out drawn axes: equal-aspect limits, figure size, and room for the labels.
+
+:func:`finish` fixes the limits of each :class:`~mdof.draw.canvas.Canvas`, places its
+labels and grows the limits until they hold them; for a figure made here it also sets
+the axes in rows and sizes the figure at a given number of inches per data unit.
+"""
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from .canvas import Canvas
+
+
+def new_figure() -> Figure:
+    """A figure of its own (never pyplot's state), with an Agg canvas to measure text."""
+    fig = Figure()
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def new_axes(ax):
+    """``(ax, own)``: the given axes, or one filling a new figure (``own`` is then True)."""
+    if ax is not None:
+        return ax, False
+    return new_figure().add_axes([0, 0, 1, 1]), True
+
+
+def renderer(fig):
+    if not hasattr(fig.canvas, "get_renderer"):
+        FigureCanvasAgg(fig)
+    return fig.canvas.get_renderer()
+
+
+def _rows(canvases, bounds, scales, gap, top, bottom, legend, max_width) -> None:
+    """Set the axes in rows (at most ``max_width`` inches) and size the figure to them."""
+    fig = canvases[0].ax.figure
+    widths = [(b[1] - b[0]) * k for b, k in zip(bounds, scales)]
+    heights = [(b[3] - b[2]) * k for b, k in zip(bounds, scales)]
+    rows: list[list[int]] = [[]]
+    used = 0.0
+    for i, w in enumerate(widths):  # fill rows up to max_width inches
+        if rows[-1] and used + gap + w > max_width:
+            rows.append([])
+            used = 0.0
+        used += (gap if rows[-1] else 0.0) + w
+        rows[-1].append(i)
+    row_w = [sum(widths[i] for i in r) + gap * (len(r) - 1) for r in rows]
+    row_h = [max(heights[i] for i in r) + top + bottom for r in rows]
+    W, H = max(row_w) + 0.2, sum(row_h) + legend
+    fig.set_size_inches(W, H)
+    y = H
+    for r, rw, rh in zip(rows, row_w, row_h):
+        y -= rh
+        x = 0.1 + (W - 0.2 - rw) / 2
+        hmax = rh - top - bottom
+        for i in r:
+            w, h = widths[i], heights[i]
+            canvases[i].ax.set_position([x / W, (y + bottom + (hmax - h) / 2) / H, w / W, h / H])
+            x += w + gap
+
+
+def finish(canvases: Sequence[Canvas], own: bool, scale, top: float = 0.1,
+           bottom: float = 0.1, gap: float = 0.35, pad: float = 0.0, legend: float = 0.0,
+           max_width: float = 12.0) -> None:
+    """Fix the limits (equal aspect), place the labels and grow the limits to hold them.
+
+    With ``own`` (a figure made here) the axes are laid out in rows (at most ``max_width``
+    inches wide) at ``scale`` inches per data unit (one number, or one per axes) and the
+    figure is sized to them, with ``legend`` inches left at the bottom.
+    """
+    fig = canvases[0].ax.figure
+    scales = list(scale) if isinstance(scale, (list, tuple)) else [scale] * len(canvases)
+    bounds = []
+    for c in canvases:
+        x0, x1, y0, y1 = c.bounds
+        if not np.isfinite([x0, x1, y0, y1]).all():
+            x0, x1, y0, y1 = -1, 1, -1, 1
+        p = pad if pad else 0.04 * max(x1 - x0, y1 - y0, 1e-9)
+        bounds.append([x0 - p, x1 + p, y0 - p, y1 + p])
+    for _ in range(4):
+        if own:
+            _rows(canvases, bounds, scales, gap, top, bottom, legend, max_width)
+        for c, b in zip(canvases, bounds):
+            c.ax.set_xlim(b[0], b[1])
+            c.ax.set_ylim(b[2], b[3])
+            c.ax.set_aspect("equal", adjustable="box" if own else "datalim")
+            c.ax.apply_aspect()
+        r = renderer(fig)
+        grown = False
+        for k, c in enumerate(canvases):
+            c.place(r)
+            tb = c.text_bounds(r)
+            b = bounds[k]
+            x0, x1, y0, y1 = c.ax.get_xlim() + c.ax.get_ylim()
+            m = 0.02 * max(x1 - x0, y1 - y0)
+            need = [min(b[0], tb[0] - m), max(b[1], tb[1] + m), min(b[2], tb[2] - m), max(b[3], tb[3] + m)]
+            if (need[0] < x0 - 1e-9 or need[1] > x1 + 1e-9 or need[2] < y0 - 1e-9 or need[3] > y1 + 1e-9):
+                grown = True
+                bounds[k] = need
+        if not grown:
+            break
+    for c in canvases:
+        c.ax.set_axis_off()

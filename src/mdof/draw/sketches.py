@@ -1,0 +1,184 @@
+"""How each kind of joint, element and load is drawn in a schematic: one function per kind.
+
+Three registries, keyed by the model's ``kind`` strings: :data:`JOINTS` (``j.kind``:
+``pin``, ``surface``), :data:`ELEMENTS` (``e.kind``: ``spring``, ``damper``) and
+:data:`LOADS` (``load.kind``: ``force``, ``moment``). A new kind adds its drawing by
+registering one function here, without touching the schematic::
+
+    @JOINTS.register("rolling", stage="ground")
+    def _rolling(sc, joint):
+        ...
+
+The function receives the schematic's :class:`~mdof.draw.schematic.Scene` (the canvas
+``sc.cv``, the numeric ``sc.frame``, the ``sc.shapes`` of the bodies, the unit length
+``sc.u``, the language ``sc.lang`` and what the steps have gathered so far) and the
+model's joint, element or load; an element's function also receives its two ends, already
+moved to the outline of the bodies, and the half-width ``amp``. A joint is drawn at one of
+two stages: ``ground`` (before the floors and walls are drawn: it adds to them) or
+``joints`` (after them, on top). Asking for a kind nobody registered raises
+:class:`UnknownKind`, which names it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+
+from .canvas import hatch, pin, damper, spring
+from .geometry import perp, unit
+from .shapes import Block
+from .style import COLOURS, FONT, words
+from .tex import mathtext, name
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .schematic import Scene
+
+STAGES = ("ground", "joints")
+
+
+class UnknownKind(ValueError):
+    """No drawing is registered for a kind of joint, element or load."""
+
+
+@dataclass(frozen=True)
+class Sketch:
+    """One registered drawing: what it draws, of which kind, at which stage."""
+    what: str
+    kind: str
+    draw: Callable
+    stage: str = "joints"
+    at_point: bool = False  # it draws a support at the joint's point (no wall goes there)
+
+
+class Registry:
+    """The drawings of one family (``joint``, ``element`` or ``load``), by kind."""
+
+    def __init__(self, what: str):
+        self.what = what
+        self._sketches: dict[str, Sketch] = {}
+
+    def register(self, kind: str, stage: str = "joints", at_point: bool = False):
+        """Decorator: ``fn`` draws every ``kind`` of this family."""
+        if stage not in STAGES:
+            raise ValueError(f"unknown stage {stage!r} for a {self.what} sketch; expected one of {', '.join(STAGES)}")
+
+        def add(fn: Callable) -> Callable:
+            if kind in self._sketches:
+                raise ValueError(f"a drawing for a {self.what} of kind {kind!r} is already registered")
+            self._sketches[kind] = Sketch(self.what, kind, fn, stage, at_point)
+            return fn
+        return add
+
+    def get(self, kind: str) -> Sketch:
+        """The drawing of ``kind``; :class:`UnknownKind` naming it when there is none."""
+        try:
+            return self._sketches[kind]
+        except KeyError:
+            raise UnknownKind(
+                f"no drawing for a {self.what} of kind {kind!r} (known: {', '.join(self.kinds())}); "
+                f"register one in mdof/draw/sketches.py with @{self.what.upper()}S.register({kind!r})") from None
+
+    def kinds(self) -> list[str]:
+        return sorted(self._sketches)
+
+    def __contains__(self, kind: str) -> bool:
+        return kind in self._sketches
+
+
+JOINTS = Registry("joint")
+ELEMENTS = Registry("element")
+LOADS = Registry("load")
+
+
+# ----------------------------------------------------------------------------------------
+# Elements
+# ----------------------------------------------------------------------------------------
+
+
+@ELEMENTS.register("spring")
+def _spring(sc: "Scene", e, pa, pb, amp: float) -> None:
+    spring(sc.cv, pa, pb, amp, color=COLOURS[e.kind], gid=f"element:{e.name}")
+
+
+@ELEMENTS.register("damper")
+def _damper(sc: "Scene", e, pa, pb, amp: float) -> None:
+    damper(sc.cv, pa, pb, amp, color=COLOURS[e.kind], gid=f"element:{e.name}")
+
+
+# ----------------------------------------------------------------------------------------
+# Joints
+# ----------------------------------------------------------------------------------------
+
+
+@JOINTS.register("surface", stage="ground")
+def _surface(sc: "Scene", j) -> None:
+    """A smooth surface or guide: a stretch of floor under the body (drawn with the others)."""
+    s = sc.shapes[j.body]
+    nrm = unit(sc.frame.vec(j.normal))
+    t = perp(nrm)
+    if isinstance(s, Block):
+        c = s.center - nrm * s.half_along(nrm)
+        half = s.half_along(t)
+    else:
+        c = sc.frame.pos(j.at)
+        half = 0.5 * sc.u
+    sc.floor(nrm, c, half)
+
+
+@JOINTS.register("pin", at_point=True)
+def _pin(sc: "Scene", j) -> None:
+    """A pin: a hinge, on a hatched support when it is on the ground (named with its point)."""
+    cv, u = sc.cv, sc.u
+    p = sc.frame.pos(j.at)
+    r = 0.09 * u
+    if sc.model.owner(j.at) is None:
+        away = unit(p - sc.shapes[j.body].center)
+        side = perp(away)
+        base = p + away * 0.5 * u
+        tri = np.array([p, base + side * 0.3 * u, base - side * 0.3 * u, p])
+        cv.line(tri, lw=1.3, zorder=5)
+        hatch(cv, base + side * 0.55 * u, base - side * 0.55 * u, away, 0.22 * u)
+        cv.label(f"${name(j.at, sc.model)}$ ({words('pin', sc.lang)})",
+                 p + side * 0.45 * u, prefer=[side, -side], fontsize=FONT - 1)
+    elif j.at not in sc.named:
+        cv.label(f"${j.at}$", p, prefer=[(-1, 1), (1, 1)], fontsize=FONT - 1)
+    sc.named.add(j.at)
+    pin(cv, p, r)
+
+
+# ----------------------------------------------------------------------------------------
+# Loads
+# ----------------------------------------------------------------------------------------
+
+
+@LOADS.register("moment")
+def _moment(sc: "Scene", load) -> None:
+    """A couple: a circular arrow round the body's centre."""
+    colour = COLOURS["applied"]
+    s = sc.shapes[load.body]
+    _, pts = sc.cv.arc(s.center, 0.45 * sc.u, -0.6, 3.6, color=colour, gid=f"load:{load.name}")
+    sc.cv.label(mathtext(load.latex), pts[-1], prefer=[(1, 1)], color=colour)
+
+
+@LOADS.register("force")
+def _force(sc: "Scene", load) -> None:
+    """A force: an arrow from its point (from a block's face, or above it when the face is taken)."""
+    colour = COLOURS["applied"]
+    u = sc.u
+    ell = 0.9 * u
+    s = sc.shapes[load.body]
+    p = sc.frame.pos(load.point)
+    d = unit(sc.frame.vec(load.direction))
+    if isinstance(s, Block):
+        busy = any(float(f @ d) > 0.9 for f in sc.faces.get(load.body, []))
+        if not busy:
+            tail = s.exit(p, d)
+        else:
+            _, ey = s.frame
+            up = ey if ey[1] >= 0 else -ey
+            tail = s.center + up * sc.above(load.body) - d * ell / 2
+    else:
+        tail = p
+    sc.cv.arrow(tail, tail + ell * d, color=colour, gid=f"load:{load.name}")
+    sc.cv.label(mathtext(load.latex), tail + ell * d, prefer=[d, (0, 1)], color=colour)

@@ -1,0 +1,91 @@
+"""The LaTeX of expressions in figures (mathtext): names of symbols, signs, fractions.
+
+:func:`tex` prints an expression with the model's names, positive terms first and short
+fractions folded (``2 L/3``); :func:`display` turns a force so that its magnitude reads
+positive; :func:`mathtext` wraps a label in dollars.
+"""
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import sympy as sp
+from sympy.printing.latex import LatexPrinter
+
+from ..model import Model
+
+
+class _Printer(LatexPrinter):
+    """sympy's LaTeX with the positive terms of a sum first: ``x_2 - x_1``, not ``- x_1 + x_2``."""
+
+    def _as_ordered_terms(self, expr, order=None):
+        terms = list(super()._as_ordered_terms(expr, order=order))
+        if isinstance(expr, sp.Add):
+            terms.sort(key=lambda a: bool(a.could_extract_minus_sign()))
+        return terms
+
+    def _print_Mul(self, expr):
+        c, rest = expr.as_coeff_Mul()
+        if c.is_Rational and c.q != 1 and rest != 1:
+            sign = "- " if c < 0 else ""
+            body = self._print(rest)
+            if isinstance(rest, sp.Add):
+                body = rf"\left({body}\right)"
+            if self._settings.get("fold_short_frac"):
+                head = "" if abs(c.p) == 1 else f"{abs(c.p)} "
+                return rf"{sign}{head}{body}/{c.q}"
+            return rf"{sign}\frac{{{abs(c.p)}}}{{{c.q}}} {body}"
+        return super()._print_Mul(expr)
+
+
+def names(model: Model) -> tuple[dict, dict]:
+    """LaTeX names of every symbol, and the substitution of inputs y(t) by named symbols."""
+    out = dict(model.symbol_names)
+    for c in model.coordinates:  # \dot{x}_{2} rather than \dot{x_2}: the dot over the letter
+        m = re.fullmatch(r"([A-Za-z]|\\[A-Za-z]+)_(\{[^{}]*\}|[A-Za-z0-9])", c.latex.strip())
+        if m:
+            base, sub = m.groups()
+            sub = sub if sub.startswith("{") else "{" + sub + "}"
+            out[c.qd] = rf"\dot{{{base}}}_{sub}"
+            out[c.qdd] = rf"\ddot{{{base}}}_{sub}"
+    inputs = {}
+    for i in model.inputs:
+        s = sp.Symbol(f"_input_{i.name}")
+        inputs[i.expr] = s
+        out[s] = f"{i.latex}(t)"
+    return out, inputs
+
+
+def tex(expr, model: Model, fold: bool = False) -> str:
+    """The LaTeX of an expression with the model's names (no dollars)."""
+    table, inputs = names(model)
+    expr = sp.sympify(expr).xreplace(inputs)
+    printer = _Printer({"symbol_names": table, "fold_func_brackets": True, "fold_short_frac": fold})
+    return printer.doprint(expr)
+
+
+def name(symbol: str, model: Model) -> str:
+    """The LaTeX name of a symbol called ``symbol`` (the name itself when the model has none)."""
+    return names(model)[0].get(sp.Symbol(symbol), symbol)
+
+
+def mathtext(s: str) -> str:
+    """A label as mathtext: ``s`` between dollars (unless it already is)."""
+    s = str(s).strip()
+    return s if (s.startswith("$") and s.endswith("$") and len(s) > 1) else f"${s}$"
+
+
+def negative(expr: sp.Expr) -> bool:
+    """Every term of the expanded expression carries a minus sign."""
+    terms = sp.Add.make_args(sp.expand(expr))
+    return expr != 0 and all(bool(a.could_extract_minus_sign()) for a in terms)
+
+
+def display(magnitude: sp.Expr, direction: np.ndarray) -> tuple[sp.Expr, np.ndarray]:
+    """A force as drawn: a magnitude that reads positive (``k x_3`` rather than ``-k x_3``)
+    with its arrow turned accordingly, common factors taken out (``2 k (x_2 - x_1)``)."""
+    e = sp.expand(magnitude)
+    d = np.asarray(direction, dtype=float)
+    if negative(e):
+        e, d = -e, -d
+    return sp.factor_terms(e), d
