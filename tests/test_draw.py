@@ -1,7 +1,9 @@
 """Figures: every force of the equations is drawn (and no other), saves are reproducible,
-plots return their axes, words follow the language, labels do not overlap."""
+plots return their axes, words follow the language, labels do not overlap; shapes know
+their outline; a kind of joint, element or load is drawn by the function registered for it."""
 from __future__ import annotations
 
+import dataclasses
 import re
 from collections import Counter
 from pathlib import Path
@@ -11,7 +13,11 @@ import pytest
 import sympy as sp
 from matplotlib.figure import Figure
 
-from mdof import draw
+from mdof import draw, i18n
+from mdof.draw import sketches
+from mdof.draw.frame import Frame
+from mdof.draw.shapes import Bar, Block, Disk, Polygon, Shape, shape_of
+from mdof.draw.sketches import JOINTS, Registry, UnknownKind
 from mdof.draw.tex import display
 from mdof.fbd import FreeBodyMethod
 from mdof.model import load_model, model_from_dict
@@ -216,3 +222,105 @@ def test_drawing_values_from_the_model_file(tmp_path):
     ax = draw.plot_schematic(model)
     rod = next(a for a in ax.lines if a.get_gid() == "body:rod")
     assert np.isclose(abs(np.diff(rod.get_ydata())[0]), 3.0)
+
+
+# -- shapes ----------------------------------------------------------------------------------
+
+
+def _on_block_outline(b: Block, p) -> bool:
+    ex, ey = b.frame
+    x, y = abs((p - b.center) @ ex), abs((p - b.center) @ ey)
+    return (np.isclose(x, b.w / 2) and y <= b.h / 2 + 1e-9) or (np.isclose(y, b.h / 2) and x <= b.w / 2 + 1e-9)
+
+
+def test_a_block_contains_its_centre_and_a_ray_leaves_it_on_its_outline():
+    b = Block("b", np.array([1.0, 2.0]), 0.3, w=2.0, h=1.0)
+    assert b.contains(b.center) and not b.contains(b.center + np.array([3.0, 0.0]))
+    for a in np.linspace(0, 2 * np.pi, 13):
+        d = np.array([np.cos(a), np.sin(a)])
+        q = b.exit(b.center, d)
+        assert _on_block_outline(b, q), a
+        assert np.isclose((q - b.center) @ d, np.hypot(*(q - b.center)))  # along d, not back
+    outside = b.center + np.array([5.0, 5.0])
+    assert np.array_equal(b.exit(outside, np.array([1.0, 0.0])), outside)
+    assert np.isclose(b.half_along(b.frame[0]), 1.0) and np.isclose(b.half_along(b.frame[1]), 0.5)
+    assert all(_on_block_outline(b, p) for p in b.outline())
+    assert all(b.contains(p) for p in b.samples(0.1))
+
+
+def test_a_disk_a_bar_and_a_polygon_know_their_outline():
+    d = Disk("d", np.array([0.0, 0.0]), r=0.5)
+    q = d.exit(np.array([0.1, 0.0]), np.array([0.0, 1.0]))
+    assert np.isclose(np.hypot(*q), 0.5) and q[1] > 0
+    assert d.contains(d.center) and np.isclose(d.half_along(np.array([0.6, 0.8])), 0.5)
+    bar = Bar("r", np.array([0.0, -1.0]), ends=(np.array([0.0, 0.0]), np.array([0.0, -2.0])), pin="O")
+    assert not bar.contains(bar.center) and np.array_equal(bar.exit(bar.center, np.array([1.0, 0.0])), bar.center)
+    assert np.isclose(bar.length, 2.0) and np.isclose(bar.half_along(np.array([0.0, 1.0])), 1.0)
+    moved = bar.moved(np.array([1.0, 0.0]))
+    assert isinstance(moved, Bar) and np.allclose(moved.ends[1], [1.0, -2.0]) and moved.pin == "O"
+    tri = Polygon("p", np.array([0.0, 0.0]), points=np.array([[-1.0, -1.0], [1.0, -1.0], [0.0, 1.0]]))
+    assert tri.extent() == (-1.0, 1.0, -1.0, 1.0) and np.isclose(tri.half_along(np.array([0.0, 1.0])), 1.0)
+    assert np.allclose(tri.moved(np.array([0.0, 2.0])).outline()[2], [0.0, 3.0])
+    for s in (d, bar, tri):
+        assert isinstance(s, Shape) and s.size() > 0 and s.span() > 0
+
+
+def test_bodies_become_the_shape_of_their_kind(systems):
+    model, _ = systems["sistema_2"]
+    frame = Frame(model)
+    shapes = {b.name: shape_of(model, frame, b.name) for b in model.bodies}
+    assert isinstance(shapes["rod"], Bar) and shapes["rod"].pin
+    assert all(isinstance(s, Block) for n, s in shapes.items() if n != "rod")
+
+
+# -- registries of sketches -------------------------------------------------------------------
+
+
+def test_every_kind_of_the_models_has_a_sketch(systems):
+    for model, _ in systems.values():
+        assert {j.kind for j in model.joints} <= set(sketches.JOINTS.kinds())
+        assert {e.kind for e in model.springs + model.dampers} <= set(sketches.ELEMENTS.kinds())
+        assert {f.kind for f in model.loads} <= set(sketches.LOADS.kinds())
+
+
+def test_an_unknown_kind_is_named(systems):
+    with pytest.raises(UnknownKind, match=r"joint of kind 'rolling'.*known: pin, surface"):
+        JOINTS.get("rolling")
+    model, _ = systems["sistema_2"]
+    odd = dataclasses.replace(model, joints=[dataclasses.replace(j, kind="rolling") if j.kind == "pin" else j
+                                             for j in model.joints])
+    with pytest.raises(UnknownKind, match="'rolling'"):
+        draw.plot_schematic(odd)
+    reg = Registry("element")
+    with pytest.raises(UnknownKind, match="element of kind 'inerter'"):
+        reg.get("inerter")
+    with pytest.raises(ValueError, match="stage"):
+        reg.register("inerter", stage="later")
+
+
+def test_a_new_kind_is_drawn_by_registering_one_function(systems, monkeypatch):
+    model, _ = systems["sistema_2"]
+    monkeypatch.setattr(JOINTS, "_sketches", dict(JOINTS._sketches))
+    drawn = []
+
+    @JOINTS.register("rolling", at_point=True)
+    def _rolling(sc, joint):
+        drawn.append(joint.name)
+        sc.cv.line([sc.frame.pos(joint.at), sc.frame.pos(joint.at) + 0.1], gid=f"joint:{joint.name}")
+
+    with pytest.raises(ValueError, match="already registered"):
+        JOINTS.register("rolling")(_rolling)
+    odd = dataclasses.replace(model, joints=[dataclasses.replace(j, kind="rolling") if j.kind == "pin" else j
+                                             for j in model.joints])
+    ax = draw.plot_schematic(odd)
+    pins = [j.name for j in model.joints if j.kind == "pin"]
+    assert drawn == pins and set(_gids(ax, "joint:")) == {f"joint:{n}" for n in pins}
+
+
+def test_words_come_from_the_catalogues():
+    for lang in i18n.LANGUAGES:
+        for key in i18n.catalogue("figures", lang):
+            assert draw.words(key, lang) == i18n.word("figures", key, lang)
+    assert draw.words("wall") == "pared"
+    with pytest.raises(KeyError, match="no_such_word"):
+        draw.words("no_such_word", "en")
