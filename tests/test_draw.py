@@ -324,3 +324,11 @@ def test_words_come_from_the_catalogues():
     assert draw.words("wall") == "pared"
     with pytest.raises(KeyError, match="no_such_word"):
         draw.words("no_such_word", "en")
+
+
+def test_figures_name_symbols_with_the_models_table(systems):
+    model, fbd = systems["sistema_2"]
+    ax = draw.plot_free_body(fbd, "rod")
+    texts = " ".join(t.get_text() for t in ax.texts)
+    c = next(c for c in model.coordinates if c.q in sp.sympify(model.body("rod").angle).free_symbols)
+    assert model.symbol_names[c.qdd] in texts  # the effective I_G α reads the engine's name of θ̈

@@ -6,8 +6,6 @@ positive; :func:`mathtext` wraps a label in dollars.
 """
 from __future__ import annotations
 
-import re
-
 import numpy as np
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
@@ -39,15 +37,10 @@ class _Printer(LatexPrinter):
 
 
 def names(model: Model) -> tuple[dict, dict]:
-    """LaTeX names of every symbol, and the substitution of inputs y(t) by named symbols."""
+    """The LaTeX names of every symbol (the model's own table, :attr:`Model.symbol_names`,
+    the one the pages print with too), and the substitution of each input y(t) by a symbol
+    named ``y(t)``."""
     out = dict(model.symbol_names)
-    for c in model.coordinates:  # \dot{x}_{2} rather than \dot{x_2}: the dot over the letter
-        m = re.fullmatch(r"([A-Za-z]|\\[A-Za-z]+)_(\{[^{}]*\}|[A-Za-z0-9])", c.latex.strip())
-        if m:
-            base, sub = m.groups()
-            sub = sub if sub.startswith("{") else "{" + sub + "}"
-            out[c.qd] = rf"\dot{{{base}}}_{sub}"
-            out[c.qdd] = rf"\ddot{{{base}}}_{sub}"
     inputs = {}
     for i in model.inputs:
         s = sp.Symbol(f"_input_{i.name}")
