@@ -39,3 +39,21 @@ def real_build(tmp_path_factory):
     result = run_builder(tmp, ROOT / "derivations", "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
     assert result.returncode == 0, result.stdout + result.stderr
     return tmp
+
+
+def run_cli(*args):
+    """``python -m mdof ARGS`` in this process (a subprocess costs a second of imports each):
+    the exit status and what it printed. An uncaught exception would fail the calling test,
+    which is what "never a traceback" means; ``test_cli`` still runs one real process."""
+    import contextlib
+    import io
+    import types
+
+    from mdof import cli
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = cli.main([str(a) for a in args])
+        except SystemExit as exc:  # argparse: --help and usage errors
+            code = exc.code
+    return types.SimpleNamespace(returncode=code, stdout=out.getvalue(), stderr=err.getvalue())

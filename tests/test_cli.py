@@ -9,12 +9,13 @@ import pytest
 import sympy as sp
 
 from mdof import cli
-from conftest import SYSTEMS
+from conftest import SYSTEMS, run_cli
 
 GOOD = (SYSTEMS / "sistema_1.yaml").read_text()
 
 
 def run(*args, cwd=None):
+    """A real ``python -m mdof`` process: what a user's shell sees."""
     return subprocess.run([sys.executable, "-m", "mdof", *map(str, args)], capture_output=True, text=True,
                           cwd=cwd, timeout=300)
 
@@ -97,7 +98,7 @@ def test_bad_input_one_clear_message(case, tmp_path):
     text, expected = BAD[case]
     path = tmp_path / "bad.yaml"
     path.write_text(text)
-    result = run("derive", path, "--json")
+    result = run_cli("derive", path, "--json")
     assert result.returncode == 2, result.stdout + result.stderr
     assert "Traceback" not in result.stderr and result.stdout == ""
     lines = result.stderr.strip().splitlines()
@@ -106,9 +107,9 @@ def test_bad_input_one_clear_message(case, tmp_path):
 
 
 def test_missing_file_and_bad_params(tmp_path):
-    r = run("derive", tmp_path / "nope.yaml")
+    r = run_cli("derive", tmp_path / "nope.yaml")
     assert r.returncode == 2 and "cannot read the file" in r.stderr
-    r = run("derive", SYSTEMS / "sistema_1.yaml", "--params", "m=1,kk=3")
+    r = run_cli("derive", SYSTEMS / "sistema_1.yaml", "--params", "m=1,kk=3")
     assert r.returncode == 2 and "unknown parameter(s) kk" in r.stderr and "Traceback" not in r.stderr
 
 
@@ -118,6 +119,15 @@ def test_readme_example_model_derives(tmp_path):
     text = re.search(r"```yaml\n(.*?)```", (ROOT / "README.md").read_text(), re.S).group(1)
     path = tmp_path / "my_system.yaml"
     path.write_text("\n".join(line[3:] for line in text.splitlines()))
-    r = run("derive", path, "--json")
+    r = run_cli("derive", path, "--json")
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["coordinates"] == ["x", "theta"]
+
+
+def test_bad_input_in_a_real_process_is_one_line_on_stderr(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(GOOD.replace("stiffness: 2*k", "stiffness: 2*kk"))
+    r = run("derive", path, "--json")
+    assert r.returncode == 2 and r.stdout == "" and "Traceback" not in r.stderr
+    assert r.stderr.strip().splitlines() == [f"mdof: {path}: springs.k2: field 'stiffness': unknown symbol 'kk' "
+                                             "in '2*kk' (declare it under parameters, coordinates or inputs)"]

@@ -14,6 +14,7 @@ import pytest
 import sympy as sp
 import yaml
 
+from conftest import run_cli
 from mdof import expression
 from mdof.expression import ExpressionError, parse
 from mdof.model import ModelError, load_model, model_from_dict, model_from_text
@@ -93,11 +94,14 @@ def test_payload_that_would_create_a_file_does_not(tmp_path):
         "m.__class__.__init__.__globals__['__builtins__']['open']('" + str(target) + "', 'w')",
         f"[c for c in ().__class__.__base__.__subclasses__() if c.__name__ == 'Popen'][0](['touch', {str(target)!r}])",
     ]
-    for p in payloads:
+    for i, p in enumerate(payloads):
         path = tmp_path / "model.yaml"
         path.write_text(model_text(p), encoding="utf-8")
-        run = subprocess.run([sys.executable, "-m", "mdof", "derive", str(path)],
-                             capture_output=True, text=True, timeout=60)
+        if i == 0:  # one real process, as a user runs it; the rest in this process (faster)
+            run = subprocess.run([sys.executable, "-m", "mdof", "derive", str(path)],
+                                 capture_output=True, text=True, timeout=60)
+        else:
+            run = run_cli("derive", path)
         assert run.returncode == 2, run.stderr
         assert run.stderr.count("\n") == 1 and "Traceback" not in run.stderr
         assert str(path) in run.stderr and "bodies.b" in run.stderr and "'mass'" in run.stderr
@@ -139,8 +143,7 @@ def test_a_file_that_is_not_text_is_refused(tmp_path):
 
 @pytest.mark.parametrize("value", ["1e400", "nan", "-inf", "inf"])
 def test_params_that_are_not_finite_exit_2(value):
-    run = subprocess.run([sys.executable, "-m", "mdof", "derive", "derivations/systems/sistema_1.yaml",
-                          "--params", f"m={value},k=100"], capture_output=True, text=True, timeout=120)
+    run = run_cli("derive", "derivations/systems/sistema_1.yaml", "--params", f"m={value},k=100")
     assert run.returncode == 2
     assert "--params" in run.stderr and "finite" in run.stderr and "Traceback" not in run.stderr
 
