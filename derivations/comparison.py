@@ -56,7 +56,7 @@
 from pathlib import Path
 
 import mdof
-from mdof.literate import say, table
+from mdof.report.literate import say, table
 
 rows = {"es": [], "en": []}
 for path in sorted(Path("systems").glob("*.yaml")):

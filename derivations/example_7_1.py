@@ -24,7 +24,7 @@
 import sympy as sp
 
 import mdof
-import _report as R
+from mdof.report import narration as R
 
 d = mdof.derive("systems/example_7_1.yaml")
 R.model_section(d)

@@ -27,10 +27,10 @@ import numpy as np
 import sympy as sp
 
 import mdof
-import _report as R
+from mdof.report import narration as R
 from mdof import draw
 from mdof.linear import integrate_forced_response, quadratic_part, rows
-from mdof.literate import figure, md, say, table
+from mdof.report.literate import figure, md, say, table
 
 d = mdof.derive("systems/example_7_2.yaml")
 R.model_section(d)

@@ -25,10 +25,10 @@ import numpy as np
 import sympy as sp
 
 import mdof
-import _report as R
+from mdof.report import narration as R
 from mdof import draw
 from mdof.linear import integrate_free_response, rows
-from mdof.literate import figure, md, say
+from mdof.report.literate import figure, md, say
 from mdof.simulate import first_crossing, integrate_nonlinear
 
 d = mdof.derive("systems/example_7_3.yaml")

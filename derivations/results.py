@@ -30,7 +30,7 @@ from pathlib import Path
 import sympy as sp
 
 import mdof
-from mdof.literate import md, say
+from mdof.report.literate import md, say
 
 for path in sorted(Path("systems").glob("*.yaml")):
     d = mdof.derive(path)

@@ -20,7 +20,7 @@
 
 # %%
 import mdof
-import _report as R
+from mdof.report import narration as R
 
 d = mdof.derive("systems/sistema_1.yaml")
 R.model_section(d)

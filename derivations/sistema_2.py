@@ -34,7 +34,7 @@
 
 # %%
 import mdof
-import _report as R
+from mdof.report import narration as R
 
 d = mdof.derive("systems/sistema_2.yaml")
 R.model_section(d)
