@@ -1,7 +1,11 @@
 # The report site. Build it with `make report` (tools/build_report.py), not with `mkdocs` directly:
 # the builder generates the pages of the derivations into build/docs first.
-site_name: Modelación de sistemas de n grados de libertad
-site_description: Ecuaciones de movimiento de sistemas discretos por diagramas de cuerpo libre y por Lagrange
+#
+# The languages are declared once, in src/mdof/i18n/<code>/language.yaml (name, order, titles,
+# the translations of the navigation). The `!!python/name:` tags below are resolved by MkDocs'
+# own YAML loader when it reads this file (see src/mdof/report/hooks.py for why not a hook).
+site_name: !!python/name:mdof.report.hooks.SITE_NAME
+site_description: !!python/name:mdof.report.hooks.SITE_DESCRIPTION
 docs_dir: build/docs   # staged by tools/build_report.py from docs/ plus the generated pages
 site_dir: site
 use_directory_urls: false   # the site also works opened from disk (file://)
@@ -9,7 +13,7 @@ strict: true
 
 theme:
   name: material
-  language: es
+  language: !!python/name:mdof.report.hooks.DEFAULT
   font: false   # no Google Fonts: nothing is fetched from outside when a page is read
   features:
     - navigation.sections
@@ -50,36 +54,18 @@ validation:
     anchors: warn
     unrecognized_links: warn
 
+# Post-build fixes (the sitemap copied into each page folder): src/mdof/report/hooks.py, named
+# through the package so that a configuration inheriting this one finds it from any folder.
+hooks:
+  - !!python/name:mdof.report.hooks.__file__
+
 plugins:
   - search
   - i18n:
       docs_structure: suffix
       reconfigure_material: true
       reconfigure_search: true
-      languages:
-        - locale: es
-          name: Español
-          default: true
-          build: true
-        - locale: en
-          name: English
-          build: true
-          site_name: Modeling of n-degree-of-freedom systems
-          site_description: Equations of motion of lumped systems by free-body diagrams and by Lagrange's equations
-          nav_translations:
-            Introducción: Introduction
-            Método del diagrama de cuerpo libre: Free-body diagram method
-            Método de las ecuaciones de Lagrange: Lagrange's equations method
-            Procedimiento: Procedure
-            Sistema 1: System 1
-            Sistema 2: System 2
-            Comparación de los métodos: Comparison of the methods
-            Resultados: Results
-            Resumen: Summary
-            Ejemplos del capítulo: Chapter examples
-            Ejemplos 7.1 y 7.4: Examples 7.1 and 7.4
-            Ejemplos 7.2 y 7.5: Examples 7.2 and 7.5
-            Ejemplos 7.3 y 7.6: Examples 7.3 and 7.6
+      languages: !!python/name:mdof.report.hooks.I18N_LANGUAGES
 
 nav:
   - Introducción: index.md

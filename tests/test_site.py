@@ -1,4 +1,4 @@
-"""The report build pipeline (tools/build_report.py, src/mdof/literate.py, mkdocs.yml).
+"""The report build pipeline (tools/build_report.py, the package mdof.report, mkdocs.yml).
 
 The builds run on the fixture sources of tests/fixtures/report/ (the real derivations are not
 needed): a source with Spanish and English cells, three pages, Markdown displayed for one
@@ -19,19 +19,11 @@ from pathlib import Path, PurePosixPath
 from types import SimpleNamespace
 
 import pytest
-import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = ROOT / "tests" / "fixtures" / "report"
 BUILDER = ROOT / "tools" / "build_report.py"
 MATHJAX = "assets/javascripts/mathjax/tex-svg.js"
-
-
-def load_builder():
-    spec = importlib.util.spec_from_file_location("build_report", BUILDER)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def run_builder(tmp: Path, sources: Path, *extra: str, docs: Path = FIXTURES / "docs", site: str = "site"):
@@ -203,11 +195,13 @@ def test_mkdocs_is_strict_by_default(built, tmp_path):
     assert result.returncode != 0
     assert "no_such_page.md" in result.stderr and "strict" in result.stderr
     assert not (built.tmp / "strict-site").exists()
-    assert load_builder().parse_args([]).strict is True
+    from mdof.report.build import parse_args
+
+    assert parse_args([]).strict is True
 
 
 def test_cell_before_any_page_marker_is_an_error(tmp_path):
-    builder = load_builder()
+    from mdof.report import sources as builder
     source = tmp_path / "orphan.py"
     source.write_text('# %%\nx = 1\n\n# %% [markdown] page="a"\n# # A\n', encoding="utf-8")
     with pytest.raises(builder.BuildError, match=r"orphan\.py: cell 1 \(line 1: x = 1\) comes before any page= marker"):
@@ -221,7 +215,7 @@ def test_cell_before_any_page_marker_is_an_error(tmp_path):
 
 
 def test_a_page_needs_both_languages(tmp_path):
-    builder = load_builder()
+    from mdof.report import sources as builder
     source = tmp_path / "half.py"
     source.write_text('# %% [markdown] page="a" tags=["es"]\n# # Solo español\n', encoding="utf-8")
     with pytest.raises(builder.BuildError, match=r"half\.py: page 'a' has no content in 'en'"):
@@ -254,9 +248,28 @@ def test_mathjax_is_served_from_the_site(built):
 # --------------------------------------------------------------------------- configuration and helpers
 
 
+def loaded_config(config: Path = ROOT / "mkdocs.yml"):
+    """The configuration as the builder hands it to mkdocs (loaded and validated by mkdocs)."""
+    from mdof.report import site
+
+    return site.load_config(config, ROOT / "docs", ROOT / "build" / "unused-site", strict=True)
+
+
+def nav_titles(items, titles=None):
+    titles = set() if titles is None else titles
+    for item in items:
+        if isinstance(item, dict):
+            (title, value), = item.items()
+            titles.add(title)
+            if isinstance(value, list):
+                nav_titles(value, titles)
+    return titles
+
+
 def test_mkdocs_yml_navigation_and_languages():
-    config = yaml.safe_load((ROOT / "mkdocs.yml").read_text(encoding="utf-8"))
-    assert config["docs_dir"] == "build/docs" and config["theme"]["font"] is False
+    config = loaded_config()
+    assert config["docs_dir"] == str(ROOT / "docs") and config["theme"]["font"] is False
+    assert config["theme"]["language"] == "es" and config["site_name"].startswith("Modelación")
     nav = config["nav"]
     assert [next(iter(item)) for item in nav] == [
         "Introducción",
@@ -270,40 +283,64 @@ def test_mkdocs_yml_navigation_and_languages():
         {"Procedimiento": "fbd/index.md"}, {"Sistema 1": "fbd/sistema_1.md"}, {"Sistema 2": "fbd/sistema_2.md"}
     ]
     assert nav[4]["Resultados"][0] == {"Resumen": "results/index.md"}
-    i18n = next(p["i18n"] for p in config["plugins"] if isinstance(p, dict) and "i18n" in p)
+    i18n = config["plugins"]["i18n"].config
     assert i18n["docs_structure"] == "suffix"
     es, en = i18n["languages"]
     assert (es["locale"], es["name"], es["default"]) == ("es", "Español", True)
-    assert (en["locale"], en["name"]) == ("en", "English")
-    titles = set()
-
-    def walk(items):
-        for item in items:
-            if isinstance(item, dict):
-                (title, value), = item.items()
-                titles.add(title)
-                if isinstance(value, list):
-                    walk(value)
-
-    walk(nav)
-    assert titles <= set(en["nav_translations"])
+    assert (en["locale"], en["name"], en["default"]) == ("en", "English", False)
+    assert en["site_name"] == "Modeling of n-degree-of-freedom systems"
+    assert nav_titles(nav) <= set(en["nav_translations"])
 
 
-def test_builder_and_literate_agree_on_the_contract():
-    from mdof import literate
+def test_languages_come_from_one_place(built):
+    """mdof.i18n declares the languages; the config mkdocs gets and the built site follow it."""
+    from mdof import i18n
+    from mdof.report import hooks, literate, sources
 
-    builder = load_builder()
-    assert (builder.ENV_FIGURES, builder.ENV_STEM, builder.FIGURE_PREFIX, builder.LANGS) == (
-        literate.ENV_FIGURES, literate.ENV_STEM, literate.FIGURE_PREFIX, literate.LANGS
-    )  # fmt: skip
-    assert builder.rewrite_figures("![a](@figures/s/f.es.svg)", "fbd/sistema_1") == "![a](../figures/s/f.es.svg)"
-    assert builder.rewrite_figures("![a](@figures/s/f.es.svg)", "comparison") == "![a](figures/s/f.es.svg)"
+    for config in (loaded_config(), loaded_config(FIXTURES / "mkdocs.yml")):
+        languages = config["plugins"]["i18n"].config.languages
+        assert [lang.locale for lang in languages] == list(i18n.LANGUAGES)
+        assert [lang.locale for lang in languages if lang.default] == [i18n.DEFAULT]
+        for lang in languages:
+            about = i18n.language(lang.locale)
+            assert (lang.name, lang.site_name) == (about["name"], about["site_name"])
+            assert (lang.nav_translations or {}) == (about.get("nav") or {})
+        assert config["theme"]["language"] == i18n.DEFAULT
+        assert hooks.__file__ in config["hooks"] or any(
+            Path(h).resolve() == Path(hooks.__file__).resolve() for h in config["hooks"])
+    assert sources.LANGUAGES is i18n.LANGUAGES and literate.LANGUAGES is i18n.LANGUAGES
+    # The built site: the default language at the root, one folder per other language, no other.
+    others = [code for code in i18n.LANGUAGES if code != i18n.DEFAULT]
+    folders = {p.name for p in built.site_dir.iterdir() if p.is_dir()} - {"assets", "search", "figures"}
+    assert {f for f in folders if len(f) == 2} == set(others)
+    for code in others:
+        assert (built.site_dir / code / "index.html").is_file()
+    html = (built.site_dir / "index.html").read_text(encoding="utf-8")
+    assert sorted(re.findall(r'hreflang="([a-z]{2})" class="md-select__link"', html)) == sorted(i18n.LANGUAGES)
+
+
+def test_say_takes_exactly_the_languages():
+    from mdof.report.literate import say
+
+    with pytest.raises(TypeError, match="missing en"):
+        say(es="solo")
+    with pytest.raises(TypeError, match="unknown fr"):
+        say(es="a", en="b", fr="c")
+
+
+def test_the_sitemap_is_in_every_page_folder(built):
+    """The post-build hook (src/mdof/report/hooks.py) copies the sitemap for Material's lookup."""
+    root = built.site["sitemap.xml"]
+    folders = {p.parent for p in html_pages(built.site_dir)}
+    assert len(folders) > 2
+    for folder in folders:
+        assert (folder / "sitemap.xml").read_bytes() == root, folder
 
 
 def test_literate_formatting_helpers():
     import sympy as sp
 
-    from mdof.literate import eq, im, latex, table
+    from mdof.report.literate import eq, im, latex, table
 
     x = sp.Symbol("x")
     assert latex("\\alpha") == "\\alpha" and latex(x**2) == "x^{2}"
@@ -322,7 +359,7 @@ def test_literate_figure_is_reproducible(tmp_path, monkeypatch, capsys):
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from mdof import literate
+    from mdof.report import literate
 
     monkeypatch.setenv(literate.ENV_FIGURES, str(tmp_path))
     monkeypatch.setenv(literate.ENV_STEM, "unit")

@@ -1,0 +1,188 @@
+"""The build, stage by stage, and its command line (``tools/build_report.py``, ``make report``).
+
+1. stage ``docs/`` into ``build/docs/`` (a fresh copy each time, :mod:`mdof.report.site`);
+2. run every literate source ``<sources>/*.py`` (:mod:`mdof.report.sources`) in its own Jupyter
+   kernel from this virtual environment, with ``cwd`` = the sources folder
+   (:mod:`mdof.report.execute`), unless the cache holds its result (:mod:`mdof.report.cache`);
+3. write the pages they produced, ``<page>.<lang>.md``, into ``build/docs``, figures into
+   ``figures/<stem>/`` and ``build/docs/figures/``, and the print page of each language;
+4. copy MathJax (from the pinned ``django-static-mathjax``) into ``build/docs``;
+5. ``mkdocs build --strict`` into a temporary folder and swap it for ``site/`` atomically,
+   unless neither ``build/docs`` nor the MkDocs configuration changed since the last build.
+
+Any failure stops the build with one message and leaves the previous ``site/`` and
+``figures/`` untouched. The output is reproducible byte for byte (``SOURCE_DATE_EPOCH`` is
+fixed, figures are saved deterministically).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from mdof.i18n import LANGUAGES
+from mdof.report import cache, execute, site, sources
+from mdof.report.messages import BuildError, rel, say
+
+
+def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace) -> dict[Path, Path]:
+    """Run every source whose result is not cached; ``{source: its cache entry}``."""
+    paths = sources.find(sources_dir)
+    if not paths:
+        say(f"no literate sources in {rel(sources_dir)}")
+    common = cache.dependencies_digest(sources_dir, args.root)
+    jobs: list[dict[str, Any]] = []
+    entries: dict[Path, Path] = {}
+    for path in paths:
+        key = cache.source_key(common, path)
+        entry = entries[path] = cache_dir / path.stem
+        if not args.force and cache.is_current(entry, key):
+            say(f"{rel(path)}: cached")
+            continue
+        sources.Source(path)  # check the page markers and tags before starting a kernel
+        jobs.append({"path": str(path), "name": rel(path), "key": key, "entry": str(entry),
+                     "cwd": str(sources_dir), "timeout": args.timeout, "traceback": args.traceback})
+    if jobs:
+        os.environ["JUPYTER_PATH"] = os.pathsep.join(
+            [str(Path(sys.prefix) / "share" / "jupyter"), *filter(None, [os.environ.get("JUPYTER_PATH")])]
+        )
+        cache_dir.mkdir(parents=True, exist_ok=True)
+        errors = execute.run_all(jobs, args.jobs)
+        if errors:
+            raise BuildError("\n".join(sorted(errors)))
+    return entries
+
+
+def build_report(args: argparse.Namespace) -> None:
+    started = time.monotonic()
+    sources_dir, docs, build = args.sources.resolve(), args.docs.resolve(), args.build.resolve()
+    site_dir, figures_dir, config_path = args.site.resolve(), args.figures.resolve(), args.config.resolve()
+    for path, what in [(sources_dir, "--sources"), (docs, "--docs")]:
+        if not path.is_dir():
+            raise BuildError(f"{what} {rel(path)} is not a folder")
+    if not config_path.is_file():
+        raise BuildError(f"--config {rel(config_path)} does not exist")
+    staged = build / "docs"
+    # Build next to the cache when it is on the same file system as site/ (renames stay atomic
+    # and an interrupted build leaves nothing beside site/); otherwise beside site/.
+    site_dir.parent.mkdir(parents=True, exist_ok=True)
+    same_fs = os.stat(build).st_dev == os.stat(site_dir.parent).st_dev
+    tmp = (build if same_fs else site_dir.parent) / f".{site_dir.name}.tmp-{os.getpid()}"
+
+    # 1. stage docs/
+    origin = site.stage_docs(docs, args.root / "docs" / "assets", staged)
+
+    # 2. run (or reuse) every literate source
+    entries = run_sources(sources_dir, build / "cache", args)
+
+    # 3. generated pages, the print pages and figures into build/docs (and figures/)
+    generated: dict[str, dict[str, str]] = {}
+    for path, entry in entries.items():
+        for name, texts in cache.read_pages(entry).items():
+            if name in origin:
+                raise BuildError(f"{rel(path)}: page {name!r} is also produced by {origin[name]}")
+            origin[name] = rel(path)
+            generated[name] = texts
+    drawn = {p.relative_to(cache.figures(entry)).as_posix()
+             for entry in entries.values() for p in cache.figures(entry).rglob("*") if p.is_file()}
+    site.write_generated(staged, generated, origin, drawn)
+    site.check_languages(staged, docs)
+    config = site.load_config(config_path, staged, tmp, args.strict)
+    site.write_print_pages(staged, config)
+    site.update_figures(figures_dir, list(entries.values()), staged)
+
+    # 4. MathJax, served from the site itself
+    site.copy_mathjax(staged)
+
+    # 5. mkdocs, unless nothing changed
+    digest = cache.hash_tree(staged)
+    digest.update(f"\nstrict={args.strict}\n".encode())
+    digest.update(site.config_digest(config_path).encode())
+    cache.hash_tree(cache.PACKAGE / "report", digest)  # the hooks run by mkdocs, among others
+    cache.hash_tree(cache.PACKAGE / "i18n", digest)  # the languages mkdocs.yml takes
+    inputs = digest.hexdigest()
+    stamp_path = build / "site.stamp"
+    if not args.force and cache.site_is_current(stamp_path, inputs, site_dir):
+        say(f"nothing changed since the last build: {rel(site_dir)} is up to date (mkdocs skipped)")
+        say(f"done in {time.monotonic() - started:.1f} s")
+        return
+
+    site_dir.parent.mkdir(parents=True, exist_ok=True)
+    shutil.rmtree(tmp, ignore_errors=True)
+    t0 = time.monotonic()
+    say(f"mkdocs build{' --strict' if args.strict else ''} ({rel(config_path)}) ...")
+    try:
+        site.run_mkdocs(config)
+        stamp_path.unlink(missing_ok=True)
+        site.swap(tmp, site_dir)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    cache.write_stamp(stamp_path, inputs, site_dir)
+    count = len(site.page_files(staged))
+    say(f"mkdocs took {time.monotonic() - t0:.1f} s")
+    say(f"{rel(site_dir)} updated: {count} pages in each of {', '.join(LANGUAGES)}; done in {time.monotonic() - started:.1f} s")
+
+
+def parse_args(argv: list[str] | None = None, root: Path | None = None) -> argparse.Namespace:
+    """The command line; ``root`` is the project (default folders), the current folder by default."""
+    root = (root or Path.cwd()).resolve()
+    parser = argparse.ArgumentParser(
+        prog="build_report.py",
+        description="Build the bilingual report site from the literate sources.",
+    )
+    parser.add_argument("--sources", type=Path, default=root / "derivations", metavar="DIR",
+                        help="folder of literate sources *.py (default: derivations/)")
+    parser.add_argument("--docs", type=Path, default=root / "docs", metavar="DIR",
+                        help="hand-written pages and assets (default: docs/)")
+    parser.add_argument("--site", type=Path, default=root / "site", metavar="DIR",
+                        help="where the built site goes (default: site/)")
+    parser.add_argument("--build", type=Path, default=root / "build", metavar="DIR",
+                        help="staging folder and cache (default: build/)")
+    parser.add_argument("--config", type=Path, default=root / "mkdocs.yml", metavar="FILE",
+                        help="MkDocs configuration (default: mkdocs.yml); its docs_dir is replaced by BUILD/docs")
+    parser.add_argument("--figures", type=Path, default=root / "figures", metavar="DIR",
+                        help="where figures are kept (default: figures/)")
+    parser.add_argument("--jobs", "-j", type=int, default=2, metavar="N",
+                        help="sources run in parallel (default: 2)")
+    parser.add_argument("--timeout", type=int, default=900, metavar="S",
+                        help="seconds a cell may run (default: 900)")
+    parser.add_argument("--force", action="store_true",
+                        help="ignore the cache: run every source and mkdocs")
+    parser.add_argument("--no-strict", dest="strict", action="store_false",
+                        help="let mkdocs warnings pass (default: strict)")
+    parser.add_argument("--traceback", action="store_true",
+                        help="show the traceback of a failing cell")
+    args = parser.parse_args(argv)
+    args.root = root
+    return args
+
+
+def main(argv: list[str] | None = None, root: Path | None = None) -> int:
+    args = parse_args(argv, root)
+    import importlib.util
+
+    missing = [name for name in ("jupytext", "nbclient", "mkdocs", "material", "mkdocs_static_i18n")
+               if importlib.util.find_spec(name) is None]
+    if missing:
+        print(f"report: error: {', '.join(missing)} not installed for {sys.executable}; "
+              "run the builder with the project's environment (make report)", file=sys.stderr)
+        return 1
+    try:
+        with site.locked(args.build.resolve()):
+            build_report(args)
+    except BuildError as exc:
+        lines = str(exc).splitlines() or ["unknown error"]
+        print(f"report: error: {lines[0]}", file=sys.stderr)
+        for line in lines[1:]:
+            print(f"report: error: {line}" if not line.startswith(" ") else line, file=sys.stderr)
+        print(f"report: the previous {rel(args.site.resolve())} is left as it was", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("report: interrupted", file=sys.stderr)
+        return 130
+    return 0

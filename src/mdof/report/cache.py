@@ -1,0 +1,128 @@
+"""What a result depends on, and the results kept between builds.
+
+A source's result (its pages and figures) is kept in ``build/cache/<stem>/`` under a *key*: the
+sha256 of the source's bytes and of everything else its output depends on
+(:func:`dependencies_digest`: the package ``mdof`` — engine, catalogues, this builder —,
+``requirements.txt``, ``tools/build_report.py``, the models ``<sources>/systems/*.yaml`` and the
+helpers ``<sources>/_*.py``). A result whose key matches is reused without starting a kernel.
+
+An entry is written whole or not at all (:func:`writing`): into a temporary folder beside it,
+renamed into place when the run succeeded. The stamp of the site (:func:`site_is_current`,
+:func:`write_stamp`) lets a build with nothing changed skip mkdocs.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import shutil
+from pathlib import Path
+from typing import Any, Iterator
+
+import mdof
+
+CACHE_VERSION = "1"  # bump when the format of the cache changes
+PACKAGE = Path(mdof.__file__).resolve().parent
+
+
+def hash_tree(root: Path, digest: Any = None, *, suffixes: tuple[str, ...] | None = None) -> Any:
+    """Feed every file under ``root`` (relative path and bytes, sorted) into a sha256 digest."""
+    digest = digest or hashlib.sha256()
+    if root.is_file():
+        files = [root]
+    elif root.is_dir():
+        files = sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts)
+    else:
+        files = []
+    for path in files:
+        if suffixes and path.suffix not in suffixes:
+            continue
+        digest.update(path.relative_to(root if root.is_dir() else root.parent).as_posix().encode())
+        digest.update(b"\0")
+        digest.update(hashlib.sha256(path.read_bytes()).digest())
+    return digest
+
+
+def dependencies_digest(sources: Path, root: Path) -> str:
+    """What every source's output depends on besides the source itself (``root``: the project)."""
+    digest = hashlib.sha256(f"mdof-report-cache {CACHE_VERSION}\n".encode())
+    for label, path in [
+        ("engine", PACKAGE),
+        ("requirements", root / "requirements.txt"),
+        ("builder", root / "tools" / "build_report.py"),
+    ]:
+        digest.update(f"\n[{label}]\n".encode())
+        hash_tree(path, digest)
+    digest.update(b"\n[systems]\n")
+    for path in sorted((sources / "systems").glob("*.yaml")) + sorted((sources / "systems").glob("*.yml")):
+        hash_tree(path, digest)
+    digest.update(b"\n[helpers]\n")
+    for path in sorted(sources.glob("_*.py")):
+        hash_tree(path, digest)
+    return digest.hexdigest()
+
+
+def source_key(common: str, path: Path) -> str:
+    """The key of one source's result: ``common`` (:func:`dependencies_digest`) and the source."""
+    return hashlib.sha256(f"{common}\n{path.name}\n".encode() + path.read_bytes()).hexdigest()
+
+
+# --------------------------------------------------------------------------- entries
+
+
+def is_current(entry: Path, key: str) -> bool:
+    """Whether ``entry`` holds a complete result stored under ``key``."""
+    stored = entry / "key"
+    return stored.is_file() and stored.read_text() == key and (entry / "pages.json").is_file()
+
+
+@contextlib.contextmanager
+def writing(entry: Path, key: str) -> Iterator[Path]:
+    """A fresh folder to write a result into; it replaces ``entry`` when the block succeeds."""
+    tmp = entry.with_name(f".tmp-{entry.name}-{os.getpid()}")
+    shutil.rmtree(tmp, ignore_errors=True)
+    (tmp / "figures").mkdir(parents=True)
+    try:
+        yield tmp
+        (tmp / "key").write_text(key)
+        shutil.rmtree(entry, ignore_errors=True)
+        tmp.rename(entry)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def figures(entry: Path) -> Path:
+    """The folder of an entry where the source's figures go (``<stem>/<name>.<lang>.svg``)."""
+    return entry / "figures"
+
+
+def write_pages(entry: Path, pages: dict[str, dict[str, str]]) -> None:
+    (entry / "pages.json").write_text(json.dumps(pages, ensure_ascii=False, indent=1, sort_keys=True))
+
+
+def read_pages(entry: Path) -> dict[str, dict[str, str]]:
+    """``{page: {lang: Markdown}}`` of a stored result."""
+    return json.loads((entry / "pages.json").read_text())
+
+
+# --------------------------------------------------------------------------- the site's stamp
+
+
+def site_is_current(stamp_path: Path, inputs: str, site: Path) -> bool:
+    """Whether ``site`` was built from ``inputs`` (a digest) and has not been touched since."""
+    try:
+        stamp = json.loads(stamp_path.read_text())
+    except (OSError, ValueError):
+        return False
+    return (
+        stamp.get("inputs") == inputs
+        and stamp.get("site_dir") == str(site)
+        and site.is_dir()
+        and stamp.get("site") == hash_tree(site).hexdigest()
+    )
+
+
+def write_stamp(stamp_path: Path, inputs: str, site: Path) -> None:
+    stamp_path.write_text(json.dumps({"inputs": inputs, "site_dir": str(site), "site": hash_tree(site).hexdigest()}))

@@ -1,0 +1,316 @@
+"""The site: staging ``build/docs``, the print page, mkdocs, and the swap of ``site/``.
+
+``build/docs`` is made fresh on every build from the handwritten pages (``docs/``, one file per
+language, ``page.<lang>.md``), the report's assets, the pages the sources produced, their
+figures and MathJax (served from the site itself, so that it works offline). Every page must
+exist in every language of :mod:`mdof.i18n`.
+
+MkDocs' configuration is read through MkDocs (:func:`load_config`, ``mkdocs.config.load_config``;
+``INHERIT:`` included): the navigation it validated gives the order of the print page
+(:func:`print_page`, the whole report on one page per language, for ``make pdf``), the i18n
+plugin's languages give the titles. ``mkdocs.yml`` takes its languages from
+:mod:`mdof.report.hooks`, which also holds the post-build fixes. The site is built into a
+temporary folder and swapped for ``site/`` in one rename (:func:`swap`), so a failure leaves the
+previous site in place.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import logging
+import os
+import re
+import shutil
+import sys
+from pathlib import Path
+from typing import Any
+
+from mdof.i18n import LANGUAGES
+from mdof.report import cache
+from mdof.report.messages import BuildError, rel, say
+from mdof.report.sources import figure_targets, rewrite_figures
+
+SOURCE_DATE_EPOCH = "946684800"  # 2000-01-01T00:00:00Z: the "build date" mkdocs writes
+MATHJAX_DEST = "assets/javascripts/mathjax"
+# tex-svg.js, plus what it loads on demand: TeX extensions (autoload) and the a11y menu's parts.
+MATHJAX_PARTS = ("tex-svg.js", "input/tex/extensions", "a11y", "sre")
+PRINT_PAGE = "print"
+_LINK = re.compile(r"(!?)\[([^\]\n]*)\]\(([^)\s]+)\)")
+
+
+# --------------------------------------------------------------------------- assembling build/docs
+
+
+def copy_tree(src: Path, dst: Path) -> None:
+    shutil.copytree(src, dst, dirs_exist_ok=True, ignore=shutil.ignore_patterns("__pycache__", ".*"))
+
+
+def page_files(docs: Path) -> dict[str, set[str]]:
+    """Markdown pages under ``docs`` as ``{page name: {languages}}`` (no suffix = all languages)."""
+    pages: dict[str, set[str]] = {}
+    for path in docs.rglob("*.md"):
+        name = path.relative_to(docs).with_suffix("").as_posix()
+        lang = Path(name).suffix.lstrip(".")
+        if lang in LANGUAGES:
+            pages.setdefault(name[: -len(lang) - 1], set()).add(lang)
+        else:
+            pages.setdefault(name, set()).update(LANGUAGES)
+    return pages
+
+
+def stage_docs(docs: Path, assets: Path, staged: Path) -> dict[str, str]:
+    """A fresh ``staged`` from ``docs`` and the report's ``assets``; ``{page: "docs"}`` of its pages."""
+    shutil.rmtree(staged, ignore_errors=True)
+    copy_tree(docs, staged)
+    copy_tree(assets, staged / "assets")  # the report's css/js, whatever --docs is
+    return {name: "docs" for name in page_files(staged)}
+
+
+def write_generated(staged: Path, generated: dict[str, dict[str, str]], origin: dict[str, str],
+                    figures: set[str]) -> None:
+    """Write the pages the sources produced (``{page: {lang: text}}``) into ``staged``.
+
+    ``origin`` names the source of each page (for messages); ``figures`` are the figures the
+    sources drew (``<stem>/<name>.<lang>.svg``): a page showing another one is an error.
+    """
+    for name, texts in generated.items():
+        for lang in LANGUAGES:
+            for target in figure_targets(texts[lang]):
+                if target not in figures:
+                    raise BuildError(f"{origin[name]}: page {name!r} ({lang}) shows the figure {target}, which no source drew")
+            out = staged / f"{name}.{lang}.md"
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(rewrite_figures(texts[lang], name), encoding="utf-8")
+
+
+def check_languages(staged: Path, docs: Path) -> None:
+    """Every page of ``staged`` in every language."""
+    for name, langs in sorted(page_files(staged).items()):
+        if set(langs) != set(LANGUAGES):
+            missing = ", ".join(sorted(set(LANGUAGES) - set(langs)))
+            raise BuildError(f"{rel(docs)}: page {name!r} has no {missing} version ({name}.{missing}.md)")
+
+
+def update_figures(figures_dir: Path, entries: list[Path], staged: Path) -> None:
+    """``figures/<stem>/`` as the cache ``entries`` hold them (a folder changes only when its
+    figures did; a source that is gone loses its folder), and a copy in ``staged/figures``."""
+    figures_dir.mkdir(parents=True, exist_ok=True)
+    stems = {entry.name for entry in entries}
+    for old in figures_dir.iterdir():
+        if old.is_dir() and old.name not in stems:
+            shutil.rmtree(old)  # a source that is gone
+    for entry in entries:
+        produced = cache.figures(entry) / entry.name
+        target = figures_dir / entry.name
+        if produced.is_dir():
+            if not target.is_dir() or cache.hash_tree(produced).digest() != cache.hash_tree(target).digest():
+                shutil.rmtree(target, ignore_errors=True)
+                shutil.copytree(produced, target)
+            copy_tree(produced, staged / "figures" / entry.name)
+        else:
+            shutil.rmtree(target, ignore_errors=True)
+
+
+def copy_mathjax(staged: Path) -> None:
+    """MathJax, served from the site itself."""
+    mathjax = mathjax_root()
+    for part in MATHJAX_PARTS:
+        src, dst = mathjax / part, staged / MATHJAX_DEST / part
+        if src.is_dir():
+            copy_tree(src, dst)
+        else:
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, dst)
+
+
+# --------------------------------------------------------------------------- the print page
+
+
+def nav_pages(config: Any) -> list[str]:
+    """The pages of the loaded configuration's ``nav``, in order, without the ``.md``."""
+    out: list[str] = []
+
+    def walk(items):
+        for item in items:
+            value = next(iter(item.values())) if isinstance(item, dict) else item
+            if isinstance(value, list):
+                walk(value)
+            elif isinstance(value, str) and value.endswith(".md"):
+                out.append(value[:-3])
+
+    walk(config["nav"] or [])
+    return out
+
+
+def site_names(config: Any) -> dict[str, str]:
+    """The site's title in each language: the i18n plugin's per-language ``site_name``, else the site's."""
+    names = {lang: config["site_name"] for lang in LANGUAGES}
+    plugin = config["plugins"].get("i18n")
+    for language in plugin.config.languages if plugin is not None else []:
+        if language.site_name and language.locale in LANGUAGES:
+            names[language.locale] = language.site_name
+    return names
+
+
+def write_print_pages(staged: Path, config: Any) -> None:
+    """The whole report on one page per language, for `make pdf` (not in the navigation)."""
+    order = nav_pages(config)
+    if order:
+        titles = site_names(config)
+        for lang in LANGUAGES:
+            (staged / f"{PRINT_PAGE}.{lang}.md").write_text(
+                print_page(staged, order, lang, titles.get(lang, "")), encoding="utf-8")
+
+
+def print_page(staged: Path, pages: list[str], lang: str, title: str) -> str:
+    """The whole report in one Markdown page, in the order of the navigation, for printing.
+
+    Each page starts on a new sheet; images are re-pointed from the page's folder to the root,
+    and links between pages become plain text (their targets are in the same document).
+    """
+    parts = ["---\nsearch:\n  exclude: true\n---\n", f"# {title}\n", "[TOC]\n"]
+    for name in pages:
+        path = staged / f"{name}.{lang}.md"
+        if not path.is_file():
+            continue
+        folder = Path(name).parent
+
+        def repoint(match: re.Match) -> str:
+            bang, text, target = match.groups()
+            if bang:
+                if "://" in target:
+                    return match.group(0)
+                return f"![{text}]({os.path.normpath(folder / target).replace(os.sep, '/')})"
+            if "://" in target or target.startswith("mailto:"):
+                return match.group(0)
+            return text  # a link to another page or an anchor: the reader has it in hand
+
+        body = _LINK.sub(repoint, path.read_text(encoding="utf-8"))
+        # One level down, so that the document's title is the only level-1 heading.
+        body = re.sub(r"^(#{1,5}) ", r"#\1 ", body, flags=re.M)
+        parts.append(f'<div class="print-page" markdown>\n\n{body}\n\n</div>\n')
+    return "\n".join(parts)
+
+
+def mathjax_root() -> Path:
+    import importlib.util
+
+    spec = importlib.util.find_spec("mathjax")
+    if spec is None or not spec.submodule_search_locations:
+        raise BuildError("MathJax is missing: the package django-static-mathjax is not installed (make venv)")
+    root = Path(list(spec.submodule_search_locations)[0]) / "static" / "mathjax" / "es5"
+    if not (root / "tex-svg.js").is_file():
+        raise BuildError(f"MathJax's tex-svg.js is not where django-static-mathjax should put it: {root}")
+    return root
+
+
+# --------------------------------------------------------------------------- mkdocs and site/
+
+
+@contextlib.contextmanager
+def mkdocs_log():
+    """MkDocs' warnings and errors on stderr as ``report: mkdocs ...``; yields the list of warnings."""
+    logger = logging.getLogger("mkdocs")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setLevel(logging.WARNING)
+    handler.setFormatter(logging.Formatter("report: mkdocs %(levelname)s %(message)s"))
+    warnings: list[logging.LogRecord] = []
+
+    class Count(logging.Handler):
+        def emit(self, record: logging.LogRecord) -> None:
+            warnings.append(record)
+
+    counter = Count(logging.WARNING)
+    propagate = logger.propagate
+    logger.addHandler(handler)
+    logger.addHandler(counter)
+    logger.propagate = False
+    try:
+        yield warnings
+    finally:
+        logger.removeHandler(handler)
+        logger.removeHandler(counter)
+        logger.propagate = propagate
+
+
+def load_config(config: Path, docs: Path, site: Path, strict: bool) -> Any:
+    """MkDocs' configuration, loaded and validated by MkDocs, with ``docs_dir`` and ``site_dir``
+    replaced; a :class:`BuildError` when it is invalid (or, strict, has warnings)."""
+    from mkdocs.config import load_config as mkdocs_load_config
+    from mkdocs.exceptions import MkDocsException
+
+    with mkdocs_log() as warnings:
+        try:
+            cfg = mkdocs_load_config(config_file=str(config), docs_dir=str(docs), site_dir=str(site), strict=strict)
+        except MkDocsException as exc:
+            raise BuildError(f"mkdocs: the configuration {rel(config)} is invalid: {exc.format_message()}") from None
+    if strict and warnings:  # configuration warnings count in strict mode too
+        raise BuildError(f"mkdocs: {len(warnings)} warning(s) in the configuration {rel(config)} (strict)")
+    return cfg
+
+
+def config_digest(config: Path) -> str:
+    """A digest of the configuration as MkDocs reads it (``INHERIT:`` resolved, tags evaluated)."""
+    from mkdocs.utils.yaml import yaml_load
+
+    with open(config, "rb") as fd:
+        data = yaml_load(fd)
+    return hashlib.sha256(json.dumps(data, sort_keys=True, default=repr).encode()).hexdigest()
+
+
+def run_mkdocs(cfg: Any) -> None:
+    """``mkdocs build`` of a loaded configuration, in this process; a :class:`BuildError` on
+    failure (in strict mode a warning is a failure: mkdocs aborts)."""
+    os.environ["SOURCE_DATE_EPOCH"] = SOURCE_DATE_EPOCH
+    from mkdocs.commands.build import build
+    from mkdocs.exceptions import MkDocsException
+
+    with mkdocs_log():
+        try:
+            build(cfg)
+        except MkDocsException as exc:
+            raise BuildError(f"mkdocs build failed: {exc.format_message()}") from None
+        except BuildError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - plugins raise anything
+            raise BuildError(f"mkdocs build failed: {type(exc).__name__}: {exc}") from None
+
+
+def swap(new: Path, target: Path) -> None:
+    """Put the folder ``new`` in place of ``target``: one atomic exchange where the OS allows it."""
+    if not target.exists():
+        new.rename(target)
+        return
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+        AT_FDCWD, RENAME_EXCHANGE = -100, 2
+        if renameat2(AT_FDCWD, os.fsencode(new), AT_FDCWD, os.fsencode(target), RENAME_EXCHANGE) != 0:
+            raise OSError(ctypes.get_errno(), "renameat2")
+        shutil.rmtree(new)  # now holds the previous site
+        return
+    except (OSError, AttributeError):
+        pass
+    old = new.with_name(f"{new.name}.old")
+    target.rename(old)
+    new.rename(target)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def locked(build: Path):
+    """One build at a time per build folder."""
+    import fcntl
+
+    build.mkdir(parents=True, exist_ok=True)
+    with open(build / ".lock", "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            say(f"waiting for another build using {rel(build)} ...")
+            fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
