@@ -1,0 +1,76 @@
+# The words of the shared narration (src/mdof/report/narration.py), by name. Each text is a
+# str.format template: {name} is a value the narration fills in, a literal brace is {{ or }}.
+# The same keys in every language (tests/test_i18n.py).
+
+# -- the model
+schematic_caption: 'Sketch of {title} at its equilibrium position.'
+parameters_heading: '**Parameters**'
+coordinates_heading: '**Generalized coordinates** (measured from static equilibrium)'
+head_symbol: 'symbol'
+head_meaning: 'meaning'
+head_coordinate: 'coordinate'
+
+# -- free-body diagrams
+fbd_caption: 'Free-body diagrams at an arbitrary instant: external forces (reactions in another colour) and, for rigid bodies, the effective forces.'
+kind_spring: 'spring'
+kind_damper: 'damper'
+kind_weight: 'weight'
+kind_applied: 'applied force'
+kind_moment: 'applied couple'
+kind_reaction: 'reaction'
+forces_intro: 'Forces on the body (the arrow is the sense when the magnitude is positive; a stretched spring pulls each end towards the other):'
+head_force: 'force'
+head_magnitude: 'magnitude'
+head_sense: 'sense'
+pivot_note: 'Since the rod turns about the fixed pin ${pivot}$, moments are taken about it: the pin reactions drop out and $I_{{{pivot}}} = I_G + m d^2$.'
+reactions_heading: 'Eliminating the reactions'
+reactions_intro: 'Each reaction is solved from the simplest equation that holds it and put into the others:'
+head_reaction: 'reaction'
+head_from_equation: 'from the equation'
+head_value: 'value'
+equations_intro: 'What is left are the equations of motion, one per coordinate:'
+fbd_linearised: 'Linearised about the equilibrium ($q = 0$) and in matrix form:'
+
+# -- Lagrange's equations
+energies_with_dissipation: 'Kinetic energy, potential energy (from equilibrium) and dissipation function at an arbitrary instant:'
+energies_without_dissipation: 'Kinetic energy and potential energy (from equilibrium) at an arbitrary instant; with no dampers there is no dissipation function:'
+lagrangian_intro: 'The Lagrangian is $L = T - V$. For each coordinate:'
+coordinate_title: '**Coordinate** ${coordinate}$'
+lagrange_linearised: 'Linearised about the equilibrium and in matrix form (symmetric matrices):'
+
+# -- agreement of the two routes (check_*: the engine's names of its checks, translated)
+check_numeric: 'accelerations at numeric point'
+check_expand: 'M and f equal after expand (T = I)'
+check_combination: 'each free-body row is a combination of the Lagrange rows (exact determinant test)'
+agreement_heading: 'Agreement of the two methods'
+agreement_intro: 'Both routes give the same accelerations. Checks, cheapest first, exact last:'
+head_check: 'check'
+identity_note: 'Each free-body equation is exactly the Lagrange equation of its coordinate: $T = I$.'
+combination_note: 'The free-body equations are combinations of Lagrange''s, $\mathbf{{M}}_\text{{FBD}} = T\,\mathbf{{M}}_\text{{Lag}}$; at equilibrium'
+
+# -- results
+values_intro: 'Numeric values used (SI):'
+head_parameter: 'parameter'
+characteristic_equation: 'Characteristic equation $\det(\mathbf{{K}} - \omega^2 \mathbf{{M}}) = 0$:'
+head_mode: 'mode'
+modes_intro: 'Natural frequencies and mode shapes (largest entry = 1):'
+modes_caption: 'Mode shapes.'
+legend_modal: 'modal superposition'
+free_response_caption: 'Free vibration from ${initial}$ and zero velocities: modal superposition (line) and numerical integration (markers); largest difference {difference:.1e}.'
+forced_note: 'Harmonic force added for this figure: $F_0 \cos \omega t$ with $F_0 = 1$ N on {coordinate}.'
+frequency_response_caption: 'Frequency response (steady-state amplitudes, no damping). {note}'
+
+# -- printed versus derived
+status_equal: 'matches'
+status_multiple: 'matches (multiple {factor})'
+status_combination: 'combination of rows'
+status_differs: 'differs'
+head_equation: 'equation'
+head_printed: 'printed in the chapter'
+head_derived: 'derived by the engine'
+head_result: 'result'
+printed_heading: 'Printed versus derived'
+printed_intro: 'What the chapter prints is transcribed as data in this source; the table is computed when the report is built (equations are compared as "left side − right side", allowing a constant factor):'
+
+# -- influence coefficients
+influence_note: 'The stiffness matrix from influence coefficients is identical to Lagrange''s (and to the free-body one), and $\mathbf{{A}}\mathbf{{K}} = \mathbf{{I}}$: checked when this page is built.'
