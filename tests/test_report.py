@@ -18,7 +18,9 @@ def report(real_build):
 
 
 def test_every_source_runs_and_the_site_builds(report):
-    sources = sorted(p.stem for p in DERIVATIONS.glob("*.py") if not p.name.startswith("_"))
+    from mdof.report import sources as literate_sources
+
+    sources = [p.stem for p in literate_sources.find(DERIVATIONS)]
     assert {"sistema_1", "sistema_2"} <= set(sources)
     for stem in ("sistema_1", "sistema_2"):
         for part in ("fbd", "lagrange", "results"):
@@ -145,3 +147,29 @@ def test_no_broken_internal_link_or_anchor(report):
                 broken.append((page.relative_to(report).as_posix(), href))
     assert checked > 200
     assert not broken, broken[:10]
+
+
+def test_narration_words_are_templates_with_the_same_fields_in_every_language():
+    """Each word of the narration formats in every language with the same placeholders."""
+    import string
+
+    from mdof import i18n
+
+    keys = set(i18n.catalogue("report", i18n.DEFAULT))
+    assert len(keys) > 40
+    for key in keys:
+        fields = []
+        for lang in i18n.LANGUAGES:
+            text = i18n.word("report", key, lang)
+            fields.append(sorted({f for _, f, _, _ in string.Formatter().parse(text) if f}))
+        assert all(f == fields[0] for f in fields), (key, fields)
+
+
+def test_sources_use_the_package_not_sys_path():
+    """The sources import the narration and the helpers from mdof.report, with no sys.path games."""
+    for path in DERIVATIONS.glob("*.py"):
+        if path.name.startswith("_"):
+            continue
+        text = path.read_text(encoding="utf-8")
+        assert "sys.path" not in text and "import _report" not in text, path.name
+        assert "mdof.literate" not in text, path.name

@@ -2,7 +2,7 @@
 
 Serves site/ on 127.0.0.1 (a free port), opens print.html of each language, waits for MathJax to
 typeset every formula, and prints it (A4, page numbers in the footer) to report-es.pdf and
-report-en.pdf. Needs Debian's chromium (apt-get install chromium); Playwright drives it.
+report-en.pdf (one per language of mdof.i18n). Needs Debian's chromium (apt-get install chromium); Playwright drives it.
 
     .venv/bin/python tools/make_pdf.py [--site site] [--out .]
 """
@@ -18,8 +18,9 @@ import threading
 import time
 from pathlib import Path
 
+from mdof.i18n import DEFAULT, LANGUAGES  # the languages, declared once
+
 ROOT = Path(__file__).resolve().parents[1]
-LANGS = ("es", "en")
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
          "--disable-component-update", "--disable-sync"]
 FOOTER = ('<div style="font-size:8px;width:100%;text-align:center;color:#555">'
@@ -57,10 +58,10 @@ def print_pdfs(site: Path, out: Path) -> list[Path]:
     with serve(site) as base:
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=chromium(), args=FLAGS)
-            for lang in LANGS:
+            for lang in LANGUAGES:
                 started = time.monotonic()
                 page = browser.new_page()
-                page.goto(base + ("print.html" if lang == "es" else f"{lang}/print.html"), wait_until="load")
+                page.goto(base + ("print.html" if lang == DEFAULT else f"{lang}/print.html"), wait_until="load")
                 page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30000)
                 page.evaluate("MathJax.startup.promise")
                 page.emulate_media(media="print")
