@@ -13,7 +13,7 @@ from mdof.influence import flexibility_influence, stiffness_influence
 from mdof.linear import integrate_free_response
 from mdof.simulate import first_crossing, integrate_nonlinear
 
-from conftest import ROOT, SYSTEMS
+from conftest import SYSTEMS
 
 k, m = sp.symbols("k m", positive=True)
 
@@ -50,11 +50,7 @@ def test_match_printed_statuses():
 
 
 def test_a_transcription_slip_fails_the_printed_table(derivations, capsys):
-    sys.path.insert(0, str(ROOT / "derivations"))
-    try:
-        import _report as R
-    finally:
-        sys.path.pop(0)
+    from mdof.report import narration as R
     d = derivations["example_7_1"]
     good = [dict(label="7.1 (d) K", printed="Matrix([[3*k, -2*k, 0], [-2*k, 3*k, -k], [0, -k, 4*k]])",
                  derived=d.linear.K)]
