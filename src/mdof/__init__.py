@@ -1,17 +1,36 @@
 """mdof: equations of motion of planar lumped systems, derived twice and proven to agree.
 
-The engine has one module per concept: :mod:`mdof.model` (the description),
-:mod:`mdof.fbd` (free-body diagrams, Newton–Euler), :mod:`mdof.lagrange`
-(Lagrange's equations), :mod:`mdof.compare` (their agreement), :mod:`mdof.linear`
-(linearisation, frequencies and modes), :mod:`mdof.influence` (stiffness and
-flexibility influence coefficients) and :mod:`mdof.draw` (figures). :func:`derive`
-runs them all on one model.
+The engine has one module per concept:
 
-Example::
+* the description — :mod:`mdof.model` (the data: :class:`Model`, bodies, points),
+  :mod:`mdof.kinematics` (positions, time derivatives, the state of rest), :mod:`mdof.reader`
+  (YAML or a mapping → :class:`Model`), :mod:`mdof.expression` (the whitelist expression reader),
+  :mod:`mdof.errors`;
+* what acts on the bodies — :mod:`mdof.joints` (one module per joint kind, found by its name),
+  :mod:`mdof.elements` (springs, dampers), :mod:`mdof.loads` (forces, moments),
+  :mod:`mdof.forces` (the :class:`~mdof.forces.Force` record of a free-body diagram);
+* the routes — :mod:`mdof.routes` (their base and the ``EquationsOfMotion`` protocol),
+  :mod:`mdof.fbd` (free-body diagrams, Newton–Euler), :mod:`mdof.lagrange` (Lagrange's
+  equations);
+* the checks — :mod:`mdof.compare` (their agreement), :mod:`mdof.printed` (printed versus
+  derived), :mod:`mdof.numeric` (random points), :mod:`mdof.zero` (exact zero tests);
+* the analysis — :mod:`mdof.linear` (linearisation, frequencies and modes, closed-form
+  responses), :mod:`mdof.simulate` (time integration), :mod:`mdof.influence` (stiffness and
+  flexibility influence coefficients); :mod:`mdof.cli` the command line.
+
+:func:`derive` runs them all on one model.
+
+Example (paths from the project root)::
 
     >>> import mdof
-    >>> d = mdof.derive("derivations/systems/sistema_1.yaml")   # doctest: +SKIP
-    >>> d.agreement.holds, d.linear.K                           # doctest: +SKIP
+    >>> d = mdof.derive("derivations/systems/sistema_1.yaml")
+    >>> d.agreement.holds, d.nonlinear
+    (True, False)
+    >>> d.linear.M
+    Matrix([
+    [m, 0, 0],
+    [0, m, 0],
+    [0, 0, m]])
 """
 from __future__ import annotations
 

@@ -14,13 +14,24 @@ reaction for it and puts it into the others (a sparse Gaussian elimination; neve
 ``solve`` on the whole system). What is left are n equations of motion,
 ``mass_matrix * q̈ = forcing``, and every reaction as an expression of q, q̇, q̈.
 
+The forces come from their owners: each element, load and joint kind says what it puts on
+which body (``forces(model)``, :mod:`mdof.elements`, :mod:`mdof.loads`, :mod:`mdof.joints`);
+this module adds the weights, writes the balances and eliminates the reactions.
+
 Example::
 
     >>> from mdof.model import load_model
     >>> from mdof.fbd import FreeBodyMethod
-    >>> fbd = FreeBodyMethod(load_model("derivations/systems/sistema_1.yaml"))  # doctest: +SKIP
-    >>> fbd.mass_matrix                                                         # doctest: +SKIP
-    Matrix([[m, 0, 0], [0, m, 0], [0, 0, m]])
+    >>> fbd = FreeBodyMethod(load_model("derivations/systems/sistema_1.yaml"))
+    >>> [(f.kind, f.source) for f in fbd.forces["b1"]]
+    [('spring', 'k1'), ('spring', 'k2'), ('weight', 'g'), ('reaction', 'N_b1')]
+    >>> sorted(fbd.reactions.items(), key=str)
+    [(N_b1, g*m), (N_b2, g*m), (N_b3, g*m)]
+    >>> fbd.mass_matrix
+    Matrix([
+    [m, 0, 0],
+    [0, m, 0],
+    [0, 0, m]])
 """
 from __future__ import annotations
 
@@ -29,31 +40,12 @@ from functools import cached_property
 
 import sympy as sp
 
-from .model import Model, ModelError, cross, derivative, split_accelerations
+from .forces import Force
+from .model import Model, ModelError, cross, derivative
+from .numeric import numeric_points
+from .routes import Route
 
-
-@dataclass(frozen=True)
-class Force:
-    """One force (or couple) on one body, as a free-body diagram shows it.
-
-    The force is ``magnitude * direction`` acting at ``position`` (the point named
-    ``point``); ``direction`` is the arrow drawn when the magnitude is positive.
-    A couple (``kind='moment'``) has ``direction=None`` and a counter-clockwise
-    ``magnitude``. ``kind`` is one of spring, damper, weight, applied, moment,
-    reaction; ``source`` names the element or joint it comes from.
-    """
-    body: str
-    kind: str
-    source: str
-    point: str
-    position: sp.Matrix
-    magnitude: sp.Expr
-    direction: sp.Matrix | None
-    label: str = ""
-
-    @property
-    def vector(self) -> sp.Matrix:
-        return self.magnitude * self.direction if self.direction is not None else sp.zeros(2, 1)
+__all__ = ["Balance", "EliminationStep", "EquationOfMotion", "Force", "FreeBodyMethod"]
 
 
 @dataclass
@@ -99,7 +91,7 @@ def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
     return sp.expand(derivative(expr, s))
 
 
-class FreeBodyMethod:
+class FreeBodyMethod(Route):
     """Newton–Euler on free-body diagrams of every body of a :class:`Model`.
 
     Results (properties): ``forces`` (dict body → list of :class:`Force`),
@@ -109,57 +101,29 @@ class FreeBodyMethod:
     ``forcing`` (n × 1), ``reactions`` (dict symbol → expression of q, q̇, q̈, t).
     """
 
-    def __init__(self, model: Model):
-        self.model = model
-
     # -- forces --------------------------------------------------------------------------
     @cached_property
     def forces(self) -> dict[str, list[Force]]:
         m = self.model
         out: dict[str, list[Force]] = {b.name: [] for b in m.bodies}
         for e in m.springs + m.dampers:
-            δ = m.elongation(e)
-            size = e.coefficient * (δ if e.kind == "spring" else m.dt(δ))
-            # A positive elongation is tension: it pulls each end towards the other.
-            for end, sign in ((e.a, 1), (e.b, -1)):
-                owner = m.owner(end)
-                if owner is not None:
-                    out[owner].append(Force(owner, e.kind, e.name, end, m.position(end),
-                                            size, sign * e.axis, e.latex))
+            for f in e.forces(m):
+                out[f.body].append(f)
         if m.gravity is not None:
             for b in m.bodies:
                 out[b.name].append(Force(b.name, "weight", "g", b.name, b.position,
                                          b.mass * m.gravity, sp.Matrix([0, -1])))
-        for load in m.loads:
-            if load.kind == "force":
-                out[load.body].append(Force(load.body, "applied", load.name, load.point,
-                                            m.position(load.point), load.magnitude, load.direction,
-                                            load.latex))
-            else:
-                out[load.body].append(Force(load.body, "moment", load.name, load.body,
-                                            m.body(load.body).position, load.magnitude, None,
-                                            load.latex))
-        for j in m.joints:
-            r = m.position(j.at)
-            other = m.owner(j.at)
-            if j.kind == "pin":
-                pairs = [(j.reactions[0], sp.Matrix([1, 0])), (j.reactions[1], sp.Matrix([0, 1]))]
-            else:
-                pairs = [(j.reactions[0], j.normal)]
-            for R, d in pairs:
-                out[j.body].append(Force(j.body, "reaction", j.name, j.at, r, R, d))
-                if other is not None and other != j.body:
-                    out[other].append(Force(other, "reaction", j.name, j.at, r, R, -d))
+        for source in m.loads + m.joints:
+            for f in source.forces(m):
+                out[f.body].append(f)
         return out
 
     def pivot(self, body: str) -> str | None:
         """The fixed ground point a body is pinned at, if any (moments are taken there)."""
-        m = self.model
-        for j in m.joints:
-            if j.kind == "pin" and j.body == body and m.owner(j.at) is None:
-                p = m.points.get(j.at)
-                if p is not None and p.moves is None:
-                    return j.at
+        for j in self.model.joints:
+            p = j.pivot(self.model, body)
+            if p is not None:
+                return p
         return None
 
     # -- balances ----------------------------------------------------------------------------
@@ -263,9 +227,12 @@ class FreeBodyMethod:
         # Give each left-over balance to a coordinate of its own body (the body's angle for a
         # moment balance, a coordinate that moves G along the balance's axis at a constant rate
         # for a force balance), else to the one whose acceleration it carries most; orient it so
-        # that this acceleration has a positive coefficient.
+        # that this acceleration has a positive coefficient at the equilibrium.
         qdd = m.qdd
-        point = _numeric_point(m)
+        point = numeric_points(m, 1, seed=7)[0]
+        # The orientation is read near the equilibrium (the linear equations are taken there):
+        # the same parameter values, every coordinate and rate at zero.
+        near_rest = {**point, **{s: 0 for s in m.q + m.qd}}
         weights = []
         for eq in left:
             present = eq.lhs.free_symbols
@@ -276,7 +243,7 @@ class FreeBodyMethod:
         for j in range(len(qdd)):
             eq = left[order[j]]
             c = _linear_coefficient(eq.lhs, qdd[j])
-            sign = -1 if _sign_at_point(c, point) < 0 else 1
+            sign = -1 if (_sign_at_point(c, near_rest) or _sign_at_point(c, point)) < 0 else 1
             out.append(EquationOfMotion(eq.balance, sp.expand(sign * eq.lhs), eq.substituted))
         return out
 
@@ -289,29 +256,9 @@ class FreeBodyMethod:
         rate = sp.diff(component, c.q)
         return int(rate != 0 and not rate.free_symbols & set(self.model.q))
 
-    @cached_property
-    def _matrices(self):
-        return split_accelerations([eq.lhs for eq in self.equations], self.model.qdd)
-
     @property
-    def mass_matrix(self) -> sp.Matrix:
-        """M_fbd(q), n × n, with ``mass_matrix * q̈ = forcing``."""
-        return self._matrices[0]
-
-    @property
-    def forcing(self) -> sp.Matrix:
-        """f_fbd(q, q̇, t), n × 1."""
-        return self._matrices[1]
-
-
-def _numeric_point(model: Model, seed: int = 7) -> dict:
-    import random
-    rng = random.Random(seed)
-    point = {p.symbol: sp.Rational(rng.randint(60, 140), 100) for p in model.parameters}
-    for c in model.coordinates:
-        point[c.q] = sp.Rational(rng.randint(-30, 30), 100)
-        point[c.qd] = sp.Rational(rng.randint(-30, 30), 100)
-    return point
+    def rows(self) -> list[sp.Expr]:
+        return [eq.lhs for eq in self.equations]
 
 
 def _weight(expr: sp.Expr, s: sp.Symbol, point: dict) -> float:
@@ -319,8 +266,9 @@ def _weight(expr: sp.Expr, s: sp.Symbol, point: dict) -> float:
 
 
 def _sign_at_point(c: sp.Expr, point: dict) -> float:
+    symbols = {k: v for k, v in point.items() if isinstance(k, sp.Symbol) and k.name != "t"}
     try:
-        return float(c.xreplace(point))
+        return float(c.xreplace(symbols))
     except TypeError:  # a coefficient with an input or t in it: only its presence counts
         return 1.0
 

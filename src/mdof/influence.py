@@ -13,11 +13,12 @@ K is regular (the chapter's A = K⁻¹).
 
 Example::
 
+    >>> import sympy as sp
     >>> from mdof.model import load_model
     >>> from mdof.influence import stiffness_influence, flexibility_influence
-    >>> model = load_model("derivations/systems/sistema_1.yaml")   # doctest: +SKIP
-    >>> stiffness_influence(model)                                   # doctest: +SKIP
-    Matrix([[3*k, -2*k, 0], [-2*k, 3*k, -k], [0, -k, 2*k]])
+    >>> model = load_model("derivations/systems/sistema_1.yaml")
+    >>> stiffness_influence(model) == sp.Matrix([[3, -2, 0], [-2, 3, -1], [0, -1, 2]]) * sp.Symbol("k", positive=True)
+    True
 """
 from __future__ import annotations
 

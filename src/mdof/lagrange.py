@@ -9,15 +9,20 @@ for every coordinate q_i,
 
 keeping every intermediate term for display (:class:`LagrangeTerms`). The energies
 are kept as sums of per-body and per-element terms so that each derivative only
-touches the terms that hold its variable: that is what keeps a 100-mass chain fast.
+touches the terms that hold its variable: that is what keeps a 100-mass chain fast. Each
+element gives its own energy (:meth:`mdof.elements.Element.potential`, ``dissipation``) and
+each load its virtual work (:meth:`mdof.loads.Load.generalized_force`); ideal joints do no work,
+their constraints are in the kinematics.
 
 Example::
 
     >>> from mdof.model import load_model
     >>> from mdof.lagrange import LagrangeMethod
-    >>> lag = LagrangeMethod(load_model("derivations/systems/sistema_1.yaml"))  # doctest: +SKIP
-    >>> lag.kinetic_energy                                                      # doctest: +SKIP
+    >>> lag = LagrangeMethod(load_model("derivations/systems/sistema_1.yaml"))
+    >>> lag.kinetic_energy
     m*x1_dot**2/2 + m*x2_dot**2/2 + m*x3_dot**2/2
+    >>> lag.terms[0].lhs
+    3*k*x1 - 2*k*x2 + m*x1_ddot
 """
 from __future__ import annotations
 
@@ -26,7 +31,8 @@ from functools import cached_property
 
 import sympy as sp
 
-from .model import Model, derivative, split_accelerations
+from .model import Model, derivative
+from .routes import Route
 
 
 @dataclass
@@ -51,7 +57,7 @@ def _diff_sum(terms: list[tuple[sp.Expr, set]], s: sp.Symbol) -> sp.Expr:
     return sp.expand(sp.Add(*[derivative(e, s) for e, free in terms if s in free]))
 
 
-class LagrangeMethod:
+class LagrangeMethod(Route):
     """Lagrange's equations of a :class:`Model`.
 
     Results (properties): ``kinetic_energy`` T, ``potential_energy`` V (zero at
@@ -60,9 +66,6 @@ class LagrangeMethod:
     zero), ``mass_matrix`` (n × n, symmetric) and ``forcing`` (n × 1) with
     ``mass_matrix * q̈ = forcing``.
     """
-
-    def __init__(self, model: Model):
-        self.model = model
 
     # -- energies, as lists of terms -------------------------------------------------------------
     @cached_property
@@ -80,7 +83,7 @@ class LagrangeMethod:
     @cached_property
     def potential_terms(self) -> list[tuple[str, sp.Expr]]:
         m = self.model
-        out = [(e.name, sp.expand(e.coefficient * m.elongation(e) ** 2 / 2)) for e in m.springs]
+        out = [(e.name, V) for e in m.springs + m.dampers if (V := e.potential(m)) is not None]
         if m.gravity is not None:
             for b in m.bodies:
                 h = b.position[1] - m.at_rest(b.position[1])
@@ -91,7 +94,7 @@ class LagrangeMethod:
     @cached_property
     def dissipation_terms(self) -> list[tuple[str, sp.Expr]]:
         m = self.model
-        return [(e.name, sp.expand(e.coefficient * m.dt(m.elongation(e)) ** 2 / 2)) for e in m.dampers]
+        return [(e.name, D) for e in m.springs + m.dampers if (D := e.dissipation(m)) is not None]
 
     @property
     def kinetic_energy(self) -> sp.Expr:
@@ -116,12 +119,7 @@ class LagrangeMethod:
         q = m.q[i]
         parts = []
         for load in m.loads:
-            if load.kind == "force":
-                dr = sp.diff(m.position(load.point), q)
-                c = (load.direction.T * dr)[0] * load.magnitude
-            else:
-                c = load.magnitude * sp.diff(m.body(load.body).angle, q)
-            c = sp.expand(c)
+            c = load.generalized_force(m, q)
             if c != 0:
                 parts.append((load.name, c))
         return parts
@@ -148,16 +146,6 @@ class LagrangeMethod:
     def equations(self) -> list[sp.Expr]:
         return [term.lhs for term in self.terms]
 
-    @cached_property
-    def _matrices(self):
-        return split_accelerations(self.equations, self.model.qdd)
-
     @property
-    def mass_matrix(self) -> sp.Matrix:
-        """M(q) = ∂²T/∂q̇∂q̇ᵀ, n × n."""
-        return self._matrices[0]
-
-    @property
-    def forcing(self) -> sp.Matrix:
-        """f(q, q̇, t), n × 1, with ``mass_matrix * q̈ = forcing``."""
-        return self._matrices[1]
+    def rows(self) -> list[sp.Expr]:
+        return self.equations

@@ -6,17 +6,26 @@ balance each other already gone (the model measures spring elongations from
 equilibrium), gravity on a rotating body kept through its potential. It checks
 that q = 0 is an equilibrium. :class:`LinearSystem` holds the matrices and gives
 natural frequencies and mode shapes for numeric values (``scipy.linalg.eigh``)
-and, where sympy manages, in closed form.
+and, where sympy manages, in closed form; :func:`modal_free_response` and
+:func:`frequency_response` are the closed-form responses. Time integration lives in
+:mod:`mdof.simulate` (``integrate_free_response`` and ``integrate_forced_response`` are
+re-exported here).
 
 Example::
 
     >>> from mdof.model import load_model
     >>> from mdof.lagrange import LagrangeMethod
     >>> from mdof.linear import linearize
-    >>> model = load_model("derivations/systems/sistema_1.yaml")            # doctest: +SKIP
-    >>> lin = linearize(model, LagrangeMethod(model))                       # doctest: +SKIP
-    >>> lin.natural_frequencies({"m": 1, "k": 100})                         # doctest: +SKIP
-    array([10.        , 13.2...,  24.2...])
+    >>> model = load_model("derivations/systems/sistema_1.yaml")
+    >>> lin = linearize(model, LagrangeMethod(model))
+    >>> lin.K
+    Matrix([
+    [ 3*k, -2*k,   0],
+    [-2*k,  3*k,  -k],
+    [   0,   -k, 2*k]])
+    >>> ω, Φ = lin.modes({"m": 1, "k": 100})
+    >>> [round(float(w), 3) for w in ω]
+    [7.801, 14.924, 22.725]
 """
 from __future__ import annotations
 
@@ -28,6 +37,8 @@ import scipy.linalg
 import sympy as sp
 
 from .model import Model, ModelError, derivative
+from .routes import EquationsOfMotion
+from .simulate import integrate_forced_response, integrate_free_response
 
 
 @dataclass
@@ -122,7 +133,7 @@ def quadratic_part(model: Model, expr: sp.Expr) -> sp.Expr:
     return sp.expand(sp.series(e, ε, 0, 3).removeO().subs(ε, 1))
 
 
-def linearize(model: Model, route) -> LinearSystem:
+def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
     """Linearise a route's ``M(q) q̈ = f(q, q̇, t)`` about q = 0, q̇ = 0, inputs at zero.
 
     Raises :class:`ModelError` when q = 0 is not an equilibrium or the mass
@@ -132,7 +143,7 @@ def linearize(model: Model, route) -> LinearSystem:
     f = route.forcing
     q, qd = model.q, model.qd
     rest = {s: 0 for s in q + qd}
-    inputs = {i.expr: 0 for i in model.inputs}
+    inputs = {k: v for k, v in model.rest().items() if k not in rest}  # inputs and their rates
     n = len(q)
     K = sp.zeros(n, n)
     C = sp.zeros(n, n)
@@ -158,7 +169,7 @@ def linearize(model: Model, route) -> LinearSystem:
 
 
 def _check_mass(model: Model, M: sp.Matrix) -> None:
-    from .compare import numeric_points, evaluate
+    from .numeric import evaluate, numeric_points
     p = numeric_points(model, 1)[0]
     A = np.array([[evaluate(e, p) if e != 0 else 0.0 for e in M.row(i)] for i in range(M.shape[0])])
     if np.linalg.matrix_rank(A) < M.shape[0]:
@@ -196,18 +207,6 @@ def modal_free_response(M: np.ndarray, K: np.ndarray, q0, v0, time: np.ndarray) 
     return Φ @ η
 
 
-def integrate_free_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, q0, v0, time: np.ndarray,
-                            rtol: float = 1e-10, atol: float = 1e-12) -> np.ndarray:
-    """Free response by numerical integration (scipy ``solve_ivp``, DOP853), n × len(time)."""
-    from scipy.integrate import solve_ivp
-    n = M.shape[0]
-    Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
-    sol = solve_ivp(lambda _t, y: A @ y, (time[0], time[-1]), np.concatenate([q0, v0]),
-                    t_eval=time, method="DOP853", rtol=rtol, atol=atol)
-    return sol.y[:n]
-
-
 def frequency_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, force, ω: np.ndarray) -> np.ndarray:
     """Steady-state amplitudes |X(ω)| (n × len(ω)) for the harmonic force F(t) = force · cos ωt."""
     force = np.asarray(force, float)
@@ -215,20 +214,3 @@ def frequency_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, force, ω: n
     for j, w in enumerate(ω):
         out[:, j] = np.abs(np.linalg.solve(K - w ** 2 * M + 1j * w * C, force))
     return out
-
-
-def integrate_forced_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, force, q0, v0, time: np.ndarray,
-                              method: str = "DOP853", rtol: float = 1e-9, atol: float = 1e-12,
-                              max_step: float = np.inf) -> np.ndarray:
-    """Response to a force vector ``force(t)`` (a callable returning n values), n × len(time)."""
-    from scipy.integrate import solve_ivp
-    n = M.shape[0]
-    Minv = np.linalg.inv(M)
-
-    def rhs(t, y):
-        q, v = y[:n], y[n:]
-        return np.concatenate([v, Minv @ (np.asarray(force(t), float) - C @ v - K @ q)])
-
-    sol = solve_ivp(rhs, (time[0], time[-1]), np.concatenate([q0, v0]), t_eval=time, method=method,
-                    rtol=rtol, atol=atol, max_step=max_step)
-    return sol.y[:n]

@@ -1,0 +1,19 @@
+"""Joints: one module per kind, each a :class:`Joint` subclass found by the kind written in
+the file (``type: pin``) through :data:`REGISTRY`. See :mod:`mdof.joints.base` for the hooks a
+kind implements.
+
+    >>> joint_class("guide").__name__
+    'Surface'
+"""
+from __future__ import annotations
+
+from .base import REGISTRY, Joint, latex_name, register
+from .pin import Pin
+from .surface import Surface
+
+__all__ = ["REGISTRY", "Joint", "Pin", "Surface", "joint_class", "latex_name", "register"]
+
+
+def joint_class(kind: str) -> type[Joint] | None:
+    """The joint class of a kind written in a model file, or None when there is none."""
+    return REGISTRY.get(kind) if isinstance(kind, str) else None

@@ -1,0 +1,49 @@
+"""Numbers for symbolic expressions: the one generator of random points of a model and their
+evaluation.
+
+:func:`numeric_points` draws substitutions for every symbol of a model (parameters,
+coordinates, rates, inputs and their rates, t). The agreement check evaluates both routes
+there (:mod:`mdof.compare`), the free-body route decides the sign and the coordinate of each
+left-over equation there (:mod:`mdof.fbd`), and the linearisation tests the mass matrix there.
+
+    >>> import mdof
+    >>> m = mdof.load_model("derivations/systems/sistema_1.yaml")
+    >>> p = numeric_points(m, 1)[0]
+    >>> 0.5 <= p[m.parameters[0].symbol] <= 2, round(evaluate(m.q[0] - m.q[0], p), 12)
+    (True, 0.0)
+"""
+from __future__ import annotations
+
+import random
+
+import sympy as sp
+
+from .kinematics import t
+
+
+def numeric_points(model, count: int = 3, seed: int = 2024) -> list[dict]:
+    """Random substitutions for every symbol of the model: parameters in [0.5, 2],
+    coordinates and rates in [−0.6, 0.6], inputs and their derivatives in [−1, 1]."""
+    rng = random.Random(seed)
+    points = []
+    for _ in range(count):
+        p: dict = {s.symbol: sp.Float(rng.uniform(0.5, 2.0)) for s in model.parameters}
+        for c in model.coordinates:
+            p[c.q] = sp.Float(rng.uniform(-0.6, 0.6))
+            p[c.qd] = sp.Float(rng.uniform(-0.6, 0.6))
+        tv = sp.Float(rng.uniform(0, 2))
+        for i in model.inputs:
+            for order in (2, 1):
+                p[sp.Derivative(i.expr, (t, order))] = sp.Float(rng.uniform(-1, 1))
+            p[i.expr] = sp.Float(rng.uniform(-1, 1))
+        p[t] = tv
+        points.append(p)
+    return points
+
+
+def evaluate(expr: sp.Expr, point: dict) -> float:
+    """A float from an expression and a full substitution (derivatives replaced first)."""
+    derivs = {k: v for k, v in point.items() if isinstance(k, sp.Derivative)}
+    rest = {k: v for k, v in point.items() if not isinstance(k, sp.Derivative)}
+    e = expr.xreplace(derivs).xreplace({k: v for k, v in rest.items() if not isinstance(k, sp.Symbol)})
+    return float(e.xreplace({k: v for k, v in rest.items() if isinstance(k, sp.Symbol)}))

@@ -1,0 +1,436 @@
+"""Reading a model description (YAML text or a mapping) into a :class:`~mdof.model.Model`.
+
+:func:`load_model` (a file), :func:`model_from_text` (YAML text) and :func:`model_from_dict` (a
+mapping) check the description one entry at a time and raise :class:`~mdof.errors.ModelError`
+naming the file, the entry and the field of the first mistake. Expressions are read by the
+whitelist reader :mod:`mdof.expression` (nothing of the text is run); YAML is read without
+aliases and with size bounds. The reader builds the :class:`~mdof.model.Model` as it goes and
+asks it (its own kinematics) where points are; each joint, element and load kind reads its own
+entry (:mod:`mdof.joints`, :mod:`mdof.elements`, :mod:`mdof.loads`).
+
+    >>> m = model_from_text("coordinates: [x]\\nparameters: [m]\\nbodies: {b: {mass: m, block: {coordinate: x}}}")
+    >>> [(j.kind, j.name) for j in m.joints]
+    [('surface', 'N_b')]
+    >>> model_from_dict({"coordinates": ["x"], "parameters": ["m"], "bodies": {"b": {"mass": "2*q"}}})
+    Traceback (most recent call last):
+      ...
+    mdof.errors.ModelError: <model>: bodies.b: field 'mass': unknown symbol 'q' in '2*q' (declare it under parameters, coordinates or inputs)
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import sympy as sp
+import yaml
+
+from . import elements as _elements, loads as _loads
+from .errors import ModelError
+from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
+from .joints import Pin, Surface, joint_class, latex_name, REGISTRY as JOINTS
+from .kinematics import t
+from .model import Body, Coordinate, Input, Model, Parameter, Point
+
+#: Largest model file read (bytes): a description of a lumped system is a few kilobytes.
+MAX_FILE_BYTES = 256 * 1024
+
+_latex_name = latex_name  # the name it had here before
+
+
+def load_model(path: str | Path) -> Model:
+    """Read a model file (YAML). Raises :class:`ModelError` on any mistake."""
+    path = Path(path)
+    name = str(path)
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise ModelError(f"the file is {size} bytes long (a model file is at most "
+                             f"{MAX_FILE_BYTES} bytes)", file=name)
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ModelError(f"cannot read the file ({exc.strerror})", file=name) from None
+    except UnicodeDecodeError:
+        raise ModelError("the file is not UTF-8 text", file=name) from None
+    return model_from_text(text, name, path.stem)
+
+
+class _DataLoader(yaml.SafeLoader):
+    """PyYAML's safe loader without aliases: ``*name`` can repeat a node so that a short file
+    expands to millions of nodes, and a model file has no use for it."""
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None, None, "YAML aliases (*name) are not allowed in a model file", event.start_mark)
+        return super().compose_node(parent, index)
+
+
+def model_from_text(text: str, source: str = "<model>", default_name: str = "model") -> Model:
+    """Read a model description from YAML text (the file's content). Raises :class:`ModelError`."""
+    name = source
+    if len(text.encode("utf-8")) > MAX_FILE_BYTES:
+        raise ModelError(f"the text is longer than {MAX_FILE_BYTES} bytes", file=name)
+    try:
+        data = yaml.load(text, Loader=_DataLoader)
+    except RecursionError:
+        raise ModelError("the YAML is nested too deeply", file=name) from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        what = "YAML" if "not allowed" in problem else "malformed YAML"
+        raise ModelError(f"{what} at {where}: {problem}", file=name) from None
+    return model_from_dict(data, source=name, default_name=default_name)
+
+
+def model_from_dict(data: Any, source: str = "<model>", default_name: str = "model") -> Model:
+    """Build a :class:`Model` from a mapping with the layout of a model file."""
+    return _Reader(data, source).read(default_name)
+
+
+def _short(text: str, limit: int = 60) -> str:
+    """A text quoted for a message, cut when long (a message stays one readable line)."""
+    return repr(text) if len(text) <= limit else repr(text[:limit]) + f"… ({len(text)} characters)"
+
+
+class _Reader:
+    """Turns the raw mapping into a :class:`Model`, one entry at a time. The model is built
+    first (empty) and filled in, so that every question about positions goes to its own
+    kinematics."""
+
+    def __init__(self, data: Any, source: str):
+        self.source = source
+        if not isinstance(data, dict):
+            self.fail("the file must hold a mapping (name: …, coordinates: …, bodies: …)")
+        self.data = data
+        self.names: dict[str, Any] = dict(_FUNCTIONS)
+        self.names["t"] = t
+        self.coord_syms: list[sp.Symbol] = []
+
+    def fail(self, message: str, entry: str | None = None, field: str | None = None):
+        raise ModelError(message, file=self.source, entry=entry, field=field)
+
+    # -- scalars ---------------------------------------------------------------------------
+    def expr(self, value: Any, entry: str, field: str) -> sp.Expr:
+        if isinstance(value, bool) or value is None:
+            self.fail(f"expected an expression, got {value!r}", entry, field)
+        if isinstance(value, float) and not math.isfinite(value):
+            self.fail(f"the number {value!r} is not finite", entry, field)
+        if isinstance(value, (int, float)):
+            return sp.nsimplify(value) if isinstance(value, float) else sp.Integer(value)
+        if not isinstance(value, str):
+            self.fail(f"expected an expression, got {type(value).__name__}", entry, field)
+        try:
+            # A whitelist reader: nothing of the text is run, and the work is bounded.
+            out = parse(value, self.names)
+        except UnknownName as exc:
+            self.fail(f"unknown symbol '{exc.name}' in {_short(value)} (declare it under parameters, "
+                      "coordinates or inputs)", entry, field)
+        except ExpressionError as exc:
+            self.fail(f"{exc} in {_short(value)}", entry, field)
+        if not isinstance(out, sp.Expr):
+            self.fail(f"{value!r} is not a scalar expression", entry, field)
+        return out
+
+    def vector(self, value: Any, entry: str, field: str) -> sp.Matrix:
+        if not (isinstance(value, list) and len(value) == 2):
+            self.fail(f"expected a pair [x, y], got {value!r}", entry, field)
+        return sp.Matrix([self.expr(v, entry, field) for v in value])
+
+    def unit(self, value: Any, entry: str, field: str) -> sp.Matrix:
+        v = self.vector(value, entry, field)
+        n = sp.sqrt(sp.simplify(v[0] ** 2 + v[1] ** 2))
+        if n == 0:
+            self.fail("a direction cannot be the zero vector", entry, field)
+        if (v.free_symbols & set(self.coord_syms)) or t in v.free_symbols:
+            self.fail("a direction must be fixed (no coordinate, no t)", entry, field)
+        return (v / n).applyfunc(sp.simplify)
+
+    def positive(self, value: Any, entry: str, field: str, what: str) -> sp.Expr:
+        e = self.expr(value, entry, field)
+        if e.free_symbols & (set(self.coord_syms) | {t}):
+            self.fail(f"the {what} must be a constant, not depend on coordinates or time", entry, field)
+        if e.is_positive is False or e.is_zero or (e.is_number and not e > 0):
+            self.fail(f"the {what} must be positive, got {value!r}", entry, field)
+        return e
+
+    def mapping(self, key: str, required: bool = True) -> dict:
+        value = self.data.get(key)
+        if value is None:
+            if required:
+                self.fail(f"missing section '{key}'", key)
+            return {}
+        if isinstance(value, list):  # a list of single-key mappings, or of names
+            out = {}
+            for i, item in enumerate(value):
+                if isinstance(item, str):
+                    out[item] = {}
+                elif isinstance(item, dict) and "name" in item:
+                    out[str(item["name"])] = {k: v for k, v in item.items() if k != "name"}
+                else:
+                    self.fail("each item needs a 'name'", f"{key}[{i}]")
+            return out
+        if not isinstance(value, dict):
+            self.fail("expected a mapping of names to entries", key)
+        return {str(k): ({} if v is None else v) for k, v in value.items()}
+
+    def entry_dict(self, value: Any, entry: str) -> dict:
+        if isinstance(value, str):
+            return {"latex": value}
+        if not isinstance(value, dict):
+            self.fail(f"expected a mapping, got {value!r}", entry)
+        return value
+
+    @staticmethod
+    def text(d: dict) -> dict[str, str]:
+        return {lang: str(d[lang]) for lang in ("es", "en") if lang in d}
+
+    def name_ok(self, name: str, entry: str) -> None:
+        if not name.isidentifier():
+            self.fail(f"'{name}' is not a valid name (letters, digits and _)", entry)
+        if name in self.names and name not in ("t",) and name not in _FUNCTIONS:
+            self.fail(f"the name '{name}' is already used", entry)
+        if name in _FUNCTIONS or name == "t":
+            self.fail(f"the name '{name}' is reserved", entry)
+
+    def point_ref(self, value: Any, entry: str, fld: str) -> str:
+        """A point name (or a body name, for its mass centre) that the model knows."""
+        if not isinstance(value, str) or (value not in self.model.points and value not in self.model._bodies):
+            self.fail(f"unknown point {value!r} (a point or a body name)", entry, fld)
+        return value
+
+    # -- sections --------------------------------------------------------------------------
+    def read(self, default_name: str) -> Model:
+        d = self.data
+        known = {"name", "title", "description", "parameters", "coordinates", "inputs", "gravity",
+                 "bodies", "points", "springs", "dampers", "forces", "moments", "joints", "drawing"}
+        for key in d:
+            if key not in known:
+                self.fail(f"unknown section '{key}' (known: {', '.join(sorted(known))})", str(key))
+        title = d.get("title", default_name)
+        self.model = model = Model(
+            name=str(d.get("name", default_name)),
+            title=self.text(title) if isinstance(title, dict) else {"es": str(title), "en": str(title)},
+            description=self.text(d["description"]) if isinstance(d.get("description"), dict) else {},
+            parameters=[], coordinates=[], inputs=[], bodies=[], points={}, springs=[], dampers=[],
+            loads=[], joints=[], gravity=None, source=self.source, drawing=d.get("drawing") or {})
+        for name, raw in self.mapping("parameters").items():
+            entry = f"parameters.{name}"
+            self.name_ok(name, entry)
+            raw = self.entry_dict(raw, entry)
+            s = sp.Symbol(name, positive=True)
+            model.parameters.append(Parameter(name, s, str(raw.get("latex", name)), self.text(raw)))
+            self.names[name] = s
+        for name, raw in self.mapping("coordinates").items():
+            entry = f"coordinates.{name}"
+            self.name_ok(name, entry)
+            raw = self.entry_dict(raw, entry)
+            c = Coordinate(name, sp.Symbol(name, real=True), sp.Symbol(f"{name}_dot", real=True),
+                           sp.Symbol(f"{name}_ddot", real=True), str(raw.get("latex", name)),
+                           self.text(raw))
+            model.coordinates.append(c)
+            self.names[name] = c.q
+        if not model.coordinates:
+            self.fail("declare at least one coordinate", "coordinates")
+        self.coord_syms = model.q
+        for name, raw in self.mapping("inputs", required=False).items():
+            entry = f"inputs.{name}"
+            self.name_ok(name, entry)
+            raw = self.entry_dict(raw, entry)
+            f = sp.Function(name, real=True)
+            model.inputs.append(Input(name, f, str(raw.get("latex", name)), self.text(raw)))
+            self.names[name] = f
+        if d.get("gravity") is not None:
+            model.gravity = self.positive(d["gravity"], "gravity", "gravity", "gravity")
+
+        self.read_bodies()
+        model.points = {}
+        model.index()
+        for name, raw in self.mapping("points", required=False).items():
+            model.points[name] = self.read_point(name, raw)
+        model.index()
+        for section, cls in _elements.REGISTRY.items():
+            out = model.springs if cls.kind == "spring" else model.dampers
+            for name, raw in self.mapping(section, required=False).items():
+                entry = f"{section}.{name}"
+                out.append(cls.read(self, name, self.entry_dict(raw, entry), entry))
+        for section, cls in _loads.REGISTRY.items():
+            for name, raw in self.mapping(section, required=False).items():
+                entry = f"{section}.{name}"
+                model.loads.append(cls.read(self, name, self.entry_dict(raw, entry), entry))
+        for name, raw in self.mapping("joints", required=False).items():
+            model.joints.append(self.read_joint(name, self.entry_dict(raw, f"joints.{name}")))
+        model.index()
+        self.check(model)
+        return model
+
+    def axis(self, raw: dict, a: str, b: str, entry: str) -> sp.Matrix:
+        """An element's line of action: ``axis`` if given, else from ``a`` to ``b`` at rest."""
+        if "axis" in raw:
+            return self.unit(raw["axis"], entry, "axis")
+        m = self.model
+        d = (m.at_rest(m.position(b)) - m.at_rest(m.position(a))).applyfunc(sp.simplify)
+        if d == sp.zeros(2, 1):
+            self.fail("the two ends coincide at equilibrium: give the line of action as 'axis'", entry, "between")
+        n = sp.sqrt(sp.simplify(d[0] ** 2 + d[1] ** 2))
+        return (d / n).applyfunc(sp.simplify)
+
+    def read_point(self, name: str, raw: Any) -> Point:
+        entry = f"points.{name}"
+        if not name.isidentifier():
+            self.fail(f"'{name}' is not a valid name", entry)
+        if name in self.model._bodies:
+            self.fail(f"the name '{name}' is already a body's", entry)
+        raw = self.entry_dict(raw, entry) if not isinstance(raw, list) else {"at": raw}
+        body = raw.get("body")
+        if body is None:
+            local = self.vector(raw.get("at", [0, 0]), entry, "at")
+            if local.free_symbols & set(self.coord_syms):
+                self.fail("a ground point cannot depend on coordinates", entry, "at")
+            moves = self.vector(raw["moves"], entry, "moves") if "moves" in raw else None
+            return Point(name, None, local, moves)
+        b = self.model._bodies.get(body) if isinstance(body, str) else None
+        if b is None:
+            self.fail(f"unknown body {body!r}", entry, "body")
+        if "along" in raw:
+            if b.shape.get("type") != "rod":
+                self.fail("'along' is for rods; give 'at' (body frame, from G)", entry, "along")
+            s = self.expr(raw["along"], entry, "along")
+            local = sp.Matrix([0, b.shape["length"] / 2 - s])
+        else:
+            local = self.vector(raw.get("at", [0, 0]), entry, "at")
+        if local.free_symbols & (set(self.coord_syms) | {t}):
+            self.fail("a body point is fixed on the body (no coordinate, no t)", entry, "at")
+        return Point(name, body, local)
+
+    def read_bodies(self) -> None:
+        model = self.model
+        raw_bodies = self.mapping("bodies")
+        if not raw_bodies:
+            self.fail("declare at least one body", "bodies")
+        pending = dict(raw_bodies)
+        # Rods pinned at another body's point need that body first: read in dependency order.
+        for _ in range(len(pending) + 1):
+            for name in list(pending):
+                raw = pending[name]
+                entry = f"bodies.{name}"
+                if not isinstance(raw, dict):
+                    self.fail("expected a mapping", entry)
+                rod = raw.get("rod")
+                if isinstance(rod, dict) and isinstance(rod.get("pin"), str):
+                    owner = self._point_owner(rod["pin"])
+                    if owner is not None and owner not in model._bodies:
+                        if owner not in raw_bodies:
+                            self.fail(f"unknown body {owner!r} for point {rod['pin']!r}", entry, "rod.pin")
+                        continue  # its pin's body is read first
+                self.read_body(name, raw)
+                del pending[name]
+            if not pending:
+                break
+        if pending:
+            self.fail("rods pinned to each other in a loop", f"bodies.{next(iter(pending))}", "rod.pin")
+        order = {n: i for i, n in enumerate(raw_bodies)}
+        model.bodies.sort(key=lambda b: order[b.name])
+        model.index()
+
+    def _point_owner(self, pin: str) -> str | None:
+        """The body a declared point is on (None for the ground or an undeclared point)."""
+        raw = (self.data.get("points") or {}).get(pin) if isinstance(self.data.get("points"), dict) else None
+        return str(raw["body"]) if isinstance(raw, dict) and raw.get("body") else None
+
+    def add_body(self, body: Body, *joints) -> None:
+        self.model.bodies.append(body)
+        self.model.joints.extend(joints)
+        self.model.index()
+
+    def read_body(self, name: str, raw: dict) -> None:
+        """One body, and the joint its helper (block, rod) brings with it."""
+        entry = f"bodies.{name}"
+        if not name.isidentifier():
+            self.fail(f"'{name}' is not a valid name", entry)
+        if "mass" not in raw:
+            self.fail("missing the mass", entry, "mass")
+        m = self.positive(raw["mass"], entry, "mass", "mass")
+        text = self.text(raw)
+        if "block" in raw:
+            blk = raw["block"]
+            if not isinstance(blk, dict) or "coordinate" not in blk:
+                self.fail("a block needs its coordinate: block: {coordinate: x1}", entry, "block")
+            q = self.names.get(str(blk["coordinate"]))
+            if q not in self.coord_syms:
+                self.fail(f"unknown coordinate {blk['coordinate']!r}", entry, "block.coordinate")
+            at = self.vector(blk.get("at", [0, 0]), entry, "block.at")
+            axis = self.unit(blk.get("axis", [1, 0]), entry, "block.axis")
+            shape = {"type": "block", "width": blk.get("width", 1), "height": blk.get("height", 0.8)}
+            body = Body(name, "particle", m, sp.S.Zero, at + axis * q, sp.S.Zero, shape, text)
+            jname = str(blk.get("surface", f"N_{name}"))
+            normal = sp.Matrix([-axis[1], axis[0]])
+            return self.add_body(body, Surface.build(jname, name, name, normal,
+                                                     str(blk.get("surface_latex", latex_name(jname)))))
+        if "rod" in raw:
+            rod = raw["rod"]
+            if not isinstance(rod, dict):
+                self.fail("a rod needs {length, pin, angle}", entry, "rod")
+            for key in ("length", "pin", "angle"):
+                if key not in rod:
+                    self.fail(f"a rod needs its {key}", entry, f"rod.{key}")
+            Lr = self.positive(rod["length"], entry, "rod.length", "length")
+            φ = self.expr(rod["angle"], entry, "rod.angle")
+            pin = str(rod["pin"])
+            raw_points = self.data.get("points") or {}
+            if not (isinstance(raw_points, dict) and pin in raw_points):
+                self.fail(f"unknown point {pin!r} (declare it under points)", entry, "rod.pin")
+            self.model.points[pin] = self.read_point(pin, raw_points[pin])
+            self.model.index()
+            # Hanging rod: from the pin, the rod points along (sin φ, −cos φ).
+            u = sp.Matrix([sp.sin(φ), -sp.cos(φ)])
+            position = (self.model.position(pin) + Lr / 2 * u).applyfunc(sp.expand)
+            inertia = m * Lr ** 2 / 12
+            if "inertia" in raw:
+                inertia = self.positive(raw["inertia"], entry, "inertia", "moment of inertia")
+            shape = {"type": "rod", "length": Lr, "pin": pin}
+            body = Body(name, "rigid", m, inertia, position, φ, shape, text)
+            return self.add_body(body, Pin.build(str(rod.get("joint", pin)), name, pin))
+        if "position" not in raw:
+            self.fail("give 'position' (and 'angle', 'inertia'), or use a helper: block, rod", entry, "position")
+        position = self.vector(raw["position"], entry, "position")
+        if "angle" in raw:
+            φ = self.expr(raw["angle"], entry, "angle")
+            if "inertia" not in raw:
+                self.fail("a rotating body needs its centroidal moment of inertia", entry, "inertia")
+            inertia = self.positive(raw["inertia"], entry, "inertia", "moment of inertia")
+            shape = dict(raw.get("shape") or {"type": "plate"})
+            return self.add_body(Body(name, "rigid", m, inertia, position, φ, shape, text))
+        shape = dict(raw.get("shape") or {"type": "block"})
+        return self.add_body(Body(name, "particle", m, sp.S.Zero, position, sp.S.Zero, shape, text))
+
+    def read_joint(self, name: str, raw: dict):
+        entry = f"joints.{name}"
+        kind = raw.get("type")
+        body = raw.get("body")
+        if body not in self.model._bodies:
+            self.fail(f"unknown body {body!r}", entry, "body")
+        at = self.point_ref(raw.get("at", body), entry, "at")
+        cls = joint_class(kind)
+        if cls is None:
+            self.fail(f"unknown joint type {kind!r} ({', '.join(JOINTS)})", entry, "type")
+        return cls.read(self, name, raw, body, at)
+
+    # -- whole-model checks ------------------------------------------------------------------
+    def check(self, model: Model) -> None:
+        used = set()
+        for b in model.bodies:
+            used |= b.position.free_symbols | sp.sympify(b.angle).free_symbols
+        for p in model.points.values():
+            if p.moves is not None:
+                used |= p.moves.free_symbols
+        for c in model.coordinates:
+            if c.q not in used:
+                self.fail("no body moves with this coordinate", f"coordinates.{c.name}")
+        for b in model.bodies:
+            if b.angle.free_symbols - set(self.coord_syms):
+                self.fail("the angle may depend on coordinates only", f"bodies.{b.name}", "angle")
+        for j in model.joints:
+            j.check(model)

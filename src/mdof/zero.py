@@ -1,0 +1,46 @@
+"""Exact zero tests and tidying of trigonometric expressions (single angles), shared by the
+agreement check (:mod:`mdof.compare`) and the printed-versus-derived matching
+(:mod:`mdof.printed`).
+
+    >>> import sympy as sp
+    >>> θ = sp.Symbol("theta")
+    >>> is_zero(sp.cos(θ) ** 2 + sp.sin(θ) ** 2 - 1), canonical(sp.cos(θ) ** 3)
+    (True, -sin(theta)**2*cos(theta) + cos(theta))
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+
+def _even_cos_to_sin(e: sp.Expr) -> sp.Expr:
+    """cosⁿ → cos^(n mod 2) (1 − sin²)^(n div 2): with single angles, a normal form."""
+    return e.replace(lambda x: x.is_Pow and isinstance(x.base, sp.cos) and x.exp.is_Integer and x.exp > 1,
+                     lambda x: x.base ** (x.exp % 2) * (1 - sp.sin(x.base.args[0]) ** 2) ** (x.exp // 2))
+
+
+def canonical(e: sp.Expr) -> sp.Expr:
+    """Single angles, cosines to the first power at most, expanded: zero iff e is zero."""
+    return sp.expand(_even_cos_to_sin(sp.expand(sp.expand_trig(e))))
+
+
+def tidy(e: sp.Expr) -> sp.Expr:
+    """Simplify a small expression: cancel, trigsimp, and cos²→1−sin² (which trigsimp misses
+    inside fractions); the shortest form wins."""
+    e = sp.cancel(e)
+    if not e.has(sp.sin, sp.cos):
+        return e
+    # Canonical form: single angles, cosines to the first power at most, one fraction.
+    canon = sp.factor(sp.cancel(canonical(e)))
+    forms = [canon, sp.trigsimp(canon)]
+    return min(forms, key=sp.count_ops)
+
+
+def is_zero(e: sp.Expr) -> bool:
+    """Exact zero test, cheapest first: expand, then trigsimp, then the full simplification."""
+    e = sp.expand(e)
+    if e == 0:
+        return True
+    e = sp.expand(sp.trigsimp(e))
+    if e == 0:
+        return True
+    return tidy(e) == 0
