@@ -283,13 +283,22 @@ def test_every_kind_of_the_models_has_a_sketch(systems):
         assert {f.kind for f in model.loads} <= set(sketches.LOADS.kinds())
 
 
+def _as_kind(j, kind: str):
+    """The same joint as an instance of a subclass whose kind is ``kind`` (a kind is a class's)."""
+    cls = type(f"Odd{type(j).__name__}", (type(j),), {"kind": kind})
+    return cls(**{f.name: getattr(j, f.name) for f in dataclasses.fields(j) if f.init})
+
+
+def _with_pins_as(model, kind: str):
+    return dataclasses.replace(model, joints=[_as_kind(j, kind) if j.kind == "pin" else j for j in model.joints])
+
+
 def test_an_unknown_kind_is_named(systems):
-    with pytest.raises(UnknownKind, match=r"joint of kind 'rolling'.*known: pin, surface"):
-        JOINTS.get("rolling")
+    with pytest.raises(UnknownKind, match=r"joint of kind 'odd_hinge'.*known: .*pin"):
+        JOINTS.get("odd_hinge")
     model, _ = systems["sistema_2"]
-    odd = dataclasses.replace(model, joints=[dataclasses.replace(j, kind="rolling") if j.kind == "pin" else j
-                                             for j in model.joints])
-    with pytest.raises(UnknownKind, match="'rolling'"):
+    odd = _with_pins_as(model, "odd_hinge")
+    with pytest.raises(UnknownKind, match="'odd_hinge'"):
         draw.plot_schematic(odd)
     reg = Registry("element")
     with pytest.raises(UnknownKind, match="element of kind 'inerter'"):
@@ -303,15 +312,14 @@ def test_a_new_kind_is_drawn_by_registering_one_function(systems, monkeypatch):
     monkeypatch.setattr(JOINTS, "_sketches", dict(JOINTS._sketches))
     drawn = []
 
-    @JOINTS.register("rolling", at_point=True)
-    def _rolling(sc, joint):
+    @JOINTS.register("odd_hinge", at_point=True)
+    def _odd_hinge(sc, joint):
         drawn.append(joint.name)
         sc.cv.line([sc.frame.pos(joint.at), sc.frame.pos(joint.at) + 0.1], gid=f"joint:{joint.name}")
 
     with pytest.raises(ValueError, match="already registered"):
-        JOINTS.register("rolling")(_rolling)
-    odd = dataclasses.replace(model, joints=[dataclasses.replace(j, kind="rolling") if j.kind == "pin" else j
-                                             for j in model.joints])
+        JOINTS.register("odd_hinge")(_odd_hinge)
+    odd = _with_pins_as(model, "odd_hinge")
     ax = draw.plot_schematic(odd)
     pins = [j.name for j in model.joints if j.kind == "pin"]
     assert drawn == pins and set(_gids(ax, "joint:")) == {f"joint:{n}" for n in pins}

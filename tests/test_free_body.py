@@ -125,9 +125,6 @@ def test_rod_on_a_fixed_pin_takes_moments_about_the_pin():
     assert same(fbd.equations[0].lhs, m * L ** 2 / 3 * theta_ddot + m * g * L / 2 * sp.sin(theta))
 
 
-@pytest.mark.xfail(strict=True, raises=ModelError,
-                   reason="linearize replaces u(t) by 0 inside Derivative(u(t), (t, 2)) and is left with "
-                          "an unevaluated Derivative(0, (t, 2)), which it takes for a static force")
 def test_rod_on_a_moving_pin_linearises_with_the_base_acceleration_as_force():
     """Linearised: (mL²/3) θ̈ + (mgL/2) θ = −(mL/2) ü."""
     d = mdof.derive(model_from_dict(rod_on_a_moving_pin(), source="rod_on_a_moving_pin.yaml"))
