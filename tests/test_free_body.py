@@ -9,7 +9,7 @@ import sympy as sp
 import mdof
 from mdof import FreeBodyMethod, LagrangeMethod
 from mdof.compare import compare
-from mdof.model import ModelError, model_from_dict
+from mdof.model import model_from_dict
 
 m, L, g, k = sp.symbols("m L g k", positive=True)
 t = sp.Symbol("t", real=True)
