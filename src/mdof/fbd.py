@@ -183,10 +183,12 @@ class FreeBodyMethod(Route):
                     coef = _linear_coefficient(row, R)
                     if coef == 0:
                         continue
-                    key = (len(holds[i]) - 1, sp.count_ops(coef), i)
+                    # Never solve from a coefficient that vanishes at the equilibrium (the
+                    # sin θ of a link's tension along x): the result would be singular there.
+                    key = (len(holds[i]) - 1, int(m.at_rest(coef) == 0), sp.count_ops(coef), i)
                     if best is None or key < best[0]:
                         best = (key, R, i, coef)
-                if best is not None and best[0][0] == 0 and best[0][1] == 0:
+                if best is not None and best[0][0] == 0 and best[0][1] == 0 and best[0][2] == 0:
                     break  # a row with one reaction and a plain ±1 coefficient: take it
             if best is None:
                 raise ModelError(

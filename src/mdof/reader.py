@@ -429,8 +429,14 @@ class _Reader:
         for c in model.coordinates:
             if c.q not in used:
                 self.fail("no body moves with this coordinate", f"coordinates.{c.name}")
+        # An angle is a function of the coordinates, with parameters (a wheel turns by −x/R)
+        # and prescribed inputs in it, but not of t directly.
+        allowed = set(self.coord_syms) | {p.symbol for p in model.parameters}
         for b in model.bodies:
-            if b.angle.free_symbols - set(self.coord_syms):
-                self.fail("the angle may depend on coordinates only", f"bodies.{b.name}", "angle")
+            angle = sp.sympify(b.angle).xreplace({i.expr: sp.Dummy() for i in model.inputs})
+            extra = {s for s in angle.free_symbols if not isinstance(s, sp.Dummy)} - allowed
+            if extra:
+                self.fail("the angle may depend on coordinates, parameters and inputs only (it holds "
+                          f"{', '.join(sorted(map(str, extra)))})", f"bodies.{b.name}", "angle")
         for j in model.joints:
             j.check(model)

@@ -8,10 +8,13 @@ kind implements.
 from __future__ import annotations
 
 from .base import REGISTRY, Joint, latex_name, register
+from .cable import Cable
+from .link import Link
 from .pin import Pin
+from .rolling import Rolling
 from .surface import Surface
 
-__all__ = ["REGISTRY", "Joint", "Pin", "Surface", "joint_class", "latex_name", "register"]
+__all__ = ["REGISTRY", "Cable", "Joint", "Link", "Pin", "Rolling", "Surface", "joint_class", "latex_name", "register"]
 
 
 def joint_class(kind: str) -> type[Joint] | None:

@@ -19,7 +19,7 @@ Adding a kind: a module in :mod:`mdof.joints` with a subclass decorated by :func
 imported from ``mdof/joints/__init__.py``.
 
     >>> sorted(REGISTRY)
-    ['guide', 'pin', 'surface']
+    ['cable', 'guide', 'link', 'pin', 'rolling', 'surface']
 """
 from __future__ import annotations
 
