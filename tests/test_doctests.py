@@ -12,7 +12,8 @@ from conftest import ROOT
 
 ENGINE = ["mdof", "mdof.errors", "mdof.expression", "mdof.kinematics", "mdof.model", "mdof.reader",
           "mdof.forces", "mdof.elements", "mdof.loads", "mdof.joints", "mdof.joints.base",
-          "mdof.joints.pin", "mdof.joints.surface", "mdof.routes", "mdof.fbd", "mdof.lagrange",
+          "mdof.joints.pin", "mdof.joints.surface", "mdof.joints.rolling", "mdof.joints.link",
+          "mdof.joints.cable", "mdof.routes", "mdof.fbd", "mdof.lagrange",
           "mdof.numeric", "mdof.zero", "mdof.compare", "mdof.printed", "mdof.linear",
           "mdof.simulate", "mdof.influence"]
 
