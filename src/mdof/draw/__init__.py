@@ -17,7 +17,9 @@ elsewhere. Words come from the catalogues ``mdof/i18n/<lang>/figures.yaml``
   exist. For a rigid body the effective forces (m a_G and I_G α) are drawn beside it,
   after an "=".
 * :func:`plot_modes`, :func:`plot_response`, :func:`plot_frequency_response` — mode
-  shapes, time responses (several computations overlaid) and frequency responses.
+  shapes, time responses (several computations overlaid) and frequency responses; every
+  axis with its quantity and SI unit (:func:`coordinate_units`: rad for a coordinate some
+  body's angle depends on, m otherwise), translations and rotations on two y axes.
 * :func:`plot_linearity_error` — the error of the linear model against the amplitude.
 * :func:`save_svg` — a reproducible SVG (same figure, same bytes).
 
@@ -57,6 +59,7 @@ Example::
 """
 from __future__ import annotations
 
+from .frame import coordinate_units
 from .free_body import plot_free_bodies, plot_free_body
 from .plots import plot_frequency_response, plot_linearity_error, plot_modes, plot_response
 from .schematic import plot_schematic
@@ -64,4 +67,5 @@ from .style import words
 from .svg import SVG_HASHSALT, save_svg
 
 __all__ = ["plot_schematic", "plot_free_body", "plot_free_bodies", "plot_modes", "plot_response",
-           "plot_frequency_response", "plot_linearity_error", "save_svg", "words", "SVG_HASHSALT"]
+           "plot_frequency_response", "plot_linearity_error", "save_svg", "words", "SVG_HASHSALT",
+           "coordinate_units"]

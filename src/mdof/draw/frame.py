@@ -76,3 +76,16 @@ class Frame:
     def vec(self, v) -> np.ndarray:
         """A 2 × 1 expression as a numeric vector."""
         return np.array([self.num(v[0]), self.num(v[1])])
+
+
+#: The SI unit of a coordinate that is a rotation, a translation, or a ratio (dimensionless).
+ROTATION, TRANSLATION, RATIO = "rad", "m", "1"
+
+
+def coordinate_units(model: Model) -> list[str]:
+    """The SI unit of each coordinate, in model order: ``"rad"`` when some body's angle
+    depends on it (a rotation), ``"m"`` otherwise (a translation)."""
+    rot: set = set()
+    for b in model.bodies:
+        rot |= sp.sympify(b.angle).free_symbols
+    return [ROTATION if c.q in rot else TRANSLATION for c in model.coordinates]

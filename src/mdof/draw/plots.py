@@ -5,6 +5,15 @@ own, never pyplot's state) and returns the axes it drew on: :func:`plot_modes` (
 shapes as bars), :func:`plot_response` (several computations of one time response,
 overlaid), :func:`plot_frequency_response` (steady-state amplitudes, log scale) and
 :func:`plot_linearity_error` (the error of the linear model against the amplitude).
+
+Every axis names its quantity and its SI unit. The coordinates are given either as a
+:class:`~mdof.model.Model` (labels from their LaTeX names, units from the model: a
+coordinate is a rotation, in rad, when some body's angle depends on it, a translation, in
+m, otherwise) or as labels, with ``units`` (``"m"``, ``"rad"`` or ``"1"`` for a ratio) or,
+without it, units read from the labels (a Greek angle letter — θ, φ, ψ, α, β, γ — is a
+rotation, a ratio ``a/b`` is dimensionless, anything else a translation). A plot that mixes
+translations and rotations draws them on two y axes, translations on the left (m) and
+rotations on the right (rad), never on one unlabelled axis.
 """
 from __future__ import annotations
 
@@ -12,10 +21,20 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+from matplotlib.transforms import offset_copy
 
+from ..model import Model
+from .frame import RATIO, ROTATION, TRANSLATION, coordinate_units
 from .layout import new_figure
 from .style import FONT, INK, words
 from .tex import mathtext
+
+#: The units a coordinate may have, in the order their axes take (left axis first).
+UNITS = (TRANSLATION, ROTATION, RATIO)
+_QUANTITY = {TRANSLATION: "displacement", ROTATION: "rotation", RATIO: "normalised"}
+_ANGLES = ("\\theta", "\\vartheta", "\\phi", "\\varphi", "\\psi", "\\alpha", "\\beta", "\\gamma",
+           "θ", "φ", "ψ", "α", "β", "γ")
 
 
 def _axes(ax, size=(6.4, 3.8)):
@@ -27,19 +46,84 @@ def _axes(ax, size=(6.4, 3.8)):
     return fig.add_subplot(1, 1, 1)
 
 
-def _labels(coordinate_labels: Sequence[str], n: int) -> list[str]:
-    labels = [(mathtext(c) if c else f"$q_{{{i + 1}}}$") for i, c in enumerate(coordinate_labels)]
+def unit_of_label(label: str) -> str:
+    """The unit a coordinate's label suggests: ``"1"`` for a ratio (``\\theta_1/\\theta_0``),
+    ``"rad"`` for a Greek angle letter, ``"m"`` otherwise."""
+    s = str(label).strip().strip("$").strip()
+    if "/" in s or "\\frac" in s:
+        return RATIO
+    return ROTATION if s.startswith(_ANGLES) else TRANSLATION
+
+
+def _coordinates(coordinate_labels, n: int, units) -> tuple[list[str], list[str]]:
+    """The mathtext label and the unit of each of the n coordinates."""
+    if isinstance(coordinate_labels, Model):
+        labels = [mathtext(c.latex) for c in coordinate_labels.coordinates]
+        found = coordinate_units(coordinate_labels)
+    else:
+        labels = [(mathtext(c) if c else f"$q_{{{i + 1}}}$") for i, c in enumerate(coordinate_labels)]
+        found = [unit_of_label(c) for c in labels]
     if len(labels) != n:
         raise ValueError(f"{len(labels)} coordinate labels for {n} coordinates")
-    return labels
+    if units is not None:
+        units = [str(u) for u in units]
+        if len(units) != n:
+            raise ValueError(f"{len(units)} units for {n} coordinates")
+        odd = [u for u in units if u not in UNITS]
+        if odd:
+            raise ValueError(f"unknown unit {odd[0]!r} of a coordinate (known: {', '.join(UNITS)})")
+        found = units
+    return labels, found
 
 
-def plot_modes(ω, Φ, coordinate_labels: Sequence[str], ax=None, lang: str = "es", normalize: bool = True):
+def unit_text(unit: str, lang: str) -> str:
+    """How a unit is written on an axis: ``m``, ``rad``, or the word for dimensionless."""
+    return words("dimensionless", lang) if unit == RATIO else unit
+
+
+def quantity(unit: str, lang: str) -> str:
+    """The quantity a coordinate of this unit is: displacement, rotation, normalised response."""
+    return words(_QUANTITY[unit], lang)
+
+
+def _split(ax, units: Sequence[str]) -> dict[str, Any]:
+    """One y axis per unit present: the first (translations) on ``ax``, the next on a twin
+    on the right. More than two kinds of unit on one plot is refused."""
+    groups = [u for u in UNITS if u in units]
+    if len(groups) > 2:
+        raise ValueError("a plot holds at most two kinds of coordinate (two y axes); "
+                         f"got {', '.join(groups)}: draw them on separate axes")
+    out = {groups[0]: ax}
+    if len(groups) == 2:
+        out[groups[1]] = ax.twinx()
+    return out
+
+
+def _align_zero(axes: dict[str, Any], ranges: dict[str, tuple[float, float]], pad: float = 1.06) -> None:
+    """Limits for every y axis such that their zeros are level (and every curve fits)."""
+    spans = {}
+    for u, (lo, hi) in ranges.items():
+        lo, hi = min(lo, 0.0), max(hi, 0.0)
+        if hi - lo <= 0:
+            lo, hi = -1.0, 1.0
+        spans[u] = (lo, hi)
+    a = max(-lo / (hi - lo) for lo, hi in spans.values())
+    b = max(hi / (hi - lo) for lo, hi in spans.values())
+    for u, (lo, hi) in spans.items():
+        s = max(-lo / a if a > 0 else 0.0, hi / b if b > 0 else 0.0)
+        axes[u].set_ylim(-a * s * pad, b * s * pad)
+
+
+
+
+def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: bool = True,
+               units: Sequence[str] | None = None):
     """Mode shapes as groups of bars (one group per coordinate, one bar per mode).
 
     ``ω`` holds the n natural frequencies (rad/s) and ``Φ`` the mode shapes as columns
-    (n × n); with ``normalize`` each mode is scaled so that its largest component is +1.
-    The legend gives each mode's frequency.
+    (n × n); with ``normalize`` each mode is scaled so that its largest component is +1,
+    which the legend's title says. The legend gives each mode's frequency. Translations are
+    read on the left axis (m), rotations on the right one (rad), at the same scale.
     """
     words("mode", lang)
     ω = np.asarray(ω, dtype=float).ravel()
@@ -47,25 +131,47 @@ def plot_modes(ω, Φ, coordinate_labels: Sequence[str], ax=None, lang: str = "e
     n, nm = Φ.shape
     if len(ω) != nm:
         raise ValueError(f"{len(ω)} frequencies for {nm} mode shapes")
-    labels = _labels(coordinate_labels, n)
-    ax = _axes(ax)
+    labels, units = _coordinates(coordinate_labels, n, units)
+    ax = _axes(ax, (7.8, 3.8) if len(set(units)) > 1 else (6.4, 3.8))
+    axes = _split(ax, units)
     width = 0.8 / nm
     x = np.arange(n)
+    handles = []
+    shown = []
     for j in range(nm):
         φ = Φ[:, j].copy()
         if normalize:
             i = int(np.argmax(np.abs(φ)))
             φ = φ / φ[i] if φ[i] != 0 else φ
-        ax.bar(x + (j - (nm - 1) / 2) * width, φ, width * 0.92,
-               label=f"{words('mode', lang)} {j + 1}: $\\omega_{{{j + 1}}} = {ω[j]:.4g}$ rad/s",
-               color=f"C{j}", zorder=3)
+        shown.append(φ)
+        for u, a in axes.items():
+            idx = [i for i in range(n) if units[i] == u]
+            a.bar(x[idx] + (j - (nm - 1) / 2) * width, φ[idx], width * 0.92, color=f"C{j}", zorder=3)
+        handles.append(Patch(color=f"C{j}", label=f"{words('mode', lang)} {j + 1}: "
+                                                  f"$\\omega_{{{j + 1}}} = {ω[j]:.4g}$ rad/s"))
+    values = np.array(shown)
+    lo, hi = min(0.0, float(values.min())), max(0.0, float(values.max()))
+    pad = 0.08 * (hi - lo or 1.0)
+    for a in axes.values():
+        a.set_ylim(lo - pad, hi + pad)  # one scale for both axes: the bars compare
     ax.axhline(0, color=INK, lw=0.8, zorder=2)
     ax.set_xticks(x)
-    ax.set_xticklabels(labels, fontsize=FONT + 1)
+    mixed = len(axes) > 1
+    # Each coordinate with its unit, under the axis label "coordinate (unit)".
+    ax.set_xticklabels([f"{lab} ({unit_text(u, lang)})" for lab, u in zip(labels, units)], fontsize=FONT)
     ax.set_xlabel(words("coordinate", lang))
-    ax.set_ylabel(words("modal", lang) if normalize else words("amplitude", lang))
+    head = words("modal", lang) if normalize else words("amplitude", lang)
+    for u, a in axes.items():
+        what = f"{head}, {quantity(u, lang)}" if mixed else head
+        a.set_ylabel(f"{what} ({unit_text(u, lang)})")
     ax.grid(axis="y", alpha=0.3, zorder=0)
-    ax.legend(fontsize=FONT - 2, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    top = list(axes.values())[-1]
+    # Right of the axes, past the right axis' label when there is one (an offset in points).
+    shift = offset_copy(ax.transAxes, fig=ax.figure, x=62 if mixed else 6, y=0, units="points")
+    top.legend(handles=handles, fontsize=FONT - 2, loc="upper left", bbox_to_anchor=(1.0, 1.0),
+               bbox_transform=shift, frameon=False,
+               title=words("mode_scaling", lang) if normalize else None, title_fontsize=FONT - 2,
+               alignment="left")
     return ax
 
 
@@ -73,14 +179,16 @@ _STYLES = [dict(ls="-", lw=1.8), dict(ls="none", marker="o", ms=4.5, mfc="none",
            dict(ls=":", lw=1.6), dict(ls="none", marker="x", ms=5)]
 
 
-def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[str], ax=None,
-                  lang: str = "es"):
+def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
+                  lang: str = "es", units: Sequence[str] | None = None):
     """Several computations of the same time response, overlaid.
 
     ``responses`` maps the name of each computation (e.g. "superposición modal",
     "solve_ivp") to an array n × len(t). Colours tell the coordinates apart, line styles
     the computations (the first solid, the second as markers, …), so that their
     agreement is visible; the largest difference from the first is written in the legend.
+    Translations are read on the left axis (m), rotations on the right one (rad), their
+    zeros level.
     """
     words("time", lang)
     t = np.asarray(t, dtype=float).ravel()
@@ -89,9 +197,11 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[s
     data = {k: np.atleast_2d(np.asarray(v, dtype=float)) for k, v in responses.items()}
     first_key = next(iter(data))
     n = data[first_key].shape[0]
-    labels = _labels(coordinate_labels, n)
+    labels, units = _coordinates(coordinate_labels, n, units)
     ax = _axes(ax, (7.0, 3.8))
+    axes = _split(ax, units)
     every = max(1, len(t) // 40)
+    ranges: dict[str, tuple[float, float]] = {}
     for k, (name, X) in enumerate(data.items()):
         if X.shape != (n, len(t)):
             raise ValueError(f"response {name!r}: shape {X.shape}, expected {(n, len(t))}")
@@ -99,8 +209,13 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[s
         if "marker" in style:
             style["markevery"] = (k * every // 3, every)
         for i in range(n):
-            ax.plot(t, X[i], color=f"C{i}", zorder=3 + k, **style)
-    coords = [Line2D([], [], color=f"C{i}", lw=2, label=labels[i]) for i in range(n)]
+            axes[units[i]].plot(t, X[i], color=f"C{i}", zorder=3 + k, **style)
+            lo, hi = ranges.get(units[i], (0.0, 0.0))
+            ranges[units[i]] = (min(lo, float(np.nanmin(X[i]))), max(hi, float(np.nanmax(X[i]))))
+    if len(axes) > 1:
+        _align_zero(axes, ranges)
+    coords = [Line2D([], [], color=f"C{i}", lw=2, label=f"{labels[i]} ({unit_text(units[i], lang)})")
+              for i in range(n)]
     methods = []
     ref = data[first_key]
     for k, (name, X) in enumerate(data.items()):
@@ -112,7 +227,8 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[s
         methods.append(Line2D([], [], color="#555555", label=text, **style))
     ax.axhline(0, color=INK, lw=0.6, zorder=1)
     ax.set_xlabel(words("time", lang))
-    ax.set_ylabel(words("response", lang))
+    for u, a in axes.items():
+        a.set_ylabel(f"{quantity(u, lang)} ({unit_text(u, lang)})")
     ax.set_xlim(t[0], t[-1])
     ax.grid(alpha=0.3)
     rows = max(len(coords), len(methods))
@@ -120,17 +236,20 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels: Sequence[s
     handles = (coords + blank)[:rows] + (methods + blank)[:rows]  # coordinates | computations
     # Below the x label at a distance in font sizes, not in axes fractions, so that a short
     # axes (a panel of a larger figure) does not bring it onto its label.
-    ax.legend(handles=handles, fontsize=FONT - 2, loc="upper center", bbox_to_anchor=(0.5, 0.0),
-              borderaxespad=3.6, ncol=2, frameon=False)
+    list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="upper center",
+                                   bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6, ncol=2, frameon=False)
     return ax
 
 
-def plot_frequency_response(ω, amplitudes, coordinate_labels: Sequence[str], ax=None, lang: str = "es",
-                            natural=None):
-    """Steady-state amplitude of each coordinate against the excitation frequency (log scale).
+def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: str = "es",
+                            natural=None, units: Sequence[str] | None = None, force_unit: str = "N"):
+    """Steady-state amplitude of each coordinate per unit force against the excitation
+    frequency (log scale).
 
-    ``amplitudes`` is n × len(ω) (absolute values are drawn); ``natural`` adds a vertical
-    dashed line at each natural frequency.
+    ``amplitudes`` is n × len(ω), the amplitudes for a harmonic force of unit amplitude
+    (absolute values are drawn, in m/N for a translation and rad/N for a rotation;
+    ``force_unit="N·m"`` for a couple); ``natural`` adds a vertical dashed line at each
+    natural frequency. Translations on the left axis, rotations on the right one.
     """
     words("frequency", lang)
     ω = np.asarray(ω, dtype=float).ravel()
@@ -138,22 +257,34 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels: Sequence[str], ax
     n = A.shape[0]
     if A.shape[1] != len(ω):
         raise ValueError(f"amplitudes have {A.shape[1]} columns for {len(ω)} frequencies")
-    labels = _labels(coordinate_labels, n)
+    labels, units = _coordinates(coordinate_labels, n, units)
     ax = _axes(ax, (7.0, 3.8))
+    axes = _split(ax, units)
+    per = {u: (f"1/{force_unit}" if u == RATIO else f"{u}/{force_unit}") for u in axes}
+    handles = []
     for i in range(n):
-        ax.semilogy(ω, np.where(A[i] > 0, A[i], np.nan), color=f"C{i}", lw=1.6, label=labels[i], zorder=3)
+        a = axes[units[i]]
+        line, = a.semilogy(ω, np.where(A[i] > 0, A[i], np.nan), color=f"C{i}", lw=1.6,
+                           label=f"{labels[i]} ({per[units[i]]})", zorder=3)
+        handles.append(line)
     if natural is not None:
         for j, w in enumerate(np.asarray(natural, dtype=float).ravel()):
-            ax.axvline(w, color="#777777", ls="--", lw=1.0, zorder=2,
-                       label=words("natural", lang) if j == 0 else None)
+            line = ax.axvline(w, color="#777777", ls="--", lw=1.0, zorder=2,
+                              label=words("natural", lang) if j == 0 else None)
+            if j == 0:
+                handles.append(line)
             ax.annotate(f"$\\omega_{{{j + 1}}}$", xy=(w, 1.0), xycoords=("data", "axes fraction"),
                         xytext=(3, -3), textcoords="offset points", ha="left", va="top",
                         fontsize=FONT - 1, color="#555555")
     ax.set_xlabel(words("frequency", lang))
-    ax.set_ylabel(words("amplitude", lang))
+    mixed = len(axes) > 1
+    for u, a in axes.items():
+        what = f"{words('receptance', lang)}, {quantity(u, lang)}" if mixed else words("receptance", lang)
+        a.set_ylabel(f"{what} ({per[u]})")
     ax.set_xlim(ω[0], ω[-1])
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=FONT - 2, loc="lower left", frameon=True, framealpha=0.85)
+    list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="lower left", frameon=True,
+                                   framealpha=0.85)
     return ax
 
 
