@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 
 from mdof import draw, i18n
 from mdof.draw import sketches
-from mdof.draw.frame import Frame
+from mdof.draw.frame import Frame, displaced
 from mdof.draw.shapes import Bar, Block, Disk, Polygon, Shape, shape_of
 from mdof.draw.sketches import JOINTS, Registry, UnknownKind
 from mdof.draw.tex import display
@@ -118,11 +118,56 @@ def test_block_1_of_sistema_1_reads_as_the_chapter_draws_it(systems):
     texts = [t.get_text() for t in ax.texts]
     for label in ("$k x_1$", r"$2 k \left(x_2 - x_1\right)$", "$m g$", "$N_{b1}$"):
         assert label in texts
-    # The spring k from the right wall on block 3: -k x3 to the right is drawn as k x3 to the left.
+    # The spring k from the right wall on block 3, as the procedure draws a spring force and the
+    # report's table writes it: as tension, towards the wall, -k x3 (its sign makes it a
+    # compression when x3 > 0, with no change to the drawing).
     ax = draw.plot_free_body(fbd, "b3")
     arrows = {a.get_gid(): a.mdof_ends for a in ax.patches if hasattr(a, "mdof_ends")}
     tail, head = arrows["force:k4"]
-    assert head[0] < tail[0] and "$k x_3$" in [t.get_text() for t in ax.texts]
+    assert head[0] > tail[0] and "$-k x_3$" in [t.get_text() for t in ax.texts]
+
+
+def test_every_spring_force_is_drawn_as_tension_and_labelled_as_tabulated():
+    """The figure's label of a spring force is coefficient x elongation with the table's sign,
+    and its arrow is the force's tension direction, for every shipped model."""
+    from mdof.draw.tex import element_term
+    for path in sorted(SYSTEMS.glob("*.yaml")):
+        model = load_model(path)
+        fbd = FreeBodyMethod(model)
+        for b in model.bodies:
+            ax = draw.plot_free_body(fbd, b.name, effective=False)
+            arrows = {a.get_gid(): a.mdof_ends for a in ax.patches if hasattr(a, "mdof_ends")}
+            texts = [t.get_text() for t in ax.texts]
+            frame = Frame(model, displaced(model))
+            for f in fbd.forces[b.name]:
+                if f.kind not in ("spring", "damper"):
+                    continue
+                negative, body = element_term(f, model)
+                assert f"${'-' if negative else ''}{body}$" in texts, (path.stem, b.name, f.source)
+                tail, head = arrows[f"force:{f.source}"]
+                d = frame.vec(f.direction)
+                assert float(np.dot(head - tail, d)) > 0, (path.stem, b.name, f.source)
+
+
+def test_a_legend_names_only_what_the_diagram_holds(systems):
+    model, fbd = systems["sistema_1"]
+    fig = draw.plot_free_bodies(fbd, lang="en")
+    entries = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert entries == ["weight", "springs", "reactions"]  # no dampers, no effective forces
+    dampers = dict(PENDULUM, dampers={"c1": {"between": ["W", "cart"], "coefficient": "k"}})
+    fbd2 = FreeBodyMethod(model_from_dict(dampers))
+    entries = [t.get_text() for t in draw.plot_free_bodies(fbd2, lang="es").legends[0].get_texts()]
+    assert entries == ["peso", "resortes y amortiguadores", "reacciones", "fuerzas efectivas"]
+    assert "reaction" in draw.free_body_caption(fbd, "en")
+    assert "effective" not in draw.free_body_caption(fbd, "en")
+    assert "efectivas" in draw.free_body_caption(systems["sistema_2"][1], "es")
+
+
+def test_spanish_diagrams_hold_no_english_point_names():
+    model = load_model(SYSTEMS / "example_7_2.yaml")
+    texts = set(_texts(draw.plot_free_bodies(FreeBodyMethod(model), lang="es")))
+    for word in ("front", "rear", "mount", "seat", "wheel"):
+        assert not any(word in t for t in texts), word
 
 
 def test_rigid_body_shows_its_effective_forces(systems):

@@ -3,10 +3,12 @@
 #
 #                 [m2]  x2 ^
 #                   k3
-#     ====R=========G=====S===F====   body m1, I; x1 up at G, θ counter-clockwise
+#     ====B=========G=====C===A====   body m1, I; x1 up at G, θ counter-clockwise
 #         |k2        <-c-> |   |k1
 #       y2(t)            <-a-> y1(t)
 #         <-b->
+# A, B, C: where the front suspension, the rear one and the seat spring hold the body, at a, b
+# and c from G (letters, which read the same in both languages' figures).
 # Static spring forces balance the weights and are left out (coordinates from equilibrium).
 name: example_7_2
 title:
@@ -53,17 +55,17 @@ bodies:
     shape: {type: bar, from: -b, to: a}
     es: carrocería
     en: vehicle body
-  seat: {mass: m2, block: {coordinate: x2, at: [c, 1], axis: [0, 1]}, es: asiento, en: seat}
+  seat: {mass: m2, block: {coordinate: x2, at: [c, 1], axis: [0, 1], surface: N_2}, es: asiento, en: seat}
 points:
-  front: {body: car, at: [a, 0]}
-  rear: {body: car, at: [-b, 0]}
-  mount: {body: car, at: [c, 0]}
+  A: {body: car, at: [a, 0]}        # front suspension, a ahead of G
+  B: {body: car, at: [-b, 0]}       # rear suspension, b behind G
+  C: {body: car, at: [c, 0]}        # seat mount, c ahead of G
   wheel1: {at: [a, -1], moves: [0, y1(t)]}
   wheel2: {at: [-b, -1], moves: [0, y2(t)]}
 springs:
-  k1: {between: [wheel1, front], stiffness: k1}
-  k2: {between: [wheel2, rear], stiffness: k2}
-  k3: {between: [mount, seat], stiffness: k3}
+  k1: {between: [wheel1, A], stiffness: k1}
+  k2: {between: [wheel2, B], stiffness: k2}
+  k3: {between: [C, seat], stiffness: k3}
 joints:
   # The body is taken to move only up and down and to pitch: a guide holds it horizontally.
   H: {type: guide, body: car, at: car, normal: [1, 0]}

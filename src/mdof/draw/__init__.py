@@ -15,7 +15,9 @@ elsewhere. Words come from the catalogues ``mdof/i18n/<lang>/figures.yaml``
   by side), with exactly the forces of ``FreeBodyMethod.forces[body]``: each arrow is
   tagged ``gid = "force:<source>"`` so a drawn force the equations did not use cannot
   exist. For a rigid body the effective forces (m a_G and I_G α) are drawn beside it,
-  after an "=".
+  after an "=". A spring or damper force is drawn as tension and labelled as the report's
+  tables write it (:func:`~mdof.draw.tex.element_term`); the legend, and
+  :func:`free_body_caption`, name only what the diagrams hold.
 * :func:`plot_modes`, :func:`plot_response`, :func:`plot_frequency_response` — mode
   shapes, time responses (several computations overlaid) and frequency responses; every
   axis with its quantity and SI unit (:func:`coordinate_units`: rad for a coordinate some
@@ -60,7 +62,7 @@ Example::
 from __future__ import annotations
 
 from .frame import coordinate_units
-from .free_body import plot_free_bodies, plot_free_body
+from .free_body import free_body_caption, plot_free_bodies, plot_free_body
 from .plots import plot_frequency_response, plot_linearity_error, plot_modes, plot_response
 from .schematic import plot_schematic
 from .style import words
@@ -68,4 +70,4 @@ from .svg import SVG_HASHSALT, save_svg
 
 __all__ = ["plot_schematic", "plot_free_body", "plot_free_bodies", "plot_modes", "plot_response",
            "plot_frequency_response", "plot_linearity_error", "save_svg", "words", "SVG_HASHSALT",
-           "coordinate_units"]
+           "coordinate_units", "free_body_caption"]

@@ -23,7 +23,7 @@ from .geometry import densify, perp, rot, unit
 from .layout import finish, new_axes, new_figure
 from .shapes import Bar, Block, Shape, shape_of
 from .style import COLOURS, FONT, INK, LEGEND_KEYS, words
-from .tex import display, mathtext, negative, tex
+from .tex import display, element_term, mathtext, negative, tex
 
 _THICK = 7.0  # width of a bar (points)
 
@@ -94,9 +94,12 @@ def plot_free_body(fbd, body: str, ax=None, lang: str = "es", effective: bool = 
 
     The body is drawn apart at a generic displaced configuration (rotations of a few
     tenths of a radian, so that angles show) with every force of ``fbd.forces[body]``
-    and nothing else: an arrow at its point of application, in its direction (turned
-    when that makes its label read positive: ``k x_3`` to the left rather than
-    ``-k x_3`` to the right), labelled with its magnitude; reactions in red. Each arrow
+    and nothing else: an arrow at its point of application, labelled with its magnitude;
+    reactions in red. A spring or damper force follows the procedure's convention and the
+    report's tables: drawn as tension (towards the element's other end) and labelled its
+    coefficient times the elongation, ``2 k (x_2 - x_1)`` or ``-k x_3`` (a compression
+    keeps the arrow and shows its sign); any other force is turned when that makes its
+    label read positive. The legend names only the kinds of force drawn. Each arrow
     has ``gid = "force:<source>"``. For a rigid body, with ``effective=True``, the
     effective forces m a_G (x and y components, at G) and I_G α are drawn beside it,
     after an "=" (gids ``effective:x``, ``effective:y``, ``effective:M``).
@@ -137,8 +140,12 @@ def _legend_handles(fbd, bodies, effective, lang):
                 kinds.append(k)
         if effective and fbd.model.body(name).kind == "rigid" and "effective" not in kinds:
             kinds.append("effective")
+    if "springs" in kinds and "dampers" in kinds:  # one colour for both: one entry
+        kinds = [k for k in kinds if k != "dampers"]
+        kinds[kinds.index("springs")] = "elastic"
     colour = {v: COLOURS[k] for k, v in LEGEND_KEYS.items()}
-    order = ["weight", "elastic", "applied", "reactions", "effective"]
+    colour["elastic"] = COLOURS["spring"]
+    order = ["weight", "springs", "dampers", "elastic", "applied", "reactions", "effective"]
     return [Line2D([], [], color=colour[k], lw=2.0, label=words(k, lang)) for k in order if k in kinds]
 
 
@@ -243,8 +250,16 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
             q = pts[len(pts) // 3]
             cv.label(mathtext(tex(mag, model)), q, prefer=[unit(q - G)], color=colour)
             continue
-        mag, d = display(f.magnitude, frame.vec(f.direction))
-        d = unit(d)
+        term = element_term(f, model)
+        if term is not None:
+            # The procedure's convention: drawn as tension, labelled k times the elongation
+            # with its sign (-k x_3 towards the other end is a compression), as tabulated.
+            d = unit(frame.vec(f.direction))
+            label = ("-" if term[0] else "") + term[1]
+        else:
+            mag, d = display(f.magnitude, frame.vec(f.direction))
+            d = unit(d)
+            label = _force_tex(f, mag, model)
         p = frame.pos(f.point)
         if f.kind == "weight":
             arrow = _Arrow(G, G + ell * d, G + ell * d)
@@ -258,7 +273,7 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
             arrow = _best(_candidates(s, p, d, ell, push_first), s, placed, tol)
         cv.arrow(arrow.tail, arrow.head, color=colour, gid=gid)
         placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))
-        _label_arrow(cv, arrow, _force_tex(f, mag, model), colour)
+        _label_arrow(cv, arrow, label, colour)
 
 
 def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
@@ -297,3 +312,19 @@ def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
     for text, xc in ((words("external", lang), (x0 + x1) / 2), (words("effective", lang), G2[0])):
         cv.label(text, np.array([xc, bottom]), prefer=[(0, -1)], fontsize=FONT - 1, color="#555555",
                  style="italic")
+
+
+def free_body_caption(fbd, lang: str = "es", effective: bool = True) -> str:
+    """A caption for :func:`plot_free_bodies` that names only what the diagrams hold: the
+    reactions when there are some, the effective forces when a rigid body has them (with
+    the names of those bodies)."""
+    text = words("fbd_caption", lang)
+    if any(f.kind == "reaction" for forces in fbd.forces.values() for f in forces):
+        text += f" ({words('fbd_caption_reactions', lang)})"
+    rigid = [b for b in fbd.model.bodies if b.kind == "rigid"] if effective else []
+    if rigid:
+        names = [b.text.get(lang) or b.name for b in rigid]
+        joined = names[0] if len(names) == 1 else f"{', '.join(names[:-1])} {words('and', lang)} {names[-1]}"
+        key = "fbd_caption_effective_one" if len(rigid) == 1 else "fbd_caption_effective_many"
+        text += " " + words(key, lang).format(bodies=joined)
+    return text + "."

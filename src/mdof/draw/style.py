@@ -13,7 +13,7 @@ from .. import i18n
 COLOURS = {"spring": "#1f5fa8", "damper": "#1f5fa8", "applied": "#1e7d45", "moment": "#1e7d45",
            "weight": "#222222", "reaction": "#c0392b", "effective": "#7d3c98"}
 #: The word of the legend that stands for each kind of force.
-LEGEND_KEYS = {"spring": "elastic", "damper": "elastic", "applied": "applied", "moment": "applied",
+LEGEND_KEYS = {"spring": "springs", "damper": "dampers", "applied": "applied", "moment": "applied",
                "weight": "weight", "reaction": "reactions", "effective": "effective"}
 BODY_FACE = "#d9dee5"
 ROD_COLOUR = "#56606b"

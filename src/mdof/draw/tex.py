@@ -82,3 +82,22 @@ def display(magnitude: sp.Expr, direction: np.ndarray) -> tuple[sp.Expr, np.ndar
     if negative(e):
         e, d = -e, -d
     return sp.factor_terms(e), d
+
+
+def element_term(force, model: Model) -> tuple[bool, str]:
+    """The force of a spring or damper as the procedure writes it: its coefficient times its
+    elongation (or rate of elongation), ``2 k (x_2 - x_1)``, for the force drawn as tension
+    (pulling each end towards the other, ``force.direction``). Returns (negative?, LaTeX of
+    the rest): a single negative term shows its minus sign (``-k x_3``: a compression, with
+    the arrow unchanged), as the tables of the report write it; a sum keeps its signs inside
+    the parentheses. ``None`` when the force is not an element's."""
+    e = next((e for e in model.springs + model.dampers if e.name == force.source), None)
+    if e is None or force.kind not in ("spring", "damper"):
+        return None
+    inner = sp.expand(force.magnitude / e.coefficient)
+    negative_ = False
+    if inner.could_extract_minus_sign() and not isinstance(inner, sp.Add):
+        inner, negative_ = -inner, True
+    k = tex(e.coefficient, model)
+    body = rf"{k} \left({tex(inner, model)}\right)" if isinstance(inner, sp.Add) else f"{k} {tex(inner, model)}"
+    return negative_, body
