@@ -163,11 +163,15 @@ def test_a_legend_names_only_what_the_diagram_holds(systems):
     assert "efectivas" in draw.free_body_caption(systems["sistema_2"][1], "es")
 
 
-def test_spanish_diagrams_hold_no_english_point_names():
-    model = load_model(SYSTEMS / "example_7_2.yaml")
-    texts = set(_texts(draw.plot_free_bodies(FreeBodyMethod(model), lang="es")))
-    for word in ("front", "rear", "mount", "seat", "wheel"):
-        assert not any(word in t for t in texts), word
+def test_spanish_diagrams_hold_no_english_names():
+    """Point and reaction names are letters, the same in both languages (no 'front', 'seat',
+    'cart' in a Spanish figure): the words of a body are its es/en texts."""
+    for name, english in (("example_7_2", ("front", "rear", "mount", "seat", "wheel")),
+                          ("example_7_3", ("cart", "bar"))):
+        model = load_model(SYSTEMS / f"{name}.yaml")
+        texts = set(_texts(draw.plot_free_bodies(FreeBodyMethod(model), lang="es")))
+        for word in english:
+            assert not any(re.search(rf"\b{word}\b", t) for t in texts), (name, word)
 
 
 def test_rigid_body_shows_its_effective_forces(systems):

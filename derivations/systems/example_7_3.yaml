@@ -32,7 +32,7 @@ coordinates:
   theta2: {latex: \theta_2, es: giro de la barra BC, en: rotation of bar BC}
 gravity: g
 bodies:
-  cart: {mass: m, block: {coordinate: x, at: [0, 0], width: 1.6}, es: carro, en: cart}
+  cart: {mass: m, block: {coordinate: x, at: [0, 0], width: 1.6, surface: N}, es: carro, en: cart}
   bar1: {mass: m, rod: {length: L, pin: A, angle: theta1}, es: barra AB, en: bar AB}
   bar2: {mass: m, rod: {length: L, pin: B, angle: theta2}, es: barra BC, en: bar BC}
 points:
