@@ -38,6 +38,8 @@ def displaced(model: Model) -> dict:
     rot = set()
     for b in model.bodies:
         rot |= sp.sympify(b.angle).free_symbols
+        for f in sp.Matrix(b.position).atoms(sp.sin, sp.cos):  # a bob swinging on a link
+            rot |= f.free_symbols
     for c in model.coordinates:
         if c.name in hint:
             out[c.q] = float(hint[c.name])

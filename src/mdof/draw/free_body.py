@@ -150,6 +150,20 @@ def _force_tex(f, mag: sp.Expr, model: Model) -> str:
     return tex(mag, model)
 
 
+def _where(model: Model, frame: Frame, f) -> np.ndarray:
+    """Where a force acts: its named point, or its ``position`` when the name is a joint's
+    geometric point (a rolling contact, where a cable leaves its pulley)."""
+    if f.point in model.points or f.point in model._bodies:
+        return frame.pos(f.point)
+    return frame.vec(f.position)
+
+
+def _onto_edge(s: Shape, p: np.ndarray, d: np.ndarray, ell: float) -> bool:
+    """Whether a force at ``p`` on the edge of ``s`` points into it (it pushes from outside)."""
+    eps = 1e-2 * ell
+    return s.contains(p) and s.contains(p + eps * d, pad=0.0) and not s.contains(p - eps * d, pad=0.0)
+
+
 def _label_arrow(cv: Canvas, arrow: _Arrow, text: str, colour) -> None:
     away = arrow.away()
     cv.label(mathtext(text), arrow.free, prefer=[away, perp(away), -perp(away)], color=colour)
@@ -213,15 +227,17 @@ def _points(cv, fbd, model, frame, s, b, side, ell) -> None:
         cv.label(mathtext(tex(b.mass, model)), G + np.array([0, 0.25 * s.h]), fixed=True,
                  fontsize=FONT, ha="center", va="center", color="#444444")
     named = []
+    forces = {tex(f.magnitude, model) for f in fbd.forces[b.name] if f.kind == "reaction"}
     for f in fbd.forces[b.name]:
         if b.kind == "rigid" and f.point != b.name and f.point not in named:
             named.append(f.point)
-            p = frame.pos(f.point)
+            p = _where(model, frame, f)
             if any(j.kind == "pin" and j.at == f.point for j in model.joints):
                 pin(cv, p, 0.05 * ell)
             else:
                 dot(cv, p, 0.03 * ell, filled=True)
-            cv.label(f"${f.point}$", p, prefer=[side], fontsize=FONT - 1)
+            if f.point in model.points or f.point not in forces:  # not "T" at the T of a cable
+                cv.label(f"${f.point}$", p, prefer=[side], fontsize=FONT - 1)
 
 
 def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
@@ -245,7 +261,7 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
             continue
         mag, d = display(f.magnitude, frame.vec(f.direction))
         d = unit(d)
-        p = frame.pos(f.point)
+        p = _where(model, frame, f)
         if f.kind == "weight":
             arrow = _Arrow(G, G + ell * d, G + ell * d)
         else:
@@ -253,6 +269,8 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
                 e = elements[f.source]
                 toward = frame.vec(e.axis) * (1 if f.point == e.a else -1)
                 push_first = float(d @ toward) < 0  # a compression pushes on the element's side
+            elif f.kind == "reaction" and not isinstance(s, Block):
+                push_first = _onto_edge(s, p, d, ell)  # a contact pushes from outside (a rolling N)
             else:
                 push_first = f.kind == "reaction" and isinstance(s, Block)
             arrow = _best(_candidates(s, p, d, ell, push_first), s, placed, tol)

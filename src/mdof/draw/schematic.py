@@ -21,7 +21,7 @@ from .canvas import Canvas, hatch
 from .frame import Frame
 from .geometry import near_segment, perp, rot, unit
 from .layout import finish, new_axes
-from .shapes import Bar, Block, Shape, block_scale, shape_of, size
+from .shapes import Bar, Block, Disk, Shape, block_scale, shape_of, size
 from .sketches import ELEMENTS, JOINTS, LOADS
 from .style import COLOURS, FONT, INK, words
 from .tex import mathtext, tex
@@ -48,12 +48,16 @@ class Scene:
     floors: dict[tuple, list] = field(default_factory=dict)  # (normal, level) → spans along it
     wall_segs: list = field(default_factory=list)  # [a, b, d]: a wall from a to b, d into the system
     named: set[str] = field(default_factory=set)  # points whose name is written
+    floor_words: dict[tuple, str] = field(default_factory=dict)  # a floor's word, when not smooth/guide
 
-    def floor(self, normal: np.ndarray, centre: np.ndarray, half: float) -> None:
-        """Ask for a stretch of floor (normal pointing out of it) at ``centre``, ``half`` either side."""
+    def floor(self, normal: np.ndarray, centre: np.ndarray, half: float, word: str | None = None) -> None:
+        """Ask for a stretch of floor (normal pointing out of it) at ``centre``, ``half`` either side;
+        ``word`` (a key of the figures' catalogue, e.g. ``rough``) names it instead of smooth/guide."""
         t = perp(normal)
         key = (round(float(normal[0]), 6), round(float(normal[1]), 6), round(float(centre @ normal), 6))
         self.floors.setdefault(key, []).append((float(centre @ t) - half, float(centre @ t) + half))
+        if word is not None:
+            self.floor_words[key] = word
 
     def above(self, body: str, start: float | None = None) -> float:
         """A free height above a block for one more arrow (from ``start`` when nothing is there yet)."""
@@ -239,7 +243,7 @@ def _floors(sc: Scene) -> None:
         hi = max(b for _, b in spans) + 0.5 * u
         lo, hi = _meet_walls(sc, nrm, t, level, lo, hi)
         pieces = _cut(sc, nrm, t, level, lo, hi)
-        word = words("smooth" if abs(ny) > 0.7 else "guide", sc.lang)
+        word = words(sc.floor_words.get((nx, ny, level)) or ("smooth" if abs(ny) > 0.7 else "guide"), sc.lang)
         for p0, p1 in pieces:
             hatch(cv, level * nrm + p0 * t, level * nrm + p1 * t, -nrm, 0.22 * u)
         if pieces:
@@ -341,12 +345,18 @@ def _coordinate_roles(model: Model) -> list[tuple[Any, str, str]]:
     out = []
     for c in model.coordinates:
         rot_ = [b for b in model.bodies if c.q in sp.sympify(b.angle).free_symbols]
-        if rot_:
-            exact = [b for b in rot_ if sp.simplify(b.angle - c.q) == 0 or sp.simplify(b.angle + c.q) == 0]
-            out.append((c, "rotation", (exact or rot_)[0].name))
-            continue
         moving = [b for b in model.bodies
                   if any(e != 0 for e in sp.diff(b.position, c.q).subs(rest))]
+        if rot_:
+            exact = [b for b in rot_ if sp.simplify(b.angle - c.q) == 0 or sp.simplify(b.angle + c.q) == 0]
+            if exact or not moving:  # a rolling disk's or a pulley's x is a translation (angle −x/R)
+                out.append((c, "rotation", (exact or rot_)[0].name))
+                continue
+        else:
+            swing = _swing(model, c)
+            if swing is not None:
+                out.append((c, "swing", swing))
+                continue
         only = [b for b in moving
                 if not ((b.position.free_symbols | sp.sympify(b.angle).free_symbols) & (set(model.q) - {c.q}))]
         choice = (only or moving)
@@ -355,13 +365,47 @@ def _coordinate_roles(model: Model) -> list[tuple[Any, str, str]]:
     return out
 
 
+def _swing(model: Model, c) -> tuple[str, str] | None:
+    """(point, centre) when a joint's point swings about its centre with ``c`` alone (a bob on a
+    link: the joint's ``sketch_swing``), for a curved arrow there."""
+    others = set(model.q) - {c.q}
+    for j in model.joints:
+        hook = getattr(j, "sketch_swing", None)
+        if hook is None:
+            continue
+        end, centre = hook(model)
+        rel = model.position(end) - model.position(centre)
+        if c.q in rel.free_symbols and not (rel.free_symbols & others):
+            return end, centre
+    return None
+
+
 def _coordinates(sc: Scene) -> None:
     """An arrow with the positive sense of every coordinate (a curved one for a rotation)."""
     for c, role, bname in _coordinate_roles(sc.model):
         if role == "translation":
             _translation(sc, c, bname)
+        elif role == "swing":
+            _swing_arrow(sc, c, *bname)
         else:
             _rotation(sc, c, bname)
+
+
+def _swing_arrow(sc: Scene, c, end: str, centre: str) -> None:
+    """The positive sense of an angle a point swings through about a centre (a pendulum's)."""
+    cv, frame = sc.cv, sc.frame
+    O, P = frame.pos(centre), frame.pos(end)
+    rel = sc.model.position(end) - sc.model.position(centre)
+    turn = np.cross(P - O, frame.vec(sp.diff(rel, c.q)))
+    sign = 1.0 if turn >= 0 else -1.0
+    dvec = unit(P - O)
+    a0 = math.atan2(dvec[1], dvec[0])
+    a1 = a0 + sign * 0.55
+    r = _clear_radius(sc, O, 0.5 * float(np.hypot(*(P - O))), a0, a1)
+    cv.line([O, O + 1.25 * r * np.array([math.cos(a1), math.sin(a1)])], color=_COORDINATE, lw=0.9, ls="--", zorder=1)
+    _, pts = cv.arc(O, r, a0, a1, color=_COORDINATE, gid=f"coordinate:{c.name}", lw=1.3)
+    mid = O + r * np.array([math.cos((a0 + a1) / 2), math.sin((a0 + a1) / 2)])
+    cv.label(mathtext(c.latex), mid, prefer=[unit(mid - O)], color=_COORDINATE)
 
 
 def _translation(sc: Scene, c, bname: str) -> None:
@@ -381,7 +425,7 @@ def _translation(sc: Scene, c, bname: str) -> None:
         up = perp(v)
         if up[0] > 0:
             up = -up
-        root = s.center + up * 0.5 * u
+        root = s.center + up * (0.5 * u if not isinstance(s, Disk) else s.r + 0.3 * u)
         cv.line([root - v * 0.0, s.center + up * 0.1 * u], color=_COORDINATE, lw=0.8, ls=":")
         cv.line([root - up * 0.12 * u, root + up * 0.12 * u], color=_COORDINATE, lw=1.0)
     cv.arrow(root, root + v * 0.75 * u, color=_COORDINATE, gid=f"coordinate:{c.name}", lw=1.3)

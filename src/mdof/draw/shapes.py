@@ -1,7 +1,8 @@
 """Bodies as shapes: the outline of one body at one configuration, in numbers.
 
 :class:`Shape` is the base; :class:`Block` (a rectangle), :class:`Bar` (a slender rod
-between two ends), :class:`Disk` and :class:`Polygon` (a plate through its points) each
+between two ends), :class:`Disk`, :class:`Bob` (a point mass: a small filled circle) and
+:class:`Polygon` (a plate through its points) each
 say how big they are along a direction (:meth:`~Shape.half_along`), whether a point is
 inside (:meth:`~Shape.contains`), where a ray from inside leaves them (:meth:`~Shape.exit`),
 their outline, the points that cover them for the placing of labels
@@ -217,6 +218,31 @@ class Disk(Shape):
     def draw(self, cv, thick, alpha=1.0, ls="-", gid=None):
         c = Circle(tuple(self.center), self.r, facecolor=BODY_FACE, edgecolor=INK, lw=1.5, zorder=4,
                    alpha=alpha, ls=ls)
+        if gid:
+            c.set_gid(gid)
+        cv.ax.add_patch(c)
+        cv.mark(self.samples(cv.step))
+
+
+@dataclass
+class Bob(Disk):
+    """A point mass (the bob of a pendulum): a small filled circle of radius ``r``; it counts
+    as larger than it is for the arrows, springs and free-body diagrams drawn round it."""
+
+    def size(self):
+        return 5 * self.r
+
+    def span(self):
+        return 8 * self.r
+
+    def hits(self, pts, tol):
+        return sum(1.0 for q in pts if self.contains(q, pad=-1e-6))
+
+    def draw(self, cv, thick, alpha=1.0, ls="-", gid=None):
+        c = Circle(tuple(self.center), self.r, facecolor=ROD_COLOUR, edgecolor=INK, lw=1.2, zorder=5,
+                   alpha=alpha, ls=ls)
+        if gid:
+            c.set_gid(gid)
         cv.ax.add_patch(c)
         cv.mark(self.samples(cv.step))
 
@@ -255,6 +281,20 @@ def _block_axis(model: Model, frame: Frame, name: str) -> np.ndarray | None:
     return None
 
 
+def _length(model: Model, frame: Frame, v) -> float:
+    """A length of a ``shape`` entry as a number (written with the file's names: ``r``, ``2*R``)."""
+    return frame.num(model.read(v) if isinstance(v, str) else v)
+
+
+def _bob_radius(model: Model, frame: Frame, name: str) -> float:
+    """A bob's drawn radius: a fraction of the links or joints that hold it (0.12 alone)."""
+    c = frame.pos(name)
+    ds = [float(np.hypot(*(frame.pos(j.at) - c))) for j in model.joints if j.body == name and j.at != name]
+    ds += [float(np.hypot(*(frame.pos(j.body) - c))) for j in model.joints if j.at == name and j.body != name]
+    ds = [d for d in ds if d > 1e-9]
+    return 0.08 * min(ds) if ds else 0.12
+
+
 def shape_of(model: Model, frame: Frame, name: str, block_scale: float = 1.0) -> Shape:
     """The outline of a body at a configuration, from its ``shape`` and its points."""
     b = model.body(name)
@@ -262,6 +302,11 @@ def shape_of(model: Model, frame: Frame, name: str, block_scale: float = 1.0) ->
     c = frame.pos(name)
     φ = frame.num(b.angle)
     kind = s.get("type", "block")
+    if kind == "disk" and "radius" in s:
+        return Disk(name, c, φ, r=_length(model, frame, s["radius"]))
+    if kind == "bob":
+        r = _length(model, frame, s["radius"]) if "radius" in s else _bob_radius(model, frame, name)
+        return Bob(name, c, φ, r=r)
     if kind == "block":
         axis = _block_axis(model, frame, name)
         a = math.atan2(axis[1], axis[0]) if axis is not None else φ

@@ -17,6 +17,22 @@ moved to the outline of the bodies, and the half-width ``amp``. A joint is drawn
 two stages: ``ground`` (before the floors and walls are drawn: it adds to them) or
 ``joints`` (after them, on top). Asking for a kind nobody registered raises
 :class:`UnknownKind`, which names it.
+
+A joint class may instead own its drawing (so that a new kind is one module in
+:mod:`mdof.joints`, with nothing to add here): a method ``sketch(self, scene)`` that draws
+with the scene's canvas only (``scene.cv.line``, ``scene.cv.arrow``, the primitives of
+:mod:`mdof.draw.canvas` imported inside the method), with the class attributes
+``sketch_stage`` and ``sketch_at_point``. :data:`JOINTS` falls back to it for a kind no
+function is registered for::
+
+    @register
+    class Hinge(Joint):
+        kind = "hinge"
+        sketch_stage = "joints"
+
+        def sketch(self, sc):
+            from mdof.draw.canvas import pin
+            pin(sc.cv, sc.frame.pos(self.at), 0.09 * sc.u)
 """
 from __future__ import annotations
 
@@ -52,11 +68,13 @@ class Sketch:
 
 
 class Registry:
-    """The drawings of one family (``joint``, ``element`` or ``load``), by kind."""
+    """The drawings of one family (``joint``, ``element`` or ``load``), by kind; ``fallback``
+    (a kind → :class:`Sketch` or None) is asked for a kind no function is registered for."""
 
-    def __init__(self, what: str):
+    def __init__(self, what: str, fallback: Callable[[str], "Sketch | None"] | None = None):
         self.what = what
         self._sketches: dict[str, Sketch] = {}
+        self._fallback = fallback
 
     def register(self, kind: str, stage: str = "joints", at_point: bool = False):
         """Decorator: ``fn`` draws every ``kind`` of this family."""
@@ -71,22 +89,50 @@ class Registry:
         return add
 
     def get(self, kind: str) -> Sketch:
-        """The drawing of ``kind``; :class:`UnknownKind` naming it when there is none."""
-        try:
+        """The drawing of ``kind`` (a registered function, else the fallback's);
+        :class:`UnknownKind` naming it when there is none."""
+        if kind in self._sketches:
             return self._sketches[kind]
-        except KeyError:
+        found = self._fallback(kind) if self._fallback is not None else None
+        if found is None:
             raise UnknownKind(
                 f"no drawing for a {self.what} of kind {kind!r} (known: {', '.join(self.kinds())}); "
-                f"register one in mdof/draw/sketches.py with @{self.what.upper()}S.register({kind!r})") from None
+                f"register one in mdof/draw/sketches.py with @{self.what.upper()}S.register({kind!r})"
+                + (" or give its class a sketch(self, scene) method" if self._fallback is not None else ""))
+        return found
 
     def kinds(self) -> list[str]:
-        return sorted(self._sketches)
+        """The kinds drawn: the registered ones and those the fallback knows."""
+        extra = self._fallback(None) if self._fallback is not None else []
+        return sorted(set(self._sketches) | set(extra or []))
 
     def __contains__(self, kind: str) -> bool:
-        return kind in self._sketches
+        return kind in self._sketches or (self._fallback is not None and self._fallback(kind) is not None)
 
 
-JOINTS = Registry("joint")
+def _joint_hook(kind: str | None):
+    """The drawing a joint class owns (its ``sketch`` method) for ``kind``; for ``None``, the
+    kinds whose class owns one."""
+    from ..joints import REGISTRY
+
+    if kind is None:
+        return [k for k, cls in REGISTRY.items() if callable(getattr(cls, "sketch", None))]
+    cls = REGISTRY.get(kind) if isinstance(kind, str) else None
+    hook = getattr(cls, "sketch", None)
+    if not callable(hook):
+        return None
+    stage = getattr(cls, "sketch_stage", "joints")
+    if stage not in STAGES:
+        raise ValueError(f"unknown sketch_stage {stage!r} of joint class {cls.__name__}; "
+                         f"expected one of {', '.join(STAGES)}")
+    return Sketch("joint", kind, _call_sketch, stage, bool(getattr(cls, "sketch_at_point", False)))
+
+
+def _call_sketch(sc: "Scene", joint) -> None:
+    joint.sketch(sc)
+
+
+JOINTS = Registry("joint", fallback=_joint_hook)
 ELEMENTS = Registry("element")
 LOADS = Registry("load")
 

@@ -10,7 +10,13 @@ hooks:
   free-body diagram (by default the reactions along :meth:`Joint.directions` at ``at``);
 * :meth:`Joint.check` — that the model's kinematics respect it (raise :class:`ModelError`);
 * :meth:`Joint.pivot` — the fixed point a body turns about, when the joint gives one;
-* ``kind`` — the name written in the file, which the drawing looks up too.
+* ``kind`` — the name written in the file, which the drawing looks up too;
+* ``sketch(self, scene)`` (optional) — how the schematic draws it, with the scene's canvas only
+  (``scene.cv``, the primitives of :mod:`mdof.draw.canvas` imported inside the method, so that
+  no engine module imports matplotlib), at the stage ``sketch_stage`` (``ground``: before the
+  floors and walls, ``joints``: after them); ``sketch_at_point`` says it draws the support at
+  ``at`` (no wall goes there). A kind without it is drawn by a function of
+  :mod:`mdof.draw.sketches`.
 
 An ideal joint does no work, so the Lagrange route needs nothing from it: its constraint is in
 the kinematics (positions and angles of the bodies in terms of the coordinates).
@@ -74,6 +80,8 @@ class Joint:
 
     kind: ClassVar[str] = ""
     aliases: ClassVar[tuple[str, ...]] = ()
+    sketch_stage: ClassVar[str] = "joints"  # when ``sketch`` (if the class has one) draws
+    sketch_at_point: ClassVar[bool] = False  # ``sketch`` draws a support at ``at``
 
     # -- reading -------------------------------------------------------------------------------
     @classmethod

@@ -21,3 +21,5 @@ natural: "natural frequency"
 maxdiff: "max. |difference| from"
 initial_amplitude: "initial amplitude"
 linear_error: "error of the linear model (%)"
+# Words of the drawn joint kinds (rolling, link, cable).
+rough: "rough surface (rolls without slipping)"

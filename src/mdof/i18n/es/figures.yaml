@@ -21,3 +21,5 @@ natural: "frecuencia natural"
 maxdiff: "máx. |diferencia| con"
 initial_amplitude: "amplitud inicial"
 linear_error: "error del modelo lineal (%)"
+# Words of the drawn joint kinds (rolling, link, cable).
+rough: "superficie rugosa (rueda sin deslizar)"
