@@ -21,7 +21,7 @@ from .canvas import Canvas, dot, pin
 from .frame import Frame, displaced
 from .geometry import densify, perp, rot, unit
 from .layout import finish, new_axes, new_figure
-from .shapes import Bar, Block, Shape, shape_of
+from .shapes import Bar, Block, Disk, Shape, shape_of
 from .style import COLOURS, FONT, INK, LEGEND_KEYS, words
 from .tex import display, mathtext, negative, tex
 
@@ -245,6 +245,7 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
     G = s.center
     tol = 0.09 * ell
     elements = {e.name: e for e in model.springs + model.dampers}
+    joints = {j.name: j for j in model.joints}
     forces = sorted(fbd.forces[s.body], key=lambda f: 0 if f.kind == "weight" else 1)
     for f in forces:
         colour = COLOURS[f.kind]
@@ -262,13 +263,15 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
         mag, d = display(f.magnitude, frame.vec(f.direction))
         d = unit(d)
         p = _where(model, frame, f)
-        if f.kind == "weight":
-            arrow = _Arrow(G, G + ell * d, G + ell * d)
+        if f.kind == "weight" or (f.kind == "reaction" and type(s) is Disk and np.hypot(*(p - G)) < 1e-9 * ell):
+            arrow = _Arrow(p, p + ell * d, p + ell * d)  # at G, or at the axle of a pulley
         else:
             if f.source in elements:
                 e = elements[f.source]
                 toward = frame.vec(e.axis) * (1 if f.point == e.a else -1)
                 push_first = float(d @ toward) < 0  # a compression pushes on the element's side
+            elif getattr(joints.get(f.source), "sketch_pulls", False):
+                push_first = False  # a string or a cable pulls
             elif f.kind == "reaction" and not isinstance(s, Block):
                 push_first = _onto_edge(s, p, d, ell)  # a contact pushes from outside (a rolling N)
             else:

@@ -49,6 +49,7 @@ class Scene:
     wall_segs: list = field(default_factory=list)  # [a, b, d]: a wall from a to b, d into the system
     named: set[str] = field(default_factory=set)  # points whose name is written
     floor_words: dict[tuple, str] = field(default_factory=dict)  # a floor's word, when not smooth/guide
+    crossings: list = field(default_factory=list)  # [a, b]: a line (a link) a floor leaves a gap for
 
     def floor(self, normal: np.ndarray, centre: np.ndarray, half: float, word: str | None = None) -> None:
         """Ask for a stretch of floor (normal pointing out of it) at ``centre``, ``half`` either side;
@@ -284,6 +285,11 @@ def _cut(sc: Scene, nrm, t, level: float, lo: float, hi: float) -> list[list[flo
             if da * db < 0:
                 x = a + (b - a) * (da / (da - db))
                 cuts.append((x @ t - 0.3 * u, x @ t + 0.3 * u))
+    for a, b in sc.crossings:
+        da, db = a @ nrm - level, b @ nrm - level
+        if da * db < 0:
+            x = a + (b - a) * (da / (da - db))
+            cuts.append((x @ t - 0.3 * u, x @ t + 0.3 * u))
     pieces = [[lo, hi]]
     for c0, c1 in cuts:
         new = []

@@ -179,11 +179,21 @@ def _pin(sc: "Scene", j) -> None:
     p = sc.frame.pos(j.at)
     r = 0.09 * u
     if sc.model.owner(j.at) is None:
-        away = unit(p - sc.shapes[j.body].center)
-        side = perp(away)
-        base = p + away * 0.5 * u
-        tri = np.array([p, base + side * 0.3 * u, base - side * 0.3 * u, p])
-        cv.line(tri, lw=1.3, zorder=5)
+        s = sc.shapes[j.body]
+        if np.hypot(*(p - s.center)) > 1e-9 * max(1.0, sc.u):
+            away = unit(p - s.center)
+            side = perp(away)
+            base = p + away * 0.5 * u
+            tri = np.array([p, base + side * 0.3 * u, base - side * 0.3 * u, p])
+            cv.line(tri, lw=1.3, zorder=5)
+        else:  # an axle (a pulley's): a bracket behind the body, away from the other bodies
+            others = [x.center for x in sc.shapes.values() if x.body != j.body]
+            away = unit(p - np.mean(others, axis=0)) if others else np.array([0.0, 1.0])
+            away = np.array([np.sign(away[0]), 0.0]) if abs(away[0]) > abs(away[1]) else np.array([0.0, np.sign(away[1]) or 1.0])
+            side = perp(away)
+            base = p + away * (s.half_along(away) + 0.35 * u)
+            tri = np.array([p, base + side * 0.3 * u, base - side * 0.3 * u, p])
+            cv.line(tri, lw=1.3, zorder=3)
         hatch(cv, base + side * 0.55 * u, base - side * 0.55 * u, away, 0.22 * u)
         cv.label(f"${name(j.at, sc.model)}$ ({words('pin', sc.lang)})",
                  p + side * 0.45 * u, prefer=[side, -side], fontsize=FONT - 1)

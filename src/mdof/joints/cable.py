@@ -32,6 +32,7 @@ class Cable(Joint):
     direction: sp.Matrix | None = None
 
     kind = "cable"
+    sketch_pulls = True  # its forces are drawn pulling away from the bodies (a tension)
 
     def sketch(self, sc) -> None:
         """The drawing: the cable wound on the pulley's rim up to the tangent point, then

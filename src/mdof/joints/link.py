@@ -28,7 +28,9 @@ class Link(Joint):
     end: str = ""
 
     kind = "link"
+    sketch_stage = "ground"  # before the floors: a floor it crosses leaves a gap for it
     sketch_at_point = True  # on the ground, it draws its own support at ``at``
+    sketch_pulls = True  # its force is drawn pulling away from the body (a tension)
 
     def sketch_swing(self, model) -> tuple[str, str]:
         """For the drawing of an angle: ``end`` swings about ``at``."""
@@ -50,6 +52,7 @@ class Link(Joint):
             if owner is not None and name == owner:  # a body's centre: start at its outline
                 ends[i] = sc.shapes[owner].exit(ends[i], into)
         cv.line(ends, color=ROD_COLOUR, lw=1.6, zorder=3, gid=f"joint:{self.name}", solid_capstyle="round")
+        sc.crossings.append(ends)
         if model.owner(self.at) is None:
             up = -e
             side = perp(up)
