@@ -40,12 +40,13 @@ class _Arrow:
         return unit(self.free - other)
 
 
-def _candidates(s: Shape, p: np.ndarray, d: np.ndarray, ell: float, push_first: bool) -> list[_Arrow]:
+def _candidates(s: Shape, p: np.ndarray, d: np.ndarray, ell: float, push_first: bool,
+                shift: bool = True) -> list[_Arrow]:
     """Arrows of length ``ell`` along ``d`` for a force at ``p``: pulling away from the body
-    or pushing onto it, at p or shifted a little across it."""
+    or pushing onto it, at p or (``shift``) shifted a little across it."""
     t = perp(d)
     out = []
-    shifts = [0.0, 0.32, -0.32]
+    shifts = [0.0, 0.32, -0.32] if shift else [0.0]
     size = s.half_along(t) if isinstance(s, Block) else 0.4 * ell
     for mode in (("push", "pull") if push_first else ("pull", "push")):
         for k in shifts:
@@ -276,7 +277,8 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
                 push_first = _onto_edge(s, p, d, ell)  # a contact pushes from outside (a rolling N)
             else:
                 push_first = f.kind == "reaction" and isinstance(s, Block)
-            arrow = _best(_candidates(s, p, d, ell, push_first), s, placed, tol)
+            pulls = getattr(joints.get(f.source), "sketch_pulls", False)  # a string: from its point
+            arrow = _best(_candidates(s, p, d, ell, push_first, shift=not pulls), s, placed, tol)
         cv.arrow(arrow.tail, arrow.head, color=colour, gid=gid)
         placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))
         _label_arrow(cv, arrow, _force_tex(f, mag, model), colour)

@@ -319,6 +319,8 @@ def _moving_supports(sc: Scene) -> None:
     model, frame, cv, u = sc.model, sc.frame, sc.cv, sc.u
     for end, uses in sc.bases.items():
         pt = model.points[end]
+        if len(uses) > 1 and all(np.allclose(d, uses[0][1]) for _, d in uses):
+            uses = _one_plate(sc, uses)
         for p, d in uses:
             t = perp(d)
             cv.line([p - 0.45 * u * t, p + 0.45 * u * t], lw=3.0, zorder=5)
@@ -338,6 +340,20 @@ def _moving_supports(sc: Scene) -> None:
             cv.arrow(tail, tail + v * 0.8 * u, color=COLOURS["applied"], gid=f"input:{i.name}")
             cv.line([tail - side * 0.15 * u, tail + side * 0.15 * u], lw=1.0, color=COLOURS["applied"])
             cv.label(mathtext(f"{i.latex}(t)"), tail + v * 0.8 * u, prefer=[v, side], color=COLOURS["applied"])
+
+
+def _one_plate(sc: Scene, uses: list) -> list:
+    """Several elements from one moving ground point (a spring and a damper side by side): one
+    plate across all of them, on one wheel in the middle; the plate's ends are drawn here."""
+    u = sc.u
+    d = uses[0][1]
+    t = perp(d)
+    along = [float(p @ t) for p, _ in uses]
+    p0 = uses[0][0]
+    lo, hi = min(along), max(along)
+    a, b = p0 + (lo - p0 @ t) * t, p0 + (hi - p0 @ t) * t
+    sc.cv.line([a - 0.45 * u * t, b + 0.45 * u * t], lw=3.0, zorder=5)
+    return [((a + b) / 2, d)]
 
 
 # ----------------------------------------------------------------------------------------
@@ -402,7 +418,8 @@ def _swing_arrow(sc: Scene, c, end: str, centre: str) -> None:
     cv, frame = sc.cv, sc.frame
     O, P = frame.pos(centre), frame.pos(end)
     rel = sc.model.position(end) - sc.model.position(centre)
-    turn = np.cross(P - O, frame.vec(sp.diff(rel, c.q)))
+    r0, v0 = P - O, frame.vec(sp.diff(rel, c.q))
+    turn = r0[0] * v0[1] - r0[1] * v0[0]
     sign = 1.0 if turn >= 0 else -1.0
     dvec = unit(P - O)
     a0 = math.atan2(dvec[1], dvec[0])

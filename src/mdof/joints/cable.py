@@ -54,7 +54,8 @@ class Cable(Joint):
         # A quarter turn of cable on the rim, ending at P (it arrives tangent to the rim).
         r = float(np.hypot(*(P - O)))
         a1 = float(np.arctan2(*(P - O)[::-1]))
-        turn = 1.0 if float(np.cross(P - O, d)) < 0 else -1.0  # the side the cable comes from
+        r0 = P - O
+        turn = 1.0 if r0[0] * d[1] - r0[1] * d[0] < 0 else -1.0  # the side the cable comes from
         a = np.linspace(a1 + turn * np.pi / 2, a1, 16)
         cv.line(O + (r + 0.012 * sc.u) * np.c_[np.cos(a), np.sin(a)], lw=1.5, zorder=5, gid=gid)
 
