@@ -128,3 +128,13 @@ def test_a_joint_class_with_a_sketch_is_drawn_with_no_edit_to_draw(monkeypatch):
     ax = draw.plot_schematic(odd)
     pins = [j.name for j in model.joints if j.kind == "pin"]
     assert drawn == pins and set(_gids(ax, "joint:")) == {f"joint:{n}" for n in pins}
+
+
+@pytest.mark.parametrize("name", [p.stem for p in FIXTURES])
+def test_labels_of_the_new_kinds_do_not_overlap(systems, name):
+    from test_draw import _overlapping_texts
+
+    model, fbd = systems[name]
+    for lang in i18n.LANGUAGES:
+        assert _overlapping_texts(draw.plot_schematic(model, lang=lang).figure) == []
+        assert _overlapping_texts(draw.plot_free_bodies(fbd, lang=lang)) == []
