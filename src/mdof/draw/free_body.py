@@ -21,7 +21,7 @@ from .canvas import Canvas, dot, pin
 from .frame import Frame, displaced
 from .geometry import densify, perp, rot, unit
 from .layout import finish, new_axes, new_figure
-from .shapes import Bar, Block, Shape, shape_of
+from .shapes import Bar, Block, Disk, Shape, shape_of
 from .style import COLOURS, FONT, INK, LEGEND_KEYS, words
 from .tex import display, element_term, mathtext, negative, tex
 
@@ -40,12 +40,13 @@ class _Arrow:
         return unit(self.free - other)
 
 
-def _candidates(s: Shape, p: np.ndarray, d: np.ndarray, ell: float, push_first: bool) -> list[_Arrow]:
+def _candidates(s: Shape, p: np.ndarray, d: np.ndarray, ell: float, push_first: bool,
+                shift: bool = True) -> list[_Arrow]:
     """Arrows of length ``ell`` along ``d`` for a force at ``p``: pulling away from the body
-    or pushing onto it, at p or shifted a little across it."""
+    or pushing onto it, at p or (``shift``) shifted a little across it."""
     t = perp(d)
     out = []
-    shifts = [0.0, 0.32, -0.32]
+    shifts = [0.0, 0.32, -0.32] if shift else [0.0]
     size = s.half_along(t) if isinstance(s, Block) else 0.4 * ell
     for mode in (("push", "pull") if push_first else ("pull", "push")):
         for k in shifts:
@@ -157,6 +158,20 @@ def _force_tex(f, mag: sp.Expr, model: Model) -> str:
     return tex(mag, model)
 
 
+def _where(model: Model, frame: Frame, f) -> np.ndarray:
+    """Where a force acts: its named point, or its ``position`` when the name is a joint's
+    geometric point (a rolling contact, where a cable leaves its pulley)."""
+    if f.point in model.points or f.point in model._bodies:
+        return frame.pos(f.point)
+    return frame.vec(f.position)
+
+
+def _onto_edge(s: Shape, p: np.ndarray, d: np.ndarray, ell: float) -> bool:
+    """Whether a force at ``p`` on the edge of ``s`` points into it (it pushes from outside)."""
+    eps = 1e-2 * ell
+    return s.contains(p) and s.contains(p + eps * d, pad=0.0) and not s.contains(p - eps * d, pad=0.0)
+
+
 def _label_arrow(cv: Canvas, arrow: _Arrow, text: str, colour) -> None:
     away = arrow.away()
     cv.label(mathtext(text), arrow.free, prefer=[away, perp(away), -perp(away)], color=colour)
@@ -220,15 +235,17 @@ def _points(cv, fbd, model, frame, s, b, side, ell) -> None:
         cv.label(mathtext(tex(b.mass, model)), G + np.array([0, 0.25 * s.h]), fixed=True,
                  fontsize=FONT, ha="center", va="center", color="#444444")
     named = []
+    forces = {tex(f.magnitude, model) for f in fbd.forces[b.name] if f.kind == "reaction"}
     for f in fbd.forces[b.name]:
         if b.kind == "rigid" and f.point != b.name and f.point not in named:
             named.append(f.point)
-            p = frame.pos(f.point)
+            p = _where(model, frame, f)
             if any(j.kind == "pin" and j.at == f.point for j in model.joints):
                 pin(cv, p, 0.05 * ell)
             else:
                 dot(cv, p, 0.03 * ell, filled=True)
-            cv.label(f"${f.point}$", p, prefer=[side], fontsize=FONT - 1)
+            if f.point in model.points or f.point not in forces:  # not "T" at the T of a cable
+                cv.label(f"${f.point}$", p, prefer=[side], fontsize=FONT - 1)
 
 
 def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
@@ -236,6 +253,7 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
     G = s.center
     tol = 0.09 * ell
     elements = {e.name: e for e in model.springs + model.dampers}
+    joints = {j.name: j for j in model.joints}
     forces = sorted(fbd.forces[s.body], key=lambda f: 0 if f.kind == "weight" else 1)
     for f in forces:
         colour = COLOURS[f.kind]
@@ -260,17 +278,22 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
             mag, d = display(f.magnitude, frame.vec(f.direction))
             d = unit(d)
             label = _force_tex(f, mag, model)
-        p = frame.pos(f.point)
-        if f.kind == "weight":
-            arrow = _Arrow(G, G + ell * d, G + ell * d)
+        p = _where(model, frame, f)
+        if f.kind == "weight" or (f.kind == "reaction" and type(s) is Disk and np.hypot(*(p - G)) < 1e-9 * ell):
+            arrow = _Arrow(p, p + ell * d, p + ell * d)  # at G, or at the axle of a pulley
         else:
             if f.source in elements:
                 e = elements[f.source]
                 toward = frame.vec(e.axis) * (1 if f.point == e.a else -1)
                 push_first = float(d @ toward) < 0  # a compression pushes on the element's side
+            elif getattr(joints.get(f.source), "sketch_pulls", False):
+                push_first = False  # a string or a cable pulls
+            elif f.kind == "reaction" and not isinstance(s, Block):
+                push_first = _onto_edge(s, p, d, ell)  # a contact pushes from outside (a rolling N)
             else:
                 push_first = f.kind == "reaction" and isinstance(s, Block)
-            arrow = _best(_candidates(s, p, d, ell, push_first), s, placed, tol)
+            pulls = getattr(joints.get(f.source), "sketch_pulls", False)  # a string: from its point
+            arrow = _best(_candidates(s, p, d, ell, push_first, shift=not pulls), s, placed, tol)
         cv.arrow(arrow.tail, arrow.head, color=colour, gid=gid)
         placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))
         _label_arrow(cv, arrow, label, colour)

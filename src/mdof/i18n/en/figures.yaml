@@ -33,3 +33,5 @@ fbd_caption: "Free-body diagrams at an arbitrary instant: external forces"
 fbd_caption_reactions: "reactions in red"
 fbd_caption_effective_one: "and the effective forces of the rigid body ({bodies})"
 fbd_caption_effective_many: "and the effective forces of the rigid bodies ({bodies})"
+# Words of the drawn joint kinds (rolling, link, cable).
+rough: "rough surface (rolls without slipping)"

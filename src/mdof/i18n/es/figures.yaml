@@ -33,3 +33,5 @@ fbd_caption: "Diagramas de cuerpo libre en un instante arbitrario: fuerzas exter
 fbd_caption_reactions: "las reacciones en rojo"
 fbd_caption_effective_one: "y fuerzas efectivas del cuerpo rígido ({bodies})"
 fbd_caption_effective_many: "y fuerzas efectivas de los cuerpos rígidos ({bodies})"
+# Words of the drawn joint kinds (rolling, link, cable).
+rough: "superficie rugosa (rueda sin deslizar)"
