@@ -32,13 +32,13 @@ One module per concern:
 * :mod:`~mdof.draw.frame` — the model in numbers (parameter values, positions);
 * :mod:`~mdof.draw.geometry` — plane geometry on numbers;
 * :mod:`~mdof.draw.shapes` — bodies as shapes (:class:`~mdof.draw.shapes.Shape` and its
-  subclasses ``Block``, ``Bar``, ``Disk``, ``Polygon``);
+  subclasses ``Block``, ``Bar``, ``Disk``, ``Bob``, ``Polygon``);
 * :mod:`~mdof.draw.labels` — placing labels so that they overlap nothing;
 * :mod:`~mdof.draw.canvas` — the drawing primitives (line, arrow, arc, spring, damper,
   hatch, pin);
 * :mod:`~mdof.draw.layout` — limits, figure size, room for the labels;
 * :mod:`~mdof.draw.sketches` — how each kind of joint, element and load is drawn (one
-  registered function per kind);
+  registered function per kind, or, for a joint, the ``sketch`` method of its class);
 * :mod:`~mdof.draw.schematic`, :mod:`~mdof.draw.free_body`, :mod:`~mdof.draw.plots`,
   :mod:`~mdof.draw.svg` — the figures themselves and their saving.
 
