@@ -67,22 +67,8 @@ plugins:
       reconfigure_search: true
       languages: !!python/name:mdof.report.hooks.I18N_LANGUAGES
 
-nav:
-  - Introducción: index.md
-  - Método del diagrama de cuerpo libre:
-      - Procedimiento: fbd/index.md
-      - Sistema 1: fbd/sistema_1.md
-      - Sistema 2: fbd/sistema_2.md
-  - Método de las ecuaciones de Lagrange:
-      - Procedimiento: lagrange/index.md
-      - Sistema 1: lagrange/sistema_1.md
-      - Sistema 2: lagrange/sistema_2.md
-  - Comparación de los métodos: comparison.md
-  - Resultados:
-      - Resumen: results/index.md
-      - Sistema 1: results/sistema_1.md
-      - Sistema 2: results/sistema_2.md
-  - Ejemplos del capítulo:
-      - Ejemplos 7.1 y 7.4: examples/example_7_1.md
-      - Ejemplos 7.2 y 7.5: examples/example_7_2.md
-      - Ejemplos 7.3 y 7.6: examples/example_7_3.md
+# No `nav:` here: the builder makes the navigation of every language from the systems it finds
+# (derivations/systems/*.yaml, src/mdof/report/systems.py: the assigned systems first, then the
+# chapter's examples, then the others alphabetically) and the fixed titles of
+# src/mdof/i18n/<lang>/chapter.yaml. A `nav:` written here (or in a configuration that inherits
+# this one) replaces it.

@@ -53,21 +53,21 @@
 # numeric points and then runs the exact symbolic test:
 
 # %%
-from pathlib import Path
-
 import mdof
+from mdof.report import chapter as C
 from mdof.report.literate import say, table
 
 rows = {"es": [], "en": []}
-for path in sorted(Path("systems").glob("*.yaml")):
-    d = mdof.derive(path)
-    assert d.agreement.holds, (path, d.agreement.message)
+for system in C.systems():  # every model file of systems/, in the report's order
+    d = mdof.derive(system.model)
+    assert d.agreement.holds, (system.model, d.agreement.message)
+    page = C.link(system.page("lagrange"), "comparison")
     n_checks = sum(ok for _, ok, _ in d.agreement.checks)
     reactions = ", ".join(f"${d.model.symbol_names.get(R, str(R))}$" for R in d.fbd.reactions)
     for lang in rows:
         relation = ("$T = I$" if d.agreement.identity else
                     ("combinación $T(q)$" if lang == "es" else "combination $T(q)$"))
-        rows[lang].append([d.model.title[lang], str(len(d.model.coordinates)), reactions, relation,
+        rows[lang].append([f"[{d.model.title[lang]}]({page})", str(len(d.model.coordinates)), reactions, relation,
                            f"{n_checks}/{len(d.agreement.checks)} ✔"])
 say(es=table(rows["es"], ["sistema", "n", "reacciones eliminadas", "relación", "comprobaciones"]),
     en=table(rows["en"], ["system", "n", "reactions eliminated", "relation", "checks"]))

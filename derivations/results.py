@@ -11,29 +11,30 @@
 #
 # Matrices de masa y de rigidez de cada sistema (ruta de Lagrange, linealizadas alrededor del
 # equilibrio). El detalle de cada sistema, con valores numéricos, frecuencias naturales, modos
-# y respuestas, está en su página: [sistema 1](sistema_1.md), [sistema 2](sistema_2.md). Los
-# ejemplos del capítulo tienen página propia: [7.1 y 7.4](../examples/example_7_1.md),
-# [7.2 y 7.5](../examples/example_7_2.md), [7.3 y 7.6](../examples/example_7_3.md).
+# y respuestas, está en su página:
 
 # %% [markdown] tags=["en"]
 # # Results
 #
 # Mass and stiffness matrices of every system (Lagrange route, linearised about equilibrium).
 # Each system's details, with numeric values, natural frequencies, modes and responses, are on
-# its page: [system 1](sistema_1.md), [system 2](sistema_2.md). The chapter's examples have
-# pages of their own: [7.1 and 7.4](../examples/example_7_1.md),
-# [7.2 and 7.5](../examples/example_7_2.md), [7.3 and 7.6](../examples/example_7_3.md).
+# its page:
 
 # %%
-from pathlib import Path
-
 import sympy as sp
 
 import mdof
+from mdof.i18n import LANGUAGES
+from mdof.report import chapter as C
 from mdof.report.literate import md, say
 
-for path in sorted(Path("systems").glob("*.yaml")):
-    d = mdof.derive(path)
+found = C.systems()  # every model file of systems/, in the report's order
+say(**{lang: "\n".join(f"- [{s.titles[lang]}]({C.link(s.page('results'), 'results/index')})" for s in found)
+       for lang in LANGUAGES})
+
+# %%
+for system in found:
+    d = mdof.derive(system.model)
     assert d.agreement.holds
     names = d.model.symbol_names
     lin = d.linear

@@ -20,6 +20,7 @@
 
 # %%
 import mdof
+from mdof.report import chapter as C
 from mdof.report import narration as R
 
 d = mdof.derive("systems/sistema_1.yaml")
@@ -85,7 +86,7 @@ R.agreement_section(d)
 # the free-body diagrams.
 
 # %%
-ω, Φ = R.results_section(d, {"m": 2.0, "k": 800.0, "g": 9.81}, [0.01, 0.0, 0.0], force_on=0, duration=1.5)
+ω, Φ = C.results_section(d, "systems/sistema_1.yaml", intro=False)  # values: its analysis: section
 
 # %% [markdown] tags=["es"]
 # ## Coeficientes de influencia

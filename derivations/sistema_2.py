@@ -34,6 +34,7 @@
 
 # %%
 import mdof
+from mdof.report import chapter as C
 from mdof.report import narration as R
 
 d = mdof.derive("systems/sistema_2.yaml")
@@ -88,7 +89,7 @@ R.agreement_section(d)
 # Linear analysis (small oscillations) of system 2 with numeric values.
 
 # %%
-ω, Φ = R.results_section(d, {"m": 2.0, "k": 500.0, "L": 1.2, "g": 9.81}, [0.05, 0.0, 0.0], force_on=2, duration=4.0)
+ω, Φ = C.results_section(d, "systems/sistema_2.yaml", intro=False)  # values: its analysis: section
 
 # %% [markdown] tags=["es"]
 # ## Coeficientes de influencia

@@ -38,3 +38,14 @@ springs:
   k2: {between: [b1, b2], stiffness: 2*k}
   k3: {between: [b2, b3], stiffness: k}
   k4: {between: [b3, B], stiffness: k}
+
+# The numbers of the results page (src/mdof/analysis.py): SI units.
+analysis:
+  values:
+    m: {value: 2, unit: kg}
+    k: {value: 800, unit: N/m}
+    g: {value: 9.81, unit: m/s^2}
+  initial: {x1: 0.01}          # released from rest
+  forcing:
+    harmonic: {coordinate: x1, amplitude: 1}   # N, over the default band
+  duration: 1.5                 # s

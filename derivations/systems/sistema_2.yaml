@@ -52,3 +52,15 @@ springs:
   k2: {between: [b1, b2], stiffness: 2*k}
 drawing:
   values: {L: 3}
+
+# The numbers of the results page (src/mdof/analysis.py): SI units.
+analysis:
+  values:
+    m: {value: 2, unit: kg}
+    k: {value: 500, unit: N/m}
+    L: {value: 1.2, unit: m}
+    g: {value: 9.81, unit: m/s^2}
+  initial: {theta: 0.05}          # released from rest
+  forcing:
+    harmonic: {coordinate: x2, amplitude: 1}   # N, over the default band
+  duration: 4                 # s

@@ -473,7 +473,7 @@ class _Reader:
     def read(self, default_name: str) -> Model:
         d = self.data
         known = {"name", "title", "description", "parameters", "coordinates", "inputs", "gravity",
-                 "bodies", "points", "springs", "dampers", "forces", "moments", "joints", "drawing"}
+                 "bodies", "points", "springs", "dampers", "forces", "moments", "joints", "drawing", "analysis"}
         for key in d:
             if key not in known:
                 self.fail(f"unknown section '{key}' (known: {', '.join(sorted(known))})", str(key))

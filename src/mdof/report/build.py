@@ -1,11 +1,15 @@
 """The build, stage by stage, and its command line (``tools/build_report.py``, ``make report``).
 
 1. stage ``docs/`` into ``build/docs/`` (a fresh copy each time, :mod:`mdof.report.site`);
-2. run every literate source ``<sources>/*.py`` (:mod:`mdof.report.sources`) in its own Jupyter
+2. discover the systems (``<sources>/systems/*.yaml``, :mod:`mdof.report.systems`) and write a
+   chapter ``build/generated/<stem>.py`` for each one without a source of its own; run every
+   literate source ``<sources>/*.py`` (:mod:`mdof.report.sources`) and generated chapter in its own Jupyter
    kernel from this virtual environment, with ``cwd`` = the sources folder
    (:mod:`mdof.report.execute`), unless the cache holds its result (:mod:`mdof.report.cache`);
-3. write the pages they produced, ``<page>.<lang>.md``, into ``build/docs``, figures into
-   ``figures/<stem>/`` and ``build/docs/figures/``, and the print page of each language;
+3. write the pages they produced, ``<page>.<lang>.md``, into ``build/docs``, each system's
+   downloads (:mod:`mdof.report.downloads`), figures into ``figures/<stem>/`` and
+   ``build/docs/figures/``; the navigation from the systems (unless the MkDocs configuration
+   has a ``nav:``), and the print page of each language;
 4. copy MathJax (from the pinned ``django-static-mathjax``) into ``build/docs``;
 5. ``mkdocs build --strict`` into a temporary folder and swap it for ``site/`` atomically,
    unless neither ``build/docs`` nor the MkDocs configuration changed since the last build.
@@ -18,6 +22,7 @@ fixed, figures are saved deterministically).
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import sys
@@ -26,20 +31,26 @@ from pathlib import Path
 from typing import Any
 
 from mdof.i18n import LANGUAGES
-from mdof.report import cache, execute, site, sources
+from mdof.report import cache, downloads, execute, site, sources, systems
 from mdof.report.messages import BuildError, rel, say
 
 
-def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace) -> dict[Path, Path]:
-    """Run every source whose result is not cached; ``{source: its cache entry}``."""
-    paths = sources.find(sources_dir)
+def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
+                generated: list[Path] = (), plan: str = "") -> dict[Path, Path]:
+    """Run every source whose result is not cached; ``{source: its cache entry}``.
+
+    ``generated`` are the chapters written for model files alone (:mod:`mdof.report.systems`);
+    they run like the sources, from the sources folder. ``plan`` is the list of systems (what
+    the sources that list every system depend on).
+    """
+    paths = sorted([*sources.find(sources_dir), *generated], key=lambda p: p.stem)
     if not paths:
         say(f"no literate sources in {rel(sources_dir)}")
     common = cache.dependencies_digest(sources_dir, args.root)
     jobs: list[dict[str, Any]] = []
     entries: dict[Path, Path] = {}
     for path in paths:
-        key = cache.source_key(common, path)
+        key = cache.source_key(common, path, sources_dir, plan)
         entry = entries[path] = cache_dir / path.stem
         if not args.force and cache.is_current(entry, key):
             say(f"{rel(path)}: cached")
@@ -77,10 +88,13 @@ def build_report(args: argparse.Namespace) -> None:
     # 1. stage docs/
     origin = site.stage_docs(docs, args.root / "docs" / "assets", staged)
 
-    # 2. run (or reuse) every literate source
-    entries = run_sources(sources_dir, build / "cache", args)
+    # 2. the systems: a chapter generated for each model file without a source of its own;
+    #    run (or reuse) every literate source
+    found = systems.discover(sources_dir)
+    generated_sources = systems.write_generated(found, build / "generated")
+    entries = run_sources(sources_dir, build / "cache", args, generated_sources, systems.plan_text(found))
 
-    # 3. generated pages, the print pages and figures into build/docs (and figures/)
+    # 3. generated pages, downloads, the print pages and figures into build/docs (and figures/)
     generated: dict[str, dict[str, str]] = {}
     for path, entry in entries.items():
         for name, texts in cache.read_pages(entry).items():
@@ -88,11 +102,16 @@ def build_report(args: argparse.Namespace) -> None:
                 raise BuildError(f"{rel(path)}: page {name!r} is also produced by {origin[name]}")
             origin[name] = rel(path)
             generated[name] = texts
+    by_stem = {path.stem: (path, entry) for path, entry in entries.items()}
+    for system in found:
+        path, entry = by_stem[system.stem]
+        downloads.stage(staged, system, path, entry, generated)
     drawn = {p.relative_to(cache.figures(entry)).as_posix()
              for entry in entries.values() for p in cache.figures(entry).rglob("*") if p.is_file()}
     site.write_generated(staged, generated, origin, drawn)
     site.check_languages(staged, docs)
-    config = site.load_config(config_path, staged, tmp, args.strict)
+    navs = systems.navigation(found, set(site.page_files(staged)))
+    config = site.load_config(config_path, staged, tmp, args.strict, navs=navs)
     site.write_print_pages(staged, config)
     site.update_figures(figures_dir, list(entries.values()), staged)
 
@@ -103,6 +122,7 @@ def build_report(args: argparse.Namespace) -> None:
     digest = cache.hash_tree(staged)
     digest.update(f"\nstrict={args.strict}\n".encode())
     digest.update(site.config_digest(config_path).encode())
+    digest.update(json.dumps(site.effective_navs(config), sort_keys=True).encode())
     cache.hash_tree(cache.PACKAGE / "report", digest)  # the hooks run by mkdocs, among others
     cache.hash_tree(cache.PACKAGE / "i18n", digest)  # the languages mkdocs.yml takes
     inputs = digest.hexdigest()

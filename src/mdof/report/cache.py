@@ -3,8 +3,11 @@
 A source's result (its pages and figures) is kept in ``build/cache/<stem>/`` under a *key*: the
 sha256 of the source's bytes and of everything else its output depends on
 (:func:`dependencies_digest`: the package ``mdof`` — engine, catalogues, this builder —,
-``requirements.txt``, ``tools/build_report.py``, the models ``<sources>/systems/*.yaml`` and the
-helpers ``<sources>/_*.py``). A result whose key matches is reused without starting a kernel.
+``requirements.txt``, ``tools/build_report.py`` and the helpers ``<sources>/_*.py``; and
+:func:`source_key`: the model files the source names, ``systems/<stem>.yaml``, or every model
+file and the list of systems when it names none, as ``comparison`` and ``results`` do). A
+result whose key matches is reused without starting a kernel; editing one model file runs again
+only its chapter and the sources that list every system.
 
 An entry is written whole or not at all (:func:`writing`): into a temporary folder beside it,
 renamed into place when the run succeeded. The stamp of the site (:func:`site_is_current`,
@@ -17,13 +20,14 @@ import contextlib
 import hashlib
 import json
 import os
+import re
 import shutil
 from pathlib import Path
 from typing import Any, Iterator
 
 import mdof
 
-CACHE_VERSION = "1"  # bump when the format of the cache changes
+CACHE_VERSION = "2"  # bump when the format of the cache changes
 PACKAGE = Path(mdof.__file__).resolve().parent
 
 
@@ -55,18 +59,39 @@ def dependencies_digest(sources: Path, root: Path) -> str:
     ]:
         digest.update(f"\n[{label}]\n".encode())
         hash_tree(path, digest)
-    digest.update(b"\n[systems]\n")
-    for path in sorted((sources / "systems").glob("*.yaml")) + sorted((sources / "systems").glob("*.yml")):
-        hash_tree(path, digest)
     digest.update(b"\n[helpers]\n")
     for path in sorted(sources.glob("_*.py")):
         hash_tree(path, digest)
     return digest.hexdigest()
 
 
-def source_key(common: str, path: Path) -> str:
-    """The key of one source's result: ``common`` (:func:`dependencies_digest`) and the source."""
-    return hashlib.sha256(f"{common}\n{path.name}\n".encode() + path.read_bytes()).hexdigest()
+MODEL_NAME = re.compile(r"systems/([A-Za-z0-9_.-]+?\.ya?ml)")
+
+
+def models_for(text: str, sources: Path) -> list[Path] | None:
+    """The model files a source names (``systems/<stem>.yaml``), or ``None``: it names none, so
+    it may read every one (it lists the systems)."""
+    names = sorted(set(MODEL_NAME.findall(text)))
+    return [sources / "systems" / name for name in names] if names else None
+
+
+def source_key(common: str, path: Path, sources: Path | None = None, plan: str = "") -> str:
+    """The key of one source's result: ``common`` (:func:`dependencies_digest`), the source, and
+    the model files it depends on (:func:`models_for`; every one, and ``plan``, the list of
+    systems and their pages, for a source that names none)."""
+    data = path.read_bytes()
+    digest = hashlib.sha256(f"{common}\n{path.name}\n".encode() + data)
+    if sources is not None:
+        models = models_for(data.decode("utf-8", "replace"), sources)
+        if models is None:
+            folder = sources / "systems"
+            models = sorted(folder.glob("*.yaml")) + sorted(folder.glob("*.yml"))
+            digest.update(f"\n[plan]\n{plan}\n".encode())
+        digest.update(b"\n[systems]\n")
+        for model in models:
+            digest.update(model.name.encode() + b"\0")
+            digest.update(hashlib.sha256(model.read_bytes()).digest() if model.is_file() else b"missing")
+    return digest.hexdigest()
 
 
 # --------------------------------------------------------------------------- entries
@@ -100,6 +125,11 @@ def figures(entry: Path) -> Path:
 
 def write_pages(entry: Path, pages: dict[str, dict[str, str]]) -> None:
     (entry / "pages.json").write_text(json.dumps(pages, ensure_ascii=False, indent=1, sort_keys=True))
+
+
+def notebook(entry: Path) -> Path:
+    """The executed notebook of an entry (written by :mod:`mdof.report.execute`)."""
+    return entry / "notebook.ipynb"
 
 
 def read_pages(entry: Path) -> dict[str, dict[str, str]]:

@@ -58,8 +58,9 @@ def run_source(job: dict[str, Any]) -> dict[str, Any]:
     try:
         source = Source(Path(job["path"]))
         with cache.writing(Path(job["entry"]), job["key"]) as entry:
-            execute(source, job, cache.figures(entry))
+            notebook = execute(source, job, cache.figures(entry))
             cache.write_pages(entry, convert(source))
+            cache.notebook(entry).write_text(portable_notebook(notebook), encoding="utf-8")
         return {"ok": True, "seconds": time.monotonic() - started}
     except BuildError as exc:
         return {"ok": False, "error": str(exc)}
@@ -67,8 +68,33 @@ def run_source(job: dict[str, Any]) -> dict[str, Any]:
         return {"ok": False, "error": f"{job['name']}: {type(exc).__name__}: {exc}"}
 
 
-def execute(source: Source, job: dict[str, Any], figures: Path) -> None:
-    """Run the code cells of ``source`` in a kernel; outputs are stored in ``source.nb``."""
+def portable_notebook(notebook: Any) -> str:
+    """The executed notebook as a download: without the kernel set-up cell (it names this
+    environment), with fixed cell ids and no execution times, so that the same source gives the
+    same bytes; a kernelspec so that Jupyter opens it with Python 3."""
+    import copy
+
+    import nbformat
+
+    nb = copy.deepcopy(notebook)
+    nb.cells = nb.cells[1:]
+    for number, cell in enumerate(nb.cells, 1):
+        cell["id"] = f"cell-{number}"
+        cell.metadata.pop("execution", None)
+        if cell.cell_type == "code":
+            cell.execution_count = None if cell.execution_count is None else cell.execution_count - 1
+            for output in cell.get("outputs", []):
+                if "execution_count" in output:
+                    output["execution_count"] = cell.execution_count
+    nb.metadata.pop("jupytext", None)
+    nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python", "name": "python3"}
+    nb.nbformat, nb.nbformat_minor = 4, 5
+    return nbformat.writes(nb) + "\n"
+
+
+def execute(source: Source, job: dict[str, Any], figures: Path) -> Any:
+    """Run the code cells of ``source`` in a kernel; outputs are stored in ``source.nb``.
+    Returns the executed notebook (the set-up cell first)."""
     import nbformat
     from jupyter_client.manager import AsyncKernelManager
     from nbclient import NotebookClient
@@ -94,6 +120,7 @@ def execute(source: Source, job: dict[str, Any], figures: Path) -> None:
             km=km,
             timeout=job["timeout"],
             resources={"metadata": {"path": job["cwd"]}},
+            record_timing=False,
         )
         log_path = Path(tmp) / "kernel.log"
 
@@ -128,6 +155,7 @@ def execute(source: Source, job: dict[str, Any], figures: Path) -> None:
                     stderr = ANSI.sub("", stderr).rstrip()
                     text = textwrap.indent(stderr if len(stderr) <= 800 else "..." + stderr[-800:], "    ")
                     raise fail(number, f"wrote to stderr (warnings and stderr output fail the build):\n{text}")
+    return notebook
 
 
 def run_all(jobs: list[dict[str, Any]], workers: int) -> list[str]:

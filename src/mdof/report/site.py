@@ -235,9 +235,14 @@ def mkdocs_log():
         logger.propagate = propagate
 
 
-def load_config(config: Path, docs: Path, site: Path, strict: bool) -> Any:
+def load_config(config: Path, docs: Path, site: Path, strict: bool, navs: dict[str, list] | None = None) -> Any:
     """MkDocs' configuration, loaded and validated by MkDocs, with ``docs_dir`` and ``site_dir``
-    replaced; a :class:`BuildError` when it is invalid (or, strict, has warnings)."""
+    replaced; a :class:`BuildError` when it is invalid (or, strict, has warnings).
+
+    ``navs`` is the navigation in each language (:func:`mdof.report.systems.navigation`): when
+    the configuration has no ``nav:`` of its own it becomes the site's (the default language's)
+    and each language's ``nav`` in the i18n plugin. An explicit ``nav:`` is kept, in the default
+    language, and its fixed titles are translated from the catalogue ``chapter``."""
     from mkdocs.config import load_config as mkdocs_load_config
     from mkdocs.exceptions import MkDocsException
 
@@ -248,7 +253,36 @@ def load_config(config: Path, docs: Path, site: Path, strict: bool) -> Any:
             raise BuildError(f"mkdocs: the configuration {rel(config)} is invalid: {exc.format_message()}") from None
     if strict and warnings:  # configuration warnings count in strict mode too
         raise BuildError(f"mkdocs: {len(warnings)} warning(s) in the configuration {rel(config)} (strict)")
+    set_navigation(cfg, navs)
     return cfg
+
+
+def set_navigation(cfg: Any, navs: dict[str, list] | None) -> None:
+    """The navigation of every language into a loaded configuration (see :func:`load_config`)."""
+    from mdof import i18n
+    from mdof.report.systems import fixed_translations
+
+    plugin = cfg["plugins"].get("i18n")
+    languages = list(plugin.config.languages) if plugin is not None else []
+    if cfg["nav"] is None and navs:
+        cfg["nav"] = navs[i18n.DEFAULT]
+        for language in languages:
+            if language.locale in navs:
+                language["nav"] = navs[language.locale]
+    elif cfg["nav"] is not None:
+        translations = fixed_translations()
+        for language in languages:
+            if language.locale in translations and language.locale != i18n.DEFAULT:
+                language["nav_translations"] = {**translations[language.locale], **(language.nav_translations or {})}
+
+
+def effective_navs(cfg: Any) -> dict[str, Any]:
+    """The navigation each language gets (for the build's digest and the tests)."""
+    plugin = cfg["plugins"].get("i18n")
+    out: dict[str, Any] = {"": cfg["nav"]}
+    for language in (plugin.config.languages if plugin is not None else []):
+        out[language.locale] = {"nav": language.nav, "nav_translations": language.nav_translations}
+    return out
 
 
 def config_digest(config: Path) -> str:

@@ -1,0 +1,213 @@
+"""The numeric analysis a model file asks for: its optional ``analysis:`` section.
+
+The engine derives the equations of a model symbolically; the results page of a system needs
+numbers as well — the value of every parameter (in SI units), the state the free response starts
+from, the forcing to study and how long to look. A model file says so in one section::
+
+    analysis:
+      values:                           # every parameter: a value and its SI unit
+        m: {value: 2, unit: kg}
+        k: {value: 800, unit: N/m}
+        g: 9.81 m/s^2                   # or "VALUE UNIT" in one string
+      initial: {x1: 0.01}               # initial displacements (released from rest; others 0)
+      forcing:                          # optional; one of
+        harmonic: {coordinate: x1, amplitude: 1, frequencies: [1, 60]}   # N (N·m on an angle), rad/s
+        # signal: {coordinate: x1, force: "10*sin(5*t)"}                 # N as a function of t (s)
+      duration: 1.5                     # s, of the time responses
+
+It is read here, not by :mod:`mdof.model`, from the file's raw mapping (:func:`load_analysis`,
+:func:`analysis_from_dict`); a mistake is a :class:`~mdof.model.ModelError` naming the file, the
+entry and the field. Numbers and the forcing signal are read by :func:`mdof.expression.parse`
+(a whitelist: never ``eval``).
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+import sympy as sp
+
+from .expression import ExpressionError, parse
+from .model import MAX_FILE_BYTES, Model, ModelError, _DataLoader
+
+__all__ = ["Analysis", "Harmonic", "Signal", "analysis_from_dict", "load_analysis", "raw_section", "UNITS"]
+
+#: The SI symbols a unit may be built from (with ``*``, ``/``, ``·``, ``^`` and integer powers).
+UNITS = ("kg", "m", "s", "N", "rad", "J", "W", "Pa", "Hz", "1")
+_UNIT = re.compile(r"(?:%s)(?:\^-?\d)?(?:\s*[*/·]\s*(?:%s)(?:\^-?\d)?)*" % (("|".join(UNITS),) * 2))
+T = sp.Symbol("t", real=True)
+
+
+@dataclass(frozen=True)
+class Harmonic:
+    """A harmonic force ``amplitude · cos ωt`` on one coordinate, ω over ``frequencies`` (rad/s)."""
+    coordinate: int
+    amplitude: float
+    frequencies: tuple[float, float] | None
+
+
+@dataclass(frozen=True)
+class Signal:
+    """A force given as a function of time on one coordinate."""
+    coordinate: int
+    force: sp.Expr
+    text: str
+
+    def __call__(self, t: float) -> float:
+        return float(self.force.subs(T, t))
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """The numbers of a results page: see the module's documentation."""
+    values: Mapping[str, float]
+    units: Mapping[str, str]
+    initial: tuple[float, ...]
+    forcing: Harmonic | Signal | None
+    duration: float
+    source: str = "<model>"
+
+    @property
+    def force_on(self) -> int:
+        """The coordinate the forcing acts on (the first one without forcing)."""
+        return self.forcing.coordinate if self.forcing is not None else 0
+
+
+def raw_section(path: str | Path) -> Any:
+    """The raw ``analysis:`` mapping of a model file (``None`` when it has none)."""
+    path = Path(path)
+    try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise ModelError(f"the file is longer than {MAX_FILE_BYTES} bytes", file=str(path))
+        import yaml
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_DataLoader)
+    except OSError as exc:
+        raise ModelError(f"cannot read the file ({exc.strerror})", file=str(path)) from None
+    except Exception as exc:  # noqa: BLE001 - YAML errors: mdof.model reports them in detail
+        raise ModelError(f"malformed YAML: {exc}", file=str(path)) from None
+    return data.get("analysis") if isinstance(data, dict) else None
+
+
+def load_analysis(path: str | Path, model: Model) -> Analysis | None:
+    """The analysis of the model file ``path`` (already read as ``model``), or ``None``."""
+    raw = raw_section(path)
+    return None if raw is None else analysis_from_dict(raw, model, str(path))
+
+
+def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analysis:
+    """Check and read an ``analysis:`` mapping against ``model``."""
+    def fail(message: str, entry: str = "analysis", field: str | None = None):
+        raise ModelError(message, file=source, entry=entry, field=field)
+
+    def number(value: Any, entry: str, field: str | None = None, *, positive: bool = False,
+               allow_zero: bool = True) -> float:
+        if isinstance(value, bool):
+            fail(f"expected a number, got {value!r}", entry, field)
+        if isinstance(value, (int, float)):
+            x = float(value)
+        elif isinstance(value, str):
+            try:
+                e = parse(value, {})
+            except ExpressionError as exc:
+                fail(f"{exc}", entry, field)
+            if not e.is_number:
+                fail(f"expected a number, got {value!r}", entry, field)
+            x = float(e)
+        else:
+            fail(f"expected a number, got {value!r}", entry, field)
+        if not math.isfinite(x):
+            fail(f"{value!r} is not a finite number", entry, field)
+        if positive and (x < 0 or (x == 0 and not allow_zero)):
+            fail(f"expected a positive number, got {value!r}", entry, field)
+        return x
+
+    def coordinate(value: Any, entry: str) -> int:
+        names = [c.name for c in model.coordinates]
+        if value not in names:
+            fail(f"unknown coordinate {value!r} (the coordinates are {', '.join(names)})", entry, "coordinate")
+        return names.index(value)
+
+    if not isinstance(raw, dict):
+        fail("expected a mapping with values, initial, forcing and duration")
+    known = {"values", "initial", "forcing", "duration"}
+    for key in raw:
+        if key not in known:
+            fail(f"unknown field {key!r} (known: {', '.join(sorted(known))})", "analysis", str(key))
+
+    values: dict[str, float] = {}
+    units: dict[str, str] = {}
+    given = raw.get("values")
+    if not isinstance(given, dict):
+        fail("give the value of every parameter under 'values:' (e.g. m: {value: 2, unit: kg})",
+             "analysis", "values")
+    declared = [p.name for p in model.parameters]
+    for name, spec in given.items():
+        entry = f"analysis.values.{name}"
+        if name not in declared:
+            fail(f"unknown parameter {name!r} (the parameters are {', '.join(declared)})", entry)
+        if isinstance(spec, str) and " " in spec.strip():
+            text, unit = spec.strip().rsplit(" ", 1)
+            spec = {"value": text, "unit": unit}
+        if not isinstance(spec, dict) or "value" not in spec or "unit" not in spec:
+            fail("expected {value: NUMBER, unit: SI unit} or \"NUMBER UNIT\"", entry)
+        values[name] = number(spec["value"], entry, "value", positive=True, allow_zero=False)
+        unit = spec["unit"]
+        if not isinstance(unit, str) or not _UNIT.fullmatch(unit.strip()):
+            fail(f"{unit!r} is not an SI unit written with {', '.join(UNITS)} (e.g. N/m, kg*m^2, m/s^2; 1 for none)",
+                 entry, "unit")
+        units[name] = unit.strip()
+    missing = [n for n in declared if n not in values]
+    if missing:
+        fail(f"no value for {', '.join(missing)} (every parameter needs one)", "analysis.values")
+
+    initial = [0.0] * len(model.coordinates)
+    start = raw.get("initial", {}) or {}
+    if not isinstance(start, dict):
+        fail("expected a mapping of coordinates to initial displacements", "analysis", "initial")
+    for name, value in start.items():
+        initial[coordinate(name, f"analysis.initial.{name}")] = number(value, f"analysis.initial.{name}")
+
+    forcing: Harmonic | Signal | None = None
+    spec = raw.get("forcing")
+    if spec is not None:
+        if not isinstance(spec, dict) or len(spec) != 1 or next(iter(spec)) not in ("harmonic", "signal"):
+            fail("expected one of harmonic: {coordinate, amplitude, frequencies} or signal: {coordinate, force}",
+                 "analysis", "forcing")
+        (kind, body), = spec.items()
+        entry = f"analysis.forcing.{kind}"
+        if not isinstance(body, dict):
+            fail("expected a mapping", entry)
+        allowed = {"harmonic": {"coordinate", "amplitude", "frequencies"}, "signal": {"coordinate", "force"}}[kind]
+        for key in body:
+            if key not in allowed:
+                fail(f"unknown field {key!r} (known: {', '.join(sorted(allowed))})", entry, str(key))
+        index = coordinate(body.get("coordinate"), entry)
+        if kind == "harmonic":
+            amplitude = number(body.get("amplitude", 1), entry, "amplitude", positive=True, allow_zero=False)
+            band = body.get("frequencies")
+            if band is not None:
+                if not isinstance(band, list) or len(band) != 2:
+                    fail("expected [lowest, highest] in rad/s", entry, "frequencies")
+                lo, hi = (number(v, entry, "frequencies", positive=True) for v in band)
+                if not lo < hi:
+                    fail(f"the lowest frequency {lo:g} is not below the highest {hi:g}", entry, "frequencies")
+                band = (lo, hi)
+            forcing = Harmonic(index, amplitude, band)
+        else:
+            text = body.get("force")
+            if not isinstance(text, (str, int, float)) or isinstance(text, bool):
+                fail("expected an expression of t, e.g. \"10*sin(5*t)\"", entry, "force")
+            try:
+                force = parse(str(text), {"t": T})
+            except ExpressionError as exc:
+                fail(str(exc), entry, "force")
+            if force.free_symbols - {T}:
+                fail(f"the force may only depend on t, not on {', '.join(sorted(map(str, force.free_symbols - {T})))}",
+                     entry, "force")
+            forcing = Signal(index, force, str(text))
+
+    duration = number(raw.get("duration", 2.0), "analysis", "duration", positive=True, allow_zero=False)
+    return Analysis(values, units, tuple(initial), forcing, duration, source)

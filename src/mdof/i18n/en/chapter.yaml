@@ -1,0 +1,43 @@
+# The words of the chapters generated from a model file alone (src/mdof/report/chapter.py,
+# src/mdof/report/systems.py), of the downloads and of the navigation, by name. Each text is a
+# str.format template; the same keys in every language (tests/test_i18n.py).
+
+# -- the navigation (built from the model files by src/mdof/report/systems.py)
+nav_intro: 'Introduction'
+nav_fbd: 'Free-body diagram method'
+nav_lagrange: "Lagrange's equations method"
+nav_procedure: 'Procedure'
+nav_comparison: 'Comparison of the methods'
+nav_results: 'Results'
+nav_summary: 'Summary'
+nav_examples: 'Chapter examples'
+
+# -- a generated chapter
+fbd_title: '{title} — free-body diagrams'
+fbd_intro: 'Everything below is computed by the engine from the file `derivations/systems/{file}`; this page only narrates it.'
+lagrange_title: "{title} — Lagrange's equations"
+lagrange_intro: 'The same model ([description and sketch]({fbd})), now by energies.'
+fbd_heading: '## Free-body diagrams'
+results_title: '{title}: results'
+results_intro: "Linear analysis with the numeric values of the model file's `analysis:` section: natural frequencies, mode shapes, free vibration and frequency response."
+units_line: 'SI units: {units}.'
+no_analysis: |-
+  !!! tip "The numeric values are missing"
+      The two derivations and their agreement need no numbers; the natural frequencies, the modes and the responses do. Add to the file `derivations/systems/{file}` an `analysis:` section with the value and SI unit of every parameter, the initial state, the force to study and the duration, for example:
+
+      ```yaml
+      {example}
+      ```
+
+      and build the report again (`make report`).
+harmonic_caption: 'Steady-state amplitude under a harmonic force of amplitude {amplitude:g} on {coordinate}, for $\omega$ from {low:g} to {high:g} rad/s; the vertical lines are the natural frequencies.'
+signal_caption: "Response to the force $F(t) = {force}$ on {coordinate}, from the analysis' initial state (numerical integration with `solve_ivp`)."
+legend_forced: 'forced'
+
+# -- downloads
+downloads_title: 'Take it with you'
+downloads_intro: 'This system as files that run in Jupyter with the package `mdof` installed:'
+download_model: 'the model'
+download_source: 'the literate source'
+download_notebook: 'the executed notebook'
+download_bundle: 'all three together, ready to run'

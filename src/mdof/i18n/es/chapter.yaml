@@ -1,0 +1,43 @@
+# The words of the chapters generated from a model file alone (src/mdof/report/chapter.py,
+# src/mdof/report/systems.py), of the downloads and of the navigation, by name. Each text is a
+# str.format template; the same keys in every language (tests/test_i18n.py).
+
+# -- the navigation (built from the model files by src/mdof/report/systems.py)
+nav_intro: 'Introducción'
+nav_fbd: 'Método del diagrama de cuerpo libre'
+nav_lagrange: 'Método de las ecuaciones de Lagrange'
+nav_procedure: 'Procedimiento'
+nav_comparison: 'Comparación de los métodos'
+nav_results: 'Resultados'
+nav_summary: 'Resumen'
+nav_examples: 'Ejemplos del capítulo'
+
+# -- a generated chapter
+fbd_title: '{title} — diagrama de cuerpo libre'
+fbd_intro: 'Todo lo que sigue lo calcula el motor a partir del archivo `derivations/systems/{file}`; esta página sólo lo narra.'
+lagrange_title: '{title} — ecuaciones de Lagrange'
+lagrange_intro: 'El mismo modelo ([descripción y esquema]({fbd})), ahora por energías.'
+fbd_heading: '## Diagramas de cuerpo libre'
+results_title: '{title}: resultados'
+results_intro: 'Análisis lineal con los valores numéricos de la sección `analysis:` del archivo del modelo: frecuencias naturales, formas modales, vibración libre y respuesta en frecuencia.'
+units_line: 'Unidades SI: {units}.'
+no_analysis: |-
+  !!! tip "Faltan los valores numéricos"
+      Las dos derivaciones y su concordancia no necesitan números; las frecuencias naturales, los modos y las respuestas sí. Añada al archivo `derivations/systems/{file}` una sección `analysis:` con el valor y la unidad SI de cada parámetro, el estado inicial, la fuerza que quiere estudiar y la duración, por ejemplo:
+
+      ```yaml
+      {example}
+      ```
+
+      y vuelva a construir el informe (`make report`).
+harmonic_caption: 'Amplitud de la respuesta estacionaria a una fuerza armónica de amplitud {amplitude:g} sobre {coordinate}, para $\omega$ entre {low:g} y {high:g} rad/s; las líneas verticales son las frecuencias naturales.'
+signal_caption: 'Respuesta a la fuerza $F(t) = {force}$ sobre {coordinate}, desde el estado inicial del análisis (integración numérica con `solve_ivp`).'
+legend_forced: 'forzada'
+
+# -- downloads
+downloads_title: 'Para llevar'
+downloads_intro: 'Este sistema en archivos que se ejecutan en Jupyter con el paquete `mdof` instalado:'
+download_model: 'el modelo'
+download_source: 'la fuente literaria'
+download_notebook: 'el cuaderno ejecutado'
+download_bundle: 'los tres juntos, listos para ejecutar'

@@ -1,0 +1,115 @@
+"""What a chapter generated from a model file alone says beyond the shared narration, and what
+the sources that list every system (``comparison``, ``results``) call.
+
+* :func:`model_path` -- where a source finds its model file: ``systems/<stem>.yaml`` in the
+  project, or ``<stem>.yaml`` beside a downloaded notebook;
+* :func:`results_section` -- the results page from the model file's ``analysis:`` section
+  (:mod:`mdof.analysis`): :func:`mdof.report.narration.results_section` with those values, and
+  the forcing the file asks for (a harmonic force over a band, or a time signal); without the
+  section, a note (in every language) on how to add it;
+* :func:`systems` -- the systems of the report in their order (:mod:`mdof.report.systems`), with
+  their pages, for links.
+
+Its words are in the catalogues ``mdof/i18n/<lang>/chapter.yaml``.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from mdof import draw
+from mdof.analysis import Harmonic, Signal, load_analysis
+from mdof.i18n import LANGUAGES
+from mdof.report import narration as R
+from mdof.report.literate import figure, say
+from mdof.report.systems import discover, words
+
+#: The ``analysis:`` section the note of a chapter without one shows (indented for the note).
+EXAMPLE = """\
+analysis:
+  values:                     # every parameter: value and SI unit
+{values}
+  initial: {{{initial}: 0.01}}      # initial displacements, released from rest
+  forcing:
+    harmonic: {{coordinate: {initial}, amplitude: 1, frequencies: [0.5, 50]}}   # N, rad/s
+  duration: 2                 # s"""
+
+
+def model_path(stem: str) -> str:
+    """``systems/<stem>.yaml`` when it exists (the project), else ``<stem>.yaml`` (a download)."""
+    here = Path("systems") / f"{stem}.yaml"
+    return here.as_posix() if here.is_file() else f"{stem}.yaml"
+
+
+def systems(sources: str | Path = "."):
+    """The systems of the report, ordered (:func:`mdof.report.systems.discover`)."""
+    return discover(Path(sources))
+
+
+def link(target: str, page: str) -> str:
+    """The relative link from ``page`` to the page ``target`` (both page names, no ``.md``)."""
+    return "../" * page.count("/") + f"{target}.md"
+
+
+def _example(d) -> str:
+    values = "\n".join(f"    {p.name}: {{value: 1, unit: ...}}" for p in d.model.parameters)
+    text = EXAMPLE.format(values=values, initial=d.model.coordinates[0].name)
+    return text.replace("\n", "\n      ")
+
+
+def results_section(d, model: str | Path, *, intro: bool = True):
+    """The results page of a generated chapter (or of any source that keeps its values in the
+    model file; ``intro=False`` when the source says what the page holds in its own words);
+    returns ``(ω, Φ)``, or ``None`` when the file has no ``analysis:``."""
+    analysis = load_analysis(model, d.model)
+    file = Path(model).name
+    if analysis is None:
+        say(**{lang: words("no_analysis", lang, file=file, example=_example(d)) for lang in LANGUAGES})
+        return None
+    if intro:
+        say(**{lang: words("results_intro", lang) for lang in LANGUAGES})
+    units = ", ".join(f"${p.latex}$ [{analysis.units[p.name]}]" for p in d.model.parameters)
+    say(**{lang: words("units_line", lang, units=units) for lang in LANGUAGES})
+    ω, Φ = R.results_section(d, dict(analysis.values), list(analysis.initial),
+                             force_on=analysis.force_on, duration=analysis.duration)
+    forced_section(d, analysis, ω)
+    return ω, Φ
+
+
+def forced_section(d, analysis, ω) -> None:
+    """The forcing the analysis asks for, beyond the unit force of the shared results."""
+    from mdof.linear import frequency_response, integrate_forced_response
+
+    forcing = analysis.forcing
+    labels = [f"${c.latex}$" for c in d.model.coordinates]
+    Mn, Cn, Kn = d.linear.numeric(dict(analysis.values))
+    n = len(labels)
+    if isinstance(forcing, Harmonic) and forcing.frequencies:
+        lo, hi = forcing.frequencies
+        w = np.linspace(lo, hi, 1500)
+        force = np.zeros(n)
+        force[forcing.coordinate] = forcing.amplitude
+        amp = frequency_response(Mn, Cn, Kn, force, w)
+        inside = [x for x in ω if lo <= x <= hi]
+        figure("respuesta_armonica",
+               lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=inside).figure,
+               caption={lang: words("harmonic_caption", lang, amplitude=forcing.amplitude,
+                                    coordinate=labels[forcing.coordinate], low=lo, high=hi)
+                        for lang in LANGUAGES})
+    elif isinstance(forcing, Signal):
+        import sympy as sp
+
+        time = np.linspace(0, analysis.duration, 801)
+        f = sp.lambdify(sp.Symbol("t", real=True), forcing.force, "numpy")
+
+        def vector(t):
+            out = np.zeros(n)
+            out[forcing.coordinate] = float(f(t))
+            return out
+
+        q = integrate_forced_response(Mn, Cn, Kn, vector, np.asarray(analysis.initial, float), np.zeros(n), time)
+        figure("respuesta_forzada",
+               lambda lang: draw.plot_response(time, {words("legend_forced", lang): q}, labels, lang=lang).figure,
+               caption={lang: words("signal_caption", lang, force=sp.latex(forcing.force),
+                                    coordinate=labels[forcing.coordinate]) for lang in LANGUAGES})

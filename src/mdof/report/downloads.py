@@ -1,0 +1,68 @@
+"""Take it with you: every system's page offers its files.
+
+For each system (:mod:`mdof.report.systems`) the builder stages ``downloads/<stem>/`` in
+``build/docs``:
+
+* ``<stem>.yaml`` -- the model file;
+* ``<stem>.py`` -- its chapter's literate source (the generated one for a chapter generated
+  from the model file alone);
+* ``<stem>.ipynb`` -- the notebook as the build executed it (:func:`mdof.report.execute.portable_notebook`:
+  no set-up cell, fixed ids, no times), which reruns in Jupyter with ``mdof`` installed;
+* ``<stem>.zip`` -- the three laid out to rerun as they are (``<stem>/<stem>.ipynb``,
+  ``<stem>/<stem>.py``, ``<stem>/systems/<stem>.yaml``), with fixed dates (same bytes each build);
+
+and ends every page of the system with a box linking them, in each language.
+"""
+from __future__ import annotations
+
+import shutil
+import zipfile
+from pathlib import Path
+
+from mdof.i18n import LANGUAGES
+from mdof.report import cache
+from mdof.report.systems import System, words
+
+FOLDER = "downloads"
+_EPOCH = (2000, 1, 1, 0, 0, 0)
+
+
+def files(stem: str) -> dict[str, str]:
+    """``{kind: file name}`` of a system's downloads."""
+    return {"model": f"{stem}.yaml", "source": f"{stem}.py", "notebook": f"{stem}.ipynb", "bundle": f"{stem}.zip"}
+
+
+def box(stem: str, page: str, lang: str) -> str:
+    """The Markdown box of a system's downloads, as seen from ``page``."""
+    base = "../" * page.count("/") + f"{FOLDER}/{stem}/"
+    items = "\n".join(f"    - [`{name}`]({base}{name}) — {words(f'download_{kind}', lang)}"
+                      for kind, name in files(stem).items())
+    return f'!!! abstract "{words("downloads_title", lang)}"\n    {words("downloads_intro", lang)}\n\n{items}\n'
+
+
+def write_bundle(target: Path, stem: str, members: dict[str, Path]) -> None:
+    with zipfile.ZipFile(target, "w", compression=zipfile.ZIP_DEFLATED) as bundle:
+        for name, path in members.items():
+            info = zipfile.ZipInfo(f"{stem}/{name}", date_time=_EPOCH)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            bundle.writestr(info, path.read_bytes())
+
+
+def stage(staged: Path, system: System, source: Path, entry: Path, pages: dict[str, dict[str, str]]) -> None:
+    """Stage ``system``'s downloads and add their box to each of its pages in ``pages``."""
+    folder = staged / FOLDER / system.stem
+    folder.mkdir(parents=True, exist_ok=True)
+    names = files(system.stem)
+    shutil.copyfile(system.model, folder / names["model"])
+    shutil.copyfile(source, folder / names["source"])
+    shutil.copyfile(cache.notebook(entry), folder / names["notebook"])
+    write_bundle(folder / names["bundle"], system.stem, {
+        names["notebook"]: folder / names["notebook"],
+        names["source"]: folder / names["source"],
+        f"systems/{names['model']}": folder / names["model"],
+    })
+    for page in cache.read_pages(entry):
+        texts = pages[page]
+        for lang in LANGUAGES:
+            texts[lang] = texts[lang].rstrip("\n") + "\n\n" + box(system.stem, page, lang)

@@ -1,0 +1,226 @@
+"""The systems of the report, discovered from the model files, and what follows from them: the
+chapters generated for a model file alone, the order of the systems and the navigation.
+
+A system is a model file ``<sources>/systems/<stem>.yaml``. Its *chapter* is
+
+* the literate source ``<sources>/<stem>.py`` when there is one (its own prose and cells; it
+  *replaces* the generated chapter: the assigned systems and the chapter's examples are written
+  that way), or
+* a source generated from the model file alone (:func:`generated_source`): the pages
+  ``fbd/<stem>``, ``lagrange/<stem>`` and ``results/<stem>``, told by the shared narration
+  (:mod:`mdof.report.narration`) and :mod:`mdof.report.chapter`. The builder writes it into
+  ``build/generated/<stem>.py`` and runs it like any source (same kernel, same cache).
+
+The order of the systems, everywhere (navigation, comparison, results summary), is
+:func:`order_key`: the assigned systems (``sistema_*``) first, then the chapter's examples
+(``example_*``), then every other system alphabetically; numbers inside a name count as numbers
+(``sistema_2`` before ``sistema_10``).
+
+The navigation (:func:`navigation`) is built in every language from the catalogue ``chapter``
+(``nav_*``: the fixed titles) and the systems' titles (the part of the model's ``title`` before
+``:``, e.g. "Sistema 1"); an explicit ``nav:`` in the MkDocs configuration still wins.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from mdof import i18n
+from mdof.i18n import LANGUAGES
+
+#: Where each kind of page of a system goes, in the navigation's sections.
+SECTIONS = ("fbd", "lagrange", "results", "examples")
+GENERATED_HEADER = """\
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+"""
+
+
+def words(key: str, lang: str, **values) -> str:
+    return i18n.word("chapter", key, lang).format(**values)
+
+
+def order_key(stem: str) -> tuple:
+    """Assigned systems, chapter examples, the others; natural order of the names within each."""
+    group = 0 if stem.startswith("sistema_") else 1 if stem.startswith("example_") else 2
+    return (group, [int(p) if p.isdigit() else p.lower() for p in re.split(r"(\d+)", stem)])
+
+
+def model_files(sources: Path) -> list[Path]:
+    """The model files of ``sources/systems/``, in the order of :func:`order_key`."""
+    folder = Path(sources) / "systems"
+    files = [p for p in folder.glob("*.yaml") if p.is_file()] if folder.is_dir() else []
+    return sorted(files, key=lambda p: order_key(p.stem))
+
+
+@dataclass
+class System:
+    """One system: its model file, its chapter's source (``None``: generated) and its pages."""
+    stem: str
+    model: Path
+    source: Path | None
+    pages: list[str] = field(default_factory=list)
+    titles: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def generated(self) -> bool:
+        return self.source is None
+
+    def nav_title(self, lang: str) -> str:
+        return self.titles.get(lang, self.stem).split(":")[0].strip() or self.stem
+
+    def page(self, kind: str) -> str | None:
+        """The page of ``kind`` (fbd, lagrange, results); a chapter example's single page otherwise."""
+        for prefix in (f"{kind}/", "examples/"):
+            found = [p for p in self.pages if p.startswith(prefix)]
+            if found:
+                return found[0]
+        return self.pages[0] if self.pages else None
+
+
+def titles_of(model: Path) -> dict[str, str]:
+    """The model's ``title`` in each language, read from the file's raw mapping (no derivation)."""
+    import yaml
+
+    from mdof.model import _DataLoader
+
+    try:
+        data = yaml.load(model.read_text(encoding="utf-8"), Loader=_DataLoader)
+    except Exception:  # noqa: BLE001 - the model reader reports it properly when the chapter runs
+        data = None
+    title = data.get("title") if isinstance(data, dict) else None
+    if isinstance(title, str):
+        return {lang: title for lang in LANGUAGES}
+    if isinstance(title, dict):
+        return {lang: str(title.get(lang) or next(iter(title.values()), model.stem)) for lang in LANGUAGES}
+    return {lang: model.stem for lang in LANGUAGES}
+
+
+def discover(sources: Path) -> list[System]:
+    """Every system of ``sources`` (ordered), with the pages its chapter produces."""
+    from mdof.report.sources import Source
+
+    sources = Path(sources)
+    out = []
+    for model in model_files(sources):
+        own = sources / f"{model.stem}.py"
+        system = System(model.stem, model, own if own.is_file() else None, titles=titles_of(model))
+        if system.source is not None:
+            system.pages = list(dict.fromkeys(Source(own).pages))
+        else:
+            system.pages = [f"{kind}/{model.stem}" for kind in ("fbd", "lagrange", "results")]
+        out.append(system)
+    return out
+
+
+def plan_text(systems: list[System]) -> str:
+    """What the sources that list every system depend on besides the model files' bytes."""
+    return "\n".join(f"{s.stem} {'generated' if s.generated else 'own'} {' '.join(s.pages)}" for s in systems)
+
+
+# --------------------------------------------------------------------------- generated chapters
+
+
+def _markdown(lines: str) -> str:
+    return "\n".join(f"# {line}".rstrip() for line in lines.splitlines())
+
+
+def generated_source(system: System) -> str:
+    """The literate source of a chapter generated from a model file alone.
+
+    A short script that calls the shared narration: a starting point to copy to
+    ``derivations/<stem>.py`` and write prose into.
+    """
+    stem, file = system.stem, system.model.name
+    fbd = f"../fbd/{stem}.md"
+    cells = [GENERATED_HEADER.rstrip("\n")]
+
+    def prose(page: str | None, key: str, intro: str | None, **values) -> None:
+        for i, lang in enumerate(LANGUAGES):
+            marker = f' page="{page}"' if page and i == 0 else ""
+            text = "# " + words(key, lang, title=system.titles[lang], **values)
+            if intro:
+                text += "\n\n" + words(intro, lang, file=file, fbd=fbd)
+            cells.append(f'# %% [markdown]{marker} tags=["{lang}"]\n' + _markdown(text))
+
+    prose(f"fbd/{stem}", "fbd_title", "fbd_intro")
+    cells.append(
+        "# %%\n"
+        "import mdof\n"
+        "from mdof.report import chapter as C\n"
+        "from mdof.report import narration as R\n"
+        "\n"
+        f'model = C.model_path("{stem}")  # systems/{file}, or {file} beside this notebook\n'
+        "d = mdof.derive(model)\n"
+        "R.model_section(d)")
+    for i, lang in enumerate(LANGUAGES):
+        cells.append(f'# %% [markdown] tags=["{lang}"]\n' + _markdown(words("fbd_heading", lang)))
+    cells.append("# %%\nR.fbd_section(d)")
+    prose(f"lagrange/{stem}", "lagrange_title", "lagrange_intro")
+    cells.append("# %%\nR.lagrange_section(d)\nR.agreement_section(d)")
+    prose(f"results/{stem}", "results_title", None)
+    cells.append("# %%\nC.results_section(d, model)")
+    return "\n\n".join(cells) + "\n"
+
+
+def write_generated(systems: list[System], folder: Path) -> list[Path]:
+    """Write the generated chapters' sources into ``folder`` (only when their bytes change, so
+    that file times stay put); remove the ones whose model file is gone."""
+    folder.mkdir(parents=True, exist_ok=True)
+    wanted = {}
+    for system in systems:
+        if system.generated:
+            wanted[folder / f"{system.stem}.py"] = generated_source(system)
+    for old in folder.glob("*.py"):
+        if old not in wanted:
+            old.unlink()
+    for path, text in wanted.items():
+        if not path.is_file() or path.read_text(encoding="utf-8") != text:
+            path.write_text(text, encoding="utf-8")
+    return sorted(wanted)
+
+
+# --------------------------------------------------------------------------- the navigation
+
+
+def navigation(systems: list[System], pages: set[str]) -> dict[str, list]:
+    """The navigation in every language: ``{lang: nav}``, only with the ``pages`` that exist."""
+    navs = {}
+    for lang in LANGUAGES:
+        def entry(key: str, page: str):
+            return {words(key, lang): f"{page}.md"} if page in pages else None
+
+        def section(key: str, kind: str, first: tuple[str, str] | None = None):
+            items = [e for e in [entry(*first) if first else None] if e]
+            for s in systems:
+                for page in s.pages:
+                    if page.startswith(f"{kind}/") and page in pages:
+                        items.append({s.nav_title(lang): f"{page}.md"})
+            return {words(key, lang): items} if items else None
+
+        nav = [
+            entry("nav_intro", "index"),
+            section("nav_fbd", "fbd", ("nav_procedure", "fbd/index")),
+            section("nav_lagrange", "lagrange", ("nav_procedure", "lagrange/index")),
+            entry("nav_comparison", "comparison"),
+            section("nav_results", "results", ("nav_summary", "results/index")),
+            section("nav_examples", "examples"),
+        ]
+        navs[lang] = [item for item in nav if item]
+    return navs
+
+
+def fixed_translations() -> dict[str, dict[str, str]]:
+    """``{lang: {default-language title: title}}`` of the fixed titles, for an explicit ``nav:``."""
+    keys = [k for k in i18n.catalogue("chapter", i18n.DEFAULT) if k.startswith("nav_")]
+    return {lang: {words(k, i18n.DEFAULT): words(k, lang) for k in keys} for lang in LANGUAGES}
