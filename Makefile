@@ -36,7 +36,12 @@ serve: report ## Build, then serve site/ at http://127.0.0.1:8000/ (another port
 	@echo "==> serving site/ at http://127.0.0.1:$(PORT)/ (Ctrl-C stops)"
 	$(PY) -m http.server --bind 127.0.0.1 --directory site $(PORT)
 
+LANG_NEW ?= es
+new: $(STAMP) ## Start a new system: make new NAME=my_system [LANG_NEW=en] writes derivations/systems/NAME.yaml
+	@test -n "$(NAME)" || { echo "make new: give the system's name, e.g. make new NAME=my_system"; exit 2; }
+	$(PY) -m mdof new "$(NAME)" --lang $(LANG_NEW)
+
 clean: ## Remove generated files (site, build, figures); keeps the virtual environment
 	rm -rf site build figures/*/ 
 
-.PHONY: help venv test bench report pdf serve clean
+.PHONY: help venv test bench report pdf serve new clean

@@ -123,6 +123,7 @@ def main(argv: list[str] | None = None) -> int:
                     "and by Lagrange's equations, and check that both agree.",
         epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
+    __import__("mdof.new").new.register(sub)  # `mdof new NAME` (src/mdof/new.py)
     p = sub.add_parser("derive", help="derive one model file", epilog=_EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("file", help="the model file (YAML)")
