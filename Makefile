@@ -32,9 +32,8 @@ PORT ?= 8000
 pdf: report ## Print the whole report to report-es.pdf and report-en.pdf (needs Debian's chromium)
 	$(PY) tools/make_pdf.py
 
-serve: report ## Build, then serve site/ at http://127.0.0.1:8000/ (another port: PORT=8080)
-	@echo "==> serving site/ at http://127.0.0.1:$(PORT)/ (Ctrl-C stops)"
-	$(PY) -m http.server --bind 127.0.0.1 --directory site $(PORT)
+serve: $(STAMP) ## Live preview at http://127.0.0.1:8000/: rebuilds what an edit changed and reloads the page (PORT=8080)
+	$(PY) -m mdof.report.serve --port $(PORT) $(REPORT_ARGS)
 
 LANG_NEW ?= es
 new: $(STAMP) ## Start a new system: make new NAME=my_system [LANG_NEW=en] writes derivations/systems/NAME.yaml
