@@ -249,10 +249,15 @@ def test_mathjax_is_served_from_the_site(built):
 
 
 def loaded_config(config: Path = ROOT / "mkdocs.yml"):
-    """The configuration as the builder hands it to mkdocs (loaded and validated by mkdocs)."""
-    from mdof.report import site
+    """The configuration as the builder hands it to mkdocs (loaded and validated by mkdocs), with
+    the navigation the builder makes from the systems of derivations/."""
+    from mdof.report import site, sources, systems
 
-    return site.load_config(config, ROOT / "docs", ROOT / "build" / "unused-site", strict=True)
+    found = systems.discover(ROOT / "derivations")
+    pages = set(site.page_files(ROOT / "docs")) | {p for s in found for p in s.pages}
+    pages |= {p for path in sources.find(ROOT / "derivations") for p in sources.Source(path).pages}
+    return site.load_config(config, ROOT / "docs", ROOT / "build" / "unused-site", strict=True,
+                            navs=systems.navigation(found, pages))
 
 
 def nav_titles(items, titles=None):
@@ -289,7 +294,11 @@ def test_mkdocs_yml_navigation_and_languages():
     assert (es["locale"], es["name"], es["default"]) == ("es", "Español", True)
     assert (en["locale"], en["name"], en["default"]) == ("en", "English", False)
     assert en["site_name"] == "Modeling of n-degree-of-freedom systems"
-    assert nav_titles(nav) <= set(en["nav_translations"])
+    assert es["nav"] == nav  # each language gets its own navigation, made from the systems
+    assert [next(iter(item)) for item in en["nav"]][:2] == ["Introduction", "Free-body diagram method"]
+    assert en["nav"][4]["Results"][1:] == [{"System 1": "results/sistema_1.md"}, {"System 2": "results/sistema_2.md"}]
+    assert [next(iter(i)) for i in en["nav"][5]["Chapter examples"]] == [
+        "Examples 7.1 and 7.4", "Examples 7.2 and 7.5", "Examples 7.3 and 7.6"]
 
 
 def test_languages_come_from_one_place(built):
@@ -304,7 +313,8 @@ def test_languages_come_from_one_place(built):
         for lang in languages:
             about = i18n.language(lang.locale)
             assert (lang.name, lang.site_name) == (about["name"], about["site_name"])
-            assert (lang.nav_translations or {}) == (about.get("nav") or {})
+            # an explicit nav: (the fixture's) has its fixed titles translated from the catalogue
+            assert set(about.get("nav") or {}) <= set(lang.nav_translations or {})
         assert config["theme"]["language"] == i18n.DEFAULT
         assert hooks.__file__ in config["hooks"] or any(
             Path(h).resolve() == Path(hooks.__file__).resolve() for h in config["hooks"])

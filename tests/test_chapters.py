@@ -1,0 +1,201 @@
+"""A new system is one file (issue #11): the README's example model file dropped into a copy of
+derivations/ becomes its chapter in both languages, in the navigation, the comparison and the
+results summary, with downloads whose notebook reruns; removing it removes its pages; the file
+`mdof new` writes builds the first time; the `analysis:` section is checked like a model file."""
+from __future__ import annotations
+
+import re
+import shutil
+import textwrap
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, run_cli
+from test_site import html_pages, run_builder
+
+README_EXAMPLE = re.search(r"```yaml\n((?:   )?name: my_system\n.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), re.S)
+EXAMPLE = textwrap.dedent(README_EXAMPLE.group(1)) if README_EXAMPLE else ""
+
+
+def build(tmp: Path, sources: Path):
+    result = run_builder(tmp, sources, "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
+    assert result.returncode == 0, result.stdout + result.stderr
+    return result
+
+
+def article(page: Path) -> str:
+    text = page.read_text(encoding="utf-8")
+    return text[text.index("<article"):text.index("</article>")]
+
+
+def nav_links(page: Path) -> list[str]:
+    text = page.read_text(encoding="utf-8")
+    nav = text[text.index('md-nav--primary'):]
+    return re.findall(r'href="([^"#]+\.html)"', nav)
+
+
+@pytest.fixture(scope="module")
+def project(tmp_path_factory):
+    """A copy of derivations/ with the README's example and an `mdof new` file, built; then built
+    again without them."""
+    assert README_EXAMPLE, "README.md lost its example model file"
+    tmp = tmp_path_factory.mktemp("chapters")
+    sources = tmp / "derivations"
+    shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
+    (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
+    made = run_cli("new", "fresh_start", "--dir", sources / "systems", "--lang", "en")
+    assert made.returncode == 0, made.stderr
+    first = build(tmp, sources)
+    kept = tmp / "first"
+    shutil.copytree(tmp / "site", kept / "site")
+    return tmp, sources, kept / "site", first
+
+
+@pytest.mark.parametrize("stem", ["my_system", "fresh_start"])
+def test_a_model_file_alone_is_a_chapter_in_both_languages(project, stem):
+    _, _, site, first = project
+    assert f"build/generated/{stem}.py: running" in first.stdout or f"generated/{stem}.py: running" in first.stdout
+    for part in ("fbd", "lagrange", "results"):
+        for page in (site / part / f"{stem}.html", site / "en" / part / f"{stem}.html"):
+            assert page.is_file(), page
+    es, en = article(site / "lagrange" / f"{stem}.html"), article(site / "en" / "lagrange" / f"{stem}.html")
+    assert "Concordancia de los dos métodos" in es and "Agreement of the two methods" in en
+    assert "diagrama de cuerpo libre" in article(site / "fbd" / f"{stem}.html")
+    assert "Natural frequencies" in article(site / "en" / "results" / f"{stem}.html")
+    # in the navigation of both languages, after the assigned systems
+    for root in (site, site / "en"):
+        links = nav_links(root / "index.html")
+        assert f"fbd/{stem}.html" in links and f"results/{stem}.html" in links
+        assert links.index("fbd/sistema_2.html") < links.index(f"fbd/{stem}.html")
+    # in the summaries
+    assert f"{stem}.html" in article(site / "results" / "index.html")
+    assert f"lagrange/{stem}.html" in article(site / "en" / "comparison.html")
+
+
+def test_the_readme_example_forced_response_is_drawn(project):
+    _, _, site, _ = project
+    images = re.findall(r'src="([^"]+)"', article(site / "results" / "my_system.html"))
+    assert any("respuesta_armonica" in s for s in images)
+
+
+def test_downloads_and_the_notebook_reruns(project, tmp_path):
+    _, _, site, _ = project
+    folder = site / "downloads" / "my_system"
+    assert {p.name for p in folder.iterdir()} == {"my_system.yaml", "my_system.py", "my_system.ipynb", "my_system.zip"}
+    assert "downloads/my_system/my_system.ipynb" in article(site / "en" / "fbd" / "my_system.html")
+    assert (folder / "my_system.yaml").read_text(encoding="utf-8") == EXAMPLE
+    with zipfile.ZipFile(folder / "my_system.zip") as bundle:
+        bundle.extractall(tmp_path)
+    import nbformat
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(tmp_path / "my_system" / "my_system.ipynb", as_version=4)
+    assert all(c.metadata.get("execution") is None for c in nb.cells)
+    assert [c["id"] for c in nb.cells] == [f"cell-{i}" for i in range(1, len(nb.cells) + 1)]
+    NotebookClient(nb, timeout=600, kernel_name="python3",
+                   resources={"metadata": {"path": str(tmp_path / "my_system")}}).execute()
+    shown = "".join(o.get("data", {}).get("text/markdown", "") for c in nb.cells if c.cell_type == "code"
+                    for o in c.outputs)
+    assert "Natural frequencies" in shown or "Frecuencias naturales" in shown
+
+
+def test_removing_the_file_removes_its_pages(project):
+    tmp, sources, _, _ = project
+    (sources / "systems" / "my_system.yaml").unlink()
+    (sources / "systems" / "fresh_start.yaml").unlink()
+    build(tmp, sources)
+    site = tmp / "site"
+    left = [p for p in site.rglob("*") if "my_system" in p.name or "fresh_start" in p.name]
+    assert not left, left
+    for page in html_pages(site):
+        text = page.read_text(encoding="utf-8")
+        assert "my_system" not in text and "fresh_start" not in text, page
+    assert not (tmp / "build" / "generated" / "my_system.py").exists()
+
+
+def test_mdof_new_refuses_to_overwrite(tmp_path):
+    first = run_cli("new", "twice", "--dir", tmp_path)
+    assert first.returncode == 0
+    before = (tmp_path / "twice.yaml").read_bytes()
+    again = run_cli("new", "twice", "--dir", tmp_path, "--lang", "en")
+    assert again.returncode == 2 and "already exists" in again.stderr
+    assert (tmp_path / "twice.yaml").read_bytes() == before
+    assert run_cli("new", "no good", "--dir", tmp_path).returncode == 2
+    import mdof
+    from mdof.analysis import load_analysis
+
+    d = mdof.derive(tmp_path / "twice.yaml")
+    assert d.agreement.holds and load_analysis(tmp_path / "twice.yaml", d.model) is not None
+    text = before.decode()
+    for section in ("parameters", "coordinates", "inputs", "gravity", "bodies", "points", "springs",
+                    "dampers", "forces", "moments", "joints", "drawing", "analysis"):
+        assert re.search(rf"^{section}:", text, re.M), section
+
+
+def test_the_order_of_the_systems():
+    from mdof.report.systems import order_key
+
+    stems = ["zeta", "example_7_2", "sistema_10", "alpha", "sistema_2", "example_7_1", "sistema_1"]
+    assert sorted(stems, key=order_key) == ["sistema_1", "sistema_2", "sistema_10", "example_7_1",
+                                            "example_7_2", "alpha", "zeta"]
+
+
+# --------------------------------------------------------------------------- analysis:
+
+
+@pytest.fixture(scope="module")
+def model():
+    from mdof.model import load_model
+    return load_model(ROOT / "derivations" / "systems" / "sistema_1.yaml")
+
+
+GOOD = {"values": {"m": {"value": 2, "unit": "kg"}, "k": "800 N/m", "g": "9.81 m/s^2"},
+        "initial": {"x1": 0.01}, "forcing": {"harmonic": {"coordinate": "x2", "amplitude": 3, "frequencies": [1, 50]}},
+        "duration": "3/2"}
+
+
+def test_analysis_reads_values_units_state_forcing(model):
+    from mdof.analysis import Harmonic, Signal, analysis_from_dict
+
+    a = analysis_from_dict(GOOD, model, "f.yaml")
+    assert a.values == {"m": 2.0, "k": 800.0, "g": 9.81} and a.units["g"] == "m/s^2"
+    assert a.initial == (0.01, 0.0, 0.0) and a.duration == 1.5
+    assert a.forcing == Harmonic(1, 3.0, (1.0, 50.0)) and a.force_on == 1
+    s = analysis_from_dict({**GOOD, "forcing": {"signal": {"coordinate": "x1", "force": "10*sin(5*t)"}}}, model, "f.yaml")
+    assert isinstance(s.forcing, Signal) and abs(s.forcing(0.1) - 10 * __import__("math").sin(0.5)) < 1e-12
+
+
+@pytest.mark.parametrize("change, where", [
+    ({"values": {"m": "2 kg"}}, "analysis.values: no value for k, g"),
+    ({"values": {**GOOD["values"], "m": "2 furlong"}}, "analysis.values.m: field 'unit'"),
+    ({"values": {**GOOD["values"], "m": "__import__('os') kg"}}, "analysis.values.m: field 'value'"),
+    ({"values": {**GOOD["values"], "q": "1 kg"}}, "analysis.values.q: unknown parameter"),
+    ({"initial": {"y": 1}}, "analysis.initial.y: field 'coordinate': unknown coordinate"),
+    ({"forcing": {"harmonic": {"coordinate": "x1", "frequencies": [5, 1]}}}, "field 'frequencies'"),
+    ({"forcing": {"signal": {"coordinate": "x1", "force": "k*t"}}}, "may only depend on t"),
+    ({"forcing": {"signal": {"coordinate": "x1", "force": "t.real"}}}, "attribute access"),
+    ({"duration": -1}, "field 'duration'"),
+    ({"speed": 3}, "analysis: field 'speed': unknown field"),
+])
+def test_analysis_errors_name_file_entry_and_field(model, change, where):
+    from mdof.analysis import analysis_from_dict
+    from mdof.model import ModelError
+
+    with pytest.raises(ModelError) as info:
+        analysis_from_dict({**GOOD, **change}, model, "f.yaml")
+    assert str(info.value).startswith("f.yaml: ") and where in str(info.value), str(info.value)
+
+
+def test_a_chapter_without_analysis_says_how_to_add_it(tmp_path, monkeypatch, capsys):
+    import mdof
+    from mdof.report import chapter
+
+    path = tmp_path / "bare.yaml"
+    text = (ROOT / "derivations" / "systems" / "sistema_1.yaml").read_text(encoding="utf-8")
+    path.write_text(text[:text.index("\n# The numbers of the results page")] + "\n", encoding="utf-8")
+    d = mdof.derive(path)
+    assert chapter.results_section(d, path) is None
+    out = capsys.readouterr().out
+    assert "analysis:" in out and "Faltan los valores numéricos" in out and "The numeric values are missing" in out
