@@ -174,7 +174,7 @@ def test_analysis_reads_values_units_state_forcing(model):
     ({"values": {**GOOD["values"], "q": "1 kg"}}, "analysis.values.q: unknown parameter"),
     ({"initial": {"y": 1}}, "analysis.initial.y: field 'coordinate': unknown coordinate"),
     ({"forcing": {"harmonic": {"coordinate": "x1", "frequencies": [5, 1]}}}, "field 'frequencies'"),
-    ({"forcing": {"signal": {"coordinate": "x1", "force": "k*t"}}}, "may only depend on t"),
+    ({"forcing": {"signal": {"coordinate": "x1", "force": "k*t"}}}, "field 'force': unknown symbol 'k'"),
     ({"forcing": {"signal": {"coordinate": "x1", "force": "t.real"}}}, "attribute access"),
     ({"duration": -1}, "field 'duration'"),
     ({"speed": 3}, "analysis: field 'speed': unknown field"),
