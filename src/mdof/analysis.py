@@ -31,7 +31,9 @@ from typing import Any, Mapping
 import sympy as sp
 
 from .expression import ExpressionError, parse
-from .model import MAX_FILE_BYTES, Model, ModelError, _DataLoader
+from .model import Model, ModelError
+from .reader import load_data
+from .reader import load_data
 
 __all__ = ["Analysis", "Harmonic", "Signal", "analysis_from_dict", "load_analysis", "raw_section", "UNITS"]
 
@@ -78,16 +80,7 @@ class Analysis:
 
 def raw_section(path: str | Path) -> Any:
     """The raw ``analysis:`` mapping of a model file (``None`` when it has none)."""
-    path = Path(path)
-    try:
-        if path.stat().st_size > MAX_FILE_BYTES:
-            raise ModelError(f"the file is longer than {MAX_FILE_BYTES} bytes", file=str(path))
-        import yaml
-        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_DataLoader)
-    except OSError as exc:
-        raise ModelError(f"cannot read the file ({exc.strerror})", file=str(path)) from None
-    except Exception as exc:  # noqa: BLE001 - YAML errors: mdof.model reports them in detail
-        raise ModelError(f"malformed YAML: {exc}", file=str(path)) from None
+    data = load_data(path)
     return data.get("analysis") if isinstance(data, dict) else None
 
 

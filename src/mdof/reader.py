@@ -41,6 +41,14 @@ _latex_name = latex_name  # the name it had here before
 def load_model(path: str | Path) -> Model:
     """Read a model file (YAML). Raises :class:`ModelError` on any mistake."""
     path = Path(path)
+    return model_from_dict(load_data(path), source=str(path), default_name=path.stem)
+
+
+def load_data(path: str | Path) -> Any:
+    """The raw content of a model file (YAML → plain data), read with the model file's bounds:
+    at most :data:`MAX_FILE_BYTES`, UTF-8, no aliases, no deep nesting. Every part that reads a
+    model file (the model, its ``analysis:``, the report's titles) reads it through this."""
+    path = Path(path)
     name = str(path)
     try:
         size = path.stat().st_size
@@ -52,7 +60,7 @@ def load_model(path: str | Path) -> Model:
         raise ModelError(f"cannot read the file ({exc.strerror})", file=name) from None
     except UnicodeDecodeError:
         raise ModelError("the file is not UTF-8 text", file=name) from None
-    return model_from_text(text, name, path.stem)
+    return parse_data(text, name)
 
 
 class _DataLoader(yaml.SafeLoader):
@@ -67,22 +75,25 @@ class _DataLoader(yaml.SafeLoader):
         return super().compose_node(parent, index)
 
 
-def model_from_text(text: str, source: str = "<model>", default_name: str = "model") -> Model:
-    """Read a model description from YAML text (the file's content). Raises :class:`ModelError`."""
-    name = source
+def parse_data(text: str, source: str = "<model>") -> Any:
+    """YAML text → plain data, with the model file's bounds; :class:`ModelError` otherwise."""
     if len(text.encode("utf-8")) > MAX_FILE_BYTES:
-        raise ModelError(f"the text is longer than {MAX_FILE_BYTES} bytes", file=name)
+        raise ModelError(f"the text is longer than {MAX_FILE_BYTES} bytes", file=source)
     try:
-        data = yaml.load(text, Loader=_DataLoader)
+        return yaml.load(text, Loader=_DataLoader)
     except RecursionError:
-        raise ModelError("the YAML is nested too deeply", file=name) from None
+        raise ModelError("the YAML is nested too deeply", file=source) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         what = "YAML" if "not allowed" in problem else "malformed YAML"
-        raise ModelError(f"{what} at {where}: {problem}", file=name) from None
-    return model_from_dict(data, source=name, default_name=default_name)
+        raise ModelError(f"{what} at {where}: {problem}", file=source) from None
+
+
+def model_from_text(text: str, source: str = "<model>", default_name: str = "model") -> Model:
+    """Read a model description from YAML text (the file's content). Raises :class:`ModelError`."""
+    return model_from_dict(parse_data(text, source), source=source, default_name=default_name)
 
 
 def model_from_dict(data: Any, source: str = "<model>", default_name: str = "model") -> Model:

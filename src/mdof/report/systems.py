@@ -90,13 +90,12 @@ class System:
 
 def titles_of(model: Path) -> dict[str, str]:
     """The model's ``title`` in each language, read from the file's raw mapping (no derivation)."""
-    import yaml
-
-    from mdof.model import _DataLoader
+    from mdof.model import ModelError
+    from mdof.reader import load_data
 
     try:
-        data = yaml.load(model.read_text(encoding="utf-8"), Loader=_DataLoader)
-    except Exception:  # noqa: BLE001 - the model reader reports it properly when the chapter runs
+        data = load_data(model)
+    except ModelError:  # the model reader reports it properly when the chapter runs
         data = None
     title = data.get("title") if isinstance(data, dict) else None
     if isinstance(title, str):
