@@ -33,7 +33,6 @@ import sympy as sp
 from .expression import ExpressionError, parse
 from .model import Model, ModelError
 from .reader import load_data
-from .reader import load_data
 
 __all__ = ["Analysis", "Harmonic", "Signal", "analysis_from_dict", "load_analysis", "raw_section", "UNITS"]
 
