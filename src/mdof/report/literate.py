@@ -49,7 +49,7 @@ from typing import Any
 
 from mdof.i18n import LANGUAGES
 
-__all__ = ["md", "say", "figure", "latex", "im", "eq", "table"]
+__all__ = ["md", "say", "figure", "latex", "im", "eq", "table", "StudentPrinter", "width", "aligned"]
 
 #: Environment variable holding the folder where figures are saved (set by the builder).
 ENV_FIGURES = "MDOF_FIGURES_DIR"
@@ -204,16 +204,217 @@ def figure(
 # --------------------------------------------------------------------------- formatting
 
 
+def _student_printer_class():
+    """:class:`StudentPrinter`, built on first use (SymPy is imported lazily)."""
+    global _PRINTER
+    if _PRINTER is not None:
+        return _PRINTER
+    import sympy as sp
+    from sympy.printing.latex import LatexPrinter
+
+    class _Student(LatexPrinter):
+        """SymPy's LaTeX printer with the terms and factors in the order a person writes them.
+
+        * A sum lists its terms by the first coordinate each one holds, in the order of the
+          setting ``coordinates`` (give accelerations, then rates, then coordinates, then
+          inputs: inertia, damping, stiffness, then the rest); terms with none come last. A short
+          sum that would start with a minus starts with its first positive term (``x_2 - x_1``).
+        * A product puts the number first, then the parameters in the order of ``parameters``
+          (masses, damping, stiffness, gravity, lengths: ``m g L``), then coordinates, then
+          functions (``\\frac{3}{2} m g L \\sin\\theta``); unknown symbols (reactions) go before
+          the parameters.
+        """
+
+        _default_settings = {**LatexPrinter._default_settings, "coordinates": (), "parameters": ()}
+
+        def __init__(self, settings=None):
+            super().__init__(settings)
+            self._coord = {s: i for i, s in enumerate(self._settings["coordinates"])}
+            self._param = {s: i for i, s in enumerate(self._settings["parameters"])}
+
+        # -- sums
+        def _term_key(self, term):
+            found = sorted(self._coord[s] for s in term.free_symbols | set(term.atoms(sp.Function))
+                           if s in self._coord)
+            return (found[0] if found else len(self._coord), tuple(found), sp.default_sort_key(term))
+
+        def _as_ordered_terms(self, expr, order=None):
+            terms = list(expr.args) if expr.is_Add else [expr]
+            if not self._coord and not self._param:
+                return super()._as_ordered_terms(expr, order=order)
+            terms.sort(key=self._term_key)
+            if len(terms) <= 3 and terms[0].could_extract_minus_sign():
+                positive = next((t for t in terms if not t.could_extract_minus_sign()), None)
+                if positive is not None:
+                    terms.remove(positive)
+                    terms.insert(0, positive)
+            return terms
+
+        def _print_Symbol(self, expr, style="plain"):
+            text = super()._print_Symbol(expr, style=style)
+            # The engine names a rate \\dot{x_1}; written \\dot{x}_{1}, its square sits right.
+            return re.sub(r"^\\(d?dot)\{(\\?[A-Za-z]+)_(\{?[0-9A-Za-z]+\}?)\}$", r"\\\1{\2}_{\3}", text)
+
+        # -- products
+        def _factor_key(self, f):
+            base = f.base if f.is_Pow else f
+            if base in self._coord:
+                return (2, self._coord[base], "")
+            if base in self._param:
+                return (1, self._param[base], "")
+            if base.is_Symbol:
+                return (0, 0, str(base))
+            if base.is_Function:
+                return (3, 0, sp.srepr(base))
+            return (4, 0, sp.srepr(base))
+
+        def _product(self, factors):
+            out = []
+            for i, f in enumerate(factors):
+                text = self._print(f)
+                if f.is_Add or (i and f.is_Rational and f.is_negative):
+                    text = rf"\left({text}\right)"
+                out.append(text)
+            return " ".join(out)
+
+        def _print_Mul(self, expr):
+            if not self._coord and not self._param:
+                return super()._print_Mul(expr)
+            coeff, rest = expr.as_coeff_Mul()
+            if coeff.is_negative:
+                return "- " + self._print(-expr)
+            if not coeff.is_Rational:
+                return super()._print_Mul(expr)
+            num, den = [], []
+            for f in sp.Mul.make_args(rest):
+                if f.is_Pow and f.exp.is_Rational and f.exp.is_negative:
+                    den.append(f.base ** -f.exp)
+                else:
+                    num.append(f)
+            if any(not (f.is_Symbol or f.is_Pow or f.is_Function or f.is_Add) for f in num + den):
+                return super()._print_Mul(expr)
+            num.sort(key=self._factor_key)
+            den.sort(key=self._factor_key)
+            p, q = coeff.p, coeff.q
+            if den:
+                top = " ".join(x for x in ((str(p) if p != 1 or not num else ""),
+                                           self._print(num[0]) if len(num) == 1 and p == 1 else self._product(num)) if x)
+                bottom = " ".join(x for x in ((str(q) if q != 1 else ""), self._product(den)) if x)
+                return rf"\frac{{{top}}}{{{bottom}}}"
+            if p == 1 and q != 1 and len(num) == 1 and num[0].is_Symbol:
+                return rf"\frac{{{self._print(num[0])}}}{{{q}}}"  # L/2, as written
+            lead = "" if coeff == 1 else (str(p) if q == 1 else rf"\frac{{{p}}}{{{q}}}")
+            body = self._product(num)
+            return f"{lead} {body}".strip() if body else (lead or "1")
+
+    _PRINTER = _Student
+    return _PRINTER
+
+
+_PRINTER = None
+
+
+def StudentPrinter(**settings):  # noqa: N802 - a class, built lazily
+    """SymPy's LaTeX printer ordering terms and factors as a person writes them (see the class doc)."""
+    return _student_printer_class()(settings)
+
+
 def latex(expr: Any, **options: Any) -> str:
     """LaTeX of a SymPy expression (or anything ``sympy.latex`` accepts); a ``str`` is returned unchanged.
 
-    ``options`` go to :func:`sympy.latex` (e.g. ``mat_delim="["``).
+    ``options`` go to :func:`sympy.latex` (e.g. ``mat_delim="["``); with ``coordinates`` or
+    ``parameters`` (sequences of symbols) the terms and factors are ordered as a student writes
+    them (:func:`StudentPrinter`).
     """
     if isinstance(expr, str):
         return expr
     import sympy
 
+    if options.get("coordinates") or options.get("parameters"):
+        return StudentPrinter(**options).doprint(expr)
+    options.pop("coordinates", None)
+    options.pop("parameters", None)
     return sympy.latex(expr, **options)
+
+
+# Rough widths of typeset TeX, in em, to break long formulas before they reach the margin.
+_GLYPH = {r"\sin": 1.35, r"\cos": 1.6, r"\tan": 1.5, r"\quad": 1.0, r"\qquad": 2.0, r"\,": 0.17,
+          r"\;": 0.28, r"\sum": 1.1, r"\partial": 0.6, r"\omega": 0.65, r"\alpha": 0.65, r"\theta": 0.5}
+
+
+def width(tex: str) -> float:
+    """An estimate of the typeset width of ``tex`` in em (MathJax's TeX fonts), generous on purpose."""
+    tex = re.sub(r"\\(left|right|big|Big|displaystyle|mathbf|mathrm|text|mathcal|operatorname)\b", "", tex)
+    return _width(tex)
+
+
+def _group(tex: str, i: int) -> tuple[str, int]:
+    """The braced group starting at ``tex[i] == '{'`` (without braces) and the index after it."""
+    depth, j = 0, i
+    while j < len(tex):
+        if tex[j] == "{":
+            depth += 1
+        elif tex[j] == "}":
+            depth -= 1
+            if depth == 0:
+                return tex[i + 1:j], j + 1
+        j += 1
+    return tex[i + 1:], len(tex)
+
+
+def _width(tex: str) -> float:
+    total, i = 0.0, 0
+    while i < len(tex):
+        ch = tex[i]
+        if tex.startswith(r"\frac", i) or tex.startswith(r"\tfrac", i) or tex.startswith(r"\dfrac", i):
+            i = tex.index("{", i)
+            a, i = _group(tex, i)
+            b, i = _group(tex, i) if i < len(tex) and tex[i] == "{" else ("", i)
+            total += max(_width(a), _width(b)) + 0.3
+        elif tex.startswith(r"\begin{matrix}", i) or tex.startswith(r"\begin{bmatrix}", i):
+            kind = tex[i + 7:tex.index("}", i)]
+            end = tex.find(rf"\end{{{kind}}}", i)
+            inner = tex[tex.index("}", i) + 1:end if end >= 0 else len(tex)]
+            rows = [row.split("&") for row in re.split(r"\\\\", inner)]
+            cols = max(len(r) for r in rows)
+            widths = [max(_width(r[c]) if c < len(r) else 0 for r in rows) for c in range(cols)]
+            total += sum(widths) + 1.0 * (cols - 1) + 0.8
+            i = end + len(rf"\end{{{kind}}}") if end >= 0 else len(tex)
+        elif ch == "\\":
+            m = re.match(r"\\([A-Za-z]+|.)", tex[i:])
+            word = m.group(0)
+            i += len(word)
+            if word in (r"\dot", r"\ddot", r"\hat", r"\bar", r"\tilde", r"\vec"):
+                continue  # the accent sits on the next group
+            total += _GLYPH.get(word, 0.6 if len(word) > 2 else 0.3)
+        elif ch in "^_":
+            i += 1
+            if i < len(tex) and tex[i] == "{":
+                g, i = _group(tex, i)
+            else:
+                g, i = tex[i:i + 1], i + 1
+            total += 0.72 * _width(g)
+        elif ch in "{}":
+            i += 1
+        elif ch in "+-=<>":
+            total += 1.45
+            i += 1
+        elif ch in "()[]|":
+            total += 0.4
+            i += 1
+        elif ch in " &~":
+            i += 1
+        else:
+            total += 0.55
+            i += 1
+    return total
+
+
+def aligned(rows: Sequence[str]) -> str:
+    """Rows of an ``aligned`` block, each already holding its ``&``; one row is returned as is."""
+    if len(rows) == 1:
+        return rows[0].replace("&", "")
+    return r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}"
 
 
 def im(expr: Any, **options: Any) -> str:
@@ -265,3 +466,85 @@ def table(
         return "| " + " | ".join(escape(cell) for cell in cells) + " |"
 
     return "\n".join([line(header), "| " + " | ".join(rule[a] for a in align) + " |", *map(line, body)])
+
+
+#: The width, in em, that a display formula may take: the text column at 1280 px and on A4.
+BUDGET = 31.0
+
+
+def ordered_terms(expr: Any, **options: Any) -> list:
+    """The terms of ``expr`` in the order :func:`StudentPrinter` writes them."""
+    import sympy as sp
+
+    expr = sp.sympify(expr)
+    if not expr.is_Add:
+        return [expr]
+    return StudentPrinter(**options)._as_ordered_terms(expr)
+
+
+def signed(pieces: Sequence[tuple[bool, str]], first: bool = True) -> list[str]:
+    """``(negative?, tex)`` pieces as the strings a sum is written with: ``a``, ``+ b``, ``- c``."""
+    out = []
+    for i, (negative, tex) in enumerate(pieces):
+        if i == 0 and first:
+            out.append(f"- {tex}" if negative else tex)
+        else:
+            out.append(f"- {tex}" if negative else f"+ {tex}")
+    return out
+
+
+def pack(pieces: Sequence[str], groups: Sequence[Any] | None = None, budget: float = BUDGET,
+         first_line: float = 0.0) -> list[str]:
+    """Signed pieces packed into lines no wider than ``budget`` em, breaking between groups when
+    it can (a group: the terms of one coordinate) and between terms when a group is too long.
+    ``first_line`` is what the first line already holds (e.g. a left side)."""
+    groups = list(groups) if groups is not None else list(range(len(pieces)))
+    runs: list[list[str]] = []
+    for piece, group in zip(pieces, groups):
+        if runs and runs[-1][0] == group:
+            runs[-1][1].append(piece)
+        else:
+            runs.append([group, [piece]])
+    lines: list[list[str]] = [[]]
+    used = first_line
+    for _, run in runs:
+        run_width = sum(width(p) for p in run)
+        if lines[-1] and used + run_width > budget and run_width <= budget - 1.5:
+            lines.append([])
+            used = 1.5
+        for piece in run:
+            w = width(piece)
+            if lines[-1] and used + w > budget:
+                lines.append([])
+                used = 1.5
+            lines[-1].append(piece)
+            used += w
+    return [" ".join(line) for line in lines if line]
+
+
+def broken(pieces: Sequence[str], *, lhs: str | None = None, rhs: str | None = None,
+           groups: Sequence[Any] | None = None, head: str | None = None, budget: float = BUDGET) -> str:
+    """A display formula ``[head] [lhs =] pieces [= rhs]`` broken at term boundaries when it is
+    wider than ``budget``: an ``aligned`` block, aligned at ``=`` (``lhs`` given) or on the left,
+    continuation lines indented, as a student writes a long equation. Returns the TeX body."""
+    body = " ".join(pieces) or "0"
+    one = (f"{head} " if head else "") + (f"{lhs} = " if lhs else "") + body + (f" = {rhs}" if rhs else "")
+    if width(one) <= budget:
+        return one
+    rows = [f"& {head}"] if head else []
+    if lhs:
+        lines = pack(pieces, groups, budget, width(lhs) + 1.5)
+        rows.append(f"{lhs} &= {lines[0]}")
+        rows += [rf"&\quad {line}" for line in lines[1:]]
+        if rhs:
+            rows.append(f"&= {rhs}")
+    else:
+        lines = pack(pieces, groups, budget)
+        rows.append(f"& {lines[0]}")
+        rows += [rf"&\quad {line}" for line in lines[1:]]
+        if rhs:
+            if width(lines[-1]) + width(rhs) + 1.5 <= budget:
+                rows[-1] += f" = {rhs}"
+            else:
+                rows.append(rf"&= {rhs}")
+    return aligned(rows)

@@ -16,7 +16,7 @@ import sympy as sp
 from mdof import draw, i18n
 from mdof.i18n import LANGUAGES
 from mdof.linear import frequency_response, integrate_free_response, modal_free_response
-from mdof.report.literate import eq, figure, md, say, table
+from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
 
 
 
@@ -32,8 +32,34 @@ def say_words(key: str, **values) -> None:
 
 # -- formatting ---------------------------------------------------------------------------------
 
+def _roles(m) -> list:
+    """The parameters in the order a person writes them in a product: masses, inertias, damping,
+    stiffness, gravity, then the rest (lengths), each group in the model's order."""
+    masses = set().union(*[b.mass.free_symbols for b in m.bodies]) if m.bodies else set()
+    inertias = {b.inertia for b in m.bodies if getattr(b.inertia, "is_Symbol", False)}
+    dampers = set().union(*[e.coefficient.free_symbols for e in m.dampers]) if m.dampers else set()
+    springs = set().union(*[e.coefficient.free_symbols for e in m.springs]) if m.springs else set()
+    gravity = m.gravity.free_symbols if m.gravity is not None else set()
+
+    def role(s):
+        for rank, group in enumerate((masses, inertias, dampers, springs, gravity)):
+            if s in group:
+                return rank
+        return 5
+
+    symbols = [p.symbol for p in m.parameters]
+    return sorted(symbols, key=lambda s: (role(s), symbols.index(s)))
+
+
+def _options(d) -> dict:
+    m = d.model
+    return {"symbol_names": m.symbol_names, "parameters": _roles(m),
+            "coordinates": list(m.qdd) + list(m.qd) + list(m.q) + [i.expr for i in m.inputs]}
+
+
 def tex(d, expr) -> str:
-    return sp.latex(expr, symbol_names=d.model.symbol_names)
+    """LaTeX of ``expr`` with the terms and factors in a student's order (literate.StudentPrinter)."""
+    return latex(expr, **_options(d))
 
 
 def termwise(terms, each=lambda e: e) -> sp.Expr:
@@ -45,17 +71,23 @@ def _element(d, f):
     return next((e for e in d.model.springs + d.model.dampers if e.name == f.source), None)
 
 
+def _k_times(d, k, inner) -> str:
+    return rf"{tex(d, k)}\left({tex(d, inner)}\right)" if isinstance(inner, sp.Add) else tex(d, k * inner)
+
+
 def term(d, f, c) -> tuple[bool, str]:
-    """(negative?, LaTeX) of one force's contribution; a spring's as k·(elongation)."""
+    """(negative?, LaTeX) of one force's contribution; a spring's as k·(elongation), written as
+    in the force table (and the figure): ``- 2k(x_2 - x_1)``, not ``2k(x_1 - x_2)``."""
     e = _element(d, f) if f is not None and f.kind in ("spring", "damper") else None
     if e is not None:
         inner = sp.expand(c / e.coefficient)
+        shown = sp.expand(f.magnitude / e.coefficient)
+        if shown != 0 and sp.expand(inner + shown) == 0:
+            return True, _k_times(d, e.coefficient, shown)
         sign = 1
         if inner.could_extract_minus_sign() and not isinstance(inner, sp.Add):
             inner, sign = -inner, -1
-        k = tex(d, e.coefficient)
-        body = rf"{k}\left({tex(d, inner)}\right)" if isinstance(inner, sp.Add) else f"{k} {tex(d, inner)}"
-        return sign < 0, body
+        return sign < 0, _k_times(d, e.coefficient, inner)
     c = sp.factor(c)
     if c.could_extract_minus_sign():
         return True, tex(d, -c)
@@ -64,25 +96,77 @@ def term(d, f, c) -> tuple[bool, str]:
 
 def signed_sum(d, parts, forces=None) -> str:
     """Terms written one by one, as a student adds them up."""
-    out = ""
-    for i, c in enumerate(parts):
-        negative, body = term(d, forces[i] if forces else None, c)
-        out += (" - " if negative else (" + " if out else "")) + body
-    return out or "0"
+    return " ".join(signed_pieces(d, parts, forces)) or "0"
+
+
+def signed_pieces(d, parts, forces=None) -> list[str]:
+    return signed([term(d, forces[i] if forces else None, c) for i, c in enumerate(parts)])
+
+
+def _coordinate_of(d):
+    """Which coordinate a term belongs to (its first one in the order accelerations, rates,
+    coordinates), for grouping the terms of a long equation by coordinate."""
+    m = d.model
+    n = len(m.q)
+    order = list(m.qdd) + list(m.qd) + list(m.q)
+
+    def group(t):
+        found = [order.index(s) for s in t.free_symbols if s in order]
+        return min(found) % n if found else n
+    return group
+
+
+def expr_pieces(d, expr) -> tuple[list[str], list[int]]:
+    """The signed terms of ``expr`` (expanded) in a student's order, and each one's coordinate."""
+    terms = ordered_terms(sp.expand(expr), **_options(d))
+    group = _coordinate_of(d)
+    pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
+    return pieces, [group(t) for t in terms]
+
+
+def equation_tex(d, expr) -> str:
+    """``expr = 0`` as a student writes it: terms with the coordinates on the left, inertia then
+    damping then stiffness, grouped by coordinate; inputs (terms without coordinates) on the
+    right; broken into lines when wider than the text column."""
+    m = d.model
+    e = sp.expand(expr)
+    coords = set(m.q) | set(m.qd) | set(m.qdd)
+    left = sp.Add(*[t for t in sp.Add.make_args(e) if t.free_symbols & coords])
+    right = -(e - left)
+    terms = ordered_terms(left, **_options(d))
+    if terms and terms[0].could_extract_minus_sign():
+        left, right = -left, -right
+    pieces, groups = expr_pieces(d, left)
+    return broken(pieces, groups=groups, rhs=tex(d, right) if right != 0 else "0")
 
 
 def equation(d, expr) -> str:
-    """An expression that equals zero, ordered by accelerations, rates, coordinates."""
-    return f"$$ {tex(d, sp.collect(sp.expand(expr), d.model.qdd + d.model.qd))} = 0 $$"
+    """An expression that equals zero, as a display formula (:func:`equation_tex`)."""
+    return f"$$ {equation_tex(d, expr)} $$"
 
 
 def matrix_eq(d, M, C, K, F) -> str:
     q = sp.Matrix(d.model.q)
     parts = [f"{tex(d, M)} {tex(d, sp.Matrix(d.model.qdd))}"]
     if C != sp.zeros(*C.shape):
-        parts.append(f"{tex(d, C)} {tex(d, sp.Matrix(d.model.qd))}")
-    parts.append(f"{tex(d, K)} {tex(d, q)}")
-    return "$$ " + " + ".join(parts) + f" = {tex(d, F)} $$"
+        parts.append(f"+ {tex(d, C)} {tex(d, sp.Matrix(d.model.qd))}")
+    parts.append(f"+ {tex(d, K)} {tex(d, q)}")
+    return "$$ " + broken(parts, rhs=tex(d, F)) + " $$"
+
+
+def energy(d, symbol, terms) -> str:
+    """``T = …`` (or V, D) as the sum of its elements' terms, each factored; a factored term too
+    long for a line is expanded into its own terms."""
+    pieces = []
+    for _, e in terms:
+        negative = e.could_extract_minus_sign()
+        one = tex(d, sp.factor(-e if negative else e))
+        if width(one) > BUDGET - 4:
+            more, _ = expr_pieces(d, e)
+            pieces += more if not pieces else [p if p.startswith(("+", "-")) else f"+ {p}" for p in more]
+        else:
+            pieces += signed([(negative, one)], first=not pieces)
+    return f"$$ {broken(pieces, lhs=symbol)} $$"
 
 
 def coord(d, i) -> str:
@@ -138,14 +222,23 @@ def fbd_section(d):
         for bal in (x for x in fbd.balances if x.body == b.name):
             if not bal.terms and bal.effective == 0:
                 continue
-            lhs = signed_sum(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
+            lhs = signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
             if bal.axis in "xy":
                 head = rf"\sum F_{bal.axis} = m\,a_{{G{bal.axis}}}:"
             elif bal.about == "G":
                 head = r"\sum M_G = I_G\,\alpha:"
             else:
                 head = rf"\sum M_{{{bal.about}}} = I_{{{bal.about}}}\,\alpha:"
-            md(f"$$ {head}\\quad {lhs} = {tex(d, sp.factor(bal.effective)) if bal.effective != 0 else '0'} $$")
+            rhs = tex(d, sp.factor(bal.effective)) if bal.effective != 0 else "0"
+            one = broken(lhs, rhs=rhs, head=head + r"\quad")
+            if one.startswith(r"\begin{aligned}") and width(rhs) > BUDGET / 2:
+                # A long effective side: its expanded terms, one coordinate per line, aligned at =.
+                pieces, groups = expr_pieces(d, bal.effective)
+                rows = [f"& {head}", f"& {' '.join(lhs)}"] if width(" ".join(lhs)) > BUDGET / 2 else [f"& {head}"]
+                first = " ".join(lhs) if len(rows) == 1 else r"\qquad"
+                body = broken(pieces, lhs=first, groups=groups).replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "")
+                one = r"\begin{aligned} " + " \\\\ ".join(rows + [body if "&" in body else body.replace(" = ", " &= ", 1)]) + r" \end{aligned}"
+            md(f"$$ {one} $$")
         pivot = fbd.pivot(b.name)
         if pivot:
             say_words("pivot_note", pivot=pivot)
@@ -163,34 +256,81 @@ def fbd_section(d):
     for i, e in enumerate(fbd.equations):
         md(equation(d, e.lhs))
     lin = d.linear_fbd
+    linearised_steps(d, lin, [e.lhs for e in fbd.equations])
     say_words("fbd_linearised")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F))
+
+
+def linearised_steps(d, lin, exact):
+    """Between the exact equations and the matrix form, what a grader looks for: the small-motion
+    substitutions used and the linear scalar equations they leave (nothing when the equations
+    are linear already)."""
+    from mdof.linear import rows
+
+    q = list(d.model.q) + list(d.model.qd) + list(d.model.qdd)
+    nonlinear = any(sp.Poly(sp.expand(e), *q).total_degree() > 1 if sp.expand(e).is_polynomial(*q) else True
+                    for e in exact)
+    if not nonlinear:
+        return
+    trig = any(e.has(sp.sin, sp.cos) for e in exact)
+    say_words("small_angles" if trig else "small_motions")
+    for e in rows(lin):
+        md(equation(d, e))
 
 
 def lagrange_section(d):
     m, lag = d.model, d.lagrange
     say_words("energies_with_dissipation" if lag.dissipation_terms else "energies_without_dissipation")
-    md(f"$$ T = {signed_sum(d, [e for _, e in lag.kinetic_terms])} $$")
-    md(f"$$ V = {signed_sum(d, [e for _, e in lag.potential_terms])} $$")
+    md(energy(d, "T", lag.kinetic_terms))
+    pivot_inertia(d)
+    md(energy(d, "V", lag.potential_terms))
     if lag.dissipation_terms:
-        md(f"$$ D = {signed_sum(d, [e for _, e in lag.dissipation_terms])} $$")
+        md(energy(d, "D", lag.dissipation_terms))
     say_words("lagrangian_intro")
+    L = r"\mathcal{L}"
     for i, term in enumerate(lag.terms):
         c = m.coordinates[i]
         qd = tex(d, c.qd)
         q = c.latex
         say_words("coordinate_title", coordinate=q)
-        lines = [rf"\frac{{\partial L}}{{\partial {qd}}} &= {tex(d, term.dL_dqd)}",
-                 rf"\frac{{d}}{{dt}}\frac{{\partial L}}{{\partial {qd}}} &= {tex(d, term.ddt_dL_dqd)}",
-                 rf"\frac{{\partial L}}{{\partial {q}}} &= {tex(d, term.dL_dq)}"]
+        lines = [(rf"\frac{{\partial {L}}}{{\partial {qd}}}", term.dL_dqd),
+                 (rf"\frac{{d}}{{dt}}\frac{{\partial {L}}}{{\partial {qd}}}", term.ddt_dL_dqd),
+                 (rf"\frac{{\partial {L}}}{{\partial {q}}}", term.dL_dq)]
         if lag.dissipation_terms:
-            lines.append(rf"\frac{{\partial D}}{{\partial {qd}}} &= {tex(d, term.dD_dqd)}")
-        lines.append(rf"Q_{{{q}}} &= {tex(d, term.Q)}")
-        md("$$ \\begin{aligned} " + r" \\ ".join(lines) + " \\end{aligned} $$")
+            lines.append((rf"\frac{{\partial D}}{{\partial {qd}}}", term.dD_dqd))
+        lines.append((rf"Q_{{{q}}}", term.Q))
+        rows = []
+        for lhs, value in lines:
+            pieces, groups = expr_pieces(d, value) if value != 0 else (["0"], [0])
+            one = broken(pieces, lhs=lhs, groups=groups)
+            rows.append(one.replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "") if "&" in one
+                        else one.replace(" = ", " &= ", 1))
+        md("$$ \\begin{aligned} " + r" \\ ".join(rows) + " \\end{aligned} $$")
         md(equation(d, term.lhs))
     lin = d.linear
+    linearised_steps(d, lin, [t.lhs for t in lag.terms])
     say_words("lagrange_linearised")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F))
+
+
+def pivot_inertia(d):
+    """For a rod turning about a fixed pin, the parallel-axis step behind its kinetic energy."""
+    fbd = d.fbd
+    for b in d.model.bodies:
+        pivot = fbd.pivot(b.name) if b.kind == "rigid" else None
+        if not pivot:
+            continue
+        point = d.model.points.get(pivot)
+        if point is None or point.body is not None:
+            continue
+        rest = {s: 0 for s in d.model.q}
+        arm = (b.position.subs(rest) - point.local)
+        d2 = sp.simplify(arm.dot(arm))
+        io = sp.factor(b.inertia + b.mass * d2)
+        dist = sp.sqrt(d2)
+        md(f"$$ I_{{{pivot}}} = I_G + m\\,d^2 = {tex(d, b.inertia)} + {tex(d, b.mass)}\\left({tex(d, dist)}\\right)^2"
+           f" = {tex(d, io)} $$")
+        say_words("pivot_energy", pivot=pivot)
 
 
 #: The engine's names of its agreement checks (mdof.compare), and the key of each one's words.
@@ -201,21 +341,29 @@ _CHECKS = {
 }
 
 
+def check_label(check: str, lang: str) -> str:
+    """The engine's name of an agreement check in a student's words (``words('check_*')``)."""
+    import re
+
+    for phrase, key in _CHECKS.items():  # the engine names its checks in English
+        if check.startswith(phrase):
+            rest = check[len(phrase):].strip()
+            return words(key, lang, n=rest) if rest else words(key, lang, n="").replace("  ", " ").strip()
+    return check
+
+
 def agreement_section(d):
     a = d.agreement
     assert a.holds, a.message
     rows = {lang: [] for lang in LANGUAGES}
     for check, ok, detail in a.checks:
         for lang in LANGUAGES:
-            label = check
-            for phrase, key in _CHECKS.items():  # the engine names its checks in English
-                label = label.replace(phrase, words(key, lang))
-            rows[lang].append([label, "✔" if ok else "✘"])
+            rows[lang].append([check_label(check, lang), "✔" if ok else "✘"])
     say(**{lang: f"### {words('agreement_heading', lang)}\n\n{words('agreement_intro', lang)}\n\n"
            + table(rows[lang], [words("head_check", lang), ""]) for lang in LANGUAGES})
     say_words("identity_note" if a.identity else "combination_note")
     if not a.identity:
-        md(f"$$ T(0) = {tex(d, a.relation_at_rest)} $$")
+        md(f"$$ \\mathbf{{R}}(0) = {tex(d, a.relation_at_rest)} $$")
 
 
 def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float = 2.0,

@@ -22,7 +22,7 @@ forces_intro: 'Fuerzas sobre el cuerpo (la flecha indica el sentido cuando la ma
 head_force: 'fuerza'
 head_magnitude: 'magnitud'
 head_sense: 'sentido'
-pivot_note: 'Como la barra gira alrededor del pasador fijo ${pivot}$, los momentos se toman respecto de él: las reacciones del pasador no aparecen y $I_{{{pivot}}} = I_G + m d^2$.'
+pivot_note: 'Como la barra gira alrededor del pasador fijo ${pivot}$, los momentos se toman respecto de él: las reacciones del pasador no aparecen y, por el teorema de los ejes paralelos, $I_{{{pivot}}} = I_G + m d^2$, con $d$ la distancia de $G$ a ${pivot}$.'
 reactions_heading: 'Eliminación de las reacciones'
 reactions_intro: 'Cada reacción se despeja de la ecuación más sencilla que la contiene y se sustituye en las demás:'
 head_reaction: 'reacción'
@@ -34,19 +34,23 @@ fbd_linearised: 'Linealizadas alrededor del equilibrio ($q = 0$) y en forma matr
 # -- Lagrange's equations
 energies_with_dissipation: 'Energía cinética, energía potencial (desde el equilibrio) y función de disipación en un instante arbitrario:'
 energies_without_dissipation: 'Energía cinética y energía potencial (desde el equilibrio) en un instante arbitrario; sin amortiguadores no hay función de disipación:'
-lagrangian_intro: 'El lagrangiano es $L = T - V$. Para cada coordenada:'
+lagrangian_intro: 'El lagrangiano es $\mathcal{{L}} = T - V$ (letra caligráfica, para no confundirlo con la longitud $L$). Para cada coordenada:'
 coordinate_title: '**Coordenada** ${coordinate}$'
 lagrange_linearised: 'Linealizadas alrededor del equilibrio y en forma matricial (matrices simétricas):'
 
 # -- agreement of the two routes (check_*: the engine's names of its checks, translated)
-check_numeric: 'aceleraciones en el punto numérico'
-check_expand: 'M y f idénticas tras expand (T = I)'
-check_combination: 'cada fila del DCL es combinación de las de Lagrange (prueba exacta por determinantes)'
+check_numeric: 'mismas aceleraciones en el estado de prueba {n} (posiciones y velocidades elegidas al azar)'
+check_expand: 'mismas ecuaciones, término a término, para cualquier estado ($\mathbf{{R}} = \mathbf{{I}}$)'
+check_combination: 'cada ecuación del diagrama de cuerpo libre es una combinación de las de Lagrange: mismas aceleraciones para cualquier estado'
 agreement_heading: 'Concordancia de los dos métodos'
-agreement_intro: 'Las dos rutas dan las mismas aceleraciones. Comprobaciones, de la más barata a la exacta:'
+agreement_intro: 'Los dos métodos dan las mismas aceleraciones para cualquier estado (posiciones y velocidades) del sistema. Se comprueba primero en estados concretos y después en forma exacta:'
 head_check: 'comprobación'
-identity_note: 'Cada ecuación del diagrama de cuerpo libre es exactamente la ecuación de Lagrange de su coordenada: $T = I$.'
-combination_note: 'Las ecuaciones del diagrama de cuerpo libre son combinaciones de las de Lagrange, $\mathbf{{M}}_\text{{DCL}} = T\,\mathbf{{M}}_\text{{Lag}}$; en el equilibrio'
+identity_note: 'Cada ecuación del diagrama de cuerpo libre es exactamente la ecuación de Lagrange de su coordenada. Escritas como $\mathbf{{M}}_\text{{DCL}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$, la matriz que las relaciona es $\mathbf{{R}} = \mathbf{{I}}$.'
+combination_note: 'Las ecuaciones del diagrama de cuerpo libre son combinaciones de las de Lagrange, $\mathbf{{M}}_\text{{DCL}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$ con $\mathbf{{R}}$ invertible: dan las mismas aceleraciones. En el equilibrio:'
+
+small_angles: 'Para movimientos pequeños alrededor del equilibrio se sustituye $\sin\theta \approx \theta$ y $\cos\theta \approx 1$ (también para las diferencias de ángulos) y se desprecian los productos de cantidades pequeñas (coordenadas y velocidades, como $\dot\theta^2$ o $\theta\,\ddot x$). Quedan las ecuaciones lineales:'
+small_motions: 'Para movimientos pequeños se desprecian los productos de cantidades pequeñas (coordenadas y velocidades). Quedan las ecuaciones lineales:'
+pivot_energy: 'La barra gira alrededor del pasador fijo ${pivot}$: su energía cinética es $\tfrac12 I_{{{pivot}}}\dot\theta^2$, con el momento de inercia respecto de ${pivot}$ del teorema de los ejes paralelos.'
 
 # -- results
 values_intro: 'Valores numéricos usados (SI):'
@@ -67,10 +71,10 @@ status_combination: 'combinación de filas'
 status_differs: 'no coincide'
 head_equation: 'ecuación'
 head_printed: 'impreso en el capítulo'
-head_derived: 'derivado por el motor'
+head_derived: 'obtenido en este informe'
 head_result: 'resultado'
 printed_heading: 'Impreso frente a derivado'
-printed_intro: 'Lo que el capítulo imprime está transcrito como datos en esta fuente; la tabla se calcula al construir el informe (las ecuaciones se comparan como «lado izquierdo − lado derecho», admitiendo un factor constante):'
+printed_intro: 'Cada resultado que imprime el capítulo, junto al obtenido aquí (las ecuaciones se comparan como «lado izquierdo − lado derecho», admitiendo un factor constante):'
 
 # -- influence coefficients
 influence_note: 'La matriz de rigidez de los coeficientes de influencia es idéntica a la de Lagrange (y a la del diagrama de cuerpo libre), y $\mathbf{{A}}\mathbf{{K}} = \mathbf{{I}}$: comprobado al construir esta página.'
