@@ -28,6 +28,21 @@ theme:
 
 extra:
   generator: false
+  # The report's cover (the first sheet of `make pdf`): edit these lines, one value per language.
+  # The date is what is written here, never the clock's, so that two builds give the same bytes.
+  report:
+    course:
+      es: "Vibraciones mecánicas — Trabajo de vibraciones"
+      en: "Mechanical vibrations — Vibrations assignment"
+    author:
+      es: "Nombre del estudiante"
+      en: "Student's name"
+    professor:
+      es: "Profesor: nombre del profesor"
+      en: "Professor: professor's name"
+    date:
+      es: "2025"
+      en: "2025"
 
 extra_css:
   - assets/stylesheets/report.css
@@ -86,3 +101,4 @@ nav:
       - Ejemplos 7.1 y 7.4: examples/example_7_1.md
       - Ejemplos 7.2 y 7.5: examples/example_7_2.md
       - Ejemplos 7.3 y 7.6: examples/example_7_3.md
+  - Cómo se hizo este informe: about.md

@@ -7,7 +7,7 @@
 # ---
 
 # %% [markdown] page="comparison" tags=["es"]
-# # Comparación de los métodos
+# # 4. Comparación de los métodos
 #
 # Los dos métodos parten del mismo modelo y llegan a las mismas ecuaciones; lo que cambia es el
 # camino y lo que se obtiene por el camino.
@@ -15,7 +15,7 @@
 # | | Diagrama de cuerpo libre | Ecuaciones de Lagrange |
 # | --- | --- | --- |
 # | Qué se escribe | Todas las fuerzas de cada cuerpo, también las reacciones | Dos escalares, $T$ y $V$ (y $D$), y el trabajo virtual de las cargas |
-# | Cinemática | Aceleraciones $a_G$ y $\alpha$ | Sólo velocidades |
+# | Cinemática | Aceleraciones $a_G$ y $\alpha$ | Solo velocidades |
 # | Reacciones | Aparecen y hay que eliminarlas; se obtienen como resultado | No aparecen (no trabajan) |
 # | Ecuaciones | Una por dirección y por cuerpo; luego se combinan | Una por coordenada, directamente |
 # | Matrices lineales | Pueden salir no simétricas si se toman momentos en un punto móvil | Siempre simétricas |
@@ -26,11 +26,13 @@
 #
 # ## Resultados de la concordancia
 #
-# Para cada sistema del informe, el motor compara las aceleraciones de ambas rutas en puntos
-# numéricos al azar y después hace la prueba simbólica exacta:
+# Para cada sistema, los dos métodos dan las mismas aceleraciones para cualquier estado
+# (posiciones y velocidades): se comprueba en estados elegidos al azar y después en forma exacta.
+# $\mathbf{R}$ es la matriz que relaciona las ecuaciones de los dos métodos,
+# $\mathbf{M}_\text{DCL} = \mathbf{R}\,\mathbf{M}_\text{Lag}$:
 
 # %% [markdown] tags=["en"]
-# # Comparison of the methods
+# # 4. Comparison of the methods
 #
 # Both methods start from the same model and reach the same equations; what changes is the path
 # and what is obtained along the way.
@@ -49,8 +51,9 @@
 #
 # ## Agreement results
 #
-# For each system of the report, the engine compares both routes' accelerations at random
-# numeric points and then runs the exact symbolic test:
+# For each system, both methods give the same accelerations for every state (positions and
+# velocities): this is checked at randomly chosen states, then exactly. $\mathbf{R}$ is the
+# matrix relating the two methods' equations, $\mathbf{M}_\text{FBD} = \mathbf{R}\,\mathbf{M}_\text{Lag}$:
 
 # %%
 from pathlib import Path
@@ -59,14 +62,14 @@ import mdof
 from mdof.report.literate import say, table
 
 rows = {"es": [], "en": []}
-for path in sorted(Path("systems").glob("*.yaml")):
+for path in sorted(Path("systems").glob("*.yaml"), key=lambda p: (not p.stem.startswith("sistema"), p.stem)):  # the assignment first
     d = mdof.derive(path)
     assert d.agreement.holds, (path, d.agreement.message)
     n_checks = sum(ok for _, ok, _ in d.agreement.checks)
     reactions = ", ".join(f"${d.model.symbol_names.get(R, str(R))}$" for R in d.fbd.reactions)
     for lang in rows:
-        relation = ("$T = I$" if d.agreement.identity else
-                    ("combinación $T(q)$" if lang == "es" else "combination $T(q)$"))
+        relation = ("$\\mathbf{R} = \\mathbf{I}$" if d.agreement.identity else
+                    ("combinación $\\mathbf{R}(q)$" if lang == "es" else "combination $\\mathbf{R}(q)$"))
         rows[lang].append([d.model.title[lang], str(len(d.model.coordinates)), reactions, relation,
                            f"{n_checks}/{len(d.agreement.checks)} ✔"])
 say(es=table(rows["es"], ["sistema", "n", "reacciones eliminadas", "relación", "comprobaciones"]),

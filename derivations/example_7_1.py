@@ -7,18 +7,18 @@
 # ---
 
 # %% [markdown] page="examples/example_7_1" tags=["es"]
-# # Ejemplos 7.1 y 7.4: tres bloques con una fuerza F(t)
+# # A.1 Ejemplos 7.1 y 7.4: tres bloques con una fuerza F(t)
 #
 # El capítulo de referencia deriva este sistema dos veces: por diagramas de cuerpo libre en el
-# ejemplo 7.1 y por las ecuaciones de Lagrange en el 7.4. Aquí el motor hace ambas cosas a
-# partir de `derivations/systems/example_7_1.yaml` y compara cada resultado con lo impreso.
+# ejemplo 7.1 y por las ecuaciones de Lagrange en el 7.4. Aquí se hacen ambas cosas y se
+# compara cada resultado con lo impreso.
 
 # %% [markdown] tags=["en"]
-# # Examples 7.1 and 7.4: three blocks driven by a force F(t)
+# # A.1 Examples 7.1 and 7.4: three blocks driven by a force F(t)
 #
 # The reference chapter derives this system twice: by free-body diagrams in example 7.1 and by
-# Lagrange's equations in example 7.4. Here the engine does both from
-# `derivations/systems/example_7_1.yaml` and compares every result with what is printed.
+# Lagrange's equations in example 7.4. Here both are done and every
+# result is compared with what is printed.
 
 # %%
 import sympy as sp
@@ -62,7 +62,7 @@ lag = d.lagrange
 F3 = {"es": "El ejemplo 7.4 aplica la forma conservativa de las ecuaciones de Lagrange (7.10), sin "
             "fuerzas generalizadas, e imprime $m\\ddot{x}_3 - kx_2 + 4kx_3 = 0$. Pero la fuerza $F(t)$ "
             "del ejemplo 7.1 realiza el trabajo virtual $F\\,\\delta x_3$, así que $Q_{x_3} = F(t)$ y "
-            "la ecuación correcta es $m\\ddot{x}_3 - kx_2 + 4kx_3 = F(t)$. Sólo con ese término es "
+            "la ecuación correcta es $m\\ddot{x}_3 - kx_2 + 4kx_3 = F(t)$. Solo con ese término es "
             "cierta la conclusión del propio ejemplo: que coincide con el 7.1.",
       "en": "Example 7.4 applies the conservative form of Lagrange's equations (7.10), with no "
             "generalized forces, and prints $m\\ddot{x}_3 - kx_2 + 4kx_3 = 0$. But the force $F(t)$ of "
@@ -88,7 +88,7 @@ R.printed_section(d, PRINTED)
 # %% [markdown] tags=["es"]
 # ## Coeficientes de influencia
 #
-# Una tercera ruta, sólo para modelos lineales: la columna $j$ de $\mathbf{K}$ son las fuerzas
+# Una tercera ruta, solo para modelos lineales: la columna $j$ de $\mathbf{K}$ son las fuerzas
 # que mantienen en equilibrio el estado $q_j = 1$ (las demás coordenadas en cero), y la columna
 # $j$ de la matriz de flexibilidad $\mathbf{A}$ son los desplazamientos que produce una fuerza
 # unitaria en $q_j$.

@@ -7,7 +7,7 @@
 # ---
 
 # %% [markdown] page="examples/example_7_2" tags=["es"]
-# # Ejemplos 7.2 y 7.5: carrocería, asiento y pasajero
+# # A.2 Ejemplos 7.2 y 7.5: carrocería, asiento y pasajero
 #
 # Modelo de tres grados de libertad de un vehículo: la carrocería sube, baja y cabecea sobre dos
 # suspensiones, y el asiento con el pasajero oscila sobre su propio resorte. Las ruedas siguen
@@ -15,7 +15,7 @@
 # diagramas de cuerpo libre (7.2) y por Lagrange (7.5).
 
 # %% [markdown] tags=["en"]
-# # Examples 7.2 and 7.5: vehicle body, seat and passenger
+# # A.2 Examples 7.2 and 7.5: vehicle body, seat and passenger
 #
 # A three-degree-of-freedom model of a vehicle: the body bounces and pitches on two
 # suspensions, and the seat with its passenger oscillates on its own spring. The wheels follow
@@ -38,7 +38,7 @@ R.model_section(d)
 # %% [markdown] tags=["es"]
 # !!! note "Hipótesis"
 #     Las fuerzas estáticas de los resortes equilibran los pesos y no aparecen (coordenadas desde el
-#     equilibrio, modelo sin gravedad). La carrocería sólo sube, baja y cabecea: una guía absorbe
+#     equilibrio, modelo sin gravedad). La carrocería solo sube, baja y cabecea: una guía absorbe
 #     cualquier fuerza horizontal (su reacción resulta nula). Los resortes actúan en vertical. Las
 #     ecuaciones exactas contienen $\sin\theta$; el capítulo, como las matrices de abajo, usa giros
 #     pequeños. Sin amortiguadores, como en el capítulo.
@@ -186,10 +186,11 @@ def draw_bump(lang):
     return fig
 
 
+err_es, peak_es = f"{err:.1e}".replace(".", ","), f"{100 * seat_peak:.1f}".replace(".", ",")  # decimal comma
 figure("baden", draw_bump,
        caption={"es": f"Respuesta al badén a 10 m/s: carrocería ($x_1$ en m, $\\theta$ en rad) y asiento ($x_2$ en m); "
                       f"arriba, el perfil bajo cada rueda. Dos integradores (DOP853, línea; Radau, marcas) difieren "
-                      f"en {err:.1e}. Pico del asiento: {100 * seat_peak:.1f} cm. Sin amortiguamiento, la "
+                      f"en {err_es}. Pico del asiento: {peak_es} cm. Sin amortiguamiento, la "
                       f"oscilación no decae.",
                 "en": f"Response to the bump at 10 m/s: body ($x_1$ in m, $\\theta$ in rad) and seat ($x_2$ in m); above, the "
                       f"profile under each wheel. Two integrators (DOP853, line; Radau, markers) differ by "

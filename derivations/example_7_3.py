@@ -7,18 +7,17 @@
 # ---
 
 # %% [markdown] page="examples/example_7_3" tags=["es"]
-# # Ejemplos 7.3 y 7.6: carro con péndulo doble
+# # A.3 Ejemplos 7.3 y 7.6: carro con péndulo doble
 #
 # El único sistema no lineal del capítulo. El ejemplo 7.3 lo resuelve con diagramas de cuerpo
 # libre (fuerzas externas y efectivas de cada barra) y el 7.6 con Lagrange; ambos linealizan al
-# final para ángulos pequeños. El motor parte de `derivations/systems/example_7_3.yaml`.
+# final para ángulos pequeños.
 
 # %% [markdown] tags=["en"]
-# # Examples 7.3 and 7.6: cart carrying a double pendulum
+# # A.3 Examples 7.3 and 7.6: cart carrying a double pendulum
 #
 # The chapter's only nonlinear system. Example 7.3 solves it with free-body diagrams (external and
 # effective forces of each bar) and 7.6 with Lagrange; both linearise at the end for small angles.
-# The engine starts from `derivations/systems/example_7_3.yaml`.
 
 # %%
 import numpy as np
@@ -97,14 +96,14 @@ VE = {"es": "El ejemplo 7.6 escribe $V$ con $+mg\\tfrac{L}{2}\\cos\\theta_1 + mg
             "alturas de sus centros son negativas, $-\\tfrac{L}{2}\\cos\\theta_1$ y "
             "$-(L\\cos\\theta_1 + \\tfrac{L}{2}\\cos\\theta_2)$: con el signo impreso, $\\theta = 0$ sería un "
             "máximo de $V$ (péndulo invertido, inestable), y la propia ecuación (j) del ejemplo termina en "
-            "$+\\tfrac{3}{2}mgL\\sin\\theta_1$, un momento restaurador. El motor mide $V$ desde el equilibrio, "
+            "$+\\tfrac{3}{2}mgL\\sin\\theta_1$, un momento restaurador. Aquí $V$ se mide desde el equilibrio, "
             "así que además difiere en una constante, que no afecta a las ecuaciones.",
       "en": "Example 7.6 writes $V$ with $+mg\\tfrac{L}{2}\\cos\\theta_1 + mg(L\\cos\\theta_1 + \\tfrac{L}{2}\\cos\\theta_2)$, "
             "taking the cart's plane as datum. With the bars hanging below the cart the heights of their "
             "centres are negative, $-\\tfrac{L}{2}\\cos\\theta_1$ and $-(L\\cos\\theta_1 + \\tfrac{L}{2}\\cos\\theta_2)$: "
             "with the printed sign, $\\theta = 0$ would be a maximum of $V$ (an inverted, unstable pendulum), and "
-            "the example's own equation (j) ends in $+\\tfrac{3}{2}mgL\\sin\\theta_1$, a restoring moment. The "
-            "engine measures $V$ from equilibrium, so it also differs by a constant, which does not change "
+            "the example's own equation (j) ends in $+\\tfrac{3}{2}mgL\\sin\\theta_1$, a restoring moment. Here $V$ "
+            "is measured from equilibrium, so it also differs by a constant, which does not change "
             "the equations."}
 PRINTED = [
     dict(label="7.3 (k)", printed="3*m*x_ddot + 3*m*L/2*theta1_ddot*cos(theta1) - 3*m*L/2*theta1_dot**2*sin(theta1)"
@@ -183,13 +182,29 @@ def draw_cases(lang):
     return fig
 
 
+e_small, e_large = error(small), error(large)
+
+
+def closeness(e, lang):
+    """How the two curves look, read from the computed error (the caption follows the plot)."""
+    words_ = {"es": ("casi se superponen", "se separan visiblemente"), "en": ("nearly overlap", "visibly drift apart")}
+    return words_[lang][0] if e < 0.05 else words_[lang][1]
+
+
+def pct(e, lang):
+    text = f"{100 * e:.0f} %"
+    return text
+
+
 figure("no_lineal", draw_cases,
-       caption={"es": "Giro de la barra AB, normalizado por la amplitud inicial, durante dos periodos del modo "
-                      "más lento: con 5° las respuestas no lineal y lineal casi se superponen; con 45° la no "
-                      "lineal se retrasa y cambia de forma.",
-                "en": "Rotation of bar AB, normalised by the initial amplitude, over two periods of the slowest "
-                      "mode: at 5° the nonlinear and linear responses nearly overlap; at 45° the nonlinear one "
-                      "lags and changes shape."})
+       caption={"es": f"Giro de la barra AB, normalizado por la amplitud inicial, durante dos periodos del modo "
+                      f"más lento. Con 5° las respuestas no lineal y lineal {closeness(e_small, 'es')} (diferencia "
+                      f"máxima del {pct(e_small, 'es')} de la amplitud, acumulada en el desfase); con 45° "
+                      f"{closeness(e_large, 'es')} (del {pct(e_large, 'es')}): la no lineal se retrasa y cambia de forma.",
+                "en": f"Rotation of bar AB, normalised by the initial amplitude, over two periods of the slowest "
+                      f"mode. At 5° the nonlinear and linear responses {closeness(e_small, 'en')} (largest "
+                      f"difference {pct(e_small, 'en')} of the amplitude, piled up as phase drift); at 45° they "
+                      f"{closeness(e_large, 'en')} ({pct(e_large, 'en')}): the nonlinear one lags and changes shape."})
 
 amplitudes = np.arange(0.5, 15.01, 0.5)
 errors = np.array([error(np.radians(a)) for a in amplitudes])

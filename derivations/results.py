@@ -7,7 +7,7 @@
 # ---
 
 # %% [markdown] page="results/index" tags=["es"]
-# # Resultados
+# # 5. Resultados
 #
 # Matrices de masa y de rigidez de cada sistema (ruta de Lagrange, linealizadas alrededor del
 # equilibrio). El detalle de cada sistema, con valores numéricos, frecuencias naturales, modos
@@ -16,7 +16,7 @@
 # [7.2 y 7.5](../examples/example_7_2.md), [7.3 y 7.6](../examples/example_7_3.md).
 
 # %% [markdown] tags=["en"]
-# # Results
+# # 5. Results
 #
 # Mass and stiffness matrices of every system (Lagrange route, linearised about equilibrium).
 # Each system's details, with numeric values, natural frequencies, modes and responses, are on
@@ -32,7 +32,7 @@ import sympy as sp
 import mdof
 from mdof.report.literate import md, say
 
-for path in sorted(Path("systems").glob("*.yaml")):
+for path in sorted(Path("systems").glob("*.yaml"), key=lambda p: (not p.stem.startswith("sistema"), p.stem)):  # the assignment first
     d = mdof.derive(path)
     assert d.agreement.holds
     names = d.model.symbol_names

@@ -7,16 +7,16 @@
 # ---
 
 # %% [markdown] page="fbd/sistema_1" tags=["es"]
-# # Sistema 1: cadena de tres masas — diagrama de cuerpo libre
+# # 2.b.1 Sistema 1: cadena de tres masas — diagrama de cuerpo libre
 #
-# Este es el primer sistema del trabajo. Todo lo que sigue lo calcula el motor a partir del
-# archivo `derivations/systems/sistema_1.yaml`; esta página sólo lo narra.
+# Primer sistema del trabajo, resuelto por el método del diagrama de cuerpo libre (punto 2.b
+# del enunciado).
 
 # %% [markdown] tags=["en"]
-# # System 1: three-mass chain — free-body diagrams
+# # 2.b.1 System 1: three-mass chain — free-body diagrams
 #
-# This is the first system of the assignment. Everything below is computed by the engine from
-# the file `derivations/systems/sistema_1.yaml`; this page only narrates it.
+# The assignment's first system, solved by the free-body diagram method (item 2.b of the
+# assignment).
 
 # %%
 import mdof
@@ -55,13 +55,13 @@ R.model_section(d)
 R.fbd_section(d)
 
 # %% [markdown] page="lagrange/sistema_1" tags=["es"]
-# # Sistema 1: cadena de tres masas — ecuaciones de Lagrange
+# # 3.b.1 Sistema 1: cadena de tres masas — ecuaciones de Lagrange
 #
 # El mismo modelo ([descripción y esquema](../fbd/sistema_1.md)), ahora por energías. No hacen
 # falta reacciones: la normal del piso no trabaja en ningún desplazamiento virtual horizontal.
 
 # %% [markdown] tags=["en"]
-# # System 1: three-mass chain — Lagrange's equations
+# # 3.b.1 System 1: three-mass chain — Lagrange's equations
 #
 # The same model ([description and sketch](../fbd/sistema_1.md)), now by energies. No reactions
 # are needed: the floor's normal force does no work in any horizontal virtual displacement.
@@ -71,14 +71,14 @@ R.lagrange_section(d)
 R.agreement_section(d)
 
 # %% [markdown] page="results/sistema_1" tags=["es"]
-# # Sistema 1: resultados
+# # 5.1 Sistema 1: resultados
 #
 # Análisis lineal del sistema 1 con valores numéricos: frecuencias naturales, formas modales,
 # vibración libre y respuesta en frecuencia. Las matrices vienen de la ruta de Lagrange y
 # coinciden con las del diagrama de cuerpo libre.
 
 # %% [markdown] tags=["en"]
-# # System 1: results
+# # 5.1 System 1: results
 #
 # Linear analysis of system 1 with numeric values: natural frequencies, mode shapes, free
 # vibration and frequency response. The matrices come from the Lagrange route and match those of

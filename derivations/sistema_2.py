@@ -7,30 +7,30 @@
 # ---
 
 # %% [markdown] page="fbd/sistema_2" tags=["es"]
-# # Sistema 2: barra articulada con dos bloques — diagrama de cuerpo libre
+# # 2.b.2 Sistema 2: barra articulada con dos bloques — diagrama de cuerpo libre
 #
-# Segundo sistema del trabajo. El motor lo deriva desde `derivations/systems/sistema_2.yaml`.
+# Segundo sistema del trabajo, resuelto por el método del diagrama de cuerpo libre (punto 2.b
+# del enunciado).
 #
-# !!! info "Lectura de la figura"
-#     El enunciado perdió su figura; sólo quedan las etiquetas «L/3», «L/3», «k», «θ», «barra
-#     esbelta de masa m», «m», «x1», «2k», «2m», «x2». Este informe la lee así: la barra cuelga de
-#     un pasador O en su extremo superior; el punto P está a 2L/3 por debajo de O (las dos cotas
-#     L/3 medidas desde O); un resorte horizontal k une P con el bloque m y un resorte 2k une ese
-#     bloque con el bloque 2m. Otra lectura (el resorte a L/3) es un cambio de una línea en el
-#     archivo del modelo (`along: L/3` y la altura de los bloques).
+# !!! info "Supuesto sobre la figura"
+#     La figura del enunciado está acotada con «L/3», «L/3», «k», «θ», «barra esbelta de masa
+#     m», «m», «x1», «2k», «2m» y «x2». Se supone que la barra cuelga de un pasador O en su
+#     extremo superior, que el punto P donde se une el resorte k está a 2L/3 por debajo de O (las
+#     dos cotas L/3 medidas desde O), que ese resorte es horizontal y une P con el bloque m, y que
+#     un resorte 2k une ese bloque con el bloque 2m. El esquema de abajo dibuja este supuesto.
 
 # %% [markdown] tags=["en"]
-# # System 2: pinned rod with two blocks — free-body diagrams
+# # 2.b.2 System 2: pinned rod with two blocks — free-body diagrams
 #
-# Second system of the assignment. The engine derives it from `derivations/systems/sistema_2.yaml`.
+# The assignment's second system, solved by the free-body diagram method (item 2.b of the
+# assignment).
 #
-# !!! info "Reading of the figure"
-#     The assignment lost its figure; only the labels "L/3", "L/3", "k", "θ", "slender rod of
-#     mass m", "m", "x1", "2k", "2m", "x2" survive. This report reads it as follows: the rod hangs
-#     from a pin O at its upper end; point P lies 2L/3 below O (the two L/3 dimensions measured
-#     from O); a horizontal spring k joins P to the block m and a spring 2k joins that block to the
-#     block 2m. Another reading (the spring at L/3) is a one-line change in the model file
-#     (`along: L/3` and the blocks' height).
+# !!! info "Assumption about the figure"
+#     The assignment's figure is labelled "L/3", "L/3", "k", "θ", "slender rod of mass m", "m",
+#     "x1", "2k", "2m" and "x2". We assume that the rod hangs from a pin O at its upper end, that
+#     the point P where spring k is attached lies 2L/3 below O (the two L/3 dimensions measured
+#     from O), that this spring is horizontal and joins P to the block m, and that a spring 2k
+#     joins that block to the block 2m. The sketch below draws this assumption.
 
 # %%
 import mdof
@@ -62,15 +62,15 @@ R.model_section(d)
 R.fbd_section(d)
 
 # %% [markdown] page="lagrange/sistema_2" tags=["es"]
-# # Sistema 2: barra articulada con dos bloques — ecuaciones de Lagrange
+# # 3.b.2 Sistema 2: barra articulada con dos bloques — ecuaciones de Lagrange
 #
-# El mismo modelo ([descripción, lectura de la figura y esquema](../fbd/sistema_2.md)). La
+# El mismo modelo ([descripción, supuesto sobre la figura y esquema](../fbd/sistema_2.md)). La
 # energía potencial incluye la gravitatoria de la barra, medida desde el equilibrio.
 
 # %% [markdown] tags=["en"]
-# # System 2: pinned rod with two blocks — Lagrange's equations
+# # 3.b.2 System 2: pinned rod with two blocks — Lagrange's equations
 #
-# The same model ([description, reading of the figure and sketch](../fbd/sistema_2.md)). The
+# The same model ([description, assumption about the figure and sketch](../fbd/sistema_2.md)). The
 # potential energy includes the rod's gravitational energy, measured from equilibrium.
 
 # %%
@@ -78,12 +78,12 @@ R.lagrange_section(d)
 R.agreement_section(d)
 
 # %% [markdown] page="results/sistema_2" tags=["es"]
-# # Sistema 2: resultados
+# # 5.2 Sistema 2: resultados
 #
 # Análisis lineal (oscilaciones pequeñas) del sistema 2 con valores numéricos.
 
 # %% [markdown] tags=["en"]
-# # System 2: results
+# # 5.2 System 2: results
 #
 # Linear analysis (small oscillations) of system 2 with numeric values.
 

@@ -27,6 +27,48 @@ FOOTER = ('<div style="font-size:8px;width:100%;text-align:center;color:#555">'
           '<span class="pageNumber"></span> / <span class="totalPages"></span></div>')
 
 
+PDF_OPTIONS = dict(format="A4", print_background=True, display_header_footer=True,
+                   header_template="<span></span>", footer_template=FOOTER,
+                   margin={"top": "16mm", "bottom": "16mm", "left": "14mm", "right": "14mm"})
+
+#: The entries of the print page's table of contents that get a page number (the parts of the
+#: report: the second level, under the document's title), each given a placeholder number.
+TOC_ENTRIES = """() => {
+  const links = [...document.querySelectorAll('.print-toc .toc > ul > li > ul > li > a')];
+  for (const a of links) {
+    const n = document.createElement('span');
+    n.className = 'toc-page';
+    n.textContent = '00';
+    a.after(n);
+  }
+  return links.map(a => a.textContent.trim());
+}"""
+TOC_NUMBERS = """(numbers) => {
+  const spans = [...document.querySelectorAll('.print-toc .toc-page')];
+  spans.forEach((s, i) => { s.textContent = numbers[i] ? String(numbers[i]) : ''; });
+}"""
+
+
+def _squash(text: str) -> str:
+    return "".join(text.split()).casefold()
+
+
+def toc_pages(pdf: Path, titles: list[str]) -> list[int | None]:
+    """The page (1-based) where each title first appears, in order, after the table of contents."""
+    from pypdf import PdfReader
+
+    texts = [_squash(page.extract_text() or "") for page in PdfReader(pdf).pages]
+    start = 2  # the cover and the table of contents come first
+    numbers: list[int | None] = []
+    for title in titles:
+        key = _squash(title)[:40]
+        found = next((i for i in range(start, len(texts)) if key in texts[i]), None)
+        numbers.append(found + 1 if found is not None else None)
+        if found is not None:
+            start = found
+    return numbers
+
+
 def chromium() -> str:
     path = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
     if path is None:
@@ -66,9 +108,13 @@ def print_pdfs(site: Path, out: Path) -> list[Path]:
                 page.evaluate("MathJax.startup.promise")
                 page.emulate_media(media="print")
                 target = out / f"report-{lang}.pdf"
-                page.pdf(path=str(target), format="A4", print_background=True, display_header_footer=True,
-                         header_template="<span></span>", footer_template=FOOTER,
-                         margin={"top": "16mm", "bottom": "16mm", "left": "14mm", "right": "14mm"})
+                # Two passes: the first finds the sheet each part starts on, the second prints the
+                # table of contents with those page numbers (same layout: the numbers take the
+                # placeholder's room).
+                titles = page.evaluate(TOC_ENTRIES)
+                page.pdf(path=str(target), **PDF_OPTIONS)
+                page.evaluate(TOC_NUMBERS, toc_pages(target, titles))
+                page.pdf(path=str(target), **PDF_OPTIONS)
                 page.close()
                 print(f"pdf: {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target} "
                       f"({time.monotonic() - started:.1f} s)", flush=True)

@@ -169,6 +169,14 @@ def energy(d, symbol, terms) -> str:
     return f"$$ {broken(pieces, lhs=symbol)} $$"
 
 
+def num(x, lang: str, spec: str = ".4g", math: bool = False) -> str:
+    """A number as each language writes it: a decimal comma in Spanish (``{,}`` inside math)."""
+    text = format(float(x), spec)
+    if lang == "es":
+        text = text.replace(".", "{,}" if math else ",")
+    return text
+
+
 def coord(d, i) -> str:
     return f"${d.model.coordinates[i].latex}$"
 
@@ -371,9 +379,10 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     m = d.model
     lin = d.linear
     labels = [f"${c.latex}$" for c in m.coordinates]
-    rows = [[f"${p.latex}$", f"{values[p.name]:g}"] for p in m.parameters if p.name in values]
+    rows = {lang: [[f"${p.latex}$", num(values[p.name], lang, "g")] for p in m.parameters if p.name in values]
+            for lang in LANGUAGES}
     say(**{lang: words("values_intro", lang) + "\n\n"
-           + table(rows, [words("head_parameter", lang), words("head_value", lang)]) for lang in LANGUAGES})
+           + table(rows[lang], [words("head_parameter", lang), words("head_value", lang)]) for lang in LANGUAGES})
     ω, Φ = lin.modes(values)
     sym = lin.symbolic_frequencies()
     if sym is not None:
@@ -383,9 +392,9 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
         say_words("characteristic_equation")
         md(f"$$ {tex(d, lin.characteristic_polynomial(w2))} = 0 $$")
     head = {lang: [words("head_mode", lang), "ω (rad/s)", "f (Hz)"] + labels for lang in LANGUAGES}
-    body = [[str(r + 1), f"{ω[r]:.4g}", f"{ω[r] / (2 * np.pi):.4g}"] + [f"{x:.4g}" for x in Φ[:, r]]
-            for r in range(len(ω))]
-    say(**{lang: words("modes_intro", lang) + "\n\n" + table(body, head[lang]) for lang in LANGUAGES})
+    body = {lang: [[str(r + 1), num(ω[r], lang), num(ω[r] / (2 * np.pi), lang)] + [num(x, lang) for x in Φ[:, r]]
+                   for r in range(len(ω))] for lang in LANGUAGES}
+    say(**{lang: words("modes_intro", lang) + "\n\n" + table(body[lang], head[lang]) for lang in LANGUAGES})
     figure("modos", lambda lang: draw.plot_modes(ω, Φ, labels, lang=lang).figure,
            caption={lang: words("modes_caption", lang) for lang in LANGUAGES})
     Mn, Cn, Kn = lin.numeric(values)
@@ -396,11 +405,12 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     ivp = integrate_free_response(Mn, Cn, Kn, q0, v0, time)
     err = float(np.abs(modal - ivp).max())
     assert err < 1e-6 * max(1.0, float(np.abs(q0).max())), err
-    ic = ", ".join(f"{labels[i].strip('$')}(0) = {q0[i]:g}" for i in range(len(q0)))
+    ic = {lang: ",\\ ".join(f"{labels[i].strip('$')}(0) = {num(q0[i], lang, 'g', math=True)}" for i in range(len(q0)))
+          for lang in LANGUAGES}
     figure("respuesta_libre",
            lambda lang: draw.plot_response(time, {words("legend_modal", lang): modal, "solve_ivp": ivp},
                                            labels, lang=lang).figure,
-           caption={lang: words("free_response_caption", lang, initial=ic, difference=err) for lang in LANGUAGES})
+           caption={lang: words("free_response_caption", lang, initial=ic[lang], difference=num(err, lang, ".1e")) for lang in LANGUAGES})
     force = np.zeros(len(ω))
     force[force_on] = 1.0
     w = np.linspace(0.05 * ω[0], 1.5 * ω[-1], 1500)
@@ -445,24 +455,37 @@ def printed_section(d, items: list[dict]):
         else:
             r = match_printed(item["label"], printed, derived, rows=item.get("rows"), variables=variables)
             results.append((item, printed, derived, r.status, r.factor, None))
+    def shown(item, derived):
+        """(printed, derived) as display TeX, each broken into lines like every long formula."""
+        text = item["printed"]
+        if "=" in text and not text.lstrip().startswith("Matrix"):
+            lhs, rhs = (m.read(side, evaluate=False) for side in text.split("="))
+            terms = list(sp.Add.make_args(lhs))
+            pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t))
+                             for t in terms])
+            return broken(pieces, rhs=tex(d, rhs)), equation_tex(d, derived)
+        value = m.read(text, evaluate=False)
+        if isinstance(derived, sp.MatrixBase):
+            return tex(d, value), tex(d, derived)
+        pieces, groups = expr_pieces(d, derived)
+        printed_terms = list(sp.Add.make_args(value))
+        p_pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t))
+                           for t in printed_terms])
+        return broken(p_pieces), broken(pieces, groups=groups)
+
     tables = {}
     for lang in LANGUAGES:
-        rows = []
+        blocks = []
         for item, printed, derived, status, factor, bad in results:
             word = words(f"status_{status}", lang, factor=f"${tex(d, factor)}$" if factor is not None else "")
             if bad:
                 where = ", ".join(f"({i + 1},{j + 1})" for i, j in bad)
                 word += f" {where}"
             mark = "✘" if status == "differs" else "✔"
-            text = item["printed"]
-            if "=" in text and not text.lstrip().startswith("Matrix"):
-                lhs, rhs = (tex(d, m.read(side, evaluate=False)) for side in text.split("="))
-                shown_p, shown_d = f"${lhs} = {rhs}$", f"${equation(d, derived).strip('$ ')}$"
-            else:
-                shown_p, shown_d = f"${tex(d, m.read(text, evaluate=False))}$", f"${tex(d, derived)}$"
-            rows.append([item["label"], shown_p, shown_d, f"{mark} {word}"])
-        head = [words(k, lang) for k in ("head_equation", "head_printed", "head_derived", "head_result")]
-        tables[lang] = table(rows, head)
+            shown_p, shown_d = shown(item, derived)
+            blocks.append(f"**{item['label']}** — {mark} {word}\n\n{words('head_printed', lang).capitalize()}:\n\n"
+                          f"$$ {shown_p} $$\n\n{words('head_derived', lang).capitalize()}:\n\n$$ {shown_d} $$")
+        tables[lang] = "\n\n".join(blocks)
     say(**{lang: f"### {words('printed_heading', lang)}\n\n{words('printed_intro', lang)}\n\n" + tables[lang]
            for lang in LANGUAGES})
     unexpected = [item["label"] for item, _, _, status, _, _ in results if (status == "differs") != ("why" in item)]

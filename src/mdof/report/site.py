@@ -20,6 +20,7 @@ import contextlib
 import hashlib
 import json
 import logging
+import html
 import os
 import re
 import shutil
@@ -159,18 +160,23 @@ def write_print_pages(staged: Path, config: Any) -> None:
     order = nav_pages(config)
     if order:
         titles = site_names(config)
+        report = (config["extra"] or {}).get("report") or {}  # the cover: mkdocs.yml, extra.report
         for lang in LANGUAGES:
+            cover = {key: (value.get(lang, "") if isinstance(value, dict) else str(value))
+                     for key, value in report.items()}
             (staged / f"{PRINT_PAGE}.{lang}.md").write_text(
-                print_page(staged, order, lang, titles.get(lang, "")), encoding="utf-8")
+                print_page(staged, order, lang, titles.get(lang, ""), cover), encoding="utf-8")
 
 
-def print_page(staged: Path, pages: list[str], lang: str, title: str) -> str:
+def print_page(staged: Path, pages: list[str], lang: str, title: str, cover: dict | None = None) -> str:
     """The whole report in one Markdown page, in the order of the navigation, for printing.
 
     Each page starts on a new sheet; images are re-pointed from the page's folder to the root,
     and links between pages become plain text (their targets are in the same document).
     """
-    parts = ["---\nsearch:\n  exclude: true\n---\n", f"# {title}\n", "[TOC]\n"]
+    lines = "".join(f'<p class="cover-{key}">{html.escape(value)}</p>\n' for key, value in (cover or {}).items() if value)
+    parts = ["---\nsearch:\n  exclude: true\n---\n", f'<div class="cover" markdown>\n\n# {title}\n\n{lines}\n</div>\n',
+             '<div class="print-toc" markdown>\n\n[TOC]\n\n</div>\n']
     for name in pages:
         path = staged / f"{name}.{lang}.md"
         if not path.is_file():

@@ -18,3 +18,4 @@ nav:
   Ejemplos 7.1 y 7.4: Examples 7.1 and 7.4
   Ejemplos 7.2 y 7.5: Examples 7.2 and 7.5
   Ejemplos 7.3 y 7.6: Examples 7.3 and 7.6
+  Cómo se hizo este informe: How this report was made

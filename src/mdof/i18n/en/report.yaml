@@ -60,7 +60,7 @@ head_mode: 'mode'
 modes_intro: 'Natural frequencies and mode shapes (largest entry = 1):'
 modes_caption: 'Mode shapes.'
 legend_modal: 'modal superposition'
-free_response_caption: 'Free vibration from ${initial}$ and zero velocities: modal superposition (line) and numerical integration (markers); largest difference {difference:.1e}.'
+free_response_caption: 'Free vibration from ${initial}$ and zero velocities: modal superposition (line) and numerical integration (markers); largest difference {difference}.'
 forced_note: 'Harmonic force added for this figure: $F_0 \cos \omega t$ with $F_0 = 1$ N on {coordinate}.'
 frequency_response_caption: 'Frequency response (steady-state amplitudes, no damping). {note}'
 

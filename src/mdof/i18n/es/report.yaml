@@ -3,7 +3,7 @@
 # The same keys in every language (tests/test_i18n.py).
 
 # -- the model
-schematic_caption: 'Esquema de {title} en su posición de equilibrio.'
+schematic_caption: 'Esquema del {title} en su posición de equilibrio.'
 parameters_heading: '**Parámetros**'
 coordinates_heading: '**Coordenadas generalizadas** (medidas desde el equilibrio estático)'
 head_symbol: 'símbolo'
@@ -60,7 +60,7 @@ head_mode: 'modo'
 modes_intro: 'Frecuencias naturales y formas modales (componente mayor = 1):'
 modes_caption: 'Formas modales.'
 legend_modal: 'superposición modal'
-free_response_caption: 'Vibración libre desde ${initial}$ y velocidades nulas: superposición modal (línea) y integración numérica (marcas); diferencia máxima {difference:.1e}.'
+free_response_caption: 'Vibración libre desde ${initial}$ y velocidades nulas: superposición modal (línea) y integración numérica (marcas); diferencia máxima {difference}.'
 forced_note: 'Fuerza armónica añadida para esta figura: $F_0 \cos \omega t$ con $F_0 = 1$ N sobre {coordinate}.'
 frequency_response_caption: 'Respuesta en frecuencia (amplitudes estacionarias, sin amortiguamiento). {note}'
 
