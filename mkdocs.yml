@@ -73,6 +73,8 @@ validation:
 # through the package so that a configuration inheriting this one finds it from any folder.
 hooks:
   - !!python/name:mdof.report.hooks.__file__
+  # Each language's search finds its own pages: the index split per language after the build.
+  - !!python/name:mdof.report.search_split.__file__
 
 plugins:
   - search

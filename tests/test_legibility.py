@@ -24,7 +24,7 @@ MEASURE = """() => {
     const vb = svg.viewBox.baseVal;
     const em = vb && vb.height ? r.height * 1000 / vb.height : 0;
     out.push({tex: (d.querySelector('mjx-assistive-mml') || d).textContent.slice(0, 60),
-              width: r.width, height: r.height, em: em});
+              width: r.width, height: r.height, em: em, column: d.getBoundingClientRect().width});
   }
   return {body: body, formulas: out,
           overflow: document.documentElement.scrollWidth - document.documentElement.clientWidth};
@@ -55,3 +55,45 @@ def test_every_display_formula_is_legible(browser, server, lang, width):
         page.close()
     assert seen > 100
     assert not bad, f"{len(bad)} of {seen} display formulas illegible at {width} px: {bad[:5]}"
+
+
+def test_no_formula_is_wider_than_the_text_column_at_1280(browser, server):
+    """Long formulas are broken into lines (mdof.report.literate.broken): none scrolls on a laptop."""
+    base, site = server
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    wide = []
+    try:
+        for lang in ("es", "en"):
+            for rel in pages_of(site, lang):
+                if rel.endswith("print.html"):
+                    continue
+                page.goto(base + rel, wait_until="load")
+                page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
+                page.evaluate("MathJax.startup.promise")
+                wide += [(rel, f["tex"], round(f["width"]), round(f["column"]))
+                         for f in page.evaluate(MEASURE)["formulas"] if f.get("width", 0) > f.get("column", 1e9) + 1]
+    finally:
+        page.close()
+    assert not wide, wide[:5]
+
+
+@pytest.mark.parametrize("lang", ["es", "en"])
+def test_on_paper_formulas_fit_the_sheet_at_text_size(browser, server, lang):
+    """The print page at A4's text width (182 mm, print media): every formula fits, none shrunk."""
+    base, _ = server
+    page = browser.new_page(viewport={"width": 688, "height": 1000})
+    try:
+        page.emulate_media(media="print")
+        page.goto(base + ("print.html" if lang == "es" else "en/print.html"), wait_until="load")
+        page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30000)
+        page.evaluate("MathJax.startup.promise")
+        m = page.evaluate(MEASURE)
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(ARTIFACTS / f"print-{lang}-a4.png"))
+    finally:
+        page.close()
+    assert len(m["formulas"]) > 100
+    small = [f for f in m["formulas"] if f.get("missing") or f["em"] < 0.85 * m["body"]]
+    wide = [f for f in m["formulas"] if f.get("width", 0) > f["column"] + 1]
+    assert not small, small[:5]
+    assert not wide, wide[:5]

@@ -39,3 +39,20 @@ def test_one_pdf_per_language_with_the_whole_report(pdfs):
             assert raw not in text, raw          # every formula was typeset before printing
     # Page numbers in the footer: "n / total" on the last page.
     assert f"{counts[0]} / {counts[0]}" in (readers[0].pages[-1].extract_text() or "")
+
+
+def test_the_pdf_has_a_cover_and_a_table_of_contents_with_page_numbers(pdfs):
+    import re
+
+    from pypdf import PdfReader
+
+    for pdf, (contents, part) in zip(pdfs, (("Comparación de los métodos", "2.b.1 Sistema 1"),
+                                           ("Comparison of the methods", "2.b.1 System 1"))):
+        pages = [page.extract_text() or "" for page in PdfReader(pdf).pages]
+        cover, toc = pages[0], pages[1]
+        assert "Nombre del estudiante" in cover or "Student's name" in cover      # mkdocs.yml, extra.report
+        assert "2025" in cover
+        line = next(l for l in toc.splitlines() if part in l)
+        number = int(re.findall(r"(\d+)\s*$", line)[0])
+        assert part in pages[number - 1] and part not in "".join(pages[2:number - 1])   # the number is right
+        assert re.search(re.escape(contents) + r".*\d+", toc)

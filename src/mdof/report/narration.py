@@ -388,9 +388,14 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     if sym is not None:
         md("$$ " + r",\quad ".join(rf"\omega_{i + 1}^2 = {tex(d, r)}" for i, r in enumerate(sorted(sym, key=lambda r: float(r.subs({p.symbol: values.get(p.name, 1) for p in m.parameters}))))) + " $$")
     else:
-        w2 = sp.Symbol(r"omega^2")
+        w2, w = sp.Symbol("w2"), sp.Symbol(r"\omega", positive=True)
         say_words("characteristic_equation")
-        md(f"$$ {tex(d, lin.characteristic_polynomial(w2))} = 0 $$")
+        poly = sp.expand(lin.characteristic_polynomial(w2).subs(w2, w ** 2))
+        terms = sorted(sp.Add.make_args(poly), key=lambda t: (-sp.degree(t, w), sp.default_sort_key(t)))
+        if terms[0].could_extract_minus_sign():
+            terms = [-t for t in terms]
+        pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
+        md(f"$$ {broken(pieces, rhs='0')} $$")
     head = {lang: [words("head_mode", lang), "ω (rad/s)", "f (Hz)"] + labels for lang in LANGUAGES}
     body = {lang: [[str(r + 1), num(ω[r], lang), num(ω[r] / (2 * np.pi), lang)] + [num(x, lang) for x in Φ[:, r]]
                    for r in range(len(ω))] for lang in LANGUAGES}
@@ -505,6 +510,11 @@ def influence_section(d):
     assert (K - d.linear_fbd.K).applyfunc(sp.simplify) == sp.zeros(*K.shape) or not d.agreement.identity
     A = flexibility_influence(d.model, K)
     assert (A * d.linear.K).applyfunc(sp.simplify) == sp.eye(K.shape[0]), "A K is not the identity"
-    md(f"$$ \\mathbf{{K}} = {tex(d, K)}, \\qquad \\mathbf{{A}} = \\mathbf{{K}}^{{-1}} = {tex(d, A)} $$")
+    one = f"\\mathbf{{K}} = {tex(d, K)}, \\qquad \\mathbf{{A}} = \\mathbf{{K}}^{{-1}} = {tex(d, A)}"
+    if width(one) <= BUDGET:
+        md(f"$$ {one} $$")
+    else:
+        md(f"$$ \\mathbf{{K}} = {tex(d, K)} $$")
+        md(f"$$ \\mathbf{{A}} = \\mathbf{{K}}^{{-1}} = {tex(d, A)} $$")
     say_words("influence_note")
     return K, A
