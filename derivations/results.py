@@ -7,14 +7,14 @@
 # ---
 
 # %% [markdown] page="results/index" tags=["es"]
-# # Resultados
+# # 5. Resultados
 #
 # Matrices de masa y de rigidez de cada sistema (ruta de Lagrange, linealizadas alrededor del
 # equilibrio). El detalle de cada sistema, con valores numéricos, frecuencias naturales, modos
 # y respuestas, está en su página:
 
 # %% [markdown] tags=["en"]
-# # Results
+# # 5. Results
 #
 # Mass and stiffness matrices of every system (Lagrange route, linearised about equilibrium).
 # Each system's details, with numeric values, natural frequencies, modes and responses, are on

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import pytest
 
+from mdof.i18n import LANGUAGES
+
 from conftest import ROOT
 
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
@@ -93,7 +95,7 @@ IMAGES = """() => [...document.querySelectorAll('article img')].map(i => [i.getA
 SWITCHER = """() => [...document.querySelectorAll('a[hreflang]')].map(a => [a.getAttribute('hreflang'), a.href])"""
 
 
-@pytest.mark.parametrize("lang", ["es", "en"])
+@pytest.mark.parametrize("lang", LANGUAGES)
 def test_every_page_in_the_browser(browser, server, lang):
     base, site = server
     other = "en" if lang == "es" else "es"
@@ -123,7 +125,7 @@ def test_every_page_in_the_browser(browser, server, lang):
     assert shots == 2
 
 
-@pytest.mark.parametrize("lang", ["es", "en"])
+@pytest.mark.parametrize("lang", LANGUAGES)
 def test_navigation_reaches_every_page(browser, server, lang):
     base, site = server
     page, _, _ = visit(browser, base + ("index.html" if lang == "es" else "en/index.html"))
@@ -145,3 +147,23 @@ def test_search_finds_a_term(browser, server, lang, term):
     outside = [u for u in requests if not u.startswith((base, "data:", "blob:", "about:"))]
     page.close()
     assert results > 0 and not outside and not errors
+
+
+@pytest.mark.parametrize("lang", LANGUAGES)
+def test_search_ranks_its_own_language_first(browser, server, lang):
+    """"Lagrange" is a word of both languages: each site lists its own pages, snippets without TeX."""
+    base, _ = server
+    page, errors, _ = visit(browser, base + ("index.html" if lang == "es" else "en/index.html"))
+    page.click("input.md-search__input")
+    page.keyboard.type("Lagrange")
+    page.wait_for_selector(".md-search-result__item", timeout=15000)
+    found = page.evaluate("""() => [...document.querySelectorAll('.md-search-result__item a')].map(a =>
+        ({href: a.href, text: a.textContent}))""")
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / f"search-{lang}.png"))
+    page.close()
+    assert found and not errors
+    english = [("/en/" in f["href"]) for f in found]
+    assert all(english) if lang == "en" else not any(english), [f["href"] for f in found][:5]
+    for f in found:
+        assert "\\frac" not in f["text"] and "\\(" not in f["text"] and "$$" not in f["text"], f["text"][:80]

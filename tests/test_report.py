@@ -49,7 +49,7 @@ def test_pages_show_the_agreement_and_the_equations(report):
     es = (report / "lagrange" / "sistema_2.html").read_text(encoding="utf-8")
     en = (report / "en" / "lagrange" / "sistema_2.html").read_text(encoding="utf-8")
     assert "Concordancia de los dos métodos" in es and "Agreement of the two methods" in en
-    assert r"\frac{\partial L}" in es and "\\ddot{\\theta}" in en
+    assert r"\frac{\partial \mathcal{L}}" in es and "\\ddot{\\theta}" in en
 
 
 def test_a_flipped_sign_fails_the_build(tmp_path):

@@ -16,6 +16,8 @@ import re
 import subprocess
 import sys
 from pathlib import Path, PurePosixPath
+
+from mdof.i18n import LANGUAGES
 from types import SimpleNamespace
 
 import pytest
@@ -188,7 +190,7 @@ def test_failing_cells_stop_the_build_and_keep_the_site(built):
 def test_mkdocs_is_strict_by_default(built, tmp_path):
     docs = tmp_path / "docs"
     docs.mkdir()
-    for lang in ("es", "en"):
+    for lang in LANGUAGES:
         text = (FIXTURES / "docs" / f"index.{lang}.md").read_text(encoding="utf-8")
         (docs / f"index.{lang}.md").write_text(text + "\n[roto](no_such_page.md)\n", encoding="utf-8")
     result = run_builder(built.tmp, FIXTURES / "sources", docs=docs, site="strict-site")
@@ -283,6 +285,7 @@ def test_mkdocs_yml_navigation_and_languages():
         "Comparación de los métodos",
         "Resultados",
         "Ejemplos del capítulo",
+        "Cómo se hizo este informe",
     ]
     assert nav[1]["Método del diagrama de cuerpo libre"] == [
         {"Procedimiento": "fbd/index.md"}, {"Sistema 1": "fbd/sistema_1.md"}, {"Sistema 2": "fbd/sistema_2.md"}

@@ -27,6 +27,7 @@ import yaml
 
 from . import elements as _elements, loads as _loads
 from .errors import ModelError
+from .i18n import LANGUAGES
 from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
 from .joints import Pin, Surface, joint_class, latex_name, REGISTRY as JOINTS
 from .kinematics import t
@@ -196,7 +197,7 @@ class _Reader:
 
     @staticmethod
     def text(d: dict) -> dict[str, str]:
-        return {lang: str(d[lang]) for lang in ("es", "en") if lang in d}
+        return {lang: str(d[lang]) for lang in LANGUAGES if lang in d}
 
     def name_ok(self, name: str, entry: str) -> None:
         if not name.isidentifier():

@@ -214,6 +214,7 @@ def navigation(systems: list[System], pages: set[str]) -> dict[str, list]:
             entry("nav_comparison", "comparison"),
             section("nav_results", "results", ("nav_summary", "results/index")),
             section("nav_examples", "examples"),
+            entry("nav_about", "about"),  # how the report was made: last, apart from the physics
         ]
         navs[lang] = [item for item in nav if item]
     return navs

@@ -11,15 +11,16 @@ nav_comparison: 'Comparison of the methods'
 nav_results: 'Results'
 nav_summary: 'Summary'
 nav_examples: 'Chapter examples'
+nav_about: 'How this report was made'
 
 # -- a generated chapter
 fbd_title: '{title} — free-body diagrams'
-fbd_intro: 'Everything below is computed by the engine from the file `derivations/systems/{file}`; this page only narrates it.'
+fbd_intro: 'Every equation on this page is derived from the model of the system described below; none was typed by hand.'
 lagrange_title: "{title} — Lagrange's equations"
 lagrange_intro: 'The same model ([description and sketch]({fbd})), now by energies.'
 fbd_heading: '## Free-body diagrams'
 results_title: '{title}: results'
-results_intro: "Linear analysis with the numeric values of the model file's `analysis:` section: natural frequencies, mode shapes, free vibration and frequency response."
+results_intro: 'Linear analysis with the numeric values of the model: natural frequencies, mode shapes, free vibration and frequency response.'
 units_line: 'SI units: {units}.'
 no_analysis: |-
   !!! tip "The numeric values are missing"

@@ -11,15 +11,16 @@ nav_comparison: 'Comparación de los métodos'
 nav_results: 'Resultados'
 nav_summary: 'Resumen'
 nav_examples: 'Ejemplos del capítulo'
+nav_about: 'Cómo se hizo este informe'
 
 # -- a generated chapter
 fbd_title: '{title} — diagrama de cuerpo libre'
-fbd_intro: 'Todo lo que sigue lo calcula el motor a partir del archivo `derivations/systems/{file}`; esta página sólo lo narra.'
+fbd_intro: 'Cada ecuación de esta página se obtiene del modelo del sistema descrito a continuación; ninguna se escribió a mano.'
 lagrange_title: '{title} — ecuaciones de Lagrange'
 lagrange_intro: 'El mismo modelo ([descripción y esquema]({fbd})), ahora por energías.'
 fbd_heading: '## Diagramas de cuerpo libre'
 results_title: '{title}: resultados'
-results_intro: 'Análisis lineal con los valores numéricos de la sección `analysis:` del archivo del modelo: frecuencias naturales, formas modales, vibración libre y respuesta en frecuencia.'
+results_intro: 'Análisis lineal con los valores numéricos del modelo: frecuencias naturales, formas modales, vibración libre y respuesta en frecuencia.'
 units_line: 'Unidades SI: {units}.'
 no_analysis: |-
   !!! tip "Faltan los valores numéricos"
