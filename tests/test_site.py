@@ -16,11 +16,11 @@ import re
 import subprocess
 import sys
 from pathlib import Path, PurePosixPath
-
-from mdof.i18n import LANGUAGES
 from types import SimpleNamespace
 
 import pytest
+
+from mdof.i18n import LANGUAGES
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = ROOT / "tests" / "fixtures" / "report"
