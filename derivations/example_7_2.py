@@ -182,7 +182,7 @@ def draw_bump(lang):
     road.legend(fontsize=8, loc="upper right")
     road.grid(alpha=0.3)
     draw.plot_response(time, {"DOP853": q, "Radau": q_check}, ["$x_1$", "$\\theta$", "$x_2$"],
-                       ax=body, lang=lang)
+                       ax=body, lang=lang, units=draw.coordinate_units(d.model))
     fig.tight_layout()
     return fig
 
@@ -197,6 +197,6 @@ figure("baden", draw_bump,
                       f"profile under each wheel. Two integrators (DOP853, line; Radau, markers) differ by "
                       f"{err:.1e}. Seat peak: {100 * seat_peak:.1f} cm. With no damping, the oscillation does "
                       f"not decay."})
-figure("modos", lambda lang: draw.plot_modes(ω, Φ, ["$x_1$", "$\\theta$", "$x_2$"], lang=lang).figure,
+figure("modos", lambda lang: draw.plot_modes(ω, Φ, ["$x_1$", "$\\theta$", "$x_2$"], lang=lang, units=draw.coordinate_units(d.model)).figure,
        caption={"es": "Formas modales: " + ", ".join(word["es"][n] for n in names) + ".",
                 "en": "Mode shapes: " + ", ".join(word["en"][n] for n in names) + "."})

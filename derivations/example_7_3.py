@@ -175,7 +175,7 @@ def draw_cases(lang):
     for ax, (θ0, (nl, lin)) in zip(axes, cases.items()):
         name = {"es": ("no lineal", "lineal"), "en": ("nonlinear", "linear")}[lang]
         draw.plot_response(time, {name[0]: nl[1:2] / θ0, name[1]: lin[1:2] / θ0}, ["$\\theta_1/\\theta_0$"],
-                           ax=ax, lang=lang)
+                           ax=ax, lang=lang, units=["1"])  # a ratio of angles: dimensionless
         ax.set_title(f"$\\theta_0 = {np.degrees(θ0):.0f}°$", fontsize=10)
     axes[0].set_xlabel("")
     fig.subplots_adjust(hspace=0.75)

@@ -93,7 +93,8 @@ def forced_section(d, analysis, ω) -> None:
         amp = frequency_response(Mn, Cn, Kn, force, w)
         inside = [x for x in ω if lo <= x <= hi]
         figure("respuesta_armonica",
-               lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=inside).figure,
+               lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=inside,
+                                                                units=draw.coordinate_units(d.model)).figure,
                caption={lang: words("harmonic_caption", lang, amplitude=forcing.amplitude,
                                     coordinate=labels[forcing.coordinate], low=lo, high=hi)
                         for lang in LANGUAGES})
@@ -110,6 +111,7 @@ def forced_section(d, analysis, ω) -> None:
 
         q = integrate_forced_response(Mn, Cn, Kn, vector, np.asarray(analysis.initial, float), np.zeros(n), time)
         figure("respuesta_forzada",
-               lambda lang: draw.plot_response(time, {words("legend_forced", lang): q}, labels, lang=lang).figure,
+               lambda lang: draw.plot_response(time, {words("legend_forced", lang): q}, labels, lang=lang,
+                                                   units=draw.coordinate_units(d.model)).figure,
                caption={lang: words("signal_caption", lang, force=sp.latex(forcing.force),
                                     coordinate=labels[forcing.coordinate]) for lang in LANGUAGES})

@@ -217,8 +217,9 @@ def _direction(f, lang) -> str:
 
 def fbd_section(d):
     m, fbd = d.model, d.fbd
+    # The caption names only what the diagrams hold (reactions, effective forces), as drawn.
     figure("dcl", lambda lang: draw.plot_free_bodies(fbd, lang=lang),
-           caption={lang: words("fbd_caption", lang) for lang in LANGUAGES})
+           caption={lang: draw.free_body_caption(fbd, lang) for lang in LANGUAGES})
     for b in m.bodies:
         forces = fbd.forces[b.name]
         rows = {lang: [[words(f"kind_{f.kind}", lang) + (f" ${f.label}$" if f.label and f.kind in ("spring", "damper") else ""),
@@ -400,7 +401,8 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     body = {lang: [[str(r + 1), num(ω[r], lang), num(ω[r] / (2 * np.pi), lang)] + [num(x, lang) for x in Φ[:, r]]
                    for r in range(len(ω))] for lang in LANGUAGES}
     say(**{lang: words("modes_intro", lang) + "\n\n" + table(body[lang], head[lang]) for lang in LANGUAGES})
-    figure("modos", lambda lang: draw.plot_modes(ω, Φ, labels, lang=lang).figure,
+    units = draw.coordinate_units(d.model)  # m or rad, from the model: never guessed from a label
+    figure("modos", lambda lang: draw.plot_modes(ω, Φ, labels, lang=lang, units=units).figure,
            caption={lang: words("modes_caption", lang) for lang in LANGUAGES})
     Mn, Cn, Kn = lin.numeric(values)
     time = np.linspace(0, duration, 801)
@@ -414,7 +416,7 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
           for lang in LANGUAGES}
     figure("respuesta_libre",
            lambda lang: draw.plot_response(time, {words("legend_modal", lang): modal, "solve_ivp": ivp},
-                                           labels, lang=lang).figure,
+                                           labels, lang=lang, units=units).figure,
            caption={lang: words("free_response_caption", lang, initial=ic[lang], difference=num(err, lang, ".1e")) for lang in LANGUAGES})
     force = np.zeros(len(ω))
     force[force_on] = 1.0
@@ -422,7 +424,7 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     amp = frequency_response(Mn, Cn, Kn, force, w)
     note = forced_note or {lang: words("forced_note", lang, coordinate=labels[force_on]) for lang in LANGUAGES}
     figure("respuesta_frecuencia",
-           lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω).figure,
+           lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω, units=units).figure,
            caption={lang: words("frequency_response_caption", lang, note=note[lang]) for lang in LANGUAGES})
     return ω, Φ
 
