@@ -10,18 +10,24 @@ import pytest
 
 from conftest import ROOT
 
-ENGINE = ["mdof", "mdof.errors", "mdof.expression", "mdof.kinematics", "mdof.model", "mdof.reader",
-          "mdof.forces", "mdof.elements", "mdof.loads", "mdof.joints", "mdof.joints.base",
-          "mdof.joints.pin", "mdof.joints.surface", "mdof.joints.rolling", "mdof.joints.link",
-          "mdof.joints.cable", "mdof.routes", "mdof.fbd", "mdof.lagrange",
-          "mdof.numeric", "mdof.zero", "mdof.compare", "mdof.printed", "mdof.linear",
-          "mdof.simulate", "mdof.influence"]
+def _modules() -> list[str]:
+    """Every module of the package, found on disk: a new module is tested without editing a list."""
+    import pkgutil
+
+    import mdof
+    return sorted(["mdof"] + [m.name for m in pkgutil.walk_packages(mdof.__path__, "mdof.")
+                              if not m.name.endswith("__main__")])
 
 
-@pytest.mark.parametrize("name", ENGINE)
+MODULES = _modules()
+#: Modules whose docstrings need not hold an example (command lines, glue run by the builder).
+WITHOUT_EXAMPLE = {"mdof.cli", "mdof.new", "mdof.analysis"} | {m for m in MODULES if m.startswith(("mdof.report", "mdof.draw."))}
+
+
+@pytest.mark.parametrize("name", MODULES)
 def test_doctests_run(name, monkeypatch):
     monkeypatch.chdir(ROOT)
     module = importlib.import_module(name)
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples of {name} failed"
-    assert result.attempted > 0 or name == "mdof.cli", f"{name} has no example that runs"
+    assert result.attempted > 0 or name in WITHOUT_EXAMPLE, f"{name} has no example that runs"

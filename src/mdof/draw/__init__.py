@@ -54,10 +54,18 @@ Example::
     >>> from mdof.model import load_model
     >>> from mdof.fbd import FreeBodyMethod
     >>> from mdof import draw
-    >>> model = load_model("derivations/systems/sistema_2.yaml")          # doctest: +SKIP
-    >>> ax = draw.plot_schematic(model, lang="en")                         # doctest: +SKIP
-    >>> draw.save_svg(ax.figure, "schematic.en.svg")                       # doctest: +SKIP
-    >>> fig = draw.plot_free_bodies(FreeBodyMethod(model), lang="es")      # doctest: +SKIP
+    >>> import tempfile, pathlib
+    >>> model = load_model("derivations/systems/sistema_2.yaml")
+    >>> ax = draw.plot_schematic(model, lang="en")
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "schematic.en.svg"
+    >>> draw.save_svg(ax.figure, out).read_bytes()[:5]
+    b'<?xml'
+    >>> fig = draw.plot_free_bodies(FreeBodyMethod(model), lang="es")
+    >>> len(fig.axes)                       # the rod and the two blocks
+    3
+    >>> draw.coordinate_units(model)        # θ turns the rod; x1, x2 translate
+    ['rad', 'm', 'm']
+    >>> import matplotlib.pyplot as plt; plt.close("all")
 """
 from __future__ import annotations
 
