@@ -41,7 +41,7 @@ import numpy as np
 import sympy as sp
 
 from .model import Model
-from .numeric import evaluate, numeric_points
+from .numeric import Evaluator, evaluate, numeric_points
 from .printed import PrintedMatch, match_printed
 from .routes import EquationsOfMotion
 from .zero import canonical as _canonical, is_zero as _is_zero, tidy as _tidy
@@ -68,10 +68,20 @@ class Agreement:
 
 
 def _evaluate_matrix(M: sp.Matrix, point: dict) -> np.ndarray:
-    out = np.zeros(M.shape)
-    for (i, j), e in M.todok().items():
-        out[i, j] = evaluate(e, point)
-    return out
+    return Evaluator(point).matrix(M)
+
+
+def _same(X: sp.Matrix, Y: sp.Matrix) -> bool:
+    """X − Y expands to zero entry by entry; only the entries non-zero in X or Y are looked
+    at, and an entry written the same in both needs no expand."""
+    x, y = X.todok(), Y.todok()
+    for key in sorted(x.keys() | y.keys()):
+        a, b = x.get(key, sp.S.Zero), y.get(key, sp.S.Zero)
+        if a == b:
+            continue
+        if sp.expand(a - b) != 0:
+            return False
+    return True
 
 
 def _row(route, i: int) -> sp.Expr:
@@ -99,7 +109,8 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     checks: list[tuple[str, bool, str]] = []
     # 1. Accelerations at random points.
     for k, p in enumerate(numeric_points(model, points)):
-        A, a, B, b = (_evaluate_matrix(X, p) for X in (Mf, ff, Ml, fl))
+        at = Evaluator(p)
+        A, a, B, b = (at.matrix(X) for X in (Mf, ff, Ml, fl))
         for name, X in (("free-body", A), ("Lagrange", B)):
             if np.linalg.matrix_rank(X) < n:
                 msg = f"the {name} mass matrix is singular at a numeric point"
@@ -123,8 +134,7 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     if not exact:
         return Agreement(True, None, checks, "numeric agreement only")
     # 2. Same rows: the cheap exact check.
-    same = all(sp.expand(e) == 0 for e in (Mf - Ml).todok().values()) and \
-        all(sp.expand(ff[i] - fl[i]) == 0 for i in range(n))
+    same = _same(Mf, Ml) and _same(ff, fl)
     if same:
         checks.append(("M and f equal after expand (T = I)", True, ""))
         return Agreement(True, sp.eye(n), checks, "each free-body equation is the Lagrange equation of its coordinate",

@@ -35,6 +35,7 @@ Example::
 """
 from __future__ import annotations
 
+import heapq
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -44,6 +45,7 @@ from .forces import Force
 from .model import Model, ModelError, cross, derivative
 from .numeric import numeric_points
 from .routes import Route
+from .zero import trigsimp
 
 __all__ = ["Balance", "EliminationStep", "EquationOfMotion", "Force", "FreeBodyMethod"]
 
@@ -150,7 +152,7 @@ class FreeBodyMethod(Route):
                 terms = []
                 for f in forces:
                     c = f.magnitude if f.direction is None else cross(f.position - centre, f.vector)
-                    c = sp.expand(sp.trigsimp(sp.expand(c)))
+                    c = sp.expand(trigsimp(sp.expand(c)))
                     if c != 0:
                         terms.append((f, c))
                 out.append(Balance(b.name, "M", pivot or "G", terms, sp.expand(inertia * α)))
@@ -168,28 +170,47 @@ class FreeBodyMethod(Route):
     def _elimination(self):
         m = self.model
         reactions = [R for j in m.joints for R in j.reactions]
+        place = {R: k for k, R in enumerate(reactions)}
         rows = {i: b.residual for i, b in enumerate(self.balances)}
         used: set[int] = set()
         steps: list[EliminationStep] = []
         substituted = {i: [] for i in rows}
         remaining = list(reactions)
-        holds = {i: row.free_symbols & set(reactions) for i, row in rows.items()}
+        holds = {i: row.free_symbols & place.keys() for i, row in rows.items()}
+        # Which rows hold each reaction, so that a substitution visits only those.
+        holders: dict[sp.Symbol, set[int]] = {R: set() for R in reactions}
+        for i, hs in holds.items():
+            for R in hs:
+                holders[R].add(i)
+        # Each step solves for the candidate (row i, reaction R) of the least key
+        # (reactions left in the row − 1, coefficient vanishing at rest, operations of the
+        # coefficient, i), ties to the reaction listed first. A row's candidates change only
+        # when a substitution changes the row, so they are computed then, once, and kept in a
+        # heap; an entry of an older version of its row (or of a used row) is skipped.
+        version = dict.fromkeys(rows, 0)
+        heap: list[tuple] = []
+
+        def candidates(i: int) -> None:
+            row = rows[i]
+            for R in holds[i]:
+                coef = _linear_coefficient(row, R)
+                if coef == 0:
+                    continue
+                # Never solve from a coefficient that vanishes at the equilibrium (the
+                # sin θ of a link's tension along x): the result would be singular there.
+                key = (len(holds[i]) - 1, int(m.at_rest(coef) == 0), sp.count_ops(coef), i)
+                heapq.heappush(heap, (key, place[R], version[i], R, coef))
+
+        for i in rows:
+            candidates(i)
         while remaining:
             best = None
-            for i, row in rows.items():
-                if i in used or not holds[i]:
-                    continue
-                for R in sorted(holds[i], key=reactions.index):
-                    coef = _linear_coefficient(row, R)
-                    if coef == 0:
-                        continue
-                    # Never solve from a coefficient that vanishes at the equilibrium (the
-                    # sin θ of a link's tension along x): the result would be singular there.
-                    key = (len(holds[i]) - 1, int(m.at_rest(coef) == 0), sp.count_ops(coef), i)
-                    if best is None or key < best[0]:
-                        best = (key, R, i, coef)
-                if best is not None and best[0][0] == 0 and best[0][1] == 0 and best[0][2] == 0:
-                    break  # a row with one reaction and a plain ±1 coefficient: take it
+            while heap:
+                key, _, v, R, coef = heapq.heappop(heap)
+                i = key[3]
+                if i not in used and v == version[i]:
+                    best = (key, R, i, coef)
+                    break
             if best is None:
                 raise ModelError(
                     "the reactions " + ", ".join(map(str, remaining)) + " cannot be found from the "
@@ -198,14 +219,21 @@ class FreeBodyMethod(Route):
             _, R, i, coef = best
             value = -(rows[i].xreplace({R: 0})) / coef
             # A lever-arm pivot (cos θ …) leaves a fraction worth simplifying; ±1 needs none.
-            value = sp.expand(value if coef.is_number else sp.trigsimp(value))
+            value = sp.expand(value if coef.is_number else trigsimp(value))
             used.add(i)
             steps.append(EliminationStep(R, i, value))
-            for k in rows:
-                if k not in used and R in holds[k]:
-                    rows[k] = sp.expand(rows[k].xreplace({R: value}))
-                    holds[k] = rows[k].free_symbols & set(reactions)
-                    substituted[k].append(R)
+            for k in sorted(holders[R]):
+                if k in used:
+                    continue
+                rows[k] = sp.expand(rows[k].xreplace({R: value}))
+                for S in holds[k]:
+                    holders[S].discard(k)
+                holds[k] = rows[k].free_symbols & place.keys()
+                for S in holds[k]:
+                    holders[S].add(k)
+                substituted[k].append(R)
+                version[k] += 1
+                candidates(k)
             remaining.remove(R)
         # Back-substitute so that every reaction is free of the others.
         solved: dict[sp.Symbol, sp.Expr] = {}
@@ -235,17 +263,20 @@ class FreeBodyMethod(Route):
         # The orientation is read near the equilibrium (the linear equations are taken there):
         # the same parameter values, every coordinate and rate at zero.
         near_rest = {**point, **{s: 0 for s in m.q + m.qd}}
+        at_point, at_rest = _Signs(point), _Signs(near_rest)
+        place = {s: j for j, s in enumerate(qdd)}
         weights = []
         for eq in left:
-            present = eq.lhs.free_symbols
-            weights.append([(self._owns(eq.balance, c), _weight(eq.lhs, c.qdd, point)) if c.qdd in present
-                            else (0, 0.0) for c in m.coordinates])
-        order = _assignment(weights)
+            # Only the accelerations the equation holds (a chain's equation holds three of n).
+            w = {j: (self._owns(eq.balance, m.coordinates[j]), abs(at_point(_linear_coefficient(eq.lhs, qdd[j]))))
+                 for j in sorted(place[s] for s in eq.lhs.free_symbols if s in place)}
+            weights.append(w)
+        order = _assignment(weights, len(qdd))
         out = []
         for j in range(len(qdd)):
             eq = left[order[j]]
             c = _linear_coefficient(eq.lhs, qdd[j])
-            sign = -1 if (_sign_at_point(c, near_rest) or _sign_at_point(c, point)) < 0 else 1
+            sign = -1 if (at_rest(c) or at_point(c)) < 0 else 1
             out.append(EquationOfMotion(eq.balance, sp.expand(sign * eq.lhs), eq.substituted))
         return out
 
@@ -268,18 +299,27 @@ def _weight(expr: sp.Expr, s: sp.Symbol, point: dict) -> float:
 
 
 def _sign_at_point(c: sp.Expr, point: dict) -> float:
-    symbols = {k: v for k, v in point.items() if isinstance(k, sp.Symbol) and k.name != "t"}
-    try:
-        return float(c.xreplace(symbols))
-    except TypeError:  # a coefficient with an input or t in it: only its presence counts
-        return 1.0
+    return _Signs(point)(c)
 
 
-def _assignment(weights: list[list[tuple]]) -> list[int]:
-    """For each column j, the row it is given: greedy on the largest weight, rows used once."""
-    n = len(weights[0]) if weights else 0
-    pairs = sorted(((tuple(-w for w in weights[i][j]), j, i) for i in range(len(weights)) for j in range(n)
-                    if weights[i][j][1] != 0))
+class _Signs:
+    """:func:`_sign_at_point` at one point, its symbols picked out once."""
+
+    def __init__(self, point: dict):
+        self.symbols = {k: v for k, v in point.items() if isinstance(k, sp.Symbol) and k.name != "t"}
+
+    def __call__(self, c: sp.Expr) -> float:
+        try:
+            return float(c.xreplace(self.symbols))
+        except TypeError:  # a coefficient with an input or t in it: only its presence counts
+            return 1.0
+
+
+def _assignment(weights: list[dict[int, tuple]], n: int) -> list[int]:
+    """For each column j, the row it is given: greedy on the largest weight, rows used once.
+    ``weights[i]`` maps column j to the weight of row i there (columns it lacks weigh nothing)."""
+    pairs = sorted((tuple(-x for x in w), j, i) for i, row in enumerate(weights) for j, w in row.items()
+                   if w[1] != 0)
     row_of: dict[int, int] = {}
     taken: set[int] = set()
     for w, j, i in pairs:

@@ -22,12 +22,81 @@ import sympy as sp
 t = sp.Symbol("t", real=True)
 
 
-def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
-    """∂e/∂s for a plain symbol s. It calls the expression's own rule directly: sympy's
-    ``diff`` builds and checks a ``Derivative`` object first, which dominates the cost on
-    the many small terms of a long chain."""
+def _diff(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    """``e.diff(s)`` for a plain symbol s, the same expression sympy builds, without its
+    ``Derivative`` object and the checks around it (which dominate the cost on the many small
+    terms of a long chain). Sums, products, powers, sines and cosines follow sympy's own rules
+    step by step (``Add._eval_derivative``, the Leibniz rule of ``Mul._eval_derivative_n_times``,
+    ``Pow._eval_derivative``, ``Function._eval_derivative``); anything else goes to sympy."""
     if s not in e.free_symbols:
         return sp.S.Zero
+    if e.is_Symbol:
+        return sp.S.One
+    if e.is_Add:
+        return sp.Add(*[_diff(a, s) for a in e.args])
+    if e.is_Mul:
+        args = list(e.args)
+        terms = []
+        for i, a in enumerate(args):
+            d = _diff(a, s)
+            if d is sp.S.Zero:
+                continue
+            terms.append(1 * sp.Mul(*(args[:i] + [d] + args[i + 1:])))
+        return sp.Add(*terms)
+    if e.is_Pow:
+        return _pow_rule(e, _diff(e.base, s), _diff(e.exp, s))
+    if type(e) in _TRIG:
+        return _function_rule(e, s)
+    return sp.diff(e, s)
+
+
+def _pow_rule(e: sp.Pow, dbase: sp.Expr, dexp: sp.Expr) -> sp.Expr:
+    # Pow._eval_derivative: self * (dexp * log(base) + dbase * exp / base); 0 * log(base) is 0.
+    if dexp is sp.S.Zero:
+        return e * (dbase * e.exp / e.base)
+    return e * (dexp * sp.log(e.base) + dbase * e.exp / e.base)
+
+
+def _function_rule(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    # Function._eval_derivative: Σ fdiff(i) * ∂arg_i/∂s over the arguments that hold s.
+    terms = []
+    for i, a in enumerate(e.args, 1):
+        da = _diff(a, s)
+        if da is sp.S.Zero or da.is_zero:
+            continue
+        terms.append(e.fdiff(i) * da)
+    return sp.Add(*terms)
+
+
+_TRIG = (sp.sin, sp.cos)
+
+
+def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    """∂e/∂s for a plain symbol s: the expression's own rule (``e._eval_derivative(s)``),
+    applied without sympy's ``Derivative`` machinery (see :func:`_diff`), which dominates the
+    cost on the many small terms of a long chain; anything unusual goes to ``sympy.diff``."""
+    if s not in e.free_symbols:
+        return sp.S.Zero
+    if e.is_Symbol:
+        return sp.S.One
+    if e.is_Add:
+        return sp.Add(*[_diff(a, s) for a in e.args])
+    if e.is_Mul:
+        # Mul._eval_derivative: the product rule, multiplied out factor by factor.
+        args = list(e.args)
+        terms = []
+        for i, a in enumerate(args):
+            d = _diff(a, s)
+            if d:
+                out = sp.S.One
+                for x in args[:i] + [d] + args[i + 1:]:
+                    out = out * x
+                terms.append(out)
+        return sp.Add.fromiter(terms)
+    if e.is_Pow:
+        return _pow_rule(e, _diff(e.base, s), _diff(e.exp, s))
+    if type(e) in _TRIG:
+        return _function_rule(e, s)
     try:
         out = e._eval_derivative(s)
     except (AttributeError, NotImplementedError, TypeError):
@@ -40,11 +109,11 @@ def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.M
     n = len(qdd)
     M, f = sp.zeros(len(rows), n), sp.zeros(len(rows), 1)
     zero = {s: 0 for s in qdd}
+    column = {s: j for j, s in enumerate(qdd)}
     for i, row in enumerate(rows):
-        present = row.free_symbols
-        for j, s in enumerate(qdd):
-            if s in present:
-                M[i, j] = sp.expand(derivative(row, s))
+        # Only the accelerations the row holds (a chain's row holds two or three of n).
+        for j in sorted(column[s] for s in row.free_symbols if s in column):
+            M[i, j] = sp.expand(derivative(row, qdd[j]))
         f[i] = sp.expand(-row.xreplace(zero))
     return M, f
 
@@ -70,6 +139,8 @@ class Kinematics:
         """(Re)build the index of bodies by name and forget cached positions."""
         self._bodies = {b.name: b for b in self.bodies}
         self._positions: dict[str, sp.Matrix] = {}
+        self._elongations: dict[int, tuple] = {}
+        self._rates_cache = None
 
     def dt(self, expr):
         """Total time derivative of an expression (or matrix) of q, q̇ and t."""
@@ -78,12 +149,25 @@ class Kinematics:
         expr = sp.sympify(expr)
         free = expr.free_symbols
         out = sp.diff(expr, t) if (t in free) else sp.S.Zero
-        for c in self.coordinates:
-            if c.q in free:
-                out += derivative(expr, c.q) * c.qd
-            if c.qd in free:
-                out += derivative(expr, c.qd) * c.qdd
+        # The coordinates in their order, but only those the expression holds (not all n).
+        rates = self._rates()
+        for _, s, rate in sorted(rates[s] for s in free if s in rates):
+            out += derivative(expr, s) * rate
         return out
+
+    def _rates(self) -> dict:
+        """q → (place, q, q̇) and q̇ → (place, q̇, q̈), place the order in which :meth:`dt` adds
+        them (coordinate by coordinate, q before q̇)."""
+        coords = self.coordinates
+        key = (id(coords), len(coords), coords[-1] if coords else None)
+        cache = getattr(self, "_rates_cache", None)
+        if cache is None or cache[0][:2] != key[:2] or cache[0][2] is not key[2]:
+            table = {}
+            for k, c in enumerate(self.coordinates):
+                table[c.q] = ((k, 0), c.q, c.qd)
+                table[c.qd] = ((k, 1), c.qd, c.qdd)
+            cache = self._rates_cache = (key, table)
+        return cache[1]
 
     def position(self, point: str) -> sp.Matrix:
         """Position r(q, t) of a named point (a body's name stands for its mass centre)."""
@@ -123,6 +207,11 @@ class Kinematics:
 
     def elongation(self, element) -> sp.Expr:
         """δ = axis · (Δr_b − Δr_a) of an element, measured from the equilibrium."""
+        cached = self._elongations.get(id(element))
+        if cached is not None and cached[0] is element:   # the forces and the energy ask both
+            return cached[1]
         ra, rb = self.position(element.a), self.position(element.b)
         d = (rb - self.at_rest(rb)) - (ra - self.at_rest(ra))
-        return sp.expand((element.axis.T * d)[0])
+        value = sp.expand((element.axis.T * d)[0])
+        self._elongations[id(element)] = (element, value)
+        return value

@@ -33,6 +33,7 @@ import sympy as sp
 
 from .model import Model, derivative
 from .routes import Route
+from .zero import trigsimp
 
 
 @dataclass
@@ -57,6 +58,22 @@ def _diff_sum(terms: list[tuple[sp.Expr, set]], s: sp.Symbol) -> sp.Expr:
     return sp.expand(sp.Add(*[derivative(e, s) for e, free in terms if s in free]))
 
 
+class _Sum:
+    """A sum kept as its terms, with the terms that hold each symbol indexed: ∂/∂s touches
+    only those (two or three of a chain's n), found without a look at the others."""
+
+    def __init__(self, terms: list[sp.Expr]):
+        self.terms = terms
+        self.holding: dict[sp.Symbol, list[int]] = {}
+        for k, e in enumerate(terms):
+            for s in e.free_symbols:
+                self.holding.setdefault(s, []).append(k)
+
+    def diff(self, s: sp.Symbol) -> sp.Expr:
+        """The same as :func:`_diff_sum` over these terms (the same terms, in the same order)."""
+        return sp.expand(sp.Add(*[derivative(self.terms[k], s) for k in self.holding.get(s, ())]))
+
+
 class LagrangeMethod(Route):
     """Lagrange's equations of a :class:`Model`.
 
@@ -77,7 +94,7 @@ class LagrangeMethod(Route):
             T = sp.Rational(1, 2) * b.mass * (v[0] ** 2 + v[1] ** 2)
             if b.kind == "rigid":
                 T += sp.Rational(1, 2) * b.inertia * m.dt(b.angle) ** 2
-            out.append((b.name, sp.expand(sp.trigsimp(sp.expand(T)))))
+            out.append((b.name, sp.expand(trigsimp(sp.expand(T)))))
         return out
 
     @cached_property
@@ -128,15 +145,15 @@ class LagrangeMethod(Route):
     @cached_property
     def terms(self) -> list[LagrangeTerms]:
         m = self.model
-        T = [(e, e.free_symbols) for _, e in self.kinetic_terms]
-        V = [(e, e.free_symbols) for _, e in self.potential_terms]
-        D = [(e, e.free_symbols) for _, e in self.dissipation_terms]
+        T = _Sum([e for _, e in self.kinetic_terms])
+        V = _Sum([e for _, e in self.potential_terms])
+        D = _Sum([e for _, e in self.dissipation_terms])
         out = []
         for i, c in enumerate(m.coordinates):
-            dL_dqd = _diff_sum(T, c.qd)
+            dL_dqd = T.diff(c.qd)
             ddt = sp.expand(m.dt(dL_dqd))
-            dL_dq = sp.expand(_diff_sum(T, c.q) - _diff_sum(V, c.q))
-            dD = _diff_sum(D, c.qd)
+            dL_dq = sp.expand(T.diff(c.q) - V.diff(c.q))
+            dD = D.diff(c.qd)
             parts = self.generalized_force(i)
             Q = sp.Add(*[e for _, e in parts])
             out.append(LagrangeTerms(c.name, dL_dqd, ddt, dL_dq, dD, Q, parts))

@@ -148,6 +148,8 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
     K = sp.zeros(n, n)
     C = sp.zeros(n, n)
     F = sp.zeros(n, 1)
+    place = {s: (0, j) for j, s in enumerate(q)}
+    place.update({s: (1, j) for j, s in enumerate(qd)})
     for i in range(n):
         fi = f[i]
         if fi == 0:
@@ -158,20 +160,18 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
             raise ModelError(f"q = 0 is not an equilibrium: the equation of {model.coordinates[i].name} "
                              f"keeps {sp.sstr(static)} there (a static force that nothing balances)",
                              file=model.source, entry=f"coordinates.{model.coordinates[i].name}")
-        for j in range(n):
-            if q[j] in free:
-                K[i, j] = sp.expand(-derivative(fi, q[j]).xreplace(rest).xreplace(inputs))
-            if qd[j] in free:
-                C[i, j] = sp.expand(-derivative(fi, qd[j]).xreplace(rest).xreplace(inputs))
+        # Only the coordinates and rates the equation holds (a chain's holds three of n).
+        for kind, j in sorted(place[s] for s in free if s in place):
+            X, s = (K, q[j]) if kind == 0 else (C, qd[j])
+            X[i, j] = sp.expand(-derivative(fi, s).xreplace(rest).xreplace(inputs))
         F[i] = sp.expand(fi.xreplace(rest))
     _check_mass(model, M0)
     return LinearSystem(model, M0, C, K, F)
 
 
 def _check_mass(model: Model, M: sp.Matrix) -> None:
-    from .numeric import evaluate, numeric_points
-    p = numeric_points(model, 1)[0]
-    A = np.array([[evaluate(e, p) if e != 0 else 0.0 for e in M.row(i)] for i in range(M.shape[0])])
+    from .numeric import Evaluator, numeric_points
+    A = Evaluator(numeric_points(model, 1)[0]).matrix(M)   # the non-zero entries only
     if np.linalg.matrix_rank(A) < M.shape[0]:
         dead = [model.coordinates[i].name for i in range(M.shape[0]) if not np.any(A[i])]
         hint = f" (no inertia moves with {', '.join(dead)})" if dead else ""
@@ -181,7 +181,13 @@ def _check_mass(model: Model, M: sp.Matrix) -> None:
 def check_symmetric(model: Model, lin: LinearSystem) -> None:
     """M, C and K from the Lagrange route must be symmetric; raise if not."""
     for name, X in (("mass", lin.M), ("damping", lin.C), ("stiffness", lin.K)):
-        D = (X - X.T).applyfunc(sp.expand)
+        entries = X.todok()
+        # Cheap first: only the non-zero entries and their mirrors, and one written the same
+        # as its mirror needs no expand.
+        if all(e == entries.get((j, i), sp.S.Zero) or sp.expand(e - entries.get((j, i), sp.S.Zero)) == 0
+               for (i, j), e in entries.items()):
+            continue
+        D = (X - X.T).applyfunc(sp.expand)   # not symmetric: name the first entry that differs
         if D != sp.zeros(*X.shape):
             (i, j), _ = next(iter(D.todok().items()))
             raise ModelError(f"the {name} matrix is not symmetric (entries {i + 1},{j + 1} and {j + 1},{i + 1})",

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import random
 
+import numpy as np
 import sympy as sp
 
 from .kinematics import t
@@ -41,9 +42,33 @@ def numeric_points(model, count: int = 3, seed: int = 2024) -> list[dict]:
     return points
 
 
+class Evaluator:
+    """:func:`evaluate` at one point, the point's substitutions split once (not once per
+    expression): derivatives of the inputs first, then the inputs, then the symbols; a stage with
+    nothing to replace is skipped (it would give the expression back unchanged)."""
+
+    def __init__(self, point: dict):
+        self.derivs = {k: v for k, v in point.items() if isinstance(k, sp.Derivative)}
+        rest = {k: v for k, v in point.items() if not isinstance(k, sp.Derivative)}
+        self.functions = {k: v for k, v in rest.items() if not isinstance(k, sp.Symbol)}
+        self.symbols = {k: v for k, v in rest.items() if isinstance(k, sp.Symbol)}
+
+    def __call__(self, expr: sp.Expr) -> float:
+        e = expr
+        if self.derivs:
+            e = e.xreplace(self.derivs)
+        if self.functions:
+            e = e.xreplace(self.functions)
+        return float(e.xreplace(self.symbols))
+
+    def matrix(self, M: sp.Matrix) -> np.ndarray:
+        """A float array of a sympy matrix, evaluating its non-zero entries only."""
+        out = np.zeros(M.shape)
+        for (i, j), e in M.todok().items():
+            out[i, j] = self(e)
+        return out
+
+
 def evaluate(expr: sp.Expr, point: dict) -> float:
     """A float from an expression and a full substitution (derivatives replaced first)."""
-    derivs = {k: v for k, v in point.items() if isinstance(k, sp.Derivative)}
-    rest = {k: v for k, v in point.items() if not isinstance(k, sp.Derivative)}
-    e = expr.xreplace(derivs).xreplace({k: v for k, v in rest.items() if not isinstance(k, sp.Symbol)})
-    return float(e.xreplace({k: v for k, v in rest.items() if isinstance(k, sp.Symbol)}))
+    return Evaluator(point)(expr)

@@ -35,6 +35,19 @@ def tidy(e: sp.Expr) -> sp.Expr:
     return min(forms, key=sp.count_ops)
 
 
+_TRIGONOMETRIC = (sp.functions.elementary.trigonometric.TrigonometricFunction,
+                  sp.functions.elementary.hyperbolic.HyperbolicFunction)
+
+
+def trigsimp(e: sp.Expr) -> sp.Expr:
+    """``sympy.trigsimp(e)``, skipped where e holds no trigonometric (or hyperbolic) function:
+    sympy's default method then gives e back unchanged, after a costly walk."""
+    e = sp.sympify(e)
+    if not e.has(*_TRIGONOMETRIC):
+        return e
+    return sp.trigsimp(e)
+
+
 def is_zero(e: sp.Expr) -> bool:
     """Exact zero test, cheapest first: expand, then trigsimp, then the full simplification."""
     e = sp.expand(e)
