@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
+from .kinematics import expand
 from .model import Model
 from .numeric import Evaluator, evaluate, numeric_points
 from .printed import PrintedMatch, match_printed
@@ -79,7 +80,7 @@ def _same(X: sp.Matrix, Y: sp.Matrix) -> bool:
         a, b = x.get(key, sp.S.Zero), y.get(key, sp.S.Zero)
         if a == b:
             continue
-        if sp.expand(a - b) != 0:
+        if expand(a - b) != 0:
             return False
     return True
 

@@ -21,6 +21,7 @@ from typing import ClassVar
 import sympy as sp
 
 from .forces import Force
+from .kinematics import expand
 
 
 @dataclass(frozen=True)
@@ -82,7 +83,7 @@ class Spring(Element):
         return self.coefficient * model.elongation(self)
 
     def potential(self, model):
-        return sp.expand(self.coefficient * model.elongation(self) ** 2 / 2)
+        return expand(self.coefficient * model.elongation(self) ** 2 / 2)
 
 
 @dataclass(frozen=True)
@@ -94,7 +95,7 @@ class Damper(Element):
         return self.coefficient * model.dt(model.elongation(self))
 
     def dissipation(self, model):
-        return sp.expand(self.coefficient * model.dt(model.elongation(self)) ** 2 / 2)
+        return expand(self.coefficient * model.dt(model.elongation(self)) ** 2 / 2)
 
 
 #: Element kinds by the section of the model file they are written in.

@@ -42,6 +42,7 @@ from functools import cached_property
 import sympy as sp
 
 from .forces import Force
+from .kinematics import expand
 from .model import Model, ModelError, cross, derivative
 from .numeric import numeric_points
 from .routes import Route
@@ -90,7 +91,7 @@ class EquationOfMotion:
 
 
 def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
-    return sp.expand(derivative(expr, s))
+    return expand(derivative(expr, s))
 
 
 class FreeBodyMethod(Route):
@@ -137,9 +138,9 @@ class FreeBodyMethod(Route):
             forces = self.forces[b.name]
             a = m.dt(m.dt(b.position))
             for i, axis in enumerate("xy"):
-                terms = [(f, sp.expand(f.vector[i])) for f in forces if f.direction is not None]
+                terms = [(f, expand(f.vector[i])) for f in forces if f.direction is not None]
                 terms = [(f, c) for f, c in terms if c != 0]
-                out.append(Balance(b.name, axis, None, terms, sp.expand(b.mass * a[i])))
+                out.append(Balance(b.name, axis, None, terms, expand(b.mass * a[i])))
             if b.kind == "rigid":
                 α = m.dt(m.dt(b.angle))
                 pivot = self.pivot(b.name)
@@ -152,10 +153,10 @@ class FreeBodyMethod(Route):
                 terms = []
                 for f in forces:
                     c = f.magnitude if f.direction is None else cross(f.position - centre, f.vector)
-                    c = sp.expand(trigsimp(sp.expand(c)))
+                    c = expand(trigsimp(expand(c)))
                     if c != 0:
                         terms.append((f, c))
-                out.append(Balance(b.name, "M", pivot or "G", terms, sp.expand(inertia * α)))
+                out.append(Balance(b.name, "M", pivot or "G", terms, expand(inertia * α)))
         n_reactions = sum(len(j.reactions) for j in m.joints)
         n = len(m.coordinates)
         if len(out) != n + n_reactions:
@@ -219,13 +220,13 @@ class FreeBodyMethod(Route):
             _, R, i, coef = best
             value = -(rows[i].xreplace({R: 0})) / coef
             # A lever-arm pivot (cos θ …) leaves a fraction worth simplifying; ±1 needs none.
-            value = sp.expand(value if coef.is_number else trigsimp(value))
+            value = expand(value if coef.is_number else trigsimp(value))
             used.add(i)
             steps.append(EliminationStep(R, i, value))
             for k in sorted(holders[R]):
                 if k in used:
                     continue
-                rows[k] = sp.expand(rows[k].xreplace({R: value}))
+                rows[k] = expand(rows[k].xreplace({R: value}))
                 for S in holds[k]:
                     holders[S].discard(k)
                 holds[k] = rows[k].free_symbols & place.keys()
@@ -238,7 +239,7 @@ class FreeBodyMethod(Route):
         # Back-substitute so that every reaction is free of the others.
         solved: dict[sp.Symbol, sp.Expr] = {}
         for step in reversed(steps):
-            solved[step.reaction] = sp.expand(step.value.xreplace(solved))
+            solved[step.reaction] = expand(step.value.xreplace(solved))
         left = [EquationOfMotion(i, rows[i], substituted[i]) for i in rows if i not in used]
         return steps, solved, left
 
@@ -277,7 +278,7 @@ class FreeBodyMethod(Route):
             eq = left[order[j]]
             c = _linear_coefficient(eq.lhs, qdd[j])
             sign = -1 if (at_rest(c) or at_point(c)) < 0 else 1
-            out.append(EquationOfMotion(eq.balance, sp.expand(sign * eq.lhs), eq.substituted))
+            out.append(EquationOfMotion(eq.balance, expand(sign * eq.lhs), eq.substituted))
         return out
 
     def _owns(self, index: int, c) -> int:

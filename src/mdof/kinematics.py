@@ -18,6 +18,7 @@ at equilibrium (:meth:`~Kinematics.at_rest`) and the elongation of an element fr
 from __future__ import annotations
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 t = sp.Symbol("t", real=True)
 
@@ -104,6 +105,42 @@ def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
     return sp.diff(e, s) if out is None else out
 
 
+def expand(e):
+    """``sympy.expand(e)``, given back at once when e is already an expanded polynomial: a sum
+    of products of numbers, symbols, positive integer powers of symbols and sines, cosines or
+    inputs of plain symbols (most of a derivation's expressions: derivatives and substitutions
+    of expanded polynomials). Then there is nothing for any of expand's hints to do, and the
+    test is one walk where expand makes several and rebuilds."""
+    if isinstance(e, sp.Basic) and _expanded(e):
+        return e
+    return sp.expand(e)
+
+
+def _expanded(e: sp.Basic) -> bool:
+    if e.is_Add:
+        return all(_expanded_term(a) for a in e.args)
+    return _expanded_term(e)
+
+
+def _expanded_term(e: sp.Basic) -> bool:
+    if e.is_Mul:
+        return all(_expanded_factor(a) for a in e.args)
+    return _expanded_factor(e)
+
+
+def _expanded_factor(e: sp.Basic) -> bool:
+    if e.is_Atom:
+        return True
+    if e.is_Pow:
+        x = e.exp
+        return x.is_Integer and x > 0 and (e.base.is_Symbol or _plain_function(e.base))
+    return _plain_function(e)
+
+
+def _plain_function(e: sp.Basic) -> bool:
+    return (type(e) in _TRIG or isinstance(e, AppliedUndef)) and all(a.is_Symbol for a in e.args)
+
+
 def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.Matrix, sp.Matrix]:
     """Rows linear in the accelerations, ``row_i = Σ_j M_ij q̈_j − f_i``, as (M, f)."""
     n = len(qdd)
@@ -113,8 +150,8 @@ def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.M
     for i, row in enumerate(rows):
         # Only the accelerations the row holds (a chain's row holds two or three of n).
         for j in sorted(column[s] for s in row.free_symbols if s in column):
-            M[i, j] = sp.expand(derivative(row, qdd[j]))
-        f[i] = sp.expand(-row.xreplace(zero))
+            M[i, j] = expand(derivative(row, qdd[j]))
+        f[i] = expand(-row.xreplace(zero))
     return M, f
 
 
@@ -126,6 +163,12 @@ def rotation(φ: sp.Expr) -> sp.Matrix:
 def cross(r: sp.Matrix, F: sp.Matrix) -> sp.Expr:
     """z component of the planar cross product r × F."""
     return r[0] * F[1] - r[1] * F[0]
+
+
+def _stamp(*lists: list) -> tuple:
+    """What tells a cached table of a model's lists out of date: each list, its length and its
+    last entry (the reader appends; :meth:`Kinematics.index` forgets every table)."""
+    return tuple((id(x), len(x), id(x[-1]) if x else None) for x in lists)
 
 
 class Kinematics:
@@ -141,6 +184,7 @@ class Kinematics:
         self._positions: dict[str, sp.Matrix] = {}
         self._elongations: dict[int, tuple] = {}
         self._rates_cache = None
+        self._rest_cache = None
 
     def dt(self, expr):
         """Total time derivative of an expression (or matrix) of q, q̇ and t."""
@@ -159,9 +203,9 @@ class Kinematics:
         """q → (place, q, q̇) and q̇ → (place, q̇, q̈), place the order in which :meth:`dt` adds
         them (coordinate by coordinate, q before q̇)."""
         coords = self.coordinates
-        key = (id(coords), len(coords), coords[-1] if coords else None)
+        key = _stamp(coords)
         cache = getattr(self, "_rates_cache", None)
-        if cache is None or cache[0][:2] != key[:2] or cache[0][2] is not key[2]:
+        if cache is None or cache[0] != key:
             table = {}
             for k, c in enumerate(self.coordinates):
                 table[c.q] = ((k, 0), c.q, c.qd)
@@ -191,15 +235,24 @@ class Kinematics:
 
     def rest(self) -> dict:
         """The substitution of the equilibrium: q = 0, every input and its rates at zero."""
-        zero: dict = {s: 0 for s in self.q}
-        for i in self.inputs:
-            zero.update({sp.Derivative(i.expr, (t, n)): 0 for n in (3, 2, 1)})
-            zero[i.expr] = 0
-        return zero
+        return dict(self._rest())
+
+    def _rest(self) -> dict:
+        # Built once per set of coordinates and inputs (every element and body asks for it).
+        coords, inputs = self.coordinates, self.inputs
+        key = _stamp(coords, inputs)
+        cache = getattr(self, "_rest_cache", None)
+        if cache is None or cache[0] != key:
+            zero: dict = {c.q: 0 for c in coords}
+            for i in inputs:
+                zero.update({sp.Derivative(i.expr, (t, n)): 0 for n in (3, 2, 1)})
+                zero[i.expr] = 0
+            cache = self._rest_cache = (key, zero)
+        return cache[1]
 
     def at_rest(self, expr):
         """The value at the equilibrium: q = 0 and every input (and its rates) at zero."""
-        zero = self.rest()
+        zero = self._rest()
         # xreplace rebuilds (and so evaluates: sin(0) → 0) and is far faster than subs.
         if isinstance(expr, sp.MatrixBase):
             return expr.applyfunc(lambda e: e.xreplace(zero))
@@ -211,7 +264,9 @@ class Kinematics:
         if cached is not None and cached[0] is element:   # the forces and the energy ask both
             return cached[1]
         ra, rb = self.position(element.a), self.position(element.b)
-        d = (rb - self.at_rest(rb)) - (ra - self.at_rest(ra))
-        value = sp.expand((element.axis.T * d)[0])
+        # Entry by entry (2 × 1 sympy matrices cost more than their arithmetic); expanded.
+        zero = self._rest()
+        d = [(rb[k] - rb[k].xreplace(zero)) - (ra[k] - ra[k].xreplace(zero)) for k in (0, 1)]
+        value = expand(element.axis[0] * d[0] + element.axis[1] * d[1])
         self._elongations[id(element)] = (element, value)
         return value

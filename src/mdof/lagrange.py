@@ -31,6 +31,7 @@ from functools import cached_property
 
 import sympy as sp
 
+from .kinematics import expand
 from .model import Model, derivative
 from .routes import Route
 from .zero import trigsimp
@@ -50,12 +51,12 @@ class LagrangeTerms:
     @property
     def lhs(self) -> sp.Expr:
         """d/dt ∂L/∂q̇ − ∂L/∂q + ∂D/∂q̇ − Q, zero on every motion."""
-        return sp.expand(self.ddt_dL_dqd - self.dL_dq + self.dD_dqd - self.Q)
+        return expand(self.ddt_dL_dqd - self.dL_dq + self.dD_dqd - self.Q)
 
 
 def _diff_sum(terms: list[tuple[sp.Expr, set]], s: sp.Symbol) -> sp.Expr:
     """∂/∂s of a sum given as (term, its free symbols): only the terms that hold s are touched."""
-    return sp.expand(sp.Add(*[derivative(e, s) for e, free in terms if s in free]))
+    return expand(sp.Add(*[derivative(e, s) for e, free in terms if s in free]))
 
 
 class _Sum:
@@ -71,7 +72,7 @@ class _Sum:
 
     def diff(self, s: sp.Symbol) -> sp.Expr:
         """The same as :func:`_diff_sum` over these terms (the same terms, in the same order)."""
-        return sp.expand(sp.Add(*[derivative(self.terms[k], s) for k in self.holding.get(s, ())]))
+        return expand(sp.Add(*[derivative(self.terms[k], s) for k in self.holding.get(s, ())]))
 
 
 class LagrangeMethod(Route):
@@ -94,7 +95,7 @@ class LagrangeMethod(Route):
             T = sp.Rational(1, 2) * b.mass * (v[0] ** 2 + v[1] ** 2)
             if b.kind == "rigid":
                 T += sp.Rational(1, 2) * b.inertia * m.dt(b.angle) ** 2
-            out.append((b.name, sp.expand(trigsimp(sp.expand(T)))))
+            out.append((b.name, expand(trigsimp(expand(T)))))
         return out
 
     @cached_property
@@ -105,7 +106,7 @@ class LagrangeMethod(Route):
             for b in m.bodies:
                 h = b.position[1] - m.at_rest(b.position[1])
                 if h != 0:
-                    out.append((b.name, sp.expand(b.mass * m.gravity * h)))
+                    out.append((b.name, expand(b.mass * m.gravity * h)))
         return out
 
     @cached_property
@@ -151,8 +152,8 @@ class LagrangeMethod(Route):
         out = []
         for i, c in enumerate(m.coordinates):
             dL_dqd = T.diff(c.qd)
-            ddt = sp.expand(m.dt(dL_dqd))
-            dL_dq = sp.expand(T.diff(c.q) - V.diff(c.q))
+            ddt = expand(m.dt(dL_dqd))
+            dL_dq = expand(T.diff(c.q) - V.diff(c.q))
             dD = D.diff(c.qd)
             parts = self.generalized_force(i)
             Q = sp.Add(*[e for _, e in parts])

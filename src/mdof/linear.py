@@ -36,6 +36,7 @@ import numpy as np
 import scipy.linalg
 import sympy as sp
 
+from .kinematics import expand
 from .model import Model, ModelError, derivative
 from .routes import EquationsOfMotion
 from .simulate import integrate_forced_response, integrate_free_response
@@ -120,7 +121,7 @@ def rows(lin: LinearSystem) -> list[sp.Expr]:
     """The linear equations as expressions equal to zero: (M q̈ + C q̇ + K q − F)_i."""
     m = lin.model
     e = lin.M * sp.Matrix(m.qdd) + lin.C * sp.Matrix(m.qd) + lin.K * sp.Matrix(m.q) - lin.F
-    return [sp.expand(x) for x in e]
+    return [expand(x) for x in e]
 
 
 def quadratic_part(model: Model, expr: sp.Expr) -> sp.Expr:
@@ -155,7 +156,7 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
         if fi == 0:
             continue
         free = fi.free_symbols
-        static = sp.expand(fi.xreplace(rest).xreplace(inputs))
+        static = expand(fi.xreplace(rest).xreplace(inputs))
         if static != 0:
             raise ModelError(f"q = 0 is not an equilibrium: the equation of {model.coordinates[i].name} "
                              f"keeps {sp.sstr(static)} there (a static force that nothing balances)",
@@ -163,8 +164,8 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
         # Only the coordinates and rates the equation holds (a chain's holds three of n).
         for kind, j in sorted(place[s] for s in free if s in place):
             X, s = (K, q[j]) if kind == 0 else (C, qd[j])
-            X[i, j] = sp.expand(-derivative(fi, s).xreplace(rest).xreplace(inputs))
-        F[i] = sp.expand(fi.xreplace(rest))
+            X[i, j] = expand(-derivative(fi, s).xreplace(rest).xreplace(inputs))
+        F[i] = expand(fi.xreplace(rest))
     _check_mass(model, M0)
     return LinearSystem(model, M0, C, K, F)
 
@@ -184,7 +185,7 @@ def check_symmetric(model: Model, lin: LinearSystem) -> None:
         entries = X.todok()
         # Cheap first: only the non-zero entries and their mirrors, and one written the same
         # as its mirror needs no expand.
-        if all(e == entries.get((j, i), sp.S.Zero) or sp.expand(e - entries.get((j, i), sp.S.Zero)) == 0
+        if all(e == entries.get((j, i), sp.S.Zero) or expand(e - entries.get((j, i), sp.S.Zero)) == 0
                for (i, j), e in entries.items()):
             continue
         D = (X - X.T).applyfunc(sp.expand)   # not symmetric: name the first entry that differs
