@@ -42,7 +42,7 @@ import sympy as sp
 
 from .kinematics import expand
 from .model import Model
-from .numeric import Evaluator, evaluate, numeric_points
+from .numeric import Evaluator, evaluate, matrix_rank, numeric_points
 from .printed import PrintedMatch, match_printed
 from .routes import EquationsOfMotion
 from .zero import canonical as _canonical, is_zero as _is_zero, tidy as _tidy
@@ -113,7 +113,7 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
         at = Evaluator(p)
         A, a, B, b = (at.matrix(X) for X in (Mf, ff, Ml, fl))
         for name, X in (("free-body", A), ("Lagrange", B)):
-            if np.linalg.matrix_rank(X) < n:
+            if matrix_rank(X) < n:
                 msg = f"the {name} mass matrix is singular at a numeric point"
                 checks.append((f"point {k + 1}", False, msg))
                 return Agreement(False, None, checks, msg)

@@ -288,7 +288,11 @@ class FreeBodyMethod(Route):
             return int(c.q in sp.sympify(body.angle).free_symbols)
         component = body.position[0 if balance.axis == "x" else 1]
         rate = sp.diff(component, c.q)
-        return int(rate != 0 and not rate.free_symbols & set(self.model.q))
+        return int(rate != 0 and not rate.free_symbols & self._coordinate_set)
+
+    @cached_property
+    def _coordinate_set(self) -> frozenset:
+        return frozenset(self.model.q)
 
     @property
     def rows(self) -> list[sp.Expr]:

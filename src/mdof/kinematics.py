@@ -106,14 +106,55 @@ def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
 
 
 def expand(e):
-    """``sympy.expand(e)``, given back at once when e is already an expanded polynomial: a sum
-    of products of numbers, symbols, positive integer powers of symbols and sines, cosines or
-    inputs of plain symbols (most of a derivation's expressions: derivatives and substitutions
-    of expanded polynomials). Then there is nothing for any of expand's hints to do, and the
-    test is one walk where expand makes several and rebuilds."""
-    if isinstance(e, sp.Basic) and _expanded(e):
-        return e
+    """``sympy.expand(e)``, faster on polynomials: a sum of products of numbers, symbols, positive
+    integer powers and sines, cosines or inputs of plain symbols (most of a derivation's
+    expressions). One already expanded is given back at once (none of expand's hints has anything
+    to do); another such polynomial is multiplied out term by term. An expanded polynomial has one
+    form in sympy (a sum of distinct monomials), so both give what ``sympy.expand`` gives;
+    anything else goes to ``sympy.expand``."""
+    if isinstance(e, sp.Basic):
+        if _expanded(e):
+            return e
+        terms = _monomials(e)
+        if terms is not None:
+            out = sp.Add(*terms)
+            if _expanded(out):
+                return out
     return sp.expand(e)
+
+
+def _monomials(e: sp.Basic) -> list | None:
+    """The monomials of a polynomial multiplied out (not yet summed), or None for anything else."""
+    if e.is_Add:
+        out = []
+        for a in e.args:
+            terms = _monomials(a)
+            if terms is None:
+                return None
+            out.extend(terms)
+        return out
+    if e.is_Mul:
+        out = [sp.S.One]
+        for a in e.args:
+            terms = _monomials(a)
+            if terms is None:
+                return None
+            out = [x * y for x in out for y in terms]
+        return out
+    if e.is_Pow:
+        n = e.exp
+        if not (n.is_Integer and 0 < n <= 8):
+            return None
+        base = _monomials(e.base)
+        if base is None:
+            return None
+        if len(base) == 1:
+            return [e] if _expanded_factor(e) else None
+        out = [sp.S.One]
+        for _ in range(int(n)):
+            out = list(sp.Add.make_args(sp.Add(*[x * y for x in out for y in base])))
+        return out
+    return [e] if _expanded_factor(e) else None
 
 
 def _expanded(e: sp.Basic) -> bool:
@@ -130,7 +171,7 @@ def _expanded_term(e: sp.Basic) -> bool:
 
 def _expanded_factor(e: sp.Basic) -> bool:
     if e.is_Atom:
-        return True
+        return not e.is_Float   # floats: sympy's own order of rounding
     if e.is_Pow:
         x = e.exp
         return x.is_Integer and x > 0 and (e.base.is_Symbol or _plain_function(e.base))

@@ -69,6 +69,41 @@ class Evaluator:
         return out
 
 
+def matrix_rank(A: np.ndarray) -> int:
+    """``numpy.linalg.matrix_rank(A)`` of a square matrix, block by block when A (permuted)
+    is block diagonal — the mass matrix of a chain is diagonal, and an SVD of the whole n × n
+    costs O(n³). The singular values of A are those of its blocks, and the threshold is numpy's,
+    max σ · n · ε over all of them; with one block it is numpy's call itself."""
+    n = A.shape[0]
+    blocks = _blocks(A)
+    if len(blocks) <= 1:
+        return int(np.linalg.matrix_rank(A))
+    σ = np.concatenate([np.linalg.svd(A[np.ix_(b, b)], compute_uv=False) for b in blocks])
+    tol = σ.max() * n * np.finfo(σ.dtype).eps
+    return int(np.count_nonzero(σ > tol))
+
+
+def _blocks(A: np.ndarray) -> list[list[int]]:
+    """The index sets of the connected parts of A's non-zero pattern (rows and columns joined)."""
+    n = A.shape[0]
+    parent = list(range(n))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i, j in zip(*np.nonzero(A)):
+        a, b = root(int(i)), root(int(j))
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    groups: dict[int, list[int]] = {}
+    for i in range(n):
+        groups.setdefault(root(i), []).append(i)
+    return list(groups.values())
+
+
 def evaluate(expr: sp.Expr, point: dict) -> float:
     """A float from an expression and a full substitution (derivatives replaced first)."""
     return Evaluator(point)(expr)

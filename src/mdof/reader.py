@@ -109,6 +109,14 @@ class _Reader:
         self.names["t"] = t
         self.coord_syms: list[sp.Symbol] = []
 
+    def _coordinate_set(self) -> frozenset:
+        """The coordinates' symbols as a set, built once (not once per entry of a long model)."""
+        syms = self.coord_syms
+        cache = getattr(self, "_coordinate_cache", None)
+        if cache is None or cache[0] is not syms or cache[1] != len(syms):
+            cache = self._coordinate_cache = (syms, len(syms), frozenset(syms))
+        return cache[2]
+
     def fail(self, message: str, entry: str | None = None, field: str | None = None):
         raise ModelError(message, file=self.source, entry=entry, field=field)
 
@@ -144,13 +152,13 @@ class _Reader:
         n = sp.sqrt(sp.simplify(v[0] ** 2 + v[1] ** 2))
         if n == 0:
             self.fail("a direction cannot be the zero vector", entry, field)
-        if (v.free_symbols & set(self.coord_syms)) or t in v.free_symbols:
+        if (v.free_symbols & self._coordinate_set()) or t in v.free_symbols:
             self.fail("a direction must be fixed (no coordinate, no t)", entry, field)
         return (v / n).applyfunc(sp.simplify)
 
     def positive(self, value: Any, entry: str, field: str, what: str) -> sp.Expr:
         e = self.expr(value, entry, field)
-        if e.free_symbols & (set(self.coord_syms) | {t}):
+        if e.free_symbols & (self._coordinate_set() | {t}):
             self.fail(f"the {what} must be a constant, not depend on coordinates or time", entry, field)
         if e.is_positive is False or e.is_zero or (e.is_number and not e > 0):
             self.fail(f"the {what} must be positive, got {value!r}", entry, field)
@@ -287,7 +295,7 @@ class _Reader:
         body = raw.get("body")
         if body is None:
             local = self.vector(raw.get("at", [0, 0]), entry, "at")
-            if local.free_symbols & set(self.coord_syms):
+            if local.free_symbols & self._coordinate_set():
                 self.fail("a ground point cannot depend on coordinates", entry, "at")
             moves = self.vector(raw["moves"], entry, "moves") if "moves" in raw else None
             return Point(name, None, local, moves)
@@ -301,7 +309,7 @@ class _Reader:
             local = sp.Matrix([0, b.shape["length"] / 2 - s])
         else:
             local = self.vector(raw.get("at", [0, 0]), entry, "at")
-        if local.free_symbols & (set(self.coord_syms) | {t}):
+        if local.free_symbols & (self._coordinate_set() | {t}):
             self.fail("a body point is fixed on the body (no coordinate, no t)", entry, "at")
         return Point(name, body, local)
 
@@ -359,7 +367,7 @@ class _Reader:
             if not isinstance(blk, dict) or "coordinate" not in blk:
                 self.fail("a block needs its coordinate: block: {coordinate: x1}", entry, "block")
             q = self.names.get(str(blk["coordinate"]))
-            if q not in self.coord_syms:
+            if q not in self._coordinate_set():
                 self.fail(f"unknown coordinate {blk['coordinate']!r}", entry, "block.coordinate")
             at = self.vector(blk.get("at", [0, 0]), entry, "block.at")
             axis = self.unit(blk.get("axis", [1, 0]), entry, "block.axis")
@@ -431,7 +439,7 @@ class _Reader:
                 self.fail("no body moves with this coordinate", f"coordinates.{c.name}")
         # An angle is a function of the coordinates, with parameters (a wheel turns by −x/R)
         # and prescribed inputs in it, but not of t directly.
-        allowed = set(self.coord_syms) | {p.symbol for p in model.parameters}
+        allowed = self._coordinate_set() | {p.symbol for p in model.parameters}
         for b in model.bodies:
             angle = sp.sympify(b.angle).xreplace({i.expr: sp.Dummy() for i in model.inputs})
             extra = {s for s in angle.free_symbols if not isinstance(s, sp.Dummy)} - allowed
