@@ -52,14 +52,20 @@ class Evaluator:
         rest = {k: v for k, v in point.items() if not isinstance(k, sp.Derivative)}
         self.functions = {k: v for k, v in rest.items() if not isinstance(k, sp.Symbol)}
         self.symbols = {k: v for k, v in rest.items() if isinstance(k, sp.Symbol)}
+        # An expression met again (the same entry in both routes, a mass on every diagonal
+        # place) gets the float it got the first time: the evaluation is deterministic.
+        self.memo: dict[sp.Expr, float] = {}
 
     def __call__(self, expr: sp.Expr) -> float:
-        e = expr
-        if self.derivs:
-            e = e.xreplace(self.derivs)
-        if self.functions:
-            e = e.xreplace(self.functions)
-        return float(e.xreplace(self.symbols))
+        value = self.memo.get(expr)
+        if value is None:
+            e = expr
+            if self.derivs:
+                e = e.xreplace(self.derivs)
+            if self.functions:
+                e = e.xreplace(self.functions)
+            value = self.memo[expr] = float(e.xreplace(self.symbols))
+        return value
 
     def matrix(self, M: sp.Matrix) -> np.ndarray:
         """A float array of a sympy matrix, evaluating its non-zero entries only."""
