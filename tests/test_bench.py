@@ -1,0 +1,152 @@
+"""The fast paths of the engine give what the plain sympy calls give, and `make bench` runs.
+
+No timing here: speed is measured by ``make bench`` only. These tests hold the shortcuts to
+their promise: the same expressions (compared by ``srepr``), the same elimination steps, the
+same rank, on every model file and on the benchmark's chain.
+"""
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import mdof
+from mdof.fbd import FreeBodyMethod, _linear_coefficient
+from mdof.kinematics import _diff, derivative, expand
+from mdof.numeric import matrix_rank
+
+ROOT = Path(__file__).resolve().parents[1]
+MODELS = sorted((ROOT / "derivations" / "systems").glob("*.yaml")) + \
+    sorted((ROOT / "tests" / "fixtures" / "systems").glob("*.yaml"))
+
+
+def _bench():
+    spec = importlib.util.spec_from_file_location("mdof_bench", ROOT / "tools" / "bench.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+x, y, z = sp.symbols("x y z", real=True)
+k, m, L = sp.symbols("k m L", positive=True)
+θ, φ = sp.symbols("theta phi", real=True)
+F = sp.Function("F")
+t = mdof.model.t
+EXPRESSIONS = [
+    x, k * x ** 2 / 2, k * (x - y) ** 2 / 2, -k * x * y + m * z, (x + 2 * y) ** 3 * (z - 1),
+    sp.sin(θ) ** 2 * (x + sp.cos(θ)) ** 2, L * sp.sin(θ) * sp.cos(φ) - L ** 2 * θ ** 2 / 3,
+    -(x - y) * (x + y), 2 * (x + y), x * (x ** 2 + 1) ** 2 - x ** 5, (sp.pi * x + 1) ** 2,
+    x / L + y ** 2 / (2 * L), sp.sqrt(k / m) * x, sp.exp(x) * y, F(t) * x + sp.Derivative(F(t), t) * y,
+    sp.sin(2 * θ) * x, sp.Rational(1, 3) * (x + θ) ** 2 * sp.cos(θ + φ), sp.Float(0.5) * (x + y) ** 2,
+    x ** -2 * y, sp.Abs(x) * y, sp.tan(θ) * x,
+]
+
+
+def _old_derivative(e, s):
+    """The engine's derivative before the fast rules: the expression's own rule, else diff."""
+    if s not in e.free_symbols:
+        return sp.S.Zero
+    try:
+        out = e._eval_derivative(s)
+    except (AttributeError, NotImplementedError, TypeError):
+        out = None
+    return sp.diff(e, s) if out is None else out
+
+
+@pytest.mark.parametrize("e", EXPRESSIONS, ids=str)
+def test_derivative_builds_what_sympy_builds(e):
+    for s in (x, y, θ, k, t):
+        assert sp.srepr(derivative(e, s)) == sp.srepr(_old_derivative(e, s))
+        assert sp.srepr(_diff(e, s)) == sp.srepr(e.diff(s))
+
+
+@pytest.mark.parametrize("e", EXPRESSIONS, ids=str)
+def test_expand_gives_what_sympy_expand_gives(e):
+    assert sp.srepr(expand(e)) == sp.srepr(sp.expand(e))
+    assert sp.srepr(expand(sp.expand(e))) == sp.srepr(sp.expand(e))
+
+
+def test_matrix_rank_is_numpys():
+    rng = np.random.default_rng(12)
+    for _ in range(300):
+        n = int(rng.integers(1, 9))
+        A = rng.normal(size=(n, n)) * (rng.random((n, n)) < 0.35)
+        if rng.random() < 0.3:
+            A[:, 0] = 0
+        if n > 1 and rng.random() < 0.3:
+            A[1] = A[0]
+        assert matrix_rank(A) == np.linalg.matrix_rank(A)
+    assert matrix_rank(np.diag([1.0, 2.0, 0.0])) == 2
+    assert matrix_rank(np.diag([1.0, 1e-30, 3.0])) == np.linalg.matrix_rank(np.diag([1.0, 1e-30, 3.0]))
+
+
+def _reference_elimination(fbd: FreeBodyMethod):
+    """The elimination as it was written first (every row looked at for every reaction): the
+    steps the faster one must take too."""
+    m = fbd.model
+    reactions = [R for j in m.joints for R in j.reactions]
+    rows = {i: b.residual for i, b in enumerate(fbd.balances)}
+    used, steps, remaining = set(), [], list(reactions)
+    holds = {i: row.free_symbols & set(reactions) for i, row in rows.items()}
+    while remaining:
+        best = None
+        for i, row in rows.items():
+            if i in used or not holds[i]:
+                continue
+            for R in sorted(holds[i], key=reactions.index):
+                coef = _linear_coefficient(row, R)
+                if coef == 0:
+                    continue
+                key = (len(holds[i]) - 1, int(m.at_rest(coef) == 0), sp.count_ops(coef), i)
+                if best is None or key < best[0]:
+                    best = (key, R, i, coef)
+        _, R, i, coef = best
+        value = -(rows[i].xreplace({R: 0})) / coef
+        value = sp.expand(value if coef.is_number else sp.trigsimp(value))
+        used.add(i)
+        steps.append((R, i, value))
+        for k_ in rows:
+            if k_ not in used and R in holds[k_]:
+                rows[k_] = sp.expand(rows[k_].xreplace({R: value}))
+                holds[k_] = rows[k_].free_symbols & set(reactions)
+        remaining.remove(R)
+    return steps, {i: rows[i] for i in rows if i not in used}
+
+
+@pytest.mark.parametrize("path", MODELS, ids=lambda p: p.stem)
+def test_elimination_takes_the_same_steps(path):
+    fbd = FreeBodyMethod(mdof.load_model(path))
+    steps, left = _reference_elimination(fbd)
+    assert [(s.reaction, s.balance, sp.srepr(s.value)) for s in fbd.steps] == \
+        [(R, i, sp.srepr(v)) for R, i, v in steps]
+    assert {eq.balance: sp.srepr(eq.lhs) for eq in fbd._elimination[2]} == \
+        {i: sp.srepr(v) for i, v in left.items()}
+
+
+def test_bench_chain_agrees_and_is_a_chain():
+    bench = _bench()
+    n = 12
+    d = mdof.derive(mdof.model_from_dict(bench.chain(n)))
+    assert d.agreement.holds and d.agreement.identity
+    m_, k_ = (p.symbol for p in d.model.parameters)
+    K = sp.zeros(n, n)
+    for i in range(n):
+        K[i, i] = 2 * k_
+        if i:
+            K[i, i - 1] = K[i - 1, i] = -k_
+    assert d.linear.K == K and d.linear.M == m_ * sp.eye(n)
+
+
+def test_bench_prints_its_table(capsys, monkeypatch):
+    bench = _bench()
+    monkeypatch.setattr(sys, "argv", ["bench.py"])
+    assert bench.main(["3", "5", "--lm-up-to", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "LagrangesMethod" in out and "growth exponent" in out
+    assert "left out for n = 5" in out
+    rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
+    assert [r[0] for r in rows] == ["3", "5"]
