@@ -68,10 +68,6 @@ class Agreement:
         return self.relation is not None and self.relation == sp.eye(self.relation.shape[0])
 
 
-def _evaluate_matrix(M: sp.Matrix, point: dict) -> np.ndarray:
-    return Evaluator(point).matrix(M)
-
-
 def _same(X: sp.Matrix, Y: sp.Matrix) -> bool:
     """X − Y expands to zero entry by entry; only the entries non-zero in X or Y are looked
     at, and an entry written the same in both needs no expand."""

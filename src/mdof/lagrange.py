@@ -54,11 +54,6 @@ class LagrangeTerms:
         return expand(self.ddt_dL_dqd - self.dL_dq + self.dD_dqd - self.Q)
 
 
-def _diff_sum(terms: list[tuple[sp.Expr, set]], s: sp.Symbol) -> sp.Expr:
-    """∂/∂s of a sum given as (term, its free symbols): only the terms that hold s are touched."""
-    return expand(sp.Add(*[derivative(e, s) for e, free in terms if s in free]))
-
-
 class _Sum:
     """A sum kept as its terms, with the terms that hold each symbol indexed: ∂/∂s touches
     only those (two or three of a chain's n), found without a look at the others."""
@@ -71,7 +66,7 @@ class _Sum:
                 self.holding.setdefault(s, []).append(k)
 
     def diff(self, s: sp.Symbol) -> sp.Expr:
-        """The same as :func:`_diff_sum` over these terms (the same terms, in the same order)."""
+        """∂/∂s of the sum, expanded: the derivatives of the terms that hold s, in their order."""
         return expand(sp.Add(*[derivative(self.terms[k], s) for k in self.holding.get(s, ())]))
 
 
