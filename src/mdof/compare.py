@@ -40,8 +40,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
+from .kinematics import expand
 from .model import Model
-from .numeric import evaluate, numeric_points
+from .numeric import Evaluator, evaluate, matrix_rank, numeric_points
 from .printed import PrintedMatch, match_printed
 from .routes import EquationsOfMotion
 from .zero import canonical as _canonical, is_zero as _is_zero, tidy as _tidy
@@ -67,11 +68,17 @@ class Agreement:
         return self.relation is not None and self.relation == sp.eye(self.relation.shape[0])
 
 
-def _evaluate_matrix(M: sp.Matrix, point: dict) -> np.ndarray:
-    out = np.zeros(M.shape)
-    for (i, j), e in M.todok().items():
-        out[i, j] = evaluate(e, point)
-    return out
+def _same(X: sp.Matrix, Y: sp.Matrix) -> bool:
+    """X − Y expands to zero entry by entry; only the entries non-zero in X or Y are looked
+    at, and an entry written the same in both needs no expand."""
+    x, y = X.todok(), Y.todok()
+    for key in sorted(x.keys() | y.keys()):
+        a, b = x.get(key, sp.S.Zero), y.get(key, sp.S.Zero)
+        if a == b:
+            continue
+        if expand(a - b) != 0:
+            return False
+    return True
 
 
 def _row(route, i: int) -> sp.Expr:
@@ -99,9 +106,10 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     checks: list[tuple[str, bool, str]] = []
     # 1. Accelerations at random points.
     for k, p in enumerate(numeric_points(model, points)):
-        A, a, B, b = (_evaluate_matrix(X, p) for X in (Mf, ff, Ml, fl))
+        at = Evaluator(p)
+        A, a, B, b = (at.matrix(X) for X in (Mf, ff, Ml, fl))
         for name, X in (("free-body", A), ("Lagrange", B)):
-            if np.linalg.matrix_rank(X) < n:
+            if matrix_rank(X) < n:
                 msg = f"the {name} mass matrix is singular at a numeric point"
                 checks.append((f"point {k + 1}", False, msg))
                 return Agreement(False, None, checks, msg)
@@ -123,8 +131,7 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     if not exact:
         return Agreement(True, None, checks, "numeric agreement only")
     # 2. Same rows: the cheap exact check.
-    same = all(sp.expand(e) == 0 for e in (Mf - Ml).todok().values()) and \
-        all(sp.expand(ff[i] - fl[i]) == 0 for i in range(n))
+    same = _same(Mf, Ml) and _same(ff, fl)
     if same:
         checks.append(("M and f equal after expand (T = I)", True, ""))
         return Agreement(True, sp.eye(n), checks, "each free-body equation is the Lagrange equation of its coordinate",

@@ -18,16 +18,86 @@ at equilibrium (:meth:`~Kinematics.at_rest`) and the elongation of an element fr
 from __future__ import annotations
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 t = sp.Symbol("t", real=True)
 
 
-def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
-    """∂e/∂s for a plain symbol s. It calls the expression's own rule directly: sympy's
-    ``diff`` builds and checks a ``Derivative`` object first, which dominates the cost on
-    the many small terms of a long chain."""
+def _diff(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    """``e.diff(s)`` for a plain symbol s, the same expression sympy builds, without its
+    ``Derivative`` object and the checks around it (which dominate the cost on the many small
+    terms of a long chain). Sums, products, powers, sines and cosines follow sympy's own rules
+    step by step (``Add._eval_derivative``, the Leibniz rule of ``Mul._eval_derivative_n_times``,
+    ``Pow._eval_derivative``, ``Function._eval_derivative``); anything else goes to sympy."""
     if s not in e.free_symbols:
         return sp.S.Zero
+    if e.is_Symbol:
+        return sp.S.One
+    if e.is_Add:
+        return sp.Add(*[_diff(a, s) for a in e.args])
+    if e.is_Mul:
+        args = list(e.args)
+        terms = []
+        for i, a in enumerate(args):
+            d = _diff(a, s)
+            if d is sp.S.Zero:
+                continue
+            terms.append(1 * sp.Mul(*(args[:i] + [d] + args[i + 1:])))
+        return sp.Add(*terms)
+    if e.is_Pow:
+        return _pow_rule(e, _diff(e.base, s), _diff(e.exp, s))
+    if type(e) in _TRIG:
+        return _function_rule(e, s)
+    return sp.diff(e, s)
+
+
+def _pow_rule(e: sp.Pow, dbase: sp.Expr, dexp: sp.Expr) -> sp.Expr:
+    # Pow._eval_derivative: self * (dexp * log(base) + dbase * exp / base); 0 * log(base) is 0.
+    if dexp is sp.S.Zero:
+        return e * (dbase * e.exp / e.base)
+    return e * (dexp * sp.log(e.base) + dbase * e.exp / e.base)
+
+
+def _function_rule(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    # Function._eval_derivative: Σ fdiff(i) * ∂arg_i/∂s over the arguments that hold s.
+    terms = []
+    for i, a in enumerate(e.args, 1):
+        da = _diff(a, s)
+        if da is sp.S.Zero or da.is_zero:
+            continue
+        terms.append(e.fdiff(i) * da)
+    return sp.Add(*terms)
+
+
+_TRIG = (sp.sin, sp.cos)
+
+
+def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    """∂e/∂s for a plain symbol s: the expression's own rule (``e._eval_derivative(s)``),
+    applied without sympy's ``Derivative`` machinery (see :func:`_diff`), which dominates the
+    cost on the many small terms of a long chain; anything unusual goes to ``sympy.diff``."""
+    if s not in e.free_symbols:
+        return sp.S.Zero
+    if e.is_Symbol:
+        return sp.S.One
+    if e.is_Add:
+        return sp.Add(*[_diff(a, s) for a in e.args])
+    if e.is_Mul:
+        # Mul._eval_derivative: the product rule, multiplied out factor by factor.
+        args = list(e.args)
+        terms = []
+        for i, a in enumerate(args):
+            d = _diff(a, s)
+            if d:
+                out = sp.S.One
+                for x in args[:i] + [d] + args[i + 1:]:
+                    out = out * x
+                terms.append(out)
+        return sp.Add.fromiter(terms)
+    if e.is_Pow:
+        return _pow_rule(e, _diff(e.base, s), _diff(e.exp, s))
+    if type(e) in _TRIG:
+        return _function_rule(e, s)
     try:
         out = e._eval_derivative(s)
     except (AttributeError, NotImplementedError, TypeError):
@@ -35,17 +105,94 @@ def derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
     return sp.diff(e, s) if out is None else out
 
 
+def expand(e):
+    """``sympy.expand(e)``, faster on polynomials: a sum of products of numbers, symbols, positive
+    integer powers and sines, cosines or inputs of plain symbols (most of a derivation's
+    expressions). One already expanded is given back at once (none of expand's hints has anything
+    to do); another such polynomial is multiplied out term by term. An expanded polynomial has one
+    form in sympy (a sum of distinct monomials), so both give what ``sympy.expand`` gives;
+    anything else goes to ``sympy.expand``."""
+    if isinstance(e, sp.Basic):
+        if _expanded(e):
+            return e
+        terms = _monomials(e)
+        if terms is not None:
+            out = sp.Add(*terms)
+            if _expanded(out):
+                return out
+    return sp.expand(e)
+
+
+def _monomials(e: sp.Basic) -> list | None:
+    """The monomials of a polynomial multiplied out (not yet summed), or None for anything else."""
+    if e.is_Add:
+        out = []
+        for a in e.args:
+            terms = _monomials(a)
+            if terms is None:
+                return None
+            out.extend(terms)
+        return out
+    if e.is_Mul:
+        out = [sp.S.One]
+        for a in e.args:
+            terms = _monomials(a)
+            if terms is None:
+                return None
+            out = [x * y for x in out for y in terms]
+        return out
+    if e.is_Pow:
+        n = e.exp
+        if not (n.is_Integer and 0 < n <= 8):
+            return None
+        base = _monomials(e.base)
+        if base is None:
+            return None
+        if len(base) == 1:
+            return [e] if _expanded_factor(e) else None
+        out = [sp.S.One]
+        for _ in range(int(n)):
+            out = list(sp.Add.make_args(sp.Add(*[x * y for x in out for y in base])))
+        return out
+    return [e] if _expanded_factor(e) else None
+
+
+def _expanded(e: sp.Basic) -> bool:
+    if e.is_Add:
+        return all(_expanded_term(a) for a in e.args)
+    return _expanded_term(e)
+
+
+def _expanded_term(e: sp.Basic) -> bool:
+    if e.is_Mul:
+        return all(_expanded_factor(a) for a in e.args)
+    return _expanded_factor(e)
+
+
+def _expanded_factor(e: sp.Basic) -> bool:
+    if e.is_Atom:
+        return not e.is_Float   # floats: sympy's own order of rounding
+    if e.is_Pow:
+        x = e.exp
+        return x.is_Integer and x > 0 and (e.base.is_Symbol or _plain_function(e.base))
+    return _plain_function(e)
+
+
+def _plain_function(e: sp.Basic) -> bool:
+    return (type(e) in _TRIG or isinstance(e, AppliedUndef)) and all(a.is_Symbol for a in e.args)
+
+
 def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.Matrix, sp.Matrix]:
     """Rows linear in the accelerations, ``row_i = Σ_j M_ij q̈_j − f_i``, as (M, f)."""
     n = len(qdd)
     M, f = sp.zeros(len(rows), n), sp.zeros(len(rows), 1)
     zero = {s: 0 for s in qdd}
+    column = {s: j for j, s in enumerate(qdd)}
     for i, row in enumerate(rows):
-        present = row.free_symbols
-        for j, s in enumerate(qdd):
-            if s in present:
-                M[i, j] = sp.expand(derivative(row, s))
-        f[i] = sp.expand(-row.xreplace(zero))
+        # Only the accelerations the row holds (a chain's row holds two or three of n).
+        for j in sorted(column[s] for s in row.free_symbols if s in column):
+            M[i, j] = expand(derivative(row, qdd[j]))
+        f[i] = expand(-row.xreplace(zero))
     return M, f
 
 
@@ -59,6 +206,12 @@ def cross(r: sp.Matrix, F: sp.Matrix) -> sp.Expr:
     return r[0] * F[1] - r[1] * F[0]
 
 
+def _stamp(*lists: list) -> tuple:
+    """What tells a cached table of a model's lists out of date: each list, its length and its
+    last entry (the reader appends; :meth:`Kinematics.index` forgets every table)."""
+    return tuple((id(x), len(x), id(x[-1]) if x else None) for x in lists)
+
+
 class Kinematics:
     """Positions, rates and the state of rest of a model (mixed into :class:`mdof.model.Model`).
 
@@ -70,6 +223,9 @@ class Kinematics:
         """(Re)build the index of bodies by name and forget cached positions."""
         self._bodies = {b.name: b for b in self.bodies}
         self._positions: dict[str, sp.Matrix] = {}
+        self._elongations: dict[int, tuple] = {}
+        self._rates_cache = None
+        self._rest_cache = None
 
     def dt(self, expr):
         """Total time derivative of an expression (or matrix) of q, q̇ and t."""
@@ -78,12 +234,25 @@ class Kinematics:
         expr = sp.sympify(expr)
         free = expr.free_symbols
         out = sp.diff(expr, t) if (t in free) else sp.S.Zero
-        for c in self.coordinates:
-            if c.q in free:
-                out += derivative(expr, c.q) * c.qd
-            if c.qd in free:
-                out += derivative(expr, c.qd) * c.qdd
+        # The coordinates in their order, but only those the expression holds (not all n).
+        rates = self._rates()
+        for _, s, rate in sorted(rates[s] for s in free if s in rates):
+            out += derivative(expr, s) * rate
         return out
+
+    def _rates(self) -> dict:
+        """q → (place, q, q̇) and q̇ → (place, q̇, q̈), place the order in which :meth:`dt` adds
+        them (coordinate by coordinate, q before q̇)."""
+        coords = self.coordinates
+        key = _stamp(coords)
+        cache = getattr(self, "_rates_cache", None)
+        if cache is None or cache[0] != key:
+            table = {}
+            for k, c in enumerate(self.coordinates):
+                table[c.q] = ((k, 0), c.q, c.qd)
+                table[c.qd] = ((k, 1), c.qd, c.qdd)
+            cache = self._rates_cache = (key, table)
+        return cache[1]
 
     def position(self, point: str) -> sp.Matrix:
         """Position r(q, t) of a named point (a body's name stands for its mass centre)."""
@@ -107,15 +276,24 @@ class Kinematics:
 
     def rest(self) -> dict:
         """The substitution of the equilibrium: q = 0, every input and its rates at zero."""
-        zero: dict = {s: 0 for s in self.q}
-        for i in self.inputs:
-            zero.update({sp.Derivative(i.expr, (t, n)): 0 for n in (3, 2, 1)})
-            zero[i.expr] = 0
-        return zero
+        return dict(self._rest())
+
+    def _rest(self) -> dict:
+        # Built once per set of coordinates and inputs (every element and body asks for it).
+        coords, inputs = self.coordinates, self.inputs
+        key = _stamp(coords, inputs)
+        cache = getattr(self, "_rest_cache", None)
+        if cache is None or cache[0] != key:
+            zero: dict = {c.q: 0 for c in coords}
+            for i in inputs:
+                zero.update({sp.Derivative(i.expr, (t, n)): 0 for n in (3, 2, 1)})
+                zero[i.expr] = 0
+            cache = self._rest_cache = (key, zero)
+        return cache[1]
 
     def at_rest(self, expr):
         """The value at the equilibrium: q = 0 and every input (and its rates) at zero."""
-        zero = self.rest()
+        zero = self._rest()
         # xreplace rebuilds (and so evaluates: sin(0) → 0) and is far faster than subs.
         if isinstance(expr, sp.MatrixBase):
             return expr.applyfunc(lambda e: e.xreplace(zero))
@@ -123,6 +301,13 @@ class Kinematics:
 
     def elongation(self, element) -> sp.Expr:
         """δ = axis · (Δr_b − Δr_a) of an element, measured from the equilibrium."""
+        cached = self._elongations.get(id(element))
+        if cached is not None and cached[0] is element:   # the forces and the energy ask both
+            return cached[1]
         ra, rb = self.position(element.a), self.position(element.b)
-        d = (rb - self.at_rest(rb)) - (ra - self.at_rest(ra))
-        return sp.expand((element.axis.T * d)[0])
+        # Entry by entry (2 × 1 sympy matrices cost more than their arithmetic); expanded.
+        zero = self._rest()
+        d = [(rb[k] - rb[k].xreplace(zero)) - (ra[k] - ra[k].xreplace(zero)) for k in (0, 1)]
+        value = expand(element.axis[0] * d[0] + element.axis[1] * d[1])
+        self._elongations[id(element)] = (element, value)
+        return value

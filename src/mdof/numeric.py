@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import random
 
+import numpy as np
 import sympy as sp
 
 from .kinematics import t
@@ -41,9 +42,74 @@ def numeric_points(model, count: int = 3, seed: int = 2024) -> list[dict]:
     return points
 
 
+class Evaluator:
+    """:func:`evaluate` at one point, the point's substitutions split once (not once per
+    expression): derivatives of the inputs first, then the inputs, then the symbols; a stage with
+    nothing to replace is skipped (it would give the expression back unchanged)."""
+
+    def __init__(self, point: dict):
+        self.derivs = {k: v for k, v in point.items() if isinstance(k, sp.Derivative)}
+        rest = {k: v for k, v in point.items() if not isinstance(k, sp.Derivative)}
+        self.functions = {k: v for k, v in rest.items() if not isinstance(k, sp.Symbol)}
+        self.symbols = {k: v for k, v in rest.items() if isinstance(k, sp.Symbol)}
+        # An expression met again (the same entry in both routes, a mass on every diagonal
+        # place) gets the float it got the first time: the evaluation is deterministic.
+        self.memo: dict[sp.Expr, float] = {}
+
+    def __call__(self, expr: sp.Expr) -> float:
+        value = self.memo.get(expr)
+        if value is None:
+            e = expr
+            if self.derivs:
+                e = e.xreplace(self.derivs)
+            if self.functions:
+                e = e.xreplace(self.functions)
+            value = self.memo[expr] = float(e.xreplace(self.symbols))
+        return value
+
+    def matrix(self, M: sp.Matrix) -> np.ndarray:
+        """A float array of a sympy matrix, evaluating its non-zero entries only."""
+        out = np.zeros(M.shape)
+        for (i, j), e in M.todok().items():
+            out[i, j] = self(e)
+        return out
+
+
+def matrix_rank(A: np.ndarray) -> int:
+    """``numpy.linalg.matrix_rank(A)`` of a square matrix, block by block when A (permuted)
+    is block diagonal — the mass matrix of a chain is diagonal, and an SVD of the whole n × n
+    costs O(n³). The singular values of A are those of its blocks, and the threshold is numpy's,
+    max σ · n · ε over all of them; with one block it is numpy's call itself."""
+    n = A.shape[0]
+    blocks = _blocks(A)
+    if len(blocks) <= 1:
+        return int(np.linalg.matrix_rank(A))
+    σ = np.concatenate([np.linalg.svd(A[np.ix_(b, b)], compute_uv=False) for b in blocks])
+    tol = σ.max() * n * np.finfo(σ.dtype).eps
+    return int(np.count_nonzero(σ > tol))
+
+
+def _blocks(A: np.ndarray) -> list[list[int]]:
+    """The index sets of the connected parts of A's non-zero pattern (rows and columns joined)."""
+    n = A.shape[0]
+    parent = list(range(n))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i, j in zip(*np.nonzero(A)):
+        a, b = root(int(i)), root(int(j))
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    groups: dict[int, list[int]] = {}
+    for i in range(n):
+        groups.setdefault(root(i), []).append(i)
+    return list(groups.values())
+
+
 def evaluate(expr: sp.Expr, point: dict) -> float:
     """A float from an expression and a full substitution (derivatives replaced first)."""
-    derivs = {k: v for k, v in point.items() if isinstance(k, sp.Derivative)}
-    rest = {k: v for k, v in point.items() if not isinstance(k, sp.Derivative)}
-    e = expr.xreplace(derivs).xreplace({k: v for k, v in rest.items() if not isinstance(k, sp.Symbol)})
-    return float(e.xreplace({k: v for k, v in rest.items() if isinstance(k, sp.Symbol)}))
+    return Evaluator(point)(expr)
