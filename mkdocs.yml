@@ -28,6 +28,21 @@ theme:
 
 extra:
   generator: false
+  # The report's cover (the first sheet of `make pdf`): edit these lines, one value per language.
+  # The date is what is written here, never the clock's, so that two builds give the same bytes.
+  report:
+    course:
+      es: "Vibraciones mecánicas — Trabajo de vibraciones"
+      en: "Mechanical vibrations — Vibrations assignment"
+    author:
+      es: "Nombre del estudiante"
+      en: "Student's name"
+    professor:
+      es: "Profesor: nombre del profesor"
+      en: "Professor: professor's name"
+    date:
+      es: "2025"
+      en: "2025"
 
 extra_css:
   - assets/stylesheets/report.css
@@ -58,6 +73,8 @@ validation:
 # through the package so that a configuration inheriting this one finds it from any folder.
 hooks:
   - !!python/name:mdof.report.hooks.__file__
+  # Each language's search finds its own pages: the index split per language after the build.
+  - !!python/name:mdof.report.search_split.__file__
 
 plugins:
   - search
