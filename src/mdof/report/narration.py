@@ -10,11 +10,16 @@ examples). What is particular to one system is written in its source, not here.
 """
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import numpy as np
 import sympy as sp
 
 from mdof import draw, i18n
+from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
+from mdof.model import ModelError
 from mdof.linear import frequency_response, integrate_free_response, modal_free_response
 from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
 
@@ -188,18 +193,74 @@ def name(d, body, lang):
 
 # -- sections -------------------------------------------------------------------------------------
 
+def pretty_unit(unit: str) -> str:
+    """An SI unit as a page writes it: ``kg*m^2`` → ``kg·m²``, ``m/s^2`` → ``m/s²``, ``1`` → ``—``
+    (dimensionless).
+
+    >>> pretty_unit("kg*m^2"), pretty_unit("N*s/m"), pretty_unit("m/s^2"), pretty_unit("1")
+    ('kg·m²', 'N·s/m', 'm/s²', '—')
+    """
+    if unit.strip() in ("1", ""):
+        return "—"
+    powers = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+    text = re.sub(r"\^(-?\d)", lambda g: g.group(1).translate(powers), unit.strip())
+    return re.sub(r"\s*\*\s*", "·", text)
+
+
+def parameter_units(d) -> dict[str, str]:
+    """Each parameter's SI unit: from the model file's ``analysis:`` values when it has them, else
+    from what the parameter is in the model (a body's mass kg, an inertia kg·m², a damper's
+    coefficient N·s/m, a spring's stiffness N/m, gravity m/s², a length in the geometry m), else
+    ``—`` (it cannot be told)."""
+    m = d.model
+    source = Path(m.source)
+    analysis = None
+    if source.is_file():
+        try:
+            analysis = load_analysis(source, m)
+        except ModelError:
+            analysis = None
+    if analysis is not None:
+        return {p.name: pretty_unit(analysis.units[p.name]) for p in m.parameters}
+
+    def free(exprs):
+        out = set()
+        for e in exprs:
+            out |= getattr(sp.sympify(e), "free_symbols", set())
+        return out
+
+    masses = free(b.mass for b in m.bodies)
+    inertias = {b.inertia for b in m.bodies if getattr(b.inertia, "is_Symbol", False)}
+    dampers = free(e.coefficient for e in m.dampers)
+    springs = free(e.coefficient for e in m.springs)
+    gravity = m.gravity.free_symbols if m.gravity is not None else set()
+    lengths = free([b.position for b in m.bodies] + [p.local for p in m.points.values()])
+    lengths |= free(v for b in m.bodies for v in (b.shape or {}).values()
+                    if isinstance(v, (sp.Basic, int, float)))
+    units = []
+    for group, unit in ((masses, "kg"), (inertias, "kg·m²"), (dampers, "N·s/m"), (springs, "N/m"),
+                        (gravity, "m/s²"), (lengths, "m")):
+        units.append((group, unit))
+    result = {}
+    for p in m.parameters:
+        result[p.name] = next((unit for group, unit in units if p.symbol in group), "—")
+    return result
+
+
 def model_section(d):
     m = d.model
+    units = parameter_units(d)
     say(**{lang: m.description.get(lang, "") for lang in LANGUAGES})
     figure("esquema", lambda lang: draw.plot_schematic(m, lang=lang).figure,
            caption={lang: words("schematic_caption", lang, title=m.title[lang].split(':')[0].lower())
                     for lang in LANGUAGES})
 
     def tables(lang):
-        rows = [[f"${p.latex}$", p.text.get(lang, "")] for p in m.parameters]
+        rows = [[f"${p.latex}$", p.text.get(lang, ""), units[p.name]] for p in m.parameters]
         crow = [[f"${c.latex}$", c.text.get(lang, "")] for c in m.coordinates]
         return (words("parameters_heading", lang) + "\n\n"
-                + table(rows, [words("head_symbol", lang), words("head_meaning", lang)])
+                + table(rows, [words("head_symbol", lang), words("head_meaning", lang), words("head_unit", lang)],
+                        align="llc")
                 + "\n\n" + words("coordinates_heading", lang) + "\n\n"
                 + table(crow, [words("head_coordinate", lang), words("head_meaning", lang)]))
 

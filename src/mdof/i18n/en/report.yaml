@@ -8,6 +8,7 @@ parameters_heading: '**Parameters**'
 coordinates_heading: '**Generalized coordinates** (measured from static equilibrium)'
 head_symbol: 'symbol'
 head_meaning: 'meaning'
+head_unit: 'SI unit'
 head_coordinate: 'coordinate'
 
 # -- free-body diagrams

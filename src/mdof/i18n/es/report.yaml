@@ -8,6 +8,7 @@ parameters_heading: '**Parámetros**'
 coordinates_heading: '**Coordenadas generalizadas** (medidas desde el equilibrio estático)'
 head_symbol: 'símbolo'
 head_meaning: 'significado'
+head_unit: 'unidad SI'
 head_coordinate: 'coordenada'
 
 # -- free-body diagrams
