@@ -17,11 +17,13 @@ rotations on the right (rad), never on one unlabelled axis.
 """
 from __future__ import annotations
 
+import re
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.ticker import Formatter
 from matplotlib.transforms import offset_copy
 
 from ..model import Model
@@ -35,6 +37,69 @@ UNITS = (TRANSLATION, ROTATION, RATIO)
 _QUANTITY = {TRANSLATION: "displacement", ROTATION: "rotation", RATIO: "normalised"}
 _ANGLES = ("\\theta", "\\vartheta", "\\phi", "\\varphi", "\\psi", "\\alpha", "\\beta", "\\gamma",
            "θ", "φ", "ψ", "α", "β", "γ")
+
+
+#: The decimal mark of each language's numbers (the pages write 0,5 in Spanish, 0.5 in English).
+DECIMAL = {"es": ",", "en": "."}
+
+
+def decimal_mark(text: str, mark: str) -> str:
+    """``text`` (a tick label, plain or mathtext) with ``mark`` as the decimal separator: only a
+    point between two digits changes, in mathtext as ``{,}`` so that no space follows it.
+
+    >>> decimal_mark("0.25", ","), decimal_mark("$-1.5$", ","), decimal_mark("10", ",")
+    ('0,25', '$-1{,}5$', '10')
+    """
+    if mark == ".":
+        return text
+    return re.sub(r"(?<=\d)\.(?=\d)", "{,}" if "$" in text else mark, text)
+
+
+class DecimalFormatter(Formatter):
+    """A tick formatter that writes what ``inner`` writes with another decimal mark (an axis'
+    own formatter — scalar, logarithmic — keeps choosing the ticks, the offset and the digits)."""
+
+    def __init__(self, inner: Formatter, mark: str):
+        self.inner, self.mark = inner, mark
+
+    def set_axis(self, axis):
+        super().set_axis(axis)
+        self.inner.set_axis(axis)
+
+    def create_dummy_axis(self, **kwargs):
+        super().create_dummy_axis(**kwargs)
+        self.inner.create_dummy_axis(**kwargs)
+
+    def set_locs(self, locs):
+        self.inner.set_locs(locs)
+
+    def __call__(self, x, pos=None):
+        return decimal_mark(self.inner(x, pos), self.mark)
+
+    def format_ticks(self, values):
+        return [decimal_mark(t, self.mark) for t in self.inner.format_ticks(values)]
+
+    def get_offset(self):
+        return decimal_mark(self.inner.get_offset(), self.mark)
+
+    def format_data_short(self, value):
+        return decimal_mark(self.inner.format_data_short(value), self.mark)
+
+
+def localize_ticks(ax, lang: str):
+    """The tick labels of ``ax`` and of its twin axes with the decimal mark of ``lang``
+    (:data:`DECIMAL`: a comma in Spanish, a point in English), major and minor."""
+    mark = DECIMAL.get(lang, ".")
+    if mark == ".":
+        return ax
+    for a in {ax, *ax.get_shared_x_axes().get_siblings(ax)}:
+        for axis in (a.xaxis, a.yaxis):
+            for get, put in ((axis.get_major_formatter, axis.set_major_formatter),
+                             (axis.get_minor_formatter, axis.set_minor_formatter)):
+                inner = get()
+                if not isinstance(inner, DecimalFormatter):
+                    put(DecimalFormatter(inner, mark))
+    return ax
 
 
 def _axes(ax, size=(6.4, 3.8)):
@@ -172,7 +237,7 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
                bbox_transform=shift, frameon=False,
                title=words("mode_scaling", lang) if normalize else None, title_fontsize=FONT - 2,
                alignment="left")
-    return ax
+    return localize_ticks(ax, lang)
 
 
 _STYLES = [dict(ls="-", lw=1.8), dict(ls="none", marker="o", ms=4.5, mfc="none", mew=1.1),
@@ -238,7 +303,7 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
     # axes (a panel of a larger figure) does not bring it onto its label.
     list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="upper center",
                                    bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6, ncol=2, frameon=False)
-    return ax
+    return localize_ticks(ax, lang)
 
 
 def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: str = "es",
@@ -285,7 +350,7 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
     ax.grid(alpha=0.3, which="both")
     list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="lower left", frameon=True,
                                    framealpha=0.85)
-    return ax
+    return localize_ticks(ax, lang)
 
 
 def plot_linearity_error(amplitudes, errors, threshold: float = 0.05, ax=None, lang: str = "es",
@@ -306,4 +371,4 @@ def plot_linearity_error(amplitudes, errors, threshold: float = 0.05, ax=None, l
     ax.set_xlabel(f"{words('initial_amplitude', lang)} {quantity} (°)")
     ax.set_ylabel(words("linear_error", lang))
     ax.grid(alpha=0.3)
-    return ax
+    return localize_ticks(ax, lang)
