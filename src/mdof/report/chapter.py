@@ -69,7 +69,7 @@ def results_section(d, model: str | Path, *, intro: bool = True):
         return None
     if intro:
         say(**{lang: words("results_intro", lang) for lang in LANGUAGES})
-    units = ", ".join(f"${p.latex}$ [{analysis.units[p.name]}]" for p in d.model.parameters)
+    units = ", ".join(f"${p.latex}$ [{R.pretty_unit(analysis.units[p.name])}]" for p in d.model.parameters)
     say(**{lang: words("units_line", lang, units=units) for lang in LANGUAGES})
     ω, Φ = R.results_section(d, dict(analysis.values), list(analysis.initial),
                              force_on=analysis.force_on, duration=analysis.duration)
