@@ -252,7 +252,7 @@ def model_section(d):
     units = parameter_units(d)
     say(**{lang: m.description.get(lang, "") for lang in LANGUAGES})
     figure("esquema", lambda lang: draw.plot_schematic(m, lang=lang).figure,
-           caption={lang: words("schematic_caption", lang, title=m.title[lang].split(':')[0].lower())
+           caption={lang: words("schematic_caption", lang, title=m.title[lang].split(':')[0])
                     for lang in LANGUAGES})
 
     def tables(lang):

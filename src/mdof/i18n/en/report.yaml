@@ -3,7 +3,7 @@
 # The same keys in every language (tests/test_i18n.py).
 
 # -- the model
-schematic_caption: 'Sketch of {title} at its equilibrium position.'
+schematic_caption: '{title}: sketch at the equilibrium position.'
 parameters_heading: '**Parameters**'
 coordinates_heading: '**Generalized coordinates** (measured from static equilibrium)'
 head_symbol: 'symbol'

@@ -3,7 +3,7 @@
 # The same keys in every language (tests/test_i18n.py).
 
 # -- the model
-schematic_caption: 'Esquema del {title} en su posición de equilibrio.'
+schematic_caption: '{title}: esquema en la posición de equilibrio.'
 parameters_heading: '**Parámetros**'
 coordinates_heading: '**Coordenadas generalizadas** (medidas desde el equilibrio estático)'
 head_symbol: 'símbolo'
