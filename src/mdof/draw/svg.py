@@ -5,12 +5,47 @@ out and text is written as paths (no fonts needed to view it).
 """
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import matplotlib
 
 #: Salt of the SVG ids, so that two saves of one figure give the same bytes.
 SVG_HASHSALT = "mdof-figures"
+
+#: Size of the shared cache of parsed mathtext (see :func:`_share_mathtext_cache`).
+MATHTEXT_CACHE = 4096
+
+
+def _share_mathtext_cache(size: int = MATHTEXT_CACHE) -> None:
+    """One cache of parsed mathtext for every renderer, of ``size`` entries.
+
+    matplotlib caches a parse per ``MathTextParser`` instance (50 entries), and every renderer
+    (one per figure and per save) makes its own: each label of a page's figures was parsed anew
+    at every measurement and save, in each language, and parsing is most of a save. The parse
+    depends only on the output type and the arguments (the fonts and the parser are the class's),
+    so one cache keyed by them gives the same results, hence the same bytes.
+    """
+    from matplotlib.mathtext import MathTextParser
+
+    if getattr(MathTextParser, "_mdof_shared", False):
+        return
+    compute = MathTextParser._parse_cached.__wrapped__
+    instances: dict[str, MathTextParser] = {}
+
+    @functools.lru_cache(size)
+    def shared(output_type, s, dpi, prop, antialiased, load_glyph_flags):
+        return compute(instances[output_type], s, dpi, prop, antialiased, load_glyph_flags)
+
+    def _parse_cached(self, s, dpi, prop, antialiased, load_glyph_flags):
+        instances.setdefault(self._output_type, self)
+        return shared(self._output_type, s, dpi, prop, antialiased, load_glyph_flags)
+
+    MathTextParser._parse_cached = _parse_cached
+    MathTextParser._mdof_shared = True
+
+
+_share_mathtext_cache()
 
 
 def save_svg(fig, path, svg_id: str | None = None) -> Path:
