@@ -6,6 +6,14 @@ Times are CPU seconds of this process (``time.process_time``), the least of a fe
 sympy's cache cleared before every run; wall seconds (``perf_counter``) are printed beside them,
 and the ratio is taken within the same run. Usage: ``tools/bench.py [N ...]``; ``--lm-up-to N``
 sets the largest chain given to LagrangesMethod (100: its time grows roughly as n³).
+
+After the engine table, a report table (``--no-report`` skips it, ``--report-only`` skips the
+engine): a clean build of the report (every source, mkdocs), a build with nothing changed, one
+source edited (what the live preview runs after an edit) and the slowest source alone, beside
+the floor measured in the same run: an empty kernel that imports sympy, numpy, scipy,
+matplotlib and mdof. Builds go to a temporary folder (a copy of ``derivations/``), never to
+``site/`` or ``figures/``. Their times are wall seconds of the builder, with the CPU seconds
+of its processes (the kernels included) in brackets.
 """
 from __future__ import annotations
 
@@ -95,7 +103,111 @@ def _repeats(n: int) -> int:
     return 3 if n <= 100 else 1
 
 
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FLOOR_CODE = "import sympy, numpy, scipy, matplotlib, matplotlib.pyplot, mdof, mdof.draw, mdof.report.narration"
+
+
+def _children_cpu() -> float:
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def floor() -> dict[str, float]:
+    """Seconds to start a kernel of this environment, import what a source imports, and stop it."""
+    from jupyter_client.manager import start_new_kernel
+
+    c0, w0 = _children_cpu(), time.perf_counter()
+    import tempfile
+
+    sock = tempfile.mkdtemp(prefix="mdof-floor-")
+    km, kc = start_new_kernel(kernel_name="python3", env={**os.environ, "MPLBACKEND": "Agg"},
+                              transport="ipc", ip=os.path.join(sock, "k"))
+    try:
+        reply = kc.execute_interactive(FLOOR_CODE, timeout=120, output_hook=lambda msg: None)
+        assert reply["content"]["status"] == "ok", reply["content"]
+    finally:
+        kc.stop_channels()
+        km.shutdown_kernel(now=True)
+        import shutil
+
+        shutil.rmtree(sock, ignore_errors=True)
+    return {"wall": time.perf_counter() - w0, "cpu": _children_cpu() - c0}
+
+
+def build(tmp: str, *extra: str) -> dict[str, float]:
+    """One run of the builder on the copy in ``tmp``: wall and CPU seconds, the sources' times."""
+    import re
+    import subprocess
+
+    cmd = [sys.executable, os.path.join(ROOT, "tools", "build_report.py"), "--sources", os.path.join(tmp, "derivations"),
+           "--build", os.path.join(tmp, "build"), "--site", os.path.join(tmp, "site"),
+           "--figures", os.path.join(tmp, "figures"), *extra]
+    c0, w0 = _children_cpu(), time.perf_counter()
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    wall, cpu = time.perf_counter() - w0, _children_cpu() - c0
+    if out.returncode:
+        raise SystemExit(f"bench: the build failed:\n{out.stderr}")
+    ran = {m.group(1): float(m.group(2)) for m in re.finditer(r"report: (\S+): ran in ([0-9.]+) s", out.stdout + out.stderr)}
+    return {"wall": wall, "cpu": cpu, "ran": ran}
+
+
+def _edit(tmp: str, name: str) -> None:
+    with open(os.path.join(tmp, "derivations", name), "a", encoding="utf-8") as f:
+        f.write(f"\n# %%\n_bench_edit = {time.perf_counter_ns()}\n")
+
+
+def report_table() -> None:
+    import shutil
+    import tempfile
+
+    print()
+    print("Report: wall seconds of the builder (CPU seconds of its processes in brackets), least "
+          "of 2 for the short rows; ratios in the same run.")
+    print()
+    with tempfile.TemporaryDirectory(prefix="mdof-bench-") as tmp:
+        shutil.copytree(os.path.join(ROOT, "derivations"), os.path.join(tmp, "derivations"),
+                        ignore=shutil.ignore_patterns("figures", "__pycache__"))
+        fl = min((floor() for _ in range(2)), key=lambda r: r["wall"])
+        clean = build(tmp, "--force")
+        slow_name = max(clean["ran"], key=clean["ran"].get) if clean["ran"] else None
+        same = min((build(tmp) for _ in range(2)), key=lambda r: r["wall"])
+        edits = []
+        for _ in range(2):
+            _edit(tmp, "sistema_1.py")
+            edits.append(build(tmp))
+        edit = min(edits, key=lambda r: r["wall"])
+        slow = None
+        if slow_name:
+            _edit(tmp, os.path.basename(slow_name))
+            slow = build(tmp)
+    def cell(r):
+        return f"{r['wall']:.1f} [{r['cpu']:.1f}]"
+    head = f"{'':<44}{'seconds':>16}  {'ratio':>22}"
+    print(head)
+    print("-" * len(head))
+    print(f"{'floor: empty kernel + imports':<44}{cell(fl):>16}")
+    if slow is not None:
+        print(f"{'slowest source alone (' + os.path.basename(slow_name) + ', + mkdocs)':<44}{cell(slow):>16}")
+        print(f"{'clean build (every source, mkdocs)':<44}{cell(clean):>16}  "
+              f"{clean['wall'] / slow['wall']:>8.2f} × slowest source")
+    print(f"{'nothing changed':<44}{cell(same):>16}  {same['wall'] / fl['wall']:>8.2f} × floor")
+    print(f"{'one source edited (sistema_1.py)':<44}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
+    print(f"{'':<44}ran: {', '.join(os.path.basename(k) for k in edit['ran']) or 'nothing'}")
+    print(f"{'preview refresh (make serve runs that build)':<44}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
+    if clean["ran"]:
+        print()
+        print("clean build, each source's own wall seconds (two at a time): "
+              + ", ".join(f"{os.path.basename(k)} {v:.1f}" for k, v in sorted(clean["ran"].items(), key=lambda kv: -kv[1])))
+
+
 def main(argv: list[str]) -> int:
+    report, engine = "--no-report" not in argv, "--report-only" not in argv
+    argv = [a for a in argv if a not in ("--no-report", "--report-only")]
+    if not engine:
+        report_table()
+        return 0
     lm_up_to = LM_UP_TO
     if "--lm-up-to" in argv:
         k = argv.index("--lm-up-to")
@@ -134,6 +246,8 @@ def main(argv: list[str]) -> int:
         a, b = big
         slope = math.log(totals[b] / totals[a]) / math.log(b / a)
         print(f"growth exponent of the engine (slope of log time vs log n, n = {a} → {b}): {slope:.2f}")
+    if report:
+        report_table()
     return 0
 
 

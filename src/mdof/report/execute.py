@@ -158,12 +158,58 @@ def execute(source: Source, job: dict[str, Any], figures: Path) -> Any:
     return notebook
 
 
-def run_all(jobs: list[dict[str, Any]], workers: int) -> list[str]:
-    """Run the jobs (in parallel when there are several); return the error messages."""
-    errors: list[str] = []
+#: The seconds each source took at its last run, kept beside the cache entries: the longest
+#: sources start first, so that two workers finish together (a long source started last would
+#: run alone at the end).
+TIMES = "times.json"
 
+
+def _times_path(jobs: list[dict[str, Any]]) -> Path | None:
+    return Path(jobs[0]["entry"]).parent / TIMES if jobs else None
+
+
+def _read_times(path: Path | None) -> dict[str, float]:
+    import json
+
+    try:
+        return {str(k): float(v) for k, v in json.loads(path.read_text(encoding="utf-8")).items()}
+    except (OSError, ValueError, AttributeError, TypeError):
+        return {}
+
+
+def longest_first(jobs: list[dict[str, Any]], times: dict[str, float]) -> list[dict[str, Any]]:
+    """The jobs, those that took longest last time first (an unknown one first of all: it may be
+    long); ties in the order given.
+
+    >>> [j["name"] for j in longest_first([{"name": "a"}, {"name": "b"}, {"name": "c"}], {"a": 1.0, "b": 5.0})]
+    ['c', 'b', 'a']
+    """
+    return sorted(jobs, key=lambda job: -times.get(job["name"], float("inf")))
+
+
+def run_all(jobs: list[dict[str, Any]], workers: int) -> list[str]:
+    """Run the jobs (in parallel when there are several, the longest first); return the error
+    messages."""
+    errors: list[str] = []
+    times_path = _times_path(jobs)
+    times = _read_times(times_path)
+    jobs = longest_first(jobs, times)
+    try:
+        return _run(jobs, workers, errors, times)
+    finally:
+        if times_path is not None:
+            import json
+
+            try:
+                times_path.write_text(json.dumps(times, indent=0, sort_keys=True) + "\n", encoding="utf-8")
+            except OSError:
+                pass
+
+
+def _run(jobs: list[dict[str, Any]], workers: int, errors: list[str], times: dict[str, float]) -> list[str]:
     def done(job: dict[str, Any], result: dict[str, Any]) -> None:
         if result["ok"]:
+            times[job["name"]] = round(result["seconds"], 2)
             say(f"{job['name']}: ran in {result['seconds']:.1f} s")
         else:
             say(f"{job['name']}: FAILED")
