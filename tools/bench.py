@@ -116,14 +116,17 @@ def _children_cpu() -> float:
 
 def floor() -> dict[str, float]:
     """Seconds to start a kernel of this environment, import what a source imports, and stop it."""
-    from jupyter_client.manager import start_new_kernel
+    from jupyter_client.manager import KernelManager
 
     c0, w0 = _children_cpu(), time.perf_counter()
     import tempfile
 
     sock = tempfile.mkdtemp(prefix="mdof-floor-")
-    km, kc = start_new_kernel(kernel_name="python3", env={**os.environ, "MPLBACKEND": "Agg"},
-                              transport="ipc", ip=os.path.join(sock, "k"))
+    km = KernelManager(kernel_name="python3", transport="ipc", ip=os.path.join(sock, "k"))
+    km.start_kernel(env={**os.environ, "MPLBACKEND": "Agg"})
+    kc = km.client()
+    kc.start_channels()
+    kc.wait_for_ready(timeout=120)
     try:
         reply = kc.execute_interactive(FLOOR_CODE, timeout=120, output_hook=lambda msg: None)
         assert reply["content"]["status"] == "ok", reply["content"]
