@@ -22,8 +22,8 @@ venv: $(STAMP) ## Create the virtual environment with the pinned dependencies
 test: $(STAMP) ## Run every test (engine, CLI, literate sources, site)
 	$(PY) -m pytest
 
-bench: $(STAMP) ## Time an n-mass chain through both routes against sympy.physics.mechanics
-	$(PY) tools/bench.py
+bench: $(STAMP) ## Time the engine (n-mass chains vs sympy.physics.mechanics) and the report build (BENCH_ARGS=--no-report ...)
+	$(PY) tools/bench.py $(BENCH_ARGS)
 
 report: $(STAMP) ## Build the bilingual site into site/ (runs derivations/*.py, cached; REPORT_ARGS=--force ...)
 	$(PY) tools/build_report.py $(REPORT_ARGS)
