@@ -144,7 +144,7 @@ def test_bench_chain_agrees_and_is_a_chain():
 def test_bench_prints_its_table(capsys, monkeypatch):
     bench = _bench()
     monkeypatch.setattr(sys, "argv", ["bench.py"])
-    assert bench.main(["3", "5", "--lm-up-to", "3"]) == 0
+    assert bench.main(["3", "5", "--lm-up-to", "3", "--no-report"]) == 0  # the report table builds the site: make bench only
     out = capsys.readouterr().out
     assert "LagrangesMethod" in out and "growth exponent" in out
     assert "left out for n = 5" in out

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from .kinematics import expand
 from .model import Model
@@ -142,7 +143,7 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     A = Ml.row_join(fl)
     for i in range(n):
         det = A.col_join(Mf.row(i).row_join(ff.row(i))).det(method="berkowitz")
-        if not (_canonical(det) == 0 or _is_zero(det)):
+        if not _vanishes(det):
             msg = "the methods disagree: " + _describe_row(model, i, _row(fbd, i), _row(lag, i))
             checks.append((f"row {i + 1} of the free-body equations is a combination of the Lagrange rows", False, msg))
             return Agreement(False, None, checks, msg)
@@ -150,6 +151,35 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     T = (Ml.T.LUsolve(Mf.T)).T.applyfunc(_tidy)
     T0 = model.at_rest(T).applyfunc(sp.simplify)
     return Agreement(True, T, checks, "the free-body equations are combinations T of the Lagrange equations", T0)
+
+
+def _vanishes(det: sp.Expr) -> bool:
+    """Exact zero test of a determinant, cheapest first. A free-body route that solved a
+    reaction from a row with a cos θ coefficient leaves that cosine in denominators: the
+    determinant vanishes when its numerator does. The numerator's canonical form (single
+    angles, cosines to the first power) is unique for a polynomial in the sines, cosines and
+    other independent quantities, so a nonzero one proves the methods differ; anything else
+    (a square root, a function of a sum) goes to the full simplification."""
+    if _canonical(det) == 0:
+        return True
+    c = _canonical(sp.fraction(sp.together(sp.expand(det)))[0])
+    if c == 0:
+        return True
+    if _trig_polynomial(c):
+        return False
+    return _is_zero(det)
+
+
+def _trig_polynomial(e: sp.Expr) -> bool:
+    """e is a polynomial in sines and cosines of single symbols and in other independent
+    quantities (symbols, inputs such as y(t) and their rates)."""
+    for f in e.atoms(sp.Function):
+        if isinstance(f, (sp.sin, sp.cos)):
+            if not f.args[0].is_Symbol:
+                return False
+        elif not isinstance(f, AppliedUndef):
+            return False
+    return all(p.exp.is_Integer and p.exp > 0 for p in e.atoms(sp.Pow))
 
 
 def agree(fbd: EquationsOfMotion, lag: EquationsOfMotion, **kwargs) -> Agreement:
