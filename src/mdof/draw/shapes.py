@@ -215,9 +215,12 @@ class Disk(Shape):
     def size(self):
         return 2 * self.r
 
+    #: How the circle is filled and stroked (a bob is a small dark dot on top).
+    face, stroke, layer = BODY_FACE, 1.5, 4
+
     def draw(self, cv, thick, alpha=1.0, ls="-", gid=None):
-        c = Circle(tuple(self.center), self.r, facecolor=BODY_FACE, edgecolor=INK, lw=1.5, zorder=4,
-                   alpha=alpha, ls=ls)
+        c = Circle(tuple(self.center), self.r, facecolor=self.face, edgecolor=INK, lw=self.stroke,
+                   zorder=self.layer, alpha=alpha, ls=ls)
         if gid:
             c.set_gid(gid)
         cv.ax.add_patch(c)
@@ -238,13 +241,7 @@ class Bob(Disk):
     def hits(self, pts, tol):
         return sum(1.0 for q in pts if self.contains(q, pad=-1e-6))
 
-    def draw(self, cv, thick, alpha=1.0, ls="-", gid=None):
-        c = Circle(tuple(self.center), self.r, facecolor=ROD_COLOUR, edgecolor=INK, lw=1.2, zorder=5,
-                   alpha=alpha, ls=ls)
-        if gid:
-            c.set_gid(gid)
-        cv.ax.add_patch(c)
-        cv.mark(self.samples(cv.step))
+    face, stroke, layer = ROD_COLOUR, 1.2, 5
 
 
 @dataclass
