@@ -30,7 +30,7 @@ import mdof
 from mdof.report import narration as R
 from mdof import draw
 from mdof.linear import integrate_forced_response, quadratic_part, rows
-from mdof.i18n import LANGUAGES
+from mdof.i18n import LANGUAGES, number
 from mdof.report.literate import figure, md, say, table
 
 d = mdof.derive("systems/example_7_2.yaml")
@@ -187,7 +187,7 @@ def draw_bump(lang):
     return fig
 
 
-err_es, peak_es = f"{err:.1e}".replace(".", ","), f"{100 * seat_peak:.1f}".replace(".", ",")  # decimal comma
+err_es, peak_es = number(err, "es", ".1e"), number(100 * seat_peak, "es", ".1f")
 figure("baden", draw_bump,
        caption={"es": f"Respuesta al badén a 10 m/s: carrocería ($x_1$ en m, $\\theta$ en rad) y asiento ($x_2$ en m); "
                       f"arriba, el perfil bajo cada rueda. Dos integradores (DOP853, línea; Radau, marcas) difieren "

@@ -27,6 +27,7 @@ import mdof
 from mdof.report import narration as R
 from mdof import draw
 from mdof.linear import integrate_free_response, rows
+from mdof.i18n import number
 from mdof.report.literate import figure, md, say
 from mdof.simulate import first_crossing, integrate_nonlinear
 
@@ -209,7 +210,7 @@ figure("no_lineal", draw_cases,
 amplitudes = np.arange(0.5, 15.01, 0.5)
 errors = np.array([error(np.radians(a)) for a in amplitudes])
 crossing = first_crossing(amplitudes, errors, 0.05)
-crossing_es = f"{crossing:.1f}".replace(".", ",")  # decimal comma in Spanish
+crossing_es = number(crossing, "es", ".1f")
 figure("error_lineal", lambda lang: draw.plot_linearity_error(amplitudes, errors, 0.05, lang=lang,
                                                               quantity="$\\theta_0$").figure,
        caption={"es": f"Error relativo del modelo lineal, $\\max|\\theta_1^{{NL}} - \\theta_1^{{L}}| / "

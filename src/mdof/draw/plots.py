@@ -26,6 +26,7 @@ from matplotlib.patches import Patch
 from matplotlib.ticker import Formatter
 from matplotlib.transforms import offset_copy
 
+from .. import i18n
 from ..model import Model
 from .frame import RATIO, ROTATION, TRANSLATION, coordinate_units
 from .layout import new_figure
@@ -40,7 +41,7 @@ _ANGLES = ("\\theta", "\\vartheta", "\\phi", "\\varphi", "\\psi", "\\alpha", "\\
 
 
 #: The decimal mark of each language's numbers (the pages write 0,5 in Spanish, 0.5 in English).
-DECIMAL = {"es": ",", "en": "."}
+DECIMAL = {code: str(i18n.language(code).get("decimal", ".")) for code in i18n.LANGUAGES}
 
 
 def decimal_mark(text: str, mark: str) -> str:
@@ -213,7 +214,7 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
             idx = [i for i in range(n) if units[i] == u]
             a.bar(x[idx] + (j - (nm - 1) / 2) * width, φ[idx], width * 0.92, color=f"C{j}", zorder=3)
         handles.append(Patch(color=f"C{j}", label=f"{words('mode', lang)} {j + 1}: "
-                                                  f"$\\omega_{{{j + 1}}} = {ω[j]:.4g}$ rad/s"))
+                                                  f"$\\omega_{{{j + 1}}} = {i18n.number(ω[j], lang, '.4g', math=True)}$ rad/s"))
     values = np.array(shown)
     lo, hi = min(0.0, float(values.min())), max(0.0, float(values.max()))
     pad = 0.08 * (hi - lo or 1.0)
@@ -288,7 +289,7 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
         text = name
         if k > 0:
             diff = float(np.max(np.abs(X - ref)))
-            text = f"{name} ({words('maxdiff', lang)} {first_key}: {diff:.2g})"
+            text = f"{name} ({words('maxdiff', lang)} {first_key}: {i18n.number(diff, lang, '.2g')})"
         methods.append(Line2D([], [], color="#555555", label=text, **style))
     ax.axhline(0, color=INK, lw=0.6, zorder=1)
     ax.set_xlabel(words("time", lang))
@@ -366,7 +367,7 @@ def plot_linearity_error(amplitudes, errors, threshold: float = 0.05, ax=None, l
     if a is not None:
         ax.axvline(a, color="C3", ls=":", lw=1.2)
         ax.plot([a], [100 * threshold], "o", color="C3", zorder=5)
-        ax.annotate(f"{a:.1f}°", (a, 100 * threshold), xytext=(8, -16), textcoords="offset points",
+        ax.annotate(f"{i18n.number(a, lang, '.1f')}°", (a, 100 * threshold), xytext=(8, -16), textcoords="offset points",
                     color="C3", fontsize=FONT)
     ax.set_xlabel(f"{words('initial_amplitude', lang)} {quantity} (°)")
     ax.set_ylabel(words("linear_error", lang))

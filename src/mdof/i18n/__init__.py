@@ -57,6 +57,22 @@ def check(code: str) -> str:
 
 
 @lru_cache(maxsize=None)
+def number(x: float, lang: str, spec: str = ".4g", math: bool = False) -> str:
+    """``x`` as ``lang`` writes it: ``format(x, spec)`` with the language's decimal mark
+    (``decimal:`` in its ``language.yaml``; inside math a comma is written ``{,}`` so that TeX
+    puts no space after it).
+
+    >>> number(0.25, "es"), number(0.25, "es", math=True), number(1234.5, "en", ".1f")
+    ('0,25', '0{,}25', '1234.5')
+    """
+    text = format(float(x), spec)
+    mark = str(language(lang).get("decimal", "."))
+    if mark != ".":
+        text = text.replace(".", "{,}" if (math and mark == ",") else mark)
+    return text
+
+
+@lru_cache(maxsize=None)
 def catalogue(area: str, code: str) -> Mapping[str, str]:
     """Every word of one area (``figures``, ``report`` …) in one language."""
     check(code)

@@ -176,10 +176,7 @@ def energy(d, symbol, terms) -> str:
 
 def num(x, lang: str, spec: str = ".4g", math: bool = False) -> str:
     """A number as each language writes it: a decimal comma in Spanish (``{,}`` inside math)."""
-    text = format(float(x), spec)
-    if lang == "es":
-        text = text.replace(".", "{,}" if math else ",")
-    return text
+    return i18n.number(x, lang, spec, math)
 
 
 def coord(d, i) -> str:

@@ -3,3 +3,4 @@ name: Español
 order: 1
 site_name: Modelación de sistemas de n grados de libertad
 site_description: Ecuaciones de movimiento de sistemas discretos por diagramas de cuerpo libre y por Lagrange
+decimal: ","   # the decimal mark of every number the report writes
