@@ -41,6 +41,21 @@ def real_build(tmp_path_factory):
     return tmp
 
 
+def broken_diagram(model, mistake):
+    """The free-body route of ``model`` with one deliberate mistake in its diagrams, as a student
+    could make it: ``mistake(forces)`` edits the copy of ``{body: [Force, …]}`` it is given (or
+    returns a replacement)."""
+    from mdof.fbd import FreeBodyMethod
+
+    class BrokenDiagram(FreeBodyMethod):
+        @property
+        def forces(self):
+            out = {body: list(fs) for body, fs in super().forces.items()}
+            return mistake(out) or out
+
+    return BrokenDiagram(model)
+
+
 def run_cli(*args):
     """``python -m mdof ARGS`` in this process (a subprocess costs a second of imports each):
     the exit status and what it printed. An uncaught exception would fail the calling test,

@@ -17,21 +17,10 @@ from mdof import FreeBodyMethod, LagrangeMethod
 from mdof.compare import compare
 from mdof.model import load_model, model_from_dict
 
-from conftest import SYSTEMS
+from conftest import SYSTEMS, broken_diagram
 
 
-class BrokenDiagram(FreeBodyMethod):
-    """The free-body route with one mistake in its diagrams, as a student could make it."""
-
-    def __init__(self, model, mistake):
-        super().__init__(model)
-        self.mistake = mistake
-
-    @property
-    def forces(self):
-        out = {body: list(fs) for body, fs in super().forces.items()}
-        self.mistake(out)
-        return out
+BrokenDiagram = broken_diagram  # the free-body route with one mistake (tests/conftest.py)
 
 
 def flip(body, source):

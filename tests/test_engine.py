@@ -13,7 +13,7 @@ from mdof.compare import MethodsDisagree, agree
 from mdof.fbd import Force
 from mdof.model import load_model
 
-from conftest import SYSTEMS
+from conftest import SYSTEMS, broken_diagram
 from mechanics_route import lagranges_method
 
 m, k, L, g = sp.symbols("m k L g", positive=True)
@@ -169,18 +169,7 @@ def test_damper_and_moment_enter_both_routes(tmp_path):
 
 # -- broken free-body diagrams must fail the agreement ------------------------------------------
 
-class Broken(FreeBodyMethod):
-    """A free-body route with one deliberate mistake, as a student could make it."""
-
-    def __init__(self, model, mistake):
-        super().__init__(model)
-        self.mistake = mistake
-
-    @property
-    def forces(self):
-        out = copy.copy(super().forces)
-        out = {b: list(fs) for b, fs in out.items()}
-        return self.mistake(out) or out
+Broken = broken_diagram  # a free-body route with one deliberate mistake (tests/conftest.py)
 
 
 def flip_spring(body, source):

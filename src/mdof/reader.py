@@ -233,7 +233,7 @@ class _Reader:
         title = d.get("title", default_name)
         self.model = model = Model(
             name=str(d.get("name", default_name)),
-            title=self.text(title) if isinstance(title, dict) else {"es": str(title), "en": str(title)},
+            title=self.text(title) if isinstance(title, dict) else {lang: str(title) for lang in LANGUAGES},
             description=self.text(d["description"]) if isinstance(d.get("description"), dict) else {},
             parameters=[], coordinates=[], inputs=[], bodies=[], points={}, springs=[], dampers=[],
             loads=[], joints=[], gravity=None, source=self.source, drawing=d.get("drawing") or {})
