@@ -56,13 +56,13 @@
 # matrix relating the two methods' equations, $\mathbf{M}_\text{FBD} = \mathbf{R}\,\mathbf{M}_\text{Lag}$:
 
 # %%
-import mdof
 from mdof.report import chapter as C
+from mdof.report.cache import derived  # mdof.derive, kept between builds (one edit derives one model)
 from mdof.report.literate import say, table
 
 rows = {"es": [], "en": []}
 for system in C.systems():  # every model file of systems/, in the report's order
-    d = mdof.derive(system.model)
+    d = derived(system.model)
     assert d.agreement.holds, (system.model, d.agreement.message)
     page = C.link(system.page("lagrange"), "comparison")
     n_checks = sum(ok for _, ok, _ in d.agreement.checks)

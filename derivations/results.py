@@ -23,9 +23,9 @@
 # %%
 import sympy as sp
 
-import mdof
 from mdof.i18n import LANGUAGES
 from mdof.report import chapter as C
+from mdof.report.cache import derived  # mdof.derive, kept between builds (one edit derives one model)
 from mdof.report.literate import md, say
 
 found = C.systems()  # every model file of systems/, in the report's order
@@ -34,7 +34,7 @@ say(**{lang: "\n".join(f"- [{s.titles[lang]}]({C.link(s.page('results'), 'result
 
 # %%
 for system in found:
-    d = mdof.derive(system.model)
+    d = derived(system.model)
     assert d.agreement.holds
     names = d.model.symbol_names
     lin = d.linear

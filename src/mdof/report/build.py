@@ -47,6 +47,14 @@ def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
     if not paths:
         say(f"no literate sources in {rel(sources_dir)}")
     common = cache.dependencies_digest(sources_dir, args.root)
+    pool = getattr(args, "pool", None)  # the live preview's warm kernels (mdof.report.execute)
+    if pool is not None:
+        pool.prepare(str(sources_dir), common)
+    store = cache_dir / cache.DERIVED
+    if args.force:
+        import shutil
+
+        shutil.rmtree(store, ignore_errors=True)  # --force derives everything again
     jobs: list[dict[str, Any]] = []
     entries: dict[Path, Path] = {}
     for path in paths:
@@ -57,13 +65,16 @@ def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
             continue
         sources.Source(path)  # check the page markers and tags before starting a kernel
         jobs.append({"path": str(path), "name": rel(path), "key": key, "entry": str(entry),
-                     "cwd": str(sources_dir), "timeout": args.timeout, "traceback": args.traceback})
+                     "cwd": str(sources_dir), "common": common, "timeout": args.timeout,
+                     "traceback": args.traceback,
+                     "env": {cache.ENV_DERIVED: str(store), cache.ENV_DERIVED_KEY: common}})
     if jobs:
-        os.environ["JUPYTER_PATH"] = os.pathsep.join(
-            [str(Path(sys.prefix) / "share" / "jupyter"), *filter(None, [os.environ.get("JUPYTER_PATH")])]
-        )
+        share = str(Path(sys.prefix) / "share" / "jupyter")
+        path_list = [p for p in os.environ.get("JUPYTER_PATH", "").split(os.pathsep) if p]
+        if share not in path_list:  # once: a long-lived builder (make serve) runs many builds
+            os.environ["JUPYTER_PATH"] = os.pathsep.join([share, *path_list])
         cache_dir.mkdir(parents=True, exist_ok=True)
-        errors = execute.run_all(jobs, args.jobs)
+        errors = execute.run_all(jobs, args.jobs, pool)
         if errors:
             raise BuildError("\n".join(sorted(errors)))
     return entries

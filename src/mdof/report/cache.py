@@ -156,3 +156,57 @@ def site_is_current(stamp_path: Path, inputs: str, site: Path) -> bool:
 
 def write_stamp(stamp_path: Path, inputs: str, site: Path) -> None:
     stamp_path.write_text(json.dumps({"inputs": inputs, "site_dir": str(site), "site": hash_tree(site).hexdigest()}))
+
+
+# --------------------------------------------------------------------------- derivations
+
+
+#: Set by the builder in each kernel (:mod:`mdof.report.execute`): the folder where
+#: :func:`derived` keeps derivations, and the digest of what they depend on besides the model
+#: file (:func:`dependencies_digest`).
+ENV_DERIVED = "MDOF_DERIVED_DIR"
+ENV_DERIVED_KEY = "MDOF_DERIVED_KEY"
+DERIVED = "_derived"  # beside the entries; a stem starting with "_" is a helper, never a source
+
+
+def derived(model: str | Path) -> Any:
+    """``mdof.derive(model)``, kept between builds for the sources that list every system
+    (``comparison``, ``results``): an edit of one model file derives that one again, not all
+    of them (the double pendulum alone takes seconds).
+
+    The derivation is pickled under a key of the model file's bytes, the engine and the
+    requirements (the digest the builder passes), and Python's version; run outside a build
+    (no store), it is ``mdof.derive`` itself. What both sources read (the agreement, the
+    linear system, the reactions) is computed before it is stored.
+    """
+    import pickle
+    import sys
+
+    folder, common = os.environ.get(ENV_DERIVED), os.environ.get(ENV_DERIVED_KEY)
+    if not folder or not common:
+        return mdof.derive(model)
+    path = Path(model)
+    data = path.read_bytes()
+    key = hashlib.sha256(f"{common}\n{sys.version}\n{path.name}\n".encode() + data).hexdigest()[:32]
+    store = Path(folder)
+    file = store / f"{path.stem}-{key}.pickle"
+    try:
+        return pickle.loads(file.read_bytes())
+    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, TypeError, ValueError):
+        pass
+    d = mdof.derive(model)
+    d.fbd.reactions  # noqa: B018 - a lazy part the summaries read: stored with the rest
+    store.mkdir(parents=True, exist_ok=True)
+    tmp = file.with_name(f".{file.name}.{os.getpid()}")
+    tmp.write_bytes(pickle.dumps(d, protocol=pickle.HIGHEST_PROTOCOL))
+    os.replace(tmp, file)  # whole or not at all: two sources may store the same one at once
+    for old in store.glob(f"{glob_escape(path.stem)}-*.pickle"):
+        if old != file and re.fullmatch(re.escape(path.stem) + r"-[0-9a-f]{32}\.pickle", old.name):
+            old.unlink(missing_ok=True)
+    return d
+
+
+def glob_escape(text: str) -> str:
+    import glob
+
+    return glob.escape(text)

@@ -1,11 +1,18 @@
-"""Running the literate sources: each in its own Jupyter kernel (nbclient), from this environment.
+"""Running the literate sources: each in a Jupyter kernel of its own (nbclient), from this
+environment.
 
-A *job* is one source to run (:func:`run_source`, in a worker process when several run in
-parallel, :func:`run_all`). The kernel gets the source's stem and a figures folder through the
-environment variables of the contract (:mod:`mdof.report.literate`), runs with warnings as errors,
-and any output on stderr fails the cell; a failure names the source, the cell, its line and the
-error (:class:`~mdof.report.messages.BuildError`). What a run produces is stored in the cache
-(:mod:`mdof.report.cache`).
+A *job* is one source to run (:func:`run_source`); :func:`run_all` runs a build's jobs, several
+at a time, in kernels of a :class:`KernelPool`: all on one event loop (the kernels are processes
+of their own, so they run in parallel), each source in a kernel that runs nothing else and is
+stopped afterwards. A kernel is set up (:data:`KERNEL_SETUP`: this environment, warnings as
+errors) and does the imports every source makes (:data:`WARM_UP`) before the source is known;
+the live preview (:mod:`mdof.report.serve`) keeps such kernels ready, so that an edit does not
+wait for a kernel to start and import sympy, numpy, scipy and matplotlib. The source's stem, its
+figures folder and the store of derivations reach the kernel through environment variables
+(the contract of :mod:`mdof.report.literate`, and :func:`mdof.report.cache.derived`) set just
+before its first cell. Any output on stderr fails the cell; a failure names the source, the
+cell, its line and the error (:class:`~mdof.report.messages.BuildError`). What a run produces
+is stored in the cache (:mod:`mdof.report.cache`).
 """
 
 from __future__ import annotations
@@ -47,25 +54,259 @@ def kernel_error_line(traceback: list[str], start: int | None) -> str:
     return f" at line {start + line}{code}" if start else f" at line {line} of the cell{code}"
 
 
-def run_source(job: dict[str, Any]) -> dict[str, Any]:
-    """Execute one source in a fresh kernel and convert it; store the result in the cache.
+#: What a kernel imports before its source runs (the imports every source makes), so that a
+#: kernel of the pool (:class:`KernelPool`) is *warm*: started, set up, imports done. Imported
+#: inside a function, so the source's namespace stays empty; run with ``store_history=False``,
+#: so the source's cells keep the execution counts of a bare kernel (the downloaded notebook's
+#: bytes do not depend on where the source ran).
+WARM_UP = """\
+def _warm():
+    import sympy, numpy, scipy, matplotlib, matplotlib.figure
+    import mdof, mdof.draw, mdof.report.literate, mdof.report.narration, mdof.report.chapter
+_warm()
+del _warm
+"""
 
-    Runs in a worker process. Returns ``{"ok": True, "seconds": ...}`` or
-    ``{"ok": False, "error": message}``; never raises.
+#: Run in the kernel just before the source: what is particular to this source (its stem, its
+#: figures folder, the store of derivations) goes into the environment here, not at the
+#: kernel's launch, so that a kernel started before the source was known can run it.
+JOB_SETUP = """\
+import os as _os
+_os.environ.update({env!r})
+del _os
+"""
+
+STARTUP_TIMEOUT = 120
+
+
+def kernel_env() -> dict[str, str]:
+    """The environment every kernel is launched with (the same for a warm and a bare one)."""
+    env = dict(os.environ)
+    env.update({"MPLBACKEND": "Agg", "PYDEVD_DISABLE_FILE_VALIDATION": "1", "PYTHONHASHSEED": "0"})
+    for name in (ENV_STEM, ENV_FIGURES, cache.ENV_DERIVED, cache.ENV_DERIVED_KEY):
+        env.pop(name, None)
+    return env
+
+
+class Kernel:
+    """One started kernel: its manager and client, its private folder (IPC sockets, log), and
+    whether the warm-up imports ran (``warm``) for the sources of ``key`` (folder, digest)."""
+
+    def __init__(self, km: Any, kc: Any, tmp: str, log: Any, key: tuple[str, str]):
+        self.km, self.kc, self.tmp, self.log, self.key = km, kc, tmp, log, key
+        self.warm = False
+
+    @property
+    def log_path(self) -> Path:
+        return Path(self.tmp) / "kernel.log"
+
+    async def stop(self) -> None:
+        """Kill the kernel and wait for it (so that its CPU time is counted as its parent's
+        children's), then remove its folder."""
+        import shutil
+
+        try:
+            self.kc.stop_channels()
+            await self.km.shutdown_kernel(now=True)
+        except Exception:  # noqa: BLE001 - a kernel that is already gone is stopped
+            pass
+        finally:
+            try:
+                await self.km.cleanup_resources()
+            except Exception:  # noqa: BLE001
+                pass
+            self.log.close()
+            shutil.rmtree(self.tmp, ignore_errors=True)
+
+
+async def _quiet_execute(kc: Any, code: str, timeout: float) -> str | None:
+    """Run ``code`` without storing it in the history; ``None``, or what went wrong (an error,
+    or output on stderr: the warm-up must be as silent as the source's own imports would be)."""
+    problems: list[str] = []
+
+    def hook(msg: dict[str, Any]) -> None:
+        kind, content = msg["header"]["msg_type"], msg["content"]
+        if kind == "stream" and content.get("name") == "stderr":
+            problems.append(content.get("text", ""))
+        elif kind == "error":
+            problems.append(f"{content.get('ename')}: {content.get('evalue')}")
+
+    reply = await kc.execute_interactive(code, store_history=False, allow_stdin=False, timeout=timeout,
+                                         output_hook=hook)
+    if reply["content"]["status"] != "ok" and not problems:
+        problems.append(str(reply["content"].get("ename", "failed")))
+    return "".join(problems) or None
+
+
+async def start_kernel(key: tuple[str, str], warm: bool) -> Kernel:
+    """Start a kernel of this environment in ``key[0]`` (the sources folder), set it up
+    (:data:`KERNEL_SETUP`) and, with ``warm``, run :data:`WARM_UP`."""
+    from jupyter_client.manager import AsyncKernelManager
+
+    tmp = tempfile.mkdtemp(prefix="mdof-kernel-")
+    log = open(Path(tmp) / "kernel.log", "w")  # noqa: SIM115 - closed by Kernel.stop
+    # IPC sockets in a private folder: no TCP port, no warning about unencrypted TCP.
+    km = AsyncKernelManager(kernel_name="python3", transport="ipc", ip=os.path.join(tmp, "k"))
+    try:
+        await km.start_kernel(env=kernel_env(), cwd=key[0], stderr=log,
+                              extra_arguments=["--HistoryManager.hist_file=:memory:"])
+        kc = km.client()
+        kc.start_channels()
+        await kc.wait_for_ready(timeout=STARTUP_TIMEOUT)
+    except BaseException:
+        log.close()
+        try:
+            await km.shutdown_kernel(now=True)
+        except Exception:  # noqa: BLE001
+            pass
+        import shutil
+
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    kc.allow_stdin = False
+    kernel = Kernel(km, kc, tmp, log, key)
+    problem = await _quiet_execute(kc, KERNEL_SETUP.format(prefix=os.path.realpath(sys.prefix)), STARTUP_TIMEOUT)
+    if problem:
+        await kernel.stop()
+        raise BuildError(f"the kernel could not be set up: {problem.strip()}")
+    if warm:
+        # A warm-up that fails (an engine that does not import, a warning) leaves no trace:
+        # the kernel is dropped and the source runs in a bare one, where the same import fails
+        # in the source's own cell, with the message a cold build gives.
+        if await _quiet_execute(kc, WARM_UP, STARTUP_TIMEOUT) is not None:
+            await kernel.stop()
+            return await start_kernel(key, warm=False)
+        kernel.warm = True
+    return kernel
+
+
+class KernelPool:
+    """Kernels started ahead of the sources, on an event loop of their own (a thread).
+
+    ``warm`` kernels are kept ready (:meth:`refill`), each started, set up and with the imports
+    done (:data:`WARM_UP`); a source takes one, runs in it and the kernel is then stopped: each
+    kernel runs one source, so nothing a source leaves (its variables, sympy's cache, the
+    state of ``mdof.report.literate``) reaches another. A kernel is only given to a source of
+    the folder and the dependencies (:func:`mdof.report.cache.dependencies_digest`: the
+    engine, the requirements, the builder) it was started for: when they change, the ready
+    kernels, which imported the old engine, are stopped. With ``warm=0`` (a build from the
+    command line) every source starts its own kernel; the same code runs it either way.
+    """
+
+    def __init__(self, warm: int = 0):
+        import asyncio
+        import threading
+
+        self.size = warm
+        self.key: tuple[str, str] | None = None
+        self.ready: list[Any] = []  # asyncio tasks, each giving a started Kernel
+        self.loop = asyncio.new_event_loop()
+        self.thread = threading.Thread(target=self.loop.run_forever, name="mdof-kernels", daemon=True)
+        self.thread.start()
+
+    def _call(self, coro: Any) -> Any:
+        import asyncio
+
+        return asyncio.run_coroutine_threadsafe(coro, self.loop).result()
+
+    # --- on the pool's loop
+
+    async def _discard(self, tasks: list[Any]) -> None:
+        for task in tasks:
+            try:
+                kernel = await task
+            except BaseException:  # noqa: BLE001 - a kernel that did not start needs no stop
+                continue
+            await kernel.stop()
+
+    async def _prepare(self, key: tuple[str, str]) -> None:
+        if key != self.key:
+            stale, self.ready, self.key = self.ready, [], key
+            await self._discard(stale)
+
+    async def _refill(self) -> None:
+        import asyncio
+
+        while self.key is not None and len(self.ready) < self.size:
+            self.ready.append(asyncio.ensure_future(start_kernel(self.key, warm=True)))
+
+    async def _take(self, key: tuple[str, str]) -> Kernel:
+        await self._prepare(key)
+        while self.ready:
+            task = self.ready.pop(0)
+            try:
+                kernel = await task
+            except BuildError:
+                raise
+            except Exception:  # noqa: BLE001 - a warm kernel that failed to start: start another
+                continue
+            if kernel.key == key:
+                return kernel
+            await kernel.stop()
+        return await start_kernel(key, warm=True)
+
+    # --- from the builder's thread
+
+    def prepare(self, cwd: str, digest: str) -> None:
+        """Say which sources the next build runs (their folder and dependencies' digest): ready
+        kernels of other ones are stopped."""
+        self._call(self._prepare((cwd, digest)))
+
+    def refill(self) -> None:
+        """Start warm kernels until ``warm`` are ready, in the background (the caller goes on)."""
+        self._call(self._refill())
+
+    def run(self, jobs: list[dict[str, Any]], workers: int) -> list[dict[str, Any]]:
+        """Run the jobs, at most ``workers`` at a time, in the order given; their results."""
+        return self._call(self._run(jobs, workers))
+
+    async def _run(self, jobs: list[dict[str, Any]], workers: int) -> list[dict[str, Any]]:
+        import asyncio
+
+        gate = asyncio.Semaphore(max(1, workers))
+
+        async def one(job: dict[str, Any]) -> dict[str, Any]:
+            async with gate:
+                return await run_source(self, job)
+
+        return list(await asyncio.gather(*(one(job) for job in jobs)))
+
+    def close(self) -> None:
+        """Stop every kernel and the loop."""
+        try:
+            self._call(self._prepare(("", "")))
+        finally:
+            self.loop.call_soon_threadsafe(self.loop.stop)
+            self.thread.join(timeout=10)
+
+
+async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
+    """Execute one source in a kernel of ``pool`` and convert it; store the result in the cache.
+
+    Returns ``{"ok": True, "seconds": ...}`` or ``{"ok": False, "error": message}``; never raises.
     """
     started = time.monotonic()
     say(f"{job['name']}: running ...")
     try:
         source = Source(Path(job["path"]))
         with cache.writing(Path(job["entry"]), job["key"]) as entry:
-            notebook = execute(source, job, cache.figures(entry))
+            kernel = await pool._take((job["cwd"], job["common"]))
+            try:
+                notebook = await execute(source, job, cache.figures(entry), kernel)
+            finally:
+                await kernel.stop()
             cache.write_pages(entry, convert(source))
             cache.notebook(entry).write_text(portable_notebook(notebook), encoding="utf-8")
-        return {"ok": True, "seconds": time.monotonic() - started}
     except BuildError as exc:
-        return {"ok": False, "error": str(exc)}
-    except Exception as exc:  # noqa: BLE001 - report, do not crash the pool
-        return {"ok": False, "error": f"{job['name']}: {type(exc).__name__}: {exc}"}
+        error = f"{job['name']}: {exc}" if str(exc).startswith("the kernel") else str(exc)
+    except Exception as exc:  # noqa: BLE001 - report, do not stop the other sources
+        error = f"{job['name']}: {type(exc).__name__}: {exc}"
+    else:
+        seconds = time.monotonic() - started
+        say(f"{job['name']}: ran in {seconds:.1f} s")
+        return {"ok": True, "seconds": seconds}
+    say(f"{job['name']}: FAILED")
+    return {"ok": False, "error": error}
 
 
 def portable_notebook(notebook: Any) -> str:
@@ -92,69 +333,55 @@ def portable_notebook(notebook: Any) -> str:
     return nbformat.writes(nb) + "\n"
 
 
-def execute(source: Source, job: dict[str, Any], figures: Path) -> Any:
-    """Run the code cells of ``source`` in a kernel; outputs are stored in ``source.nb``.
-    Returns the executed notebook (the set-up cell first)."""
+async def execute(source: Source, job: dict[str, Any], figures: Path, kernel: Kernel) -> Any:
+    """Run the code cells of ``source`` in ``kernel``; outputs are stored in ``source.nb``.
+    Returns the executed notebook (the set-up cell first: the source's environment)."""
     import nbformat
-    from jupyter_client.manager import AsyncKernelManager
     from nbclient import NotebookClient
     from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
 
-    env = dict(os.environ)
-    env.update(
-        {
-            ENV_STEM: source.stem,
-            ENV_FIGURES: str(figures),
-            "MPLBACKEND": "Agg",
-            "PYDEVD_DISABLE_FILE_VALIDATION": "1",
-            "PYTHONHASHSEED": "0",
-        }
-    )
-    setup = nbformat.v4.new_code_cell(KERNEL_SETUP.format(prefix=os.path.realpath(sys.prefix)))
+    env = {ENV_STEM: source.stem, ENV_FIGURES: str(figures), **job.get("env", {})}
+    setup = nbformat.v4.new_code_cell(JOB_SETUP.format(env=env))
     notebook = nbformat.v4.new_notebook(cells=[setup, *source.nb.cells], metadata=source.nb.metadata)
-    with tempfile.TemporaryDirectory(prefix="mdof-kernel-") as tmp:
-        # IPC sockets in a private folder: no TCP port, no warning about unencrypted TCP.
-        km = AsyncKernelManager(kernel_name="python3", transport="ipc", ip=os.path.join(tmp, "k"))
-        client = NotebookClient(
-            notebook,
-            km=km,
-            timeout=job["timeout"],
-            resources={"metadata": {"path": job["cwd"]}},
-            record_timing=False,
-        )
-        log_path = Path(tmp) / "kernel.log"
+    client = NotebookClient(
+        notebook,
+        km=kernel.km,
+        timeout=job["timeout"],
+        resources={"metadata": {"path": job["cwd"]}},
+        record_timing=False,
+    )
+    client.kc = kernel.kc  # started and waited for by the pool
 
-        def fail(number: int, message: str) -> BuildError:
-            if number == 0:
-                return BuildError(f"{source.name}: the kernel could not be set up: {message}")
-            return source.error(number, message)
+    def fail(number: int, message: str) -> BuildError:
+        if number == 0:
+            return BuildError(f"{source.name}: the kernel could not be set up: {message}")
+        return source.error(number, message)
 
-        with open(log_path, "w") as log, client.setup_kernel(env=env, stderr=log):
-            for number, cell in enumerate(notebook.cells):
-                if cell.cell_type != "code":
-                    continue
-                try:
-                    client.execute_cell(cell, number)
-                except CellExecutionError as exc:
-                    line = source.lines[number - 1] if number else None
-                    tb = next((o.get("traceback", []) for o in cell.outputs if o.output_type == "error"), [])
-                    at = kernel_error_line(tb, line)
-                    value = f"{exc.ename}: {exc.evalue}" if exc.evalue else exc.ename
-                    message = f"failed{at}: {value}"
-                    if job["traceback"] and tb:
-                        message += "\n" + textwrap.indent(ANSI.sub("", "\n".join(tb)), "    ")
-                    raise fail(number, message) from None
-                except CellTimeoutError:
-                    raise fail(number, f"did not finish within {job['timeout']} s (--timeout)") from None
-                except DeadKernelError:
-                    log.flush()
-                    tail = "\n".join(log_path.read_text(errors="replace").splitlines()[-15:])
-                    raise fail(number, "killed the kernel" + (f"; kernel log:\n{tail}" if tail else "")) from None
-                stderr = "".join(o.text for o in cell.outputs if o.output_type == "stream" and o.name == "stderr")
-                if stderr:
-                    stderr = ANSI.sub("", stderr).rstrip()
-                    text = textwrap.indent(stderr if len(stderr) <= 800 else "..." + stderr[-800:], "    ")
-                    raise fail(number, f"wrote to stderr (warnings and stderr output fail the build):\n{text}")
+    for number, cell in enumerate(notebook.cells):
+        if cell.cell_type != "code":
+            continue
+        try:
+            await client.async_execute_cell(cell, number)
+        except CellExecutionError as exc:
+            line = source.lines[number - 1] if number else None
+            tb = next((o.get("traceback", []) for o in cell.outputs if o.output_type == "error"), [])
+            at = kernel_error_line(tb, line)
+            value = f"{exc.ename}: {exc.evalue}" if exc.evalue else exc.ename
+            message = f"failed{at}: {value}"
+            if job["traceback"] and tb:
+                message += "\n" + textwrap.indent(ANSI.sub("", "\n".join(tb)), "    ")
+            raise fail(number, message) from None
+        except CellTimeoutError:
+            raise fail(number, f"did not finish within {job['timeout']} s (--timeout)") from None
+        except DeadKernelError:
+            kernel.log.flush()
+            tail = "\n".join(kernel.log_path.read_text(errors="replace").splitlines()[-15:])
+            raise fail(number, "killed the kernel" + (f"; kernel log:\n{tail}" if tail else "")) from None
+        stderr = "".join(o.text for o in cell.outputs if o.output_type == "stream" and o.name == "stderr")
+        if stderr:
+            stderr = ANSI.sub("", stderr).rstrip()
+            text = textwrap.indent(stderr if len(stderr) <= 800 else "..." + stderr[-800:], "    ")
+            raise fail(number, f"wrote to stderr (warnings and stderr output fail the build):\n{text}")
     return notebook
 
 
@@ -187,44 +414,29 @@ def longest_first(jobs: list[dict[str, Any]], times: dict[str, float]) -> list[d
     return sorted(jobs, key=lambda job: -times.get(job["name"], float("inf")))
 
 
-def run_all(jobs: list[dict[str, Any]], workers: int) -> list[str]:
-    """Run the jobs (in parallel when there are several, the longest first); return the error
-    messages."""
+def run_all(jobs: list[dict[str, Any]], workers: int, pool: KernelPool | None = None) -> list[str]:
+    """Run the jobs (``workers`` at a time, the longest first) in kernels of ``pool`` (a pool
+    of its own, with no kernel started ahead, when ``None``); return the error messages."""
+    import json
+
     errors: list[str] = []
     times_path = _times_path(jobs)
     times = _read_times(times_path)
     jobs = longest_first(jobs, times)
+    own = pool is None
+    pool = pool or KernelPool()
     try:
-        return _run(jobs, workers, errors, times)
+        for job, result in zip(jobs, pool.run(jobs, workers)):
+            if result["ok"]:
+                times[job["name"]] = round(result["seconds"], 2)
+            else:
+                errors.append(result["error"])
+        return errors
     finally:
+        if own:
+            pool.close()
         if times_path is not None:
-            import json
-
             try:
                 times_path.write_text(json.dumps(times, indent=0, sort_keys=True) + "\n", encoding="utf-8")
             except OSError:
                 pass
-
-
-def _run(jobs: list[dict[str, Any]], workers: int, errors: list[str], times: dict[str, float]) -> list[str]:
-    def done(job: dict[str, Any], result: dict[str, Any]) -> None:
-        if result["ok"]:
-            times[job["name"]] = round(result["seconds"], 2)
-            say(f"{job['name']}: ran in {result['seconds']:.1f} s")
-        else:
-            say(f"{job['name']}: FAILED")
-            errors.append(result["error"])
-
-    if workers <= 1 or len(jobs) <= 1:
-        for job in jobs:
-            done(job, run_source(job))
-        return errors
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context) as pool:
-        futures = {pool.submit(run_source, job): job for job in jobs}
-        for future in as_completed(futures):
-            done(futures[future], future.result())
-    return errors
