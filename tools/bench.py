@@ -11,9 +11,12 @@ After the engine table, a report table (``--no-report`` skips it, ``--report-onl
 engine): a clean build of the report (every source, mkdocs), a build with nothing changed, one
 source edited (what the live preview runs after an edit) and the slowest source alone, beside
 the floor measured in the same run: an empty kernel that imports sympy, numpy, scipy,
-matplotlib and mdof. Builds go to a temporary folder (a copy of ``derivations/``), never to
-``site/`` or ``figures/``. Their times are wall seconds of the builder, with the CPU seconds
-of its processes (the kernels included) in brackets.
+matplotlib and mdof; and the live preview's refresh, measured on ``make serve`` itself (its
+kernels ready, ``systems/sistema_1.yaml`` edited, from the write to the swapped ``site/``).
+Builds go to a temporary folder (a copy of ``derivations/``), never to ``site/`` or
+``figures/``. Times are wall seconds, with the CPU seconds of the builder's processes in
+brackets: the builder runs its kernels itself and waits for them, so they are counted
+(``RUSAGE_CHILDREN``); for the preview, the CPU of serve's process tree (``/proc``).
 """
 from __future__ import annotations
 
@@ -161,13 +164,119 @@ def _edit(tmp: str, name: str) -> None:
         f.write(f"\n# %%\n_bench_edit = {time.perf_counter_ns()}\n")
 
 
+def _tree_cpu(pid: int) -> float:
+    """CPU seconds of ``pid`` and its descendants, those that ended and were waited for
+    included (``cutime``/``cstime`` of /proc/PID/stat): the build server's kernels."""
+    ticks = os.sysconf("SC_CLK_TCK")
+    stats: dict[int, tuple[int, float]] = {}
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        try:
+            with open(f"/proc/{name}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        stats[int(name)] = (int(fields[1]), sum(int(x) for x in fields[11:15]) / ticks)
+    total, todo = 0.0, [pid]
+    while todo:
+        p = todo.pop()
+        total += stats.get(p, (0, 0.0))[1]
+        todo.extend(child for child, (parent, _) in stats.items() if parent == p)
+    return total
+
+
+class Preview:
+    """``make serve`` on the copy in ``tmp`` (a free port): its lines with their arrival times."""
+
+    def __init__(self, tmp: str):
+        import queue
+        import subprocess
+        import threading
+
+        cmd = [sys.executable, "-u", "-m", "mdof.report.serve", "--port", "0",
+               "--sources", os.path.join(tmp, "derivations"), "--build", os.path.join(tmp, "build"),
+               "--site", os.path.join(tmp, "site"), "--figures", os.path.join(tmp, "figures")]
+        self.proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        self.lines: queue.Queue = queue.Queue()
+        self.log: list[str] = []
+
+        def read() -> None:
+            for line in self.proc.stdout:
+                self.lines.put((time.perf_counter(), line))
+            self.lines.put((time.perf_counter(), None))
+
+        threading.Thread(target=read, daemon=True).start()
+
+    def wait_for(self, *starts: str, timeout: float = 600) -> float:
+        """The arrival time of the next line that starts with one of ``starts``."""
+        import queue
+
+        end = time.perf_counter() + timeout
+        while True:
+            try:
+                at, line = self.lines.get(timeout=max(0.1, end - time.perf_counter()))
+            except queue.Empty:
+                line = None
+            if line is None:
+                self.stop()
+                raise SystemExit("bench: make serve stopped or did not answer:\n" + "".join(self.log[-30:]))
+            self.log.append(line)
+            if line.startswith(("serve: the build failed", "report: error")):
+                self.stop()
+                raise SystemExit("bench: the preview's build failed:\n" + "".join(self.log[-30:]))
+            if line.startswith(starts):
+                return at
+
+    def stop(self) -> None:
+        import signal
+
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=60)
+            except Exception:  # noqa: BLE001
+                self.proc.kill()
+
+
+def preview(tmp: str, repeats: int = 2) -> dict[str, float]:
+    """The live preview's refresh: ``make serve`` running with its kernels ready, one model file
+    (``systems/sistema_1.yaml``) edited; wall seconds from the write to the line saying the new
+    ``site/`` is in place (printed after the swap), and the CPU seconds of serve's processes
+    (the build server and its kernels) meanwhile."""
+    model = os.path.join(tmp, "derivations", "systems", "sistema_1.yaml")
+    with open(model, encoding="utf-8") as f:
+        original = f.read()
+    values = ["initial: {x1: 0.015}", "initial: {x1: 0.01}"]
+    if values[1] not in original:
+        raise SystemExit(f"bench: {values[1]!r} is not in systems/sistema_1.yaml; update tools/bench.py")
+    run = Preview(tmp)
+    runs = []
+    try:
+        run.wait_for("serve: http://")
+        for i in range(repeats):
+            run.wait_for("serve: ")  # "... kernels ready": the preview is waiting for an edit
+            time.sleep(0.5)
+            c0 = _tree_cpu(run.proc.pid)
+            w0 = time.perf_counter()
+            with open(model, "w", encoding="utf-8") as f:
+                f.write(original.replace(values[1], values[i % 2]))
+            w1 = run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
+            runs.append({"wall": w1 - w0, "cpu": _tree_cpu(run.proc.pid) - c0})
+    finally:
+        run.stop()
+        with open(model, "w", encoding="utf-8") as f:
+            f.write(original)
+    return min(runs, key=lambda r: r["wall"])
+
+
 def report_table() -> None:
     import shutil
     import tempfile
 
     print()
-    print("Report: wall seconds of the builder (CPU seconds of its processes in brackets), least "
-          "of 2 for the short rows; ratios in the same run.")
+    print("Report: wall seconds (CPU seconds of the builder's or the preview's processes, kernels "
+          "included, in brackets), least of 2 for the short rows; ratios in the same run.")
     print()
     with tempfile.TemporaryDirectory(prefix="mdof-bench-") as tmp:
         shutil.copytree(os.path.join(ROOT, "derivations"), os.path.join(tmp, "derivations"),
@@ -181,24 +290,27 @@ def report_table() -> None:
             _edit(tmp, "sistema_1.py")
             edits.append(build(tmp))
         edit = min(edits, key=lambda r: r["wall"])
+        live = preview(tmp)
         slow = None
         if slow_name:
             _edit(tmp, os.path.basename(slow_name))
             slow = build(tmp)
     def cell(r):
         return f"{r['wall']:.1f} [{r['cpu']:.1f}]"
-    head = f"{'':<44}{'seconds':>16}  {'ratio':>22}"
+    head = f"{'':<50}{'seconds':>16}  {'ratio':>22}"
     print(head)
     print("-" * len(head))
-    print(f"{'floor: empty kernel + imports':<44}{cell(fl):>16}")
+    print(f"{'floor: empty kernel + imports':<50}{cell(fl):>16}")
     if slow is not None:
-        print(f"{'slowest source alone (' + os.path.basename(slow_name) + ', + mkdocs)':<44}{cell(slow):>16}")
-        print(f"{'clean build (every source, mkdocs)':<44}{cell(clean):>16}  "
-              f"{clean['wall'] / slow['wall']:>8.2f} × slowest source")
-    print(f"{'nothing changed':<44}{cell(same):>16}  {same['wall'] / fl['wall']:>8.2f} × floor")
-    print(f"{'one source edited (sistema_1.py)':<44}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
-    print(f"{'':<44}ran: {', '.join(os.path.basename(k) for k in edit['ran']) or 'nothing'}")
-    print(f"{'preview refresh (make serve runs that build)':<44}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
+        print(f"{'slowest source alone (' + os.path.basename(slow_name) + ', + mkdocs)':<50}{cell(slow):>16}")
+        print(f"{'clean build (every source, mkdocs)':<50}{cell(clean):>16}  "
+              f"{clean['wall'] / slow['wall']:>8.2f} × slowest source (goal ≤ 2.5)")
+    print(f"{'nothing changed':<50}{cell(same):>16}  {same['wall'] / fl['wall']:>8.2f} × floor")
+    print(f"{'one source edited (sistema_1.py, make report)':<50}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
+    print(f"{'':<50}ran: {', '.join(os.path.basename(k) for k in edit['ran']) or 'nothing'}")
+    print(f"{'preview refresh (make serve, sistema_1.yaml edited,':<50}")
+    print(f"{'  warm kernels; the write → site/ swapped)':<50}{cell(live):>16}  "
+          f"{live['wall'] / fl['wall']:>8.2f} × floor (goal ≤ 2)")
     if clean["ran"]:
         print()
         print("clean build, each source's own wall seconds (two at a time): "

@@ -193,16 +193,20 @@ def parse_args(argv: list[str] | None = None, root: Path | None = None) -> argpa
     return args
 
 
-def main(argv: list[str] | None = None, root: Path | None = None) -> int:
-    args = parse_args(argv, root)
+def missing_tools() -> str | None:
+    """The error to show when the builder's own packages are not installed, or ``None``."""
     import importlib.util
 
     missing = [name for name in ("jupytext", "nbclient", "mkdocs", "material", "mkdocs_static_i18n")
                if importlib.util.find_spec(name) is None]
     if missing:
-        print(f"report: error: {', '.join(missing)} not installed for {sys.executable}; "
-              "run the builder with the project's environment (make report)", file=sys.stderr)
-        return 1
+        return (f"report: error: {', '.join(missing)} not installed for {sys.executable}; "
+                "run the builder with the project's environment (make report)")
+    return None
+
+
+def run(args: argparse.Namespace) -> int:
+    """One build with its messages (the command line's, and each of the live preview's)."""
     try:
         with site.locked(args.build.resolve()):
             build_report(args)
@@ -211,9 +215,19 @@ def main(argv: list[str] | None = None, root: Path | None = None) -> int:
         print(f"report: error: {lines[0]}", file=sys.stderr)
         for line in lines[1:]:
             print(f"report: error: {line}" if not line.startswith(" ") else line, file=sys.stderr)
-        print(f"report: the previous {rel(args.site.resolve())} is left as it was", file=sys.stderr)
+        print(f"report: the previous {rel(args.site.resolve())} is left as it was", file=sys.stderr, flush=True)
         return 1
+    return 0
+
+
+def main(argv: list[str] | None = None, root: Path | None = None) -> int:
+    args = parse_args(argv, root)
+    problem = missing_tools()
+    if problem:
+        print(problem, file=sys.stderr)
+        return 1
+    try:
+        return run(args)
     except KeyboardInterrupt:
         print("report: interrupted", file=sys.stderr)
         return 130
-    return 0

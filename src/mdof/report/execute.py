@@ -227,8 +227,19 @@ class KernelPool:
     async def _refill(self) -> None:
         import asyncio
 
-        while self.key is not None and len(self.ready) < self.size:
-            self.ready.append(asyncio.ensure_future(start_kernel(self.key, warm=True)))
+        started = []
+        while self.key is not None and len(self.ready) + len(started) < self.size:
+            started.append(asyncio.ensure_future(start_kernel(self.key, warm=True)))
+        self.ready.extend(started)
+        if started:
+            tasks = list(self.ready)
+
+            async def announce() -> None:
+                await asyncio.gather(*tasks, return_exceptions=True)
+                if all(t in self.ready and not t.exception() for t in tasks):
+                    print(f"serve: {len(tasks)} kernels ready (started, imports done)", flush=True)
+
+            asyncio.ensure_future(announce())
 
     async def _take(self, key: tuple[str, str]) -> Kernel:
         await self._prepare(key)
@@ -278,6 +289,8 @@ class KernelPool:
         finally:
             self.loop.call_soon_threadsafe(self.loop.stop)
             self.thread.join(timeout=10)
+            if not self.thread.is_alive():
+                self.loop.close()
 
 
 async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
