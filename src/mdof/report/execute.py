@@ -54,15 +54,20 @@ def kernel_error_line(traceback: list[str], start: int | None) -> str:
     return f" at line {start + line}{code}" if start else f" at line {line} of the cell{code}"
 
 
-#: What a kernel imports before its source runs (the imports every source makes), so that a
-#: kernel of the pool (:class:`KernelPool`) is *warm*: started, set up, imports done. Imported
-#: inside a function, so the source's namespace stays empty; run with ``store_history=False``,
-#: so the source's cells keep the execution counts of a bare kernel (the downloaded notebook's
-#: bytes do not depend on where the source ran).
+#: What a kernel imports before its source runs, so that a kernel of the pool
+#: (:class:`KernelPool`) is *warm*: started, set up, imports done. The imports every source
+#: makes, and the ones the shared sections make on the way (``scipy.integrate`` for the
+#: responses, ``sympy.physics``, ``mdof.influence``: 0.4 s at the first call otherwise); modules
+#: only, no work, so nothing a source prints depends on them. Imported inside a function, so the
+#: source's namespace stays empty; run with ``store_history=False``, so the source's cells keep
+#: the execution counts of a bare kernel (the downloaded notebook's bytes do not depend on
+#: where the source ran).
 WARM_UP = """\
 def _warm():
-    import sympy, numpy, scipy, matplotlib, matplotlib.figure
-    import mdof, mdof.draw, mdof.report.literate, mdof.report.narration, mdof.report.chapter
+    import sympy, sympy.physics, numpy, scipy, scipy.linalg, scipy.integrate, matplotlib, matplotlib.figure
+    import matplotlib.backends.backend_svg
+    import mdof, mdof.draw, mdof.influence, mdof.simulate
+    import mdof.report.literate, mdof.report.narration, mdof.report.chapter
 _warm()
 del _warm
 """
@@ -234,10 +239,10 @@ class KernelPool:
         if started:
             tasks = list(self.ready)
 
-            async def announce() -> None:
-                await asyncio.gather(*tasks, return_exceptions=True)
-                if all(t in self.ready and not t.exception() for t in tasks):
-                    print(f"serve: {len(tasks)} kernels ready (started, imports done)", flush=True)
+            async def announce() -> None:  # the preview says when an edit will find them ready
+                kernels = await asyncio.gather(*tasks, return_exceptions=True)
+                warm = sum(isinstance(k, Kernel) and k.warm for k in kernels)
+                print(f"serve: {warm} kernel{'s' if warm != 1 else ''} ready (started, imports done)", flush=True)
 
             asyncio.ensure_future(announce())
 

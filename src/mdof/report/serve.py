@@ -200,10 +200,13 @@ class Builder:
                 self.conn.send("build")
                 reply = self.conn.recv()
             except (EOFError, OSError):
-                reply = "restart"  # it died (killed, out of memory): a fresh one builds
-            if reply != "restart":
+                reply = None
+            if reply not in ("restart", None):
                 return reply == 0
-            print("serve: the engine changed: a fresh builder and new kernels", flush=True)
+            if reply is None:  # it died (killed, out of memory, a bug above): a fresh one builds
+                print("serve: the build server stopped; starting a fresh one", file=sys.stderr, flush=True)
+            else:
+                print("serve: the engine changed: a fresh builder and new kernels", flush=True)
             self.stop()
             self.start()
             if "error" in self.info:
