@@ -195,7 +195,8 @@ def figure(
         _emit(
             f'<figure markdown="span">\n'
             f'![{_alt(captions[lang])}]({src}){attrs}\n'
-            f'<figcaption markdown="span">{_clean(captions[lang])}</figcaption>\n'
+            # The figure's number comes from the builder, page by page (mdof.report.numbering).
+            f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
             f"</figure>",
             lang,
         )

@@ -22,6 +22,10 @@ from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
 from mdof.linear import frequency_response, integrate_free_response, modal_free_response
 from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
+from mdof.report.numbering import figure_ref, label, ref, refs
+
+#: The room, in em, an equation's number takes at the right margin.
+TAG = 2.5
 
 
 
@@ -129,7 +133,7 @@ def expr_pieces(d, expr) -> tuple[list[str], list[int]]:
     return pieces, [group(t) for t in terms]
 
 
-def equation_tex(d, expr) -> str:
+def equation_tex(d, expr, budget: float = BUDGET) -> str:
     """``expr = 0`` as a student writes it: terms with the coordinates on the left, inertia then
     damping then stiffness, grouped by coordinate; inputs (terms without coordinates) on the
     right; broken into lines when wider than the text column."""
@@ -142,24 +146,30 @@ def equation_tex(d, expr) -> str:
     if terms and terms[0].could_extract_minus_sign():
         left, right = -left, -right
     pieces, groups = expr_pieces(d, left)
-    return broken(pieces, groups=groups, rhs=tex(d, right) if right != 0 else "0")
+    return broken(pieces, groups=groups, rhs=tex(d, right) if right != 0 else "0", budget=budget)
 
 
-def equation(d, expr) -> str:
-    """An expression that equals zero, as a display formula (:func:`equation_tex`)."""
-    return f"$$ {equation_tex(d, expr)} $$"
+def numbered(body: str, name: str | None) -> str:
+    """A display formula, numbered as equation ``name`` (:mod:`mdof.report.numbering`) when given."""
+    return f"$$ {body} {label(name)} $$" if name else f"$$ {body} $$"
 
 
-def matrix_eq(d, M, C, K, F) -> str:
+def equation(d, expr, name: str | None = None) -> str:
+    """An expression that equals zero, as a display formula (:func:`equation_tex`), numbered as
+    equation ``name`` when given."""
+    return numbered(equation_tex(d, expr, BUDGET - TAG if name else BUDGET), name)
+
+
+def matrix_eq(d, M, C, K, F, name: str | None = None) -> str:
     q = sp.Matrix(d.model.q)
     parts = [f"{tex(d, M)} {tex(d, sp.Matrix(d.model.qdd))}"]
     if C != sp.zeros(*C.shape):
         parts.append(f"+ {tex(d, C)} {tex(d, sp.Matrix(d.model.qd))}")
     parts.append(f"+ {tex(d, K)} {tex(d, q)}")
-    return "$$ " + broken(parts, rhs=tex(d, F)) + " $$"
+    return numbered(broken(parts, rhs=tex(d, F), budget=BUDGET - TAG), name)
 
 
-def energy(d, symbol, terms) -> str:
+def energy(d, symbol, terms, name: str | None = None) -> str:
     """``T = …`` (or V, D) as the sum of its elements' terms, each factored; a factored term too
     long for a line is expanded into its own terms."""
     pieces = []
@@ -171,7 +181,7 @@ def energy(d, symbol, terms) -> str:
             pieces += more if not pieces else [p if p.startswith(("+", "-")) else f"+ {p}" for p in more]
         else:
             pieces += signed([(negative, one)], first=not pieces)
-    return f"$$ {broken(pieces, lhs=symbol)} $$"
+    return numbered(broken(pieces, lhs=symbol, budget=BUDGET - TAG), name)
 
 
 def num(x, lang: str, spec: str = ".4g", math: bool = False) -> str:
@@ -255,7 +265,7 @@ def model_section(d):
     def tables(lang):
         rows = [[f"${p.latex}$", p.text.get(lang, ""), units[p.name]] for p in m.parameters]
         crow = [[f"${c.latex}$", c.text.get(lang, "")] for c in m.coordinates]
-        return (words("parameters_heading", lang) + "\n\n"
+        return (words("parameters_heading", lang, figure=figure_ref("esquema")) + "\n\n"
                 + table(rows, [words("head_symbol", lang), words("head_meaning", lang), words("head_unit", lang)],
                         align="llc")
                 + "\n\n" + words("coordinates_heading", lang) + "\n\n"
@@ -275,6 +285,7 @@ def _direction(f, lang) -> str:
 
 def fbd_section(d):
     m, fbd = d.model, d.fbd
+    balances: dict[int, str] = {}  # balance index -> its equation label
     # The caption names only what the diagrams hold (reactions, effective forces), as drawn.
     figure("dcl", lambda lang: draw.plot_free_bodies(fbd, lang=lang),
            caption={lang: draw.free_body_caption(fbd, lang) for lang in LANGUAGES})
@@ -283,12 +294,15 @@ def fbd_section(d):
         rows = {lang: [[words(f"kind_{f.kind}", lang) + (f" ${f.label}$" if f.label and f.kind in ("spring", "damper") else ""),
                         "$" + ("-" if term(d, f, f.magnitude)[0] else "") + term(d, f, f.magnitude)[1] + "$",
                         _direction(f, lang)] for f in forces] for lang in LANGUAGES}
-        say(**{lang: f"### {name(d, b.name, lang).capitalize()}\n\n" + words("forces_intro", lang) + "\n\n"
+        say(**{lang: f"### {name(d, b.name, lang).capitalize()}\n\n" + words("forces_intro", lang, figure=figure_ref("dcl")) + "\n\n"
                + table(rows[lang], [words(k, lang) for k in ("head_force", "head_magnitude", "head_sense")], align="llc")
                for lang in LANGUAGES})
-        for bal in (x for x in fbd.balances if x.body == b.name):
+        for j, bal in enumerate(fbd.balances):
+            if bal.body != b.name:
+                continue
             if not bal.terms and bal.effective == 0:
                 continue
+            balances[j] = f"bal-{j + 1}"
             lhs = signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
             if bal.axis in "xy":
                 head = rf"\sum F_{bal.axis} = m\,a_{{G{bal.axis}}}:"
@@ -297,7 +311,7 @@ def fbd_section(d):
             else:
                 head = rf"\sum M_{{{bal.about}}} = I_{{{bal.about}}}\,\alpha:"
             rhs = tex(d, sp.factor(bal.effective)) if bal.effective != 0 else "0"
-            one = broken(lhs, rhs=rhs, head=head + r"\quad")
+            one = broken(lhs, rhs=rhs, head=head + r"\quad", budget=BUDGET - TAG)
             if one.startswith(r"\begin{aligned}") and width(rhs) > BUDGET / 2:
                 # A long effective side: its expanded terms, one coordinate per line, aligned at =.
                 pieces, groups = expr_pieces(d, bal.effective)
@@ -305,7 +319,7 @@ def fbd_section(d):
                 first = " ".join(lhs) if len(rows) == 1 else r"\qquad"
                 body = broken(pieces, lhs=first, groups=groups).replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "")
                 one = r"\begin{aligned} " + " \\\\ ".join(rows + [body if "&" in body else body.replace(" = ", " &= ", 1)]) + r" \end{aligned}"
-            md(f"$$ {one} $$")
+            md(numbered(one, balances[j]))
         pivot = fbd.pivot(b.name)
         if pivot:
             say_words("pivot_note", pivot=pivot)
@@ -315,51 +329,65 @@ def fbd_section(d):
         bal = fbd.balances[step.balance]
         what = {"x": r"$\sum F_x$", "y": r"$\sum F_y$", "M": r"$\sum M$"}[bal.axis]
         for lang in LANGUAGES:
-            rows[lang].append([f"${tex(d, step.reaction)}$", f"{what}, {name(d, bal.body, lang)}",
+            rows[lang].append([f"${tex(d, step.reaction)}$",
+                               f"{what} {ref(balances[step.balance])}, {name(d, bal.body, lang)}" if step.balance in balances
+                               else f"{what}, {name(d, bal.body, lang)}",
                                f"${tex(d, fbd.reactions[step.reaction])}$"])
     say(**{lang: table(rows[lang], [words(k, lang) for k in ("head_reaction", "head_from_equation", "head_value")])
            for lang in LANGUAGES})
-    say_words("equations_intro")
-    for i, e in enumerate(fbd.equations):
-        md(equation(d, e.lhs))
+    labelled = list(balances.values())
+    say_words("equations_intro", balances=refs(labelled[0], labelled[-1]) if labelled else "")
+    eom = [f"fbd-{i + 1}" for i in range(len(fbd.equations))]
+    for e, tag in zip(fbd.equations, eom):
+        md(equation(d, e.lhs, tag))
     lin = d.linear_fbd
-    linearised_steps(d, lin, [e.lhs for e in fbd.equations])
-    say_words("fbd_linearised")
-    md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F))
+    shown = linearised_steps(d, lin, [e.lhs for e in fbd.equations], "fbd", eom) or eom
+    say_words("fbd_linearised", equations=refs(shown[0], shown[-1]))
+    md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "fbd-matrix"))
 
 
-def linearised_steps(d, lin, exact):
+def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
     """Between the exact equations and the matrix form, what a grader looks for: the small-motion
     substitutions used and the linear scalar equations they leave (nothing when the equations
-    are linear already)."""
+    are linear already). ``names`` are the labels of the exact equations; returns the labels of
+    the linear ones (``[]`` when nothing was shown)."""
     from mdof.linear import rows
 
     q = list(d.model.q) + list(d.model.qd) + list(d.model.qdd)
     nonlinear = any(sp.Poly(sp.expand(e), *q).total_degree() > 1 if sp.expand(e).is_polynomial(*q) else True
                     for e in exact)
     if not nonlinear:
-        return
+        return []
     trig = any(e.has(sp.sin, sp.cos) for e in exact)
-    say_words("small_angles" if trig else "small_motions")
-    for e in rows(lin):
-        md(equation(d, e))
+    say_words("small_angles" if trig else "small_motions", equations=refs(names[0], names[-1]))
+    out = []
+    for i, e in enumerate(rows(lin)):
+        out.append(f"{prefix}-lin-{i + 1}")
+        md(equation(d, e, out[-1]))
+    return out
 
 
 def lagrange_section(d):
     m, lag = d.model, d.lagrange
     say_words("energies_with_dissipation" if lag.dissipation_terms else "energies_without_dissipation")
-    md(energy(d, "T", lag.kinetic_terms))
+    md(energy(d, "T", lag.kinetic_terms, "T"))
     pivot_inertia(d)
-    md(energy(d, "V", lag.potential_terms))
+    md(energy(d, "V", lag.potential_terms, "V"))
     if lag.dissipation_terms:
-        md(energy(d, "D", lag.dissipation_terms))
-    say_words("lagrangian_intro")
+        md(energy(d, "D", lag.dissipation_terms, "D"))
     L = r"\mathcal{L}"
+    say_words("lagrangian_intro")
+    # The equation every coordinate's lines below fill in, written once as a student starts.
+    general = rf"\frac{{d}}{{dt}}\frac{{\partial {L}}}{{\partial \dot q_i}} - \frac{{\partial {L}}}{{\partial q_i}}"
+    if lag.dissipation_terms:
+        general += r" + \frac{\partial D}{\partial \dot q_i}"
+    md(numbered(general + " = Q_i", "lagrange"))
+    say_words("generalized_forces_note")
     for i, term in enumerate(lag.terms):
         c = m.coordinates[i]
         qd = tex(d, c.qd)
         q = c.latex
-        say_words("coordinate_title", coordinate=q)
+        say_words("coordinate_title", coordinate=q, general=ref("lagrange"))
         lines = [(rf"\frac{{\partial {L}}}{{\partial {qd}}}", term.dL_dqd),
                  (rf"\frac{{d}}{{dt}}\frac{{\partial {L}}}{{\partial {qd}}}", term.ddt_dL_dqd),
                  (rf"\frac{{\partial {L}}}{{\partial {q}}}", term.dL_dq)]
@@ -373,11 +401,12 @@ def lagrange_section(d):
             rows.append(one.replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "") if "&" in one
                         else one.replace(" = ", " &= ", 1))
         md("$$ \\begin{aligned} " + r" \\ ".join(rows) + " \\end{aligned} $$")
-        md(equation(d, term.lhs))
+        md(equation(d, term.lhs, f"lag-{i + 1}"))
     lin = d.linear
-    linearised_steps(d, lin, [t.lhs for t in lag.terms])
-    say_words("lagrange_linearised")
-    md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F))
+    eom = [f"lag-{i + 1}" for i in range(len(lag.terms))]
+    shown = linearised_steps(d, lin, [t.lhs for t in lag.terms], "lag", eom) or eom
+    say_words("lagrange_linearised", equations=refs(shown[0], shown[-1]))
+    md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "lag-matrix"))
 
 
 def pivot_inertia(d):
@@ -395,9 +424,9 @@ def pivot_inertia(d):
         d2 = sp.simplify(arm.dot(arm))
         io = sp.factor(b.inertia + b.mass * d2)
         dist = sp.sqrt(d2)
-        md(f"$$ I_{{{pivot}}} = I_G + m\\,d^2 = {tex(d, b.inertia)} + {tex(d, b.mass)}\\left({tex(d, dist)}\\right)^2"
-           f" = {tex(d, io)} $$")
-        say_words("pivot_energy", pivot=pivot)
+        md(numbered(f"I_{{{pivot}}} = I_G + m\\,d^2 = {tex(d, b.inertia)} + {tex(d, b.mass)}\\left({tex(d, dist)}\\right)^2"
+                    f" = {tex(d, io)}", f"I-{pivot}"))
+        say_words("pivot_energy", pivot=pivot, equation=ref(f"I-{pivot}"))
 
 
 #: The engine's names of its agreement checks (mdof.compare), and the key of each one's words.
@@ -445,7 +474,7 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     ω, Φ = lin.modes(values)
     sym = lin.symbolic_frequencies()
     if sym is not None:
-        md("$$ " + r",\quad ".join(rf"\omega_{i + 1}^2 = {tex(d, r)}" for i, r in enumerate(sorted(sym, key=lambda r: float(r.subs({p.symbol: values.get(p.name, 1) for p in m.parameters}))))) + " $$")
+        md(numbered(r",\quad ".join(rf"\omega_{i + 1}^2 = {tex(d, r)}" for i, r in enumerate(sorted(sym, key=lambda r: float(r.subs({p.symbol: values.get(p.name, 1) for p in m.parameters}))))), "frequencies"))
     else:
         w2, w = sp.Symbol("w2"), sp.Symbol(r"\omega", positive=True)
         say_words("characteristic_equation")
@@ -454,11 +483,11 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
         if terms[0].could_extract_minus_sign():
             terms = [-t for t in terms]
         pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
-        md(f"$$ {broken(pieces, rhs='0')} $$")
+        md(numbered(broken(pieces, rhs='0', budget=BUDGET - TAG), "characteristic"))
     head = {lang: [words("head_mode", lang), "ω (rad/s)", "f (Hz)"] + labels for lang in LANGUAGES}
     body = {lang: [[str(r + 1), num(ω[r], lang), num(ω[r] / (2 * np.pi), lang)] + [num(x, lang) for x in Φ[:, r]]
                    for r in range(len(ω))] for lang in LANGUAGES}
-    say(**{lang: words("modes_intro", lang) + "\n\n" + table(body[lang], head[lang]) for lang in LANGUAGES})
+    say(**{lang: words("modes_intro", lang, figure=figure_ref("modos")) + "\n\n" + table(body[lang], head[lang]) for lang in LANGUAGES})
     units = draw.coordinate_units(d.model)  # m or rad, from the model: never guessed from a label
     figure("modos", lambda lang: draw.plot_modes(ω, Φ, labels, lang=lang, units=units).figure,
            caption={lang: words("modes_caption", lang) for lang in LANGUAGES})
@@ -571,10 +600,10 @@ def influence_section(d):
     A = flexibility_influence(d.model, K)
     assert (A * d.linear.K).applyfunc(sp.simplify) == sp.eye(K.shape[0]), "A K is not the identity"
     one = f"\\mathbf{{K}} = {tex(d, K)}, \\qquad \\mathbf{{A}} = \\mathbf{{K}}^{{-1}} = {tex(d, A)}"
-    if width(one) <= BUDGET:
-        md(f"$$ {one} $$")
+    if width(one) <= BUDGET - TAG:
+        md(numbered(one, "influence"))
     else:
-        md(f"$$ \\mathbf{{K}} = {tex(d, K)} $$")
-        md(f"$$ \\mathbf{{A}} = \\mathbf{{K}}^{{-1}} = {tex(d, A)} $$")
+        md(numbered(f"\\mathbf{{K}} = {tex(d, K)}", "influence-K"))
+        md(numbered(f"\\mathbf{{A}} = \\mathbf{{K}}^{{-1}} = {tex(d, A)}", "influence-A"))
     say_words("influence_note")
     return K, A

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from mdof.i18n import LANGUAGES
-from mdof.report import cache
+from mdof.report import cache, numbering
 from mdof.report.messages import BuildError, rel, say
 from mdof.report.sources import figure_targets, rewrite_figures
 
@@ -74,16 +74,21 @@ def write_generated(staged: Path, generated: dict[str, dict[str, str]], origin: 
     """Write the pages the sources produced (``{page: {lang: text}}``) into ``staged``.
 
     ``origin`` names the source of each page (for messages); ``figures`` are the figures the
-    sources drew (``<stem>/<name>.<lang>.svg``): a page showing another one is an error.
+    sources drew (``<stem>/<name>.<lang>.svg``): a page showing another one is an error. Equation
+    and figure labels get their numbers here, page by page (:mod:`mdof.report.numbering`).
     """
     for name, texts in generated.items():
         for lang in LANGUAGES:
             for target in figure_targets(texts[lang]):
                 if target not in figures:
                     raise BuildError(f"{origin[name]}: page {name!r} ({lang}) shows the figure {target}, which no source drew")
+            try:
+                text = numbering.resolve(texts[lang], lang)
+            except numbering.LabelError as exc:
+                raise BuildError(f"{origin[name]}: page {name!r} ({lang}): {exc}") from None
             out = staged / f"{name}.{lang}.md"
             out.parent.mkdir(parents=True, exist_ok=True)
-            out.write_text(rewrite_figures(texts[lang], name), encoding="utf-8")
+            out.write_text(rewrite_figures(text, name), encoding="utf-8")
 
 
 def check_languages(staged: Path, docs: Path) -> None:

@@ -2,9 +2,12 @@
 # str.format template: {name} is a value the narration fills in, a literal brace is {{ or }}.
 # The same keys in every language (tests/test_i18n.py).
 
+# -- numbering (mdof.report.numbering): a figure's caption starts with its number
+figure_label: 'Figure {n}.'
+
 # -- the model
 schematic_caption: '{title}: sketch at the equilibrium position.'
-parameters_heading: '**Parameters**'
+parameters_heading: '**Parameters** of the sketch (Figure {figure})'
 coordinates_heading: '**Generalized coordinates** (measured from static equilibrium)'
 head_symbol: 'symbol'
 head_meaning: 'meaning'
@@ -19,7 +22,7 @@ kind_weight: 'weight'
 kind_applied: 'applied force'
 kind_moment: 'applied couple'
 kind_reaction: 'reaction'
-forces_intro: 'Forces on the body (the arrow is the sense when the magnitude is positive; a stretched spring pulls each end towards the other):'
+forces_intro: 'Forces on the body, as in Figure {figure} (the arrow is the sense when the magnitude is positive; a stretched spring pulls each end towards the other):'
 head_force: 'force'
 head_magnitude: 'magnitude'
 head_sense: 'sense'
@@ -29,15 +32,16 @@ reactions_intro: 'Each reaction is solved from the simplest equation that holds 
 head_reaction: 'reaction'
 head_from_equation: 'from the equation'
 head_value: 'value'
-equations_intro: 'What is left are the equations of motion, one per coordinate:'
-fbd_linearised: 'Linearised about the equilibrium ($q = 0$) and in matrix form:'
+equations_intro: 'Substituting the reactions into {balances} leaves the equations of motion, one per coordinate:'
+fbd_linearised: 'Equations {equations}, linearised about the equilibrium ($q = 0$), in matrix form:'
 
 # -- Lagrange's equations
 energies_with_dissipation: 'Kinetic energy, potential energy (from equilibrium) and dissipation function at an arbitrary instant:'
 energies_without_dissipation: 'Kinetic energy and potential energy (from equilibrium) at an arbitrary instant; with no dampers there is no dissipation function:'
-lagrangian_intro: 'The Lagrangian is $\mathcal{{L}} = T - V$ (a script letter, not to be confused with the length $L$). For each coordinate:'
-coordinate_title: '**Coordinate** ${coordinate}$'
-lagrange_linearised: 'Linearised about the equilibrium and in matrix form (symmetric matrices):'
+lagrangian_intro: 'The Lagrangian is $\mathcal{{L}} = T - V$ (a script letter, not to be confused with the length $L$). Lagrange''s equation for each coordinate $q_i$ is'
+generalized_forces_note: 'where $Q_i$ is the generalised force of the forces that derive from neither $V$ nor $D$: their virtual work per unit $\delta q_i$.'
+coordinate_title: '**Coordinate** ${coordinate}$: the terms of {general} and the equation they give'
+lagrange_linearised: 'Equations {equations}, linearised about the equilibrium, in matrix form (symmetric matrices):'
 
 # -- agreement of the two routes (check_*: the engine's names of its checks, translated)
 check_numeric: 'same accelerations at test state {n} (positions and velocities chosen at random)'
@@ -49,16 +53,16 @@ head_check: 'check'
 identity_note: 'Each free-body equation is exactly the Lagrange equation of its coordinate. Written as $\mathbf{{M}}_\text{{FBD}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$, the matrix relating them is $\mathbf{{R}} = \mathbf{{I}}$.'
 combination_note: 'The free-body equations are combinations of Lagrange''s, $\mathbf{{M}}_\text{{FBD}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$ with $\mathbf{{R}}$ invertible: they give the same accelerations. At equilibrium:'
 
-small_angles: 'For small motions about the equilibrium, $\sin\theta \approx \theta$ and $\cos\theta \approx 1$ (for differences of angles too), and products of small quantities (coordinates and velocities, such as $\dot\theta^2$ or $\theta\,\ddot x$) are dropped. The linear equations are left:'
-small_motions: 'For small motions, products of small quantities (coordinates and velocities) are dropped. The linear equations are left:'
-pivot_energy: 'The rod turns about the fixed pin ${pivot}$: its kinetic energy is $\tfrac12 I_{{{pivot}}}\dot\theta^2$, with its moment of inertia about ${pivot}$ from the parallel-axis theorem.'
+small_angles: 'For small motions about the equilibrium, $\sin\theta \approx \theta$ and $\cos\theta \approx 1$ are substituted in {equations} (for differences of angles too), and products of small quantities (coordinates and velocities, such as $\dot\theta^2$ or $\theta\,\ddot x$) are dropped. The linear equations are left:'
+small_motions: 'For small motions, products of small quantities (coordinates and velocities) are dropped from {equations}. The linear equations are left:'
+pivot_energy: 'The rod turns about the fixed pin ${pivot}$: its kinetic energy is $\tfrac12 I_{{{pivot}}}\dot\theta^2$, with its moment of inertia {equation} about ${pivot}$ from the parallel-axis theorem.'
 
 # -- results
 values_intro: 'Numeric values used (SI):'
 head_parameter: 'parameter'
 characteristic_equation: 'Characteristic equation $\det(\mathbf{{K}} - \omega^2 \mathbf{{M}}) = 0$:'
 head_mode: 'mode'
-modes_intro: 'Natural frequencies and mode shapes (largest entry = 1):'
+modes_intro: 'Natural frequencies and mode shapes (largest entry = 1), drawn in Figure {figure}:'
 modes_caption: 'Mode shapes.'
 legend_modal: 'modal superposition'
 free_response_caption: 'Free vibration from ${initial}$ and zero velocities: modal superposition (line) and numerical integration (markers); largest difference {difference}.'

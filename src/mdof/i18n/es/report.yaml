@@ -2,9 +2,12 @@
 # str.format template: {name} is a value the narration fills in, a literal brace is {{ or }}.
 # The same keys in every language (tests/test_i18n.py).
 
+# -- numbering (mdof.report.numbering): a figure's caption starts with its number
+figure_label: 'Figura {n}.'
+
 # -- the model
 schematic_caption: '{title}: esquema en la posición de equilibrio.'
-parameters_heading: '**Parámetros**'
+parameters_heading: '**Parámetros** del esquema (figura {figure})'
 coordinates_heading: '**Coordenadas generalizadas** (medidas desde el equilibrio estático)'
 head_symbol: 'símbolo'
 head_meaning: 'significado'
@@ -19,7 +22,7 @@ kind_weight: 'peso'
 kind_applied: 'fuerza aplicada'
 kind_moment: 'par aplicado'
 kind_reaction: 'reacción'
-forces_intro: 'Fuerzas sobre el cuerpo (la flecha indica el sentido cuando la magnitud es positiva; un resorte estirado tira de cada extremo hacia el otro):'
+forces_intro: 'Fuerzas sobre el cuerpo, como en la figura {figure} (la flecha indica el sentido cuando la magnitud es positiva; un resorte estirado tira de cada extremo hacia el otro):'
 head_force: 'fuerza'
 head_magnitude: 'magnitud'
 head_sense: 'sentido'
@@ -29,15 +32,16 @@ reactions_intro: 'Cada reacción se despeja de la ecuación más sencilla que la
 head_reaction: 'reacción'
 head_from_equation: 'de la ecuación'
 head_value: 'valor'
-equations_intro: 'Quedan las ecuaciones de movimiento, una por coordenada:'
-fbd_linearised: 'Linealizadas alrededor del equilibrio ($q = 0$) y en forma matricial:'
+equations_intro: 'Al sustituir las reacciones en {balances} quedan las ecuaciones de movimiento, una por coordenada:'
+fbd_linearised: 'Las ecuaciones {equations}, linealizadas alrededor del equilibrio ($q = 0$), en forma matricial:'
 
 # -- Lagrange's equations
 energies_with_dissipation: 'Energía cinética, energía potencial (desde el equilibrio) y función de disipación en un instante arbitrario:'
 energies_without_dissipation: 'Energía cinética y energía potencial (desde el equilibrio) en un instante arbitrario; sin amortiguadores no hay función de disipación:'
-lagrangian_intro: 'El lagrangiano es $\mathcal{{L}} = T - V$ (letra caligráfica, para no confundirlo con la longitud $L$). Para cada coordenada:'
-coordinate_title: '**Coordenada** ${coordinate}$'
-lagrange_linearised: 'Linealizadas alrededor del equilibrio y en forma matricial (matrices simétricas):'
+lagrangian_intro: 'El lagrangiano es $\mathcal{{L}} = T - V$ (letra caligráfica, para no confundirlo con la longitud $L$). La ecuación de Lagrange de cada coordenada $q_i$ es'
+generalized_forces_note: 'donde $Q_i$ es la fuerza generalizada de las fuerzas que no derivan de $V$ ni de $D$: su trabajo virtual por unidad de $\delta q_i$.'
+coordinate_title: '**Coordenada** ${coordinate}$: los términos de {general} y la ecuación que resulta'
+lagrange_linearised: 'Las ecuaciones {equations}, linealizadas alrededor del equilibrio, en forma matricial (matrices simétricas):'
 
 # -- agreement of the two routes (check_*: the engine's names of its checks, translated)
 check_numeric: 'mismas aceleraciones en el estado de prueba {n} (posiciones y velocidades elegidas al azar)'
@@ -49,16 +53,16 @@ head_check: 'comprobación'
 identity_note: 'Cada ecuación del diagrama de cuerpo libre es exactamente la ecuación de Lagrange de su coordenada. Escritas como $\mathbf{{M}}_\text{{DCL}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$, la matriz que las relaciona es $\mathbf{{R}} = \mathbf{{I}}$.'
 combination_note: 'Las ecuaciones del diagrama de cuerpo libre son combinaciones de las de Lagrange, $\mathbf{{M}}_\text{{DCL}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$ con $\mathbf{{R}}$ invertible: dan las mismas aceleraciones. En el equilibrio:'
 
-small_angles: 'Para movimientos pequeños alrededor del equilibrio se sustituye $\sin\theta \approx \theta$ y $\cos\theta \approx 1$ (también para las diferencias de ángulos) y se desprecian los productos de cantidades pequeñas (coordenadas y velocidades, como $\dot\theta^2$ o $\theta\,\ddot x$). Quedan las ecuaciones lineales:'
-small_motions: 'Para movimientos pequeños se desprecian los productos de cantidades pequeñas (coordenadas y velocidades). Quedan las ecuaciones lineales:'
-pivot_energy: 'La barra gira alrededor del pasador fijo ${pivot}$: su energía cinética es $\tfrac12 I_{{{pivot}}}\dot\theta^2$, con el momento de inercia respecto de ${pivot}$ del teorema de los ejes paralelos.'
+small_angles: 'Para movimientos pequeños alrededor del equilibrio se sustituye en {equations} $\sin\theta \approx \theta$ y $\cos\theta \approx 1$ (también para las diferencias de ángulos) y se desprecian los productos de cantidades pequeñas (coordenadas y velocidades, como $\dot\theta^2$ o $\theta\,\ddot x$). Quedan las ecuaciones lineales:'
+small_motions: 'Para movimientos pequeños se desprecian en {equations} los productos de cantidades pequeñas (coordenadas y velocidades). Quedan las ecuaciones lineales:'
+pivot_energy: 'La barra gira alrededor del pasador fijo ${pivot}$: su energía cinética es $\tfrac12 I_{{{pivot}}}\dot\theta^2$, con el momento de inercia {equation} respecto de ${pivot}$ del teorema de los ejes paralelos.'
 
 # -- results
 values_intro: 'Valores numéricos usados (SI):'
 head_parameter: 'parámetro'
 characteristic_equation: 'Ecuación característica $\det(\mathbf{{K}} - \omega^2 \mathbf{{M}}) = 0$:'
 head_mode: 'modo'
-modes_intro: 'Frecuencias naturales y formas modales (componente mayor = 1):'
+modes_intro: 'Frecuencias naturales y formas modales (componente mayor = 1), dibujadas en la figura {figure}:'
 modes_caption: 'Formas modales.'
 legend_modal: 'superposición modal'
 free_response_caption: 'Vibración libre desde ${initial}$ y velocidades nulas: superposición modal (línea) y integración numérica (marcas); diferencia máxima {difference}.'

@@ -1,0 +1,90 @@
+r"""Numbered equations and figures of a page: labels where the sources write them, numbers in the page.
+
+A source does not know which page its output lands on, nor what comes before it there, so it
+writes labels and the builder numbers them, page by page and in the order they appear (the same
+numbers in every language: the pages hold the same formulas and figures):
+
+* ``\tag{@@eq:NAME}`` in a display formula defines equation ``NAME`` (:func:`label`); the
+  formula gets its number, ``(n)``, at the right margin;
+* ``@@fig:NAME`` at the start of a figure's caption defines figure ``NAME`` (written by
+  :func:`mdof.report.literate.figure` for every figure); it becomes "Figura n." / "Figure n.";
+* ``@eq:NAME`` in the text is replaced by ``(n)``, ``@fig:NAME`` by ``n``, so a sentence reads
+  "las ecuaciones @eq:a–@eq:b" → "las ecuaciones (1)–(4)", "la figura @fig:dcl" → "la figura 2".
+
+A reference to a label its page does not define, or a label defined twice, is a
+:class:`LabelError` naming it: a page never shows a marker or a wrong number.
+
+>>> resolve("$$ x = 1 \\tag{@@eq:one} $$ so @eq:one; @@fig:sketch A sketch (figure @fig:sketch).", "en")
+'$$ x = 1 \\tag{1} $$ so (1); **Figure 1.** A sketch (figure 1).'
+"""
+from __future__ import annotations
+
+import re
+
+from mdof import i18n
+
+NAME = r"[A-Za-z0-9_][A-Za-z0-9_-]*"
+_DEFINED = re.compile(rf"\\tag\{{@@eq:({NAME})\}}|@@fig:({NAME})")
+_EQUATION = re.compile(rf"\\tag\{{@@eq:({NAME})\}}")
+_FIGURE = re.compile(rf"@@fig:({NAME})")
+_REFERENCE = re.compile(rf"(?<!@)@(eq|fig):({NAME})")
+
+
+class LabelError(ValueError):
+    """A reference to an undefined label, or a label defined twice, on one page."""
+
+
+def label(name: str) -> str:
+    """The TeX that numbers a display formula as equation ``name``: put it before the closing ``$$``."""
+    if not re.fullmatch(NAME, name):
+        raise ValueError(f"equation label {name!r}: use letters, digits, '_' and '-' only")
+    return rf"\tag{{@@eq:{name}}}"
+
+
+def ref(name: str) -> str:
+    """The reference to equation ``name`` in a text: ``(n)`` on the page."""
+    return f"@eq:{name}"
+
+
+def refs(first: str, last: str) -> str:
+    """``(m)–(n)``, or ``(m)`` when both are the same equation."""
+    return ref(first) if first == last else f"{ref(first)}–{ref(last)}"
+
+
+def figure_ref(name: str) -> str:
+    """The reference to figure ``name`` in a text: its number on the page."""
+    return f"@fig:{name}"
+
+
+def numbers(text: str) -> dict[tuple[str, str], int]:
+    """``{("eq"|"fig", name): n}``: each label of ``text`` numbered in order of appearance,
+    equations and figures counted apart."""
+    out: dict[tuple[str, str], int] = {}
+    count = {"eq": 0, "fig": 0}
+    for m in _DEFINED.finditer(text):
+        kind, name = ("eq", m.group(1)) if m.group(1) else ("fig", m.group(2))
+        if (kind, name) in out:
+            raise LabelError(f"{'equation' if kind == 'eq' else 'figure'} label {name!r} is defined twice")
+        count[kind] += 1
+        out[kind, name] = count[kind]
+    return out
+
+
+def resolve(text: str, lang: str) -> str:
+    """``text`` (one page in language ``lang``) with every label and reference replaced by its number."""
+    found = numbers(text)
+    if not found and "@eq:" not in text and "@fig:" not in text:
+        return text
+    figure_word = i18n.word("report", "figure_label", lang)
+
+    def reference(m: re.Match) -> str:
+        kind, name = m.groups()
+        if (kind, name) not in found:
+            what = "equation" if kind == "eq" else "figure"
+            raise LabelError(f"the text refers to {what} {name!r}, which this page does not number")
+        n = found[kind, name]
+        return f"({n})" if kind == "eq" else str(n)
+
+    text = _EQUATION.sub(lambda m: rf"\tag{{{found['eq', m.group(1)]}}}", text)
+    text = _FIGURE.sub(lambda m: f"**{figure_word.format(n=found['fig', m.group(1)])}**", text)
+    return _REFERENCE.sub(reference, text)
