@@ -93,3 +93,19 @@ def test_the_reactions_table_names_the_balance_each_reaction_comes_from(real_bui
     assert len(rows) == 4
     for reaction, axis, n in rows:
         assert rf"\sum F_{axis}" in blocks[int(n)] and reaction in blocks[int(n)], (reaction, n)
+
+
+def test_the_downloaded_notebook_shows_the_numbers_of_the_pages(real_build):
+    import json
+
+    notebooks = sorted((real_build / "site" / "downloads").glob("*/*.ipynb"))
+    assert len(notebooks) >= 2
+    pages = staged_pages(real_build)
+    for path in notebooks:
+        raw = path.read_text(encoding="utf-8")
+        assert "@@" not in raw and "@eq:" not in raw and "@fig:" not in raw, path.name
+        outputs = [o for c in json.loads(raw)["cells"] for o in c.get("outputs", [])
+                   if o.get("metadata", {}).get("lang") == "es"]
+        captions = [int(n) for o in outputs for n in CAPTION.findall("".join(o["data"]["text/markdown"]))]
+        on_pages = [int(n) for name, texts in pages.items() if path.stem in name for n in CAPTION.findall(texts["es"])]
+        assert captions == on_pages and captions, path.name

@@ -70,9 +70,10 @@ def numbers(text: str) -> dict[tuple[str, str], int]:
     return out
 
 
-def resolve(text: str, lang: str) -> str:
-    """``text`` (one page in language ``lang``) with every label and reference replaced by its number."""
-    found = numbers(text)
+def resolve(text: str, lang: str, found: dict[tuple[str, str], int] | None = None) -> str:
+    """``text`` (one page in language ``lang``) with every label and reference replaced by its
+    number; ``found`` (:func:`numbers`) when ``text`` is a part of the page, not all of it."""
+    found = numbers(text) if found is None else found
     if not found and "@eq:" not in text and "@fig:" not in text:
         return text
     figure_word = i18n.word("report", "figure_label", lang)
@@ -88,3 +89,30 @@ def resolve(text: str, lang: str) -> str:
     text = _EQUATION.sub(lambda m: rf"\tag{{{found['eq', m.group(1)]}}}", text)
     text = _FIGURE.sub(lambda m: f"**{figure_word.format(n=found['fig', m.group(1)])}**", text)
     return _REFERENCE.sub(reference, text)
+
+
+def resolve_notebook(cells) -> None:
+    """The same numbers in an executed notebook's cells (nbformat cells, changed in place) as on
+    the site: page by page (the ``page`` marker of a cell's metadata) and language by language
+    (``tags`` of a Markdown cell, ``lang`` of an output's metadata)."""
+    from mdof.i18n import LANGUAGES
+
+    def text(value) -> str:
+        return "".join(value) if isinstance(value, list) else value
+
+    parts: list[tuple[str | None, list[str], dict, str]] = []  # (page, languages, holder, key)
+    page = None
+    for cell in cells:
+        page = cell.get("metadata", {}).get("page", page)
+        if cell["cell_type"] == "markdown":
+            langs = [x for x in cell.get("metadata", {}).get("tags", []) if x in LANGUAGES] or list(LANGUAGES)
+            parts.append((page, langs, cell, "source"))
+        for output in cell.get("outputs", []) if cell["cell_type"] == "code" else []:
+            if "text/markdown" in output.get("data", {}):
+                lang = output.get("metadata", {}).get("lang")
+                parts.append((page, [lang] if lang else list(LANGUAGES), output["data"], "text/markdown"))
+    found = {}
+    for key in {(page, lang) for page, langs, _, _ in parts for lang in langs}:
+        found[key] = numbers("\n".join(text(h[k]) for p, langs, h, k in parts if p == key[0] and key[1] in langs))
+    for page, langs, holder, key in parts:
+        holder[key] = resolve(text(holder[key]), langs[0], found[page, langs[0]])
