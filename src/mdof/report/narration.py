@@ -331,10 +331,20 @@ def fbd_section(d):
         for lang in LANGUAGES:
             rows[lang].append([f"${tex(d, step.reaction)}$",
                                f"{what} {ref(balances[step.balance])}, {name(d, bal.body, lang)}" if step.balance in balances
-                               else f"{what}, {name(d, bal.body, lang)}",
-                               f"${tex(d, fbd.reactions[step.reaction])}$"])
-    say(**{lang: table(rows[lang], [words(k, lang) for k in ("head_reaction", "head_from_equation", "head_value")])
+                               else f"{what}, {name(d, bal.body, lang)}"])
+    say(**{lang: table(rows[lang], [words(k, lang) for k in ("head_reaction", "head_from_equation")])
            for lang in LANGUAGES})
+    if fbd.steps:
+        # The values as display lines, not table cells: a long one is broken at its terms like
+        # every formula, never shrunk to fit a column.
+        lines = []
+        for step in fbd.steps:
+            pieces, groups = expr_pieces(d, fbd.reactions[step.reaction])
+            one = broken(pieces, lhs=tex(d, step.reaction), groups=groups)
+            lines.append(one.replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "") if "&" in one
+                         else one.replace(" = ", " &= ", 1))
+        say_words("reactions_values")
+        md("$$ \\begin{aligned} " + r" \\ ".join(lines) + " \\end{aligned} $$")
     labelled = list(balances.values())
     say_words("equations_intro", balances=refs(labelled[0], labelled[-1]) if labelled else "")
     eom = [f"fbd-{i + 1}" for i in range(len(fbd.equations))]

@@ -32,6 +32,7 @@ reactions_intro: 'Each reaction is solved from the simplest equation that holds 
 head_reaction: 'reaction'
 head_from_equation: 'from the equation'
 head_value: 'value'
+reactions_values: 'Their values:'
 equations_intro: 'Substituting the reactions into {balances} leaves the equations of motion, one per coordinate:'
 fbd_linearised: 'Equations {equations}, linearised about the equilibrium ($q = 0$), in matrix form:'
 

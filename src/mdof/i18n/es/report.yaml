@@ -32,6 +32,7 @@ reactions_intro: 'Cada reacción se despeja de la ecuación más sencilla que la
 head_reaction: 'reacción'
 head_from_equation: 'de la ecuación'
 head_value: 'valor'
+reactions_values: 'Sus valores:'
 equations_intro: 'Al sustituir las reacciones en {balances} quedan las ecuaciones de movimiento, una por coordenada:'
 fbd_linearised: 'Las ecuaciones {equations}, linealizadas alrededor del equilibrio ($q = 0$), en forma matricial:'
 
