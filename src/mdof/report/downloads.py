@@ -37,7 +37,8 @@ def box(stem: str, page: str, lang: str) -> str:
     base = "../" * page.count("/") + f"{FOLDER}/{stem}/"
     items = "\n".join(f"    - [`{name}`]({base}{name}) — {words(f'download_{kind}', lang)}"
                       for kind, name in files(stem).items())
-    return f'!!! abstract "{words("downloads_title", lang)}"\n    {words("downloads_intro", lang)}\n\n{items}\n'
+    # The class "downloads" hides the box on paper (report.css): its links lead to files.
+    return f'!!! abstract downloads "{words("downloads_title", lang)}"\n    {words("downloads_intro", lang)}\n\n{items}\n'
 
 
 def write_bundle(target: Path, stem: str, members: dict[str, Path]) -> None:
