@@ -109,3 +109,12 @@ def test_the_downloaded_notebook_shows_the_numbers_of_the_pages(real_build):
         captions = [int(n) for o in outputs for n in CAPTION.findall("".join(o["data"]["text/markdown"]))]
         on_pages = [int(n) for name, texts in pages.items() if path.stem in name for n in CAPTION.findall(texts["es"])]
         assert captions == on_pages and captions, path.name
+
+
+def test_a_source_run_by_hand_numbers_as_it_goes():
+    from mdof.report.numbering import Running
+
+    run = Running()
+    assert run(f"$$ a {label('a')} $$", None) == r"$$ a \tag{1} $$"
+    assert run(f"see {ref('a')} and figure @fig:later", "en") == "see (1) and figure ?"
+    assert run("@@fig:later caption", "en") == "**Figure 1.** caption"

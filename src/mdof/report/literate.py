@@ -89,12 +89,26 @@ def _emit(text: str, lang: str | None) -> None:
     """Display one Markdown block, for ``lang`` only or (``None``) for every language."""
     if lang is not None and lang not in LANGUAGES:
         raise ValueError(f"unknown language {lang!r}; expected one of {', '.join(LANGUAGES)}")
+    if not os.environ.get(ENV_STEM):  # run by hand: numbers now (the builder numbers each page)
+        text = _running()(text, lang)
     if _in_kernel():
         from IPython.display import display
 
         display({"text/markdown": text}, raw=True, metadata={"lang": lang} if lang else {})
     else:
         print(f"<!-- {lang or '+'.join(LANGUAGES)} -->\n{text}\n")
+
+
+_RUNNING = None
+
+
+def _running():
+    global _RUNNING
+    if _RUNNING is None:
+        from mdof.report.numbering import Running
+
+        _RUNNING = Running()
+    return _RUNNING
 
 
 def md(text: str) -> None:

@@ -116,3 +116,25 @@ def resolve_notebook(cells) -> None:
         found[key] = numbers("\n".join(text(h[k]) for p, langs, h, k in parts if p == key[0] and key[1] in langs))
     for page, langs, holder, key in parts:
         holder[key] = resolve(text(holder[key]), langs[0], found[page, langs[0]])
+
+
+class Running:
+    """Numbers given as the text comes, for a source run by hand (in Jupyter, or ``python x.py``)
+    rather than by the builder: one count for the whole run, since the page of an output is not
+    known there; a reference to a label not seen yet shows ``?``."""
+
+    def __init__(self) -> None:
+        self.found: dict[tuple[str, str], int] = {}
+        self.count = {"eq": 0, "fig": 0}
+
+    def __call__(self, text: str, lang: str | None) -> str:
+        for m in _DEFINED.finditer(text):
+            kind, name = ("eq", m.group(1)) if m.group(1) else ("fig", m.group(2))
+            if (kind, name) not in self.found:
+                self.count[kind] += 1
+                self.found[kind, name] = self.count[kind]
+        known = dict(self.found)
+        for m in _REFERENCE.finditer(text):
+            known.setdefault((m.group(1), m.group(2)), "?")
+        from mdof.i18n import DEFAULT
+        return resolve(text, lang or DEFAULT, known)
