@@ -28,6 +28,11 @@ theme:
 
 extra:
   generator: false
+  # Opened from disk (file://) the search runs its worker in an iframe through this shim, which
+  # Material's offline plugin (below) would otherwise load from unpkg.com: a copy is served from
+  # the site itself (version, licence and how to update it beside the file, in SOURCE.txt).
+  polyfills:
+    - assets/javascripts/iframe-worker/shim.js
   # The report's cover (the first sheet of `make pdf`): edit these lines, one value per language.
   # The date is what is written here, never the clock's, so that two builds give the same bytes.
   report:
@@ -73,7 +78,8 @@ validation:
 # through the package so that a configuration inheriting this one finds it from any folder.
 hooks:
   - !!python/name:mdof.report.hooks.__file__
-  # Each language's search finds its own pages: the index split per language after the build.
+  # Each language's search finds its own pages: the index split per language after the build
+  # (search_index.json, and search_index.js for the offline plugin).
   - !!python/name:mdof.report.search_split.__file__
 
 plugins:
@@ -83,6 +89,9 @@ plugins:
       reconfigure_material: true
       reconfigure_search: true
       languages: !!python/name:mdof.report.hooks.I18N_LANGUAGES
+  # Search from disk: pages load search/search_index.js (the index as a script) when opened as
+  # file://, where no JSON can be fetched; mdof.report.search_split writes one per language.
+  - offline
 
 # No `nav:` here: the builder makes the navigation of every language from the systems it finds
 # (derivations/systems/*.yaml, src/mdof/report/systems.py: the assigned systems first, then the

@@ -1,10 +1,20 @@
-"""A MkDocs hook (named in mkdocs.yml): each language searches its own pages.
+"""A MkDocs hook (named in mkdocs.yml): each language searches its own pages, online and from disk.
 
 mkdocs-static-i18n builds one search index for the whole site, both languages in it, so the
 Spanish site found English pages first. After the build this hook splits it: ``search/`` keeps
 the default language's pages and ``<lang>/search/`` each other language's, with locations
 relative to that language's root; and each page of another language points Material's ``base``
-(where the search index is fetched from) at its language's root. Bytes stay reproducible.
+(where the search index is fetched from) at its language's root.
+
+Opened from disk (``file://``) a browser fetches no JSON and starts no web worker, so Material's
+``offline`` plugin (enabled in mkdocs.yml) makes the page load ``search/search_index.js``
+(``var __index = …``, the index as a script) instead, and runs the search worker in an iframe
+through the ``iframe-worker`` shim (vendored in ``docs/assets/javascripts/iframe-worker/``,
+named in ``extra.polyfills``). The plugin writes that script from the whole-site index only;
+this hook writes one per language, from the same split data as the JSON, and therefore runs
+after the plugin (priority -150, below the plugin's and mkdocs-static-i18n's -100).
+
+Snippets carry no raw TeX (:func:`plain`). Bytes stay reproducible.
 """
 from __future__ import annotations
 
@@ -22,6 +32,9 @@ _DISPLAY = re.compile(r"\\\[.*?\\\]|\$\$.*?\$\$", re.S)
 _INLINE = re.compile(r"\\\((.*?)\\\)", re.S)
 
 
+# --------------------------------------------------------------------------- snippets
+
+
 def plain(text: str) -> str:
     """A search snippet without raw TeX: display formulas dropped, inline ones as bare symbols."""
     def inline(m):
@@ -36,26 +49,47 @@ _GREEK = {"theta": "θ", "omega": "ω", "alpha": "α", "delta": "δ", "phi": "φ
           "partial": "∂", "approx": "≈", "cdot": "·", "quad": " "}
 
 
-@event_priority(-100)  # after the search plugin and mkdocs-static-i18n have written the index
-def on_post_build(config, **kwargs):
-    site = Path(config["site_dir"])
-    index = site / "search" / "search_index.json"
-    if not index.is_file():
-        return
-    data = json.loads(index.read_text(encoding="utf-8"))
+# --------------------------------------------------------------------------- the split
+
+
+def split(data: dict) -> dict[str, dict]:
+    """The whole-site index as one index per language: ``{lang: index}``, locations relative to
+    the language's root, each with its own ``lang`` (so that lunr stems its words)."""
     others = [lang for lang in LANGUAGES if lang != DEFAULT]
-    parts = {lang: [] for lang in LANGUAGES}
+    parts: dict[str, list] = {lang: [] for lang in LANGUAGES}
     for doc in data["docs"]:
         lang = next((x for x in others if doc["location"].startswith(f"{x}/")), DEFAULT)
         if lang != DEFAULT:
             doc = dict(doc, location=doc["location"][len(lang) + 1:])
         parts[lang].append(dict(doc, text=plain(doc.get("text", ""))))
-    for lang in LANGUAGES:
+    return {lang: dict(data, docs=parts[lang], config=dict(data["config"], lang=[lang])) for lang in LANGUAGES}
+
+
+def _offline(config) -> bool:
+    """Whether Material's offline plugin is on (then each language gets its index as a script)."""
+    plugin = config["plugins"].get("material/offline") or config["plugins"].get("offline")
+    return plugin is not None and plugin.config.enabled
+
+
+@event_priority(-150)  # after mkdocs-static-i18n merged the index and the offline plugin wrote it (both -100)
+def on_post_build(config, **kwargs):
+    # mkdocs-static-i18n builds the other languages from its own on_post_build, each build calling
+    # this hook again with a partial index; only the outermost call, after every language, splits.
+    plugin = config["plugins"].get("i18n")
+    if plugin is not None and getattr(plugin, "building", False):
+        return
+    site = Path(config["site_dir"])
+    index = site / "search" / "search_index.json"
+    if not index.is_file():
+        return
+    offline = _offline(config)
+    for lang, out in split(json.loads(index.read_text(encoding="utf-8"))).items():
         folder = site / "search" if lang == DEFAULT else site / lang / "search"
         folder.mkdir(parents=True, exist_ok=True)
-        out = dict(data, docs=parts[lang], config=dict(data["config"], lang=[lang]))
-        (folder / "search_index.json").write_text(json.dumps(out, ensure_ascii=False, separators=(",", ":")),
-                                                 encoding="utf-8")
+        text = json.dumps(out, ensure_ascii=False, separators=(",", ":"))
+        (folder / "search_index.json").write_text(text, encoding="utf-8")
+        if offline:  # the same line the offline plugin writes, for this language's index only
+            (folder / "search_index.js").write_text(f"var __index = {text}", encoding="utf-8")
         if lang == DEFAULT:
             continue
         root = site / lang
