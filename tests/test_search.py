@@ -4,9 +4,10 @@ mdof.report.search_split splits the whole-site index into one per language (sear
 en/search/ for English), as JSON for a served site and as a script (search_index.js, Material's
 offline plugin) for a site opened from disk, where the search worker runs in an iframe through
 the iframe-worker shim the site serves itself (docs/assets/javascripts/iframe-worker/). The
-browser tests search "Lagrange", a word of both languages, from a top page and a nested one of
-each language, over file:// and over the local server, and check that no request leaves the
-site; one screenshot per language from file:// lands in build/test-artifacts/.
+snippets' TeX is plain text (ℒ for \\mathcal{L}, θ̇ for \\dot\\theta). The browser tests
+search "Lagrange", a word of both languages, from a top page and a nested one of each language,
+over file:// and over the local server, and check that no request leaves the site; one
+screenshot per language from file:// lands in build/test-artifacts/.
 """
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ from pathlib import Path
 import pytest
 
 from mdof.i18n import DEFAULT, LANGUAGES
-from mdof.report.search_split import split
+from mdof.report.search_split import plain, split, tex_text
 
 from conftest import ROOT
 from test_browser import ARTIFACTS, browser, server  # noqa: F401  (fixtures: Chromium, the local server)
@@ -28,16 +29,37 @@ SHIM = "assets/javascripts/iframe-worker/shim.js"
 RAW_TEX = re.compile(r"\\[A-Za-z(\[]|\$\$")
 
 
-# --------------------------------------------------------------------------- the split
+# --------------------------------------------------------------------------- snippets
+
+
+@pytest.mark.parametrize("tex, text", [
+    (r"\mathcal{L} = T - V", "ℒ = T - V"),                     # the Lagrangian, not the length L
+    (r"\dot x", "ẋ"), (r"\ddot{x}_1", "ẍ₁"), (r"(L/2)\,\dot\theta^2", "(L/2) θ̇²"),
+    (r"a\sin\theta", "a sin θ"), (r"\sin\theta \approx \theta", "sin θ ≈ θ"),
+    (r"I_O = \tfrac1{12} m L^2 + m\left(\tfrac L2\right)^2", "I_O = 1/12 m L² + m(L/2)²"),
+    (r"k\left(x_1 - \frac{2}{3} L\right)", "k(x₁ - 2/3 L)"), (r"\frac{x+1}{2}", "(x+1)/2"),
+    (r"\mathbf{M}_\text{DCL} = \mathbf{R}\,\mathbf{M}_\text{Lag}", "M_DCL = R M_Lag"),
+    (r"\det(\mathbf{K} - \omega^2 \mathbf{M}) = 0", "det(K - ω² M) = 0"),
+    (r"\mathbf q = [q_1, \dots, q_n]^T", "q = [q₁, …, qₙ]ᵀ"), (r"k\,\Delta_{st} = m g", "k Δₛₜ = m g"),
+    (r"\mathbf v_G = \boldsymbol\omega \times \mathbf r_{G/O}", "v_G = ω × r_G/O"), (r"90^\circ", "90°"),
+])
+def test_inline_tex_becomes_plain_unicode(tex, text):
+    assert tex_text(tex) == text
+
+
+def test_snippet_drops_display_formulas_and_keeps_no_backslash():
+    text = r"<p>El lagrangiano es \(\mathcal{L} = T - V\), con \(\foo{y}\) y \[\frac{d}{dt} x\] fin \(x\\)</p>"
+    out = plain(text)
+    assert out.startswith("<p>El lagrangiano es ℒ = T - V, con ") and "fin" in out and "\\" not in out
 
 
 def test_split_moves_each_language_to_its_root():
     data = {"config": {"lang": ["es", "en"], "separator": "x"}, "docs": [
-        {"location": "index.html", "title": "Inicio", "text": "inicio"},
+        {"location": "index.html", "title": "Inicio", "text": r"\(\dot x\)"},
         {"location": "en/index.html", "title": "Home", "text": "home"}]}
     parts = split(data)
     assert set(parts) == set(LANGUAGES)
-    assert [d["location"] for d in parts[DEFAULT]["docs"]] == ["index.html"] and parts[DEFAULT]["docs"][0]["text"] == "inicio"
+    assert [d["location"] for d in parts[DEFAULT]["docs"]] == ["index.html"] and parts[DEFAULT]["docs"][0]["text"] == "ẋ"
     assert [d["location"] for d in parts["en"]["docs"]] == ["index.html"] and parts["en"]["config"]["lang"] == ["en"]
 
 
@@ -63,6 +85,8 @@ def test_each_language_has_its_index_as_json_and_as_script(real_build, lang):
         page = doc["location"].split("#")[0]
         assert (root / page).is_file() and not page.startswith(tuple(f"{x}/" for x in LANGUAGES)), doc["location"]
         assert not RAW_TEX.search(doc["text"]), (doc["location"], RAW_TEX.search(doc["text"]).group())
+    texts = " ".join(d["text"] for d in index["docs"])
+    assert "ℒ = T - V" in texts and "θ̇" in texts  # the Lagrangian and a rate, as on the pages
 
 
 def test_the_shim_is_served_from_every_page(real_build):
@@ -133,6 +157,7 @@ def test_search_finds_own_language_pages(browser, server, how, lang, start):
     assert all(english) if lang == "en" else not any(english), [f["href"] for f in found][:5]
     for f in found:
         assert not RAW_TEX.search(f["text"]), f["text"][:120]
+    assert any("ℒ = T - V" in f["text"] for f in found)  # the Lagrangian as the page writes it
     outside = [u for u in requests if not u.startswith((root, "data:", "blob:", "about:"))]
     assert not outside, outside
     loaded = {u.split("?")[0][len(root):] for u in requests if u.startswith(root)}
