@@ -42,6 +42,8 @@ RAW_TEX = re.compile(r"\\[A-Za-z(\[]|\$\$")
     (r"\det(\mathbf{K} - \omega^2 \mathbf{M}) = 0", "det(K - ω² M) = 0"),
     (r"\mathbf q = [q_1, \dots, q_n]^T", "q = [q₁, …, qₙ]ᵀ"), (r"k\,\Delta_{st} = m g", "k Δₛₜ = m g"),
     (r"\mathbf v_G = \boldsymbol\omega \times \mathbf r_{G/O}", "v_G = ω × r_G/O"), (r"90^\circ", "90°"),
+    (r"\frac{1}{2} m L \ddot{\theta} \cos{\left(\theta \right)}", "1/2 m L θ̈ cos(θ)"),  # as SymPy writes it
+    (r"\tfrac12 I_O\dot\theta^2", "1/2 I_O θ̇²"), (r"x_G^2", "x_G²"),
 ])
 def test_inline_tex_becomes_plain_unicode(tex, text):
     assert tex_text(tex) == text

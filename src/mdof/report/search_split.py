@@ -111,7 +111,10 @@ class _TeX:
                 table = _SUP if char == "^" else _SUB
                 if arg and all(c in table for c in arg):
                     return "".join(table[c] for c in arg)
-                return char + arg  # no Unicode form (v_G): written as in plain-text mathematics
+                # No Unicode form (v_G): written as in plain-text mathematics, set off from a
+                # letter that follows (I_O θ̇², not I_Oθ̇²).
+                command, after = self.peek()
+                return char + arg + (" " if command or (after and after.isalnum()) else "")
             return {"~": " ", "\\": ""}.get(char, char)  # a lone backslash at the end: nothing
         if command in _WRAPPERS:
             return self.argument()
@@ -147,6 +150,7 @@ def tex_text(tex: str) -> str:
     while reader.i < len(reader.tokens):
         out.append(reader.one())
     text = " ".join("".join(out).split())
+    text = re.sub(r"\b(%s) \(" % "|".join(sorted(_OPERATORS)), r"\1(", text)  # sin{\left(θ\right)}: sin(θ)
     return re.sub(r"\(\s+", "(", re.sub(r"\s+([),])", r"\1", text))
 
 
