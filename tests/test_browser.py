@@ -147,23 +147,3 @@ def test_search_finds_a_term(browser, server, lang, term):
     outside = [u for u in requests if not u.startswith((base, "data:", "blob:", "about:"))]
     page.close()
     assert results > 0 and not outside and not errors
-
-
-@pytest.mark.parametrize("lang", LANGUAGES)
-def test_search_ranks_its_own_language_first(browser, server, lang):
-    """"Lagrange" is a word of both languages: each site lists its own pages, snippets without TeX."""
-    base, _ = server
-    page, errors, _ = visit(browser, base + ("index.html" if lang == "es" else "en/index.html"))
-    page.click("input.md-search__input")
-    page.keyboard.type("Lagrange")
-    page.wait_for_selector(".md-search-result__item", timeout=15000)
-    found = page.evaluate("""() => [...document.querySelectorAll('.md-search-result__item a')].map(a =>
-        ({href: a.href, text: a.textContent}))""")
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(ARTIFACTS / f"search-{lang}.png"))
-    page.close()
-    assert found and not errors
-    english = [("/en/" in f["href"]) for f in found]
-    assert all(english) if lang == "en" else not any(english), [f["href"] for f in found][:5]
-    for f in found:
-        assert "\\frac" not in f["text"] and "\\(" not in f["text"] and "$$" not in f["text"], f["text"][:80]

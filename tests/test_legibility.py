@@ -24,7 +24,10 @@ MEASURE = """() => {
     if (!svg) { out.push({tex: d.textContent.slice(0, 60), missing: true}); continue; }
     const r = svg.getBoundingClientRect();
     const vb = svg.viewBox.baseVal;
-    const em = vb && vb.height ? r.height * 1000 / vb.height : 0;
+    // A numbered formula (\\tag) has no viewBox: its glyphs are scaled by the first group's
+    // transform instead, from font units (1000 per em) to pixels.
+    const scale = /scale\\(([0-9.e-]+)/.exec((svg.querySelector('g') || svg).getAttribute('transform') || '');
+    const em = vb && vb.height ? r.height * 1000 / vb.height : (scale ? 1000 * parseFloat(scale[1]) : 0);
     out.push({tex: (d.querySelector('mjx-assistive-mml') || d).textContent.slice(0, 60),
               width: r.width, height: r.height, em: em, column: d.getBoundingClientRect().width});
   }
