@@ -13,7 +13,9 @@ source edited (what the live preview runs after an edit) and the slowest source 
 the floor measured in the same run: an empty kernel that imports sympy, numpy, scipy,
 matplotlib and mdof. Builds go to a temporary folder (a copy of ``derivations/``), never to
 ``site/`` or ``figures/``. Their times are wall seconds of the builder, with the CPU seconds
-of its processes (the kernels included) in brackets.
+of its processes (the kernels included) in brackets. Then the figures table of
+``tools/bench_figures.py`` (the figures of a system page alone, beside their time at
+f269838; ``--no-figures`` skips it).
 """
 from __future__ import annotations
 
@@ -205,11 +207,22 @@ def report_table() -> None:
               + ", ".join(f"{os.path.basename(k)} {v:.1f}" for k, v in sorted(clean["ran"].items(), key=lambda kv: -kv[1])))
 
 
+def figures_table() -> None:
+    sys.path.insert(0, os.path.join(ROOT, "tools"))
+    import bench_figures
+
+    print()
+    bench_figures.table()
+
+
 def main(argv: list[str]) -> int:
     report, engine = "--no-report" not in argv, "--report-only" not in argv
-    argv = [a for a in argv if a not in ("--no-report", "--report-only")]
+    figures = "--no-figures" not in argv
+    argv = [a for a in argv if a not in ("--no-report", "--report-only", "--no-figures")]
     if not engine:
         report_table()
+        if figures:
+            figures_table()
         return 0
     lm_up_to = LM_UP_TO
     if "--lm-up-to" in argv:
@@ -251,6 +264,8 @@ def main(argv: list[str]) -> int:
         print(f"growth exponent of the engine (slope of log time vs log n, n = {a} → {b}): {slope:.2f}")
     if report:
         report_table()
+        if figures:
+            figures_table()
     return 0
 
 

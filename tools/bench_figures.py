@@ -1,0 +1,146 @@
+"""Time the figures of system pages: every ``figure(...)`` call of a literate source (draw and
+save, in every language), the derivation and the rest of the source left out.
+
+    .venv/bin/python tools/bench_figures.py [STEM ...] [--repeats N] [--out DIR] [--profile FILE]
+        [--root DIR] [--against DIR]
+
+Each run executes ``derivations/STEM.py`` in a fresh process (the build runs each source in a
+kernel of its own, so first-use costs such as loading fonts count) with
+:func:`mdof.report.literate.figure` wrapped by a clock; the figure seconds are the sum over the
+source's figures. A row is the least of ``--repeats`` runs (3; noise on a shared machine only
+adds). ``--out DIR`` keeps the SVGs (``DIR/STEM/*.svg``) to compare bytes; ``--profile FILE``
+profiles the figure calls alone of one run (cProfile, ``pstats`` format); ``--root DIR`` runs
+another checkout (its ``src/`` and ``derivations/``, e.g. ``git archive f269838`` unpacked);
+``--against DIR`` alternates runs of this checkout with runs of DIR, so that both see the same
+load, and prints their ratio. Default stems: ``sistema_1`` and ``example_7_2``.
+``tools/bench.py`` prints this table too.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+STEMS = ["sistema_1", "example_7_2"]
+#: Figure CPU seconds of main at f269838 (before the figure work of issue #12), least of 3 runs
+#: on the 2-core shared machine of that session; printed beside the new numbers.
+BASELINE = {"sistema_1": 2.62, "example_7_2": 3.02}
+
+
+def _child(stem: str, out: str, profile: str | None, root: str) -> dict:
+    """In this process: run the source, clock each figure call; return the seconds per figure."""
+    import contextlib
+    import runpy
+
+    os.environ["MDOF_SOURCE_STEM"] = stem
+    os.environ["MDOF_FIGURES_DIR"] = out
+    import mdof.report.literate as literate
+
+    real = literate.figure
+    seconds: dict[str, list[float]] = {}
+    prof = None
+    if profile:
+        import cProfile
+
+        prof = cProfile.Profile()
+
+    def clocked(name, *args, **kwargs):
+        c0, t0 = time.process_time(), time.perf_counter()
+        if prof:
+            prof.enable()
+        try:
+            return real(name, *args, **kwargs)
+        finally:
+            if prof:
+                prof.disable()
+            c, w = seconds.setdefault(name, [0.0, 0.0])
+            seconds[name] = [c + time.process_time() - c0, w + time.perf_counter() - t0]
+
+    # Before the source and the narration import it: they take `figure` by name.
+    literate.figure = clocked
+    source = os.path.join(root, "derivations", f"{stem}.py")
+    os.chdir(os.path.dirname(source))
+    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null):
+        runpy.run_path(source, run_name="__main__")
+    if prof:
+        prof.dump_stats(profile)
+    return seconds
+
+
+def run(stem: str, out: str | None = None, profile: str | None = None, root: str = ROOT) -> dict:
+    """One fresh process for ``stem``: ``{"total": s, "wall": s, "figures": {name: s}}`` (CPU
+    seconds of the process but ``wall``)."""
+    root = os.path.abspath(root)
+    with tempfile.TemporaryDirectory(prefix="mdof-figbench-") as tmp:
+        cmd = [sys.executable, os.path.abspath(__file__), "--child", stem, "--out", out or tmp, "--root", root]
+        if profile:
+            cmd += ["--profile", os.path.abspath(profile)]
+        env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
+        env.pop("MDOF_SOURCE_STEM", None)
+        if root != ROOT:  # the other checkout's package before the one installed here
+            env["PYTHONPATH"] = os.pathsep.join([os.path.join(root, "src"), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+        r = subprocess.run(cmd, cwd=root, capture_output=True, text=True, env=env)
+    if r.returncode:
+        raise SystemExit(f"bench_figures: {stem} failed:\n{r.stderr}")
+    figures = json.loads(r.stdout.strip().splitlines()[-1])
+    return {"total": sum(c for c, _ in figures.values()), "wall": sum(w for _, w in figures.values()),
+            "figures": {k: c for k, (c, _) in figures.items()}}
+
+
+def table(stems=STEMS, repeats: int = 3, out: str | None = None, root: str = ROOT,
+          against: str | None = None) -> None:
+    """The table; with ``against`` (another checkout) its runs alternate with this one's, and the
+    ratio is taken between them rather than against :data:`BASELINE`."""
+    print(f"Figures of a system page: every figure() call of its source (draw + save, every language), "
+          f"CPU seconds (wall in brackets), least of {repeats} fresh processes; the derivation left out.")
+    print()
+    other = "against" if against else "at f269838"
+    head = f"{'':<44}{'seconds':>14}{other:>14}{'ratio':>8}"
+    print(head)
+    print("-" * len(head))
+    for stem in stems:
+        mine, theirs = [], []
+        for _ in range(repeats):
+            mine.append(run(stem, os.path.join(out, stem) if out else None, root=root))
+            if against:
+                theirs.append(run(stem, root=against))
+        r = min(mine, key=lambda r: r["total"])
+        total = r["total"]
+        base = min(x["total"] for x in theirs) if theirs else BASELINE.get(stem)
+        label = f"figures of {stem} ({len(r['figures'])}, both languages)"
+        cell = f"{total:.2f} [{r['wall']:.2f}]"
+        print(f"{label:<44}{cell:>14}{(f'{base:.2f}' if base else '—'):>14}"
+              f"{(f'{total / base:.2f}' if base else '—'):>8}", flush=True)
+        print("    " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(r["figures"].items(), key=lambda kv: -kv[1])))
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("stems", nargs="*", default=STEMS)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--out")
+    ap.add_argument("--profile")
+    ap.add_argument("--root", default=ROOT)
+    ap.add_argument("--against")
+    ap.add_argument("--child", help=argparse.SUPPRESS)
+    a = ap.parse_args(argv)
+    if a.child:
+        print(json.dumps(_child(a.child, a.out, a.profile, a.root)))
+        return 0
+    out = os.path.abspath(a.out) if a.out else None
+    if a.profile:
+        stem = a.stems[0]
+        r = run(stem, os.path.join(out, stem) if out else None, a.profile, a.root)
+        print(f"{stem}: {r['total']:.2f} s in figures; profile in {a.profile}")
+        return 0
+    table(a.stems, a.repeats, out, a.root, a.against)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
