@@ -5,6 +5,7 @@ out and text is written as paths (no fonts needed to view it).
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 from pathlib import Path
 
@@ -48,6 +49,29 @@ def _share_mathtext_cache(size: int = MATHTEXT_CACHE) -> None:
 _share_mathtext_cache()
 
 
+@contextlib.contextmanager
+def _layout_only_first_draw(fig):
+    """Within ``savefig(bbox_inches="tight")``, the first of its two draws only lays out.
+
+    matplotlib's ``print_figure`` draws the whole figure once with no output (every tick, line
+    and text), only to run the layout engine before it asks for the tight box, then draws it
+    again for real. The tight box needs no draw: ``Figure.get_tightbbox`` asks each artist for
+    its extent, which places its ticks, labels and legend itself. So the first draw runs the
+    layout engine alone and the second is matplotlib's own; the bytes are the same (checked
+    on every figure of the report: ``make report`` before and after), the draw once less.
+    """
+    def lay_out(renderer):
+        del fig.draw  # the next draw (the real one) is the class's
+        if fig.axes and fig.get_layout_engine() is not None:
+            fig.get_layout_engine().execute(fig)
+
+    fig.draw = lay_out
+    try:
+        yield
+    finally:
+        fig.__dict__.pop("draw", None)
+
+
 def save_svg(fig, path, svg_id: str | None = None) -> Path:
     """Save a figure as SVG, reproducibly (same figure, same bytes), and close it.
 
@@ -61,7 +85,7 @@ def save_svg(fig, path, svg_id: str | None = None) -> Path:
     path = Path(path)
     rc = {"svg.hashsalt": SVG_HASHSALT, "svg.id": svg_id or path.stem, "svg.fonttype": "path"}
     try:
-        with matplotlib.rc_context(rc):
+        with matplotlib.rc_context(rc), _layout_only_first_draw(fig):
             fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
     finally:
         for num, manager in list(Gcf.figs.items()):
