@@ -103,13 +103,30 @@ def localize_ticks(ax, lang: str):
     return ax
 
 
-def _axes(ax, size=(6.4, 3.8)):
+#: Room (inches) left around the plot area of a figure made here: left, bottom, right, top.
+#: Only a canvas to draw on: the saved figure is cropped to what is drawn (``save_svg``).
+_MARGINS = (1.0, 1.3, 1.0, 0.3)
+
+
+def _axes(ax, area=(5.85, 3.28), right: float = 0.0):
+    """The given axes, or one on a figure of its own with a plot area of ``area`` inches
+    (and ``right`` inches more on the right, for a legend there).
+
+    A fixed layout rather than constrained layout: a plot of its own is one axes (and its
+    twin), whose ticks, labels and legends matplotlib places around it, so nothing can
+    overlap whatever the words of the language, and the saved figure is cropped to what is
+    drawn. Constrained layout only squeezed the plot area into a given outer size, at the
+    price of measuring every tick and label twice more per save (a third of a plot's time);
+    now the plot area is the same in every language, and the outer size follows the words.
+    """
     if ax is not None:
         return ax
+    left, bottom, r, top = _MARGINS
+    w, h = area
+    W, H = left + w + r + right, bottom + h + top
     fig = new_figure()
-    fig.set_size_inches(*size)
-    fig.set_layout_engine("constrained")
-    return fig.add_subplot(1, 1, 1)
+    fig.set_size_inches(W, H)
+    return fig.add_axes([left / W, bottom / H, w / W, h / H])
 
 
 def unit_of_label(label: str) -> str:
@@ -198,7 +215,7 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
     if len(ω) != nm:
         raise ValueError(f"{len(ω)} frequencies for {nm} mode shapes")
     labels, units = _coordinates(coordinate_labels, n, units)
-    ax = _axes(ax, (7.8, 3.8) if len(set(units)) > 1 else (6.4, 3.8))
+    ax = _axes(ax, (3.2 if len(set(units)) > 1 else 2.6, 3.27), right=3.0)
     axes = _split(ax, units)
     width = 0.8 / nm
     x = np.arange(n)
@@ -264,7 +281,7 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
     first_key = next(iter(data))
     n = data[first_key].shape[0]
     labels, units = _coordinates(coordinate_labels, n, units)
-    ax = _axes(ax, (7.0, 3.8))
+    ax = _axes(ax, (5.5 if len(set(units)) > 1 else 6.1, 2.66))
     axes = _split(ax, units)
     every = max(1, len(t) // 40)
     ranges: dict[str, tuple[float, float]] = {}
@@ -324,7 +341,7 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
     if A.shape[1] != len(ω):
         raise ValueError(f"amplitudes have {A.shape[1]} columns for {len(ω)} frequencies")
     labels, units = _coordinates(coordinate_labels, n, units)
-    ax = _axes(ax, (7.0, 3.8))
+    ax = _axes(ax, (5.7 if len(set(units)) > 1 else 6.3, 3.28))
     axes = _split(ax, units)
     per = {u: (f"1/{force_unit}" if u == RATIO else f"{u}/{force_unit}") for u in axes}
     handles = []
