@@ -3,9 +3,17 @@
 :func:`finish` fixes the limits of each :class:`~mdof.draw.canvas.Canvas`, places its
 labels and grows the limits until they hold them; for a figure made here it also sets
 the axes in rows and sizes the figure at a given number of inches per data unit.
+
+Within :func:`one_layout` (``mdof.report.literate.figure`` draws each figure in every
+language inside one), a figure whose geometry and labels are those of one laid out before
+(the same free-body diagrams in another language: only titles and the legend change) takes
+that layout instead of measuring every label again; the result is the same, to the byte.
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
+import hashlib
 from typing import Sequence
 
 import numpy as np
@@ -27,6 +35,64 @@ def new_axes(ax):
     if ax is not None:
         return ax, False
     return new_figure().add_axes([0, 0, 1, 1]), True
+
+
+#: The layouts of the current :func:`one_layout`: signature of finish's inputs → what it measured.
+_LAYOUTS: contextvars.ContextVar[dict | None] = contextvars.ContextVar("mdof_layouts", default=None)
+
+
+@contextlib.contextmanager
+def one_layout(layouts: dict | None = None):
+    """Within: :func:`finish` lays out a figure once, and a figure drawn again with the same
+    inputs (geometry, labels, sizes: the same figure in another language) reuses what it
+    measured, kept in ``layouts`` (give the same dict to several blocks to share it). Outside,
+    every figure is laid out anew, so that what a figure looks like never depends on what was
+    drawn before it but within the same ``figure(...)``."""
+    token = _LAYOUTS.set({} if layouts is None else layouts)
+    try:
+        yield
+    finally:
+        _LAYOUTS.reset(token)
+
+
+def _signature(canvases, fig, *args) -> str:
+    """Everything :func:`finish` reads, as one digest: its arguments, the figure's size and
+    dpi, and for each canvas its axes' place and limits, bounds, labels and obstacles."""
+    h = hashlib.blake2b(digest_size=20)
+    h.update(repr((args, tuple(fig.get_size_inches()), fig.dpi)).encode())
+    for c in canvases:
+        h.update(repr((tuple(c.ax.get_position().bounds), c.ax.get_xlim(), c.ax.get_ylim(),
+                       tuple(c.bounds))).encode())
+        for lab in c.labels:
+            h.update(repr((lab.text, tuple(lab.anchor), [tuple(p) for p in lab.prefer],
+                           sorted((k, repr(v)) for k, v in lab.kw.items()), lab.fixed,
+                           lab.artist is None)).encode())
+        for pts, rad in c.obstacles:
+            h.update(repr((pts.shape, pts.dtype.str, rad)).encode())
+            h.update(pts.tobytes())
+    return h.hexdigest()
+
+
+def _place(c: Canvas, r, record: list | None, replay: list | None):
+    """Place the labels of ``c`` and return their bounds (:meth:`Canvas.place`,
+    :meth:`Canvas.text_bounds`), recording what was measured, or replaying a record: the same
+    annotations with the same alignment and offset, the same bounds."""
+    if replay is None:
+        c.place(r)
+        tb = c.text_bounds(r)
+        if record is not None:
+            record.append(([(lab.artist.get_ha(), lab.artist.get_va(), lab.artist.xyann) for lab in c.labels], tb))
+        return tb
+    spots, tb = replay.pop(0)
+    for lab, (ha, va, off) in zip(c.labels, spots):
+        if lab.artist is None:  # as labels.place makes it
+            lab.artist = c.ax.annotate(lab.text, xy=tuple(lab.anchor), xytext=(0, 0),
+                                       textcoords="offset points", zorder=8,
+                                       annotation_clip=False, **lab.kw)
+        lab.artist.set_ha(ha)
+        lab.artist.set_va(va)
+        lab.artist.xyann = off
+    return tb
 
 
 def renderer(fig):
@@ -74,6 +140,14 @@ def finish(canvases: Sequence[Canvas], own: bool, scale, top: float = 0.1,
     """
     fig = canvases[0].ax.figure
     scales = list(scale) if isinstance(scale, (list, tuple)) else [scale] * len(canvases)
+    layouts = _LAYOUTS.get()
+    record = replay = None
+    if layouts is not None:
+        key = _signature(canvases, fig, own, scales, top, bottom, gap, pad, legend, max_width)
+        if key in layouts:
+            replay = list(layouts[key])
+        else:
+            record = layouts[key] = []
     bounds = []
     for c in canvases:
         x0, x1, y0, y1 = c.bounds
@@ -92,8 +166,7 @@ def finish(canvases: Sequence[Canvas], own: bool, scale, top: float = 0.1,
         r = renderer(fig)
         grown = False
         for k, c in enumerate(canvases):
-            c.place(r)
-            tb = c.text_bounds(r)
+            tb = _place(c, r, record, replay)
             b = bounds[k]
             x0, x1, y0, y1 = c.ax.get_xlim() + c.ax.get_ylim()
             m = 0.02 * max(x1 - x0, y1 - y0)

@@ -177,12 +177,14 @@ def figure(
 
     from matplotlib.figure import Figure
 
-    from mdof.draw import save_svg
+    from mdof.draw import one_layout, save_svg
 
     folder = _figures_dir() / stem
     folder.mkdir(parents=True, exist_ok=True)
+    layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
     for lang in LANGUAGES:
-        fig = draw(lang)
+        with one_layout(layouts):
+            fig = draw(lang)
         if not isinstance(fig, Figure):
             raise TypeError(
                 f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "

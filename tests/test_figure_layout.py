@@ -1,0 +1,155 @@
+"""The shortcuts of figure making give what the long way gives (issue #12, "Speed").
+
+* :func:`mdof.draw.one_layout`: a figure drawn again with the same geometry and labels (the
+  same free-body diagrams in the other language) reuses the first layout, and its SVG is the
+  one a fresh layout gives, to the byte; a figure whose labels changed is laid out anew.
+* :func:`mdof.draw.save_svg` lays out with one draw: the bytes are those of matplotlib's own
+  ``savefig(bbox_inches="tight")``, for a figure with a layout engine and one without.
+* Plots of their own have a fixed layout: the plot area is the same in every language, and
+  no text leaves the saved (cropped) figure or overlaps another.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+
+from mdof import draw
+from mdof.draw import layout
+from mdof.draw.svg import SVG_HASHSALT
+from mdof.fbd import FreeBodyMethod
+from mdof.i18n import LANGUAGES
+from mdof.model import load_model
+
+ROOT = Path(__file__).resolve().parents[1]
+SYSTEMS = ROOT / "derivations" / "systems"
+
+
+@pytest.fixture(scope="module")
+def fbd():
+    return FreeBodyMethod(load_model(SYSTEMS / "sistema_2.yaml"))
+
+
+def test_the_other_language_reuses_the_layout_and_gets_the_same_bytes(tmp_path):
+    fbd = FreeBodyMethod(load_model(SYSTEMS / "sistema_1.yaml"))  # its diagrams' labels hold no word
+    store: dict = {}
+    for lang in LANGUAGES:
+        with draw.one_layout(store):
+            shared = draw.plot_free_bodies(fbd, lang=lang)
+        fresh = draw.plot_free_bodies(fbd, lang=lang)
+        a = draw.save_svg(shared, tmp_path / f"shared.{lang}.svg", svg_id="x").read_bytes()
+        b = draw.save_svg(fresh, tmp_path / f"fresh.{lang}.svg", svg_id="x").read_bytes()
+        assert a == b, lang
+    assert len(store) == 1  # one layout measured, the other languages took it
+
+
+def test_a_figure_whose_labels_change_is_laid_out_anew(fbd, tmp_path):
+    model = fbd.model
+    store: dict = {}
+    for lang in LANGUAGES:
+        with draw.one_layout(store):
+            shared = draw.plot_schematic(model, lang=lang).figure
+        a = draw.save_svg(shared, tmp_path / f"s.{lang}.svg", svg_id="s").read_bytes()
+        b = draw.save_svg(draw.plot_schematic(model, lang=lang).figure, tmp_path / f"f.{lang}.svg", svg_id="s").read_bytes()
+        assert a == b, lang
+    assert len(store) == len(LANGUAGES)  # the words of the schematic differ: one layout each
+
+
+def test_outside_one_layout_nothing_is_kept(fbd):
+    draw.plot_free_bodies(fbd, lang=LANGUAGES[0])
+    assert layout._LAYOUTS.get() is None
+
+
+def _matplotlib_save(fig, path, svg_id):
+    rc = {"svg.hashsalt": SVG_HASHSALT, "svg.id": svg_id, "svg.fonttype": "path"}
+    with matplotlib.rc_context(rc):
+        fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
+    return Path(path).read_bytes()
+
+
+def _constrained_plot():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6, 3), layout="constrained")
+    ax, bx = fig.subplots(1, 2)
+    ax.plot([0, 1, 2], [1, 3, 2], label="$x_1$")
+    ax.set_ylabel("desplazamiento (m)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1, 1))
+    bx.semilogy([1, 2, 3], [1e-3, 1e-1, 10])
+    bx.set_title(r"$\omega_1 = 10$ rad/s")
+    return fig
+
+
+@pytest.mark.parametrize("make", ["schematic", "free bodies", "constrained"])
+def test_save_svg_gives_the_bytes_of_savefig(fbd, tmp_path, make):
+    def new():
+        if make == "schematic":
+            return draw.plot_schematic(fbd.model, lang="es").figure
+        if make == "free bodies":
+            return draw.plot_free_bodies(fbd, lang="es")
+        return _constrained_plot()
+
+    ours = draw.save_svg(new(), tmp_path / "a.svg", svg_id="x").read_bytes()
+    theirs = _matplotlib_save(new(), tmp_path / "b.svg", "x")
+    assert ours == theirs
+
+
+def _plots(lang):
+    model = load_model(SYSTEMS / "sistema_2.yaml")  # a rotation and translations: two y axes
+    n = len(model.coordinates)
+    ω = np.arange(1.0, n + 1) * 7.5
+    Φ = np.eye(n) + 0.3
+    t = np.linspace(0, 2, 200)
+    X = np.vstack([np.sin((i + 1) * 3 * t) * 10 ** -i for i in range(n)])
+    w = np.linspace(1, 40, 300)
+    A = np.abs(np.vstack([1 / (ωi ** 2 - w ** 2 + 1j * w) for ωi in ω]))
+    yield "modes", draw.plot_modes(ω, Φ, model, lang=lang).figure
+    yield "response", draw.plot_response(t, {"modal": X, "solve_ivp": X + 1e-9}, model, lang=lang).figure
+    yield "frequency response", draw.plot_frequency_response(w, A, model, lang=lang, natural=ω).figure
+    yield "linearity error", draw.plot_linearity_error(np.arange(1, 10.0), np.linspace(0, 0.1, 9), lang=lang).figure
+    yield "modes, one kind", draw.plot_modes(ω[:2], np.eye(2), ["$x_1$", "$x_2$"], lang=lang).figure
+
+
+def _drawn_ticklabels(ax):
+    return [lab for axis in (ax.xaxis, ax.yaxis) for tick in axis._update_ticks()  # the ticks drawn
+            for lab in (tick.label1, tick.label2) if lab.get_visible() and lab.get_text().strip()]
+
+
+def _visible_texts(fig, renderer):
+    """Every text drawn: axis labels, titles, annotations and the ticks' labels; each legend
+    as one box (its texts are placed when it is drawn)."""
+    texts, out = [], []
+    for ax in fig.axes:
+        texts += [ax.xaxis.label, ax.yaxis.label, ax.title, *ax.texts, *_drawn_ticklabels(ax)]
+        if ax.get_legend() is not None:
+            out.append(("legend", ax.get_legend().get_window_extent(renderer)))
+    return out + [(t.get_text(), t.get_window_extent(renderer)) for t in texts if t.get_visible() and t.get_text().strip()]
+
+
+@pytest.mark.parametrize("lang", LANGUAGES)
+def test_plots_have_a_fixed_plot_area_and_no_text_leaves_the_saved_figure(lang, tmp_path):
+    first = {name: fig for name, fig in _plots(LANGUAGES[0])}
+    for name, fig in _plots(lang):
+        assert fig.get_layout_engine() is None, name  # no constrained layout to run per save
+        assert np.allclose(fig.axes[0].get_position().bounds, first[name].axes[0].get_position().bounds), name
+        assert np.allclose(fig.get_size_inches(), first[name].get_size_inches()), name
+        r = layout.renderer(fig)
+        box = fig.get_tightbbox(r).padded(0.05)  # inches: what save_svg keeps
+        texts = _visible_texts(fig, r)
+        assert texts, name
+        for text, bb in texts:
+            x0, y0, x1, y1 = (v / fig.dpi for v in (bb.x0, bb.y0, bb.x1, bb.y1))
+            assert box.x0 <= x0 + 1e-6 and x1 <= box.x1 + 1e-6 and box.y0 <= y0 + 1e-6 and y1 <= box.y1 + 1e-6, (name, text)
+        # the axis labels and the legend overlap no tick label nor each other
+        labels = [a.xaxis.label for a in fig.axes] + [a.yaxis.label for a in fig.axes]
+        labels = [lab for lab in labels if lab.get_text()]
+        ticks = [t for a in fig.axes for t in _drawn_ticklabels(a)]
+        legends = [a.get_legend() for a in fig.axes if a.get_legend() is not None]
+        boxes = [lab.get_window_extent(r) for lab in labels] + [lg.get_window_extent(r) for lg in legends]
+        for i, a in enumerate(boxes):
+            for b in boxes[i + 1:]:
+                assert not a.overlaps(b), (name, lang)
+            for t in ticks:
+                assert not a.overlaps(t.get_window_extent(r)), (name, lang, t.get_text())
