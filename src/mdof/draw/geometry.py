@@ -1,6 +1,7 @@
 """Plane geometry on numbers: unit vectors, normals, rotations, sampled polylines, hulls."""
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -23,17 +24,28 @@ def rot(a: float) -> np.ndarray:
     return np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
 
 
+@functools.lru_cache(maxsize=1024)
+def _fractions(n: int) -> np.ndarray:
+    """``linspace(0, 1, n + 1)[1:]``, computed once per ``n`` (read-only)."""
+    s = np.linspace(0, 1, n + 1)[1:]
+    s.flags.writeable = False
+    return s
+
+
 def densify(pts: np.ndarray, step: float) -> np.ndarray:
-    """The polyline ``pts`` with points added so that none is more than ``step`` from the next."""
+    """The polyline ``pts`` with points added so that none is more than ``step`` from the next.
+
+    All segments at once (a drawing samples thousands of them for its labels to keep clear
+    of): point j of segment a → b is ``a + s_j (b - a)``, the same floats as one segment at a
+    time."""
     pts = np.asarray(pts, dtype=float)
     if len(pts) < 2 or step <= 0:
         return pts
-    out = [pts[:1]]
-    for a, b in zip(pts[:-1], pts[1:]):
-        n = max(1, int(math.ceil(float(np.hypot(*(b - a))) / step)))
-        s = np.linspace(0, 1, n + 1)[1:]
-        out.append(a + np.outer(s, b - a))
-    return np.vstack(out)
+    d = pts[1:] - pts[:-1]
+    counts = [max(1, int(math.ceil(float(np.hypot(*v)) / step))) for v in d]
+    s = np.concatenate([_fractions(n) for n in counts])
+    seg = np.repeat(np.arange(len(d)), counts)
+    return np.vstack([pts[:1], pts[seg] + s[:, None] * d[seg]])
 
 
 def hull(P: np.ndarray) -> np.ndarray:
