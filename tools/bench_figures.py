@@ -28,8 +28,9 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 STEMS = ["sistema_1", "example_7_2"]
 #: Figure CPU seconds of main at f269838 (before the figure work of issue #12), least of 3 runs
-#: on the 2-core shared machine of that session; printed beside the new numbers.
-BASELINE = {"sistema_1": 2.62, "example_7_2": 3.02}
+#: alternating with the branch's (``--against``) on the 2-core shared machine of that session,
+#: in a quiet moment; printed beside the new numbers (``--against`` gives a fairer ratio).
+BASELINE = {"sistema_1": 1.73, "example_7_2": 1.30}
 
 
 def _child(stem: str, out: str, profile: str | None, root: str) -> dict:
