@@ -9,14 +9,16 @@ sets the largest chain given to LagrangesMethod (100: its time grows roughly as 
 
 After the engine table, a report table (``--no-report`` skips it, ``--report-only`` skips the
 engine): a clean build of the report (every source, mkdocs), a build with nothing changed, one
-source edited (what the live preview runs after an edit) and the slowest source alone, beside
+source edited (make report after an edit) and the slowest source alone, beside
 the floor measured in the same run: an empty kernel that imports sympy, numpy, scipy,
 matplotlib and mdof; and the live preview's refresh, measured on ``make serve`` itself (its
 kernels ready, ``systems/sistema_1.yaml`` edited, from the write to the swapped ``site/``).
 Builds go to a temporary folder (a copy of ``derivations/``), never to ``site/`` or
 ``figures/``. Times are wall seconds, with the CPU seconds of the builder's processes in
 brackets: the builder runs its kernels itself and waits for them, so they are counted
-(``RUSAGE_CHILDREN``); for the preview, the CPU of serve's process tree (``/proc``).
+(``RUSAGE_CHILDREN``); for the preview, the CPU of serve's process tree (``/proc``). Then
+the figures table of ``tools/bench_figures.py`` (the figures of a system page alone, beside
+their time at f269838; ``--no-figures`` skips it).
 """
 from __future__ import annotations
 
@@ -317,11 +319,22 @@ def report_table() -> None:
               + ", ".join(f"{os.path.basename(k)} {v:.1f}" for k, v in sorted(clean["ran"].items(), key=lambda kv: -kv[1])))
 
 
+def figures_table() -> None:
+    sys.path.insert(0, os.path.join(ROOT, "tools"))
+    import bench_figures
+
+    print()
+    bench_figures.table()
+
+
 def main(argv: list[str]) -> int:
     report, engine = "--no-report" not in argv, "--report-only" not in argv
-    argv = [a for a in argv if a not in ("--no-report", "--report-only")]
+    figures = "--no-figures" not in argv
+    argv = [a for a in argv if a not in ("--no-report", "--report-only", "--no-figures")]
     if not engine:
         report_table()
+        if figures:
+            figures_table()
         return 0
     lm_up_to = LM_UP_TO
     if "--lm-up-to" in argv:
@@ -363,6 +376,8 @@ def main(argv: list[str]) -> int:
         print(f"growth exponent of the engine (slope of log time vs log n, n = {a} → {b}): {slope:.2f}")
     if report:
         report_table()
+        if figures:
+            figures_table()
     return 0
 
 

@@ -89,12 +89,26 @@ def _emit(text: str, lang: str | None) -> None:
     """Display one Markdown block, for ``lang`` only or (``None``) for every language."""
     if lang is not None and lang not in LANGUAGES:
         raise ValueError(f"unknown language {lang!r}; expected one of {', '.join(LANGUAGES)}")
+    if not os.environ.get(ENV_STEM):  # run by hand: numbers now (the builder numbers each page)
+        text = _running()(text, lang)
     if _in_kernel():
         from IPython.display import display
 
         display({"text/markdown": text}, raw=True, metadata={"lang": lang} if lang else {})
     else:
         print(f"<!-- {lang or '+'.join(LANGUAGES)} -->\n{text}\n")
+
+
+_RUNNING = None
+
+
+def _running():
+    global _RUNNING
+    if _RUNNING is None:
+        from mdof.report.numbering import Running
+
+        _RUNNING = Running()
+    return _RUNNING
 
 
 def md(text: str) -> None:
@@ -177,12 +191,14 @@ def figure(
 
     from matplotlib.figure import Figure
 
-    from mdof.draw import save_svg
+    from mdof.draw import one_layout, save_svg
 
     folder = _figures_dir() / stem
     folder.mkdir(parents=True, exist_ok=True)
+    layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
     for lang in LANGUAGES:
-        fig = draw(lang)
+        with one_layout(layouts):
+            fig = draw(lang)
         if not isinstance(fig, Figure):
             raise TypeError(
                 f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
@@ -195,7 +211,8 @@ def figure(
         _emit(
             f'<figure markdown="span">\n'
             f'![{_alt(captions[lang])}]({src}){attrs}\n'
-            f'<figcaption markdown="span">{_clean(captions[lang])}</figcaption>\n'
+            # The figure's number comes from the builder, page by page (mdof.report.numbering).
+            f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
             f"</figure>",
             lang,
         )

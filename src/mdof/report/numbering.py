@@ -1,0 +1,140 @@
+r"""Numbered equations and figures of a page: labels where the sources write them, numbers in the page.
+
+A source does not know which page its output lands on, nor what comes before it there, so it
+writes labels and the builder numbers them, page by page and in the order they appear (the same
+numbers in every language: the pages hold the same formulas and figures):
+
+* ``\tag{@@eq:NAME}`` in a display formula defines equation ``NAME`` (:func:`label`); the
+  formula gets its number, ``(n)``, at the right margin;
+* ``@@fig:NAME`` at the start of a figure's caption defines figure ``NAME`` (written by
+  :func:`mdof.report.literate.figure` for every figure); it becomes "Figura n." / "Figure n.";
+* ``@eq:NAME`` in the text is replaced by ``(n)``, ``@fig:NAME`` by ``n``, so a sentence reads
+  "las ecuaciones @eq:a–@eq:b" → "las ecuaciones (1)–(4)", "la figura @fig:dcl" → "la figura 2".
+
+A reference to a label its page does not define, or a label defined twice, is a
+:class:`LabelError` naming it: a page never shows a marker or a wrong number.
+
+>>> resolve("$$ x = 1 \\tag{@@eq:one} $$ so @eq:one; @@fig:sketch A sketch (figure @fig:sketch).", "en")
+'$$ x = 1 \\tag{1} $$ so (1); **Figure 1.** A sketch (figure 1).'
+"""
+from __future__ import annotations
+
+import re
+
+from mdof import i18n
+
+NAME = r"[A-Za-z0-9_][A-Za-z0-9_-]*"
+_DEFINED = re.compile(rf"\\tag\{{@@eq:({NAME})\}}|@@fig:({NAME})")
+_EQUATION = re.compile(rf"\\tag\{{@@eq:({NAME})\}}")
+_FIGURE = re.compile(rf"@@fig:({NAME})")
+_REFERENCE = re.compile(rf"(?<!@)@(eq|fig):({NAME})")
+
+
+class LabelError(ValueError):
+    """A reference to an undefined label, or a label defined twice, on one page."""
+
+
+def label(name: str) -> str:
+    """The TeX that numbers a display formula as equation ``name``: put it before the closing ``$$``."""
+    if not re.fullmatch(NAME, name):
+        raise ValueError(f"equation label {name!r}: use letters, digits, '_' and '-' only")
+    return rf"\tag{{@@eq:{name}}}"
+
+
+def ref(name: str) -> str:
+    """The reference to equation ``name`` in a text: ``(n)`` on the page."""
+    return f"@eq:{name}"
+
+
+def refs(first: str, last: str) -> str:
+    """``(m)–(n)``, or ``(m)`` when both are the same equation."""
+    return ref(first) if first == last else f"{ref(first)}–{ref(last)}"
+
+
+def figure_ref(name: str) -> str:
+    """The reference to figure ``name`` in a text: its number on the page."""
+    return f"@fig:{name}"
+
+
+def numbers(text: str) -> dict[tuple[str, str], int]:
+    """``{("eq"|"fig", name): n}``: each label of ``text`` numbered in order of appearance,
+    equations and figures counted apart."""
+    out: dict[tuple[str, str], int] = {}
+    count = {"eq": 0, "fig": 0}
+    for m in _DEFINED.finditer(text):
+        kind, name = ("eq", m.group(1)) if m.group(1) else ("fig", m.group(2))
+        if (kind, name) in out:
+            raise LabelError(f"{'equation' if kind == 'eq' else 'figure'} label {name!r} is defined twice")
+        count[kind] += 1
+        out[kind, name] = count[kind]
+    return out
+
+
+def resolve(text: str, lang: str, found: dict[tuple[str, str], int] | None = None) -> str:
+    """``text`` (one page in language ``lang``) with every label and reference replaced by its
+    number; ``found`` (:func:`numbers`) when ``text`` is a part of the page, not all of it."""
+    found = numbers(text) if found is None else found
+    if not found and "@eq:" not in text and "@fig:" not in text:
+        return text
+    figure_word = i18n.word("report", "figure_label", lang)
+
+    def reference(m: re.Match) -> str:
+        kind, name = m.groups()
+        if (kind, name) not in found:
+            what = "equation" if kind == "eq" else "figure"
+            raise LabelError(f"the text refers to {what} {name!r}, which this page does not number")
+        n = found[kind, name]
+        return f"({n})" if kind == "eq" else str(n)
+
+    text = _EQUATION.sub(lambda m: rf"\tag{{{found['eq', m.group(1)]}}}", text)
+    text = _FIGURE.sub(lambda m: f"**{figure_word.format(n=found['fig', m.group(1)])}**", text)
+    return _REFERENCE.sub(reference, text)
+
+
+def resolve_notebook(cells) -> None:
+    """The same numbers in an executed notebook's cells (nbformat cells, changed in place) as on
+    the site: page by page (the ``page`` marker of a cell's metadata) and language by language
+    (``tags`` of a Markdown cell, ``lang`` of an output's metadata)."""
+    from mdof.i18n import LANGUAGES
+
+    def text(value) -> str:
+        return "".join(value) if isinstance(value, list) else value
+
+    parts: list[tuple[str | None, list[str], dict, str]] = []  # (page, languages, holder, key)
+    page = None
+    for cell in cells:
+        page = cell.get("metadata", {}).get("page", page)
+        if cell["cell_type"] == "markdown":
+            langs = [x for x in cell.get("metadata", {}).get("tags", []) if x in LANGUAGES] or list(LANGUAGES)
+            parts.append((page, langs, cell, "source"))
+        for output in cell.get("outputs", []) if cell["cell_type"] == "code" else []:
+            if "text/markdown" in output.get("data", {}):
+                lang = output.get("metadata", {}).get("lang")
+                parts.append((page, [lang] if lang else list(LANGUAGES), output["data"], "text/markdown"))
+    found = {}
+    for key in {(page, lang) for page, langs, _, _ in parts for lang in langs}:
+        found[key] = numbers("\n".join(text(h[k]) for p, langs, h, k in parts if p == key[0] and key[1] in langs))
+    for page, langs, holder, key in parts:
+        holder[key] = resolve(text(holder[key]), langs[0], found[page, langs[0]])
+
+
+class Running:
+    """Numbers given as the text comes, for a source run by hand (in Jupyter, or ``python x.py``)
+    rather than by the builder: one count for the whole run, since the page of an output is not
+    known there; a reference to a label not seen yet shows ``?``."""
+
+    def __init__(self) -> None:
+        self.found: dict[tuple[str, str], int] = {}
+        self.count = {"eq": 0, "fig": 0}
+
+    def __call__(self, text: str, lang: str | None) -> str:
+        for m in _DEFINED.finditer(text):
+            kind, name = ("eq", m.group(1)) if m.group(1) else ("fig", m.group(2))
+            if (kind, name) not in self.found:
+                self.count[kind] += 1
+                self.found[kind, name] = self.count[kind]
+        known = dict(self.found)
+        for m in _REFERENCE.finditer(text):
+            known.setdefault((m.group(1), m.group(2)), "?")
+        from mdof.i18n import DEFAULT
+        return resolve(text, lang or DEFAULT, known)
