@@ -388,7 +388,8 @@ def test_literate_figure_is_reproducible(tmp_path, monkeypatch, capsys):
         saved.append((tmp_path / "unit" / f"{name}.en.svg").read_bytes().replace(b"unit-b-en", b"unit-a-en"))
     assert saved[0] == saved[1]
     out = capsys.readouterr().out
-    assert "![Case 1](@figures/unit/a.en.svg)" in out and "<figcaption markdown=\"span\">Caso $1$</figcaption>" in out
+    # Under the builder the caption starts with the figure's label; the page gets its number.
+    assert "![Case 1](@figures/unit/a.en.svg)" in out and "<figcaption markdown=\"span\">@@fig:a Caso $1$</figcaption>" in out
     with pytest.raises(ValueError, match="drawn twice"):
         literate.figure("a", draw, caption="x")
     with pytest.raises(ValueError, match="caption missing for en"):
