@@ -76,3 +76,41 @@ def on_post_build(config: Any) -> None:
     if plugin is not None and getattr(plugin, "building", False):
         return
     share_sitemap(Path(config.site_dir))
+
+
+class _Templates:
+    """Compiled Jinja templates kept between builds: MkDocs makes a new environment per build and
+    compiles Material's templates again (about a third of its time). In memory for the builds of
+    one process (the live preview's build server), on disk (``build/cache/jinja``, beside the
+    staged ``build/docs``) for the next ``make report``. Jinja keys each entry by the template's
+    name and a checksum of its source, so an edited template is compiled afresh."""
+
+    memory: dict[str, Any] = {}
+
+    @classmethod
+    def cache(cls, config: Any):
+        import jinja2
+
+        folder = Path(config["docs_dir"]).parent / "cache" / "jinja"
+
+        class Cache(jinja2.FileSystemBytecodeCache):
+            def load_bytecode(self, bucket):
+                code = cls.memory.get(bucket.key)
+                if code is not None and bucket.checksum == code[0]:
+                    bucket.code = code[1]
+                    return
+                super().load_bytecode(bucket)
+                if bucket.code is not None:
+                    cls.memory[bucket.key] = (bucket.checksum, bucket.code)
+
+            def dump_bytecode(self, bucket):
+                cls.memory[bucket.key] = (bucket.checksum, bucket.code)
+                super().dump_bytecode(bucket)
+
+        folder.mkdir(parents=True, exist_ok=True)
+        return Cache(str(folder))
+
+
+def on_env(env: Any, config: Any, files: Any) -> Any:
+    env.bytecode_cache = _Templates.cache(config)
+    return env
