@@ -66,7 +66,8 @@ for system in C.systems():  # every model file of systems/, in the report's orde
     assert d.agreement.holds, (system.model, d.agreement.message)
     page = C.link(system.page("lagrange"), "comparison")
     n_checks = sum(ok for _, ok, _ in d.agreement.checks)
-    reactions = ", ".join(f"${d.model.symbol_names.get(R, str(R))}$" for R in d.fbd.reactions)
+    # In the order the free-body page eliminates them (its table), not the order they were solved back.
+    reactions = ", ".join(f"${d.model.symbol_names.get(s.reaction, str(s.reaction))}$" for s in d.fbd.steps)
     for lang in rows:
         relation = ("$\\mathbf{R} = \\mathbf{I}$" if d.agreement.identity else
                     ("combinación $\\mathbf{R}(q)$" if lang == "es" else "combination $\\mathbf{R}(q)$"))
