@@ -189,6 +189,25 @@ class Model(Kinematics):
         return parse(text, self.namespace, evaluate=evaluate, matrices=True)
 
     @property
+    def writing_order(self) -> list[sp.Symbol]:
+        """The parameters in the order a person writes them in a product: masses, inertias,
+        damping, stiffness, gravity, then the rest (lengths), each group in the file's order
+        (``m g L``, ``\\frac{1}{2} m L``); the pages and the figures print products in it."""
+        def free(exprs) -> set:
+            out: set = set()
+            for e in exprs:
+                out |= getattr(e, "free_symbols", set())
+            return out
+
+        groups = (free(b.mass for b in self.bodies),
+                  {b.inertia for b in self.bodies if getattr(b.inertia, "is_Symbol", False)},
+                  free(e.coefficient for e in self.dampers), free(e.coefficient for e in self.springs),
+                  self.gravity.free_symbols if self.gravity is not None else set())
+        symbols = [p.symbol for p in self.parameters]
+        rank = {s: next((i for i, g in enumerate(groups) if s in g), len(groups)) for s in symbols}
+        return sorted(symbols, key=lambda s: (rank[s], symbols.index(s)))
+
+    @property
     def symbol_names(self) -> dict[sp.Basic, str]:
         """LaTeX names of every symbol, for ``sympy.latex(expr, symbol_names=…)``: the one
         table of names (rates with the dot over the letter: ``\\dot{x}_{1}``)."""

@@ -14,7 +14,34 @@ from ..model import Model
 
 
 class _Printer(LatexPrinter):
-    """sympy's LaTeX with the positive terms of a sum first: ``x_2 - x_1``, not ``- x_1 + x_2``."""
+    """sympy's LaTeX with the positive terms of a sum first (``x_2 - x_1``, not ``- x_1 + x_2``)
+    and the factors of a product as the pages write them: the number, then the parameters in
+    the model's writing order, then the coordinates, then functions (``\\frac{1}{2} m L \\ddot\\theta``,
+    not sympy's alphabetical ``L m``), so a force reads the same in a figure and in its table."""
+
+    _default_settings = {**LatexPrinter._default_settings, "parameters": (), "coordinates": ()}
+
+    def _factor_key(self, f):
+        base = f.base if f.is_Pow else f
+        parameters, coordinates = self._settings["parameters"], self._settings["coordinates"]
+        if base in parameters:
+            return (1, parameters.index(base), "")
+        if base in coordinates:
+            return (2, coordinates.index(base), "")
+        if base.is_Symbol:
+            return (0, 0, str(base))  # an unknown (a reaction) leads, as in the equations
+        return (3, 0, sp.srepr(base))
+
+    def _ordered(self, expr):
+        """The product ``expr`` (no number in it) in the writing order, or None when sympy's own
+        printing is better (negative or symbolic powers: a quotient)."""
+        factors = list(sp.Mul.make_args(expr))
+        if not self._settings["parameters"] or len(factors) < 2 or any(
+                not (f.is_Symbol or f.is_Function or f.is_Add
+                     or (f.is_Pow and f.exp.is_Integer and f.exp > 0)) for f in factors):
+            return None
+        factors.sort(key=self._factor_key)
+        return " ".join(rf"\left({self._print(f)}\right)" if f.is_Add else self._print(f) for f in factors)
 
     def _as_ordered_terms(self, expr, order=None):
         terms = list(super()._as_ordered_terms(expr, order=order))
@@ -33,6 +60,10 @@ class _Printer(LatexPrinter):
                 head = "" if abs(c.p) == 1 else f"{abs(c.p)} "
                 return rf"{sign}{head}{body}/{c.q}"
             return rf"{sign}\frac{{{abs(c.p)}}}{{{c.q}}} {body}"
+        if c.is_Integer:
+            body = self._ordered(rest)
+            if body is not None:
+                return {1: body, -1: f"- {body}"}.get(int(c), f"{c} {body}" if c > 0 else f"- {-c} {body}")
         return super()._print_Mul(expr)
 
 
@@ -53,7 +84,8 @@ def tex(expr, model: Model, fold: bool = False) -> str:
     """The LaTeX of an expression with the model's names (no dollars)."""
     table, inputs = names(model)
     expr = sp.sympify(expr).xreplace(inputs)
-    printer = _Printer({"symbol_names": table, "fold_func_brackets": True, "fold_short_frac": fold})
+    printer = _Printer({"symbol_names": table, "fold_func_brackets": True, "fold_short_frac": fold,
+                        "parameters": model.writing_order, "coordinates": model.qdd + model.qd + model.q})
     return printer.doprint(expr)
 
 

@@ -42,27 +42,14 @@ def say_words(key: str, **values) -> None:
 # -- formatting ---------------------------------------------------------------------------------
 
 def _roles(m) -> list:
-    """The parameters in the order a person writes them in a product: masses, inertias, damping,
-    stiffness, gravity, then the rest (lengths), each group in the model's order."""
-    masses = set().union(*[b.mass.free_symbols for b in m.bodies]) if m.bodies else set()
-    inertias = {b.inertia for b in m.bodies if getattr(b.inertia, "is_Symbol", False)}
-    dampers = set().union(*[e.coefficient.free_symbols for e in m.dampers]) if m.dampers else set()
-    springs = set().union(*[e.coefficient.free_symbols for e in m.springs]) if m.springs else set()
-    gravity = m.gravity.free_symbols if m.gravity is not None else set()
-
-    def role(s):
-        for rank, group in enumerate((masses, inertias, dampers, springs, gravity)):
-            if s in group:
-                return rank
-        return 5
-
-    symbols = [p.symbol for p in m.parameters]
-    return sorted(symbols, key=lambda s: (role(s), symbols.index(s)))
+    """The parameters in the order a person writes them in a product (:attr:`Model.writing_order`)."""
+    return m.writing_order
 
 
 def _options(d) -> dict:
     m = d.model
-    return {"symbol_names": m.symbol_names, "parameters": _roles(m),
+    # sin θ, not sin(θ): as a student writes it and as the figures label it (mdof.draw.tex).
+    return {"symbol_names": m.symbol_names, "parameters": _roles(m), "fold_func_brackets": True,
             "coordinates": list(m.qdd) + list(m.qd) + list(m.q) + [i.expr for i in m.inputs]}
 
 
