@@ -267,6 +267,18 @@ def _student_printer_class():
                     terms.insert(0, positive)
             return terms
 
+        def _print_Function(self, expr, exp=None):
+            # sin θ may drop its brackets (fold_func_brackets); an input F(t) never does.
+            from sympy.core.function import AppliedUndef
+
+            if isinstance(expr, AppliedUndef) and self._settings.get("fold_func_brackets"):
+                self._settings["fold_func_brackets"] = False
+                try:
+                    return super()._print_Function(expr, exp)
+                finally:
+                    self._settings["fold_func_brackets"] = True
+            return super()._print_Function(expr, exp)
+
         def _print_Symbol(self, expr, style="plain"):
             text = super()._print_Symbol(expr, style=style)
             # The engine names a rate \\dot{x_1}; written \\dot{x}_{1}, its square sits right.
