@@ -150,3 +150,33 @@ def test_bench_prints_its_table(capsys, monkeypatch):
     assert "left out for n = 5" in out
     rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
     assert [r[0] for r in rows] == ["3", "5"]
+
+
+def _bench_figures():
+    spec = importlib.util.spec_from_file_location("mdof_bench_figures", ROOT / "tools" / "bench_figures.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_figures_baseline_is_the_commit_before_issue_12():
+    """make bench's figures table runs the repository as it was before issue #12, from its own
+    history; here only that the checkout holds the sources the table runs (no timing)."""
+    bench = _bench_figures()
+    with bench.base_checkout() as (tmp, why):
+        if tmp is None:
+            pytest.skip(why)  # an archive of the project without .git
+        for stem in bench.STEMS:
+            assert (Path(tmp) / "derivations" / f"{stem}.py").is_file()
+        assert (Path(tmp) / "src" / "mdof" / "report" / "literate.py").is_file()
+
+
+def test_figures_table_without_history_says_its_ratio_is_recorded(tmp_path, capsys):
+    """Without git history (a folder that is no repository) the table falls back to the seconds
+    recorded at the base commit and says that they were not measured in this run."""
+    bench = _bench_figures()
+    with bench.base_checkout(root=str(tmp_path)) as (tmp, why):
+        assert tmp is None and why
+    bench.table([], root=str(tmp_path))
+    out = capsys.readouterr().out
+    assert "NOT measured in this run" in out and f"recorded at {bench.BASE_COMMIT}" in out

@@ -14,8 +14,9 @@ the floor measured in the same run: an empty kernel that imports sympy, numpy, s
 matplotlib and mdof. Builds go to a temporary folder (a copy of ``derivations/``), never to
 ``site/`` or ``figures/``. Their times are wall seconds of the builder, with the CPU seconds
 of its processes (the kernels included) in brackets. Then the figures table of
-``tools/bench_figures.py`` (the figures of a system page alone, beside their time at
-f269838; ``--no-figures`` skips it).
+``tools/bench_figures.py`` (the figures of a system page alone, beside the same figures at
+32edf26, before issue #12, taken from the repository's history and run alternating with this
+checkout; ``--no-figures`` skips it).
 """
 from __future__ import annotations
 

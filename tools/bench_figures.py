@@ -13,13 +13,21 @@ profiles the figure calls alone of one run (cProfile, ``pstats`` format); ``--ro
 another checkout (its ``src/`` and ``derivations/``, e.g. ``git archive f269838`` unpacked);
 ``--against DIR`` alternates runs of this checkout with runs of DIR, so that both see the same
 load, and prints their ratio. Default stems: ``sistema_1`` and ``example_7_2``.
-``tools/bench.py`` prints this table too.
+
+Without ``--against`` (and ``tools/bench.py``, which prints this table too) the baseline is
+the repository at :data:`BASE_COMMIT`, before any work of issue #12, taken from its own history
+(``git archive``) into a temporary folder and run alternating with this checkout: the ratio is
+measured in one run, on one load. Where git or that commit is missing (an archive without
+``.git``, a shallow clone), the table says so and falls back to :data:`RECORDED`.
+``--no-baseline`` times this checkout alone.
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -27,10 +35,35 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 STEMS = ["sistema_1", "example_7_2"]
-#: Figure CPU seconds of main at f269838 (before the figure work of issue #12), least of 3 runs
-#: alternating with the branch's (``--against``) on the 2-core shared machine of that session,
-#: in a quiet moment; printed beside the new numbers (``--against`` gives a fairer ratio).
-BASELINE = {"sistema_1": 1.73, "example_7_2": 1.30}
+#: The commit issue #12 ("Speed") was filed against: the parent of its first commit (035cba3).
+BASE_COMMIT = "32edf26"
+#: Figure CPU seconds at :data:`BASE_COMMIT`, least of 3 runs alternating with the branch's on
+#: the 2-core shared machine (December 2026); printed only when that commit cannot be checked
+#: out, since a ratio across runs on a shared machine is only a rough one.
+RECORDED = {"sistema_1": 3.80, "example_7_2": 2.70}
+
+
+@contextlib.contextmanager
+def base_checkout(commit: str = BASE_COMMIT, root: str = ROOT):
+    """A temporary folder holding ``git archive COMMIT`` of ``root``'s repository, or ``None``
+    (with the reason as the second item) when git or the commit is not there."""
+    git = shutil.which("git")
+    if not git:
+        yield None, "git is not installed"
+        return
+    ok = subprocess.run([git, "-C", root, "rev-parse", "--verify", "--quiet", f"{commit}^{{commit}}"],
+                        capture_output=True, text=True)
+    if ok.returncode:
+        yield None, f"commit {commit} is not in {root} (no .git, or a shallow clone)"
+        return
+    with tempfile.TemporaryDirectory(prefix=f"mdof-base-{commit}-") as tmp:
+        archive = subprocess.Popen([git, "-C", root, "archive", commit], stdout=subprocess.PIPE)
+        untar = subprocess.run(["tar", "-x", "-C", tmp], stdin=archive.stdout, capture_output=True)
+        archive.stdout.close()
+        if archive.wait() or untar.returncode:
+            yield None, f"git archive {commit} failed: {untar.stderr.decode(errors='replace').strip()}"
+            return
+        yield tmp, None
 
 
 def _child(stem: str, out: str, profile: str | None, root: str) -> dict:
@@ -94,30 +127,53 @@ def run(stem: str, out: str | None = None, profile: str | None = None, root: str
 
 
 def table(stems=STEMS, repeats: int = 3, out: str | None = None, root: str = ROOT,
-          against: str | None = None) -> None:
-    """The table; with ``against`` (another checkout) its runs alternate with this one's, and the
-    ratio is taken between them rather than against :data:`BASELINE`."""
+          against: str | None = None, baseline: bool = True) -> None:
+    """The table. Its runs alternate with those of ``against`` (another checkout), by default
+    :data:`BASE_COMMIT` taken from the repository's history (:func:`base_checkout`), so that
+    both see the same load; the ratio is taken between them. ``baseline=False``: no baseline."""
     print(f"Figures of a system page: every figure() call of its source (draw + save, every language), "
           f"CPU seconds (wall in brackets), least of {repeats} fresh processes; the derivation left out.")
+    if against:
+        print(f"Baseline: {against}, its runs alternating with this checkout's (the same load).")
+        _table(stems, repeats, out, root, against, "against")
+    elif not baseline:
+        _table(stems, repeats, out, root, None, None)
+    else:
+        with base_checkout(root=root) as (tmp, why):
+            if tmp:
+                print(f"Baseline: the repository before issue #12 (git archive {BASE_COMMIT}), its runs "
+                      f"alternating with this checkout's (the same load); ratio = this / baseline.")
+                _table(stems, repeats, out, root, tmp, f"before issue #12 ({BASE_COMMIT})")
+            else:
+                print(f"Baseline: NOT measured in this run ({why}); the CPU seconds recorded at "
+                      f"{BASE_COMMIT} (before issue #12) on another day: the ratio is only a rough one.")
+                _table(stems, repeats, out, root, None, f"recorded at {BASE_COMMIT}")
+
+
+def _table(stems, repeats, out, root, against, name) -> None:
     print()
-    other = "against" if against else "at f269838"
-    head = f"{'':<44}{'seconds':>14}{other:>14}{'ratio':>8}"
+    width = max(14, len(name or "") + 2)
+    head = f"{'':<44}{'seconds':>14}" + (f"{name:>{width}}{'ratio':>8}" if name else "")
     print(head)
     print("-" * len(head))
     for stem in stems:
         mine, theirs = [], []
         for _ in range(repeats):
             mine.append(run(stem, os.path.join(out, stem) if out else None, root=root))
-            if against:
+            if against and os.path.exists(os.path.join(against, "derivations", f"{stem}.py")):
                 theirs.append(run(stem, root=against))
         r = min(mine, key=lambda r: r["total"])
         total = r["total"]
-        base = min(x["total"] for x in theirs) if theirs else BASELINE.get(stem)
+        t = min(theirs, key=lambda r: r["total"]) if theirs else None
+        base = t["total"] if t else RECORDED.get(stem) if name else None
         label = f"figures of {stem} ({len(r['figures'])}, both languages)"
         cell = f"{total:.2f} [{r['wall']:.2f}]"
-        print(f"{label:<44}{cell:>14}{(f'{base:.2f}' if base else '—'):>14}"
-              f"{(f'{total / base:.2f}' if base else '—'):>8}", flush=True)
+        other = f"{base:.2f} [{t['wall']:.2f}]" if t else f"{base:.2f}" if base else "—"
+        ratio = f"{total / base:.2f}" if base else "—"
+        print(f"{label:<44}{cell:>14}" + (f"{other:>{width}}{ratio:>8}" if name else ""), flush=True)
         print("    " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(r["figures"].items(), key=lambda kv: -kv[1])))
+        if t:
+            print("    baseline: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(t["figures"].items(), key=lambda kv: -kv[1])))
 
 
 def main(argv: list[str]) -> int:
@@ -128,6 +184,7 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--profile")
     ap.add_argument("--root", default=ROOT)
     ap.add_argument("--against")
+    ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
@@ -139,7 +196,7 @@ def main(argv: list[str]) -> int:
         r = run(stem, os.path.join(out, stem) if out else None, a.profile, a.root)
         print(f"{stem}: {r['total']:.2f} s in figures; profile in {a.profile}")
         return 0
-    table(a.stems, a.repeats, out, a.root, a.against)
+    table(a.stems, a.repeats, out, a.root, a.against, not a.no_baseline)
     return 0
 
 
