@@ -26,6 +26,8 @@ elsewhere. Words come from the catalogues ``mdof/i18n/<lang>/figures.yaml``
 * :func:`save_svg` — a reproducible SVG (same figure, same bytes).
 * :func:`one_layout` — a block within which a figure drawn again (in another language) reuses
   the label layout measured the first time, when nothing it depends on changed.
+* :func:`paused_collector` — a block in which Python's cyclic garbage collector waits (a
+  figure's many small objects would start full collections of a kernel's whole heap).
 
 One module per concern:
 
@@ -72,7 +74,7 @@ Example::
 from __future__ import annotations
 
 from .frame import coordinate_units
-from .layout import one_layout
+from .layout import one_layout, paused_collector
 from .free_body import free_body_caption, plot_free_bodies, plot_free_body
 from .plots import plot_frequency_response, plot_linearity_error, plot_modes, plot_response
 from .schematic import plot_schematic
@@ -81,4 +83,4 @@ from .svg import SVG_HASHSALT, save_svg
 
 __all__ = ["plot_schematic", "plot_free_body", "plot_free_bodies", "plot_modes", "plot_response",
            "plot_frequency_response", "plot_linearity_error", "save_svg", "words", "SVG_HASHSALT",
-           "coordinate_units", "free_body_caption", "one_layout"]
+           "coordinate_units", "free_body_caption", "one_layout", "paused_collector"]

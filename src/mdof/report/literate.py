@@ -191,21 +191,23 @@ def figure(
 
     from matplotlib.figure import Figure
 
-    from mdof.draw import one_layout, save_svg
+    from mdof.draw import one_layout, paused_collector, save_svg
 
     folder = _figures_dir() / stem
     folder.mkdir(parents=True, exist_ok=True)
     layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
     for lang in LANGUAGES:
-        with one_layout(layouts):
-            fig = draw(lang)
-        if not isinstance(fig, Figure):
-            raise TypeError(
-                f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
-                "expected a matplotlib Figure"
-            )
-        # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
-        save_svg(fig, folder / f"{name}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}")
+        # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
+        with paused_collector():
+            with one_layout(layouts):
+                fig = draw(lang)
+            if not isinstance(fig, Figure):
+                raise TypeError(
+                    f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
+                    "expected a matplotlib Figure"
+                )
+            # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
+            save_svg(fig, folder / f"{name}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}")
         src = f"{FIGURE_PREFIX}{stem}/{name}.{lang}.svg"
         attrs = f'{{ width="{width}" }}' if width else ""
         _emit(
