@@ -2,7 +2,9 @@
 
 * :func:`mdof.draw.one_layout`: a figure drawn again with the same geometry and labels (the
   same free-body diagrams in the other language) reuses the first layout, and its SVG is the
-  one a fresh layout gives, to the byte; a figure whose labels changed is laid out anew.
+  one a fresh layout gives, to the byte; a figure whose words changed takes the first layout
+  when each new word fits the old one's box (the same places and limits, deterministic), and
+  is laid out anew, as a fresh figure, when one does not.
 * :func:`mdof.draw.save_svg` lays out with one draw: the bytes are those of matplotlib's own
   ``savefig(bbox_inches="tight")``, for a figure with a layout engine and one without.
 * Plots of their own have a fixed layout: the plot area is the same in every language, and
@@ -45,8 +47,8 @@ def test_the_other_language_reuses_the_layout_and_gets_the_same_bytes(tmp_path):
     assert len(store) == 1  # one layout measured, the other languages took it
 
 
-def test_a_figure_whose_labels_change_is_laid_out_anew(fbd, tmp_path):
-    model = fbd.model
+def test_a_figure_whose_words_do_not_fit_is_laid_out_anew(fbd, tmp_path):
+    model = fbd.model  # sistema_2: "smooth surface" is wider than "superficie lisa"
     store: dict = {}
     for lang in LANGUAGES:
         with draw.one_layout(store):
@@ -54,7 +56,66 @@ def test_a_figure_whose_labels_change_is_laid_out_anew(fbd, tmp_path):
         a = draw.save_svg(shared, tmp_path / f"s.{lang}.svg", svg_id="s").read_bytes()
         b = draw.save_svg(draw.plot_schematic(model, lang=lang).figure, tmp_path / f"f.{lang}.svg", svg_id="s").read_bytes()
         assert a == b, lang
-    assert len(store) == len(LANGUAGES)  # the words of the schematic differ: one layout each
+    assert len(store) == 1  # one geometry; the other language's words were measured, and did not fit
+
+
+def _labelled(words_: list[str]):
+    """A small figure of our own: a bar with a label at each end, laid out by finish."""
+    from mdof.draw.canvas import Canvas
+
+    fig = layout.new_figure()
+    cv = Canvas(fig.add_axes([0, 0, 1, 1]), 0.05)
+    cv.line([[0.0, 0.0], [2.0, 0.0]])
+    cv.line([[1.0, -0.6], [1.0, 0.6]])
+    for w, p in zip(words_, ([0.0, 0.0], [2.0, 0.0], [1.0, 0.6])):
+        cv.label(w, p, prefer=[(0, 1)])
+    layout.finish([cv], True, 1.5)
+    return fig, cv
+
+
+def _spots(cv):
+    return [(lab.artist.get_ha(), lab.artist.get_va(), tuple(lab.artist.xyann)) for lab in cv.labels]
+
+
+def test_words_that_fit_take_the_first_layout_and_others_a_fresh_one(tmp_path):
+    long_, short = ["a long word", "another long one", "$x_1$"], ["short", "tiny", "$x_1$"]
+    store: dict = {}
+    with draw.one_layout(store):
+        first, cv0 = _labelled(long_)
+        fits, cv1 = _labelled(short)  # narrower words: the same places, the same limits
+    assert len(store) == 1
+    assert _spots(cv1) == _spots(cv0)
+    assert cv1.ax.get_xlim() == cv0.ax.get_xlim() and cv1.ax.get_ylim() == cv0.ax.get_ylim()
+    r = layout.renderer(fits)
+    for a, b in zip(cv1.labels, cv0.labels):  # each new text inside the box of the old one
+        assert b.artist.get_window_extent(r).padded(1e-6).contains(*a.artist.get_window_extent(r).min)
+        assert b.artist.get_window_extent(r).padded(1e-6).contains(*a.artist.get_window_extent(r).max)
+    again = dict()
+    with draw.one_layout(again):  # deterministic: the same two figures give the same bytes
+        _labelled(long_)
+        fits2, _ = _labelled(short)
+    assert draw.save_svg(fits, tmp_path / "a.svg", svg_id="x").read_bytes() == \
+        draw.save_svg(fits2, tmp_path / "b.svg", svg_id="x").read_bytes()
+    with draw.one_layout(store):  # wider words than the first: laid out anew, as outside
+        wide, _ = _labelled(["a much, much longer word", "and another one, longer", "$x_1$"])
+    fresh, _ = _labelled(["a much, much longer word", "and another one, longer", "$x_1$"])
+    assert draw.save_svg(wide, tmp_path / "c.svg", svg_id="x").read_bytes() == \
+        draw.save_svg(fresh, tmp_path / "d.svg", svg_id="x").read_bytes()
+
+
+def test_free_bodies_with_words_that_fit_share_the_layout(tmp_path):
+    fbd = FreeBodyMethod(load_model(SYSTEMS / "example_7_2.yaml"))  # "external forces" under a rigid body
+    store: dict = {}
+    figs = {}
+    for lang in LANGUAGES:
+        with draw.one_layout(store):
+            figs[lang] = draw.plot_free_bodies(fbd, lang=lang)
+    assert len(store) == 1
+    a, b = (figs[lang] for lang in LANGUAGES[:2])
+    for x, y in zip(a.axes, b.axes):
+        assert x.get_xlim() == y.get_xlim() and x.get_ylim() == y.get_ylim()
+        assert [(t.get_ha(), t.get_va(), tuple(t.xyann)) for t in x.texts] == \
+            [(t.get_ha(), t.get_va(), tuple(t.xyann)) for t in y.texts]
 
 
 def test_outside_one_layout_nothing_is_kept(fbd):

@@ -8,6 +8,10 @@ Within :func:`one_layout` (``mdof.report.literate.figure`` draws each figure in 
 language inside one), a figure whose geometry and labels are those of one laid out before
 (the same free-body diagrams in another language: only titles and the legend change) takes
 that layout instead of measuring every label again; the result is the same, to the byte.
+A figure whose labels differ only in their words (a schematic's "pared" and "wall") takes it
+too when each new word fits the box the first one took: the same spot, alignment and limits,
+its text inside that box, so it covers nothing the first did not; a word that does not fit
+makes a fresh layout, as outside the block.
 """
 from __future__ import annotations
 
@@ -20,6 +24,7 @@ from typing import Sequence
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.text import Text
 
 from .canvas import Canvas
 
@@ -46,9 +51,12 @@ _LAYOUTS: contextvars.ContextVar[dict | None] = contextvars.ContextVar("mdof_lay
 def one_layout(layouts: dict | None = None):
     """Within: :func:`finish` lays out a figure once, and a figure drawn again with the same
     inputs (geometry, labels, sizes: the same figure in another language) reuses what it
-    measured, kept in ``layouts`` (give the same dict to several blocks to share it). Outside,
-    every figure is laid out anew, so that what a figure looks like never depends on what was
-    drawn before it but within the same ``figure(...)``."""
+    measured, kept in ``layouts`` (give the same dict to several blocks to share it); labels
+    whose words changed are measured, and the layout is reused only when each fits the box
+    of the words it replaces (else the figure is laid out anew). Outside, every figure is
+    laid out anew, so that what a figure looks like never depends on what was drawn before it
+    but within the same ``figure(...)``: there, the other languages take the first one's
+    places when their words fit, and the figures of a page are the same in every language."""
     token = _LAYOUTS.set({} if layouts is None else layouts)
     try:
         yield
@@ -79,15 +87,16 @@ def paused_collector():
 
 
 def _signature(canvases, fig, *args) -> str:
-    """Everything :func:`finish` reads, as one digest: its arguments, the figure's size and
-    dpi, and for each canvas its axes' place and limits, bounds, labels and obstacles."""
+    """Everything :func:`finish` reads but the labels' texts, as one digest: its arguments, the
+    figure's size and dpi, and for each canvas its axes' place and limits, bounds, labels (where,
+    which way, how written) and obstacles. The texts are compared apart (:func:`_fits`)."""
     h = hashlib.blake2b(digest_size=20)
     h.update(repr((args, tuple(fig.get_size_inches()), fig.dpi)).encode())
     for c in canvases:
         h.update(repr((tuple(c.ax.get_position().bounds), c.ax.get_xlim(), c.ax.get_ylim(),
                        tuple(c.bounds))).encode())
         for lab in c.labels:
-            h.update(repr((lab.text, tuple(lab.anchor), [tuple(p) for p in lab.prefer],
+            h.update(repr((tuple(lab.anchor), [tuple(p) for p in lab.prefer],
                            sorted((k, repr(v)) for k, v in lab.kw.items()), lab.fixed,
                            lab.artist is None)).encode())
         for pts, rad in c.obstacles:
@@ -96,7 +105,31 @@ def _signature(canvases, fig, *args) -> str:
     return h.hexdigest()
 
 
-def _place(c: Canvas, r, record: list | None, replay: list | None):
+def _size(fig, lab, r) -> tuple[float, float]:
+    """The width and height (pixels) of a label's text as drawn, wherever it goes: measured on a
+    text of the same words and look that is not added to the figure (so that nothing drawn
+    changes), as an annotation of it measures them."""
+    t = Text(0.0, 0.0, lab.text, **lab.kw)
+    t.set_figure(fig)
+    bb = t.get_window_extent(r)
+    return bb.width, bb.height
+
+
+def _fits(canvases, rec: dict, r) -> bool:
+    """Whether the labels' texts are those of the record, or each changed one fits the box its
+    predecessor took (no wider, no taller: with the same alignment and offset, its box lies
+    inside the old one, which was placed clear of everything)."""
+    fig = canvases[0].ax.figure
+    for c, texts, sizes in zip(canvases, rec["texts"], rec["sizes"]):
+        for lab, text, (w, h) in zip(c.labels, texts, sizes):
+            if lab.text != text:
+                w1, h1 = _size(fig, lab, r)
+                if w1 > w or h1 > h:
+                    return False
+    return True
+
+
+def _place(c: Canvas, r, record: dict | None, replay: list | None):
     """Place the labels of ``c`` and return their bounds (:meth:`Canvas.place`,
     :meth:`Canvas.text_bounds`), recording what was measured, or replaying a record: the same
     annotations with the same alignment and offset, the same bounds."""
@@ -104,10 +137,13 @@ def _place(c: Canvas, r, record: list | None, replay: list | None):
         c.place(r)
         tb = c.text_bounds(r)
         if record is not None:
-            record.append(([(lab.artist.get_ha(), lab.artist.get_va(), lab.artist.xyann) for lab in c.labels], tb))
+            record["places"].append(([(lab.artist.get_ha(), lab.artist.get_va(), lab.artist.xyann)
+                                      for lab in c.labels], tb))
         return tb
     spots, tb = replay.pop(0)
-    for lab, (ha, va, off) in zip(c.labels, spots):
+    # In the order labels.place makes the annotations (the fixed ones first): the same order
+    # of the axes' children, hence of the drawing.
+    for lab, (ha, va, off) in sorted(zip(c.labels, spots), key=lambda ls: not ls[0].fixed):
         if lab.artist is None:  # as labels.place makes it
             lab.artist = c.ax.annotate(lab.text, xy=tuple(lab.anchor), xytext=(0, 0),
                                        textcoords="offset points", zorder=8,
@@ -167,10 +203,11 @@ def finish(canvases: Sequence[Canvas], own: bool, scale, top: float = 0.1,
     record = replay = None
     if layouts is not None:
         key = _signature(canvases, fig, own, scales, top, bottom, gap, pad, legend, max_width)
-        if key in layouts:
-            replay = list(layouts[key])
-        else:
-            record = layouts[key] = []
+        if key not in layouts:
+            record = layouts[key] = {"texts": [[lab.text for lab in c.labels] for c in canvases],
+                                     "sizes": None, "places": []}
+        elif _fits(canvases, layouts[key], renderer(fig)):
+            replay = list(layouts[key]["places"])
     bounds = []
     for c in canvases:
         x0, x1, y0, y1 = c.bounds
@@ -199,5 +236,8 @@ def finish(canvases: Sequence[Canvas], own: bool, scale, top: float = 0.1,
                 bounds[k] = need
         if not grown:
             break
+    if record is not None:  # each text's box, for another language's words (_fits)
+        r = renderer(fig)
+        record["sizes"] = [[_size(fig, lab, r) for lab in c.labels] for c in canvases]
     for c in canvases:
         c.ax.set_axis_off()
