@@ -159,7 +159,7 @@ def _table(stems, repeats, out, root, against, name) -> None:
     for stem in stems:
         mine, theirs = [], []
         for _ in range(repeats):
-            mine.append(run(stem, os.path.join(out, stem) if out else None, root=root))
+            mine.append(run(stem, out, root=root))  # figure() writes OUT/STEM/*.svg
             if against and os.path.exists(os.path.join(against, "derivations", f"{stem}.py")):
                 theirs.append(run(stem, root=against))
         r = min(mine, key=lambda r: r["total"])
@@ -193,7 +193,7 @@ def main(argv: list[str]) -> int:
     out = os.path.abspath(a.out) if a.out else None
     if a.profile:
         stem = a.stems[0]
-        r = run(stem, os.path.join(out, stem) if out else None, a.profile, a.root)
+        r = run(stem, out, a.profile, a.root)
         print(f"{stem}: {r['total']:.2f} s in figures; profile in {a.profile}")
         return 0
     table(a.stems, a.repeats, out, a.root, a.against, not a.no_baseline)
