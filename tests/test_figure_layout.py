@@ -214,3 +214,22 @@ def test_plots_have_a_fixed_plot_area_and_no_text_leaves_the_saved_figure(lang, 
                 assert not a.overlaps(b), (name, lang)
             for t in ticks:
                 assert not a.overlaps(t.get_window_extent(r)), (name, lang, t.get_text())
+
+
+def test_paused_collector_pauses_and_puts_it_back():
+    import gc
+
+    assert gc.isenabled()
+    with draw.paused_collector():
+        assert not gc.isenabled()
+        with draw.paused_collector():
+            assert not gc.isenabled()
+        assert not gc.isenabled()  # an inner block leaves it as the outer one had it
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        with draw.paused_collector():
+            pass
+        assert not gc.isenabled()  # disabled before: still disabled
+    finally:
+        gc.enable()
