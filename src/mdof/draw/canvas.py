@@ -24,9 +24,16 @@ from .style import FONT, INK
 class Canvas:
     """What one axes shows: the drawn geometry (as sample points) and the labels to place."""
 
-    def __init__(self, ax, step: float):
+    def __init__(self, ax, step: float, own: bool = False):
         self.ax = ax
         self.step = step
+        # On axes of a figure made here (``own``), finish sets the limits and the box aspect
+        # from the recorded bounds, and nothing reads the axes' data limits: the strokes are
+        # added without updating them (add_line / add_patch compute every path's extent for
+        # that, a tenth of a diagram's drawing). On given axes the limits adjust to the data
+        # (aspect by "datalim"), so there they are kept.
+        self._add_line = ax.add_artist if own else ax.add_line
+        self._add_patch = ax.add_artist if own else ax.add_patch
         self.obstacles: list[tuple[np.ndarray, float]] = []  # sample points, radius (points)
         self.labels: list[Label] = []
         self.bounds = [math.inf, -math.inf, math.inf, -math.inf]
@@ -45,7 +52,7 @@ class Canvas:
         ln = Line2D(pts[:, 0], pts[:, 1], color=color, lw=lw, zorder=zorder, **kw)
         if gid:
             ln.set_gid(gid)
-        self.ax.add_line(ln)
+        self._add_line(ln)
         self.mark(pts)
         return ln
 
@@ -55,7 +62,7 @@ class Canvas:
         a.mdof_ends = (np.asarray(tail, float), np.asarray(head, float))  # for tests and readers
         if gid:
             a.set_gid(gid)
-        self.ax.add_patch(a)
+        self._add_patch(a)
         self.mark(np.array([tail, head]))
         return a
 
@@ -68,7 +75,7 @@ class Canvas:
                             color=color, lw=lw, zorder=zorder, shrinkA=0, shrinkB=0)
         if gid:
             p.set_gid(gid)
-        self.ax.add_patch(p)
+        self._add_patch(p)
         self.mark(pts)
         return p, pts
 

@@ -107,7 +107,7 @@ def plot_free_body(fbd, body: str, ax=None, lang: str = "es", effective: bool = 
     """
     words("wall", lang)
     ax, own = new_axes(ax)
-    cv = _draw_free_body(fbd, body, ax, lang, effective)
+    cv = _draw_free_body(fbd, body, ax, lang, effective, own)
     finish([cv], own, 0.8 / cv.ell, top=0.4, bottom=0.1, legend=0.4 if legend else 0.0)
     if legend:
         handles = _legend_handles(fbd, [body], effective, lang)
@@ -124,7 +124,7 @@ def plot_free_bodies(fbd, lang: str = "es", effective: bool = True) -> Figure:
     canvases = []
     for name in names:
         ax = fig.add_axes([0, 0, 1, 1])
-        canvases.append(_draw_free_body(fbd, name, ax, lang, effective))
+        canvases.append(_draw_free_body(fbd, name, ax, lang, effective, True))
     finish(canvases, True, [0.8 / c.ell for c in canvases], top=0.4, bottom=0.1, gap=0.45, legend=0.4)
     handles = _legend_handles(fbd, names, effective, lang)
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), frameon=False,
@@ -182,10 +182,10 @@ def _label_arrow(cv: Canvas, arrow: _Arrow, text: str, colour) -> None:
 # ----------------------------------------------------------------------------------------
 
 
-def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool) -> Canvas:
+def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool, own: bool = False) -> Canvas:
     model, frame, s, ref, ell = _fbd_frame(fbd, body)
     b = model.body(body)
-    cv = Canvas(ax, ref / 25)
+    cv = Canvas(ax, ref / 25, own)
     cv.ell = ell
     s.draw(cv, _THICK, gid=f"body:{body}")
     placed: list[np.ndarray] = [s.samples(cv.step)]

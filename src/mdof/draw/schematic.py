@@ -79,7 +79,7 @@ def plot_schematic(model: Model, ax=None, lang: str = "es"):
     """
     words("wall", lang)
     ax, own = new_axes(ax)
-    sc = _scene(model, ax, lang)
+    sc = _scene(model, ax, lang, own)
     _bodies(sc)
     _elements(sc)
     _walls(sc)
@@ -98,12 +98,12 @@ def plot_schematic(model: Model, ax=None, lang: str = "es"):
     return ax
 
 
-def _scene(model: Model, ax, lang: str) -> Scene:
+def _scene(model: Model, ax, lang: str, own: bool = False) -> Scene:
     frame = Frame(model)
     scale_b = block_scale(model, frame)
     shapes = {b.name: shape_of(model, frame, b.name, scale_b) for b in model.bodies}
     u = size(list(shapes.values()))
-    return Scene(model, frame, shapes, u, Canvas(ax, u / 12), lang)
+    return Scene(model, frame, shapes, u, Canvas(ax, u / 12, own), lang)
 
 
 # ----------------------------------------------------------------------------------------
