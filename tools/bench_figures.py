@@ -38,9 +38,10 @@ STEMS = ["sistema_1", "example_7_2"]
 #: The commit issue #12 ("Speed") was filed against: the parent of its first commit (035cba3).
 BASE_COMMIT = "32edf26"
 #: Figure CPU seconds at :data:`BASE_COMMIT`, least of 3 runs alternating with the branch's on
-#: the 2-core shared machine (December 2026); printed only when that commit cannot be checked
-#: out, since a ratio across runs on a shared machine is only a rough one.
-RECORDED = {"sistema_1": 3.80, "example_7_2": 2.70}
+#: the 2-core shared machine, in its quietest run of that session (15 December 2026; busier
+#: runs gave up to 3.80 and 2.70); printed only when that commit cannot be checked out, since a
+#: ratio across runs on a shared machine is only a rough one.
+RECORDED = {"sistema_1": 2.43, "example_7_2": 2.15}
 
 
 @contextlib.contextmanager
