@@ -17,8 +17,9 @@ Builds go to a temporary folder (a copy of ``derivations/``), never to ``site/``
 ``figures/``. Times are wall seconds, with the CPU seconds of the builder's processes in
 brackets: the builder runs its kernels itself and waits for them, so they are counted
 (``RUSAGE_CHILDREN``); for the preview, the CPU of serve's process tree (``/proc``). Then
-the figures table of ``tools/bench_figures.py`` (the figures of a system page alone, beside
-their time at f269838; ``--no-figures`` skips it).
+the figures table of ``tools/bench_figures.py`` (the figures of a system page alone, beside the same figures at
+32edf26, before issue #12, taken from the repository's history and run alternating with this
+checkout; ``--no-figures`` skips it).
 """
 from __future__ import annotations
 
