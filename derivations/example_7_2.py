@@ -143,8 +143,9 @@ for r in range(3):
     names.append(["bounce", "pitch", "seat"][int(np.argmax(energy))])
 word = {"es": {"bounce": "rebote", "pitch": "cabeceo", "seat": "asiento"},
         "en": {"bounce": "bounce", "pitch": "pitch", "seat": "seat"}}
-rows_ = {lang: [[str(r + 1), word[lang][names[r]], f"{ω[r]:.3g}", f"{ω[r] / 2 / np.pi:.3g}",
-                 f"{Φ[0, r]:.3g}", f"{Φ[1, r]:.3g}", f"{Φ[2, r]:.3g}"] for r in range(3)] for lang in LANGUAGES}
+# Numbers as every table of the report writes them: four significant digits, the language's decimal mark.
+rows_ = {lang: [[str(r + 1), word[lang][names[r]], number(ω[r], lang, ".4g"), number(ω[r] / 2 / np.pi, lang, ".4g"),
+                 *(number(Φ[i, r], lang, ".4g") for i in range(3))] for r in range(3)] for lang in LANGUAGES}
 say(es="Modos naturales (cada uno lleva el nombre de la coordenada que concentra la mayor parte de su "
        "energía cinética):\n\n" +
        table(rows_["es"], ["modo", "tipo", "ω (rad/s)", "f (Hz)", "$x_1$", "$\\theta$", "$x_2$"]),

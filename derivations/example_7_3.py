@@ -187,9 +187,12 @@ e_small, e_large = error(small), error(large)
 
 
 def closeness(e, lang):
-    """How the two curves look, read from the computed error (the caption follows the plot)."""
-    words_ = {"es": ("casi se superponen", "se separan visiblemente"), "en": ("nearly overlap", "visibly drift apart")}
-    return words_[lang][0] if e < 0.05 else words_[lang][1]
+    """How the two curves look, read from the computed error (the caption follows the plot): under
+    5 % they overlap; up to 50 % they keep together while a phase drift piles up; past that they
+    part."""
+    words_ = {"es": ("casi se superponen", "siguen juntas, aunque se desfasan poco a poco", "se separan claramente"),
+              "en": ("nearly overlap", "keep together while they slowly drift out of phase", "clearly part")}
+    return words_[lang][0 if e < 0.05 else 1 if e < 0.5 else 2]
 
 
 def pct(e, lang):
@@ -215,12 +218,12 @@ figure("error_lineal", lambda lang: draw.plot_linearity_error(amplitudes, errors
                                                               quantity="$\\theta_0$").figure,
        caption={"es": f"Error relativo del modelo lineal, $\\max|\\theta_1^{{NL}} - \\theta_1^{{L}}| / "
                       f"\\max|\\theta_1^{{NL}}|$ en dos periodos, frente a la amplitud inicial. Supera el 5 % "
-                      f"a partir de {crossing_es}°. Cuenta el desfase acumulado por los modos rápidos, que "
-                      f"en dos periodos del modo lento dan varias oscilaciones.",
+                      f"a partir de {crossing_es}°. El error se debe sobre todo al desfase de los modos rápidos, "
+                      f"que dan varias oscilaciones en dos periodos del modo lento.",
                 "en": f"Relative error of the linear model, $\\max|\\theta_1^{{NL}} - \\theta_1^{{L}}| / "
                       f"\\max|\\theta_1^{{NL}}|$ over two periods, against the initial amplitude. It exceeds 5 % "
-                      f"from {crossing:.1f}° on. It counts the phase drift piled up by the fast modes, which go "
-                      f"through several oscillations in two periods of the slow one."})
+                      f"from {crossing:.1f}° on. The error comes mostly from the phase drift of the fast modes, "
+                      f"which go through several oscillations in two periods of the slow one."})
 say(es=f"Con estos valores, el modelo lineal se equivoca en más de un 5 % cuando la barra AB parte de más "
        f"de **{crossing_es}°**.",
     en=f"With these values, the linear model is off by more than 5 % once bar AB starts beyond "

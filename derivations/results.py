@@ -25,6 +25,7 @@ import sympy as sp
 
 from mdof.i18n import LANGUAGES
 from mdof.report import chapter as C
+from mdof.report import narration as R
 from mdof.report.cache import derived  # mdof.derive, kept between builds (one edit derives one model)
 from mdof.report.literate import md, say
 
@@ -36,10 +37,10 @@ say(**{lang: "\n".join(f"- [{s.titles[lang]}]({C.link(s.page('results'), 'result
 for system in found:
     d = derived(system.model)
     assert d.agreement.holds
-    names = d.model.symbol_names
     lin = d.linear
     say(es=f"## {d.model.title['es']}", en=f"## {d.model.title['en']}")
-    md(f"$$ \\mathbf{{M}} = {sp.latex(lin.M, symbol_names=names)}, \\qquad "
-       f"\\mathbf{{K}} = {sp.latex(lin.K, symbol_names=names)} $$")
+    # Written as on the system's pages (coefficients first, m g L): the narration's printer.
+    md(f"$$ \\mathbf{{M}} = {R.tex(d, lin.M)}, \\qquad "
+       f"\\mathbf{{K}} = {R.tex(d, lin.K)} $$")
     if lin.F != sp.zeros(*lin.F.shape):
-        md(f"$$ \\mathbf{{F}}(t) = {sp.latex(lin.F, symbol_names=names)} $$")
+        md(f"$$ \\mathbf{{F}}(t) = {R.tex(d, lin.F)} $$")

@@ -81,7 +81,7 @@ def test_the_lagrange_pages_refer_to_the_equation_they_fill_in(real_build):
         assert len(general) == 1, name
         assert blocks[general.pop()].strip().endswith("= Q_i"), name
         coordinates = len(re.findall(r"\*\*Coordinate\*\*", text))
-        first, last = map(int, re.search(r"Equations \((\d+)\)–\((\d+)\), linearised", text).groups())
+        first, last = map(int, re.search(r"Equations \((\d+)\)–\((\d+)\) (?:are linear already|in matrix form)", text).groups())
         assert last - first + 1 == coordinates, name
         assert all(re.search(r"= 0\s*(\\end\{aligned\})?\s*$", blocks[n].strip()) for n in range(first, last + 1)), name
 

@@ -307,7 +307,9 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
         if k > 0:
             diff = float(np.max(np.abs(X - ref)))
             text = f"{name} ({words('maxdiff', lang)} {first_key}: {i18n.number(diff, lang, '.2g')})"
-        methods.append(Line2D([], [], color="#555555", label=text, **style))
+        # One coordinate: its colour on the computations' entries too, so that each entry looks
+        # like what is drawn (a grey line that is nowhere in the plot read as a missing curve).
+        methods.append(Line2D([], [], color="C0" if n == 1 else "#555555", label=text, **style))
     ax.axhline(0, color=INK, lw=0.6, zorder=1)
     ax.set_xlabel(words("time", lang))
     for u, a in axes.items():

@@ -180,6 +180,11 @@ def coord(d, i) -> str:
     return f"${d.model.coordinates[i].latex}$"
 
 
+def upper_first(text: str) -> str:
+    """The text with its first letter in capitals and the rest as it is (Barra AB, not Barra ab)."""
+    return text[:1].upper() + text[1:]
+
+
 def name(d, body, lang):
     b = d.model.body(body)
     return b.text.get(lang, body)
@@ -281,7 +286,9 @@ def fbd_section(d):
         rows = {lang: [[words(f"kind_{f.kind}", lang) + (f" ${f.label}$" if f.label and f.kind in ("spring", "damper") else ""),
                         "$" + ("-" if term(d, f, f.magnitude)[0] else "") + term(d, f, f.magnitude)[1] + "$",
                         _direction(f, lang)] for f in forces] for lang in LANGUAGES}
-        say(**{lang: f"### {name(d, b.name, lang).capitalize()}\n\n" + words("forces_intro", lang, figure=figure_ref("dcl")) + "\n\n"
+        # The reading convention once, at the first body; the next ones name the figure only.
+        intro = "forces_intro" if b is m.bodies[0] else "forces_intro_again"
+        say(**{lang: f"### {upper_first(name(d, b.name, lang))}\n\n" + words(intro, lang, figure=figure_ref("dcl")) + "\n\n"
                + table(rows[lang], [words(k, lang) for k in ("head_force", "head_magnitude", "head_sense")], align="llc")
                for lang in LANGUAGES})
         for j, bal in enumerate(fbd.balances):
@@ -338,9 +345,19 @@ def fbd_section(d):
     for e, tag in zip(fbd.equations, eom):
         md(equation(d, e.lhs, tag))
     lin = d.linear_fbd
-    shown = linearised_steps(d, lin, [e.lhs for e in fbd.equations], "fbd", eom) or eom
-    say_words("fbd_linearised", equations=refs(shown[0], shown[-1]))
+    shown = linearised_steps(d, lin, [e.lhs for e in fbd.equations], "fbd", eom)
+    symmetric = lin.M == lin.M.T and lin.K == lin.K.T and lin.C == lin.C.T
+    matrix_form(shown or eom, linearised=bool(shown),
+                note="" if symmetric else "fbd_not_symmetric")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "fbd-matrix"))
+
+
+def matrix_form(names: list[str], linearised: bool, note: str = "") -> None:
+    """The sentence before the matrix form: which equations it writes, and whether they were
+    linear already or were just linearised; ``note`` names a remark on the matrices."""
+    key = "matrix_form_linearised" if linearised else "matrix_form_linear"
+    say(**{lang: words(key, lang, equations=refs(names[0], names[-1]),
+                       note=(" " + words(note, lang)) if note else "") for lang in LANGUAGES})
 
 
 def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
@@ -356,7 +373,10 @@ def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
     if not nonlinear:
         return []
     trig = any(e.has(sp.sin, sp.cos) for e in exact)
-    say_words("small_angles" if trig else "small_motions", equations=refs(names[0], names[-1]))
+    q = set(d.model.q)
+    differences = any(len(f.args[0].free_symbols & q) > 1 for e in exact for f in e.atoms(sp.sin, sp.cos))
+    say(**{lang: words("small_angles" if trig else "small_motions", lang, equations=refs(names[0], names[-1]),
+                       differences=words("angle_differences", lang) if differences else "") for lang in LANGUAGES})
     out = []
     for i, e in enumerate(rows(lin)):
         out.append(f"{prefix}-lin-{i + 1}")
@@ -367,13 +387,15 @@ def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
 def lagrange_section(d):
     m, lag = d.model, d.lagrange
     say_words("energies_with_dissipation" if lag.dissipation_terms else "energies_without_dissipation")
+    pivot_inertia(d)  # I_O first: T uses it
     md(energy(d, "T", lag.kinetic_terms, "T"))
-    pivot_inertia(d)
     md(energy(d, "V", lag.potential_terms, "V"))
     if lag.dissipation_terms:
         md(energy(d, "D", lag.dissipation_terms, "D"))
     L = r"\mathcal{L}"
-    say_words("lagrangian_intro")
+    length_L = any(p.latex == "L" for p in m.parameters)
+    say(**{lang: words("lagrangian_intro", lang, note=words("lagrangian_not_length", lang) if length_L else "")
+           for lang in LANGUAGES})
     # The equation every coordinate's lines below fill in, written once as a student starts.
     general = rf"\frac{{d}}{{dt}}\frac{{\partial {L}}}{{\partial \dot q_i}} - \frac{{\partial {L}}}{{\partial q_i}}"
     if lag.dissipation_terms:
@@ -401,8 +423,8 @@ def lagrange_section(d):
         md(equation(d, term.lhs, f"lag-{i + 1}"))
     lin = d.linear
     eom = [f"lag-{i + 1}" for i in range(len(lag.terms))]
-    shown = linearised_steps(d, lin, [t.lhs for t in lag.terms], "lag", eom) or eom
-    say_words("lagrange_linearised", equations=refs(shown[0], shown[-1]))
+    shown = linearised_steps(d, lin, [t.lhs for t in lag.terms], "lag", eom)
+    matrix_form(shown or eom, linearised=bool(shown), note="lagrange_symmetric")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "lag-matrix"))
 
 
@@ -479,7 +501,10 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
         terms = sorted(sp.Add.make_args(poly), key=lambda t: (-sp.degree(t, w), sp.default_sort_key(t)))
         if terms[0].could_extract_minus_sign():
             terms = [-t for t in terms]
-        pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
+        # ω after the parameters, as a coordinate would be: m^3 ω^6, not ω^6 m^3.
+        options = {**_options(d), "coordinates": _options(d)["coordinates"] + [w]}
+        pieces = signed([(t.could_extract_minus_sign(), latex(-t if t.could_extract_minus_sign() else t, **options))
+                         for t in terms])
         md(numbered(broken(pieces, rhs='0', budget=BUDGET - TAG), "characteristic"))
     head = {lang: [words("head_mode", lang), "ω (rad/s)", "f (Hz)"] + labels for lang in LANGUAGES}
     body = {lang: [[str(r + 1), num(ω[r], lang), num(ω[r] / (2 * np.pi), lang)] + [num(x, lang) for x in Φ[:, r]]
@@ -499,7 +524,7 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     ic = {lang: ",\\ ".join(f"{labels[i].strip('$')}(0) = {num(q0[i], lang, 'g', math=True)}" for i in range(len(q0)))
           for lang in LANGUAGES}
     figure("respuesta_libre",
-           lambda lang: draw.plot_response(time, {words("legend_modal", lang): modal, "solve_ivp": ivp},
+           lambda lang: draw.plot_response(time, {words("legend_modal", lang): modal, words("legend_numeric", lang): ivp},
                                            labels, lang=lang, units=units).figure,
            caption={lang: words("free_response_caption", lang, initial=ic[lang], difference=num(err, lang, ".1e")) for lang in LANGUAGES})
     force = np.zeros(len(ω))

@@ -32,7 +32,7 @@ no_analysis: |-
 
       and build the report again (`make report`).
 harmonic_caption: 'Steady-state amplitude under a harmonic force of amplitude {amplitude:g} on {coordinate}, for $\omega$ from {low:g} to {high:g} rad/s; the vertical lines are the natural frequencies.'
-signal_caption: "Response to the force $F(t) = {force}$ on {coordinate}, from the analysis' initial state (numerical integration with `solve_ivp`)."
+signal_caption: "Response to the force $F(t) = {force}$ on {coordinate}, from the analysis' initial state (numerical integration)."
 legend_forced: 'forced'
 
 # -- downloads

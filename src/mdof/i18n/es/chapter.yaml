@@ -32,7 +32,7 @@ no_analysis: |-
 
       y vuelva a construir el informe (`make report`).
 harmonic_caption: 'Amplitud de la respuesta estacionaria a una fuerza armónica de amplitud {amplitude:g} sobre {coordinate}, para $\omega$ entre {low:g} y {high:g} rad/s; las líneas verticales son las frecuencias naturales.'
-signal_caption: 'Respuesta a la fuerza $F(t) = {force}$ sobre {coordinate}, desde el estado inicial del análisis (integración numérica con `solve_ivp`).'
+signal_caption: 'Respuesta a la fuerza $F(t) = {force}$ sobre {coordinate}, desde el estado inicial del análisis (integración numérica).'
 legend_forced: 'forzada'
 
 # -- downloads
