@@ -314,11 +314,15 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
     ax.set_xlabel(words("time", lang))
     for u, a in axes.items():
         a.set_ylabel(f"{quantity(u, lang)} ({unit_text(u, lang)})")
+    if n == 1:  # the one coordinate names the axis; the legend tells the computations apart
+        ax.set_ylabel(f"{labels[0]} ({unit_text(units[0], lang)})")
+        coords = []
     ax.set_xlim(t[0], t[-1])
     ax.grid(alpha=0.3)
     rows = max(len(coords), len(methods))
     blank = [Line2D([], [], ls="none", label=" ") for _ in range(rows)]
-    handles = (coords + blank)[:rows] + (methods + blank)[:rows]  # coordinates | computations
+    handles = ((coords + blank)[:rows] + (methods + blank)[:rows]  # coordinates | computations
+               if coords else methods)
     # Below the x label at a distance in font sizes, not in axes fractions, so that a short
     # axes (a panel of a larger figure) does not bring it onto its label.
     list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="upper center",
