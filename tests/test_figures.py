@@ -87,7 +87,7 @@ def test_the_units_come_from_the_model():
     assert units["example_7_3"] == ["m", "rad", "rad"]
     # From labels alone, and a ratio is dimensionless.
     ax = draw.plot_response(np.linspace(0, 1, 5), {"a": np.ones((1, 5))}, [r"$\theta_1/\theta_0$"], lang="en")
-    assert ax.get_ylabel() == "normalised response (dimensionless)"
+    assert ax.get_ylabel() == r"$\theta_1/\theta_0$ (dimensionless)"  # one coordinate names its axis
     ax = draw.plot_modes([1.0, 2.0], np.eye(2), ["x", r"\varphi"], lang="es")
     assert [a.get_ylabel() for a in ax.figure.axes] == ["componente modal, desplazamiento (m)",
                                                         "componente modal, giro (rad)"]
