@@ -62,14 +62,29 @@ def number(x: float, lang: str, spec: str = ".4g", math: bool = False) -> str:
     (``decimal:`` in its ``language.yaml``; inside math a comma is written ``{,}`` so that TeX
     puts no space after it).
 
+    A power of ten is written as a person writes it, not as ``e-12``, and outside math a
+    negative number takes the minus sign (−), not the hyphen:
+
     >>> number(0.25, "es"), number(0.25, "es", math=True), number(1234.5, "en", ".1f")
     ('0,25', '0{,}25', '1234.5')
+    >>> number(4.5e-12, "es", ".1e"), number(4.5e-12, "en", ".1e", math=True), number(-0.5878, "es")
+    ('4,5·10⁻¹²', '4.5 \\\\cdot 10^{-12}', '−0,5878')
     """
     text = format(float(x), spec)
+    mantissa, _, exponent = text.partition("e")
     mark = str(language(lang).get("decimal", "."))
     if mark != ".":
-        text = text.replace(".", "{,}" if (math and mark == ",") else mark)
-    return text
+        mantissa = mantissa.replace(".", "{,}" if (math and mark == ",") else mark)
+    if exponent:
+        power = int(exponent)
+        if math:
+            mantissa = rf"{mantissa} \cdot 10^{{{power}}}"
+        else:
+            mantissa = f"{mantissa}·10{str(power).translate(_SUPERSCRIPTS)}"
+    return mantissa if math else mantissa.replace("-", "−", 1) if mantissa.startswith("-") else mantissa
+
+
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 
 @lru_cache(maxsize=None)
