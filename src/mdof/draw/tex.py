@@ -11,6 +11,7 @@ import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
 from ..model import Model
+from ..writing import factor_key
 
 
 class _Printer(LatexPrinter):
@@ -21,16 +22,13 @@ class _Printer(LatexPrinter):
 
     _default_settings = {**LatexPrinter._default_settings, "parameters": (), "coordinates": ()}
 
+    def __init__(self, settings=None):
+        super().__init__(settings)
+        self._param = {s: i for i, s in enumerate(self._settings["parameters"])}
+        self._coord = {s: i for i, s in enumerate(self._settings["coordinates"])}
+
     def _factor_key(self, f):
-        base = f.base if f.is_Pow else f
-        parameters, coordinates = self._settings["parameters"], self._settings["coordinates"]
-        if base in parameters:
-            return (1, parameters.index(base), "")
-        if base in coordinates:
-            return (2, coordinates.index(base), "")
-        if base.is_Symbol:
-            return (0, 0, str(base))  # an unknown (a reaction) leads, as in the equations
-        return (3, 0, sp.srepr(base))
+        return factor_key(f, self._param, self._coord)
 
     def _ordered(self, expr):
         """The product ``expr`` (no number in it) in the writing order, or None when sympy's own

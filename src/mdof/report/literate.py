@@ -231,6 +231,8 @@ def _student_printer_class():
     import sympy as sp
     from sympy.printing.latex import LatexPrinter
 
+    from mdof.writing import factor_key
+
     class _Student(LatexPrinter):
         """SymPy's LaTeX printer with the terms and factors in the order a person writes them.
 
@@ -288,16 +290,7 @@ def _student_printer_class():
 
         # -- products
         def _factor_key(self, f):
-            base = f.base if f.is_Pow else f
-            if base in self._coord:
-                return (2, self._coord[base], "")
-            if base in self._param:
-                return (1, self._param[base], "")
-            if base.is_Symbol:
-                return (0, 0, str(base))
-            if base.is_Function:
-                return (3, 0, sp.srepr(base))
-            return (4, 0, sp.srepr(base))
+            return factor_key(f, self._param, self._coord)
 
         def _product(self, factors):
             out = []

@@ -41,15 +41,10 @@ def say_words(key: str, **values) -> None:
 
 # -- formatting ---------------------------------------------------------------------------------
 
-def _roles(m) -> list:
-    """The parameters in the order a person writes them in a product (:attr:`Model.writing_order`)."""
-    return m.writing_order
-
-
 def _options(d) -> dict:
     m = d.model
     # sin θ, not sin(θ): as a student writes it and as the figures label it (mdof.draw.tex).
-    return {"symbol_names": m.symbol_names, "parameters": _roles(m), "fold_func_brackets": True,
+    return {"symbol_names": m.symbol_names, "parameters": m.writing_order, "fold_func_brackets": True,
             "coordinates": list(m.qdd) + list(m.qd) + list(m.q) + [i.expr for i in m.inputs]}
 
 

@@ -56,17 +56,18 @@ def figure_ref(name: str) -> str:
     return f"@fig:{name}"
 
 
-def numbers(text: str) -> dict[tuple[str, str], int]:
+def numbers(text: str, out: dict | None = None, again: bool = False) -> dict[tuple[str, str], int]:
     """``{("eq"|"fig", name): n}``: each label of ``text`` numbered in order of appearance,
-    equations and figures counted apart."""
-    out: dict[tuple[str, str], int] = {}
-    count = {"eq": 0, "fig": 0}
+    equations and figures counted apart, after those already in ``out`` (extended in place);
+    a label met ``again`` keeps its number instead of being an error."""
+    out = {} if out is None else out
     for m in _DEFINED.finditer(text):
         kind, name = ("eq", m.group(1)) if m.group(1) else ("fig", m.group(2))
         if (kind, name) in out:
+            if again:
+                continue
             raise LabelError(f"{'equation' if kind == 'eq' else 'figure'} label {name!r} is defined twice")
-        count[kind] += 1
-        out[kind, name] = count[kind]
+        out[kind, name] = sum(k == kind for k, _ in out) + 1
     return out
 
 
@@ -125,14 +126,9 @@ class Running:
 
     def __init__(self) -> None:
         self.found: dict[tuple[str, str], int] = {}
-        self.count = {"eq": 0, "fig": 0}
 
     def __call__(self, text: str, lang: str | None) -> str:
-        for m in _DEFINED.finditer(text):
-            kind, name = ("eq", m.group(1)) if m.group(1) else ("fig", m.group(2))
-            if (kind, name) not in self.found:
-                self.count[kind] += 1
-                self.found[kind, name] = self.count[kind]
+        numbers(text, self.found, again=True)  # a cell run twice keeps its numbers
         known = dict(self.found)
         for m in _REFERENCE.finditer(text):
             known.setdefault((m.group(1), m.group(2)), "?")

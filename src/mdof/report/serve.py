@@ -61,30 +61,26 @@ def handler(site: Path, state: State):
         def log_message(self, format, *args):  # quiet: the terminal is for the builds
             pass
 
+        def send(self, body: bytes, kind: str) -> None:
+            """``body`` as a fresh answer: never cached, so a reload shows the new build."""
+            self.send_response(200)
+            self.send_header("Content-Type", kind)
+            self.send_header("Cache-Control", "no-store")
+            self.send_header("Content-Length", str(len(body)))
+            self.end_headers()
+            self.wfile.write(body)
+
         def do_GET(self):
             if self.path.split("?")[0] == "/__livereload":
-                body = str(state.version).encode()
-                self.send_response(200)
-                self.send_header("Content-Type", "text/plain")
-                self.send_header("Cache-Control", "no-store")
-                self.send_header("Content-Length", str(len(body)))
-                self.end_headers()
-                self.wfile.write(body)
-                return
+                return self.send(str(state.version).encode(), "text/plain")
             path = Path(self.translate_path(self.path))
             if path.is_dir():
                 path = path / "index.html"
             if path.suffix == ".html" and path.is_file():
                 text = path.read_bytes()
                 at = text.rfind(b"</body>")
-                text = text[:at] + SCRIPT + text[at:] if at >= 0 else text + SCRIPT
-                self.send_response(200)
-                self.send_header("Content-Type", "text/html; charset=utf-8")
-                self.send_header("Cache-Control", "no-store")
-                self.send_header("Content-Length", str(len(text)))
-                self.end_headers()
-                self.wfile.write(text)
-                return
+                return self.send(text[:at] + SCRIPT + text[at:] if at >= 0 else text + SCRIPT,
+                                 "text/html; charset=utf-8")
             super().do_GET()
 
     return Handler
