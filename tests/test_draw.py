@@ -217,6 +217,38 @@ def test_svg_is_reproducible(systems, tmp_path):
     assert b"<dc:date>" not in a.read_bytes()
 
 
+def test_a_stored_svg_is_copied_only_for_a_figure_in_the_same_state(systems, tmp_path, monkeypatch):
+    from mdof.draw import svg
+
+    model, _ = systems["sistema_2"]
+    store = tmp_path / "store"
+    fresh = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "fresh.svg", svg_id="s2")
+    first = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "first.svg", svg_id="s2", store=store)
+    assert first.read_bytes() == fresh.read_bytes()
+    assert [p.read_bytes() for p in store.iterdir()] == [fresh.read_bytes()]
+    rendered = []
+    real = Figure.savefig
+    monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: rendered.append(1) or real(self, *a, **k))
+    # the same drawing, made again: copied, not rendered
+    again = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "again.svg", svg_id="s2", store=store)
+    assert again.read_bytes() == fresh.read_bytes() and rendered == []
+    # another language, another context (engine), another id: each its own render
+    for kwargs in ({"svg_id": "s2", "context": "another engine"}, {"svg_id": "s2-b"}):
+        draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "x.svg", store=store, **kwargs)
+    draw.save_svg(draw.plot_schematic(model, lang="es").figure, tmp_path / "es.svg", svg_id="s2", store=store)
+    assert len(rendered) == 3
+    assert (tmp_path / "es.svg").read_bytes() != fresh.read_bytes()
+    # the store keeps the last save of each id: s2 (es), s2-b
+    assert sorted(p.name.rsplit("-", 1)[0] for p in store.iterdir()) == ["s2", "s2-b"]
+    # a figure that cannot be pickled has no key: rendered every time, nothing stored
+    fig = draw.plot_schematic(model, lang="en").figure
+    fig.canvas.mpl_connect("draw_event", lambda event: None)
+    fig.axes[0]._mdof_unpicklable = lambda: None
+    assert svg.figure_key(fig, "s3") is None
+    draw.save_svg(fig, tmp_path / "y.svg", svg_id="s3", store=store)
+    assert len(rendered) == 4 and not list(store.glob("s3-*"))
+
+
 def test_each_plot_returns_the_axes_it_drew_on(systems):
     model, fbd = systems["sistema_1"]
     labels = [c.latex for c in model.coordinates]

@@ -106,6 +106,36 @@ def test_two_clean_builds_give_the_same_bytes(real_build, tmp_path):
         assert not changed, changed[:5]
 
 
+def test_sistema_1_with_a_new_initial_condition_renders_only_its_free_response(real_build, tmp_path):
+    """The kept SVGs (mdof.draw.save_svg's store): after an edit of sistema_1.yaml's initial
+    condition, its schematic, free-body diagrams, modes and frequency response are copied from
+    the store (their keys, taken in another process, are found) and only the free response is
+    rendered again; the copies are the bytes of the clean build."""
+    import shutil
+
+    from test_site import tree
+
+    shutil.copytree(DERIVATIONS, tmp_path / "derivations", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(real_build / "build", tmp_path / "build")
+    shutil.copytree(real_build / "figures", tmp_path / "figures")
+    store = tmp_path / "build" / "cache" / "_svg"
+    before = {p.name for p in store.glob("sistema_1-*.svg")}
+    assert len(before) == 10  # five figures, two languages
+    model = tmp_path / "derivations" / "systems" / "sistema_1.yaml"
+    text = model.read_text(encoding="utf-8")
+    assert "initial: {x1: 0.01}" in text
+    model.write_text(text.replace("initial: {x1: 0.01}", "initial: {x1: 0.02}"), encoding="utf-8")
+    result = run_builder(tmp_path, tmp_path / "derivations", "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "sistema_1.py: ran in" in result.stdout + result.stderr
+    after = {p.name for p in store.glob("sistema_1-*.svg")}
+    assert {n.rsplit("-", 1)[0] for n in before - after} == {"sistema_1-respuesta_libre-es", "sistema_1-respuesta_libre-en"}
+    assert len(after) == 10
+    old, new = tree(real_build / "figures" / "sistema_1"), tree(tmp_path / "figures" / "sistema_1")
+    assert old.keys() == new.keys()
+    assert sorted(name for name in old if old[name] != new[name]) == ["respuesta_libre.en.svg", "respuesta_libre.es.svg"]
+
+
 def test_no_broken_internal_link_or_anchor(report):
     import html.parser
     from urllib.parse import unquote, urlsplit

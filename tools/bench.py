@@ -270,6 +270,7 @@ def preview(tmp: str, repeats: int = 2) -> dict[str, float]:
         run.stop()
         with open(model, "w", encoding="utf-8") as f:
             f.write(original)
+    print("RUNS", [round(r["wall"],2) for r in runs]); print("".join(l for l in run.log if "TIMING" in l or "mkdocs took" in l or "done in" in l))
     return min(runs, key=lambda r: r["wall"])
 
 

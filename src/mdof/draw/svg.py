@@ -1,7 +1,11 @@
 """Saving figures as SVG, reproducibly: the same figure gives the same bytes.
 
 The ids are salted with :data:`SVG_HASHSALT` and rooted at a given id, the date is left
-out and text is written as paths (no fonts needed to view it).
+out and text is written as paths (no fonts needed to view it). Since the bytes are a function
+of the figure, a save can be skipped: with a ``store`` (a folder kept between builds),
+:func:`save_svg` keys the figure by its whole state (:func:`figure_key`) and copies the SVG a
+previous save of the same state wrote; an edit that changes one plot of a page redraws all
+of them but renders only that one again.
 """
 from __future__ import annotations
 
@@ -72,21 +76,103 @@ def _layout_only_first_draw(fig):
         fig.__dict__.pop("draw", None)
 
 
-def save_svg(fig, path, svg_id: str | None = None) -> Path:
+#: Version of :func:`figure_key`'s recipe: raise it when what a key covers changes.
+KEY_VERSION = 1
+
+
+def figure_key(fig, svg_id: str, context: str = "") -> str | None:
+    """A digest of everything an SVG save of ``fig`` reads, or ``None`` if it cannot be taken.
+
+    The figure's whole state (matplotlib pickles a figure: every artist, its data, properties,
+    transforms and fonts), the rcParams in force, matplotlib's version, the SVG id and
+    ``context`` (the builder passes the digest of the engine and the pinned requirements, so
+    a change of this module or of a dependency keys every figure anew). Two figures with the
+    same key give the same bytes. Pickling takes a few milliseconds; a figure holding
+    something that cannot be pickled (a lambda as callback) has no key and is always saved.
+
+    >>> from matplotlib.figure import Figure
+    >>> def drawn(y):
+    ...     fig = Figure(); fig.add_subplot().plot([0, 1], [0, y]); return fig
+    >>> figure_key(drawn(1), "a") == figure_key(drawn(1), "a")
+    True
+    >>> figure_key(drawn(1), "a") == figure_key(drawn(2), "a")
+    False
+    """
+    import hashlib
+    import io
+    import pickle
+
+    from matplotlib.transforms import TransformNode
+
+    class Canonical(pickle.Pickler):
+        def reducer_override(self, obj):
+            if isinstance(obj, TransformNode):
+                # A transform's state keys its parents by id(): memory addresses, different in
+                # every process. Their order (that of construction) is what stays.
+                state = obj.__getstate__()
+                state["_parents"] = list(state.get("_parents", {}).values())
+                return object.__new__, (type(obj),), state
+            return NotImplemented
+
+    buffer = io.BytesIO()
+    try:
+        Canonical(buffer, protocol=5).dump(fig)
+    except Exception:  # noqa: BLE001 - anything unpicklable: no key, the figure is saved
+        return None
+    digest = hashlib.sha256(f"mdof-svg {KEY_VERSION}\n{matplotlib.__version__}\n{svg_id}\n{context}\n".encode())
+    digest.update(repr(sorted(matplotlib.rcParams.items())).encode())
+    digest.update(buffer.getvalue())
+    return digest.hexdigest()[:32]
+
+
+def _stored(store: Path, svg_id: str, key: str) -> Path:
+    return store / f"{svg_id}-{key}.svg"
+
+
+def _keep(store: Path, svg_id: str, key: str, saved: Path) -> None:
+    """Put a copy of ``saved`` in the store (whole or not at all) and drop the older saves of
+    ``svg_id``: the store holds the last one of each figure."""
+    import os
+    import re
+    import shutil
+
+    store.mkdir(parents=True, exist_ok=True)
+    target = _stored(store, svg_id, key)
+    tmp = target.with_name(f".{target.name}.{os.getpid()}")
+    shutil.copyfile(saved, tmp)
+    os.replace(tmp, target)
+    pattern = re.compile(re.escape(svg_id) + r"-[0-9a-f]{32}\.svg")
+    for old in store.iterdir():
+        if old != target and pattern.fullmatch(old.name):
+            old.unlink(missing_ok=True)
+
+
+def save_svg(fig, path, svg_id: str | None = None, store: Path | str | None = None, context: str = "") -> Path:
     """Save a figure as SVG, reproducibly (same figure, same bytes), and close it.
 
     The SVG ids are salted with a fixed ``svg.hashsalt`` and rooted at ``svg_id``
     (default: the file's stem), the date is left out of the metadata and text is
-    written as paths (no fonts needed to view it). Returns the path.
+    written as paths (no fonts needed to view it). With ``store`` (a folder), a figure
+    whose state was saved before (the same :func:`figure_key`, with ``context``) is copied
+    from there instead of rendered again. Returns the path.
     """
     from matplotlib._pylab_helpers import Gcf
 
     fig = getattr(fig, "figure", fig)  # an Axes stands for its figure
     path = Path(path)
-    rc = {"svg.hashsalt": SVG_HASHSALT, "svg.id": svg_id or path.stem, "svg.fonttype": "path"}
+    svg_id = svg_id or path.stem
+    rc = {"svg.hashsalt": SVG_HASHSALT, "svg.id": svg_id, "svg.fonttype": "path"}
     try:
+        key = figure_key(fig, svg_id, context) if store is not None else None
+        if key is not None and _stored(Path(store), svg_id, key).is_file():
+            import shutil
+
+            shutil.copyfile(_stored(Path(store), svg_id, key), path)
+            return path
         with matplotlib.rc_context(rc), _layout_only_first_draw(fig):
             fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
+        if key is not None:
+            _keep(Path(store), svg_id, key, path)
     finally:
         for num, manager in list(Gcf.figs.items()):
             if manager.canvas.figure is fig:

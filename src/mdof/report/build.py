@@ -55,6 +55,7 @@ def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
         import shutil
 
         shutil.rmtree(store, ignore_errors=True)  # --force derives everything again
+        shutil.rmtree(cache_dir / cache.SVG_STORE, ignore_errors=True)  # and renders every figure
     jobs: list[dict[str, Any]] = []
     entries: dict[Path, Path] = {}
     for path in paths:
@@ -67,7 +68,8 @@ def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
         jobs.append({"path": str(path), "name": rel(path), "key": key, "entry": str(entry),
                      "cwd": str(sources_dir), "common": common, "timeout": args.timeout,
                      "traceback": args.traceback,
-                     "env": {cache.ENV_DERIVED: str(store), cache.ENV_DERIVED_KEY: common}})
+                     "env": {cache.ENV_DERIVED: str(store), cache.ENV_DERIVED_KEY: common,
+                             sources.ENV_SVG_STORE: str(cache_dir / cache.SVG_STORE)}})
     if jobs:
         share = str(Path(sys.prefix) / "share" / "jupyter")
         path_list = [p for p in os.environ.get("JUPYTER_PATH", "").split(os.pathsep) if p]

@@ -167,6 +167,8 @@ def write_stamp(stamp_path: Path, inputs: str, site: Path) -> None:
 ENV_DERIVED = "MDOF_DERIVED_DIR"
 ENV_DERIVED_KEY = "MDOF_DERIVED_KEY"
 DERIVED = "_derived"  # beside the entries; a stem starting with "_" is a helper, never a source
+#: The folder, beside the entries, of the SVGs kept between builds (mdof.draw.save_svg).
+SVG_STORE = "_svg"
 
 
 def derived(model: str | Path) -> Any:

@@ -28,7 +28,7 @@ from typing import Any
 
 from mdof.report import cache, numbering
 from mdof.report.messages import BuildError, say
-from mdof.report.sources import ENV_FIGURES, ENV_STEM, Source, convert
+from mdof.report.sources import ENV_FIGURES, ENV_STEM, ENV_SVG_STORE, Source, convert
 
 ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
@@ -88,7 +88,7 @@ def kernel_env() -> dict[str, str]:
     """The environment every kernel is launched with (the same for a warm and a bare one)."""
     env = dict(os.environ)
     env.update({"MPLBACKEND": "Agg", "PYDEVD_DISABLE_FILE_VALIDATION": "1", "PYTHONHASHSEED": "0"})
-    for name in (ENV_STEM, ENV_FIGURES, cache.ENV_DERIVED, cache.ENV_DERIVED_KEY):
+    for name in (ENV_STEM, ENV_FIGURES, ENV_SVG_STORE, cache.ENV_DERIVED, cache.ENV_DERIVED_KEY):
         env.pop(name, None)
     return env
 
@@ -205,6 +205,7 @@ class KernelPool:
         self.size = warm
         self.key: tuple[str, str] | None = None
         self.ready: list[Any] = []  # asyncio tasks, each giving a started Kernel
+        self.stopping: set[Any] = set()  # asyncio tasks, each stopping a kernel that ran its source
         self.loop = asyncio.new_event_loop()
         self.thread = threading.Thread(target=self.loop.run_forever, name="mdof-kernels", daemon=True)
         self.thread.start()
@@ -261,6 +262,21 @@ class KernelPool:
             await kernel.stop()
         return await start_kernel(key, warm=True)
 
+    def retire(self, kernel: Kernel) -> None:
+        """Stop ``kernel`` (it ran its source) in the background: its source's result does not
+        wait for the kernel to die (0.1 s), and :meth:`close` waits for every one."""
+        import asyncio
+
+        task = asyncio.ensure_future(kernel.stop())
+        self.stopping.add(task)
+        task.add_done_callback(self.stopping.discard)
+
+    async def _stopped(self) -> None:
+        import asyncio
+
+        while self.stopping:
+            await asyncio.gather(*list(self.stopping), return_exceptions=True)
+
     # --- from the builder's thread
 
     def prepare(self, cwd: str, digest: str) -> None:
@@ -291,6 +307,7 @@ class KernelPool:
         """Stop every kernel and the loop."""
         try:
             self._call(self._prepare(("", "")))
+            self._call(self._stopped())
         finally:
             self.loop.call_soon_threadsafe(self.loop.stop)
             self.thread.join(timeout=10)
@@ -312,7 +329,7 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
             try:
                 notebook = await execute(source, job, cache.figures(entry), kernel)
             finally:
-                await kernel.stop()
+                pool.retire(kernel)
             cache.write_pages(entry, convert(source))
             cache.notebook(entry).write_text(portable_notebook(notebook), encoding="utf-8")
     except BuildError as exc:

@@ -55,6 +55,9 @@ __all__ = ["md", "say", "figure", "latex", "im", "eq", "table", "StudentPrinter"
 ENV_FIGURES = "MDOF_FIGURES_DIR"
 #: Environment variable holding the stem of the literate source being run (set by the builder).
 ENV_STEM = "MDOF_SOURCE_STEM"
+#: Environment variable holding the folder of saved SVGs kept between builds (set by the
+#: builder; :func:`mdof.draw.save_svg` copies a figure saved before instead of rendering it).
+ENV_SVG_STORE = "MDOF_SVG_STORE"
 #: Prefix of figure links in the emitted Markdown; the builder rewrites it per page depth.
 FIGURE_PREFIX = "@figures/"
 
@@ -195,6 +198,11 @@ def figure(
 
     folder = _figures_dir() / stem
     folder.mkdir(parents=True, exist_ok=True)
+    # Within a build, figures whose state was saved before are copied (mdof.draw.svg); the key
+    # also holds the digest of the engine and the requirements the builder passes.
+    from mdof.report.cache import ENV_DERIVED_KEY
+
+    store, context = os.environ.get(ENV_SVG_STORE) or None, os.environ.get(ENV_DERIVED_KEY, "")
     layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
     for lang in LANGUAGES:
         # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
@@ -207,7 +215,7 @@ def figure(
                     "expected a matplotlib Figure"
                 )
             # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
-            save_svg(fig, folder / f"{name}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}")
+            save_svg(fig, folder / f"{name}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}", store=store, context=context)
         src = f"{FIGURE_PREFIX}{stem}/{name}.{lang}.svg"
         attrs = f'{{ width="{width}" }}' if width else ""
         _emit(

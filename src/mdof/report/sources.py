@@ -19,10 +19,10 @@ import re
 from pathlib import Path
 
 from mdof.i18n import LANGUAGES
-from mdof.report.literate import ENV_FIGURES, ENV_STEM, FIGURE_PREFIX
+from mdof.report.literate import ENV_FIGURES, ENV_STEM, ENV_SVG_STORE, FIGURE_PREFIX
 from mdof.report.messages import BuildError, rel
 
-__all__ = ["ENV_FIGURES", "ENV_STEM", "FIGURE_PREFIX", "LANGUAGES", "Source", "convert", "find",
+__all__ = ["ENV_FIGURES", "ENV_STEM", "ENV_SVG_STORE", "FIGURE_PREFIX", "LANGUAGES", "Source", "convert", "find",
            "rewrite_figures"]
 
 PAGE_NAME = re.compile(r"[A-Za-z0-9_-]+(/[A-Za-z0-9_-]+)*")
