@@ -61,6 +61,37 @@ def test_a_warm_kernel_runs_one_source_and_shares_nothing_with_the_next(tmp_path
     assert "clean" in text  # and neither the other source's variables nor the warm-up's names
 
 
+FIGURE = """from matplotlib.figure import Figure
+from mdof.report.literate import figure
+def draw(lang):
+    fig = Figure(figsize=(2, 1.5))
+    fig.add_subplot().set_xlabel(r"$\\ddot{x}_{1}$ (m/s²)")
+    return fig
+figure("f", draw, caption="$x$")
+"""
+
+
+def test_the_next_warm_kernel_has_parsed_the_labels_the_last_build_drew(tmp_path, pool):
+    from mdof.draw import svg
+
+    sources = tmp_path / "sources"
+    source(sources, "a", FIGURE)
+    run(sources, tmp_path / "cache", pool)
+    record = tmp_path / "cache" / cache.SVG_STORE / "mathtext" / "a.json"
+    assert pool.prime == [str(record)]
+    assert any(call[1] == r"$\ddot{x}_{1}$ (m/s²)" for call in json.loads(record.read_text(encoding="utf-8")))
+    pool.refill()
+    source(sources, "b", "from mdof.draw import svg\nfrom mdof.report.literate import md\n"
+                         "md(f'parsed ahead: {svg._shared.cache_info().currsize}, asked: {len(svg._parsed)}')")
+    entries = run(sources, tmp_path / "cache", pool)
+    count = len(json.loads(record.read_text(encoding="utf-8")))
+    assert f"parsed ahead: {count}, asked: 0" in page(entries[sources / "b.py"])
+    # a record that is not one is skipped, and a replay asks for nothing itself
+    (tmp_path / "bad.json").write_text('{"not": "a record"}', encoding="utf-8")
+    assert svg.replay_mathtext(tmp_path / "bad.json", tmp_path / "missing.json", record) == count
+    assert svg._parsed == {}
+
+
 def test_the_downloaded_notebook_is_the_same_from_a_warm_kernel(tmp_path, pool):
     sources = tmp_path / "src"
     source(sources, "n", "x = 1 + 1\nx")

@@ -12,7 +12,10 @@ engine): a clean build of the report (every source, mkdocs), a build with nothin
 source edited (make report after an edit) and the slowest source alone, beside
 the floor measured in the same run: an empty kernel that imports sympy, numpy, scipy,
 matplotlib and mdof; and the live preview's refresh, measured on ``make serve`` itself (its
-kernels ready, ``systems/sistema_1.yaml`` edited, from the write to the swapped ``site/``).
+kernels ready, ``systems/sistema_1.yaml`` edited, from the write to the swapped ``site/``),
+for two edits (:data:`PREVIEW_EDITS`): the initial condition, which changes one figure of the
+page (the others come from the store of saved SVGs), and a spring's stiffness, which changes
+every figure.
 Builds go to a temporary folder (a copy of ``derivations/``), never to ``site/`` or
 ``figures/``. Times are wall seconds, with the CPU seconds of the builder's processes in
 brackets: the builder runs its kernels itself and waits for them, so they are counted
@@ -242,36 +245,55 @@ class Preview:
                 self.proc.kill()
 
 
-def preview(tmp: str, repeats: int = 2) -> dict[str, float]:
+#: The preview's edits of ``systems/sistema_1.yaml``, each a pair of texts written in turn: its
+#: initial condition (the free response and its caption change: one figure of five, the rest
+#: copied from the store of saved SVGs) and the stiffness of a spring (every equation, table
+#: and figure of the page changes).
+PREVIEW_EDITS = {
+    "initial": ("initial: {x1: 0.01}", "initial: {x1: 0.015}"),
+    "spring": ("k3: {between: [b2, b3], stiffness: k}", "k3: {between: [b2, b3], stiffness: 3*k}"),
+}
+
+
+def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str, float]]:
     """The live preview's refresh: ``make serve`` running with its kernels ready, one model file
-    (``systems/sistema_1.yaml``) edited; wall seconds from the write to the line saying the new
+    (``systems/sistema_1.yaml``) edited (each of :data:`PREVIEW_EDITS` named in ``edits``,
+    ``repeats`` times, back and forth); wall seconds from the write to the line saying the new
     ``site/`` is in place (printed after the swap), and the CPU seconds of serve's processes
-    (the build server and its kernels) meanwhile."""
+    (the build server and its kernels) meanwhile; the least of the repeats for each edit."""
     model = os.path.join(tmp, "derivations", "systems", "sistema_1.yaml")
     with open(model, encoding="utf-8") as f:
         original = f.read()
-    values = ["initial: {x1: 0.015}", "initial: {x1: 0.01}"]
-    if values[1] not in original:
-        raise SystemExit(f"bench: {values[1]!r} is not in systems/sistema_1.yaml; update tools/bench.py")
+    for name in edits:
+        if PREVIEW_EDITS[name][0] not in original:
+            raise SystemExit(f"bench: {PREVIEW_EDITS[name][0]!r} is not in systems/sistema_1.yaml; update tools/bench.py")
     run = Preview(tmp)
-    runs = []
+    runs: dict[str, list[dict[str, float]]] = {name: [] for name in edits}
+    text = original
     try:
         run.wait_for("serve: http://")
-        for i in range(repeats):
-            run.wait_for("serve: ")  # "... kernels ready": the preview is waiting for an edit
-            time.sleep(0.5)
-            c0 = _tree_cpu(run.proc.pid)
-            w0 = time.perf_counter()
-            with open(model, "w", encoding="utf-8") as f:
-                f.write(original.replace(values[1], values[i % 2]))
-            w1 = run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
-            runs.append({"wall": w1 - w0, "cpu": _tree_cpu(run.proc.pid) - c0})
+        for name in edits:
+            for i in range(repeats):
+                run.wait_for("serve: ")  # "... kernels ready": the preview is waiting for an edit
+                time.sleep(0.5)
+                old, new = PREVIEW_EDITS[name] if i % 2 == 0 else PREVIEW_EDITS[name][::-1]
+                text = text.replace(old, new)
+                c0 = _tree_cpu(run.proc.pid)
+                w0 = time.perf_counter()
+                with open(model, "w", encoding="utf-8") as f:
+                    f.write(text)
+                w1 = run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
+                runs[name].append({"wall": w1 - w0, "cpu": _tree_cpu(run.proc.pid) - c0})
+            if repeats % 2:  # back to the original text before the next edit
+                text = text.replace(PREVIEW_EDITS[name][1], PREVIEW_EDITS[name][0])
+                with open(model, "w", encoding="utf-8") as f:
+                    f.write(text)
+                run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
     finally:
         run.stop()
         with open(model, "w", encoding="utf-8") as f:
             f.write(original)
-    print("RUNS", [round(r["wall"],2) for r in runs]); print("".join(l for l in run.log if "TIMING" in l or "mkdocs took" in l or "done in" in l))
-    return min(runs, key=lambda r: r["wall"])
+    return {name: min(r, key=lambda r: r["wall"]) for name, r in runs.items()}
 
 
 def report_table() -> None:
@@ -294,7 +316,7 @@ def report_table() -> None:
             _edit(tmp, "sistema_1.py")
             edits.append(build(tmp))
         edit = min(edits, key=lambda r: r["wall"])
-        live = preview(tmp)
+        live = preview(tmp, list(PREVIEW_EDITS))
         slow = None
         if slow_name:
             _edit(tmp, os.path.basename(slow_name))
@@ -312,9 +334,10 @@ def report_table() -> None:
     print(f"{'nothing changed':<50}{cell(same):>16}  {same['wall'] / fl['wall']:>8.2f} × floor")
     print(f"{'one source edited (sistema_1.py, make report)':<50}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
     print(f"{'':<50}ran: {', '.join(os.path.basename(k) for k in edit['ran']) or 'nothing'}")
-    print(f"{'preview refresh (make serve, sistema_1.yaml edited,':<50}")
-    print(f"{'  warm kernels; the write → site/ swapped)':<50}{cell(live):>16}  "
-          f"{live['wall'] / fl['wall']:>8.2f} × floor (goal ≤ 2)")
+    print("preview refresh (make serve: warm kernels; from the write of sistema_1.yaml to site/ swapped)")
+    for name, what in [("initial", "its initial condition (1 figure of 5 changes)"),
+                       ("spring", "a spring's stiffness (every figure changes)")]:
+        print(f"{'  ' + what:<50}{cell(live[name]):>16}  {live[name]['wall'] / fl['wall']:>8.2f} × floor (goal ≤ 2)")
     if clean["ran"]:
         print()
         print("clean build, each source's own wall seconds (two at a time): "
@@ -330,20 +353,25 @@ def figures_table() -> None:
 
 
 def main(argv: list[str]) -> int:
-    report, engine = "--no-report" not in argv, "--report-only" not in argv
-    figures = "--no-figures" not in argv
-    argv = [a for a in argv if a not in ("--no-report", "--report-only", "--no-figures")]
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="tools/bench.py", description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("sizes", nargs="*", type=int, metavar="N", help=f"chain sizes (default: {' '.join(map(str, SIZES))})")
+    parser.add_argument("--lm-up-to", type=int, default=LM_UP_TO, metavar="N",
+                        help=f"the largest chain given to LagrangesMethod (default: {LM_UP_TO})")
+    parser.add_argument("--no-report", action="store_true", help="skip the report table (and the figures table)")
+    parser.add_argument("--report-only", action="store_true", help="skip the engine table")
+    parser.add_argument("--no-figures", action="store_true", help="skip the figures table")
+    args = parser.parse_args(argv)
+    report, engine, figures = not args.no_report, not args.report_only, not args.no_figures
     if not engine:
         report_table()
         if figures:
             figures_table()
         return 0
-    lm_up_to = LM_UP_TO
-    if "--lm-up-to" in argv:
-        k = argv.index("--lm-up-to")
-        lm_up_to = int(argv[k + 1])
-        argv = argv[:k] + argv[k + 2:]
-    sizes = [int(a) for a in argv] or SIZES
+    lm_up_to = args.lm_up_to
+    sizes = args.sizes or SIZES
     ours(3)  # imports and first-call set-up out of the way
     print("n-mass chain: both routes derived, then proven to agree (numeric points, expand, exact) "
           "and linearised.")

@@ -44,10 +44,72 @@ def _share_mathtext_cache(size: int = MATHTEXT_CACHE) -> None:
 
     def _parse_cached(self, s, dpi, prop, antialiased, load_glyph_flags):
         instances.setdefault(self._output_type, self)
+        _parsed.setdefault((self._output_type, s, dpi, prop, antialiased, load_glyph_flags), None)
         return shared(self._output_type, s, dpi, prop, antialiased, load_glyph_flags)
 
     MathTextParser._parse_cached = _parse_cached
     MathTextParser._mdof_shared = True
+    global _shared
+    _shared = shared
+
+
+_shared = None  # the shared cache (functools.lru_cache), once installed
+
+
+#: The mathtext this process asked to parse since it started (or since its last replay), in
+#: order: the arguments of every call of the shared cache.
+_parsed: dict[tuple, None] = {}
+
+
+def record_mathtext(path: Path | str) -> None:
+    """Write the mathtext this process parsed to ``path`` (JSON), for :func:`replay_mathtext`."""
+    import json
+    import os
+
+    calls = [[kind, s, dpi, {k: list(v) if isinstance(v, tuple) else v for k, v in vars(prop).items()},
+              antialiased, flags.value] for kind, s, dpi, prop, antialiased, flags in _parsed]
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}")
+    tmp.write_text(json.dumps(calls, ensure_ascii=False), encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def replay_mathtext(*paths: Path | str) -> int:
+    """Parse again the mathtext recorded in ``paths`` (:func:`record_mathtext`), filling the
+    shared cache ahead of the figures that need it: the live preview's waiting kernels parse
+    the labels of the sources the last build ran (a fifth of a page's figure time). A file
+    that is missing or not such a record is skipped. Returns the number of parses.
+
+    The parse of a label depends only on its arguments, which the record holds whole, so a
+    replayed entry is the one the figure would have made.
+    """
+    import json
+
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.ft2font import LoadFlags
+    from matplotlib.mathtext import MathTextParser
+
+    parsers: dict[str, MathTextParser] = {}
+    count = 0
+    for path in paths:
+        try:
+            calls = json.loads(Path(path).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        for call in calls if isinstance(calls, list) else []:
+            try:
+                kind, s, dpi, fields, antialiased, flags = call
+                prop = FontProperties()
+                vars(prop).update({k: tuple(v) if isinstance(v, list) else v for k, v in fields.items()})
+                # the record holds the parser's output type; its constructor takes the name
+                parser = parsers.get(kind) or parsers.setdefault(kind, MathTextParser({"vector": "path", "raster": "agg"}[kind]))
+                parser._parse_cached(s, dpi, prop, antialiased, LoadFlags(flags))
+                count += 1
+            except Exception:  # noqa: BLE001 - a stale or foreign entry: the figure parses it itself
+                continue
+    _parsed.clear()  # what the process needs is recorded from here on, not what was replayed
+    return count
 
 
 _share_mathtext_cache()

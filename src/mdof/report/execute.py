@@ -72,6 +72,18 @@ _warm()
 del _warm
 """
 
+#: Run by a kernel of the live preview's pool after :data:`WARM_UP`: the mathtext the sources
+#: of the last build parsed (their records, :func:`mdof.report.literate.mathtext_record`) is
+#: parsed ahead, into the cache the figures share (:func:`mdof.draw.svg.replay_mathtext`).
+#: A cache only: what a source prints does not depend on it.
+PRIME = """\
+def _prime():
+    import mdof.draw.svg
+    mdof.draw.svg.replay_mathtext(*{paths!r})
+_prime()
+del _prime
+"""
+
 #: Run in the kernel just before the source: what is particular to this source (its stem, its
 #: figures folder, the store of derivations) goes into the environment here, not at the
 #: kernel's launch, so that a kernel started before the source was known can run it.
@@ -143,9 +155,10 @@ async def _quiet_execute(kc: Any, code: str, timeout: float) -> str | None:
     return "".join(problems) or None
 
 
-async def start_kernel(key: tuple[str, str], warm: bool) -> Kernel:
+async def start_kernel(key: tuple[str, str], warm: bool, prime: list[str] | tuple[str, ...] = ()) -> Kernel:
     """Start a kernel of this environment in ``key[0]`` (the sources folder), set it up
-    (:data:`KERNEL_SETUP`) and, with ``warm``, run :data:`WARM_UP`."""
+    (:data:`KERNEL_SETUP`) and, with ``warm``, run :data:`WARM_UP`, then :data:`PRIME` with the
+    records ``prime``."""
     from jupyter_client.manager import AsyncKernelManager
 
     tmp = tempfile.mkdtemp(prefix="mdof-kernel-")
@@ -181,6 +194,9 @@ async def start_kernel(key: tuple[str, str], warm: bool) -> Kernel:
         if await _quiet_execute(kc, WARM_UP, STARTUP_TIMEOUT) is not None:
             await kernel.stop()
             return await start_kernel(key, warm=False)
+        if prime and await _quiet_execute(kc, PRIME.format(paths=list(prime)), STARTUP_TIMEOUT) is not None:
+            await kernel.stop()  # a cache that could not be filled: a kernel without it
+            return await start_kernel(key, warm=True)
         kernel.warm = True
     return kernel
 
@@ -206,6 +222,7 @@ class KernelPool:
         self.key: tuple[str, str] | None = None
         self.ready: list[Any] = []  # asyncio tasks, each giving a started Kernel
         self.stopping: set[Any] = set()  # asyncio tasks, each stopping a kernel that ran its source
+        self.prime: list[str] = []  # mathtext records the next kernels parse ahead (PRIME)
         self.loop = asyncio.new_event_loop()
         self.thread = threading.Thread(target=self.loop.run_forever, name="mdof-kernels", daemon=True)
         self.thread.start()
@@ -235,7 +252,7 @@ class KernelPool:
 
         started = []
         while self.key is not None and len(self.ready) + len(started) < self.size:
-            started.append(asyncio.ensure_future(start_kernel(self.key, warm=True)))
+            started.append(asyncio.ensure_future(start_kernel(self.key, warm=True, prime=list(self.prime))))
         self.ready.extend(started)
         if started:
             tasks = list(self.ready)

@@ -226,6 +226,16 @@ def figure(
             f"</figure>",
             lang,
         )
+    if store is not None:  # the labels parsed so far, for the live preview's next kernels
+        from mdof.draw.svg import record_mathtext
+
+        record_mathtext(mathtext_record(store, stem))
+
+
+def mathtext_record(store: str | Path, stem: str) -> Path:
+    """Where a source's run records the mathtext its figures parsed (in the store of saved SVGs;
+    :func:`mdof.draw.svg.record_mathtext`); the live preview's waiting kernels parse it ahead."""
+    return Path(store) / "mathtext" / f"{stem}.json"
 
 
 # --------------------------------------------------------------------------- formatting
