@@ -184,11 +184,14 @@ def draw_bump(lang):
     road.grid(alpha=0.3)
     draw.plot_response(time, {"DOP853": q, "Radau": q_check}, ["$x_1$", "$\\theta$", "$x_2$"],
                        ax=body, lang=lang, units=draw.coordinate_units(d.model))
-    fig.tight_layout()
+    # A fixed layout, the one tight_layout finds for these words in both languages: the plot
+    # areas are the same in every language, and no save measures every label twice more.
+    fig.subplots_adjust(left=0.129, right=0.871, bottom=0.239, top=0.971, hspace=0.11)
     return fig
 
 
 err_es, peak_es = number(err, "es", ".1e"), number(100 * seat_peak, "es", ".1f")
+err_en, peak_en = number(err, "en", ".1e"), number(100 * seat_peak, "en", ".1f")
 figure("baden", draw_bump,
        caption={"es": f"Respuesta al badén a 10 m/s: carrocería ($x_1$ en m, $\\theta$ en rad) y asiento ($x_2$ en m); "
                       f"arriba, el perfil bajo cada rueda. Dos integradores (DOP853, línea; Radau, marcas) difieren "
@@ -196,7 +199,7 @@ figure("baden", draw_bump,
                       f"oscilación no decae.",
                 "en": f"Response to the bump at 10 m/s: body ($x_1$ in m, $\\theta$ in rad) and seat ($x_2$ in m); above, the "
                       f"profile under each wheel. Two integrators (DOP853, line; Radau, markers) differ by "
-                      f"{err:.1e}. Seat peak: {100 * seat_peak:.1f} cm. With no damping, the oscillation does "
+                      f"{err_en}. Seat peak: {peak_en} cm. With no damping, the oscillation does "
                       f"not decay."})
 figure("modos", lambda lang: draw.plot_modes(ω, Φ, ["$x_1$", "$\\theta$", "$x_2$"], lang=lang, units=draw.coordinate_units(d.model)).figure,
        caption={"es": "Formas modales: " + ", ".join(word["es"][n] for n in names) + ".",
