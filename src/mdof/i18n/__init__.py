@@ -24,6 +24,9 @@ from typing import Mapping
 
 import yaml
 
+#: PyYAML's safe loader, in C when PyYAML was built with libyaml (ten times faster; the same data).
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 _HERE = Path(__file__).parent
 
 
@@ -33,7 +36,7 @@ def _folders() -> list[Path]:
 
 @lru_cache(maxsize=None)
 def _language_file(code: str) -> Mapping:
-    return yaml.safe_load((_HERE / code / "language.yaml").read_text(encoding="utf-8")) or {}
+    return yaml.load((_HERE / code / "language.yaml").read_text(encoding="utf-8"), Loader=_LOADER) or {}
 
 
 #: Language codes, the default (first) one first: the folders' ``order`` fields, ascending.
@@ -94,7 +97,7 @@ def catalogue(area: str, code: str) -> Mapping[str, str]:
     path = _HERE / code / f"{area}.yaml"
     if not path.is_file():
         return {}
-    data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    data = yaml.load(path.read_text(encoding="utf-8"), Loader=_LOADER) or {}
     return {str(k): str(v) for k, v in data.items()}
 
 
