@@ -146,7 +146,8 @@ def figure_key(fig, svg_id: str, context: str = "") -> str | None:
     """A digest of everything an SVG save of ``fig`` reads, or ``None`` if it cannot be taken.
 
     The figure's whole state (matplotlib pickles a figure: every artist, its data, properties,
-    transforms and fonts), the rcParams in force, matplotlib's version, the SVG id and
+    transforms and fonts), the rcParams in force, matplotlib's version, the fonts it can
+    choose from, the SVG id and
     ``context`` (the builder passes the digest of the engine and the pinned requirements, so
     a change of this module or of a dependency keys every figure anew). Two figures with the
     same key give the same bytes. Pickling takes a few milliseconds; a figure holding
@@ -181,10 +182,23 @@ def figure_key(fig, svg_id: str, context: str = "") -> str | None:
         Canonical(buffer, protocol=5).dump(fig)
     except Exception:  # noqa: BLE001 - anything unpicklable: no key, the figure is saved
         return None
-    digest = hashlib.sha256(f"mdof-svg {KEY_VERSION}\n{matplotlib.__version__}\n{svg_id}\n{context}\n".encode())
+    digest = hashlib.sha256(f"mdof-svg {KEY_VERSION}\n{matplotlib.__version__}\n{svg_id}\n{context}\n"
+                            f"{_fonts()}\n".encode())
     digest.update(repr(sorted(matplotlib.rcParams.items())).encode())
     digest.update(buffer.getvalue())
     return digest.hexdigest()[:32]
+
+
+@functools.lru_cache(maxsize=1)
+def _fonts() -> str:
+    """A digest of the fonts matplotlib can choose from (a font installed later may be chosen
+    before the bundled DejaVu, and text is saved as its outlines)."""
+    import hashlib
+
+    from matplotlib.font_manager import fontManager
+
+    names = sorted(f"{f.fname}|{f.name}|{f.style}|{f.weight}" for f in [*fontManager.ttflist, *fontManager.afmlist])
+    return hashlib.sha256("\n".join(names).encode()).hexdigest()
 
 
 def _stored(store: Path, svg_id: str, key: str) -> Path:
