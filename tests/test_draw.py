@@ -217,6 +217,33 @@ def test_svg_is_reproducible(systems, tmp_path):
     assert b"<dc:date>" not in a.read_bytes()
 
 
+@pytest.mark.parametrize("name", ["sistema_1", "sistema_2", "example_7_2", "example_7_3"])
+def test_a_force_of_a_diagram_lists_its_terms_as_its_table_does(name):
+    """The figures' printer (mdof.draw.tex) and the pages' (StudentPrinter, with the options the
+    narration gives it) put the terms of every force and effective force in the same order."""
+    from mdof.draw import tex as T
+    from mdof.report.literate import ordered_terms
+
+    model = load_model(SYSTEMS / f"{name}.yaml")
+    fbd = FreeBodyMethod(model)
+    table, inputs = T.names(model)
+    back = {s: e for e, s in inputs.items()}
+    pages = {"parameters": model.writing_order,
+             "coordinates": list(model.qdd) + list(model.qd) + list(model.q) + [i.expr for i in model.inputs]}
+    figures = T._Printer({"parameters": model.writing_order,
+                          "coordinates": [*model.qdd, *model.qd, *model.q, *(inputs[i.expr] for i in model.inputs)]})
+    sums = 0
+    written = [(f.source, f.magnitude) for forces in fbd.forces.values() for f in forces]
+    written += [(f"effective {b.body} {b.axis}", b.effective) for b in fbd.balances]
+    for what, expr in written:
+        for part in sp.preorder_traversal(sp.expand(expr)):
+            if isinstance(part, sp.Add):
+                drawn = [t.xreplace(back) for t in figures._as_ordered_terms(part.xreplace(inputs))]
+                assert drawn == ordered_terms(part, **pages), (what, part)
+                sums += 1
+    assert sums  # every one of these systems has a force that is a sum
+
+
 def test_a_stored_svg_is_copied_only_for_a_figure_in_the_same_state(systems, tmp_path, monkeypatch):
     from mdof.draw import svg
 

@@ -11,7 +11,7 @@ import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
 from ..model import Model
-from ..writing import factor_key
+from ..writing import factor_key, ordered_terms
 
 
 class _Printer(LatexPrinter):
@@ -42,6 +42,8 @@ class _Printer(LatexPrinter):
         return " ".join(rf"\left({self._print(f)}\right)" if f.is_Add else self._print(f) for f in factors)
 
     def _as_ordered_terms(self, expr, order=None):
+        if isinstance(expr, sp.Add) and self._coord:
+            return ordered_terms(list(expr.args), self._coord)  # the pages' order (mdof.writing)
         terms = list(super()._as_ordered_terms(expr, order=order))
         if isinstance(expr, sp.Add):
             terms.sort(key=lambda a: bool(a.could_extract_minus_sign()))
@@ -82,8 +84,11 @@ def tex(expr, model: Model, fold: bool = False) -> str:
     """The LaTeX of an expression with the model's names (no dollars)."""
     table, inputs = names(model)
     expr = sp.sympify(expr).xreplace(inputs)
+    # The pages' order of coordinates: accelerations, rates, coordinates, then the inputs y(t)
+    # (here the symbols standing for them).
     printer = _Printer({"symbol_names": table, "fold_func_brackets": True, "fold_short_frac": fold,
-                        "parameters": model.writing_order, "coordinates": model.qdd + model.qd + model.q})
+                        "parameters": model.writing_order,
+                        "coordinates": [*model.qdd, *model.qd, *model.q, *(inputs[i.expr] for i in model.inputs)]})
     return printer.doprint(expr)
 
 

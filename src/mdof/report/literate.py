@@ -249,7 +249,7 @@ def _student_printer_class():
     import sympy as sp
     from sympy.printing.latex import LatexPrinter
 
-    from mdof.writing import factor_key
+    from mdof.writing import factor_key, ordered_terms
 
     class _Student(LatexPrinter):
         """SymPy's LaTeX printer with the terms and factors in the order a person writes them.
@@ -271,23 +271,11 @@ def _student_printer_class():
             self._coord = {s: i for i, s in enumerate(self._settings["coordinates"])}
             self._param = {s: i for i, s in enumerate(self._settings["parameters"])}
 
-        # -- sums
-        def _term_key(self, term):
-            found = sorted(self._coord[s] for s in term.free_symbols | set(term.atoms(sp.Function))
-                           if s in self._coord)
-            return (found[0] if found else len(self._coord), tuple(found), sp.default_sort_key(term))
-
+        # -- sums (the order the figures use too: mdof.writing)
         def _as_ordered_terms(self, expr, order=None):
-            terms = list(expr.args) if expr.is_Add else [expr]
             if not self._coord and not self._param:
                 return super()._as_ordered_terms(expr, order=order)
-            terms.sort(key=self._term_key)
-            if len(terms) <= 3 and terms[0].could_extract_minus_sign():
-                positive = next((t for t in terms if not t.could_extract_minus_sign()), None)
-                if positive is not None:
-                    terms.remove(positive)
-                    terms.insert(0, positive)
-            return terms
+            return ordered_terms(list(expr.args) if expr.is_Add else [expr], self._coord)
 
         def _print_Function(self, expr, exp=None):
             # sin θ may drop its brackets (fold_func_brackets); an input F(t) never does.
