@@ -246,13 +246,15 @@ def test_a_force_of_a_diagram_lists_its_terms_as_its_table_does(name):
 
 def test_a_stored_svg_is_copied_only_for_a_figure_in_the_same_state(systems, tmp_path, monkeypatch):
     from mdof.draw import svg
+    from mdof.report.cache import Store
 
     model, _ = systems["sistema_2"]
-    store = tmp_path / "store"
+    folder = tmp_path / "store"
+    store = Store(folder, ".svg")
     fresh = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "fresh.svg", svg_id="s2")
     first = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "first.svg", svg_id="s2", store=store)
     assert first.read_bytes() == fresh.read_bytes()
-    assert [p.read_bytes() for p in store.iterdir()] == [fresh.read_bytes()]
+    assert [p.read_bytes() for p in folder.iterdir()] == [fresh.read_bytes()]
     rendered = []
     real = Figure.savefig
     monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: rendered.append(1) or real(self, *a, **k))
@@ -266,14 +268,14 @@ def test_a_stored_svg_is_copied_only_for_a_figure_in_the_same_state(systems, tmp
     assert len(rendered) == 3
     assert (tmp_path / "es.svg").read_bytes() != fresh.read_bytes()
     # the store keeps the last save of each id: s2 (es), s2-b
-    assert sorted(p.name.rsplit("-", 1)[0] for p in store.iterdir()) == ["s2", "s2-b"]
+    assert sorted(p.name.rsplit("-", 1)[0] for p in folder.iterdir()) == ["s2", "s2-b"]
     # a figure that cannot be pickled has no key: rendered every time, nothing stored
     fig = draw.plot_schematic(model, lang="en").figure
     fig.canvas.mpl_connect("draw_event", lambda event: None)
     fig.axes[0]._mdof_unpicklable = lambda: None
     assert svg.figure_key(fig, "s3") is None
     draw.save_svg(fig, tmp_path / "y.svg", svg_id="s3", store=store)
-    assert len(rendered) == 4 and not list(store.glob("s3-*"))
+    assert len(rendered) == 4 and not list(folder.glob("s3-*"))
 
 
 def test_each_plot_returns_the_axes_it_drew_on(systems):

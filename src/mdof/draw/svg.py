@@ -61,22 +61,17 @@ _shared = None  # the shared cache (functools.lru_cache), once installed
 _parsed: dict[tuple, None] = {}
 
 
-def record_mathtext(path: Path | str) -> None:
-    """Write the mathtext this process parsed to ``path`` (JSON), for :func:`replay_mathtext`."""
+def recorded_mathtext() -> str:
+    """The mathtext this process parsed, as JSON: the record :func:`replay_mathtext` reads."""
     import json
-    import os
 
     calls = [[kind, s, dpi, {k: list(v) if isinstance(v, tuple) else v for k, v in vars(prop).items()},
               antialiased, flags.value] for kind, s, dpi, prop, antialiased, flags in _parsed]
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}")
-    tmp.write_text(json.dumps(calls, ensure_ascii=False), encoding="utf-8")
-    os.replace(tmp, path)
+    return json.dumps(calls, ensure_ascii=False)
 
 
 def replay_mathtext(*paths: Path | str) -> int:
-    """Parse again the mathtext recorded in ``paths`` (:func:`record_mathtext`), filling the
+    """Parse again the mathtext recorded in ``paths`` (:func:`recorded_mathtext`), filling the
     shared cache ahead of the figures that need it: the live preview's waiting kernels parse
     the labels of the sources the last build ran (a fifth of a page's figure time). A file
     that is missing or not such a record is skipped. Returns the number of parses.
@@ -102,8 +97,9 @@ def replay_mathtext(*paths: Path | str) -> int:
                 kind, s, dpi, fields, antialiased, flags = call
                 prop = FontProperties()
                 vars(prop).update({k: tuple(v) if isinstance(v, list) else v for k, v in fields.items()})
-                # the record holds the parser's output type; its constructor takes the name
-                parser = parsers.get(kind) or parsers.setdefault(kind, MathTextParser({"vector": "path", "raster": "agg"}[kind]))
+                if kind not in parsers:  # the record holds the output type; the constructor takes its name
+                    parsers[kind] = MathTextParser({"vector": "path", "raster": "agg"}[kind])
+                parser = parsers[kind]
                 parser._parse_cached(s, dpi, prop, antialiased, LoadFlags(flags))
                 count += 1
             except Exception:  # noqa: BLE001 - a stale or foreign entry: the figure parses it itself
@@ -147,9 +143,9 @@ def figure_key(fig, svg_id: str, context: str = "") -> str | None:
 
     The figure's whole state (matplotlib pickles a figure: every artist, its data, properties,
     transforms and fonts), the rcParams in force, matplotlib's version, the fonts it can
-    choose from, the SVG id and
-    ``context`` (the builder passes the digest of the engine and the pinned requirements, so
-    a change of this module or of a dependency keys every figure anew). Two figures with the
+    choose from, the SVG id and ``context`` (the builder passes the digest of the engine and
+    the pinned requirements, so a change of this module or of a dependency keys every figure
+    anew). Two figures with the
     same key give the same bytes. Pickling takes a few milliseconds; a figure holding
     something that cannot be pickled (a lambda as callback) has no key and is always saved.
 
@@ -201,36 +197,15 @@ def _fonts() -> str:
     return hashlib.sha256("\n".join(names).encode()).hexdigest()
 
 
-def _stored(store: Path, svg_id: str, key: str) -> Path:
-    return store / f"{svg_id}-{key}.svg"
-
-
-def _keep(store: Path, svg_id: str, key: str, saved: Path) -> None:
-    """Put a copy of ``saved`` in the store (whole or not at all) and drop the older saves of
-    ``svg_id``: the store holds the last one of each figure."""
-    import os
-    import re
-    import shutil
-
-    store.mkdir(parents=True, exist_ok=True)
-    target = _stored(store, svg_id, key)
-    tmp = target.with_name(f".{target.name}.{os.getpid()}")
-    shutil.copyfile(saved, tmp)
-    os.replace(tmp, target)
-    pattern = re.compile(re.escape(svg_id) + r"-[0-9a-f]{32}\.svg")
-    for old in store.iterdir():
-        if old != target and pattern.fullmatch(old.name):
-            old.unlink(missing_ok=True)
-
-
-def save_svg(fig, path, svg_id: str | None = None, store: Path | str | None = None, context: str = "") -> Path:
+def save_svg(fig, path, svg_id: str | None = None, store=None, context: str = "") -> Path:
     """Save a figure as SVG, reproducibly (same figure, same bytes), and close it.
 
     The SVG ids are salted with a fixed ``svg.hashsalt`` and rooted at ``svg_id``
     (default: the file's stem), the date is left out of the metadata and text is
-    written as paths (no fonts needed to view it). With ``store`` (a folder), a figure
-    whose state was saved before (the same :func:`figure_key`, with ``context``) is copied
-    from there instead of rendered again. Returns the path.
+    written as paths (no fonts needed to view it). With ``store`` (files kept between
+    builds, :class:`mdof.report.cache.Store`: ``find(name, key)`` and ``keep(name, key,
+    data)``), a figure whose state was saved before (the same :func:`figure_key`, with
+    ``context``) is copied from there instead of rendered again. Returns the path.
     """
     from matplotlib._pylab_helpers import Gcf
 
@@ -240,15 +215,14 @@ def save_svg(fig, path, svg_id: str | None = None, store: Path | str | None = No
     rc = {"svg.hashsalt": SVG_HASHSALT, "svg.id": svg_id, "svg.fonttype": "path"}
     try:
         key = figure_key(fig, svg_id, context) if store is not None else None
-        if key is not None and _stored(Path(store), svg_id, key).is_file():
-            import shutil
-
-            shutil.copyfile(_stored(Path(store), svg_id, key), path)
+        saved = store.find(svg_id, key) if key is not None else None
+        if saved is not None:
+            path.write_bytes(saved.read_bytes())
             return path
         with matplotlib.rc_context(rc), _layout_only_first_draw(fig):
             fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
         if key is not None:
-            _keep(Path(store), svg_id, key, path)
+            store.keep(svg_id, key, path.read_bytes())
     finally:
         for num, manager in list(Gcf.figs.items()):
             if manager.canvas.figure is fig:

@@ -17,6 +17,7 @@ renamed into place when the run succeeded. The stamp of the site (:func:`site_is
 from __future__ import annotations
 
 import contextlib
+import glob
 import hashlib
 import json
 import os
@@ -45,7 +46,10 @@ def hash_tree(root: Path, digest: Any = None, *, suffixes: tuple[str, ...] | Non
             continue
         digest.update(path.relative_to(root if root.is_dir() else root.parent).as_posix().encode())
         digest.update(b"\0")
-        digest.update(hashlib.sha256(path.read_bytes()).digest())
+        try:
+            digest.update(hashlib.sha256(path.read_bytes()).digest())
+        except FileNotFoundError:  # removed while we looked (an editor's save): the next digest sees it
+            digest.update(b"gone")
     return digest
 
 
@@ -158,6 +162,52 @@ def write_stamp(stamp_path: Path, inputs: str, site: Path) -> None:
     stamp_path.write_text(json.dumps({"inputs": inputs, "site_dir": str(site), "site": hash_tree(site).hexdigest()}))
 
 
+# --------------------------------------------------------------------------- stores
+
+
+def write_whole(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` whole or not at all: into a temporary file beside it, then
+    renamed (two sources may write the same file at once)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
+
+
+class Store:
+    """A folder of files kept between builds, one per name: ``NAME-KEY.SUFFIX``, where the key
+    (32 hex digits) is a digest of what the file was made from. Keeping a new file for a name
+    drops the older ones, so the folder never holds more than the last of each.
+
+    >>> import tempfile
+    >>> s = Store(Path(tempfile.mkdtemp()), ".txt")
+    >>> _ = s.keep("a", "0" * 32, b"old"); _ = s.keep("a", "1" * 32, b"new")
+    >>> s.find("a", "0" * 32), s.find("a", "1" * 32).read_bytes()
+    (None, b'new')
+    """
+
+    def __init__(self, folder: Path, suffix: str):
+        self.folder, self.suffix = Path(folder), suffix
+
+    def path(self, name: str, key: str) -> Path:
+        return self.folder / f"{name}-{key}{self.suffix}"
+
+    def find(self, name: str, key: str) -> Path | None:
+        """The file kept for ``name`` under ``key``, or ``None``."""
+        path = self.path(name, key)
+        return path if path.is_file() else None
+
+    def keep(self, name: str, key: str, data: bytes) -> Path:
+        path = self.path(name, key)
+        write_whole(path, data)
+        # glob's pattern for "a-*" also matches a name "a-b": the full match keeps those
+        pattern = re.compile(re.escape(name) + r"-[0-9a-f]{32}" + re.escape(self.suffix))
+        for old in self.folder.glob(f"{glob.escape(name)}-*{glob.escape(self.suffix)}"):
+            if old != path and pattern.fullmatch(old.name):
+                old.unlink(missing_ok=True)
+        return path
+
+
 # --------------------------------------------------------------------------- derivations
 
 
@@ -167,8 +217,11 @@ def write_stamp(stamp_path: Path, inputs: str, site: Path) -> None:
 ENV_DERIVED = "MDOF_DERIVED_DIR"
 ENV_DERIVED_KEY = "MDOF_DERIVED_KEY"
 DERIVED = "_derived"  # beside the entries; a stem starting with "_" is a helper, never a source
-#: The folder, beside the entries, of the SVGs kept between builds (mdof.draw.save_svg).
+#: The folder, beside the entries, of the SVGs kept between builds (mdof.draw.save_svg), and in
+#: it the mathtext each source parsed (:func:`mdof.report.literate.mathtext_record`).
 SVG_STORE = "_svg"
+#: The folder, beside the entries, of Material's compiled templates (mdof.report.hooks).
+JINJA = "_jinja"
 
 
 def derived(model: str | Path) -> Any:
@@ -190,25 +243,13 @@ def derived(model: str | Path) -> Any:
     path = Path(model)
     data = path.read_bytes()
     key = hashlib.sha256(f"{common}\n{sys.version}\n{path.name}\n".encode() + data).hexdigest()[:32]
-    store = Path(folder)
-    file = store / f"{path.stem}-{key}.pickle"
+    store = Store(Path(folder), ".pickle")
     try:
-        return pickle.loads(file.read_bytes())
+        return pickle.loads(store.path(path.stem, key).read_bytes())
     except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, TypeError, ValueError):
         pass
     d = mdof.derive(model)
     d.fbd.reactions  # noqa: B018 - a lazy part the summaries read: stored with the rest
-    store.mkdir(parents=True, exist_ok=True)
-    tmp = file.with_name(f".{file.name}.{os.getpid()}")
-    tmp.write_bytes(pickle.dumps(d, protocol=pickle.HIGHEST_PROTOCOL))
-    os.replace(tmp, file)  # whole or not at all: two sources may store the same one at once
-    for old in store.glob(f"{glob_escape(path.stem)}-*.pickle"):
-        if old != file and re.fullmatch(re.escape(path.stem) + r"-[0-9a-f]{32}\.pickle", old.name):
-            old.unlink(missing_ok=True)
+    store.keep(path.stem, key, pickle.dumps(d, protocol=pickle.HIGHEST_PROTOCOL))
     return d
 
-
-def glob_escape(text: str) -> str:
-    import glob
-
-    return glob.escape(text)

@@ -200,9 +200,10 @@ def figure(
     folder.mkdir(parents=True, exist_ok=True)
     # Within a build, figures whose state was saved before are copied (mdof.draw.svg); the key
     # also holds the digest of the engine and the requirements the builder passes.
-    from mdof.report.cache import ENV_DERIVED_KEY
+    from mdof.report.cache import ENV_DERIVED_KEY, Store
 
-    store, context = os.environ.get(ENV_SVG_STORE) or None, os.environ.get(ENV_DERIVED_KEY, "")
+    kept, context = os.environ.get(ENV_SVG_STORE), os.environ.get(ENV_DERIVED_KEY, "")
+    store = Store(Path(kept), ".svg") if kept else None
     layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
     for lang in LANGUAGES:
         # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
@@ -226,15 +227,16 @@ def figure(
             f"</figure>",
             lang,
         )
-    if store is not None:  # the labels parsed so far, for the live preview's next kernels
-        from mdof.draw.svg import record_mathtext
+    if kept:  # the labels parsed so far, for the live preview's next kernels
+        from mdof.draw.svg import recorded_mathtext
+        from mdof.report.cache import write_whole
 
-        record_mathtext(mathtext_record(store, stem))
+        write_whole(mathtext_record(kept, stem), recorded_mathtext().encode())
 
 
 def mathtext_record(store: str | Path, stem: str) -> Path:
     """Where a source's run records the mathtext its figures parsed (in the store of saved SVGs;
-    :func:`mdof.draw.svg.record_mathtext`); the live preview's waiting kernels parse it ahead."""
+    :func:`mdof.draw.svg.recorded_mathtext`); the live preview's waiting kernels parse it ahead."""
     return Path(store) / "mathtext" / f"{stem}.json"
 
 
