@@ -214,8 +214,9 @@ class Preview:
 
         threading.Thread(target=read, daemon=True).start()
 
-    def wait_for(self, *starts: str, timeout: float = 600) -> float:
-        """The arrival time of the next line that starts with one of ``starts``."""
+    def wait_for(self, *starts: str, containing: str = "", timeout: float = 600) -> float:
+        """The arrival time of the next line that starts with one of ``starts`` (and holds
+        ``containing``)."""
         import queue
 
         end = time.perf_counter() + timeout
@@ -231,7 +232,7 @@ class Preview:
             if line.startswith(("serve: the build failed", "report: error")):
                 self.stop()
                 raise SystemExit("bench: the preview's build failed:\n" + "".join(self.log[-30:]))
-            if line.startswith(starts):
+            if line.startswith(starts) and containing in line:
                 return at
 
     def stop(self) -> None:
@@ -274,7 +275,7 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
         run.wait_for("serve: http://")
         for name in edits:
             for i in range(repeats):
-                run.wait_for("serve: ")  # "... kernels ready": the preview is waiting for an edit
+                run.wait_for("serve: ", containing=" ready (started")  # the preview waits for an edit
                 time.sleep(0.5)
                 old, new = PREVIEW_EDITS[name] if i % 2 == 0 else PREVIEW_EDITS[name][::-1]
                 text = text.replace(old, new)

@@ -166,7 +166,8 @@ def _table(stems, repeats, out, root, against, name) -> None:
         r = min(mine, key=lambda r: r["total"])
         total = r["total"]
         t = min(theirs, key=lambda r: r["total"]) if theirs else None
-        base = t["total"] if t else RECORDED.get(stem) if name else None
+        # the recorded seconds stand in only when no checkout was run: never in another's column
+        base = t["total"] if t else RECORDED.get(stem) if (name and against is None) else None
         label = f"figures of {stem} ({len(r['figures'])}, both languages)"
         cell = f"{total:.2f} [{r['wall']:.2f}]"
         other = f"{base:.2f} [{t['wall']:.2f}]" if t else f"{base:.2f}" if base else "—"

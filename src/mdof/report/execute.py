@@ -183,21 +183,27 @@ async def start_kernel(key: tuple[str, str], warm: bool, prime: list[str] | tupl
         raise
     kc.allow_stdin = False
     kernel = Kernel(km, kc, tmp, log, key)
-    problem = await _quiet_execute(kc, KERNEL_SETUP.format(prefix=os.path.realpath(sys.prefix)), STARTUP_TIMEOUT)
-    if problem:
+    again = None  # start another kernel instead: a bare one (False) or one without PRIME (True)
+    try:  # a step that fails or times out stops the kernel: nothing is left behind
+        problem = await _quiet_execute(kc, KERNEL_SETUP.format(prefix=os.path.realpath(sys.prefix)), STARTUP_TIMEOUT)
+        if problem:
+            raise BuildError(f"the kernel could not be set up: {problem.strip()}")
+        if warm:
+            # A warm-up that fails (an engine that does not import, a warning) leaves no trace:
+            # the kernel is dropped and the source runs in a bare one, where the same import fails
+            # in the source's own cell, with the message a cold build gives.
+            if await _quiet_execute(kc, WARM_UP, STARTUP_TIMEOUT) is not None:
+                again = False
+            elif prime and await _quiet_execute(kc, PRIME.format(paths=list(prime)), STARTUP_TIMEOUT) is not None:
+                again = True  # a cache that could not be filled: a kernel without it
+            else:
+                kernel.warm = True
+    except BaseException:
         await kernel.stop()
-        raise BuildError(f"the kernel could not be set up: {problem.strip()}")
-    if warm:
-        # A warm-up that fails (an engine that does not import, a warning) leaves no trace:
-        # the kernel is dropped and the source runs in a bare one, where the same import fails
-        # in the source's own cell, with the message a cold build gives.
-        if await _quiet_execute(kc, WARM_UP, STARTUP_TIMEOUT) is not None:
-            await kernel.stop()
-            return await start_kernel(key, warm=False)
-        if prime and await _quiet_execute(kc, PRIME.format(paths=list(prime)), STARTUP_TIMEOUT) is not None:
-            await kernel.stop()  # a cache that could not be filled: a kernel without it
-            return await start_kernel(key, warm=True)
-        kernel.warm = True
+        raise
+    if again is not None:
+        await kernel.stop()
+        return await start_kernel(key, warm=again)
     return kernel
 
 
@@ -223,6 +229,7 @@ class KernelPool:
         self.ready: list[Any] = []  # asyncio tasks, each giving a started Kernel
         self.stopping: set[Any] = set()  # asyncio tasks, each stopping a kernel that ran its source
         self.prime: list[str] = []  # mathtext records the next kernels parse ahead (PRIME)
+        self.announcing: Any = None  # the task that says when the ready kernels are warm
         self.loop = asyncio.new_event_loop()
         self.thread = threading.Thread(target=self.loop.run_forever, name="mdof-kernels", daemon=True)
         self.thread.start()
@@ -262,7 +269,7 @@ class KernelPool:
                 warm = sum(isinstance(k, Kernel) and k.warm for k in kernels)
                 print(f"serve: {warm} kernel{'s' if warm != 1 else ''} ready (started, imports done)", flush=True)
 
-            asyncio.ensure_future(announce())
+            self.announcing = asyncio.ensure_future(announce())  # held: a task nobody holds may be collected
 
     async def _take(self, key: tuple[str, str]) -> Kernel:
         await self._prepare(key)
@@ -342,7 +349,10 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
     try:
         source = Source(Path(job["path"]))
         with cache.writing(Path(job["entry"]), job["key"]) as entry:
-            kernel = await pool._take((job["cwd"], job["common"]))
+            try:
+                kernel = await pool._take((job["cwd"], job["common"]))
+            except BuildError as exc:  # start_kernel does not know which source it is for
+                raise BuildError(f"{job['name']}: {exc}") from None
             try:
                 notebook = await execute(source, job, cache.figures(entry), kernel)
             finally:
@@ -350,7 +360,7 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
             cache.write_pages(entry, convert(source))
             cache.notebook(entry).write_text(portable_notebook(notebook), encoding="utf-8")
     except BuildError as exc:
-        error = f"{job['name']}: {exc}" if str(exc).startswith("the kernel") else str(exc)
+        error = str(exc)
     except Exception as exc:  # noqa: BLE001 - report, do not stop the other sources
         error = f"{job['name']}: {type(exc).__name__}: {exc}"
     else:
@@ -362,8 +372,8 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
 
 
 def portable_notebook(notebook: Any) -> str:
-    """The executed notebook as a download: without the kernel set-up cell (it names this
-    environment), with fixed cell ids and no execution times, so that the same source gives the
+    """The executed notebook as a download: without the job's set-up cell (it holds this
+    machine's paths), with fixed cell ids and no execution times, so that the same source gives the
     same bytes; a kernelspec so that Jupyter opens it with Python 3."""
     import copy
 

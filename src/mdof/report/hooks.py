@@ -70,20 +70,23 @@ def share_sitemap(site: Path) -> None:
             shutil.copyfile(sitemap, folder / "sitemap.xml")
 
 
+def outermost(config: Any) -> bool:
+    """Whether a post-build hook runs once every language is built: mkdocs-static-i18n builds
+    the other languages from its own ``on_post_build``, each build calling the hooks again."""
+    plugin = config.plugins.get("i18n")
+    return plugin is None or not getattr(plugin, "building", False)
+
+
 @event_priority(-200)  # after mkdocs-static-i18n's on_post_build (priority -100)
 def on_post_build(config: Any) -> None:
-    # mkdocs-static-i18n builds the other languages from its own on_post_build, each build
-    # calling this hook again; only the outermost call, after every language, shares the sitemap.
-    plugin = config.plugins.get("i18n")
-    if plugin is not None and getattr(plugin, "building", False):
-        return
-    share_sitemap(Path(config.site_dir))
+    if outermost(config):  # the sitemap of every language
+        share_sitemap(Path(config.site_dir))
 
 
 class _Templates:
     """Compiled Jinja templates kept between builds: MkDocs makes a new environment per build and
     compiles Material's templates again (about a third of its time). In memory for the builds of
-    one process (the live preview's build server), on disk (``build/cache/jinja``, beside the
+    one process (the live preview's build server), on disk (``build/cache/_jinja``, beside the
     staged ``build/docs``) for the next ``make report``. Jinja keys each entry by the template's
     name and a checksum of its source, so an edited template is compiled afresh."""
 
@@ -93,7 +96,9 @@ class _Templates:
     def cache(cls, config: Any):
         import jinja2
 
-        folder = Path(config["docs_dir"]).parent / "cache" / "jinja"
+        from mdof.report.cache import JINJA
+
+        folder = Path(config["docs_dir"]).parent / "cache" / JINJA
 
         class Cache(jinja2.FileSystemBytecodeCache):
             def load_bytecode(self, bucket):

@@ -28,6 +28,8 @@ from pathlib import Path
 
 from mkdocs.plugins import event_priority
 
+from mdof.report.hooks import outermost
+
 from mdof.i18n import DEFAULT, LANGUAGES
 
 _BASE = re.compile(r'("base": ")([^"]*)(")')
@@ -183,10 +185,7 @@ def _offline(config) -> bool:
 
 @event_priority(-150)  # after mkdocs-static-i18n merged the index and the offline plugin wrote it (both -100)
 def on_post_build(config, **kwargs):
-    # mkdocs-static-i18n builds the other languages from its own on_post_build, each build calling
-    # this hook again with a partial index; only the outermost call, after every language, splits.
-    plugin = config["plugins"].get("i18n")
-    if plugin is not None and getattr(plugin, "building", False):
+    if not outermost(config):  # an inner language's build: the index is still partial
         return
     site = Path(config["site_dir"])
     index = site / "search" / "search_index.json"
@@ -196,10 +195,10 @@ def on_post_build(config, **kwargs):
     for lang, out in split(json.loads(index.read_text(encoding="utf-8"))).items():
         folder = site / "search" if lang == DEFAULT else site / lang / "search"
         folder.mkdir(parents=True, exist_ok=True)
-        text = json.dumps(out, ensure_ascii=False, separators=(",", ":"))
-        (folder / "search_index.json").write_text(text, encoding="utf-8")
+        index_text = json.dumps(out, ensure_ascii=False, separators=(",", ":"))
+        (folder / "search_index.json").write_text(index_text, encoding="utf-8")
         if offline:  # the same line the offline plugin writes, for this language's index only
-            (folder / "search_index.js").write_text(f"var __index = {text}", encoding="utf-8")
+            (folder / "search_index.js").write_text(f"var __index = {index_text}", encoding="utf-8")
         if lang == DEFAULT:
             continue
         root = site / lang

@@ -24,7 +24,6 @@ itself (the watcher and the server) is not reloaded: after editing it, restart `
 from __future__ import annotations
 
 import argparse
-import hashlib
 import http.server
 import os
 import signal
@@ -126,15 +125,10 @@ ENGINE = Path(__file__).resolve().parent.parent
 
 
 def engine_digest() -> str:
-    """A digest of every file of ``src/mdof``."""
-    digest = hashlib.sha256()
-    for path in sorted(p for p in ENGINE.rglob("*") if p.is_file() and "__pycache__" not in p.parts):
-        digest.update(path.relative_to(ENGINE).as_posix().encode() + b"\0")
-        try:
-            digest.update(hashlib.sha256(path.read_bytes()).digest())
-        except OSError:  # removed while we looked: the next build sees it
-            digest.update(b"gone")
-    return digest.hexdigest()
+    """A digest of every file of ``src/mdof`` (the cache's, :func:`mdof.report.cache.hash_tree`)."""
+    from mdof.report.cache import hash_tree
+
+    return hash_tree(ENGINE).hexdigest()
 
 
 def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> None:
@@ -147,8 +141,7 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
 
     args = build.parse_args(extra, Path(root))
     problem = build.missing_tools()
-    if problem:
-        print(problem, file=sys.stderr, flush=True)
+    if problem:  # the supervisor prints it
         conn.send({"error": problem})
         return
     conn.send({"folders": [str(args.sources.resolve()), str(args.docs.resolve()), str(ENGINE)],
@@ -255,8 +248,8 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)
         server = http.server.ThreadingHTTPServer(("127.0.0.1", args.port), handler(site, state))
         threading.Thread(target=server.serve_forever, daemon=True).start()
-        print(f"serve: http://127.0.0.1:{server.server_address[1]}/ — watching derivations/, docs/, src/mdof/ "
-              "and mkdocs.yml (Ctrl-C stops)", flush=True)
+        watched = ", ".join(os.path.relpath(p, root) for p in [*info["folders"], *info["files"]])
+        print(f"serve: http://127.0.0.1:{server.server_address[1]}/ — watching {watched} (Ctrl-C stops)", flush=True)
         while True:
             state.changed.wait()
             while True:  # a quiet spell: several writes of one save make one rebuild
