@@ -213,7 +213,7 @@ figure("no_lineal", draw_cases,
 amplitudes = np.arange(0.5, 15.01, 0.5)
 errors = np.array([error(np.radians(a)) for a in amplitudes])
 crossing = first_crossing(amplitudes, errors, 0.05)
-crossing_es = number(crossing, "es", ".1f")
+crossing_es, crossing_en = number(crossing, "es", ".1f"), number(crossing, "en", ".1f")
 figure("error_lineal", lambda lang: draw.plot_linearity_error(amplitudes, errors, 0.05, lang=lang,
                                                               quantity="$\\theta_0$").figure,
        caption={"es": f"Error relativo del modelo lineal, $\\max|\\theta_1^{{NL}} - \\theta_1^{{L}}| / "
@@ -222,9 +222,9 @@ figure("error_lineal", lambda lang: draw.plot_linearity_error(amplitudes, errors
                       f"que dan varias oscilaciones en dos periodos del modo lento.",
                 "en": f"Relative error of the linear model, $\\max|\\theta_1^{{NL}} - \\theta_1^{{L}}| / "
                       f"\\max|\\theta_1^{{NL}}|$ over two periods, against the initial amplitude. It exceeds 5 % "
-                      f"from {crossing:.1f}° on. The error comes mostly from the phase drift of the fast modes, "
+                      f"from {crossing_en}° on. The error comes mostly from the phase drift of the fast modes, "
                       f"which go through several oscillations in two periods of the slow one."})
 say(es=f"Con estos valores, el modelo lineal se equivoca en más de un 5 % cuando la barra AB parte de más "
        f"de **{crossing_es}°**.",
     en=f"With these values, the linear model is off by more than 5 % once bar AB starts beyond "
-       f"**{crossing:.1f}°**.")
+       f"**{crossing_en}°**.")

@@ -1,7 +1,7 @@
 """The LaTeX of expressions in figures (mathtext): names of symbols, signs, fractions.
 
-:func:`tex` prints an expression with the model's names, positive terms first and short
-fractions folded (``2 L/3``); :func:`display` turns a force so that its magnitude reads
+:func:`tex` prints an expression with the model's names, its terms and factors in the pages'
+order (:mod:`mdof.writing`) and short fractions folded (``2 L/3``); :func:`display` turns a force so that its magnitude reads
 positive; :func:`mathtext` wraps a label in dollars.
 """
 from __future__ import annotations
@@ -15,10 +15,12 @@ from ..writing import factor_key, ordered_terms
 
 
 class _Printer(LatexPrinter):
-    """sympy's LaTeX with the positive terms of a sum first (``x_2 - x_1``, not ``- x_1 + x_2``)
-    and the factors of a product as the pages write them: the number, then the parameters in
-    the model's writing order, then the coordinates, then functions (``\\frac{1}{2} m L \\ddot\\theta``,
-    not sympy's alphabetical ``L m``), so a force reads the same in a figure and in its table."""
+    """sympy's LaTeX with the terms of a sum and the factors of a product as the pages write them
+    (:mod:`mdof.writing`): terms by the coordinates they hold (``x_2 - x_1 - c \\sin\\theta``),
+    factors as the number, the parameters in the model's writing order, the coordinates, then
+    functions (``\\frac{1}{2} m L \\ddot\\theta``, not sympy's alphabetical ``L m``), so a force
+    reads the same in a figure and in its table. Without ``coordinates``, a sum only puts its
+    positive terms first (``x_2 - x_1``)."""
 
     _default_settings = {**LatexPrinter._default_settings, "parameters": (), "coordinates": ()}
 

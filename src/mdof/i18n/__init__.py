@@ -72,22 +72,27 @@ def number(x: float, lang: str, spec: str = ".4g", math: bool = False) -> str:
     ('0,25', '0{,}25', '1234.5')
     >>> number(4.5e-12, "es", ".1e"), number(4.5e-12, "en", ".1e", math=True), number(-0.5878, "es")
     ('4,5·10⁻¹²', '4.5 \\\\cdot 10^{-12}', '−0,5878')
+    >>> number(3.2, "es", ".1e")  # no power of ten when it is 10⁰
+    '3,2'
     """
     text = format(float(x), spec)
     mantissa, _, exponent = text.partition("e")
     mark = str(language(lang).get("decimal", "."))
     if mark != ".":
         mantissa = mantissa.replace(".", "{,}" if (math and mark == ",") else mark)
-    if exponent:
-        power = int(exponent)
+    power = int(exponent or 0)
+    if power:  # 3.2e+00 is 3,2, not 3,2·10⁰
         if math:
             mantissa = rf"{mantissa} \cdot 10^{{{power}}}"
         else:
-            mantissa = f"{mantissa}·10{str(power).translate(_SUPERSCRIPTS)}"
-    return mantissa if math else mantissa.replace("-", "−", 1) if mantissa.startswith("-") else mantissa
+            mantissa = f"{mantissa}·10{str(power).translate(SUPERSCRIPTS)}"
+    if not math and mantissa.startswith("-"):
+        mantissa = "−" + mantissa[1:]
+    return mantissa
 
 
-_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+#: Digits and minus as superscripts (powers of ten here, of units in the parameter tables).
+SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 
 @lru_cache(maxsize=None)

@@ -196,8 +196,7 @@ def pretty_unit(unit: str) -> str:
     """
     if unit.strip() in ("1", ""):
         return "—"
-    powers = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
-    text = re.sub(r"\^(-?\d)", lambda g: g.group(1).translate(powers), unit.strip())
+    text = re.sub(r"\^(-?\d)", lambda g: g.group(1).translate(i18n.SUPERSCRIPTS), unit.strip())
     return re.sub(r"\s*\*\s*", "·", text)
 
 
@@ -318,9 +317,9 @@ def fbd_section(d):
         bal = fbd.balances[step.balance]
         what = {"x": r"$\sum F_x$", "y": r"$\sum F_y$", "M": r"$\sum M$"}[bal.axis]
         for lang in LANGUAGES:
+            # every balance a reaction is solved from holds terms, so it is numbered above
             rows[lang].append([f"${tex(d, step.reaction)}$",
-                               f"{what} {ref(balances[step.balance])}, {name(d, bal.body, lang)}" if step.balance in balances
-                               else f"{what}, {name(d, bal.body, lang)}"])
+                               f"{what} {ref(balances[step.balance])}, {name(d, bal.body, lang)}"])
     say(**{lang: table(rows[lang], [words(k, lang) for k in ("head_reaction", "head_from_equation")])
            for lang in LANGUAGES})
     if fbd.steps:
@@ -381,8 +380,8 @@ def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
 
 def lagrange_section(d):
     m, lag = d.model, d.lagrange
+    pivot_inertia(d)  # I_O first, with its own sentence: T uses it
     say_words("energies_with_dissipation" if lag.dissipation_terms else "energies_without_dissipation")
-    pivot_inertia(d)  # I_O first: T uses it
     md(energy(d, "T", lag.kinetic_terms, "T"))
     md(energy(d, "V", lag.potential_terms, "V"))
     if lag.dissipation_terms:
@@ -396,7 +395,8 @@ def lagrange_section(d):
     if lag.dissipation_terms:
         general += r" + \frac{\partial D}{\partial \dot q_i}"
     md(numbered(general + " = Q_i", "lagrange"))
-    say_words("generalized_forces_note")
+    functions = "from_potential_or_dissipation" if lag.dissipation_terms else "from_potential"
+    say(**{lang: words("generalized_forces_note", lang, functions=words(functions, lang)) for lang in LANGUAGES})
     for i, term in enumerate(lag.terms):
         c = m.coordinates[i]
         qd = tex(d, c.qd)
@@ -438,6 +438,7 @@ def pivot_inertia(d):
         d2 = sp.simplify(arm.dot(arm))
         io = sp.factor(b.inertia + b.mass * d2)
         dist = sp.sqrt(d2)
+        say_words("pivot_inertia_intro", pivot=pivot)
         md(numbered(f"I_{{{pivot}}} = I_G + m\\,d^2 = {tex(d, b.inertia)} + {tex(d, b.mass)}\\left({tex(d, dist)}\\right)^2"
                     f" = {tex(d, io)}", f"I-{pivot}"))
         say_words("pivot_energy", pivot=pivot, equation=ref(f"I-{pivot}"))

@@ -40,11 +40,14 @@ matrix_form_linearised: 'Equations {equations} in matrix form{note}:'
 fbd_not_symmetric: '(the matrices are not symmetric: each free-body equation is a combination of Lagrange''s, see the agreement of the two methods)'
 
 # -- Lagrange's equations
+pivot_inertia_intro: 'The rod turns about the fixed pin ${pivot}$. Its moment of inertia about ${pivot}$, by the parallel-axis theorem ($d$ is the distance from $G$ to ${pivot}$):'
 energies_with_dissipation: 'Kinetic energy, potential energy (from equilibrium) and dissipation function at an arbitrary instant:'
 energies_without_dissipation: 'Kinetic energy and potential energy (from equilibrium) at an arbitrary instant; with no dampers there is no dissipation function:'
 lagrangian_intro: 'The Lagrangian is $\mathcal{{L}} = T - V${note}. Lagrange''s equation for each coordinate $q_i$ is'
 lagrangian_not_length: ' (a script letter, not to be confused with the length $L$)'
-generalized_forces_note: 'where $Q_i$ is the generalised force of the forces that derive from neither $V$ nor $D$: their virtual work per unit $\delta q_i$.'
+generalized_forces_note: 'where $Q_i$ is the generalized force of the forces that do not derive from {functions}: their virtual work per unit $\delta q_i$.'
+from_potential: '$V$'
+from_potential_or_dissipation: '$V$ or $D$'
 coordinate_title: '**Coordinate** ${coordinate}$: the terms of {general} and the equation they give'
 lagrange_symmetric: '(symmetric matrices)'
 
@@ -58,10 +61,10 @@ head_check: 'check'
 identity_note: 'Each free-body equation is exactly the Lagrange equation of its coordinate. Written as $\mathbf{{M}}_\text{{FBD}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$, the matrix relating them is $\mathbf{{R}} = \mathbf{{I}}$.'
 combination_note: 'The free-body equations are combinations of Lagrange''s, $\mathbf{{M}}_\text{{FBD}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$ with $\mathbf{{R}}$ invertible: they give the same accelerations. At equilibrium:'
 
-small_angles: 'For small motions about the equilibrium, $\sin\theta \approx \theta$ and $\cos\theta \approx 1$ are substituted in {equations}{differences}, and products of small quantities (coordinates and velocities, such as $\dot\theta^2$ or $\theta\,\ddot x$) are dropped. The linear equations are left:'
+small_angles: 'For small motions about the equilibrium, $\sin\theta \approx \theta$ and $\cos\theta \approx 1${differences} are substituted in {equations}, and products of small quantities (coordinates and velocities, such as $\dot\theta^2$ or $\theta\,\ddot x$) are dropped. The linear equations are left:'
 angle_differences: ' (for differences of angles too)'
 small_motions: 'For small motions, products of small quantities (coordinates and velocities) are dropped from {equations}. The linear equations are left:'
-pivot_energy: 'The rod turns about the fixed pin ${pivot}$: its kinetic energy is $\tfrac12 I_{{{pivot}}}\dot\theta^2$, with $I_{{{pivot}}}$ from {equation} (the parallel-axis theorem).'
+pivot_energy: 'Its kinetic energy is $\tfrac12 I_{{{pivot}}}\dot\theta^2$, with $I_{{{pivot}}}$ from {equation}.'
 
 # -- results
 values_intro: 'Numeric values used (SI):'

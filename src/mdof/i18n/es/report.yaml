@@ -40,11 +40,14 @@ matrix_form_linearised: 'Las ecuaciones {equations} en forma matricial{note}:'
 fbd_not_symmetric: '(las matrices no son simétricas: cada ecuación del diagrama de cuerpo libre es una combinación de las de Lagrange, véase la concordancia de los dos métodos)'
 
 # -- Lagrange's equations
+pivot_inertia_intro: 'La barra gira alrededor del pasador fijo ${pivot}$. Su momento de inercia respecto de ${pivot}$, por el teorema de los ejes paralelos ($d$ es la distancia de $G$ a ${pivot}$):'
 energies_with_dissipation: 'Energía cinética, energía potencial (desde el equilibrio) y función de disipación en un instante arbitrario:'
 energies_without_dissipation: 'Energía cinética y energía potencial (desde el equilibrio) en un instante arbitrario; sin amortiguadores no hay función de disipación:'
 lagrangian_intro: 'El lagrangiano es $\mathcal{{L}} = T - V${note}. La ecuación de Lagrange de cada coordenada $q_i$ es'
 lagrangian_not_length: ' (letra caligráfica, para no confundirlo con la longitud $L$)'
-generalized_forces_note: 'donde $Q_i$ es la fuerza generalizada de las fuerzas que no derivan de $V$ ni de $D$: su trabajo virtual por unidad de $\delta q_i$.'
+generalized_forces_note: 'donde $Q_i$ es la fuerza generalizada de las fuerzas que no derivan de {functions}: su trabajo virtual por unidad de $\delta q_i$.'
+from_potential: '$V$'
+from_potential_or_dissipation: '$V$ ni de $D$'
 coordinate_title: '**Coordenada** ${coordinate}$: los términos de {general} y la ecuación que resulta'
 lagrange_symmetric: '(matrices simétricas)'
 
@@ -61,7 +64,7 @@ combination_note: 'Las ecuaciones del diagrama de cuerpo libre son combinaciones
 small_angles: 'Para movimientos pequeños alrededor del equilibrio se sustituye en {equations} $\sin\theta \approx \theta$ y $\cos\theta \approx 1${differences} y se desprecian los productos de cantidades pequeñas (coordenadas y velocidades, como $\dot\theta^2$ o $\theta\,\ddot x$). Quedan las ecuaciones lineales:'
 angle_differences: ' (también para las diferencias de ángulos)'
 small_motions: 'Para movimientos pequeños se desprecian en {equations} los productos de cantidades pequeñas (coordenadas y velocidades). Quedan las ecuaciones lineales:'
-pivot_energy: 'La barra gira alrededor del pasador fijo ${pivot}$: su energía cinética es $\tfrac12 I_{{{pivot}}}\dot\theta^2$, con $I_{{{pivot}}}$ dado por {equation} (teorema de los ejes paralelos).'
+pivot_energy: 'Su energía cinética es $\tfrac12 I_{{{pivot}}}\dot\theta^2$, con $I_{{{pivot}}}$ dado por {equation}.'
 
 # -- results
 values_intro: 'Valores numéricos usados (SI):'
