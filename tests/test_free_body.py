@@ -135,13 +135,60 @@ def test_rod_on_a_moving_pin_linearises_with_the_base_acceleration_as_force():
 # -- reactions ------------------------------------------------------------------------------------
 
 def test_every_reaction_is_free_of_the_other_reactions(derivations, system):
-    # The documented property. Note: on today's models every elimination step is taken from a
-    # balance with one reaction left, so this holds even without the final back-substitution; a
-    # model whose every remaining balance holds two reactions would be needed to test that step.
+    # The documented property. On the shipped models every elimination step is taken from a
+    # balance with one reaction left, so this holds even without the final back-substitution;
+    # the bar on two inclined guides below is the model that tests that step.
     reactions = derivations[system].fbd.reactions
     symbols = set(reactions)
     for R, value in reactions.items():
         assert not (value.free_symbols & symbols), (R, value)
+
+
+BAR_ON_TWO_GUIDES = {
+    "name": "bar_on_two_guides",
+    "parameters": {"m": {}, "L": {}, "g": {}},
+    "coordinates": {"theta": {}},
+    "gravity": "g",
+    "bodies": {"bar": {"mass": "m", "inertia": "m*L**2/12", "angle": "-theta",
+                       "position": ["L/2*sin(theta)", "-L/2*cos(theta)"]}},
+    "points": {"A": {"body": "bar", "at": ["L/2", 0]}, "B": {"body": "bar", "at": ["-L/2", 0]}},
+    # The normals as written by hand, not unit vectors: the reader makes them so.
+    "joints": {"N_A": {"type": "guide", "body": "bar", "at": "A", "normal": [1, 1]},
+               "N_B": {"type": "guide", "body": "bar", "at": "B", "normal": [-1, 1]}},
+}
+
+
+def test_bar_on_two_inclined_guides_reactions_match_the_hand_result():
+    """A uniform bar (m, L) whose ends A and B slide on two smooth guides through O, inclined at
+    ±45° (an upside-down V, the bar hanging below O). A runs on the line y = −x, so its guide
+    pushes along n_A = (1, 1)/√2; B runs on y = x, pushed along n_B = (−1, 1)/√2. Since OA ⊥ OB
+    and |AB| = L, the mass centre stays at L/2 from O: G = (L/2)(sin θ, −cos θ), and the bar
+    turns by −θ (horizontal at θ = 0). Every balance holds both reactions:
+        x:  (N_A − N_B)/√2      = m a_Gx,   a_Gx = (L/2)(cos θ θ̈ − sin θ θ̇²)
+        y:  (N_A + N_B)/√2 − mg = m a_Gy,   a_Gy = (L/2)(sin θ θ̈ + cos θ θ̇²)
+        M about G:  (r_A − G) × N_A n_A + (r_B − G) × N_B n_B = (mL²/12)(−θ̈)
+    so the first reaction the elimination solves still holds the other one, and only the
+    back-substitution frees it. From x and y:
+        N_A = (m/√2)(a_Gx + a_Gy + g),   N_B = (m/√2)(a_Gy − a_Gx + g),
+    and the moment balance is the equation of motion; by energy, T = ½(mL²/4 + mL²/12)θ̇² and
+    V = −mg(L/2)cos θ give (mL²/3) θ̈ + (mgL/2) sin θ = 0."""
+    d = mdof.derive(model_from_dict(BAR_ON_TWO_GUIDES, source="bar_on_two_guides.yaml"))
+    fbd = d.fbd
+    N_A, N_B = sp.symbols("N_A N_B", real=True)
+    a_x = L / 2 * (sp.cos(theta) * theta_ddot - sp.sin(theta) * theta_dot ** 2)
+    a_y = L / 2 * (sp.sin(theta) * theta_ddot + sp.cos(theta) * theta_dot ** 2)
+    hand = {N_A: m / sp.sqrt(2) * (a_x + a_y + g), N_B: m / sp.sqrt(2) * (a_y - a_x + g)}
+    # The model does what it is here for: every balance holds both reactions, and the first
+    # step's value holds the reaction solved after it.
+    assert all({N_A, N_B} <= b.residual.free_symbols for b in fbd.balances)
+    assert fbd.steps[0].value.free_symbols & {N_A, N_B}
+    assert set(fbd.reactions) == set(hand)
+    for R, value in hand.items():
+        assert not (fbd.reactions[R].free_symbols & {N_A, N_B}), (R, fbd.reactions[R])
+        assert same(fbd.reactions[R], value), (R, fbd.reactions[R])
+    assert assigned(fbd) == [("bar", "M", "G")]
+    assert d.agreement.holds, d.agreement.message
+    assert same(d.linear.M[0, 0], m * L ** 2 / 3) and same(d.linear.K[0, 0], m * g * L / 2)
 
 
 DOUBLE_PENDULUM = {
