@@ -9,15 +9,20 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
+import numpy as np
 import pytest
+import sympy as sp
 import yaml
 
 import mdof
 from mdof import FreeBodyMethod, LagrangeMethod
 from mdof.compare import compare
-from mdof.model import load_model, model_from_dict
+from mdof.model import load_model, model_from_dict, model_from_text
+from mdof.numeric import Evaluator, numeric_points
 
 from conftest import SYSTEMS, broken_diagram
+
+FIXTURES = Path(__file__).parent / "fixtures" / "systems"
 
 
 BrokenDiagram = broken_diagram  # the free-body route with one mistake (tests/conftest.py)
@@ -155,3 +160,107 @@ def test_double_pendulum_of_bobs_fails_the_exact_stage_alone(mistake):
     assert good.holds and not good.identity
     bad = compare(BrokenDiagram(model, mistake), LagrangeMethod(model), points=0)
     assert not bad.holds and "disagree" in bad.message
+
+
+# -- the numeric stage alone: small mistakes, and mistakes that need rates ---------------------
+
+def stronger(body, source, by):
+    """The force of ``source`` on ``body`` a relative ``by`` too strong (a rounded coefficient)."""
+    def mistake(forces):
+        assert any(f.source == source for f in forces[body]), (body, source)
+        forces[body] = [dataclasses.replace(f, magnitude=f.magnitude * (1 + by)) if f.source == source else f
+                        for f in forces[body]]
+    return mistake
+
+
+RELATIVE = sp.Rational(1, 10000)
+
+
+def test_three_mass_chain_spring_a_relative_1e_4_too_stiff_fails_the_numeric_stage():
+    """Sistema 1 with the force of k2 on block 2 written 1.0001 k2 (x2 − x1): the accelerations
+    differ by about 1e-4 of the spring's share, far above the stage's tolerance; a stage that
+    compared loosely (to 1e-4, or only some coordinates) would call the methods agreed."""
+    model = load_model(SYSTEMS / "sistema_1.yaml")
+    fbd, lag = BrokenDiagram(model, stronger("b2", "k2", RELATIVE)), LagrangeMethod(model)
+    result = numeric_only(fbd, lag)
+    assert not result.holds and "disagree" in result.message
+    assert "equation of x2" in result.message, result.message
+
+
+def test_pinned_rod_inertia_a_relative_1e_4_off_fails_the_numeric_stage():
+    """Sistema 2 with the rod's I_G = (mL²/12)(1 + 10⁻⁴): about the pin I_O = mL²/3 + mL²/12·10⁻⁴,
+    so θ̈ is off by a relative 2.5·10⁻⁵ only, and the stage must still see it."""
+    wrong = rod_with_end_inertia("sistema_2", "rod", "m*L**2/12*(1 + 1/10000)")
+    result = numeric_only(FreeBodyMethod(wrong), LagrangeMethod(load_model(SYSTEMS / "sistema_2.yaml")))
+    assert not result.holds and "equation of theta" in result.message, result.message
+
+
+def at_rest_rates(point, model):
+    """The same numeric point with every coordinate rate at zero."""
+    return {**point, **{s: sp.S.Zero for s in model.qd}}
+
+
+def accelerations(route, point):
+    at = Evaluator(point)
+    return np.linalg.solve(at.matrix(route.mass_matrix), at.matrix(route.forcing)[:, 0])
+
+
+def assert_wrong_only_with_rates(fbd, lag):
+    """The mistake's premise: at the numeric points with the rates set to zero both routes give
+    the same accelerations (so only points that carry rates can catch it)."""
+    for p in numeric_points(fbd.model, 3):
+        p0 = at_rest_rates(p, fbd.model)
+        assert np.allclose(accelerations(fbd, p0), accelerations(lag, p0), rtol=1e-12, atol=1e-12)
+
+
+class WithoutCentripetal(FreeBodyMethod):
+    """The free-body route with the bodies' accelerations taken with every rate at zero: a_G of
+    the bob is L θ̈ (cos θ, sin θ) + ẍ x̂ without the centripetal L θ̇² (−sin θ, cos θ), the
+    classic slip of a pendulum on a cart."""
+
+    @property
+    def balances(self):
+        if "_slipped" not in self.__dict__:
+            rates = {s: 0 for s in self.model.qd}
+            self.__dict__["_slipped"] = [dataclasses.replace(b, effective=sp.expand(b.effective.xreplace(rates)))
+                                         for b in super().balances]
+        return self.__dict__["_slipped"]
+
+
+def test_pendulum_on_a_sprung_block_without_the_centripetal_term_fails_the_numeric_stage():
+    """A bob (m2, string L) hanging from a block m1 on a spring: a free-body route that forgets
+    the bob's centripetal acceleration L θ̇² is right whenever θ̇ = 0, so the numeric points must
+    carry rates for the stage to see it."""
+    model = load_model(FIXTURES / "block_pendulum.yaml")
+    fbd, lag = WithoutCentripetal(model), LagrangeMethod(model)
+    assert_wrong_only_with_rates(fbd, lag)
+    result = numeric_only(fbd, lag)
+    assert not result.holds and "disagree" in result.message, result.message
+    assert compare(FreeBodyMethod(model), lag, exact=False).holds
+
+
+DAMPED_CHAIN = """
+name: damped_chain
+parameters: [m, k, c]
+coordinates: [x1, x2]
+bodies:
+  b1: {mass: m, block: {coordinate: x1, at: [2, 0]}}
+  b2: {mass: 2*m, block: {coordinate: x2, at: [4, 0]}}
+points: {W: {at: [0, 0]}, E: {at: [6, 0]}}
+springs:
+  k1: {between: [W, b1], stiffness: k}
+  k2: {between: [b1, b2], stiffness: k}
+dampers:
+  c1: {between: [b2, E], coefficient: c}
+"""
+
+
+def test_damped_two_mass_chain_with_its_damper_flipped_fails_the_numeric_stage():
+    """Two blocks (m, 2m) on springs, block 2 tied to a wall by a damper c: the damper force
+    −c ẋ2 drawn as +c ẋ2 is right at rest (ẋ = 0), wrong at every moving state."""
+    model = model_from_text(DAMPED_CHAIN, source="damped_chain.yaml")
+    fbd, lag = BrokenDiagram(model, flip("b2", "c1")), LagrangeMethod(model)
+    assert_wrong_only_with_rates(fbd, lag)
+    result = numeric_only(fbd, lag)
+    assert not result.holds and "equation of x2" in result.message, result.message
+    assert compare(FreeBodyMethod(model), lag, exact=False).holds
