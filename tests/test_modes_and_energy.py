@@ -2,6 +2,8 @@
 included) and the potential energy's zero (V = 0 at the equilibrium q = 0)."""
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -57,3 +59,88 @@ def test_potential_energy_is_zero_at_rest(derivations, system):
     still = {c.qd: 0 for c in d.model.coordinates}
     assert sp.expand(d.lagrange.kinetic_energy.xreplace(still)) == 0
     assert sp.expand(d.lagrange.dissipation.xreplace(still)) == 0
+
+
+# -- what the modal analysis refuses ---------------------------------------------------------------
+
+INVERTED_PENDULUM = """
+name: inverted_pendulum
+parameters: {m: {}, L: {}, g: {}, k: {}}
+coordinates: {theta: {}}
+gravity: g
+bodies:
+  rod: {mass: m, rod: {length: L, pin: O, angle: theta + pi}}
+points:
+  O: {at: [0, 0]}
+  tip: {body: rod, along: L}
+  W: {at: [-1, L]}
+springs:
+  k1: {between: [W, tip], stiffness: k}
+"""
+
+
+@pytest.fixture(scope="module")
+def inverted_pendulum(tmp_path_factory):
+    """A uniform rod (m, L) pinned at its lower end O and pointing up (angle θ + π), held by a
+    horizontal spring k at its tip; the model file and its derivation."""
+    import mdof
+    path = tmp_path_factory.mktemp("inverted") / "inverted_pendulum.yaml"
+    path.write_text(INVERTED_PENDULUM)
+    return path, mdof.derive(path)
+
+
+def test_inverted_pendulum_on_a_stiff_spring_has_the_hand_frequency(inverted_pendulum):
+    """The tip moves by −Lθ across the spring and G rises by (L/2)(cos θ − 1): V = ½kL²θ² +
+    mg(L/2)(cos θ − 1) ≈ ½(kL² − mgL/2)θ², T = ½(mL²/3)θ̇², so ω² = 3(k/m − g/(2L)): stable only
+    for k > mg/(2L)."""
+    _, d = inverted_pendulum
+    ω, Φ = d.linear.modes({"m": 1, "L": 1, "g": 9.81, "k": 6})
+    assert ω[0] == pytest.approx((3 * (6 - 9.81 / 2)) ** 0.5, rel=1e-12) and Φ[0, 0] == 1
+
+
+@pytest.mark.parametrize("k", [4, 0.5], ids=["spring a little too weak", "spring far too weak"])
+def test_inverted_pendulum_on_a_weak_spring_is_refused_by_the_modes(inverted_pendulum, k):
+    """With k < mg/(2L) = 4.905 the upright rod falls: K − ω²M has a negative ω², whose square
+    root is no frequency; the modes say so instead of returning nan or 0."""
+    from mdof.errors import ModelError
+    path, d = inverted_pendulum
+    with pytest.raises(ModelError) as info:
+        d.linear.modes({"m": 1, "L": 1, "g": 9.81, "k": k})
+    message = str(info.value)
+    assert "\n" not in message and "unstable" in message and "--params" in message
+    # The negative ω² itself (to the 4 digits shown), by hand.
+    shown = float(re.search(r"ω² = (-[0-9.e+-]+)", message).group(1))
+    assert shown == pytest.approx(3 * (k - 9.81 / 2), rel=1e-3)
+
+
+def test_inverted_pendulum_on_a_weak_spring_exits_2_from_the_command_line(inverted_pendulum):
+    from conftest import run_cli
+    path, _ = inverted_pendulum
+    good = run_cli("derive", path, "--json", "--params", "m=1,L=1,g=9.81,k=6")
+    assert good.returncode == 0 and "natural_frequencies" in good.stdout
+    bad = run_cli("derive", path, "--json", "--params", "m=1,L=1,g=9.81,k=4")
+    assert bad.returncode == 2 and bad.stdout == ""
+    lines = bad.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: --params: ") and "unstable" in lines[0]
+
+
+@pytest.mark.parametrize("name, value", [("m", 0), ("m", -1), ("k", 0), ("L", -0.5)])
+def test_inverted_pendulum_zero_or_negative_parameter_is_refused_by_the_modes(inverted_pendulum, name, value):
+    """A zero mass makes M singular (eigh fails), a negative one indefinite: the value is refused
+    naming the parameter, before any eigenvalue is computed."""
+    from mdof.errors import ModelError
+    _, d = inverted_pendulum
+    values = {"m": 1, "L": 1, "g": 9.81, "k": 100, name: value}
+    with pytest.raises(ModelError, match=rf"--params: parameter {name} must be positive"):
+        d.linear.modes(values)
+
+
+@pytest.mark.parametrize("params, name", [("m=0,L=1,g=9.81,k=100", "m"), ("m=-1,L=1,g=9.81,k=100", "m"),
+                                          ("m=1,L=1,g=9.81,k=0", "k"), ("m=1,L=1,g=-9.81,k=100", "g")])
+def test_inverted_pendulum_zero_or_negative_parameter_exits_2_from_the_command_line(inverted_pendulum, params, name):
+    from conftest import run_cli
+    path, _ = inverted_pendulum
+    out = run_cli("derive", path, "--json", "--params", params)
+    assert out.returncode == 2 and out.stdout == ""
+    lines = out.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: --params: parameter {name} must be positive")

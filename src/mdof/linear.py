@@ -80,8 +80,10 @@ class LinearSystem:
         M, _, K = self.numeric(params)
         λ, Φ = scipy.linalg.eigh(K, M)
         if np.any(λ < -1e-9 * max(1.0, np.abs(λ).max())):
-            raise ModelError("the stiffness matrix is not positive semi-definite: the equilibrium is "
-                             "unstable for these values", file=self.model.source, entry="--params")
+            # sqrt of a negative ω² is no frequency: say why instead of printing nan (or 0).
+            raise ModelError(f"the stiffness matrix is not positive semi-definite: the equilibrium is "
+                             f"unstable for these values (ω² = {λ.min():.4g} for the lowest mode)",
+                             file=self.model.source, entry="--params")
         λ = np.clip(λ, 0, None)
         for j in range(Φ.shape[1]):
             i = int(np.argmax(np.abs(Φ[:, j])))
