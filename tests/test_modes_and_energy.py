@@ -144,3 +144,59 @@ def test_inverted_pendulum_zero_or_negative_parameter_exits_2_from_the_command_l
     assert out.returncode == 2 and out.stdout == ""
     lines = out.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: --params: parameter {name} must be positive")
+
+
+# -- the modal free response against the integration, for mass matrices that are not m·I ----------
+
+TWO_MASS_CHAIN = """
+name: two_mass_chain
+parameters: [m1, m2, k1, k2]
+coordinates: [x1, x2]
+bodies:
+  b1: {mass: m1, block: {coordinate: x1, at: [2, 0]}}
+  b2: {mass: m2, block: {coordinate: x2, at: [4, 0]}}
+points: {W: {at: [0, 0]}}
+springs:
+  s1: {between: [W, b1], stiffness: k1}
+  s2: {between: [b1, b2], stiffness: k2}
+"""
+
+CART_WITH_A_ROD = """
+name: cart_with_a_rod
+parameters: [m1, m2, k, L, g]
+coordinates: [x, theta]
+gravity: g
+bodies:
+  cart: {mass: m1, block: {coordinate: x, at: [0, 0]}}
+  rod: {mass: m2, rod: {length: L, pin: A, angle: theta}}
+points:
+  W: {at: [-3, 0]}
+  A: {body: cart, at: [0, 0]}
+springs:
+  k1: {between: [W, cart], stiffness: k}
+"""
+
+
+@pytest.mark.parametrize("text, values, off_diagonal", [
+    # M = diag(m1, m2) with m1 ≠ m2: the modes are M-orthogonal, not orthogonal.
+    (TWO_MASS_CHAIN, {"m1": 1, "m2": 3, "k1": 400, "k2": 150}, False),
+    # M = [[m1 + m2, m2 L/2], [m2 L/2, m2 L²/3]]: the rod's swing pushes the cart.
+    (CART_WITH_A_ROD, {"m1": 2, "m2": 1, "k": 300, "L": 0.8, "g": 9.81}, True),
+], ids=["two-mass chain m1 ≠ m2", "cart carrying a pinned rod"])
+def test_modal_free_response_matches_the_integration_for_a_non_identity_mass_matrix(text, values, off_diagonal):
+    """q(t) = Σ φ_r (a_r cos ω_r t + b_r/ω_r sin ω_r t) with a = Φᵀ M q0, b = Φᵀ M v0 needs the
+    mass matrix in both projections: with M = I a slip that leaves it out goes unseen. The
+    superposition and the integration of M q̈ + K q = 0 must give the same motion from a
+    displacement and a velocity in both coordinates."""
+    import mdof
+    from mdof.linear import integrate_free_response, modal_free_response
+    from mdof.model import model_from_text
+    d = mdof.derive(model_from_text(text, source="free_response.yaml"))
+    M, C, K = d.linear.numeric(values)
+    assert (M[0, 1] != 0) == off_diagonal and not np.allclose(M, M[0, 0] * np.eye(2))
+    q0, v0 = np.array([0.01, -0.02]), np.array([0.3, 0.1])
+    time = np.linspace(0, 1.5, 301)
+    modal = modal_free_response(M, K, q0, v0, time)
+    ivp = integrate_free_response(M, np.zeros_like(C), K, q0, v0, time)
+    assert modal[:, 0] == pytest.approx(q0, abs=1e-15)
+    assert np.max(np.abs(modal - ivp)) <= 1e-7 * np.max(np.abs(ivp))
