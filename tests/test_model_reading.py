@@ -5,8 +5,10 @@ entry and the field."""
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 
 import pytest
+import sympy as sp
 import yaml
 
 import mdof
@@ -120,3 +122,100 @@ def test_three_mass_chain_block_on_a_wall_instead_of_a_floor_is_refused():
     error = raised(data, "sistema_1-wall.yaml")
     assert (error.entry, error.field) == ("joints.wall", "normal")
     assert "'b2' moves across the surface (normal velocity x2_dot)" in str(error)
+
+
+# -- directions: read as unit vectors, fixed, real ---------------------------------------------------
+
+FIXTURES = Path(__file__).parent / "fixtures" / "systems"
+
+
+def model_data(where):
+    return yaml.safe_load(((FIXTURES if where == "pulley_cable" else SYSTEMS) / f"{where}.yaml").read_text())
+
+
+def put(data, path, value):
+    for key in path[:-1]:
+        data = data[key]
+    data[path[-1]] = value
+
+
+# Every field read as a direction: (model, path to the field, a multiple of its direction, the
+# entry and field a message names, a coordinate of that model).
+DIRECTIONS = {
+    "block axis of the three-mass chain": ("sistema_1", ["bodies", "b1", "block", "axis"], [3, 0], "bodies.b1", "block.axis", "x1"),
+    "spring axis of the three-mass chain": ("sistema_1", ["springs", "k1", "axis"], [2, 0], "springs.k1", "axis", "x1"),
+    "force on block 3 of the three blocks": ("example_7_1", ["forces", "F", "direction"], [5, 0], "forces.F", "direction", "x3"),
+    "guide normal of the vehicle body": ("example_7_2", ["joints", "H", "normal"], [4, 0], "joints.H", "normal", "x1"),
+    "seat axis of the vehicle": ("example_7_2", ["bodies", "seat", "block", "axis"], [0, 2.5], "bodies.seat", "block.axis", "x2"),
+    "cable of the massive pulley": ("pulley_cable", ["joints", "T", "direction"], [0, -3], "joints.T", "direction", "x"),
+}
+
+
+def derived_summary(data, source):
+    d = mdof.derive(model_from_dict(data, source=source))
+    assert d.agreement.holds, d.agreement.message
+    lin = d.linear
+    return [sp.expand(e) for X in (lin.M, lin.C, lin.K, lin.F) for e in X], \
+        {str(R): sp.expand(v) for R, v in d.fbd.reactions.items()}
+
+
+@pytest.mark.parametrize("case", list(DIRECTIONS))
+def test_a_direction_written_as_a_multiple_of_its_unit_vector_reads_as_the_unit_vector(case):
+    """Writing a direction three times as long changes nothing: not the equations (a block
+    would otherwise move 3x per unit of x, a spring pull 4x), not the reactions (a guide's or a
+    cable's reaction would come out divided by the length)."""
+    stem, path, scaled, *_ = DIRECTIONS[case]
+    original = derived_summary(model_data(stem), f"{stem}.yaml")
+    data = model_data(stem)
+    put(data, path, scaled)
+    assert derived_summary(data, f"{stem}-scaled.yaml") == original
+
+
+def test_block_pulled_along_a_3_4_slope_feels_three_fifths_of_the_pull():
+    """A block m on a smooth floor, tied to a wall by a spring k, pulled by P(t) along (3, 4)
+    (a rope rising 4 in 5): the unit direction is (3/5, 4/5), so m ẍ + k x = (3/5) P(t), and the
+    floor carries N = mg − (4/5) P(t)."""
+    text = """
+parameters: [m, k, g]
+coordinates: [x]
+inputs: [P]
+gravity: g
+bodies: {b: {mass: m, block: {coordinate: x}}}
+points: {W: {at: [-1, 0]}}
+springs: {s: {between: [W, b], stiffness: k}}
+forces: {P: {point: b, magnitude: P(t), direction: [3, 4]}}
+"""
+    from mdof.model import model_from_text
+    d = mdof.derive(model_from_text(text, source="block_pulled_on_a_slope.yaml"))
+    m, k, g = sp.symbols("m k g", positive=True)
+    P = sp.Function("P", real=True)(sp.Symbol("t", real=True))
+    assert (d.linear.M, d.linear.K, d.linear.F) == (sp.Matrix([[m]]), sp.Matrix([[k]]), sp.Matrix([[3 * P / 5]]))
+    assert sp.expand(d.fbd.reactions[sp.Symbol("N_b", real=True)] - (m * g - 4 * P / 5)) == 0
+    assert d.agreement.holds
+
+
+@pytest.mark.parametrize("variant", ["[q, 1]", "[cos(q), sin(q)]", "[1, t]", "[sin(t), cos(t)]"])
+@pytest.mark.parametrize("case", list(DIRECTIONS))
+def test_a_direction_that_moves_is_refused(case, variant):
+    """A direction holding a coordinate (it turns with the motion) or t (it turns by itself)
+    would make the force, the axis or the reaction's line move: none of them is modelled so.
+    The model is refused at reading, naming the entry and the field."""
+    stem, path, _, entry, field, q = DIRECTIONS[case]
+    data = model_data(stem)
+    put(data, path, [str(c).replace("q", q) for c in yaml.safe_load(variant)])
+    error = raised(data, f"{stem}.yaml")
+    assert (error.entry, error.field) == (entry, field)
+    assert str(error) == f"{stem}.yaml: {entry}: field '{field}': a direction must be fixed (no coordinate, no t)"
+
+
+@pytest.mark.parametrize("value", [["sqrt(-1)", 2], ["2*sqrt(-1)", 1], ["sqrt(-1)", 1]])
+@pytest.mark.parametrize("case", ["force on block 3 of the three blocks", "guide normal of the vehicle body"])
+def test_a_complex_direction_is_refused(case, value):
+    """[2√−1, 1] has a real length √3, so it once passed as a force with an imaginary part (and
+    "the methods agree"); [√−1, 2] ended in a TypeError, [√−1, 1] was called the zero vector."""
+    stem, path, _, entry, field, _ = DIRECTIONS[case]
+    data = model_data(stem)
+    put(data, path, value)
+    error = raised(data, f"{stem}.yaml", derive=True)
+    assert (error.entry, error.field) == (entry, field)
+    assert "a direction must be real" in str(error) and "\n" not in str(error)
