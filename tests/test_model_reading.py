@@ -130,7 +130,8 @@ FIXTURES = Path(__file__).parent / "fixtures" / "systems"
 
 
 def model_data(where):
-    return yaml.safe_load(((FIXTURES if where == "pulley_cable" else SYSTEMS) / f"{where}.yaml").read_text())
+    folder = FIXTURES if (FIXTURES / f"{where}.yaml").exists() else SYSTEMS
+    return yaml.safe_load((folder / f"{where}.yaml").read_text())
 
 
 def put(data, path, value):
@@ -148,7 +149,11 @@ DIRECTIONS = {
     "guide normal of the vehicle body": ("example_7_2", ["joints", "H", "normal"], [4, 0], "joints.H", "normal", "x1"),
     "seat axis of the vehicle": ("example_7_2", ["bodies", "seat", "block", "axis"], [0, 2.5], "bodies.seat", "block.axis", "x2"),
     "cable of the massive pulley": ("pulley_cable", ["joints", "T", "direction"], [0, -3], "joints.T", "direction", "x"),
+    "floor normal of the rolling disk": ("rolling_disk", ["joints", "C", "normal"], [0, 3], "joints.C", "normal", "x"),
 }
+#: The vehicle's guide H carries no force (its reaction is 0 whatever the normal's length), so it
+#: cannot show a normal read at the length written; the others can.
+SCALED = [case for case in DIRECTIONS if case != "guide normal of the vehicle body"]
 
 
 def derived_summary(data, source):
@@ -159,10 +164,10 @@ def derived_summary(data, source):
         {str(R): sp.expand(v) for R, v in d.fbd.reactions.items()}
 
 
-@pytest.mark.parametrize("case", list(DIRECTIONS))
+@pytest.mark.parametrize("case", SCALED)
 def test_a_direction_written_as_a_multiple_of_its_unit_vector_reads_as_the_unit_vector(case):
-    """Writing a direction three times as long changes nothing: not the equations (a block
-    would otherwise move 3x per unit of x, a spring pull 4x), not the reactions (a guide's or a
+    """Writing a direction two to five times as long changes nothing: not the equations (a block
+    would otherwise move 3x per unit of x, a spring pull 4x), not the reactions (a floor's or a
     cable's reaction would come out divided by the length)."""
     stem, path, scaled, *_ = DIRECTIONS[case]
     original = derived_summary(model_data(stem), f"{stem}.yaml")
