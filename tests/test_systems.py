@@ -177,3 +177,19 @@ def test_a_disk_that_slips_is_refused():
 def test_a_joint_entry_names_what_is_missing(joint, field, message):
     with pytest.raises(ModelError, match=rf"disk.yaml: joints.C: field '{field}': .*{message}"):
         model(joint=joint)
+
+
+@pytest.mark.parametrize("angle, rate", [("x/r", "2*x_dot"), ("-2*x/r", "-x_dot"), ("-x/(2*r)", "x_dot/2")],
+                         ids=["pulley turning the wrong way", "pulley turning twice too fast",
+                              "pulley turning half as fast"])
+def test_massive_pulley_whose_kinematics_stretch_the_cable_is_refused(angle, rate):
+    """The block descends at ẋ, and the cable leaves the rim at P = O + (r, 0), which moves down
+    at −r·(dφ/dt) for the pulley angle φ: the cable keeps its length only for φ = −x/r. With
+    φ = x/r the rim winds the cable up while the block pays it out (stretch rate 2ẋ); with
+    −2x/r the rim pays out twice the block's motion (−ẋ), with −x/(2r) half of it (ẋ/2)."""
+    text = (FIXTURES / "pulley_cable.yaml").read_text().replace("angle: -x/r", f"angle: {angle}")
+    with pytest.raises(ModelError) as info:
+        model_from_text(text, "pulley_cable.yaml")
+    message = str(info.value)
+    assert message.startswith("pulley_cable.yaml: joints.T: field 'pulley': the kinematics stretch the cable")
+    assert f"(rate {rate}:" in message and "\n" not in message
