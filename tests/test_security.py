@@ -186,3 +186,33 @@ def test_an_unknown_symbol_is_named():
 def test_the_matrix_form_is_only_for_the_report():
     with pytest.raises(ExpressionError):
         parse("Matrix([[1]])", {})
+
+
+#: Expressions inside the length bound (< 1000 characters) with more than 400 syntax nodes: only
+#: the node bound stands between them and the builder (900 unary minus signs nest 900 deep).
+MANY_PARTS = {
+    "unary-minus-chain": "-" * 900 + "m",
+    "unary-plus-chain": "+" * 900 + "m",
+    "long-sum": "+".join(["m"] * 450),
+    "long-product": "*".join(["k"] * 450),
+    "alternating-signs": "-+" * 450 + "m",
+}
+
+
+@pytest.mark.parametrize("kind", sorted(MANY_PARTS))
+def test_an_expression_with_too_many_parts_is_refused_by_the_node_bound_alone(kind):
+    text = MANY_PARTS[kind]
+    assert len(text) < 1000  # the length bound lets it through; the node bound must not
+    with pytest.raises(ExpressionError, match="parts"):
+        parse(text, {"m": sp.Symbol("m", positive=True), "k": sp.Symbol("k", positive=True)})
+
+
+@pytest.mark.parametrize("kind", sorted(MANY_PARTS))
+def test_an_expression_with_too_many_parts_exits_2_with_one_line(kind, tmp_path):
+    path = tmp_path / "hostile.yaml"
+    path.write_text(model_text(MANY_PARTS[kind]))
+    run = run_cli("derive", path)
+    assert run.returncode == 2 and run.stdout == ""
+    lines = run.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: bodies.b: field 'mass': "), run.stderr
+    assert "parts" in lines[0]
