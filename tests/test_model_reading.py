@@ -147,7 +147,7 @@ DIRECTIONS = {
     "spring axis of the three-mass chain": ("sistema_1", ["springs", "k1", "axis"], [2, 0], "springs.k1", "axis", "x1"),
     "force on block 3 of the three blocks": ("example_7_1", ["forces", "F", "direction"], [5, 0], "forces.F", "direction", "x3"),
     "guide normal of the vehicle body": ("example_7_2", ["joints", "H", "normal"], [4, 0], "joints.H", "normal", "x1"),
-    "seat axis of the vehicle": ("example_7_2", ["bodies", "seat", "block", "axis"], [0, 2.5], "bodies.seat", "block.axis", "x2"),
+    "seat axis of the vehicle": ("example_7_2", ["bodies", "seat", "block", "axis"], [0, 2], "bodies.seat", "block.axis", "x2"),
     "cable of the massive pulley": ("pulley_cable", ["joints", "T", "direction"], [0, -3], "joints.T", "direction", "x"),
     "floor normal of the rolling disk": ("rolling_disk", ["joints", "C", "normal"], [0, 3], "joints.C", "normal", "x"),
 }
