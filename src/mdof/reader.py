@@ -163,8 +163,10 @@ class _Reader:
         v = self.vector(value, entry, field)
         # A complex component (sqrt(-1)) is no direction: [2*sqrt(-1), 1] has a real "length"
         # √3 and would pass as an imaginary force, [sqrt(-1), 1] looks like the zero vector.
-        if any(c.is_real is False for c in v):
-            self.fail(f"a direction must be real, got {value!r}", entry, field)
+        for raw, c in zip(value, v):
+            if c.is_real is False:
+                self.fail(f"a direction must be real, got the component {_short(str(raw))} = {sp.sstr(c)}",
+                          entry, field)
         n = sp.sqrt(sp.simplify(v[0] ** 2 + v[1] ** 2))
         if n == 0:
             self.fail("a direction cannot be the zero vector", entry, field)
