@@ -213,14 +213,27 @@ def test_a_direction_that_moves_is_refused(case, variant):
     assert str(error) == f"{stem}.yaml: {entry}: field '{field}': a direction must be fixed (no coordinate, no t)"
 
 
-@pytest.mark.parametrize("value", [["sqrt(-1)", 2], ["2*sqrt(-1)", 1], ["sqrt(-1)", 1]])
-@pytest.mark.parametrize("case", ["force on block 3 of the three blocks", "guide normal of the vehicle body"])
-def test_a_complex_direction_is_refused(case, value):
-    """[2√−1, 1] has a real length √3, so it once passed as a force with an imaginary part (and
-    "the methods agree"); [√−1, 2] ended in a TypeError, [√−1, 1] was called the zero vector."""
-    stem, path, _, entry, field, _ = DIRECTIONS[case]
+IMAGINARY = {
+    # [2√−1, 1] has a real length √3: it passed as a force with an imaginary part ("the methods
+    # agree"); [√−1, 2] ended in a TypeError, [√−1, 1] was called the zero vector.
+    "force direction [2√−1, 1]": ("example_7_1", ["forces", "F", "direction"], ["2*sqrt(-1)", 1], "forces.F", "direction"),
+    "force direction [√−1, 2]": ("example_7_1", ["forces", "F", "direction"], ["sqrt(-1)", 2], "forces.F", "direction"),
+    "guide normal [√−1, 1]": ("example_7_2", ["joints", "H", "normal"], ["sqrt(-1)", 1], "joints.H", "normal"),
+    "force magnitude √−1 F(t)": ("example_7_1", ["forces", "F", "magnitude"], "sqrt(-1)*F(t)", "forces.F", "magnitude"),
+    # A block at [2, √−1] made the wall spring's axis (3, i)/√8: K = 9k/8, "the methods agree".
+    "block at [2, √−1]": ("sistema_1", ["bodies", "b1", "block", "at"], [2, "sqrt(-1)"], "bodies.b1", "block.at"),
+    "wall point at [√−4, 0]": ("sistema_1", ["points", "A", "at"], ["sqrt(-4)", 0], "points.A", "at"),
+    "rod angle θ + √−1": ("sistema_2", ["bodies", "rod", "rod", "angle"], "theta + sqrt(-1)", "bodies.rod", "rod.angle"),
+}
+
+
+@pytest.mark.parametrize("case", list(IMAGINARY))
+def test_an_imaginary_quantity_is_refused_at_reading(case):
+    """Every quantity of a planar model is real; an expression whose value is not (a square
+    root of a negative number) is refused, naming the entry and the field and what it is."""
+    stem, path, value, entry, field = IMAGINARY[case]
     data = model_data(stem)
     put(data, path, value)
     error = raised(data, f"{stem}.yaml", derive=True)
     assert (error.entry, error.field) == (entry, field)
-    assert "a direction must be real" in str(error) and "\n" not in str(error)
+    assert "is not real (it is " in str(error) and "I" in str(error) and "\n" not in str(error)

@@ -152,6 +152,11 @@ class _Reader:
             self.fail(f"{exc} in {_short(value)}", entry, field)
         if not isinstance(out, sp.Expr):
             self.fail(f"{value!r} is not a scalar expression", entry, field)
+        if out.is_real is False or (out.has(sp.I) and out.is_real is not True):
+            # Every quantity of a planar model is real: sqrt(-1) in a position, a direction or a
+            # magnitude would pass as an imaginary spring axis or force ("the methods agree").
+            # (I·F(t) is not known to be complex, F(t) may vanish: an i left in it is enough.)
+            self.fail(f"{_short(value)} is not real (it is {_short(sp.sstr(out))})", entry, field)
         return out
 
     def vector(self, value: Any, entry: str, field: str) -> sp.Matrix:
@@ -161,12 +166,6 @@ class _Reader:
 
     def unit(self, value: Any, entry: str, field: str) -> sp.Matrix:
         v = self.vector(value, entry, field)
-        # A complex component (sqrt(-1)) is no direction: [2*sqrt(-1), 1] has a real "length"
-        # √3 and would pass as an imaginary force, [sqrt(-1), 1] looks like the zero vector.
-        for raw, c in zip(value, v):
-            if c.is_real is False:
-                self.fail(f"a direction must be real, got the component {_short(str(raw))} = {sp.sstr(c)}",
-                          entry, field)
         n = sp.sqrt(sp.simplify(v[0] ** 2 + v[1] ** 2))
         if n == 0:
             self.fail("a direction cannot be the zero vector", entry, field)
