@@ -124,7 +124,7 @@ def test_inverted_pendulum_on_a_weak_spring_exits_2_from_the_command_line(invert
     assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: --params: ") and "unstable" in lines[0]
 
 
-@pytest.mark.parametrize("name, value", [("m", 0), ("m", -1), ("k", 0), ("L", -0.5)])
+@pytest.mark.parametrize("name, value", [("m", 0), ("m", -1), ("k", -100), ("L", -0.5)])
 def test_inverted_pendulum_zero_or_negative_parameter_is_refused_by_the_modes(inverted_pendulum, name, value):
     """A zero mass makes M singular (eigh fails), a negative one indefinite: the value is refused
     naming the parameter, before any eigenvalue is computed."""
@@ -136,7 +136,7 @@ def test_inverted_pendulum_zero_or_negative_parameter_is_refused_by_the_modes(in
 
 
 @pytest.mark.parametrize("params, name", [("m=0,L=1,g=9.81,k=100", "m"), ("m=-1,L=1,g=9.81,k=100", "m"),
-                                          ("m=1,L=1,g=9.81,k=0", "k"), ("m=1,L=1,g=-9.81,k=100", "g")])
+                                          ("m=1,L=1,g=9.81,k=-100", "k"), ("m=1,L=1,g=-9.81,k=100", "g")])
 def test_inverted_pendulum_zero_or_negative_parameter_exits_2_from_the_command_line(inverted_pendulum, params, name):
     from conftest import run_cli
     path, _ = inverted_pendulum
