@@ -190,3 +190,197 @@ def test_the_preview_rebuilds_the_bytes_of_a_cold_build_and_restarts_for_a_new_e
     preview = tree(tmp_path / "preview" / "site")
     assert "editada" in preview["fbd/sistema_1.html"].decode()
     assert preview == tree(tmp_path / "cold" / "site")
+
+
+# --- the preview's HTTP server (serve.Server, serve.handler) over a small site of its own ---------
+
+PAGE = b"<!doctype html><html><body><p>Sistema 1</p></body></html>"
+
+
+@pytest.fixture
+def site(tmp_path):
+    """A site as the builder writes it (pages, a folder of downloads, assets, an English home),
+    beside a file outside it and links that lead out of it."""
+    root = tmp_path / "site"
+    for name, data in {"index.html": PAGE, "fbd/sistema_1.html": PAGE, "en/index.html": PAGE,
+                       "downloads/sistema_1.zip": b"PK\x03\x04 zip", "assets/javascripts/bundle.js": b"var b;",
+                       "assets/stylesheets/main.css": b"p{}", "figures/sistema_1/fbd.svg": b"<svg/>"}.items():
+        (root / name).parent.mkdir(parents=True, exist_ok=True)
+        (root / name).write_bytes(data)
+    (tmp_path / "secret.txt").write_bytes(b"outside the site")
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "elsewhere" / "index.html").write_bytes(b"outside the site")
+    (root / "out.txt").symlink_to(tmp_path / "secret.txt")
+    (root / "out").symlink_to(tmp_path / "elsewhere")
+    (root / "inside.html").symlink_to(root / "fbd" / "sistema_1.html")  # a link within the site is served
+    return root
+
+
+@pytest.fixture
+def server(site):
+    import threading
+
+    state = serve.State()
+    state.version = 7
+    httpd = serve.Server(("127.0.0.1", 0), serve.handler(site, state))
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    yield httpd.server_address[1]
+    httpd.shutdown()
+    httpd.server_close()
+
+
+def ask(port: int, request: bytes, timeout: float = 30) -> tuple[int | None, bytes, bytes]:
+    """Send ``request`` as it is (no client library tidies it) and read the whole answer:
+    its status (None when none came), its head and its body."""
+    import socket
+
+    with socket.create_connection(("127.0.0.1", port), timeout=timeout) as s:
+        s.sendall(request)
+        answer = b""
+        while chunk := s.recv(65536):
+            answer += chunk
+    head, _, body = answer.partition(b"\r\n\r\n")
+    status = int(head.split()[1]) if head.startswith(b"HTTP/1.") else None
+    return status, head, body
+
+
+def get(port: int, target: bytes, method: bytes = b"GET") -> tuple[int | None, bytes, bytes]:
+    return ask(port, method + b" " + target + b" HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
+
+
+def test_the_preview_answers_200_parallel_requests(server, site):
+    import threading
+    import time
+    from concurrent.futures import ThreadPoolExecutor, wait
+
+    files = [b"/fbd/sistema_1.html", b"/assets/javascripts/bundle.js", b"/assets/stylesheets/main.css",
+             b"/figures/sistema_1/fbd.svg", b"/downloads/sistema_1.zip"]
+    count = 200
+    together = threading.Barrier(count)
+
+    def one(i):
+        together.wait(timeout=30)  # all connect at once, as a burst of a browser's requests does
+        return get(server, files[i % len(files)])
+
+    started = time.monotonic()
+    with ThreadPoolExecutor(count) as pool:
+        futures = [pool.submit(one, i) for i in range(count)]
+        done, late = wait(futures, timeout=60)
+    elapsed = time.monotonic() - started
+    assert not late, f"{len(late)} of {count} requests unanswered after 60 s"
+    answers = [f.result() for f in futures]
+    assert [status for status, _, _ in answers] == [200] * count
+    for i, (_, _, body) in enumerate(answers):
+        expected = (site / files[i % len(files)].decode()[1:]).read_bytes()
+        assert body.startswith(expected[:-len(b"</body></html>")] if expected == PAGE else expected)
+    print(f"{count} parallel requests answered in {elapsed:.2f} s")  # for the record (-s), not a bound
+
+
+@pytest.mark.parametrize("target, reason", [
+    (b"/fbd/sistema\x00_1.html", b"NUL"),
+    (b"/fbd/sistema_1.html%00.js", b"NUL"),
+    (b"/fbd/%0a/x", b"control character"),
+    (b"/fbd/sistema_1%zz.html", b"percent-escape"),
+    (b"/fbd/sistema_1%2.html", b"percent-escape"),
+    (b"/%ff%fe", b"not UTF-8"),
+    (b"http://127.0.0.1/index.html", b"not a path"),
+])
+def test_a_malformed_path_is_400_with_one_line_and_no_traceback(server, capfd, target, reason):
+    status, head, _ = get(server, target)
+    assert status == 400 and reason in head
+    err = capfd.readouterr().err
+    assert "Traceback" not in err and len(err.splitlines()) == 1 and "400" in err
+
+
+@pytest.mark.parametrize("request_line", [
+    b"\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03\r\n\r\n",  # a TLS hello sent to http://
+    b"GET /\r\n\r\n",  # HTTP/0.9: no version, no headers
+    b"GET / HTTP/1.1 extra\r\n\r\n",
+    b"GET / HTTP/x.y\r\n\r\n",
+])
+def test_a_malformed_request_is_400_with_a_status_line(server, capfd, request_line):
+    status, _, _ = ask(server, request_line)
+    assert status == 400
+    err = capfd.readouterr().err
+    assert "Traceback" not in err and len(err.splitlines()) == 1
+
+
+def test_an_overlong_path_is_414_and_a_long_name_404(server, capfd):
+    assert get(server, b"/" + b"a" * serve.MAX_TARGET)[0] == 414
+    assert get(server, b"/index.html?" + b"q" * serve.MAX_TARGET)[0] == 414
+    assert ask(server, b"GET /" + b"a" * 70000 + b" HTTP/1.1\r\n\r\n")[0] == 414  # http.server's own bound
+    # a name longer than the file system allows (255 bytes), the target under the bound: not there
+    assert get(server, b"/" + b"a" * 300 + b".html")[0] == 404
+    assert get(server, b"/" + b"/".join([b"a" * 200] * 9))[0] == 404
+    err = capfd.readouterr().err
+    assert "Traceback" not in err and len(err.splitlines()) == 3  # the 414s; a missing file is ordinary
+
+
+@pytest.mark.parametrize("folder", [b"/downloads/", b"/assets/", b"/assets/javascripts/", b"/figures/sistema_1/",
+                                    b"/downloads", b"/fbd/"])
+def test_no_folder_is_listed(server, folder):
+    for method in (b"GET", b"HEAD"):
+        status, _, body = get(server, folder, method)
+        assert status == 404
+        assert b"sistema_1" not in body and b"bundle" not in body and b"Directory listing" not in body
+
+
+def test_a_folder_with_an_index_is_its_page(server):
+    status, head, _ = get(server, b"/en")
+    assert status == 301 and b"\r\nLocation: /en/\r\n" in head  # so that the page's relative links resolve
+    status, head, _ = get(server, b"/en?x=1")
+    assert status == 301 and b"\r\nLocation: /en/?x=1\r\n" in head
+    for target in (b"/en/", b"/", b"/./en/./"):
+        status, _, body = get(server, target)
+        assert status == 200 and b"<p>Sistema 1</p>" in body
+
+
+def test_nothing_outside_the_site_is_served(server, site):
+    outside = site.parent / "secret.txt"
+    targets = [b"/../secret.txt", b"/fbd/../../secret.txt", b"/%2e%2e/secret.txt", b"/%2E%2E%2Fsecret.txt",
+               b"/fbd/%2e%2e/%2e%2e/secret.txt", b"/..%2fsecret.txt", str(outside).encode(),
+               b"/" + str(outside).encode(), b"//" + str(outside).encode(), b"/out.txt", b"/out", b"/out/",
+               b"/out/index.html", b"/%2e%2e/site/index.html", b"/.%2e/secret.txt"]
+    for target in targets:
+        status, _, body = get(server, target)
+        assert status in (400, 404), target
+        assert b"outside the site" not in body, target
+    status, _, body = get(server, b"/inside.html")  # a link that stays inside is followed
+    assert status == 200 and b"<p>Sistema 1</p>" in body
+
+
+def test_pages_get_the_livereload_script_and_files_stay_as_built(server, site):
+    status, head, body = get(server, b"/fbd/sistema_1.html")
+    assert status == 200 and b"Cache-Control: no-store" in head
+    assert body == PAGE.replace(b"</body>", serve.SCRIPT + b"</body>")
+    assert (site / "fbd" / "sistema_1.html").read_bytes() == PAGE  # the script is added on the way out only
+    status, head, body = get(server, b"/fbd/sistema_1.html", b"HEAD")
+    assert status == 200 and body == b"" and f"Content-Length: {len(PAGE) + len(serve.SCRIPT)}".encode() in head
+    status, head, body = get(server, b"/__livereload")
+    assert status == 200 and body == b"7" and b"no-store" in head
+    status, head, body = get(server, b"/figures/sistema_1/fbd.svg")
+    assert status == 200 and body == b"<svg/>" and b"image/svg+xml" in head and b"no-store" in head
+
+
+def test_a_client_that_sends_nothing_loses_its_connection_and_others_are_answered(site, monkeypatch, capfd):
+    import socket
+    import threading
+
+    monkeypatch.setattr(serve, "CONNECTION_SECONDS", 0.5)
+    httpd = serve.Server(("127.0.0.1", 0), serve.handler(site, serve.State()))
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    try:
+        port = httpd.server_address[1]
+        with socket.create_connection(("127.0.0.1", port), timeout=30) as idle, \
+             socket.create_connection(("127.0.0.1", port), timeout=30) as slow:
+            slow.sendall(b"GET /index.html HTTP/1.1\r\n")  # a request line, then no headers
+            assert get(port, b"/index.html")[0] == 200  # while those two hold their threads
+            assert idle.recv(100) == b""  # closed by the server, well before the 30 s of this socket
+            assert slow.recv(100) == b""
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+    err = capfd.readouterr().err
+    assert "Traceback" not in err
+    assert [line for line in err.splitlines() if "timed out" in line] == [
+        'serve: 127.0.0.1 "GET /index.html HTTP/1.1": timed out (a connection is closed after 0.5 s)']

@@ -25,11 +25,15 @@ from __future__ import annotations
 
 import argparse
 import http.server
+import io
 import os
+import re
+import shutil
 import signal
 import sys
 import threading
 import time
+import urllib.parse
 from pathlib import Path
 
 SCRIPT = b"""<script>(function(){var v=null;function poll(){fetch("/__livereload",{cache:"no-store"})
@@ -52,35 +56,224 @@ class State:
         self.changed.set()
 
 
+#: The longest request target answered, in bytes (query included): ten times the longest address
+#: of a report and half of Linux's PATH_MAX; a longer one is 414 (http.server's own bound is a
+#: request line of 64 KiB).
+MAX_TARGET = 2048
+#: Seconds one connection may take, from its acceptance to its answer's last byte: a client that
+#: sends or reads slowly (or not at all) loses its connection instead of holding a thread.
+CONNECTION_SECONDS = 30.0
+
+
+class Refused(Exception):
+    """A request answered with an error: ``status`` and a short reason (ASCII, one line)."""
+
+    def __init__(self, status: int, reason: str):
+        super().__init__(reason)
+        self.status, self.reason = status, reason
+
+
+class Moved(Exception):
+    """A folder asked for without its final ``/``: redirected to ``location``."""
+
+    def __init__(self, location: str):
+        super().__init__(location)
+        self.location = location
+
+
+BAD_ESCAPE = re.compile(r"%(?![0-9A-Fa-f]{2})")
+
+
+def request_path(target: str) -> str:
+    """The path a request target names, decoded once (percent-escapes, UTF-8), or :class:`Refused`:
+    414 beyond :data:`MAX_TARGET`; 400 for a target that is not a path, a bad escape, a NUL or
+    another control character, a ``..`` segment (a browser sends none of them: it resolves ``..``
+    and ``%2e%2e`` itself)."""
+    if len(target) > MAX_TARGET:  # http.server reads the request line as Latin-1: one character a byte
+        raise Refused(414, "Request-URI Too Long")
+    if not target.startswith("/"):
+        raise Refused(400, "The request target is not a path")
+    raw = target.split("?", 1)[0].split("#", 1)[0]
+    if BAD_ESCAPE.search(raw):
+        raise Refused(400, "A bad percent-escape in the path")
+    try:
+        path = urllib.parse.unquote(raw, errors="strict")
+    except UnicodeDecodeError:
+        raise Refused(400, "The path is not UTF-8") from None
+    if "\x00" in path:
+        raise Refused(400, "A NUL byte in the path")
+    if any(ord(c) < 0x20 or ord(c) == 0x7F for c in path):
+        raise Refused(400, "A control character in the path")
+    if ".." in path.split("/"):
+        raise Refused(400, "A '..' segment in the path")
+    return path
+
+
+def site_file(site: Path, target: str) -> Path:
+    """The file of ``site`` a request target names (``index.html`` for a folder), or :class:`Refused`
+    (see :func:`request_path`): a file that is not there, a folder without ``index.html`` (no
+    folder is listed) and anything whose real path, symbolic links followed, is outside ``site``
+    are 404. A folder named without its final ``/`` is :class:`Moved` there, as a static host
+    does, so that the page's relative links resolve."""
+    path = request_path(target)
+    raw = target.split("?", 1)[0].split("#", 1)[0]
+    root = site.resolve()
+    try:
+        found = root.joinpath(*[p for p in path.split("/") if p not in ("", ".")]).resolve()
+        if found.is_relative_to(root) and found.is_dir():
+            index = (found / "index.html").resolve()
+            if index.is_relative_to(root) and index.is_file() and not raw.endswith("/"):
+                query = target[len(raw):]
+                raise Moved(raw + "/" + (query if query.startswith("?") else ""))
+            found = index
+        if found.is_relative_to(root) and found.is_file():
+            return found
+    except (OSError, ValueError):  # a name too long for the file system, a loop of links
+        pass
+    raise Refused(404, "Not Found")
+
+
+class _DeadlineReader(io.RawIOBase):
+    """The connection's input, each read waiting at most until the connection's deadline."""
+
+    def __init__(self, sock, deadline: float):
+        self.sock, self.deadline = sock, deadline
+
+    def readable(self) -> bool:
+        return True
+
+    def readinto(self, buffer) -> int:
+        self.sock.settimeout(_remaining(self.deadline))
+        return self.sock.recv_into(buffer)
+
+
+class _DeadlineWriter(io.BufferedIOBase):
+    """The connection's output, each write done by the connection's deadline."""
+
+    def __init__(self, sock, deadline: float):
+        self.sock, self.deadline = sock, deadline
+
+    def writable(self) -> bool:
+        return True
+
+    def write(self, data) -> int:
+        self.sock.settimeout(_remaining(self.deadline))
+        self.sock.sendall(data)
+        return len(data)
+
+
+def _remaining(deadline: float) -> float:
+    left = deadline - time.monotonic()
+    if left <= 0:
+        raise TimeoutError(f"the connection took more than {CONNECTION_SECONDS:g} s")
+    return left
+
+
+class Server(http.server.ThreadingHTTPServer):
+    """The preview's HTTP server: a daemon thread per connection (a browser asks for a page's
+    styles, scripts, fonts and figures at once, and none of them waits for another), a listen
+    queue for a burst of them (the default of 5 left connections waiting for the client's
+    retries, seconds each, and left some unanswered after a minute), and one line, never a
+    traceback, for a client too slow (none for one gone: a reload cancels what the page asked)."""
+
+    daemon_threads = True
+    request_queue_size = 512  # 128 still left a third of 200 at once waiting a second
+
+    def handle_error(self, request, client_address) -> None:
+        error = sys.exc_info()[1]
+        if isinstance(error, ConnectionError):  # the browser went away (a reload cancels what it asked)
+            return
+        if isinstance(error, OSError):  # a timeout (see CONNECTION_SECONDS), a socket error
+            print(f"serve: {client_address[0]}: {error}", file=sys.stderr, flush=True)
+            return
+        super().handle_error(request, client_address)  # a bug here: its traceback
+
+
 def handler(site: Path, state: State):
     class Handler(http.server.SimpleHTTPRequestHandler):
+        #: an answer with a status line even to a request whose version could not be read
+        default_request_version = "HTTP/1.0"
+
         def __init__(self, *args, **kwargs):
             super().__init__(*args, directory=str(site), **kwargs)
+
+        def setup(self) -> None:  # StreamRequestHandler's, with a deadline for the whole connection
+            self.connection = self.request
+            deadline = time.monotonic() + CONNECTION_SECONDS
+            self.rfile = io.BufferedReader(_DeadlineReader(self.connection, deadline))
+            self.wfile = _DeadlineWriter(self.connection, deadline)
 
         def log_message(self, format, *args):  # quiet: the terminal is for the builds
             pass
 
-        def send(self, body: bytes, kind: str) -> None:
+        def log_error(self, format, *args) -> None:
+            """One line for a request refused, but none for a missing file (ordinary) or for a
+            connection that asked nothing in time (a browser opens some ahead and leaves them)."""
+            line = getattr(self, "raw_requestline", None)
+            if args and (args[0] == 404 or isinstance(args[0], TimeoutError) and not line):
+                return
+            line = line if isinstance(line, bytes) else b""
+            shown = repr(line[:80].rstrip(b"\r\n"))[2:-1] + ("..." if len(line) > 80 else "")
+            said = (f"timed out (a connection is closed after {CONNECTION_SECONDS:g} s)"
+                    if args and isinstance(args[0], TimeoutError) else format % args)
+            print(f"serve: {self.client_address[0]} \"{shown}\": {said}", file=sys.stderr, flush=True)
+
+        def parse_request(self) -> bool:
+            if not super().parse_request():
+                return False
+            if len(self.requestline.split()) != 3:  # HTTP/0.9: no headers to say what it is
+                self.send_error(400, "A request line without an HTTP version")
+                return False
+            return True
+
+        def list_directory(self, path):  # never a listing (do_GET does not come here either)
+            self.send_error(404, "Not Found")
+            return None
+
+        def send(self, body: bytes, kind: str, head: bool = False) -> None:
             """``body`` as a fresh answer: never cached, so a reload shows the new build."""
             self.send_response(200)
             self.send_header("Content-Type", kind)
             self.send_header("Cache-Control", "no-store")
             self.send_header("Content-Length", str(len(body)))
             self.end_headers()
-            self.wfile.write(body)
+            if not head:
+                self.wfile.write(body)
+
+        def answer(self, head: bool) -> None:
+            try:
+                if request_path(self.path) == "/__livereload":
+                    return self.send(str(state.version).encode(), "text/plain", head)
+                path = site_file(site, self.path)
+                file = path.open("rb")
+            except Refused as refused:
+                return self.send_error(refused.status, refused.reason)
+            except Moved as moved:
+                self.send_response(301)
+                self.send_header("Location", moved.location)
+                self.send_header("Content-Length", "0")
+                return self.end_headers()
+            except OSError:  # removed since (a rebuild's swap), unreadable
+                return self.send_error(404, "Not Found")
+            with file:
+                if path.suffix == ".html":
+                    body = file.read()
+                    at = body.rfind(b"</body>")
+                    return self.send(body[:at] + SCRIPT + body[at:] if at >= 0 else body + SCRIPT,
+                                     "text/html; charset=utf-8", head)
+                self.send_response(200)
+                self.send_header("Content-Type", self.guess_type(str(path)))
+                self.send_header("Cache-Control", "no-store")  # a figure or the search index of the new build
+                self.send_header("Content-Length", str(os.fstat(file.fileno()).st_size))
+                self.end_headers()
+                if not head:
+                    shutil.copyfileobj(file, self.wfile)
 
         def do_GET(self):
-            if self.path.split("?")[0] == "/__livereload":
-                return self.send(str(state.version).encode(), "text/plain")
-            path = Path(self.translate_path(self.path))
-            if path.is_dir():
-                path = path / "index.html"
-            if path.suffix == ".html" and path.is_file():
-                text = path.read_bytes()
-                at = text.rfind(b"</body>")
-                return self.send(text[:at] + SCRIPT + text[at:] if at >= 0 else text + SCRIPT,
-                                 "text/html; charset=utf-8")
-            super().do_GET()
+            self.answer(head=False)
+
+        def do_HEAD(self):
+            self.answer(head=True)
 
     return Handler
 
@@ -246,7 +439,7 @@ def main(argv: list[str] | None = None) -> int:
         if not builder.build() and not site.is_dir():
             print("serve: the first build failed and there is no site yet; fix the error, the watcher goes on",
                   file=sys.stderr)
-        server = http.server.ThreadingHTTPServer(("127.0.0.1", args.port), handler(site, state))
+        server = Server(("127.0.0.1", args.port), handler(site, state))
         threading.Thread(target=server.serve_forever, daemon=True).start()
         watched = ", ".join(os.path.relpath(p, root) for p in [*info["folders"], *info["files"]])
         print(f"serve: http://127.0.0.1:{server.server_address[1]}/ — watching {watched} (Ctrl-C stops)", flush=True)
