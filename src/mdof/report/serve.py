@@ -14,7 +14,11 @@
   the build: an edited engine is always the one used;
 * the server (``http.server``, on 127.0.0.1) adds a small script to every HTML page it sends —
   never to the files of ``site/``, which stay the build's bytes — that asks ``/__livereload``
-  twice a second for the number of the last good build and reloads the page when it changes;
+  twice a second for the number of the last good build and reloads the page when it changes.
+  It answers every request (:class:`Server`, :func:`site_file`): a thread per connection, each
+  closed after :data:`CONNECTION_SECONDS`; 400 for a malformed request or path, 414 for an
+  overlong one, 404 for a missing file, a folder without ``index.html`` (none is listed) and
+  anything outside ``site/``; a refused request prints one line, never a traceback;
 * a failing edit prints the builder's error in the terminal and leaves the last good ``site/``
   (the builder swaps ``site/`` only after a successful build), so the page stays as it was.
 
