@@ -60,7 +60,7 @@ class State:
         self.changed.set()
 
 
-#: The longest request target answered, in bytes (query included): ten times the longest address
+#: The longest request target answered, in bytes (query included): over ten times the longest address
 #: of a report and half of Linux's PATH_MAX; a longer one is 414 (http.server's own bound is a
 #: request line of 64 KiB).
 MAX_TARGET = 2048
