@@ -7,7 +7,10 @@ equilibrium), gravity on a rotating body kept through its potential. It checks
 that q = 0 is an equilibrium. :class:`LinearSystem` holds the matrices and gives
 natural frequencies and mode shapes for numeric values (``scipy.linalg.eigh``)
 and, where sympy manages, in closed form; :func:`modal_free_response` and
-:func:`frequency_response` are the closed-form responses. Time integration lives in
+:func:`frequency_response` are the closed-form responses. With damping, :func:`damped_modes`
+gives each mode's damping ratio ζ and damped natural frequency ω_d from the eigenvalues of the
+state-space form ẏ = A y (:func:`state_matrix`; complex modes, any C, proportional or not), and
+:func:`damped_free_response` the free response from the same eigen-decomposition. Time integration lives in
 :mod:`mdof.simulate` (``integrate_free_response`` and ``integrate_forced_response`` are
 re-exported here).
 
@@ -26,6 +29,16 @@ Example::
     >>> ω, Φ = lin.modes({"m": 1, "k": 100})
     >>> [round(float(w), 3) for w in ω]
     [7.801, 14.924, 22.725]
+
+A mass-spring-damper, m = 2 kg, k = 800 N/m, c = 8 N·s/m: ω = √(k/m) = 20 rad/s,
+ζ = c/(2√(km)) = 0.1 and ω_d = ω√(1 − ζ²)::
+
+    >>> import numpy as np
+    >>> modes = damped_modes(np.array([[2.0]]), np.array([[8.0]]), np.array([[800.0]]))
+    >>> round(float(modes.ω[0]), 9), round(float(modes.ζ[0]), 9), round(float(modes.ω_d[0]), 6)
+    (20.0, 0.1, 19.899749)
+    >>> bool(abs(modes.ω_d[0] - 20 * np.sqrt(1 - 0.1 ** 2)) < 1e-9)
+    True
 """
 from __future__ import annotations
 
@@ -215,9 +228,149 @@ def modal_free_response(M: np.ndarray, K: np.ndarray, q0, v0, time: np.ndarray) 
 
 
 def frequency_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, force, ω: np.ndarray) -> np.ndarray:
-    """Steady-state amplitudes |X(ω)| (n × len(ω)) for the harmonic force F(t) = force · cos ωt."""
+    """Steady-state amplitudes |X(ω)| (n × len(ω)) for the harmonic force F(t) = force · cos ωt,
+    damped by C: X = (K − ω² M + iω C)⁻¹ force."""
     force = np.asarray(force, float)
     out = np.empty((M.shape[0], len(ω)))
     for j, w in enumerate(ω):
         out[:, j] = np.abs(np.linalg.solve(K - w ** 2 * M + 1j * w * C, force))
     return out
+
+
+# -- damped modes: the state-space form ---------------------------------------------------------
+
+def state_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """A of the first-order form ẏ = A y of M q̈ + C q̇ + K q = 0, with y = (q, q̇):
+    A = [[0, I], [−M⁻¹K, −M⁻¹C]] (2n × 2n)."""
+    M, C, K = (np.atleast_2d(np.asarray(X, float)) for X in (M, C, K))
+    n = M.shape[0]
+    return np.block([[np.zeros((n, n)), np.eye(n)],
+                     [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+
+
+@dataclass(frozen=True)
+class DampedModes:
+    """The damped modes of M q̈ + C q̇ + K q = 0, from the 2n eigenvalues of the state matrix A
+    (:func:`state_matrix`), one row per mode in the order of the undamped natural frequencies
+    (each eigenvalue goes with the undamped mode its eigenvector moves most, measured in the
+    mass-normalised undamped modal coordinates; with proportional damping that is exact).
+
+    A mode's two eigenvalues are λ = −ζω ± iω√(1 − ζ²) when it oscillates (ζ < 1): then
+    ω = |λ|, ζ = −Re λ / |λ| and ω_d = Im λ. An overdamped mode (ζ > 1) has two real ones,
+    λ₁λ₂ = ω² and λ₁ + λ₂ = −2ζω, and no ω_d (0 here, :attr:`overdamped` says it); a critically
+    damped one (ζ = 1) a double real one. A mode of zero frequency (a rigid-body motion) has no
+    damping ratio (ζ is nan there).
+    """
+    λ: np.ndarray          # n × 2, each mode's two eigenvalues (the one with Im λ ≥ 0 first)
+    ω: np.ndarray          # n, rad/s: √(λ₁λ₂)
+    ζ: np.ndarray          # n, damping ratios
+    ω_d: np.ndarray        # n, rad/s: damped natural frequencies, 0 where a mode does not oscillate
+
+    @property
+    def oscillates(self) -> np.ndarray:
+        """Whether each mode oscillates (a complex pair of eigenvalues, ζ < 1)."""
+        return self.ω_d > 0
+
+    @property
+    def critical(self) -> np.ndarray:
+        """Whether each mode is critically damped (a double real eigenvalue, ζ = 1)."""
+        with np.errstate(invalid="ignore"):
+            return ~self.oscillates & (np.abs(self.ζ - 1) <= _CRITICAL)
+
+    @property
+    def overdamped(self) -> np.ndarray:
+        """Whether each mode is overdamped (two distinct real eigenvalues, ζ > 1)."""
+        with np.errstate(invalid="ignore"):
+            return ~self.oscillates & ~self.critical & (self.ω > 0)
+
+
+#: Relative size of an imaginary part below which an eigenvalue is real (a computed double real
+#: eigenvalue splits by about √ε into a pair that may be complex), and the distance of ζ from 1
+#: below which a mode is critically damped.
+_REAL = 1e-7
+_CRITICAL = 1e-6
+
+
+def damped_modes(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> DampedModes:
+    """Each mode's ω, damping ratio ζ and damped natural frequency ω_d from the eigenvalues of
+    the state-space form (:class:`DampedModes`), for any C (proportional or not)."""
+    from scipy.optimize import linear_sum_assignment
+
+    M, C, K = (np.atleast_2d(np.asarray(X, float)) for X in (M, C, K))
+    n = M.shape[0]
+    λ, Ψ = scipy.linalg.eig(state_matrix(M, C, K))
+    _, Φ = scipy.linalg.eigh(K, M)                       # undamped, Φᵀ M Φ = I: the order of the rows
+    P = np.abs(Φ.T @ M @ Ψ[:n])                          # n × 2n: how much each eigenvector moves each mode
+    P /= np.where(P.sum(axis=0) > 0, P.sum(axis=0), 1)
+    scale = max(1.0, float(np.abs(λ).max()))
+    real = np.abs(λ.imag) <= _REAL * np.maximum(np.abs(λ), scale * 1e-12)
+    upper = [j for j in range(2 * n) if not real[j] and λ[j].imag > 0]
+    lower = [j for j in range(2 * n) if not real[j] and λ[j].imag < 0]
+    units: list[tuple[int, int]] = []                   # the two eigenvalues of each damped mode
+    for j in upper:                                      # a complex pair: λ and its conjugate
+        k = min(lower, key=lambda i: abs(λ[i] - λ[j].conjugate()))
+        lower.remove(k)
+        units.append((j, k))
+    reals = [j for j in range(2 * n) if real[j]]
+    if reals:                                            # two real eigenvalues per mode: by eigenvector
+        rows, cols = linear_sum_assignment(-P[:, reals].T[:, np.repeat(np.arange(n), 2)])
+        by_mode: dict[int, list[int]] = {}
+        for r, c in zip(rows, cols):
+            by_mode.setdefault(c // 2, []).append(reals[r])
+        alone = sorted((js[0] for js in by_mode.values() if len(js) == 1), key=lambda j: λ[j].real)
+        units += [tuple(js) for js in by_mode.values() if len(js) == 2]
+        units += [(alone[i], alone[i + 1]) for i in range(0, len(alone), 2)]
+    rows, cols = linear_sum_assignment(-np.array([[P[r, a] + P[r, b] for r in range(n)] for a, b in units]))
+    order = [units[i] for i in rows[np.argsort(cols)]]
+    pairs = np.array([[λ[a], λ[b]] for a, b in order])
+    pairs = np.where(real[np.array(order)], pairs.real, pairs)
+    ω = np.sqrt(np.abs(pairs[:, 0] * pairs[:, 1]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ζ = np.where(ω > 0, -(pairs[:, 0] + pairs[:, 1]).real / (2 * np.where(ω > 0, ω, 1)), np.nan)
+    ω_d = np.where(real[np.array(order)].any(axis=1), 0.0, np.abs(pairs[:, 0].imag))
+    return DampedModes(pairs, ω, ζ, ω_d)
+
+
+def damped_free_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, q0, v0, time: np.ndarray) -> np.ndarray:
+    """Damped free response by superposition of the state-space modes, q(t) as n × len(time).
+
+    y(t) = Σ_r a_r ψ_r e^{λ_r t} with A ψ_r = λ_r ψ_r and Σ a_r ψ_r = y(0) = (q0, v0): complex
+    modes, so any C (proportional or not). Eigenvalues that coincide (a critically damped mode,
+    a rigid-body motion) have too few eigenvectors; their invariant subspace (ordered Schur
+    vectors W, with A W = W T) carries them instead, as W e^{T t}.
+    """
+    A = state_matrix(M, C, K)
+    n = A.shape[0] // 2
+    time = np.asarray(time, float)
+    λ, Ψ = scipy.linalg.eig(A)
+    scale = max(1.0, float(np.abs(λ).max()))
+    left = list(range(2 * n))
+    blocks = []                                          # (W, T): A W = W T
+    while left:
+        j = left[0]
+        near = [i for i in left if abs(λ[i] - λ[j]) <= 1e-5 * scale]
+        left = [i for i in left if i not in near]
+        if len(near) == 1:
+            blocks.append((Ψ[:, [j]], np.array([[λ[j]]])))
+            continue
+        centre = λ[near].mean()
+        T, Z, k = scipy.linalg.schur(A.astype(complex), output="complex",
+                                     sort=lambda x: abs(x - centre) <= 1e-5 * scale)
+        blocks.append((Z[:, :k], T[:k, :k]))
+    W = np.hstack([w for w, _ in blocks])
+    a = np.linalg.solve(W, np.concatenate([np.asarray(q0, float), np.asarray(v0, float)]))
+    y = np.zeros((2 * n, len(time)), complex)
+    start = 0
+    for w, T in blocks:
+        k = w.shape[1]
+        c = a[start:start + k]
+        start += k
+        if k == 1:
+            y += (w[:, 0] * c[0])[:, None] * np.exp(T[0, 0] * time)[None, :]
+        else:
+            # e^{T t} through a dense matrix similar to T: scipy's expm treats a triangular one
+            # apart, by divided differences of e^{T_ii}, which cancel when the T_ii all but coincide.
+            Q, _ = np.linalg.qr(np.vander(np.arange(2.0, k + 2)))
+            B = Q.T @ T @ Q
+            y += np.stack([w @ (Q @ (scipy.linalg.expm(B * s) @ (Q.T @ c))) for s in time], axis=1)
+    return y[:n].real
