@@ -20,7 +20,9 @@ from mdof import draw, i18n
 from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
-from mdof.linear import frequency_response, integrate_free_response, modal_free_response
+from mdof.linear import (damped_free_response, damped_modes, frequency_response, integrate_free_response,
+                         modal_free_response)
+from mdof.report.checks import require
 from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
 from mdof.report.numbering import figure_ref, label, ref, refs
 
@@ -477,8 +479,46 @@ def agreement_section(d):
         md(f"$$ \\mathbf{{R}}(0) = {tex(d, a.relation_at_rest)} $$")
 
 
+def force_unit(units, i: int) -> str:
+    """The unit of a generalized force on coordinate ``i`` of ``units`` (m or rad): N on a
+    translation, N·m (a couple) on a rotation."""
+    return "N·m" if units[i] == "rad" else "N"
+
+
+def check_free_response(system: str, names, time, modal, integrated, q0, *, damped: bool) -> float:
+    """The largest difference between the free response of the modal solution and of the
+    numerical integration, required (:func:`mdof.report.checks.require`) to be below 10⁻⁶ of the
+    initial state's size (at least 10⁻⁶): otherwise the page is not built, and the message names
+    the coordinate and the instant where they differ most."""
+    diff = np.abs(np.asarray(modal) - np.asarray(integrated))
+    err = float(diff.max())
+    allowed = 1e-6 * max(1.0, float(np.abs(np.asarray(q0, float)).max()))
+    i, j = np.unravel_index(int(np.argmax(diff)), diff.shape)
+    solution = "damped modal free response (complex modes of the state-space form)" if damped \
+        else "modal free response (undamped modes)"
+    require(err < allowed, system=system, check=f"{solution} against the numerical integration",
+            detail=f"largest difference {err:.3g} at {names[i]}, t = {float(time[j]):.4g} s; allowed {allowed:.3g}")
+    return err
+
+
+def _damped_cells(modes, r: int, lang: str) -> list[str]:
+    """The ζ and ω_d cells of mode ``r`` of the modes table."""
+    ζ = modes.ζ[r]
+    zeta = num(ζ, lang) if np.isfinite(ζ) else "—"
+    if modes.oscillates[r]:
+        return [zeta, num(modes.ω_d[r], lang)]
+    if modes.critical[r]:
+        return [zeta, words("critically_damped", lang)]
+    return [zeta, words("overdamped", lang) if modes.overdamped[r] else "—"]
+
+
 def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float = 2.0,
                     forced_note: dict | None = None):
+    """The numeric results of a system: values, natural frequencies and modes, free response
+    (modal solution checked against the integration) and frequency response. With dampers
+    (C ≠ 0 at these values) the free response and the frequency response are those of the damped
+    equations, and the modes table gives each mode's ζ and ω_d from the state-space form
+    (:func:`mdof.linear.damped_modes`)."""
     m = d.model
     lin = d.linear
     labels = [f"${c.latex}$" for c in m.coordinates]
@@ -487,6 +527,8 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     say(**{lang: words("values_intro", lang) + "\n\n"
            + table(rows[lang], [words("head_parameter", lang), words("head_value", lang)]) for lang in LANGUAGES})
     ω, Φ = lin.modes(values)
+    Mn, Cn, Kn = lin.numeric(values)
+    damped = bool(np.any(Cn != 0))
     sym = lin.symbolic_frequencies()
     if sym is not None:
         md(numbered(r",\quad ".join(rf"\omega_{i + 1}^2 = {tex(d, r)}" for i, r in enumerate(sorted(sym, key=lambda r: float(r.subs({p.symbol: values.get(p.name, 1) for p in m.parameters}))))), "frequencies"))
@@ -502,35 +544,59 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
         pieces = signed([(t.could_extract_minus_sign(), latex(-t if t.could_extract_minus_sign() else t, **options))
                          for t in terms])
         md(numbered(broken(pieces, rhs='0', budget=BUDGET - TAG), "characteristic"))
-    head = {lang: [words("head_mode", lang), "ω (rad/s)", "f (Hz)"] + labels for lang in LANGUAGES}
-    body = {lang: [[str(r + 1), num(ω[r], lang), num(ω[r] / (2 * np.pi), lang)] + [num(x, lang) for x in Φ[:, r]]
-                   for r in range(len(ω))] for lang in LANGUAGES}
-    say(**{lang: words("modes_intro", lang, figure=figure_ref("modos")) + "\n\n" + table(body[lang], head[lang]) for lang in LANGUAGES})
+    if damped:
+        # ζ and ω_d from the eigenvalues of A, each mode beside the undamped one it moves most.
+        modes = damped_modes(Mn, Cn, Kn)
+        say_words("state_space_intro")
+        md(numbered(r"\dot{\mathbf{y}} = \mathbf{A}\,\mathbf{y}, \qquad \mathbf{A} = \begin{bmatrix} \mathbf{0} & \mathbf{I} \\"
+                    r" -\mathbf{M}^{-1}\mathbf{K} & -\mathbf{M}^{-1}\mathbf{C} \end{bmatrix}", "state"))
+        say_words("damping_note")
+        Minv = np.linalg.inv(Mn)
+        commute = Cn @ Minv @ Kn - Kn @ Minv @ Cn
+        if np.abs(commute).max() > 1e-9 * max(1.0, float(np.abs(Cn @ Minv @ Kn).max())):
+            say_words("nonproportional_note")
+        head = {lang: [words("head_mode", lang), "ω (rad/s)", "f (Hz)", words("head_damping_ratio", lang),
+                       words("head_damped_frequency", lang)] + labels for lang in LANGUAGES}
+        body = {lang: [[str(r + 1), num(ω[r], lang), num(ω[r] / (2 * np.pi), lang)] + _damped_cells(modes, r, lang)
+                       + [num(x, lang) for x in Φ[:, r]] for r in range(len(ω))] for lang in LANGUAGES}
+        intro, shapes = "modes_intro_damped", "modes_caption_damped"
+    else:
+        head = {lang: [words("head_mode", lang), "ω (rad/s)", "f (Hz)"] + labels for lang in LANGUAGES}
+        body = {lang: [[str(r + 1), num(ω[r], lang), num(ω[r] / (2 * np.pi), lang)] + [num(x, lang) for x in Φ[:, r]]
+                       for r in range(len(ω))] for lang in LANGUAGES}
+        intro, shapes = "modes_intro", "modes_caption"
+    say(**{lang: words(intro, lang, figure=figure_ref("modos")) + "\n\n" + table(body[lang], head[lang]) for lang in LANGUAGES})
     units = draw.coordinate_units(d.model)  # m or rad, from the model: never guessed from a label
     figure("modos", lambda lang: draw.plot_modes(ω, Φ, labels, lang=lang, units=units).figure,
-           caption={lang: words("modes_caption", lang) for lang in LANGUAGES})
-    Mn, Cn, Kn = lin.numeric(values)
+           caption={lang: words(shapes, lang) for lang in LANGUAGES})
     time = np.linspace(0, duration, 801)
     q0 = np.asarray(q0, float)
     v0 = np.zeros_like(q0)
-    modal = modal_free_response(Mn, Kn, q0, v0, time)
+    if damped:
+        modal = damped_free_response(Mn, Cn, Kn, q0, v0, time)
+    else:
+        modal = modal_free_response(Mn, Kn, q0, v0, time)
     ivp = integrate_free_response(Mn, Cn, Kn, q0, v0, time)
-    err = float(np.abs(modal - ivp).max())
-    assert err < 1e-6 * max(1.0, float(np.abs(q0).max())), err
+    err = check_free_response(m.name, [c.name for c in m.coordinates], time, modal, ivp, q0, damped=damped)
     ic = {lang: ",\\ ".join(f"{labels[i].strip('$')}(0) = {num(q0[i], lang, 'g', math=True)}" for i in range(len(q0)))
           for lang in LANGUAGES}
+    legend, caption = ("legend_modal_damped", "free_response_caption_damped") if damped else \
+        ("legend_modal", "free_response_caption")
     figure("respuesta_libre",
-           lambda lang: draw.plot_response(time, {words("legend_modal", lang): modal, words("legend_numeric", lang): ivp},
+           lambda lang: draw.plot_response(time, {words(legend, lang): modal, words("legend_numeric", lang): ivp},
                                            labels, lang=lang, units=units).figure,
-           caption={lang: words("free_response_caption", lang, initial=ic[lang], difference=num(err, lang, ".1e")) for lang in LANGUAGES})
+           caption={lang: words(caption, lang, initial=ic[lang], difference=num(err, lang, ".1e")) for lang in LANGUAGES})
     force = np.zeros(len(ω))
     force[force_on] = 1.0
     w = np.linspace(0.05 * ω[0], 1.5 * ω[-1], 1500)
-    amp = frequency_response(Mn, Cn, Kn, force, w)
-    note = forced_note or {lang: words("forced_note", lang, coordinate=labels[force_on]) for lang in LANGUAGES}
+    amp = frequency_response(Mn, Cn, Kn, force, w)   # with C: the damped steady state
+    unit = force_unit(units, force_on)
+    note = forced_note or {lang: words("forced_note", lang, coordinate=labels[force_on], unit=unit) for lang in LANGUAGES}
     figure("respuesta_frecuencia",
-           lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω, units=units).figure,
-           caption={lang: words("frequency_response_caption", lang, note=note[lang]) for lang in LANGUAGES})
+           lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω, units=units,
+                                                     force_unit=unit).figure,
+           caption={lang: words("frequency_response_caption_damped" if damped else "frequency_response_caption", lang,
+                                note=note[lang]) for lang in LANGUAGES})
     return ω, Φ
 
 
