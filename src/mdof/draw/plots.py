@@ -331,14 +331,17 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
 
 
 def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: str = "es",
-                            natural=None, units: Sequence[str] | None = None, force_unit: str = "N"):
-    """Steady-state amplitude of each coordinate per unit force against the excitation
-    frequency (log scale).
+                            natural=None, units: Sequence[str] | None = None, force_unit: str = "N",
+                            force: float | None = None):
+    """Steady-state amplitude of each coordinate against the excitation frequency (log scale).
 
-    ``amplitudes`` is n × len(ω), the amplitudes for a harmonic force of unit amplitude
-    (absolute values are drawn, in m/N for a translation and rad/N for a rotation;
-    ``force_unit="N·m"`` for a couple); ``natural`` adds a vertical dashed line at each
-    natural frequency. Translations on the left axis, rotations on the right one.
+    Without ``force``, ``amplitudes`` (n × len(ω)) are per unit force: those of a harmonic force
+    of unit amplitude, drawn as an amplitude per unit force, in m/N for a translation and rad/N
+    for a rotation (``force_unit="N·m"`` for a couple). With ``force`` (the amplitude F₀ of the
+    force they answer, which the caption gives) they are the amplitudes under that force, drawn
+    as they are, in m or rad: the axis is right whatever F₀. Absolute values are drawn;
+    ``natural`` adds a vertical dashed line at each natural frequency inside the band, numbered ω₁, ω₂, … in the order given.
+    Translations on the left axis, rotations on the right one.
     """
     words("frequency", lang)
     ω = np.asarray(ω, dtype=float).ravel()
@@ -349,7 +352,11 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
     labels, units = _coordinates(coordinate_labels, n, units)
     ax = _axes(ax, (5.7 if len(set(units)) > 1 else 6.3, 3.28))
     axes = _split(ax, units)
-    per = {u: (f"1/{force_unit}" if u == RATIO else f"{u}/{force_unit}") for u in axes}
+    if force is None:
+        per = {u: (f"1/{force_unit}" if u == RATIO else f"{u}/{force_unit}") for u in axes}
+    else:
+        per = {u: unit_text(u, lang) for u in axes}
+    what = words("receptance" if force is None else "steady_amplitude", lang)
     handles = []
     for i in range(n):
         a = axes[units[i]]
@@ -357,10 +364,13 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
                            label=f"{labels[i]} ({per[units[i]]})", zorder=3)
         handles.append(line)
     if natural is not None:
-        for j, w in enumerate(np.asarray(natural, dtype=float).ravel()):
+        # Every natural frequency keeps its number; those outside the band are not drawn.
+        shown = [(j, w) for j, w in enumerate(np.asarray(natural, dtype=float).ravel()) if ω[0] <= w <= ω[-1]]
+        for j, w in shown:
+            first = j == shown[0][0]
             line = ax.axvline(w, color="#777777", ls="--", lw=1.0, zorder=2,
-                              label=words("natural", lang) if j == 0 else None)
-            if j == 0:
+                              label=words("natural", lang) if first else None)
+            if first:
                 handles.append(line)
             ax.annotate(f"$\\omega_{{{j + 1}}}$", xy=(w, 1.0), xycoords=("data", "axes fraction"),
                         xytext=(3, -3), textcoords="offset points", ha="left", va="top",
@@ -368,8 +378,7 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
     ax.set_xlabel(words("frequency", lang))
     mixed = len(axes) > 1
     for u, a in axes.items():
-        what = f"{words('receptance', lang)}, {quantity(u, lang)}" if mixed else words("receptance", lang)
-        a.set_ylabel(f"{what} ({per[u]})")
+        a.set_ylabel(f"{f'{what}, {quantity(u, lang)}' if mixed else what} ({per[u]})")
     ax.set_xlim(ω[0], ω[-1])
     ax.grid(alpha=0.3, which="both")
     list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="lower left", frameon=True,

@@ -90,13 +90,16 @@ def forced_section(d, analysis, ω) -> None:
         w = np.linspace(lo, hi, 1500)
         force = np.zeros(n)
         force[forcing.coordinate] = forcing.amplitude
-        amp = frequency_response(Mn, Cn, Kn, force, w)
-        inside = [x for x in ω if lo <= x <= hi]
+        amp = frequency_response(Mn, Cn, Kn, force, w)   # the amplitudes under F₀, in m or rad
+        units = draw.coordinate_units(d.model)
+        unit = R.force_unit(units, forcing.coordinate)
+        damped = "harmonic_caption_damped" if np.any(Cn != 0) else "harmonic_caption"
         figure("respuesta_armonica",
-               lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=inside,
-                                                                units=draw.coordinate_units(d.model)).figure,
-               caption={lang: words("harmonic_caption", lang, amplitude=forcing.amplitude,
-                                    coordinate=labels[forcing.coordinate], low=lo, high=hi)
+               lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω, units=units,
+                                                         force=forcing.amplitude).figure,
+               caption={lang: words(damped, lang, amplitude=R.num(forcing.amplitude, lang, "g", math=True),
+                                    unit=unit, coordinate=labels[forcing.coordinate],
+                                    low=R.num(lo, lang, "g"), high=R.num(hi, lang, "g"))
                         for lang in LANGUAGES})
     elif isinstance(forcing, Signal):
         import sympy as sp

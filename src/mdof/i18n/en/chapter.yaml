@@ -31,7 +31,8 @@ no_analysis: |-
       ```
 
       and build the report again (`make report`).
-harmonic_caption: 'Steady-state amplitude under a harmonic force of amplitude {amplitude:g} on {coordinate}, for $\omega$ from {low:g} to {high:g} rad/s; the vertical lines are the natural frequencies.'
+harmonic_caption: 'Steady-state amplitude under the harmonic force $F_0 \cos \omega t$ with $F_0 = {amplitude}$ {unit} on {coordinate}, for $\omega$ from {low} to {high} rad/s; the vertical lines are the natural frequencies.'
+harmonic_caption_damped: 'Steady-state amplitude, with the damping $\mathbf{{C}}$, under the harmonic force $F_0 \cos \omega t$ with $F_0 = {amplitude}$ {unit} on {coordinate}, for $\omega$ from {low} to {high} rad/s; the vertical lines are the undamped natural frequencies.'
 signal_caption: "Response to the force $F(t) = {force}$ on {coordinate}, from the analysis' initial state (numerical integration)."
 legend_forced: 'forced'
 

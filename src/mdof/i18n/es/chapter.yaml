@@ -31,7 +31,8 @@ no_analysis: |-
       ```
 
       y vuelva a construir el informe (`make report`).
-harmonic_caption: 'Amplitud de la respuesta estacionaria a una fuerza armónica de amplitud {amplitude:g} sobre {coordinate}, para $\omega$ entre {low:g} y {high:g} rad/s; las líneas verticales son las frecuencias naturales.'
+harmonic_caption: 'Amplitud de la respuesta estacionaria a la fuerza armónica $F_0 \cos \omega t$ con $F_0 = {amplitude}$ {unit} sobre {coordinate}, para $\omega$ entre {low} y {high} rad/s; las líneas verticales son las frecuencias naturales.'
+harmonic_caption_damped: 'Amplitud de la respuesta estacionaria, con el amortiguamiento $\mathbf{{C}}$, a la fuerza armónica $F_0 \cos \omega t$ con $F_0 = {amplitude}$ {unit} sobre {coordinate}, para $\omega$ entre {low} y {high} rad/s; las líneas verticales son las frecuencias naturales sin amortiguamiento.'
 signal_caption: 'Respuesta a la fuerza $F(t) = {force}$ sobre {coordinate}, desde el estado inicial del análisis (integración numérica).'
 legend_forced: 'forzada'
 
