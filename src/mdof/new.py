@@ -23,7 +23,7 @@ COMMENTS = {
         "head": "Modelo {name}: un bloque sobre un resorte que lleva un péndulo (plantilla de `mdof new`).\n"
                 "Cambie lo que quiera; `make report` le da a este archivo su capítulo (diagrama de cuerpo libre,\n"
                 "Lagrange, concordancia y resultados). Comprobarlo: .venv/bin/python -m mdof derive {path}",
-        "title": "Nuevo sistema {name}", "description": "Un bloque de masa 2m sobre un resorte k lleva un péndulo de barra de masa m y largo L; una fuerza F(t) empuja la punta.",
+        "title": "Nuevo sistema {name}", "description": "Un bloque de masa 2m sobre un resorte k y un amortiguador c lleva un péndulo de barra de masa m y largo L; una fuerza F(t) empuja la punta.",
         "parameters": "símbolos positivos: nombre LaTeX y significado en cada idioma",
         "coordinates": "medidas desde el equilibrio estático",
         "inputs": "funciones prescritas del tiempo (fuerzas, movimientos de la base)",
@@ -33,7 +33,8 @@ COMMENTS = {
         "points": "en el suelo (`moves: [0, y(t)]` para una base que se mueve), en un cuerpo\n"
                   "# (marco del cuerpo, desde su centro de masa) o en una barra (distancia al pasador)",
         "springs": "actúan según la línea de sus extremos en el equilibrio (`axis:` si coinciden)",
-        "dampers": "misma forma que springs, con `coefficient:` (la página de resultados compara la respuesta libre sin amortiguamiento)",
+        "dampers": "misma forma que springs, con `coefficient:`; la página de resultados usa las ecuaciones amortiguadas\n"
+                   "# (ζ y ω_d de cada modo; `dampers: {}` para un sistema sin amortiguamiento)",
         "forces": "una fuerza en un punto, con su magnitud y su dirección",
         "moments": "un par sobre un cuerpo: {body: bar, magnitude: M(t)}",
         "joints": "uniones extra: {type: pin, body: …, at: PUNTO} o {type: surface, body: …, normal: [0, 1]}",
@@ -48,7 +49,7 @@ COMMENTS = {
         "head": "Model {name}: a block on a spring carrying a pendulum (template of `mdof new`).\n"
                 "Change anything; `make report` gives this file its chapter (free-body diagrams,\n"
                 "Lagrange, agreement and results). Check it: .venv/bin/python -m mdof derive {path}",
-        "title": "New system {name}", "description": "A block of mass 2m on a spring k carries a rod pendulum of mass m and length L; a force F(t) pushes its tip.",
+        "title": "New system {name}", "description": "A block of mass 2m on a spring k and a damper c carries a rod pendulum of mass m and length L; a force F(t) pushes its tip.",
         "parameters": "positive symbols: LaTeX name and meaning in each language",
         "coordinates": "measured from static equilibrium",
         "inputs": "prescribed functions of time (forces, base motions)",
@@ -58,7 +59,8 @@ COMMENTS = {
         "points": "on the ground (`moves: [0, y(t)]` for a moving base), on a body (body frame,\n"
                   "# from its mass centre) or on a rod (distance from its pin)",
         "springs": "act along the line their ends make at equilibrium (`axis:` when they coincide)",
-        "dampers": "same form as springs, with `coefficient:` (the results page checks the undamped free response)",
+        "dampers": "same form as springs, with `coefficient:`; the results page uses the damped equations\n"
+                   "# (each mode's ζ and ω_d; `dampers: {}` for an undamped system)",
         "forces": "a force at a point, with its magnitude and direction",
         "moments": "a couple on a body: {body: bar, magnitude: M(t)}",
         "joints": "extra joints: {type: pin, body: …, at: POINT} or {type: surface, body: …, normal: [0, 1]}",
@@ -81,6 +83,7 @@ description: {{{descriptions}}}
 parameters:                 # {c[parameters]}
   m: {{latex: m, es: masa de la barra, en: mass of the rod}}
   k: {{latex: k, es: rigidez del resorte, en: spring stiffness}}
+  c: {{latex: c, es: coeficiente del amortiguador, en: damper coefficient}}
   L: {{latex: L, es: largo de la barra, en: length of the rod}}
   g: {{latex: g, es: aceleración de la gravedad, en: acceleration of gravity}}
 coordinates:                # {c[coordinates]}
@@ -98,7 +101,8 @@ points:                     # {c[points]}
   tip: {{body: bar, along: L}}
 springs:                    # {c[springs]}
   k1: {{between: [W, cart], stiffness: k}}
-dampers: {{}}                 # {c[dampers]}: c1: {{between: [W, cart], coefficient: c}}
+dampers:                    # {c[dampers]}
+  c1: {{between: [W, cart], coefficient: c}}
 forces:                     # {c[forces]}
   F: {{point: tip, magnitude: F(t), direction: [1, 0]}}
 moments: {{}}                 # {c[moments]}
@@ -109,6 +113,7 @@ analysis:                   # {c[analysis]}
   values:                   # {c[values]}
     m: {{value: 1, unit: kg}}
     k: {{value: 400, unit: N/m}}
+    c: {{value: 4, unit: N*s/m}}
     L: {{value: 0.5, unit: m}}
     g: {{value: 9.81, unit: m/s^2}}
   initial: {{x: 0.02}}        # {c[initial]}
