@@ -15,6 +15,8 @@ import pytest
 from conftest import ROOT, run_cli
 from test_site import html_pages, run_builder
 
+#: A model with dampers and an analysis: section, built with the others (issue #17, 5).
+DAMPED = ROOT / "tests" / "fixtures" / "systems" / "damped_chain.yaml"
 README_EXAMPLE = re.search(r"```yaml\n((?:   )?name: my_system\n.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), re.S)
 EXAMPLE = textwrap.dedent(README_EXAMPLE.group(1)) if README_EXAMPLE else ""
 
@@ -38,13 +40,14 @@ def nav_links(page: Path) -> list[str]:
 
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
-    """A copy of derivations/ with the README's example and an `mdof new` file, built; then built
-    again without them."""
+    """A copy of derivations/ with the README's example, an `mdof new` file (with its damper) and
+    the damped chain of the fixtures, built; then built again without the first two."""
     assert README_EXAMPLE, "README.md lost its example model file"
     tmp = tmp_path_factory.mktemp("chapters")
     sources = tmp / "derivations"
     shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
     (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
+    shutil.copy(DAMPED, sources / "systems" / DAMPED.name)
     made = run_cli("new", "fresh_start", "--dir", sources / "systems", "--lang", "en")
     assert made.returncode == 0, made.stderr
     first = build(tmp, sources)
@@ -53,7 +56,7 @@ def project(tmp_path_factory):
     return tmp, sources, kept / "site", first
 
 
-@pytest.mark.parametrize("stem", ["my_system", "fresh_start"])
+@pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain"])
 def test_a_model_file_alone_is_a_chapter_in_both_languages(project, stem):
     _, _, site, first = project
     assert f"build/generated/{stem}.py: running" in first.stdout or f"generated/{stem}.py: running" in first.stdout
@@ -78,6 +81,39 @@ def test_the_readme_example_forced_response_is_drawn(project):
     _, _, site, _ = project
     images = re.findall(r'src="([^"]+)"', article(site / "results" / "my_system.html"))
     assert any("respuesta_armonica" in s for s in images)
+
+
+def test_a_damped_system_results_page_gives_zeta_and_the_damped_frequency(project):
+    """The damped chain (a damper between the blocks, its second mode overdamped at the file's
+    values) builds: its results page gives each mode's ζ and ω_d from the state-space form, in
+    both languages, the overdamped mode said so; the harmonic forcing's caption gives F₀ and its
+    unit. The `mdof new` template, which has a damper, gives ζ too."""
+    import mdof
+    from mdof.analysis import load_analysis
+    from mdof.linear import damped_modes
+    from mdof.report.narration import num
+
+    _, _, site, _ = project
+    d = mdof.derive(DAMPED)
+    values = dict(load_analysis(DAMPED, d.model).values)
+    modes = damped_modes(*d.linear.numeric(values))
+    assert list(modes.oscillates) == [True, False] and modes.overdamped[1]
+    pages = {"es": article(site / "results" / "damped_chain.html"),
+             "en": article(site / "en" / "results" / "damped_chain.html")}
+    said = {"es": ("razón de amortiguamiento", "frecuencia natural amortiguada", "sobreamortiguado",
+                   "forma de estado", "no es proporcional"),
+            "en": ("damping ratio", "damped natural frequency", "overdamped", "state-space form",
+                   "not proportional")}
+    for lang, page in pages.items():
+        for words in said[lang]:
+            assert words in page, (lang, words)
+        cells = re.findall(r"<td[^>]*>(.*?)</td>", page)
+        for shown in (num(modes.ζ[0], lang), num(modes.ω_d[0], lang), num(modes.ζ[1], lang)):
+            assert shown in cells, (lang, shown)
+        assert ("sobreamortiguado" if lang == "es" else "overdamped") in cells
+        assert re.search(r"F_0 = 50\\\)</span> N (sobre|on)", page), lang
+    fresh = article(site / "en" / "results" / "fresh_start.html")
+    assert "damping ratio" in fresh and "damped natural frequency" in fresh
 
 
 def test_downloads_and_the_notebook_reruns(project, tmp_path):

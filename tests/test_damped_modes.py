@@ -1,0 +1,133 @@
+"""Damped modes from the state-space form (issue #17, 5): each mode's damping ratio ζ and damped
+natural frequency ω_d against hand formulas and numpy's eigenvalues, the free response of the
+complex modes against the numerical integration and the closed form, and the results page's
+check failing when the modal solution is wrong."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mdof.linear import (damped_free_response, damped_modes, modal_free_response, state_matrix)
+from mdof.simulate import integrate_free_response
+
+TIME = np.linspace(0, 2, 401)
+
+
+def chain(m1=1.0, m2=1.0, k=100.0, c=2.0):
+    """Two blocks: wall –k– block 1 –(k ∥ c)– block 2; the damper acts on the relative motion only
+    (not proportional damping)."""
+    M = np.diag([m1, m2])
+    K = np.array([[2 * k, -k], [-k, k]])
+    C = np.array([[c, -c], [-c, c]])
+    return M, C, K
+
+
+@pytest.mark.parametrize("m, k, c", [(2.0, 800.0, 8.0), (1.0, 100.0, 5.0), (3.0, 50.0, 20.0)])
+def test_mass_spring_damper_by_hand(m, k, c):
+    """m ẍ + c ẋ + k x = 0: ω = √(k/m), ζ = c/(2√(km)), ω_d = ω√(1 − ζ²)."""
+    ω, ζ = np.sqrt(k / m), c / (2 * np.sqrt(k * m))
+    modes = damped_modes([[m]], [[c]], [[k]])
+    assert modes.ω[0] == pytest.approx(ω, rel=1e-12)
+    assert modes.ζ[0] == pytest.approx(ζ, rel=1e-12)
+    assert modes.ω_d[0] == pytest.approx(ω * np.sqrt(1 - ζ ** 2), rel=1e-12)
+    assert modes.oscillates[0] and not modes.overdamped[0] and not modes.critical[0]
+    # and the free response is the textbook one: x0 e^{−ζωt}(cos ω_d t + ζω/ω_d sin ω_d t)
+    ωd = ω * np.sqrt(1 - ζ ** 2)
+    x0 = 0.01
+    hand = x0 * np.exp(-ζ * ω * TIME) * (np.cos(ωd * TIME) + ζ * ω / ωd * np.sin(ωd * TIME))
+    assert damped_free_response([[m]], [[c]], [[k]], [x0], [0.0], TIME)[0] == pytest.approx(hand, abs=1e-13)
+
+
+def test_overdamped_mass_spring_damper_is_said_so():
+    """ζ = 1.5: two real eigenvalues λ = ω(−ζ ± √(ζ² − 1)); no ω_d, and not nan."""
+    m, k = 1.0, 100.0
+    c = 1.5 * 2 * np.sqrt(k * m)
+    modes = damped_modes([[m]], [[c]], [[k]])
+    assert modes.overdamped[0] and not modes.oscillates[0] and not modes.critical[0]
+    assert modes.ζ[0] == pytest.approx(1.5, rel=1e-12) and modes.ω[0] == pytest.approx(10.0, rel=1e-12)
+    assert modes.ω_d[0] == 0 and np.all(np.isfinite(modes.λ))
+    roots = 10 * (-1.5 + np.array([1, -1]) * np.sqrt(1.5 ** 2 - 1))
+    assert sorted(modes.λ[0].real) == pytest.approx(sorted(roots), rel=1e-12)
+    x = damped_free_response([[m]], [[c]], [[k]], [0.01], [0.0], TIME)[0]
+    assert np.all(x > 0)  # returns without crossing the equilibrium
+
+
+def test_critically_damped_mass_spring_damper():
+    """c = 2√(km): a double eigenvalue −ω with one eigenvector; ζ = 1 and the free response is
+    x0 (1 + ωt) e^{−ωt}, which the eigenvectors alone cannot give."""
+    m, k = 1.0, 100.0
+    c = 2 * np.sqrt(k * m)
+    modes = damped_modes([[m]], [[c]], [[k]])
+    assert modes.critical[0] and not modes.overdamped[0] and not modes.oscillates[0]
+    assert modes.ζ[0] == pytest.approx(1.0, abs=1e-9)
+    x = damped_free_response([[m]], [[c]], [[k]], [0.01], [0.0], TIME)[0]
+    assert x == pytest.approx(0.01 * (1 + 10 * TIME) * np.exp(-10 * TIME), abs=1e-12)
+
+
+def test_two_block_chain_with_a_damper_between_against_numpy_eigenvalues():
+    """Each mode's −ζω ± iω_d are two of numpy's eigenvalues of A, built here by hand, and the
+    modes come in the order of the undamped frequencies (light damping: ω near the undamped)."""
+    M, C, K = chain(m1=1.0, m2=2.0)
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Minv @ K, -Minv @ C]])
+    assert state_matrix(M, C, K) == pytest.approx(A)
+    λ = np.linalg.eigvals(A)
+    modes = damped_modes(M, C, K)
+    ours = np.concatenate([-modes.ζ * modes.ω + 1j * modes.ω_d, -modes.ζ * modes.ω - 1j * modes.ω_d])
+    assert sorted(ours, key=lambda z: (z.imag, z.real)) == pytest.approx(sorted(λ, key=lambda z: (z.imag, z.real)),
+                                                                       rel=1e-10)
+    undamped = np.sqrt(np.sort(np.linalg.eigvals(Minv @ K).real))
+    assert modes.ω == pytest.approx(undamped, rel=0.02)
+    assert np.all(modes.oscillates) and np.all((0 < modes.ζ) & (modes.ζ < 0.2))
+
+
+def test_proportional_damping_with_an_overdamped_mode_keeps_the_undamped_order():
+    """C = αM + βK: the modes are the undamped ones, ζ_r = α/(2ω_r) + βω_r/2; with α = 30 the
+    slow mode is overdamped and the fast one not, and each stays in its row."""
+    M = np.diag([1.0, 2.0])
+    K = np.array([[300.0, -100.0], [-100.0, 100.0]])
+    ω = np.sqrt(np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real))
+    for α, β in ((30.0, 0.0), (0.0, 0.5), (3.0, 0.02)):
+        modes = damped_modes(M, α * M + β * K, K)
+        assert modes.ω == pytest.approx(ω, rel=1e-10)
+        assert modes.ζ == pytest.approx(α / (2 * ω) + β * ω / 2, rel=1e-10)
+        assert list(modes.overdamped) == list(α / (2 * ω) + β * ω / 2 > 1)
+
+
+def test_damped_chain_free_response_matches_the_integration():
+    """The complex-mode superposition and solve_ivp agree on the non-proportional chain, light and
+    heavy (an overdamped mode), from a displacement and from a velocity; with C = 0 it is the
+    undamped modal response (a non-identity mass matrix)."""
+    for c in (2.0, 20.0):
+        M, C, K = chain(m2=2.0, c=c)
+        for q0, v0 in (([0.01, 0.0], [0.0, 0.0]), ([0.0, 0.0], [0.0, 0.3])):
+            modal = damped_free_response(M, C, K, q0, v0, TIME)
+            ivp = integrate_free_response(M, C, K, np.array(q0), np.array(v0), TIME)
+            assert np.abs(modal - ivp).max() < 1e-9
+    M, _, K = chain(m2=2.0)
+    free = damped_free_response(M, np.zeros((2, 2)), K, [0.01, 0.0], [0.0, 0.0], TIME)
+    assert free == pytest.approx(modal_free_response(M, K, [0.01, 0.0], [0.0, 0.0], TIME), abs=1e-12)
+
+
+def test_a_wrong_sign_of_c_in_the_modal_solution_fails_the_results_check():
+    """The results page's check (narration.check_free_response) compares the modal solution with
+    the integration: the right one passes, the one with −C (growing, not decaying) stops the page
+    with a message naming the system, the check and where they differ."""
+    from mdof.report.checks import CheckFailed
+    from mdof.report.narration import check_free_response
+
+    M, C, K = chain(c=2.0)
+    q0, v0 = np.array([0.01, 0.0]), np.zeros(2)
+    ivp = integrate_free_response(M, C, K, q0, v0, TIME)
+    good = damped_free_response(M, C, K, q0, v0, TIME)
+    assert check_free_response("damped_chain", ["x1", "x2"], TIME, good, ivp, q0, damped=True) < 1e-9
+    wrong = damped_free_response(M, -C, K, q0, v0, TIME)
+    with pytest.raises(CheckFailed) as info:
+        check_free_response("damped_chain", ["x1", "x2"], TIME, wrong, ivp, q0, damped=True)
+    message = str(info.value)
+    assert message.startswith("damped_chain: damped modal free response") and "numerical integration" in message
+    assert "largest difference" in message and "t = " in message and ("x1" in message or "x2" in message)
+    # and the undamped modal response, which the page used before, fails it too
+    with pytest.raises(CheckFailed):
+        check_free_response("damped_chain", ["x1", "x2"], TIME, modal_free_response(M, K, q0, v0, TIME), ivp, q0,
+                            damped=True)
