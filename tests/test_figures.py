@@ -54,6 +54,8 @@ def _plots(model, lang):
     yield "modes (not scaled)", draw.plot_modes(ω, Φ, model, lang=lang, normalize=False).figure
     yield "response", draw.plot_response(t, {"a": X, "b": X + 1e-9}, model, lang=lang).figure
     yield "frequency response", draw.plot_frequency_response(w, A, model, lang=lang, natural=ω).figure
+    yield "frequency response under F₀", draw.plot_frequency_response(w, 1000 * A, model, lang=lang, natural=ω,
+                                                                     force=1000.0).figure
     yield "linearity error", draw.plot_linearity_error(np.arange(1, 10.0), np.linspace(0, 0.1, 9), lang=lang).figure
 
 
@@ -93,6 +95,25 @@ def test_the_units_come_from_the_model():
                                                         "componente modal, giro (rad)"]
     with pytest.raises(ValueError, match="unknown unit"):
         draw.plot_modes([1.0], np.eye(1), ["x"], units=["kg"])
+
+
+def test_the_frequency_response_axis_is_right_for_any_amplitude():
+    """Per unit force (the shared results) the axis says m/N (rad/N·m under a couple); the
+    amplitudes under a given F₀ (the harmonic forcing of analysis:) are in m and rad, never
+    'per unit force' under a 1000 N force (issue #17, 5)."""
+    w = np.linspace(1, 10, 50)
+    A = np.ones((2, 50))
+    per_unit = draw.plot_frequency_response(w, A, ["x", r"\varphi"], lang="es")
+    assert [a.get_ylabel() for a in per_unit.figure.axes] == ["amplitud por unidad de fuerza, desplazamiento (m/N)",
+                                                              "amplitud por unidad de fuerza, giro (rad/N)"]
+    couple = draw.plot_frequency_response(w, A[:1], [r"\varphi"], lang="en", force_unit="N·m")
+    assert couple.get_ylabel() == "amplitude per unit force (rad/N·m)"
+    for lang, words in (("es", "amplitud estacionaria"), ("en", "steady-state amplitude")):
+        under = draw.plot_frequency_response(w, 1000 * A, ["x", r"\varphi"], lang=lang, force=1000.0)
+        labels = [a.get_ylabel() for a in under.figure.axes]
+        assert labels[0].startswith(words) and labels[0].endswith("(m)") and labels[1].endswith("(rad)"), labels
+        legend = [t.get_text() for t in under.figure.axes[-1].get_legend().get_texts()]
+        assert not any("/N" in t for t in labels + legend), legend
 
 
 def test_the_scaling_of_the_mode_shapes_is_said_on_the_plot():
