@@ -131,3 +131,22 @@ def test_a_wrong_sign_of_c_in_the_modal_solution_fails_the_results_check():
     with pytest.raises(CheckFailed):
         check_free_response("damped_chain", ["x1", "x2"], TIME, modal_free_response(M, K, q0, v0, TIME), ivp, q0,
                             damped=True)
+
+
+def test_two_free_blocks_joined_by_a_spring_and_a_damper():
+    """No wall: a rigid-body motion (ω = 0, a double eigenvalue 0 with one eigenvector: q = a + b t)
+    beside the relative mode, ω² = 2k/m and ζ = c/(2√(k m/2)), those of one block of
+    mass m/2. The rigid motion has no damping ratio, and the free response (drifting) still
+    matches the integration."""
+    m, k, c = 1.0, 100.0, 2.0
+    M = np.diag([m, m])
+    K = np.array([[k, -k], [-k, k]])
+    C = np.array([[c, -c], [-c, c]])
+    modes = damped_modes(M, C, K)
+    assert modes.ω == pytest.approx([0.0, np.sqrt(2 * k / m)], abs=1e-9)
+    assert np.isnan(modes.ζ[0]) and not modes.oscillates[0] and not modes.overdamped[0]
+    assert modes.ζ[1] == pytest.approx(c / (2 * np.sqrt(k * m / 2)), rel=1e-10)
+    q0, v0 = np.array([0.01, 0.0]), np.array([0.0, 0.2])
+    modal = damped_free_response(M, C, K, q0, v0, TIME)
+    assert np.abs(modal - integrate_free_response(M, C, K, q0, v0, TIME)).max() < 1e-9
+    assert modal.mean(axis=0) == pytest.approx(0.005 + 0.1 * TIME, abs=1e-12)  # the centre of mass drifts

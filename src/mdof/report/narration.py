@@ -588,7 +588,9 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
            caption={lang: words(caption, lang, initial=ic[lang], difference=num(err, lang, ".1e")) for lang in LANGUAGES})
     force = np.zeros(len(ω))
     force[force_on] = 1.0
-    w = np.linspace(0.05 * ω[0], 1.5 * ω[-1], 1500)
+    # From below the lowest mode that is not a rigid-body motion (ω = 0 makes K − ω²M singular).
+    lowest = float(ω[ω > 0][0]) if np.any(ω > 0) else 1.0
+    w = np.linspace(0.05 * lowest, 1.5 * max(float(ω[-1]), lowest), 1500)
     amp = frequency_response(Mn, Cn, Kn, force, w)   # with C: the damped steady state
     unit = force_unit(units, force_on)
     note = forced_note or {lang: words("forced_note", lang, coordinate=labels[force_on], unit=unit) for lang in LANGUAGES}
