@@ -177,7 +177,7 @@ def test_analysis_reads_values_units_state_forcing(model):
     ({"forcing": {"signal": {"coordinate": "x1", "force": "k*t"}}}, "field 'force': unknown symbol 'k'"),
     ({"forcing": {"signal": {"coordinate": "x1", "force": "t.real"}}}, "attribute access"),
     ({"duration": -1}, "field 'duration'"),
-    ({"speed": 3}, "analysis: field 'speed': unknown field"),
+    ({"speed": 3}, "analysis: field 'speed': unknown key"),
 ])
 def test_analysis_errors_name_file_entry_and_field(model, change, where):
     from mdof.analysis import analysis_from_dict

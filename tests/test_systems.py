@@ -167,7 +167,7 @@ def test_a_disk_that_slips_is_refused():
 
 @pytest.mark.parametrize("joint, field, message", [
     ("{type: rolling, body: disk, normal: [0, 1]}", "radius", "needs its radius"),
-    ("{type: rolling, body: disk, radius: R, normal: [0, 1], axis: [1, 0]}", "axis", "unknown field"),
+    ("{type: rolling, body: disk, radius: R, normal: [0, 1], axis: [1, 0]}", "axis", "unknown key"),
     ("{type: rolling, body: disk, radius: R, normal: [0, 1], at: W}", "at", "computed contact point"),
     ("{type: link, body: disk}", "at", "needs the point"),
     ("{type: link, body: disk, at: W}", "at", "change the length"),

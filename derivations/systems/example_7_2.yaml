@@ -52,7 +52,7 @@ bodies:
     inertia: I
     position: [0, x1]
     angle: theta
-    shape: {type: bar, from: -b, to: a}
+    shape: {type: bar}
     es: carrocería
     en: vehicle body
   seat: {mass: m2, block: {coordinate: x2, at: [c, 1], axis: [0, 1], surface: N_2}, es: asiento, en: seat}

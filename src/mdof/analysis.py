@@ -30,16 +30,34 @@ from typing import Any, Mapping
 
 import sympy as sp
 
+from . import keys
 from .expression import ExpressionError, parse
+from .keys import EXPRESSION, NAME, PAIR, TEXT, Entry, Names
 from .model import Model, ModelError
 from .reader import load_data
 
-__all__ = ["Analysis", "Harmonic", "Signal", "analysis_from_dict", "load_analysis", "raw_section", "UNITS"]
+__all__ = ["Analysis", "Harmonic", "Signal", "KEYS", "analysis_from_dict", "load_analysis", "raw_section", "UNITS"]
 
 #: The SI symbols a unit may be built from (with ``*``, ``/``, ``·``, ``^`` and integer powers).
 UNITS = ("kg", "m", "s", "N", "rad", "J", "W", "Pa", "Hz", "1")
 _UNIT = re.compile(r"(?:%s)(?:\^-?\d)?(?:\s*[*/·]\s*(?:%s)(?:\^-?\d)?)*" % (("|".join(UNITS),) * 2))
 T = sp.Symbol("t", real=True)
+
+#: The keys of the section (:mod:`mdof.keys`), read by :func:`analysis_from_dict`; the model
+#: reader refuses any other key in a model file's ``analysis:``, ``mdof schema`` publishes them.
+KEYS = Entry({
+    "values": Names(Entry({"value": EXPRESSION, "unit": TEXT}, required=("value", "unit"),
+                          forms=({"type": "string"},), what="a value and its unit"),
+                    among="parameters", noun="parameter"),
+    "initial": Names(EXPRESSION, among="coordinates", noun="coordinate"),
+    "forcing": Entry({
+        "harmonic": Entry({"coordinate": NAME, "amplitude": EXPRESSION, "frequencies": PAIR},
+                          required=("coordinate",), what="a harmonic forcing"),
+        "signal": Entry({"coordinate": NAME, "force": EXPRESSION}, required=("coordinate", "force"),
+                        what="a forcing signal"),
+    }, exclusive=(("harmonic", "signal"),), what="the forcing"),
+    "duration": EXPRESSION,
+}, required=("values",), what="the analysis")
 
 
 @dataclass(frozen=True)
@@ -124,10 +142,7 @@ def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analy
 
     if not isinstance(raw, dict):
         fail("expected a mapping with values, initial, forcing and duration")
-    known = {"values", "initial", "forcing", "duration"}
-    for key in raw:
-        if key not in known:
-            fail(f"unknown field {key!r} (known: {', '.join(sorted(known))})", "analysis", str(key))
+    keys.check(raw, KEYS, ["analysis"], fail)
 
     values: dict[str, float] = {}
     units: dict[str, str] = {}
@@ -172,10 +187,6 @@ def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analy
         entry = f"analysis.forcing.{kind}"
         if not isinstance(body, dict):
             fail("expected a mapping", entry)
-        allowed = {"harmonic": {"coordinate", "amplitude", "frequencies"}, "signal": {"coordinate", "force"}}[kind]
-        for key in body:
-            if key not in allowed:
-                fail(f"unknown field {key!r} (known: {', '.join(sorted(allowed))})", entry, str(key))
         index = coordinate(body.get("coordinate"), entry)
         if kind == "harmonic":
             amplitude = number(body.get("amplitude", 1), entry, "amplitude", positive=True, allow_zero=False)

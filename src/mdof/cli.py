@@ -1,4 +1,6 @@
-"""Command line: ``python -m mdof derive FILE.yaml --json [--params m=1,k=100]``.
+"""Command line: ``python -m mdof derive FILE.yaml --json [--params m=1,k=100]``, ``python -m
+mdof schema`` (the JSON Schema of a model file, :func:`mdof.reader.schema`) and ``python -m mdof
+new NAME`` (:mod:`mdof.new`).
 
 Exit status: 0 when the two methods agree, 1 when they do not, 2 on bad input.
 """
@@ -33,6 +35,17 @@ file, the entry and the field).
 example:
   python -m mdof derive derivations/systems/sistema_1.yaml --json --params m=1,k=100
 """
+
+
+#: The schema's file beside the model files, which ``mdof new`` names in its first line.
+SCHEMA_FILE = "model.schema.json"
+
+
+def schema_text() -> str:
+    """The JSON Schema of a model file as ``mdof schema`` prints it (and as it is committed)."""
+    from .reader import schema
+
+    return json.dumps(schema(), indent=2, ensure_ascii=False) + "\n"
 
 
 def _strings(X: sp.Matrix) -> list:
@@ -129,7 +142,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("file", help="the model file (YAML)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--params", help="numeric values, e.g. m=1,k=100 (gives natural frequencies)")
+    sub.add_parser("schema", help="print the JSON Schema of a model file",
+                   description="Print the JSON Schema (draft 2020-12) of a model file, generated from "
+                               "the keys the reader accepts: an editor validates and completes with it "
+                               f"(derivations/systems/{SCHEMA_FILE} is this output; mdof new points "
+                               "its files to it).")
     args = parser.parse_args(argv)
+    if args.command == "schema":
+        print(schema_text(), end="")
+        return 0
     try:
         return _derive(args)
     except ModelError as exc:

@@ -21,7 +21,14 @@ from typing import ClassVar
 import sympy as sp
 
 from .forces import Force
+from .keys import EXPRESSION, NAME_PAIR, PAIR, TEXT, Entry
 from .kinematics import expand
+
+
+def _keys(coefficient: str, what: str) -> Entry:
+    """The keys of an element's entry (:mod:`mdof.keys`), with the one that holds its coefficient."""
+    return Entry({"between": NAME_PAIR, coefficient: EXPRESSION, "axis": PAIR, "latex": TEXT},
+                 required=("between", coefficient), what=what)
 
 
 @dataclass(frozen=True)
@@ -37,6 +44,9 @@ class Element:
     kind: ClassVar[str] = ""
     #: The field of the entry that holds the coefficient.
     coefficient_field: ClassVar[str] = ""
+    #: The keys its entry takes (:mod:`mdof.keys`): the reader refuses any other, ``mdof schema``
+    #: publishes them.
+    KEYS: ClassVar[Entry] = Entry({})
 
     @classmethod
     def read(cls, reader, name: str, raw: dict, entry: str) -> "Element":
@@ -78,6 +88,7 @@ class Element:
 class Spring(Element):
     kind = "spring"
     coefficient_field = "stiffness"
+    KEYS = _keys(coefficient_field, "a spring")
 
     def size(self, model):
         return self.coefficient * model.elongation(self)
@@ -90,6 +101,7 @@ class Spring(Element):
 class Damper(Element):
     kind = "damper"
     coefficient_field = "coefficient"
+    KEYS = _keys(coefficient_field, "a damper")
 
     def size(self, model):
         return self.coefficient * model.dt(model.elongation(self))

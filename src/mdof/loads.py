@@ -19,6 +19,7 @@ from typing import ClassVar
 import sympy as sp
 
 from .forces import Force
+from .keys import EXPRESSION, NAME, PAIR, TEXT, Entry
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,9 @@ class Load:
     latex: str
 
     kind: ClassVar[str] = ""
+    #: The keys its entry takes (:mod:`mdof.keys`): the reader refuses any other, ``mdof schema``
+    #: publishes them.
+    KEYS: ClassVar[Entry] = Entry({})
 
     @classmethod
     def read(cls, reader, name: str, raw: dict, entry: str) -> "Load":
@@ -53,6 +57,8 @@ def _magnitude(reader, raw, entry):
 @dataclass(frozen=True)
 class PointForce(Load):
     kind = "force"
+    KEYS = Entry({"point": NAME, "magnitude": EXPRESSION, "direction": PAIR, "latex": TEXT},
+                 required=("point", "magnitude"), what="a force")
 
     @classmethod
     def read(cls, reader, name, raw, entry):
@@ -75,6 +81,8 @@ class PointForce(Load):
 @dataclass(frozen=True)
 class Couple(Load):
     kind = "moment"
+    KEYS = Entry({"body": NAME, "magnitude": EXPRESSION, "latex": TEXT}, required=("body", "magnitude"),
+                 what="a moment")
 
     @classmethod
     def read(cls, reader, name, raw, entry):

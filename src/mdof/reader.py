@@ -6,7 +6,11 @@ naming the file, the entry and the field of the first mistake. Expressions are r
 whitelist reader :mod:`mdof.expression` (nothing of the text is run); YAML is read without
 aliases and with size bounds. The reader builds the :class:`~mdof.model.Model` as it goes and
 asks it (its own kinematics) where points are; each joint, element and load kind reads its own
-entry (:mod:`mdof.joints`, :mod:`mdof.elements`, :mod:`mdof.loads`).
+entry (:mod:`mdof.joints`, :mod:`mdof.elements`, :mod:`mdof.loads`). The keys every entry takes
+are declared beside the code that reads it (here :data:`SYMBOL`, :data:`BODY`, :data:`POINT`,
+:data:`DRAWING`; the kinds' ``KEYS``; :data:`mdof.analysis.KEYS`), gathered by
+:func:`model_keys`: a key none of them declares is refused before anything is read
+(:func:`mdof.keys.check`), and ``mdof schema`` publishes the same declarations.
 
     >>> m = model_from_text("coordinates: [x]\\nparameters: [m]\\nbodies: {b: {mass: m, block: {coordinate: x}}}")
     >>> [(j.kind, j.name) for j in m.joints]
@@ -25,11 +29,12 @@ from typing import Any
 import sympy as sp
 import yaml
 
-from . import elements as _elements, loads as _loads
+from . import elements as _elements, keys, loads as _loads
 from .errors import ModelError
 from .i18n import LANGUAGES
 from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
-from .joints import Pin, Surface, joint_class, latex_name, REGISTRY as JOINTS
+from .joints import Pin, Surface, entry_keys as _joint_keys, joint_class, latex_name, REGISTRY as JOINTS
+from .keys import EXPRESSION, NAME, NULL, NUMBER, PAIR, TEXT, Case, Entry, Names, Variants
 from .kinematics import t
 from .model import Body, Coordinate, Input, Model, Parameter, Point
 
@@ -37,6 +42,66 @@ from .model import Body, Coordinate, Input, Model, Parameter, Point
 MAX_FILE_BYTES = 256 * 1024
 
 _latex_name = latex_name  # the name it had here before
+
+# -- the keys of each entry (mdof.keys), beside the code below that reads them ------------------
+#: An entry's words in each language (``es: bloque 1, en: block 1``).
+TEXTS = {lang: TEXT for lang in LANGUAGES}
+#: ``title:`` and ``description:``: one text for every language, or one per language.
+WORDS = Entry(TEXTS, forms=(TEXT,), noun="language", what="a title or description")
+#: A parameter, coordinate or input: its LaTeX name and its meaning (or only the LaTeX name).
+SYMBOL = Entry({"latex": TEXT, **TEXTS}, forms=(TEXT, NULL), what="a symbol")
+#: ``block:``, a body sliding along its coordinate (and the surface it brings).
+BLOCK = Entry({"coordinate": NAME, "at": PAIR, "axis": PAIR, "width": EXPRESSION, "height": EXPRESSION,
+               "surface": NAME, "surface_latex": TEXT}, required=("coordinate",), what="a block")
+#: ``rod:``, a slender rod hanging from a pin (and the pin it brings).
+ROD = Entry({"length": EXPRESSION, "pin": NAME, "angle": EXPRESSION, "joint": NAME},
+            required=("length", "pin", "angle"), what="a rod")
+#: ``shape:`` of a general body, for the drawing (mdof.draw.shapes.shape_of reads it).
+SHAPE = Entry({"type": NAME, "radius": EXPRESSION, "width": EXPRESSION, "height": EXPRESSION,
+               "length": EXPRESSION}, what="a shape")
+_MASS = Entry({"mass": EXPRESSION, **TEXTS}, required=("mass",))
+#: A body, by the way it is given (:meth:`_Reader.read_body`): the first case it matches.
+BODY = Variants((
+    Case(_MASS + Entry({"block": BLOCK}, what="a block body"), when="block"),
+    Case(_MASS + Entry({"rod": ROD, "inertia": EXPRESSION}, what="a rod body"), when="rod"),
+    Case(_MASS + Entry({"position": PAIR, "angle": EXPRESSION, "inertia": EXPRESSION, "shape": SHAPE},
+                       required=("position", "angle", "inertia"), what="a rotating body"), when="angle"),
+    Case(_MASS + Entry({"position": PAIR, "shape": SHAPE}, required=("position",),
+                       what="a body without an angle (a particle)")),
+))
+#: A point on a body (body frame, from G; or a distance along a rod) or on the ground.
+POINT = Variants((
+    Case(Entry({"body": NAME, "at": PAIR, "along": EXPRESSION}, required=("body",),
+               exclusive=(("at", "along"),), what="a point on a body"), when="body"),
+    Case(Entry({"at": PAIR, "moves": PAIR}, forms=(PAIR, NULL), what="a ground point")),
+))
+#: ``drawing:``, the hints of the figures (mdof.draw.frame and mdof.draw.shapes read them).
+DRAWING = Entry({"values": Names(NUMBER, among="parameters", noun="parameter"),
+                 "displaced": Names(NUMBER, among="coordinates", noun="coordinate"),
+                 "block_scale": NUMBER}, what="the drawing")
+
+
+def model_keys() -> Entry:
+    """Every key of a model file: the sections and, in each, the keys of its entries."""
+    from .analysis import KEYS as ANALYSIS  # analysis reads the file through load_data below
+
+    def named(entry):
+        return Names(entry, lists=True)
+
+    return Entry({
+        "name": TEXT, "title": WORDS, "description": WORDS,
+        "parameters": named(SYMBOL), "coordinates": named(SYMBOL), "inputs": named(SYMBOL),
+        "gravity": {"anyOf": [EXPRESSION, NULL]}, "bodies": named(BODY), "points": named(POINT),
+        **{section: named(cls.KEYS) for section, cls in _elements.REGISTRY.items()},
+        **{section: named(cls.KEYS) for section, cls in _loads.REGISTRY.items()},
+        "joints": named(_joint_keys()), "drawing": DRAWING, "analysis": ANALYSIS,
+    }, required=("parameters", "coordinates", "bodies"), noun="section", what="a model file")
+
+
+def schema() -> dict:
+    """The JSON Schema of a model file (``mdof schema``), from :func:`model_keys`."""
+    return keys.json_schema(model_keys(), "mdof model file",
+                            "A planar lumped system for mdof (python -m mdof derive FILE).")
 
 
 def load_model(path: str | Path) -> Model:
@@ -224,17 +289,16 @@ class _Reader:
     # -- sections --------------------------------------------------------------------------
     def read(self, default_name: str) -> Model:
         d = self.data
-        known = {"name", "title", "description", "parameters", "coordinates", "inputs", "gravity",
-                 "bodies", "points", "springs", "dampers", "forces", "moments", "joints", "drawing",
-                 "analysis"}  # analysis: the numbers of the results page, read by mdof.analysis
-        for key in d:
-            if key not in known:
-                self.fail(f"unknown section '{key}' (known: {', '.join(sorted(known))})", str(key))
+        # Every key of every entry, the analysis's too, before anything is read: a misspelt key
+        # would otherwise be a default (K = 0) without a word.
+        keys.check(d, model_keys(), [], self.fail, lambda section: set(self.mapping(section, required=False)))
         title = d.get("title", default_name)
+        description = d.get("description")
         self.model = model = Model(
             name=str(d.get("name", default_name)),
             title=self.text(title) if isinstance(title, dict) else {lang: str(title) for lang in LANGUAGES},
-            description=self.text(d["description"]) if isinstance(d.get("description"), dict) else {},
+            description=(self.text(description) if isinstance(description, dict) else
+                         {lang: str(description) for lang in LANGUAGES} if description is not None else {}),
             parameters=[], coordinates=[], inputs=[], bodies=[], points={}, springs=[], dampers=[],
             loads=[], joints=[], gravity=None, source=self.source, drawing=d.get("drawing") or {})
         for name, raw in self.mapping("parameters").items():

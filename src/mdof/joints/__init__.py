@@ -7,16 +7,26 @@ kind implements.
 """
 from __future__ import annotations
 
-from .base import REGISTRY, Joint, latex_name, register
+from ..keys import Case, Entry, Variants
+from .base import COMMON, REGISTRY, Joint, latex_name, register
 from .cable import Cable
 from .link import Link
 from .pin import Pin
 from .rolling import Rolling
 from .surface import Surface
 
-__all__ = ["REGISTRY", "Cable", "Joint", "Link", "Pin", "Rolling", "Surface", "joint_class", "latex_name", "register"]
+__all__ = ["REGISTRY", "Cable", "Joint", "Link", "Pin", "Rolling", "Surface", "entry_keys", "joint_class",
+           "latex_name", "register"]
 
 
 def joint_class(kind: str) -> type[Joint] | None:
     """The joint class of a kind written in a model file, or None when there is none."""
     return REGISTRY.get(kind) if isinstance(kind, str) else None
+
+
+def entry_keys() -> Variants:
+    """The keys of a ``joints:`` entry (:mod:`mdof.keys`), by its ``type``: :data:`base.COMMON`
+    and the kind's own ``KEYS``."""
+    kinds = dict.fromkeys(REGISTRY.values())  # each class once, with its aliases
+    return Variants(tuple(Case(COMMON + cls.KEYS + Entry({}, what=f"a {cls.kind} joint"), when="type",
+                               equals=(cls.kind, *cls.aliases)) for cls in kinds))

@@ -4,7 +4,9 @@ A joint joins a body to the ground or to another body and carries unknown reacti
 is a small subclass (modelled on ``sympy.physics.mechanics.Joint``) that owns, through a few
 hooks:
 
-* :meth:`Joint.read` — reading its entry of the model file (``joints: {NAME: {type: KIND, …}}``);
+* :meth:`Joint.read` — reading its entry of the model file (``joints: {NAME: {type: KIND, …}}``),
+  whose keys beyond the ones every joint has (:data:`COMMON`) it declares in ``KEYS``
+  (:mod:`mdof.keys`: the reader refuses any other key, ``mdof schema`` publishes them);
 * its reaction symbols and their LaTeX names (``reactions``, ``latex``);
 * :meth:`Joint.forces` — the :class:`~mdof.forces.Force` records it puts on each body's
   free-body diagram (by default the reactions along :meth:`Joint.directions` at ``at``);
@@ -37,9 +39,14 @@ import sympy as sp
 
 from ..errors import ModelError
 from ..forces import Force
+from ..keys import NAME, TEXT, Entry
 
 #: Joint kinds by the name written in a model file (``type: pin``).
 REGISTRY: dict[str, type["Joint"]] = {}
+
+#: The keys of every joint's entry (the reader reads ``type``, ``body`` and ``at``; each kind its
+#: ``latex``); a kind adds its own in ``KEYS``.
+COMMON = Entry({"type": NAME, "body": NAME, "at": NAME, "latex": TEXT}, required=("type", "body"))
 
 
 def register(cls: type["Joint"]) -> type["Joint"]:
@@ -81,6 +88,8 @@ class Joint:
 
     kind: ClassVar[str] = ""
     aliases: ClassVar[tuple[str, ...]] = ()
+    #: The keys its entry takes besides :data:`COMMON`.
+    KEYS: ClassVar[Entry] = Entry({})
     sketch_stage: ClassVar[str] = "joints"  # when ``sketch`` (if the class has one) draws
     sketch_at_point: ClassVar[bool] = False  # ``sketch`` draws a support at ``at``
     sketch_pulls: ClassVar[bool] = False  # its forces are drawn pulling away from the body (a tension)
@@ -119,13 +128,4 @@ class Joint:
 
     def fail(self, model, message: str, field: str | None = None):
         raise ModelError(message, file=model.source, entry=f"joints.{self.name}", field=field)
-
-
-def read_fields(reader, raw: dict, entry: str, allowed: set[str]) -> None:
-    """Refuse keys a joint kind does not read (a typo would otherwise be ignored)."""
-    extra = sorted(set(raw) - allowed - {"type", "body", "at", "latex"})
-    if extra:
-        reader.fail(f"unknown field(s) {', '.join(map(repr, extra))} for this joint "
-                    f"(it reads: {', '.join(sorted(allowed | {'type', 'body', 'at', 'latex'}))})",
-                    entry, extra[0])
 

@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..forces import Force
-from .base import Joint, latex_name, read_fields, register, simplified
+from ..keys import NAME, PAIR, Entry
+from .base import Joint, latex_name, register, simplified
 
 
 @register
@@ -32,6 +33,7 @@ class Cable(Joint):
     direction: sp.Matrix | None = None
 
     kind = "cable"
+    KEYS = Entry({"pulley": NAME, "leaves": PAIR, "direction": PAIR}, required=("pulley", "leaves", "direction"))
     sketch_pulls = True  # its forces are drawn pulling away from the bodies (a tension)
 
     def sketch(self, sc) -> None:
@@ -62,7 +64,6 @@ class Cable(Joint):
     @classmethod
     def read(cls, reader, name, raw, body, at):
         entry = f"joints.{name}"
-        read_fields(reader, raw, entry, {"pulley", "leaves", "direction"})
         for key in ("pulley", "leaves", "direction"):
             if key not in raw:
                 reader.fail(f"a cable needs its {key}", entry, key)

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..forces import Force
-from .base import Joint, latex_name, read_fields, register
+from ..keys import NAME, Entry
+from .base import Joint, latex_name, register
 
 
 @register
@@ -28,6 +29,7 @@ class Link(Joint):
     end: str = ""
 
     kind = "link"
+    KEYS = Entry({"end": NAME}, required=("at",))
     sketch_stage = "ground"  # before the floors: a floor it crosses leaves a gap for it
     sketch_at_point = True  # on the ground, it draws its own support at ``at``
     sketch_pulls = True  # its force is drawn pulling away from the body (a tension)
@@ -69,7 +71,6 @@ class Link(Joint):
     @classmethod
     def read(cls, reader, name, raw, body, at):
         entry = f"joints.{name}"
-        read_fields(reader, raw, entry, {"end"})
         if "at" not in raw:
             reader.fail("a link needs the point it hangs from or is tied to", entry, "at")
         end = reader.point_ref(raw.get("end", body), entry, "end")

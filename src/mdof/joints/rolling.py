@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..forces import Force
-from .base import Joint, latex_name, read_fields, register, simplified
+from ..keys import EXPRESSION, PAIR, Entry
+from .base import Joint, latex_name, register, simplified
 
 
 @register
@@ -31,6 +32,7 @@ class Rolling(Joint):
     radius: sp.Expr = sp.S.One
 
     kind = "rolling"
+    KEYS = Entry({"normal": PAIR, "radius": EXPRESSION}, required=("normal", "radius"))
     sketch_stage = "ground"  # its floor joins the others
 
     def sketch(self, sc) -> None:
@@ -50,7 +52,6 @@ class Rolling(Joint):
     @classmethod
     def read(cls, reader, name, raw, body, at):
         entry = f"joints.{name}"
-        read_fields(reader, raw, entry, {"normal", "radius"})
         if at != body:
             reader.fail("a rolling joint acts at its computed contact point: leave 'at' out", entry, "at")
         for key in ("normal", "radius"):

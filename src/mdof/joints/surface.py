@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ..keys import PAIR, Entry
 from .base import Joint, latex_name, register
 
 
@@ -22,6 +23,7 @@ from .base import Joint, latex_name, register
 @dataclass(frozen=True)
 class Surface(Joint):
     kind = "surface"
+    KEYS = Entry({"normal": PAIR}, required=("normal",))
     aliases = ("guide",)
 
     @classmethod
