@@ -325,7 +325,10 @@ def test_displayed_magnitude_reads_positive():
 
 
 def test_drawing_values_from_the_model_file(tmp_path):
-    text = (SYSTEMS / "sistema_2.yaml").read_text(encoding="utf-8") + "drawing: {values: {L: 3}}\n"
+    # sistema_2.yaml has its own drawing: section; a second one would be refused (a key twice).
+    text = (SYSTEMS / "sistema_2.yaml").read_text(encoding="utf-8").replace("drawing:\n  values: {L: 3}\n", "")
+    assert "drawing:" not in text
+    text += "drawing: {values: {L: 3}}\n"
     path = tmp_path / "s2.yaml"
     path.write_text(text, encoding="utf-8")
     model = load_model(path)

@@ -73,6 +73,8 @@ def _parse_params(text: str | None) -> dict[str, float] | None:
         if not math.isfinite(number):
             raise ModelError(f"the value of {name.strip()} is not a finite number: {value.strip()!r}",
                              entry="--params")
+        if name.strip() in out:
+            raise ModelError(f"{name.strip()} is given twice", entry="--params")
         out[name.strip()] = number
     return out
 

@@ -129,9 +129,14 @@ def load_data(path: str | Path) -> Any:
     return parse_data(text, name)
 
 
+class _DuplicateKey(yaml.constructor.ConstructorError):
+    """A key given twice in one mapping (YAML itself would keep the last one without a word)."""
+
+
 class _DataLoader(yaml.SafeLoader):
     """PyYAML's safe loader without aliases: ``*name`` can repeat a node so that a short file
-    expands to millions of nodes, and a model file has no use for it."""
+    expands to millions of nodes, and a model file has no use for it. A mapping that holds a
+    key twice (two ``springs:`` sections, two springs ``k1``) is refused: the last would win."""
 
     def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
@@ -139,6 +144,21 @@ class _DataLoader(yaml.SafeLoader):
             raise yaml.composer.ComposerError(
                 None, None, "YAML aliases (*name) are not allowed in a model file", event.start_mark)
         return super().compose_node(parent, index)
+
+    def construct_mapping(self, node, deep=False):
+        first: dict = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self.construct_object(key_node, deep=True)
+            try:
+                line = first.setdefault(key, key_node.start_mark.line + 1)
+            except TypeError:  # an unhashable key: the constructor says so
+                continue
+            if line != key_node.start_mark.line + 1:
+                raise _DuplicateKey(None, None, f"the key {key!r} is given twice (first at line {line}; "
+                                                "YAML would keep the last one)", key_node.start_mark)
+        return super().construct_mapping(node, deep)
 
 
 def parse_data(text: str, source: str = "<model>") -> Any:
@@ -153,7 +173,7 @@ def parse_data(text: str, source: str = "<model>") -> Any:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        what = "YAML" if "not allowed" in problem else "malformed YAML"
+        what = "YAML" if "not allowed" in problem or isinstance(exc, _DuplicateKey) else "malformed YAML"
         raise ModelError(f"{what} at {where}: {problem}", file=source) from None
 
 
@@ -251,11 +271,14 @@ class _Reader:
             out = {}
             for i, item in enumerate(value):
                 if isinstance(item, str):
-                    out[item] = {}
+                    name, entry = item, {}
                 elif isinstance(item, dict) and "name" in item:
-                    out[str(item["name"])] = {k: v for k, v in item.items() if k != "name"}
+                    name, entry = str(item["name"]), {k: v for k, v in item.items() if k != "name"}
                 else:
                     self.fail("each item needs a 'name'", f"{key}[{i}]")
+                if name in out:
+                    self.fail(f"the name '{name}' is given twice", f"{key}[{i}]")
+                out[name] = entry
             return out
         if not isinstance(value, dict):
             self.fail("expected a mapping of names to entries", key)
