@@ -15,6 +15,7 @@ import sympy as sp
 
 from . import derive
 from .model import ModelError
+from .reader import SCHEMA_FILE, schema_text
 
 _EPILOG = """\
 The JSON object has the keys:
@@ -35,17 +36,6 @@ file, the entry and the field).
 example:
   python -m mdof derive derivations/systems/sistema_1.yaml --json --params m=1,k=100
 """
-
-
-#: The schema's file beside the model files, which ``mdof new`` names in its first line.
-SCHEMA_FILE = "model.schema.json"
-
-
-def schema_text() -> str:
-    """The JSON Schema of a model file as ``mdof schema`` prints it (and as it is committed)."""
-    from .reader import schema
-
-    return json.dumps(schema(), indent=2, ensure_ascii=False) + "\n"
 
 
 def _strings(X: sp.Matrix) -> list:

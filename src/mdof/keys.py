@@ -69,9 +69,9 @@ class Entry:
                      self.forms + other.forms, self.exclusive + other.exclusive,
                      other.what or self.what, other.noun)
 
-    def object_schema(self, extra: Mapping[str, Any] | None = None) -> dict:
-        """The schema of the entry written as a mapping (``extra``: keys added, e.g. ``name``)."""
-        props = {key: _schema(value) for key, value in {**self.keys, **(extra or {})}.items()}
+    def object_schema(self) -> dict:
+        """The schema of the entry written as a mapping (not in its other ``forms``)."""
+        props = {key: _schema(value) for key, value in self.keys.items()}
         out: dict = {"type": "object", "properties": props, "additionalProperties": False}
         if self.required:
             out["required"] = list(self.required)
@@ -82,8 +82,8 @@ class Entry:
             out["description"] = self.what
         return out
 
-    def schema(self, extra: Mapping[str, Any] | None = None) -> dict:
-        return with_forms(self.object_schema(extra), self.forms)
+    def schema(self) -> dict:
+        return with_forms(self.object_schema(), self.forms)
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,8 @@ class Names:
     """A mapping from names the file chooses to entries (or to values) of one kind. ``among``:
     the names must be those declared in that section of the file (``analysis.values`` holds
     parameters); ``noun`` is what one name is called in a message. ``lists``: the section may
-    also be a list of names or of entries with a ``name`` (the reader accepts both forms)."""
+    also be a list of names (``parameters: [m, k]``; the reader also takes a list of entries
+    with a ``name``, which the schema leaves out: one way to write an entry, for the editor)."""
     entry: Any
     among: str | None = None
     noun: str = "name"
@@ -99,13 +100,7 @@ class Names:
 
     def schema(self) -> dict:
         out: dict = {"type": "object", "additionalProperties": _schema(self.entry)}
-        if not self.lists:
-            return out
-        item = self.entry
-        named = (item.object_schema({"name": NAME}) if isinstance(item, Entry) else
-                 item.schema({"name": NAME}) if isinstance(item, Variants) else None)
-        items = {"anyOf": [NAME, named]} if named else NAME
-        return {"anyOf": [out, {"type": "array", "items": items}, NULL]}
+        return {"anyOf": [out, {"type": "array", "items": NAME}, NULL]} if self.lists else out
 
 
 @dataclass(frozen=True)
@@ -125,10 +120,10 @@ class Variants:
     left to the reader (an unknown joint ``type`` is its message)."""
     cases: tuple[Case, ...]
 
-    def schema(self, extra: Mapping[str, Any] | None = None) -> dict:
+    def schema(self) -> dict:
         out = []
         for c in self.cases:
-            s = c.entry.object_schema(extra)
+            s = c.entry.object_schema()
             if c.equals:
                 s["properties"][c.when] = {"enum": list(c.equals)}
             if c.when is not None and c.when not in s.get("required", []):

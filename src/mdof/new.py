@@ -7,6 +7,11 @@ its placeholder titles in the chosen language (both languages' titles are there,
 report is bilingual). It refuses to overwrite a file. ``make new NAME=my_system`` calls it; the
 next ``make report`` gives the system its chapter.
 
+Its first line, ``# yaml-language-server: $schema=model.schema.json``, points an editor (VS Code's
+YAML extension) to the schema of the format (``mdof schema``, :func:`mdof.reader.schema`), which it
+writes beside the file when it is not there yet (derivations/systems/ holds it already): the
+editor then completes the keys and underlines a misspelt one as the student types.
+
 Registered in :mod:`mdof.cli` by :func:`register` (one line there).
 """
 from __future__ import annotations
@@ -17,6 +22,7 @@ import sys
 from pathlib import Path
 
 from mdof.i18n import DEFAULT, LANGUAGES
+from mdof.reader import SCHEMA_FILE, schema_text
 
 COMMENTS = {
     "es": {
@@ -74,6 +80,7 @@ TITLES = {"es": "Nuevo sistema {name}", "en": "New system {name}"}
 DESCRIPTIONS = {lang: COMMENTS[lang]["description"] for lang in COMMENTS}
 
 TEMPLATE = """\
+# yaml-language-server: $schema={schema}
 {head}
 name: {name}
 title: {{{titles}}}
@@ -126,7 +133,8 @@ def template(name: str, lang: str = DEFAULT, path: str = "") -> str:
     head = "\n".join(f"# {line}" for line in c["head"].format(name=name, path=path or f"{name}.yaml").splitlines())
     titles = ", ".join(f'{code}: "{TITLES[code].format(name=name)}"' for code in LANGUAGES if code in TITLES)
     descriptions = ", ".join(f'{code}: "{DESCRIPTIONS[code]}"' for code in LANGUAGES if code in DESCRIPTIONS)
-    return TEMPLATE.format(head=head, name=name, titles=titles, descriptions=descriptions, c=c)
+    return TEMPLATE.format(head=head, name=name, titles=titles, descriptions=descriptions, c=c,
+                           schema=SCHEMA_FILE)
 
 
 def write(name: str, folder: Path, lang: str = DEFAULT) -> Path:
@@ -139,6 +147,9 @@ def write(name: str, folder: Path, lang: str = DEFAULT) -> Path:
     target.parent.mkdir(parents=True, exist_ok=True)
     with open(target, "x", encoding="utf-8") as out:  # "x": never overwrite, even in a race
         out.write(template(name, lang, str(target)))
+    schema = target.parent / SCHEMA_FILE
+    if not schema.exists():  # the one the first line names; a file already there is left alone
+        schema.write_text(schema_text(), encoding="utf-8")
     return target
 
 

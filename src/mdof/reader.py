@@ -104,6 +104,18 @@ def schema() -> dict:
                             "A planar lumped system for mdof (python -m mdof derive FILE).")
 
 
+#: The schema's file beside the model files (derivations/systems/), named by the first line
+#: ``mdof new`` writes, ``# yaml-language-server: $schema=model.schema.json``.
+SCHEMA_FILE = "model.schema.json"
+
+
+def schema_text() -> str:
+    """:func:`schema` as ``mdof schema`` prints it and :data:`SCHEMA_FILE` holds it."""
+    import json
+
+    return json.dumps(schema(), indent=2, ensure_ascii=False) + "\n"
+
+
 def load_model(path: str | Path) -> Model:
     """Read a model file (YAML). Raises :class:`ModelError` on any mistake."""
     path = Path(path)
