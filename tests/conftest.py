@@ -9,12 +9,24 @@ SYSTEMS = ROOT / "derivations" / "systems"
 def discover_systems(folder: Path = SYSTEMS) -> list[str]:
     """The stems of every model file (``*.yaml``) in ``folder``, sorted: what "every shipped
     system" means for the tests, so that a new file in derivations/systems/ is tested without
-    editing a list."""
-    return sorted(p.stem for p in Path(folder).glob("*.yaml") if p.is_file())
+    editing a list. It is the report's discovery (a ``.yml`` file or a stem that cannot name a
+    page is a :class:`~mdof.report.messages.BuildError`, not skipped)."""
+    from mdof.report.systems import find_models, reserved_names
+
+    return [p.stem for p in find_models(folder, reserved_names(Path(folder).parent, ROOT / "docs"))]
+
+
+def _shipped() -> list[str]:
+    from mdof.report.messages import BuildError
+
+    try:
+        return discover_systems()
+    except BuildError as exc:  # one line at collection, as make report says it
+        raise pytest.UsageError(f"derivations/systems: {exc}") from None
 
 
 #: The shipped systems, as found on disk when the tests are collected.
-SYSTEM_STEMS = discover_systems()
+SYSTEM_STEMS = _shipped()
 
 
 @pytest.fixture(params=SYSTEM_STEMS)

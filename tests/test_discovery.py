@@ -4,9 +4,14 @@ from __future__ import annotations
 
 import shutil
 
-import mdof
+import pytest
 
-from conftest import SYSTEM_STEMS, SYSTEMS, discover_systems
+import mdof
+from mdof.report import systems
+from mdof.report.messages import BuildError
+
+from conftest import ROOT, SYSTEM_STEMS, SYSTEMS, discover_systems
+from test_site import run_builder
 
 ONE_BLOCK = """\
 name: one_block
@@ -44,3 +49,78 @@ def test_a_one_block_model_dropped_in_the_folder_is_picked_up(tmp_path):
     # What the parametrised tests then do with it: both routes agree on a block on a spring.
     d = mdof.derive(folder / "one_block.yaml")
     assert d.agreement.holds and d.linear.K[0, 0] == d.model.parameters[1].symbol
+
+
+# -- what discovery cannot take is named, not skipped --------------------------------------------------
+
+def one_block_folder(tmp_path, name):
+    folder = tmp_path / "systems"
+    folder.mkdir()
+    (folder / "sistema_1.yaml").write_text((SYSTEMS / "sistema_1.yaml").read_text())
+    (folder / name).write_text(ONE_BLOCK)
+    return folder
+
+
+@pytest.mark.parametrize("name", ["one_block.yml", "one_block.YAML"])
+def test_a_model_file_with_another_yaml_suffix_is_named_with_its_new_name(tmp_path, name):
+    folder = one_block_folder(tmp_path, name)
+    for discovery in (lambda: discover_systems(folder), lambda: systems.discover(tmp_path)):
+        with pytest.raises(BuildError, match=rf"systems/{name}: a model file ends in \.yaml: rename it one_block\.yaml$"):
+            discovery()
+
+
+@pytest.mark.parametrize("name, new", [("Péndulo doble.yaml", "Pendulo_doble.yaml"), ("two blocks.yaml", "two_blocks.yaml"),
+                                       ("_draft.yaml", "draft.yaml")])
+def test_a_stem_that_cannot_name_a_page_is_named_with_what_to_rename_it(tmp_path, name, new):
+    folder = one_block_folder(tmp_path, name)
+    with pytest.raises(BuildError, match=rf"cannot name a system's pages .*: rename it {new}$"):
+        discover_systems(folder)
+    (folder / name).rename(folder / new)  # and renamed as it says, it is a system
+    assert new[:-5] in discover_systems(folder)
+
+
+RESERVED = systems.reserved_names(ROOT / "derivations", ROOT / "docs")
+
+
+def test_the_names_the_report_uses_come_from_the_builder_the_docs_and_the_sources():
+    assert {"results", "comparison", "index", "fbd", "lagrange", "examples", "print", "downloads", "assets",
+            "figures", "about"} <= set(RESERVED)
+    assert not set(RESERVED) & set(SYSTEM_STEMS)
+
+
+@pytest.mark.parametrize("name", sorted(RESERVED))
+def test_a_stem_the_report_uses_is_refused_naming_the_clash(tmp_path, name):
+    folder = one_block_folder(tmp_path, f"{name.capitalize()}.yaml")  # in any case
+    with pytest.raises(BuildError) as info:
+        systems.find_models(folder, RESERVED)
+    assert f"'{name.capitalize()}' is {RESERVED[name]}: rename the model file" in str(info.value)
+
+
+def test_a_model_named_like_the_comparison_source_is_not_given_that_source_as_its_chapter(tmp_path):
+    sources = tmp_path / "derivations"
+    (sources / "systems").mkdir(parents=True)
+    shutil.copy(ROOT / "derivations" / "comparison.py", sources)
+    (sources / "systems" / "comparison.yaml").write_text(ONE_BLOCK)
+    with pytest.raises(BuildError, match="derivations/comparison.py, which is no system's chapter"):
+        systems.discover(sources)
+
+
+def test_two_stems_that_differ_only_in_case_are_refused(tmp_path):
+    folder = one_block_folder(tmp_path, "Sistema_1.yaml")
+    with pytest.raises(BuildError, match="differ only in case"):
+        discover_systems(folder)
+
+
+def test_make_report_stops_at_discovery_with_one_line_and_leaves_the_site(tmp_path):
+    sources = tmp_path / "derivations"
+    shutil.copytree(one_block_folder(tmp_path, "one block.yaml"), sources / "systems")
+    (tmp_path / "site").mkdir()
+    (tmp_path / "site" / "index.html").write_text("the previous site")
+    result = run_builder(tmp_path, sources, "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
+    assert result.returncode == 1
+    lines = result.stderr.splitlines()
+    assert len(lines) == 2 and "Traceback" not in result.stderr, result.stderr
+    assert lines[0].startswith("report: error: ") and "one block.yaml" in lines[0] and "one_block.yaml" in lines[0]
+    assert "left as it was" in lines[1]
+    assert [p.name for p in (tmp_path / "site").iterdir()] == ["index.html"]
+    assert not (tmp_path / "build" / "docs").exists()  # stopped before staging anything

@@ -101,12 +101,14 @@ def build_report(args: argparse.Namespace) -> None:
     same_fs = os.stat(build).st_dev == os.stat(site_dir.parent).st_dev
     tmp = (build if same_fs else site_dir.parent) / f".{site_dir.name}.tmp-{os.getpid()}"
 
+    # The systems first: a model file discovery cannot take stops the build before it writes.
+    found = systems.discover(sources_dir, docs)
+
     # 1. stage docs/
     origin = site.stage_docs(docs, args.root / "docs" / "assets", staged)
 
     # 2. the systems: a chapter generated for each model file without a source of its own;
     #    run (or reuse) every literate source
-    found = systems.discover(sources_dir)
     generated_sources = systems.write_generated(found, build / "generated")
     entries = run_sources(sources_dir, build / "cache", args, generated_sources, systems.plan_text(found))
 

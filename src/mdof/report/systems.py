@@ -11,6 +11,11 @@ A system is a model file ``<sources>/systems/<stem>.yaml``. Its *chapter* is
   (:mod:`mdof.report.narration`) and :mod:`mdof.report.chapter`. The builder writes it into
   ``build/generated/<stem>.py`` and runs it like any source (same kernel, same cache).
 
+Discovery (:func:`find_models`) names what it cannot take instead of skipping it: a file with
+another YAML suffix (``.yml``), a stem that is not a system name (:data:`STEM`: it names pages
+and files) and a stem the report itself uses (:func:`reserved_names`: its sections, its folders,
+the pages of ``docs/`` and of the sources) stop the build with one line saying what to rename.
+
 The order of the systems, everywhere (navigation, comparison, results summary), is
 :func:`order_key`: the assigned systems (``sistema_*``) first, then the chapter's examples
 (``example_*``), then every other system alphabetically; numbers inside a name count as numbers
@@ -23,14 +28,23 @@ The navigation (:func:`navigation`) is built in every language from the catalogu
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from mdof import i18n
 from mdof.i18n import LANGUAGES
+from mdof.report.messages import BuildError, rel
 
 #: Where each kind of page of a system goes, in the navigation's sections.
 SECTIONS = ("fbd", "lagrange", "results", "examples")
+#: The first page of a section (``fbd/index``) and of the site.
+INDEX = "index"
+#: The suffix of a model file; a file with another YAML suffix is named, not skipped.
+SUFFIX = ".yaml"
+#: A system's name, the stem of its model file: it names its pages (``fbd/<stem>``), its
+#: downloads and its figures, so it is ASCII letters, digits, ``_`` and ``-`` (not first).
+STEM = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
 GENERATED_HEADER = """\
 # ---
 # jupyter:
@@ -56,11 +70,78 @@ def order_key(stem: str) -> tuple:
     return (group, [int(p) if p.isdigit() else p.lower() for p in re.split(r"(\d+)", stem)])
 
 
-def model_files(sources: Path) -> list[Path]:
-    """The model files of ``sources/systems/``, in the order of :func:`order_key`."""
-    folder = Path(sources) / "systems"
-    files = [p for p in folder.glob("*.yaml") if p.is_file()] if folder.is_dir() else []
+def model_files(sources: Path, docs: Path | None = None) -> list[Path]:
+    """The model files of ``sources/systems/``, in the order of :func:`order_key`, checked by
+    :func:`find_models` against the names the report uses (:func:`reserved_names`)."""
+    files = find_models(Path(sources) / "systems", reserved_names(sources, docs))
     return sorted(files, key=lambda p: order_key(p.stem))
+
+
+def suggested_stem(stem: str) -> str:
+    """A system name close to ``stem``: accents dropped, every other character an ``_``.
+
+    >>> suggested_stem("Péndulo doble (v2)")
+    'Pendulo_doble_v2'
+    """
+    ascii_ = unicodedata.normalize("NFKD", stem).encode("ascii", "ignore").decode()
+    return re.sub(r"_+", "_", re.sub(r"[^A-Za-z0-9_-]", "_", ascii_)).strip("_-") or "my_system"
+
+
+def find_models(folder: Path, reserved: dict[str, str] | None = None) -> list[Path]:
+    """The model files ``*.yaml`` of ``folder`` (sorted by name); a :class:`BuildError` naming
+    the file and what to do for a file with another YAML suffix, a stem that is not a system
+    name (:data:`STEM`), two stems that differ only in case (one file on a case-blind disk), and
+    a stem in ``reserved`` (``{name: what of the report uses it}``, compared in lower case)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return []
+    found: dict[str, Path] = {}
+    for path in sorted(folder.iterdir()):
+        if not path.is_file() or not path.name.lower().endswith((".yaml", ".yml")):
+            continue
+        stem = path.name[:path.name.rfind(".")]
+        if not path.name.endswith(SUFFIX):
+            raise BuildError(f"{rel(path)}: a model file ends in {SUFFIX}: rename it {stem}{SUFFIX}")
+        if not STEM.fullmatch(stem):
+            raise BuildError(f"{rel(path)}: {stem!r} cannot name a system's pages (ASCII letters, digits, "
+                             f"'_' and '-'): rename it {suggested_stem(stem)}{SUFFIX}")
+        if (reserved or {}).get(stem.lower()):
+            raise BuildError(f"{rel(path)}: {stem!r} is {reserved[stem.lower()]}: rename the model file "
+                             f"(e.g. {stem}_system{SUFFIX})")
+        if stem.lower() in found:
+            raise BuildError(f"{rel(path)}: {stem!r} and {found[stem.lower()].stem!r} differ only in case "
+                             "(one page on a case-blind disk): rename one")
+        found[stem.lower()] = path
+    return sorted(found.values())
+
+
+def reserved_names(sources: Path | None = None, docs: Path | None = None) -> dict[str, str]:
+    """The names a system cannot take, each with what of the report uses it (lower case): the
+    sections, the first pages, the builder's folders and print page, the top-level names of
+    ``docs`` and the top-level pages and stems of the sources that are no system's chapter."""
+    from mdof.report import downloads, site
+    from mdof.report import sources as literate_sources
+    from mdof.report.literate import FIGURE_PREFIX
+
+    out = {name: f"a section of the report ({name}/)" for name in SECTIONS}
+    out[INDEX] = f"the first page of each section ({SECTIONS[0]}/{INDEX})"
+    out[downloads.FOLDER] = f"the report's folder of downloads ({downloads.FOLDER}/)"
+    figures = FIGURE_PREFIX.strip("@/")
+    out[figures] = f"the report's folder of figures ({figures}/)"
+    out[site.PRINT_PAGE] = f"the report's print page ({site.PRINT_PAGE})"
+    assets = site.MATHJAX_DEST.split("/")[0]
+    out[assets] = f"the report's folder of assets ({assets}/)"
+    if docs is not None and Path(docs).is_dir():
+        for path in sorted(Path(docs).iterdir()):
+            out.setdefault(path.name.split(".")[0], f"a page or folder of {rel(docs)} ({rel(path)})")
+    if sources is not None and Path(sources).is_dir():
+        for path in literate_sources.find(Path(sources)):
+            pages = literate_sources.Source(path).pages
+            if not any(page == f"{kind}/{path.stem}" for page in pages for kind in SECTIONS):
+                out.setdefault(path.stem, f"the stem of {rel(path)}, which is no system's chapter")
+            for page in pages:
+                out.setdefault(page.split("/")[0], f"a page of {rel(path)} ({page})")
+    return {name.lower(): what for name, what in out.items()}
 
 
 @dataclass
@@ -105,13 +186,14 @@ def titles_of(model: Path) -> dict[str, str]:
     return {lang: model.stem for lang in LANGUAGES}
 
 
-def discover(sources: Path) -> list[System]:
-    """Every system of ``sources`` (ordered), with the pages its chapter produces."""
+def discover(sources: Path, docs: Path | None = None) -> list[System]:
+    """Every system of ``sources`` (ordered), with the pages its chapter produces; a
+    :class:`BuildError` for a model file it cannot take (:func:`model_files`)."""
     from mdof.report.sources import Source
 
     sources = Path(sources)
     out = []
-    for model in model_files(sources):
+    for model in model_files(sources, docs):
         own = sources / f"{model.stem}.py"
         system = System(model.stem, model, own if own.is_file() else None, titles=titles_of(model))
         if system.source is not None:
@@ -208,11 +290,11 @@ def navigation(systems: list[System], pages: set[str]) -> dict[str, list]:
             return {words(key, lang): items} if items else None
 
         nav = [
-            entry("nav_intro", "index"),
-            section("nav_fbd", "fbd", ("nav_procedure", "fbd/index")),
-            section("nav_lagrange", "lagrange", ("nav_procedure", "lagrange/index")),
+            entry("nav_intro", INDEX),
+            section("nav_fbd", "fbd", ("nav_procedure", f"fbd/{INDEX}")),
+            section("nav_lagrange", "lagrange", ("nav_procedure", f"lagrange/{INDEX}")),
             entry("nav_comparison", "comparison"),
-            section("nav_results", "results", ("nav_summary", "results/index")),
+            section("nav_results", "results", ("nav_summary", f"results/{INDEX}")),
             section("nav_examples", "examples"),
             entry("nav_about", "about"),  # how the report was made: last, apart from the physics
         ]
