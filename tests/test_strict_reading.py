@@ -70,6 +70,16 @@ def test_mdof_new_writes_the_schema_beside_the_file_and_leaves_one_there_alone(t
     assert (tmp_path / SCHEMA_FILE).read_text(encoding="utf-8") == "{}\n"
 
 
+@pytest.mark.parametrize("name", ["results", "index", "comparison"])
+def test_mdof_new_refuses_a_name_the_report_uses(tmp_path, name):
+    import shutil
+
+    shutil.copy(ROOT / "derivations" / "comparison.py", tmp_path)
+    result = run_cli("new", name, "--dir", tmp_path / "systems")
+    assert result.returncode == 2 and "choose another NAME" in result.stderr
+    assert not (tmp_path / "systems" / f"{name}.yaml").exists()
+
+
 def _variants(spec, seen=None):
     """Every :class:`keys.Variants` in the declarations."""
     seen = [] if seen is None else seen
@@ -230,6 +240,14 @@ def test_numbers_for_an_undeclared_name_are_refused(section, name, noun):
         model_from_dict(data, source="s2.yaml")
     assert info.value.entry == f"{section}.{name}.{wrong}"
     assert f"unknown {noun} {wrong!r} (did you mean" in info.value.message
+
+
+def test_a_very_long_unknown_key_is_shown_cut_on_one_line():
+    data = copy.deepcopy(raw("sistema_1"))
+    data["springs"]["k1"]["s" * 100_000] = 1
+    with pytest.raises(ModelError) as info:
+        model_from_dict(data)
+    assert len(str(info.value)) < 300 and "(100000 characters)" in str(info.value)
 
 
 def test_a_description_in_one_string_is_read_in_every_language():

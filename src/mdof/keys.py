@@ -155,10 +155,12 @@ def unknown(word: str, given: Any, known: list[str] | set[str], what: str = "") 
     >>> unknown("key", "torsional", ["axis", "at"], "a block")
     "unknown key 'torsional' (a block takes: at, axis)"
     """
-    close = difflib.get_close_matches(str(given), [str(k) for k in known], n=1)
+    text = str(given)
+    shown = repr(text) if len(text) <= 60 else repr(text[:60]) + f"… ({len(text)} characters)"
+    close = difflib.get_close_matches(text, [str(k) for k in known], n=1) if len(text) <= 60 else []
     if close:
-        return f"unknown {word} {str(given)!r} (did you mean {close[0]!r}?)"
-    return f"unknown {word} {str(given)!r} ({what + ' takes' if what else 'known'}: {', '.join(sorted(map(str, known)))})"
+        return f"unknown {word} {shown} (did you mean {close[0]!r}?)"
+    return f"unknown {word} {shown} ({what + ' takes' if what else 'known'}: {', '.join(sorted(map(str, known)))})"
 
 
 def check(raw: Any, spec: Any, path: list[str], fail: Fail, declared: Declared | None = None) -> None:

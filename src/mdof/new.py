@@ -141,6 +141,11 @@ def write(name: str, folder: Path, lang: str = DEFAULT) -> Path:
     """Write ``folder/<name>.yaml``; a FileExistsError when it exists, a ValueError for a bad name."""
     if not NAME.fullmatch(name):
         raise ValueError(f"{name!r} is not a system name (a letter, then letters, digits and _)")
+    from mdof.report.systems import reserved_names  # the names make report refuses, found as it finds them
+
+    taken = reserved_names(Path(folder).parent).get(name.lower())
+    if taken:
+        raise ValueError(f"{name!r} is {taken}: choose another NAME")
     target = Path(folder) / f"{name}.yaml"
     if target.exists():
         raise FileExistsError(f"{target} already exists; it is left as it was (choose another NAME or remove it)")
