@@ -147,6 +147,14 @@ def _schema(value: Any) -> dict:
     return value.schema() if isinstance(value, (Entry, Names, Variants)) else dict(value)
 
 
+#: Longest key or name quoted whole in a message (a message stays one readable line).
+_LONG = 60
+
+
+def _cut(text: str) -> str:
+    return text if len(text) <= _LONG else text[:_LONG] + "…"
+
+
 def unknown(word: str, given: Any, known: list[str] | set[str], what: str = "") -> str:
     """The message for a key or a name nobody declared, with the closest known one.
 
@@ -156,8 +164,8 @@ def unknown(word: str, given: Any, known: list[str] | set[str], what: str = "") 
     "unknown key 'torsional' (a block takes: at, axis)"
     """
     text = str(given)
-    shown = repr(text) if len(text) <= 60 else repr(text[:60]) + f"… ({len(text)} characters)"
-    close = difflib.get_close_matches(text, [str(k) for k in known], n=1) if len(text) <= 60 else []
+    shown = repr(text) if len(text) <= _LONG else repr(text[:_LONG]) + f"… ({len(text)} characters)"
+    close = difflib.get_close_matches(text, [str(k) for k in known], n=1) if len(text) <= _LONG else []
     if close:
         return f"unknown {word} {shown} (did you mean {close[0]!r}?)"
     return f"unknown {word} {shown} ({what + ' takes' if what else 'known'}: {', '.join(sorted(map(str, known)))})"
@@ -180,7 +188,7 @@ def check(raw: Any, spec: Any, path: list[str], fail: Fail, declared: Declared |
             return
         for key in raw:
             if key not in spec.keys:
-                entry, fld = _where(path, str(key))
+                entry, fld = _where(path, _cut(str(key)))
                 fail(unknown(spec.noun, key, list(spec.keys), spec.what), entry, fld)
         for group in spec.exclusive:
             given = [k for k in group if k in raw]
@@ -199,7 +207,7 @@ def check(raw: Any, spec: Any, path: list[str], fail: Fail, declared: Declared |
             return
         known = declared(spec.among) if (declared and spec.among) else None
         for name, value in items:
-            here = [".".join([*path, name])]
+            here = [".".join([*path, _cut(name)])]
             if known is not None and name not in known:
                 fail(unknown(spec.noun, name, sorted(known), f"the {spec.among} declared"), here[0], None)
             check(value, spec.entry, here, fail, declared)
