@@ -24,7 +24,7 @@ says what an editor can check; the readers check the rest (an expression's symbo
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
 #: An expression: a number, or the text of one (read by :mod:`mdof.expression`).
@@ -155,20 +155,24 @@ def _cut(text: str) -> str:
     return text if len(text) <= _LONG else text[:_LONG] + "…"
 
 
-def unknown(word: str, given: Any, known: list[str] | set[str], what: str = "") -> str:
-    """The message for a key or a name nobody declared, with the closest known one.
+def unknown(word: str, given: Any, known: list[str] | set[str], what: str = "", listing: str = "") -> str:
+    """The message for a key or a name nobody declared, with the closest known one (else the
+    known ones, after ``listing``, or what ``what`` takes).
 
     >>> unknown("key", "axes", ["axis", "at", "width"])
     "unknown key 'axes' (did you mean 'axis'?)"
     >>> unknown("key", "torsional", ["axis", "at"], "a block")
     "unknown key 'torsional' (a block takes: at, axis)"
+    >>> unknown("parameter", "q", ["k", "m"], listing="the parameters are")
+    "unknown parameter 'q' (the parameters are k, m)"
     """
     text = str(given)
     shown = repr(text) if len(text) <= _LONG else repr(text[:_LONG]) + f"… ({len(text)} characters)"
     close = difflib.get_close_matches(text, [str(k) for k in known], n=1) if len(text) <= _LONG else []
     if close:
         return f"unknown {word} {shown} (did you mean {close[0]!r}?)"
-    return f"unknown {word} {shown} ({what + ' takes' if what else 'known'}: {', '.join(sorted(map(str, known)))})"
+    lead = listing or (f"{what} takes:" if what else "known:")
+    return f"unknown {word} {shown} ({lead} {', '.join(sorted(map(str, known)))})"
 
 
 def check(raw: Any, spec: Any, path: list[str], fail: Fail, declared: Declared | None = None) -> None:
@@ -209,7 +213,7 @@ def check(raw: Any, spec: Any, path: list[str], fail: Fail, declared: Declared |
         for name, value in items:
             here = [".".join([*path, _cut(name)])]
             if known is not None and name not in known:
-                fail(unknown(spec.noun, name, sorted(known), f"the {spec.among} declared"), here[0], None)
+                fail(unknown(spec.noun, name, sorted(known), listing=f"the {spec.among} are"), here[0], None)
             check(value, spec.entry, here, fail, declared)
 
 
