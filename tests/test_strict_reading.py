@@ -12,7 +12,6 @@ import jsonschema  # installed with nbformat (Jupyter), which the report needs
 import pytest
 import yaml
 
-import mdof
 from mdof import keys
 from mdof.model import ModelError, model_from_dict
 from mdof.reader import SCHEMA_FILE, load_data, model_from_text, model_keys, schema, schema_text
