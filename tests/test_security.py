@@ -186,3 +186,91 @@ def test_an_unknown_symbol_is_named():
 def test_the_matrix_form_is_only_for_the_report():
     with pytest.raises(ExpressionError):
         parse("Matrix([[1]])", {})
+
+
+# -- latex: names are TeX from an allowed set (mdof.latex) ---------------------------------------
+
+#: The one-block model with a plain mass, for the names.
+LATEX_BASE = BASE.replace("MASS", "m")
+#: Where a model file holds a ``latex:`` name: (entry, field, the model text with NAME in it).
+LATEX_PLACES = {
+    "parameter": ("parameters.m", "latex", LATEX_BASE.replace("m: {latex: m}", "m: {latex: NAME}")),
+    "coordinate": ("coordinates.x", "latex", LATEX_BASE.replace("x: {latex: x}", "x: {latex: NAME}")),
+    "input": ("inputs.F", "latex", LATEX_BASE.replace("F: {latex: F}", "F: {latex: NAME}")),
+    "spring": ("springs.k1", "latex", LATEX_BASE.replace("stiffness: k}", "stiffness: k, latex: NAME}")),
+    "surface": ("bodies.b", "block.surface_latex",
+                LATEX_BASE.replace("block: {coordinate: x,", "block: {coordinate: x, surface_latex: NAME,")),
+    "force": ("forces.P", "latex", LATEX_BASE + "forces: {P: {point: b, magnitude: F(t), latex: NAME}}\n"),
+    "joint": ("joints.O", "latex", LATEX_BASE.replace("bodies:", "bodies:\n  r: {mass: m, inertia: m, position: [-1, 0], "
+                                                "angle: x}\n", 1).replace("mass: m, block: {coordinate: x, at: [0, 0]}",
+                                                                            "mass: m, position: [x, 0]")
+              + "joints: {O: {type: pin, body: r, at: W, latex: NAME}}\n"),
+}
+
+HOSTILE_TEX = {
+    "href": r"\href{javascript:alert(1)}{x}",
+    "url": r"\url{http://example.com}",
+    "html": r"\htmlClass{x}{y}",
+    "require": r"\require{html}",
+    "class": r"\class{x}{y}",
+    "style": r"\style{color:red}{x}",
+    "def": r"\def\x{y}\x",
+    "newcommand": r"\newcommand{\x}{y}",
+    "dollar": "x$<img src=x onerror=alert(1)>$",
+    "percent": "x % comment",
+    "hash": "#1",
+    "ampersand": "a & b",
+    "angle": "<b>x</b>",
+    "pipe": "a|b",
+    "line-break": r"a\\b",
+    "unbalanced": "x_{1",
+    "closing": "x}_1",
+    "newline": "x\ny",
+    "long": "x" * 101,
+}
+
+
+@pytest.mark.parametrize("kind", sorted(HOSTILE_TEX))
+@pytest.mark.parametrize("place", sorted(LATEX_PLACES))
+def test_a_latex_name_outside_the_allowed_set_is_refused(place, kind):
+    entry, field, text = LATEX_PLACES[place]
+    text = text.replace("NAME", yaml.safe_dump(HOSTILE_TEX[kind], default_style='"', width=1000).strip())
+    with pytest.raises(ModelError) as err:
+        model_from_text(text, "hostile.yaml")
+    e = err.value
+    assert (e.file, e.entry, e.field) == ("hostile.yaml", entry, field), str(e)
+    assert "\n" not in str(e)
+
+
+@pytest.mark.parametrize("place", sorted(LATEX_PLACES))
+def test_an_allowed_latex_name_reads(place):
+    entry, _, text = LATEX_PLACES[place]
+    name = r"\dot{\varphi}_{1}'"
+    model = model_from_text(text.replace("NAME", yaml.safe_dump(name, default_style='"').strip()), "ok.yaml")
+    names = ([e.latex for e in model.parameters + model.coordinates + model.inputs + model.springs + model.loads]
+             + [tex for j in model.joints for tex in j.latex])
+    assert name in names or rf"N_{{{name}}}" in names or f"{name}_x" in names  # kept as written
+
+
+def test_a_hostile_latex_name_exits_2_from_the_cli(tmp_path):
+    path = tmp_path / "hostile.yaml"
+    path.write_text(LATEX_BASE.replace("m: {latex: m}", r'm: {latex: "\\href{javascript:alert(1)}{m}"}'), encoding="utf-8")
+    run = run_cli("derive", path)
+    assert run.returncode == 2
+    assert run.stderr.count("\n") == 1 and "Traceback" not in run.stderr
+    assert str(path) in run.stderr and "parameters.m" in run.stderr and "'latex'" in run.stderr
+    assert "\\href" in run.stderr
+
+
+def test_every_allowed_latex_command_is_typeset_by_mathtext():
+    """The figures write the names through matplotlib's mathtext: a command on the list that it
+    did not know would break a figure instead of being refused when the file is read."""
+    from matplotlib.mathtext import MathTextParser
+
+    from mdof import latex
+    parser = MathTextParser("path")
+    for command in sorted(latex.COMMANDS):
+        arg = "{x}" if command in latex.ACCENTS or command in latex.FONTS else ""
+        tex = rf"\{command}{arg}_1'"
+        assert latex.problem(tex) is None
+        parser.parse(f"${tex}$")  # raises ValueError on a command mathtext does not know

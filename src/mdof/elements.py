@@ -48,7 +48,7 @@ class Element:
         if field not in raw:
             reader.fail(f"missing the {field}", entry, field)
         k = reader.positive(raw[field], entry, field, field)
-        return cls(name, a, b, k, reader.axis(raw, a, b, entry), str(raw.get("latex", sp.latex(k))))
+        return cls(name, a, b, k, reader.axis(raw, a, b, entry), reader.latex(raw, entry, sp.latex(k)))
 
     def size(self, model) -> sp.Expr:
         """The tension (positive when the element pulls its ends together)."""

@@ -58,7 +58,7 @@ class PointForce(Load):
     def read(cls, reader, name, raw, entry):
         p = reader.point_ref(raw.get("point"), entry, "point")
         load = cls(name, reader.model.owner(p), p, _magnitude(reader, raw, entry),
-                   reader.unit(raw.get("direction", [1, 0]), entry, "direction"), str(raw.get("latex", name)))
+                   reader.unit(raw.get("direction", [1, 0]), entry, "direction"), reader.latex(raw, entry, name))
         if load.body is None:
             reader.fail("a force on the ground does nothing; put it on a body's point", entry, "point")
         return load
@@ -81,7 +81,7 @@ class Couple(Load):
         b = raw.get("body")
         if b not in reader.model._bodies:
             reader.fail(f"unknown body {b!r}", entry, "body")
-        return cls(name, b, None, _magnitude(reader, raw, entry), None, str(raw.get("latex", name)))
+        return cls(name, b, None, _magnitude(reader, raw, entry), None, reader.latex(raw, entry, name))
 
     def forces(self, model):
         return [Force(self.body, "moment", self.name, self.body, model.body(self.body).position,

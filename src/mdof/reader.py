@@ -31,6 +31,7 @@ from .i18n import LANGUAGES
 from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
 from .joints import Pin, Surface, joint_class, latex_name, REGISTRY as JOINTS
 from .kinematics import t
+from .latex import problem as latex_problem
 from .model import Body, Coordinate, Input, Model, Parameter, Point
 
 #: Largest model file read (bytes): a description of a lumped system is a few kilobytes.
@@ -215,6 +216,19 @@ class _Reader:
         if name in _FUNCTIONS or name == "t":
             self.fail(f"the name '{name}' is reserved", entry)
 
+    def latex(self, raw: dict, entry: str, default: str, key: str = "latex", field: str | None = None) -> str:
+        """An entry's ``latex:`` name, ``default`` when absent: TeX from the allowed set only
+        (:mod:`mdof.latex`), for it is written into every formula of the pages and figures."""
+        if key not in raw:
+            return default
+        value = raw[key]
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            value = str(value)
+        why = latex_problem(value)
+        if why is not None:
+            self.fail(why, entry, field or key)
+        return value
+
     def point_ref(self, value: Any, entry: str, fld: str) -> str:
         """A point name (or a body name, for its mass centre) that the model knows."""
         if not isinstance(value, str) or (value not in self.model.points and value not in self.model._bodies):
@@ -242,14 +256,14 @@ class _Reader:
             self.name_ok(name, entry)
             raw = self.entry_dict(raw, entry)
             s = sp.Symbol(name, positive=True)
-            model.parameters.append(Parameter(name, s, str(raw.get("latex", name)), self.text(raw)))
+            model.parameters.append(Parameter(name, s, self.latex(raw, entry, name), self.text(raw)))
             self.names[name] = s
         for name, raw in self.mapping("coordinates").items():
             entry = f"coordinates.{name}"
             self.name_ok(name, entry)
             raw = self.entry_dict(raw, entry)
             c = Coordinate(name, sp.Symbol(name, real=True), sp.Symbol(f"{name}_dot", real=True),
-                           sp.Symbol(f"{name}_ddot", real=True), str(raw.get("latex", name)),
+                           sp.Symbol(f"{name}_ddot", real=True), self.latex(raw, entry, name),
                            self.text(raw))
             model.coordinates.append(c)
             self.names[name] = c.q
@@ -261,7 +275,7 @@ class _Reader:
             self.name_ok(name, entry)
             raw = self.entry_dict(raw, entry)
             f = sp.Function(name, real=True)
-            model.inputs.append(Input(name, f, str(raw.get("latex", name)), self.text(raw)))
+            model.inputs.append(Input(name, f, self.latex(raw, entry, name), self.text(raw)))
             self.names[name] = f
         if d.get("gravity") is not None:
             model.gravity = self.positive(d["gravity"], "gravity", "gravity", "gravity")
@@ -389,7 +403,7 @@ class _Reader:
             jname = str(blk.get("surface", f"N_{name}"))
             normal = sp.Matrix([-axis[1], axis[0]])
             return self.add_body(body, Surface.build(jname, name, name, normal,
-                                                     str(blk.get("surface_latex", latex_name(jname)))))
+                                                     self.latex(blk, entry, latex_name(jname), "surface_latex", "block.surface_latex")))
         if "rod" in raw:
             rod = raw["rod"]
             if not isinstance(rod, dict):

@@ -89,7 +89,7 @@ class Joint:
     @classmethod
     def read(cls, reader, name: str, raw: dict, body: str, at: str) -> "Joint":
         """The joint of a ``joints:`` entry; ``body`` and ``at`` are already checked names.
-        ``reader`` offers ``expr``, ``unit``, ``positive``, ``point_ref``, ``fail`` and ``model``."""
+        ``reader`` offers ``expr``, ``unit``, ``positive``, ``point_ref``, ``latex``, ``fail`` and ``model``."""
         raise NotImplementedError
 
     # -- the free-body diagram -----------------------------------------------------------------

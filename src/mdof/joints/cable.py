@@ -73,7 +73,7 @@ class Cable(Joint):
         if leaves.free_symbols & set(reader.model.q):
             reader.fail("the offset of the tangent point is fixed (no coordinate)", entry, "leaves")
         direction = reader.unit(raw["direction"], entry, "direction")
-        latex = str(raw.get("latex", latex_name(name)))
+        latex = reader.latex(raw, f"joints.{name}", latex_name(name))
         return cls(name, body, at, (sp.Symbol(name, real=True),), (latex,), None, pulley, leaves, direction)
 
     def tangent_point(self, model) -> sp.Matrix:

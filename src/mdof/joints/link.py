@@ -75,7 +75,7 @@ class Link(Joint):
         end = reader.point_ref(raw.get("end", body), entry, "end")
         if reader.model.owner(end) != body:
             reader.fail(f"point '{end}' is not on body '{body}'", entry, "end")
-        latex = str(raw.get("latex", latex_name(name)))
+        latex = reader.latex(raw, f"joints.{name}", latex_name(name))
         return cls(name, body, at, (sp.Symbol(name, real=True),), (latex,), None, end)
 
     def direction(self, model) -> sp.Matrix:

@@ -34,7 +34,7 @@ class Pin(Joint):
 
     @classmethod
     def read(cls, reader, name, raw, body, at):
-        return cls.build(name, body, at, str(raw.get("latex", latex_name(name))))
+        return cls.build(name, body, at, reader.latex(raw, f"joints.{name}", latex_name(name)))
 
     def directions(self, model):
         return [(self.reactions[0], X), (self.reactions[1], Y)]

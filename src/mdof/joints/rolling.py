@@ -58,7 +58,7 @@ class Rolling(Joint):
                 reader.fail(f"a rolling joint needs its {key}", entry, key)
         normal = reader.unit(raw["normal"], entry, "normal")
         radius = reader.positive(raw["radius"], entry, "radius", "radius")
-        latex = str(raw.get("latex", latex_name(name)))
+        latex = reader.latex(raw, f"joints.{name}", latex_name(name))
         return cls(name, body, body, (sp.Symbol(f"N_{name}", real=True), sp.Symbol(f"F_{name}", real=True)),
                    (f"N_{{{latex}}}", f"F_{{{latex}}}"), normal, radius)
 

@@ -36,7 +36,7 @@ class Surface(Joint):
         if "normal" not in raw:
             reader.fail("a surface needs its normal direction", entry, "normal")
         return cls.build(name, body, at, reader.unit(raw["normal"], entry, "normal"),
-                         str(raw.get("latex", latex_name(name))))
+                         reader.latex(raw, entry, latex_name(name)))
 
     def directions(self, model):
         return [(self.reactions[0], self.normal)]
