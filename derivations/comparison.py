@@ -56,6 +56,7 @@
 # matrix relating the two methods' equations, $\mathbf{M}_\text{FBD} = \mathbf{R}\,\mathbf{M}_\text{Lag}$:
 
 # %%
+from mdof import plain
 from mdof.report import chapter as C
 from mdof.report.cache import derived  # mdof.derive, kept between builds (one edit derives one model)
 from mdof.report.literate import say, table
@@ -71,7 +72,7 @@ for system in C.systems():  # every model file of systems/, in the report's orde
     for lang in rows:
         relation = ("$\\mathbf{R} = \\mathbf{I}$" if d.agreement.identity else
                     ("combinación $\\mathbf{R}(q)$" if lang == "es" else "combination $\\mathbf{R}(q)$"))
-        rows[lang].append([f"[{d.model.title[lang]}]({page})", str(len(d.model.coordinates)), reactions, relation,
+        rows[lang].append([f"[{plain.markdown(d.model.title[lang])}]({page})", str(len(d.model.coordinates)), reactions, relation,
                            f"{n_checks}/{len(d.agreement.checks)} ✔"])
 say(es=table(rows["es"], ["sistema", "n", "reacciones eliminadas", "relación", "comprobaciones"]),
     en=table(rows["en"], ["system", "n", "reactions eliminated", "relation", "checks"]))

@@ -23,6 +23,7 @@
 # %%
 import sympy as sp
 
+from mdof import plain
 from mdof.i18n import LANGUAGES
 from mdof.report import chapter as C
 from mdof.report import narration as R
@@ -30,7 +31,7 @@ from mdof.report.cache import derived  # mdof.derive, kept between builds (one e
 from mdof.report.literate import md, say
 
 found = C.systems()  # every model file of systems/, in the report's order
-say(**{lang: "\n".join(f"- [{s.titles[lang]}]({C.link(s.page('results'), 'results/index')})" for s in found)
+say(**{lang: "\n".join(f"- [{plain.markdown(s.titles[lang])}]({C.link(s.page('results'), 'results/index')})" for s in found)
        for lang in LANGUAGES})
 
 # %%
@@ -38,7 +39,7 @@ for system in found:
     d = derived(system.model)
     assert d.agreement.holds
     lin = d.linear
-    say(es=f"## {d.model.title['es']}", en=f"## {d.model.title['en']}")
+    say(**{lang: f"## {plain.markdown(d.model.title[lang])}" for lang in LANGUAGES})  # a model's words as text
     # Written as on the system's pages (coefficients first, m g L): the narration's printer.
     md(f"$$ \\mathbf{{M}} = {R.tex(d, lin.M)}, \\qquad "
        f"\\mathbf{{K}} = {R.tex(d, lin.K)} $$")

@@ -16,6 +16,7 @@ import sympy as sp
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from .. import plain
 from ..model import Model
 from .canvas import Canvas, dot, pin
 from .frame import Frame, displaced
@@ -189,7 +190,7 @@ def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool, own: bool = 
     cv.ell = ell
     s.draw(cv, _THICK, gid=f"body:{body}")
     placed: list[np.ndarray] = [s.samples(cv.step)]
-    ax.set_title(b.text.get(lang) or body, fontsize=FONT + 1)
+    ax.set_title(plain.mathtext(b.text.get(lang) or body), fontsize=FONT + 1)
     bar = isinstance(s, Bar)
     along = unit(s.ends[1] - s.ends[0]) if bar else np.array([1.0, 0.0])
     side = -perp(along) if bar else np.array([-1.0, 1.0])
@@ -346,7 +347,7 @@ def free_body_caption(fbd, lang: str = "es", effective: bool = True) -> str:
         text += f" ({words('fbd_caption_reactions', lang)})"
     rigid = [b for b in fbd.model.bodies if b.kind == "rigid"] if effective else []
     if rigid:
-        names = [b.text.get(lang) or b.name for b in rigid]
+        names = [plain.markdown(b.text.get(lang) or b.name) for b in rigid]  # the caption is Markdown
         joined = names[0] if len(names) == 1 else f"{', '.join(names[:-1])} {words('and', lang)} {names[-1]}"
         key = "fbd_caption_effective_one" if len(rigid) == 1 else "fbd_caption_effective_many"
         text += " " + words(key, lang).format(bodies=joined)

@@ -1,6 +1,8 @@
 """What a chapter generated from a model file alone says beyond the shared narration, and what
 the sources that list every system (``comparison``, ``results``) call.
 
+* :func:`heading` -- a generated page's title (and the words under it) in every language, the
+  model's title as text (:func:`mdof.plain.markdown`), never spliced into the source;
 * :func:`model_path` -- where a source finds its model file: ``systems/<stem>.yaml`` in the
   project, or ``<stem>.yaml`` beside a downloaded notebook;
 * :func:`results_section` -- the results page from the model file's ``analysis:`` section
@@ -18,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mdof import draw
+from mdof import draw, plain
 from mdof.analysis import Harmonic, Signal, load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.report import narration as R
@@ -40,6 +42,27 @@ def model_path(stem: str) -> str:
     """``systems/<stem>.yaml`` when it exists (the project), else ``<stem>.yaml`` (a download)."""
     here = Path("systems") / f"{stem}.yaml"
     return here.as_posix() if here.is_file() else f"{stem}.yaml"
+
+
+#: The catalogue keys of each generated page's title and of the words under it.
+HEADINGS = {"fbd": ("fbd_title", "fbd_intro"), "lagrange": ("lagrange_title", "lagrange_intro"),
+            "results": ("results_title", None)}
+
+
+def heading(d, kind: str) -> None:
+    """The title of the generated page ``kind`` (fbd, lagrange, results) in every language,
+    with the model's title as text: the generated source names no word of the model file, it
+    asks for them here when it runs (:func:`mdof.report.systems.generated_source`)."""
+    title_key, intro_key = HEADINGS[kind]
+    stem = Path(d.model.source).stem
+    out = {}
+    for lang in LANGUAGES:
+        title = d.model.title.get(lang) or next(iter(d.model.title.values()), stem)
+        text = "# " + words(title_key, lang, title=plain.markdown(title))
+        if intro_key:
+            text += "\n\n" + words(intro_key, lang, fbd=f"../fbd/{stem}.md")
+        out[lang] = text
+    say(**out)
 
 
 def systems(sources: str | Path = "."):

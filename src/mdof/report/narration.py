@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
-from mdof import draw, i18n
+from mdof import draw, i18n, plain
 from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
@@ -181,6 +181,7 @@ def upper_first(text: str) -> str:
 
 
 def name(d, body, lang):
+    """A body's name in ``lang`` as the model file gives it (raw: :func:`mdof.plain.markdown` for a page)."""
     b = d.model.body(body)
     return b.text.get(lang, body)
 
@@ -243,14 +244,15 @@ def parameter_units(d) -> dict[str, str]:
 def model_section(d):
     m = d.model
     units = parameter_units(d)
-    say(**{lang: m.description.get(lang, "") for lang in LANGUAGES})
+    # The model file's words as text, never markup (mdof.plain), here and wherever they are shown.
+    say(**{lang: plain.markdown(m.description.get(lang, ""), paragraphs=True) for lang in LANGUAGES})
     figure("esquema", lambda lang: draw.plot_schematic(m, lang=lang).figure,
-           caption={lang: words("schematic_caption", lang, title=m.title[lang].split(':')[0])
+           caption={lang: words("schematic_caption", lang, title=plain.markdown(m.title[lang].split(':')[0]))
                     for lang in LANGUAGES})
 
     def tables(lang):
-        rows = [[f"${p.latex}$", p.text.get(lang, ""), units[p.name]] for p in m.parameters]
-        crow = [[f"${c.latex}$", c.text.get(lang, "")] for c in m.coordinates]
+        rows = [[f"${p.latex}$", plain.markdown(p.text.get(lang, "")), units[p.name]] for p in m.parameters]
+        crow = [[f"${c.latex}$", plain.markdown(c.text.get(lang, ""))] for c in m.coordinates]
         return (words("parameters_heading", lang, figure=figure_ref("esquema")) + "\n\n"
                 + table(rows, [words("head_symbol", lang), words("head_meaning", lang), words("head_unit", lang)],
                         align="llc")
@@ -282,7 +284,7 @@ def fbd_section(d):
                         _direction(f, lang)] for f in forces] for lang in LANGUAGES}
         # The reading convention once, at the first body; the next ones name the figure only.
         intro = "forces_intro" if b is m.bodies[0] else "forces_intro_again"
-        say(**{lang: f"### {upper_first(name(d, b.name, lang))}\n\n" + words(intro, lang, figure=figure_ref("dcl")) + "\n\n"
+        say(**{lang: f"### {plain.markdown(upper_first(name(d, b.name, lang)))}\n\n" + words(intro, lang, figure=figure_ref("dcl")) + "\n\n"
                + table(rows[lang], [words(k, lang) for k in ("head_force", "head_magnitude", "head_sense")], align="llc")
                for lang in LANGUAGES})
         for j, bal in enumerate(fbd.balances):
@@ -319,7 +321,7 @@ def fbd_section(d):
         for lang in LANGUAGES:
             # every balance a reaction is solved from holds terms, so it is numbered above
             rows[lang].append([f"${tex(d, step.reaction)}$",
-                               f"{what} {ref(balances[step.balance])}, {name(d, bal.body, lang)}"])
+                               f"{what} {ref(balances[step.balance])}, {plain.markdown(name(d, bal.body, lang))}"])
     say(**{lang: table(rows[lang], [words(k, lang) for k in ("head_reaction", "head_from_equation")])
            for lang in LANGUAGES})
     if fbd.steps:

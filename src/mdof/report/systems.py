@@ -22,11 +22,12 @@ The navigation (:func:`navigation`) is built in every language from the catalogu
 """
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from mdof import i18n
+from mdof import i18n, plain
 from mdof.i18n import LANGUAGES
 
 #: Where each kind of page of a system goes, in the navigation's sections.
@@ -77,7 +78,8 @@ class System:
         return self.source is None
 
     def nav_title(self, lang: str) -> str:
-        return self.titles.get(lang, self.stem).split(":")[0].strip() or self.stem
+        """The short title (before ``:``), as a label no template reads as HTML (:func:`mdof.plain.label`)."""
+        return plain.label(self.titles.get(lang, self.stem).split(":")[0].strip() or self.stem)
 
     def page(self, kind: str) -> str | None:
         """The page of ``kind`` (fbd, lagrange, results); a chapter example's single page otherwise."""
@@ -130,46 +132,50 @@ def plan_text(systems: list[System]) -> str:
 # --------------------------------------------------------------------------- generated chapters
 
 
-def _markdown(lines: str) -> str:
-    return "\n".join(f"# {line}".rstrip() for line in lines.splitlines())
+#: A stem the generated source may name: a page name (``mdof.report.sources.PAGE_NAME``'s
+#: letters), so that it is never more than a word in the cell markers and the code.
+SAFE_STEM = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
 
 
 def generated_source(system: System) -> str:
     """The literate source of a chapter generated from a model file alone.
 
     A short script that calls the shared narration: a starting point to copy to
-    ``derivations/<stem>.py`` and write prose into.
+    ``derivations/<stem>.py`` and write prose into. No word of the model file is written into
+    it (its title, description, names and meanings could hold a cell marker, ``!cmd`` or code):
+    the cells read the model file when they run, and the pages' titles are said by
+    :func:`mdof.report.chapter.heading` from the file, as text. Only the file's stem appears,
+    checked to be a page name (:data:`SAFE_STEM`), as a JSON string in the code.
     """
-    stem, file = system.stem, system.model.name
-    fbd = f"../fbd/{stem}.md"
+    from mdof.report.messages import BuildError, rel
+
+    stem = system.stem
+    if not SAFE_STEM.fullmatch(stem):
+        raise BuildError(f"{rel(system.model)}: the file name {stem!r} is not a page name: rename it with "
+                         "letters, digits, '_' and '-' only (e.g. my_system.yaml)")
+    name = json.dumps(stem)
     cells = [GENERATED_HEADER.rstrip("\n")]
-
-    def prose(page: str | None, key: str, intro: str | None, **values) -> None:
-        for i, lang in enumerate(LANGUAGES):
-            marker = f' page="{page}"' if page and i == 0 else ""
-            text = "# " + words(key, lang, title=system.titles[lang], **values)
-            if intro:
-                text += "\n\n" + words(intro, lang, file=file, fbd=fbd)
-            cells.append(f'# %% [markdown]{marker} tags=["{lang}"]\n' + _markdown(text))
-
-    prose(f"fbd/{stem}", "fbd_title", "fbd_intro")
     cells.append(
-        "# %%\n"
+        f'# %% page="fbd/{stem}"\n'
         "import mdof\n"
         "from mdof.report import chapter as C\n"
         "from mdof.report import narration as R\n"
         "\n"
-        f'model = C.model_path("{stem}")  # systems/{file}, or {file} beside this notebook\n'
+        f"model = C.model_path({name})  # systems/<stem>.yaml, or <stem>.yaml beside this notebook\n"
         "d = mdof.derive(model)\n"
+        'C.heading(d, "fbd")\n'
         "R.model_section(d)")
-    for i, lang in enumerate(LANGUAGES):
+    for lang in LANGUAGES:
         cells.append(f'# %% [markdown] tags=["{lang}"]\n' + _markdown(words("fbd_heading", lang)))
     cells.append("# %%\nR.fbd_section(d)")
-    prose(f"lagrange/{stem}", "lagrange_title", "lagrange_intro")
-    cells.append("# %%\nR.lagrange_section(d)\nR.agreement_section(d)")
-    prose(f"results/{stem}", "results_title", None)
-    cells.append("# %%\nC.results_section(d, model)")
+    cells.append(f'# %% page="lagrange/{stem}"\nC.heading(d, "lagrange")\nR.lagrange_section(d)\nR.agreement_section(d)')
+    cells.append(f'# %% page="results/{stem}"\nC.heading(d, "results")\nC.results_section(d, model)')
     return "\n\n".join(cells) + "\n"
+
+
+def _markdown(lines: str) -> str:
+    """Catalogue words (never a model file's) as the lines of a Markdown cell."""
+    return "\n".join(f"# {line}".rstrip() for line in lines.splitlines())
 
 
 def write_generated(systems: list[System], folder: Path) -> list[Path]:
