@@ -6,6 +6,7 @@ payload that would create a file leaves no file behind).
 """
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 import time
@@ -274,3 +275,12 @@ def test_every_allowed_latex_command_is_typeset_by_mathtext():
         tex = rf"\{command}{arg}_1'"
         assert latex.problem(tex) is None
         parser.parse(f"${tex}$")  # raises ValueError on a command mathtext does not know
+
+
+def test_the_readme_names_every_allowed_command():
+    from conftest import ROOT
+    from mdof import latex
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start = text.index("allowed set only")
+    said = set(re.findall(r"\\([A-Za-z]+)", text[start:text.index("anything else", start)]))
+    assert said == latex.COMMANDS - set(latex.GREEK)
