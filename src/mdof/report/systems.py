@@ -161,7 +161,7 @@ def generated_source(system: System) -> str:
         "from mdof.report import chapter as C\n"
         "from mdof.report import narration as R\n"
         "\n"
-        f"model = C.model_path({name})  # systems/<stem>.yaml, or <stem>.yaml beside this notebook\n"
+        f"model = C.model_path({name})  # systems/{stem}.yaml, or {stem}.yaml beside this notebook\n"
         "d = mdof.derive(model)\n"
         'C.heading(d, "fbd")\n'
         "R.model_section(d)")
