@@ -284,3 +284,11 @@ def test_the_readme_names_every_allowed_command():
     start = text.index("allowed set only")
     said = set(re.findall(r"\\([A-Za-z]+)", text[start:text.index("anything else", start)]))
     assert said == latex.COMMANDS - set(latex.GREEK)
+
+
+@pytest.mark.parametrize("value", [r'"\\href{javascript:alert(1)}{m}"', '"m$x$"', '"x_{1"'])
+def test_a_latex_name_written_alone_is_checked_too(value):
+    """``m: NAME`` is short for ``m: {latex: NAME}``: the same check, the same field."""
+    with pytest.raises(ModelError) as err:
+        model_from_text(LATEX_BASE.replace("m: {latex: m}", f"m: {value}"), "short.yaml")
+    assert (err.value.entry, err.value.field) == ("parameters.m", "latex")
