@@ -118,7 +118,7 @@ LINK = "[x](javascript:alert(1))"
 #: Each field's hostile words: HTML, a script, Markdown links, emphasis and headings, formulas,
 #: numbering labels, and cell markers with a shell escape (TARGET: a file that must not appear).
 HOSTILE = {
-    "title": IMG + " " + LINK + ": *emph* $x$",
+    "title": IMG + " " + LINK + ": *emph* $x$\n%%\n!touch TARGET\n# %%\nfin",
     "description": SCRIPT + "\n\n# Heading\n\n" + LINK + " **bold** `code` @eq:nothing \\(x\\) <!-- c -->\n%%\n!touch TARGET",
     "parameter": IMG + " | cell | " + LINK,
     "coordinate": "<b onmouseover=alert(1)>x</b> _u_ {: onclick=alert(1)}",
@@ -140,7 +140,7 @@ def docs_folder(tmp: Path) -> Path:
 @pytest.fixture(scope="module")
 def hostile_site(tmp_path_factory):
     """One small site (the hostile model alone, with the comparison and results sources that
-    list every system), built once for the module's tests; ``(tmp, site, target)``."""
+    list every system), built once for the module's tests; ``(tmp, site, target, words)``."""
     tmp = tmp_path_factory.mktemp("words")
     target = tmp / "pwned"
     sources = tmp / "derivations"
@@ -151,11 +151,11 @@ def hostile_site(tmp_path_factory):
     (sources / "systems" / "words.yaml").write_text(model_text(words), encoding="utf-8")
     result = run_builder(tmp, sources, "--config", str(ROOT / "mkdocs.yml"), docs=docs_folder(tmp))
     assert result.returncode == 0, result.stdout + result.stderr
-    return tmp, tmp / "site", target
+    return tmp, tmp / "site", target, words
 
 
 def test_the_hostile_build_creates_no_file(hostile_site):
-    tmp, _, target = hostile_site
+    tmp, _, target, _ = hostile_site
     assert not target.exists()
     assert not (tmp / "derivations" / "F").exists() and not (ROOT / "F").exists()
 
@@ -167,7 +167,7 @@ def built_texts(site: Path) -> dict[str, str]:
 
 
 def test_no_live_markup_anywhere_in_the_site(hostile_site):
-    _, site, _ = hostile_site
+    _, site, _, _ = hostile_site
     texts = built_texts(site)
     assert {"print.html", "en/print.html", "fbd/words.html", "results/index.html", "comparison.html",
             "search/search_index.json", "en/search/search_index.json"} <= set(texts)
@@ -194,14 +194,13 @@ def unescaped_text(html_text: str) -> str:
 @pytest.mark.parametrize("lang", LANGUAGES)
 def test_each_word_is_shown_as_written(hostile_site, lang):
     """The words are not lost either: each one reads on its page exactly as the file wrote it."""
-    _, site, _ = hostile_site
+    _, site, _, words = hostile_site
     root = site if lang == "es" else site / "en"
     fbd = unescaped_text(article(root / "fbd" / "words.html"))
     for field in ("description", "parameter", "coordinate", "body"):
-        for part in re.split(r"\n\s*\n", HOSTILE[field].replace("TARGET", "")):
-            words = " ".join(part.replace("TARGET", "").split())
-            assert words.split("!touch")[0].strip() in fbd, (field, words)
-    title = " ".join(HOSTILE["title"].split())
+        for part in re.split(r"\n\s*\n", words[field]):  # the description's paragraphs
+            assert " ".join(part.split()) in fbd, (field, part)
+    title = " ".join(words["title"].split())
     assert title in fbd
     assert title in unescaped_text(article(root / "results" / "index.html"))
     assert title in unescaped_text(article(root / "comparison.html"))
@@ -219,7 +218,7 @@ def test_the_hostile_page_in_chromium_fires_nothing(hostile_site):
     spec = importlib.util.spec_from_file_location("make_pdf", ROOT / "tools" / "make_pdf.py")
     make_pdf = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(make_pdf)
-    _, site, _ = hostile_site
+    _, site, _, _ = hostile_site
     pages = ["fbd/words.html", "lagrange/words.html", "results/words.html", "results/index.html", "comparison.html",
              "print.html", "en/fbd/words.html", "en/print.html"]
     with make_pdf.serve(site) as base, sync_playwright() as p:
