@@ -18,7 +18,8 @@ The order of the systems, everywhere (navigation, comparison, results summary), 
 
 The navigation (:func:`navigation`) is built in every language from the catalogue ``chapter``
 (``nav_*``: the fixed titles) and the systems' titles (the part of the model's ``title`` before
-``:``, e.g. "Sistema 1"); an explicit ``nav:`` in the MkDocs configuration still wins.
+``:``, e.g. "Sistema 1", as a label with no character HTML reads: :func:`mdof.plain.label`); an
+explicit ``nav:`` in the MkDocs configuration still wins.
 """
 from __future__ import annotations
 
@@ -132,9 +133,9 @@ def plan_text(systems: list[System]) -> str:
 # --------------------------------------------------------------------------- generated chapters
 
 
-#: A stem the generated source may name: a page name (``mdof.report.sources.PAGE_NAME``'s
-#: letters), so that it is never more than a word in the cell markers and the code.
-SAFE_STEM = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
+#: A stem the generated source may name: one part of a page name (``mdof.report.sources.PAGE_NAME``),
+#: so that it is never more than a word in the cell markers and the code.
+SAFE_STEM = re.compile(r"[A-Za-z0-9_-]+")
 
 
 def generated_source(system: System) -> str:
