@@ -292,3 +292,22 @@ def test_a_latex_name_written_alone_is_checked_too(value):
     with pytest.raises(ModelError) as err:
         model_from_text(LATEX_BASE.replace("m: {latex: m}", f"m: {value}"), "short.yaml")
     assert (err.value.entry, err.value.field) == ("parameters.m", "latex")
+
+
+#: Names that become symbols and, without a ``latex:``, the TeX of their formulas.
+NAME_PLACES = {
+    "spring": ("springs.NAME", None, LATEX_BASE.replace("springs: {k1:", "springs: {NAME:")),
+    "force": ("forces.NAME", None, LATEX_BASE + "forces: {NAME: {point: b, magnitude: F(t)}}\n"),
+    "surface": ("bodies.b", "block.surface", LATEX_BASE.replace("block: {coordinate: x,", "block: {coordinate: x, surface: NAME,")),
+    "joint": ("joints.NAME", None, LATEX_PLACES["joint"][2].replace("joints: {O:", "joints: {NAME:").replace(", latex: NAME", "")),
+}
+
+
+@pytest.mark.parametrize("name", [r"\href{javascript:alert(1)}{x}", "k<img src=x onerror=alert(1)>", "a b", "x$y"])
+@pytest.mark.parametrize("place", sorted(NAME_PLACES))
+def test_a_name_that_would_become_tex_is_a_name(place, name):
+    entry, field, text = NAME_PLACES[place]
+    quoted = yaml.safe_dump(name, default_style='"', width=1000).strip()
+    with pytest.raises(ModelError, match="not a valid name") as err:
+        model_from_text(text.replace("NAME", quoted), "names.yaml")
+    assert (err.value.entry, err.value.field) == (entry.replace("NAME", name), field)

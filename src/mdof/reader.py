@@ -216,6 +216,13 @@ class _Reader:
         if name in _FUNCTIONS or name == "t":
             self.fail(f"the name '{name}' is reserved", entry)
 
+    def identifier(self, name: str, entry: str, field: str | None = None) -> str:
+        """An element's, a load's or a joint's name: letters, digits and _, for it becomes a
+        symbol and, without a ``latex:``, the TeX of its formulas (:mod:`mdof.latex`)."""
+        if not name.isidentifier():
+            self.fail(f"'{name}' is not a valid name (letters, digits and _)", entry, field)
+        return name
+
     def latex(self, raw: dict, entry: str, default: str, key: str = "latex", field: str | None = None) -> str:
         """An entry's ``latex:`` name, ``default`` when absent: TeX from the allowed set only
         (:mod:`mdof.latex`), for it is written into every formula of the pages and figures."""
@@ -290,10 +297,12 @@ class _Reader:
             out = model.springs if cls.kind == "spring" else model.dampers
             for name, raw in self.mapping(section, required=False).items():
                 entry = f"{section}.{name}"
+                self.identifier(name, entry)
                 out.append(cls.read(self, name, self.entry_dict(raw, entry), entry))
         for section, cls in _loads.REGISTRY.items():
             for name, raw in self.mapping(section, required=False).items():
                 entry = f"{section}.{name}"
+                self.identifier(name, entry)
                 model.loads.append(cls.read(self, name, self.entry_dict(raw, entry), entry))
         for name, raw in self.mapping("joints", required=False).items():
             model.joints.append(self.read_joint(name, self.entry_dict(raw, f"joints.{name}")))
@@ -400,7 +409,7 @@ class _Reader:
             axis = self.unit(blk.get("axis", [1, 0]), entry, "block.axis")
             shape = {"type": "block", "width": blk.get("width", 1), "height": blk.get("height", 0.8)}
             body = Body(name, "particle", m, sp.S.Zero, at + axis * q, sp.S.Zero, shape, text)
-            jname = str(blk.get("surface", f"N_{name}"))
+            jname = self.identifier(str(blk.get("surface", f"N_{name}")), entry, "block.surface")
             normal = sp.Matrix([-axis[1], axis[0]])
             return self.add_body(body, Surface.build(jname, name, name, normal,
                                                      self.latex(blk, entry, latex_name(jname), "surface_latex", "block.surface_latex")))
@@ -427,7 +436,7 @@ class _Reader:
                 inertia = self.positive(raw["inertia"], entry, "inertia", "moment of inertia")
             shape = {"type": "rod", "length": Lr, "pin": pin}
             body = Body(name, "rigid", m, inertia, position, φ, shape, text)
-            return self.add_body(body, Pin.build(str(rod.get("joint", pin)), name, pin))
+            return self.add_body(body, Pin.build(self.identifier(str(rod.get("joint", pin)), entry, "rod.joint"), name, pin))
         if "position" not in raw:
             self.fail("give 'position' (and 'angle', 'inertia'), or use a helper: block, rod", entry, "position")
         position = self.vector(raw["position"], entry, "position")
@@ -443,6 +452,7 @@ class _Reader:
 
     def read_joint(self, name: str, raw: dict):
         entry = f"joints.{name}"
+        self.identifier(name, entry)
         kind = raw.get("type")
         body = raw.get("body")
         if body not in self.model._bodies:
