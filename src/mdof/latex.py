@@ -71,7 +71,8 @@ def problem(tex: str) -> str | None:
             if depth < 0:
                 return "a '}' closes no '{'"
         elif not (ch.isalnum() or ch in CHARACTERS):
-            return f"the character {ch!r} is not allowed in a name (letters, digits, {''.join(sorted(CHARACTERS)).strip()})"
+            return (f"the character {ch!r} is not allowed in a name (letters, digits, spaces and "
+                    f"{' '.join(sorted(CHARACTERS - {' '}))})")
         i += 1
     if depth:
         return "a '{' is not closed"
