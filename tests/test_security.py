@@ -6,6 +6,7 @@ payload that would create a file leaves no file behind).
 """
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 import time
@@ -216,3 +217,127 @@ def test_an_expression_with_too_many_parts_exits_2_with_one_line(kind, tmp_path)
     lines = run.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: bodies.b: field 'mass': "), run.stderr
     assert "parts" in lines[0]
+
+
+# -- latex: names are TeX from an allowed set (mdof.latex) ---------------------------------------
+
+#: The one-block model with a plain mass, for the names.
+LATEX_BASE = BASE.replace("MASS", "m")
+#: Where a model file holds a ``latex:`` name: (entry, field, the model text with NAME in it).
+LATEX_PLACES = {
+    "parameter": ("parameters.m", "latex", LATEX_BASE.replace("m: {latex: m}", "m: {latex: NAME}")),
+    "coordinate": ("coordinates.x", "latex", LATEX_BASE.replace("x: {latex: x}", "x: {latex: NAME}")),
+    "input": ("inputs.F", "latex", LATEX_BASE.replace("F: {latex: F}", "F: {latex: NAME}")),
+    "spring": ("springs.k1", "latex", LATEX_BASE.replace("stiffness: k}", "stiffness: k, latex: NAME}")),
+    "surface": ("bodies.b", "block.surface_latex",
+                LATEX_BASE.replace("block: {coordinate: x,", "block: {coordinate: x, surface_latex: NAME,")),
+    "force": ("forces.P", "latex", LATEX_BASE + "forces: {P: {point: b, magnitude: F(t), latex: NAME}}\n"),
+    "joint": ("joints.O", "latex", LATEX_BASE.replace("bodies:", "bodies:\n  r: {mass: m, inertia: m, position: [-1, 0], "
+                                                "angle: x}\n", 1).replace("mass: m, block: {coordinate: x, at: [0, 0]}",
+                                                                            "mass: m, position: [x, 0]")
+              + "joints: {O: {type: pin, body: r, at: W, latex: NAME}}\n"),
+}
+
+HOSTILE_TEX = {
+    "href": r"\href{javascript:alert(1)}{x}",
+    "url": r"\url{http://example.com}",
+    "html": r"\htmlClass{x}{y}",
+    "require": r"\require{html}",
+    "class": r"\class{x}{y}",
+    "style": r"\style{color:red}{x}",
+    "def": r"\def\x{y}\x",
+    "newcommand": r"\newcommand{\x}{y}",
+    "dollar": "x$<img src=x onerror=alert(1)>$",
+    "percent": "x % comment",
+    "hash": "#1",
+    "ampersand": "a & b",
+    "angle": "<b>x</b>",
+    "pipe": "a|b",
+    "line-break": r"a\\b",
+    "unbalanced": "x_{1",
+    "closing": "x}_1",
+    "newline": "x\ny",
+    "long": "x" * 101,
+}
+
+
+@pytest.mark.parametrize("kind", sorted(HOSTILE_TEX))
+@pytest.mark.parametrize("place", sorted(LATEX_PLACES))
+def test_a_latex_name_outside_the_allowed_set_is_refused(place, kind):
+    entry, field, text = LATEX_PLACES[place]
+    text = text.replace("NAME", yaml.safe_dump(HOSTILE_TEX[kind], default_style='"', width=1000).strip())
+    with pytest.raises(ModelError) as err:
+        model_from_text(text, "hostile.yaml")
+    e = err.value
+    assert (e.file, e.entry, e.field) == ("hostile.yaml", entry, field), str(e)
+    assert "\n" not in str(e)
+
+
+@pytest.mark.parametrize("place", sorted(LATEX_PLACES))
+def test_an_allowed_latex_name_reads(place):
+    entry, _, text = LATEX_PLACES[place]
+    name = r"\dot{\varphi}_{1}'"
+    model = model_from_text(text.replace("NAME", yaml.safe_dump(name, default_style='"').strip()), "ok.yaml")
+    names = ([e.latex for e in model.parameters + model.coordinates + model.inputs + model.springs + model.loads]
+             + [tex for j in model.joints for tex in j.latex])
+    assert name in names or rf"N_{{{name}}}" in names or f"{name}_x" in names  # kept as written
+
+
+def test_a_hostile_latex_name_exits_2_from_the_cli(tmp_path):
+    path = tmp_path / "hostile.yaml"
+    path.write_text(LATEX_BASE.replace("m: {latex: m}", r'm: {latex: "\\href{javascript:alert(1)}{m}"}'), encoding="utf-8")
+    run = run_cli("derive", path)
+    assert run.returncode == 2
+    assert run.stderr.count("\n") == 1 and "Traceback" not in run.stderr
+    assert str(path) in run.stderr and "parameters.m" in run.stderr and "'latex'" in run.stderr
+    assert "\\href" in run.stderr
+
+
+def test_every_allowed_latex_command_is_typeset_by_mathtext():
+    """The figures write the names through matplotlib's mathtext: a command on the list that it
+    did not know would break a figure instead of being refused when the file is read."""
+    from matplotlib.mathtext import MathTextParser
+
+    from mdof import latex
+    parser = MathTextParser("path")
+    for command in sorted(latex.COMMANDS):
+        arg = "{x}" if command in latex.ACCENTS or command in latex.FONTS else ""
+        tex = rf"\{command}{arg}_1'"
+        assert latex.problem(tex) is None
+        parser.parse(f"${tex}$")  # raises ValueError on a command mathtext does not know
+
+
+def test_the_readme_names_every_allowed_command():
+    from conftest import ROOT
+    from mdof import latex
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start = text.index("allowed set only")
+    said = set(re.findall(r"\\([A-Za-z]+)", text[start:text.index("anything else", start)]))
+    assert said == latex.COMMANDS - set(latex.GREEK)
+
+
+@pytest.mark.parametrize("value", [r'"\\href{javascript:alert(1)}{m}"', '"m$x$"', '"x_{1"'])
+def test_a_latex_name_written_alone_is_checked_too(value):
+    """``m: NAME`` is short for ``m: {latex: NAME}``: the same check, the same field."""
+    with pytest.raises(ModelError) as err:
+        model_from_text(LATEX_BASE.replace("m: {latex: m}", f"m: {value}"), "short.yaml")
+    assert (err.value.entry, err.value.field) == ("parameters.m", "latex")
+
+
+#: Names that become symbols and, without a ``latex:``, the TeX of their formulas.
+NAME_PLACES = {
+    "spring": ("springs.NAME", None, LATEX_BASE.replace("springs: {k1:", "springs: {NAME:")),
+    "force": ("forces.NAME", None, LATEX_BASE + "forces: {NAME: {point: b, magnitude: F(t)}}\n"),
+    "surface": ("bodies.b", "block.surface", LATEX_BASE.replace("block: {coordinate: x,", "block: {coordinate: x, surface: NAME,")),
+    "joint": ("joints.NAME", None, LATEX_PLACES["joint"][2].replace("joints: {O:", "joints: {NAME:").replace(", latex: NAME", "")),
+}
+
+
+@pytest.mark.parametrize("name", [r"\href{javascript:alert(1)}{x}", "k<img src=x onerror=alert(1)>", "a b", "x$y"])
+@pytest.mark.parametrize("place", sorted(NAME_PLACES))
+def test_a_name_that_would_become_tex_is_a_name(place, name):
+    entry, field, text = NAME_PLACES[place]
+    quoted = yaml.safe_dump(name, default_style='"', width=1000).strip()
+    with pytest.raises(ModelError, match="not a valid name") as err:
+        model_from_text(text.replace("NAME", quoted), "names.yaml")
+    assert (err.value.entry, err.value.field) == (entry.replace("NAME", name), field)

@@ -36,6 +36,7 @@ from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, p
 from .joints import Pin, Surface, entry_keys as _joint_keys, joint_class, latex_name, REGISTRY as JOINTS
 from .keys import EXPRESSION, NAME, NULL, NUMBER, PAIR, TEXT, Case, Entry, Names, Variants
 from .kinematics import t
+from .latex import problem as latex_problem
 from .model import Body, Coordinate, Input, Model, Parameter, Point
 
 #: Largest model file read (bytes): a description of a lumped system is a few kilobytes.
@@ -320,6 +321,26 @@ class _Reader:
         if name in _FUNCTIONS or name == "t":
             self.fail(f"the name '{name}' is reserved", entry)
 
+    def identifier(self, name: str, entry: str, field: str | None = None) -> str:
+        """An element's, a load's or a joint's name: letters, digits and _, for it becomes a
+        symbol and, without a ``latex:``, the TeX of its formulas (:mod:`mdof.latex`)."""
+        if not name.isidentifier():
+            self.fail(f"'{name}' is not a valid name (letters, digits and _)", entry, field)
+        return name
+
+    def latex(self, raw: dict, entry: str, default: str, key: str = "latex", field: str | None = None) -> str:
+        """An entry's ``latex:`` name, ``default`` when absent: TeX from the allowed set only
+        (:mod:`mdof.latex`), for it is written into every formula of the pages and figures."""
+        if key not in raw:
+            return default
+        value = raw[key]
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            value = str(value)
+        why = latex_problem(value)
+        if why is not None:
+            self.fail(why, entry, field or key)
+        return value
+
     def point_ref(self, value: Any, entry: str, fld: str) -> str:
         """A point name (or a body name, for its mass centre) that the model knows."""
         if not isinstance(value, str) or (value not in self.model.points and value not in self.model._bodies):
@@ -346,14 +367,14 @@ class _Reader:
             self.name_ok(name, entry)
             raw = self.entry_dict(raw, entry)
             s = sp.Symbol(name, positive=True)
-            model.parameters.append(Parameter(name, s, str(raw.get("latex", name)), self.text(raw)))
+            model.parameters.append(Parameter(name, s, self.latex(raw, entry, name), self.text(raw)))
             self.names[name] = s
         for name, raw in self.mapping("coordinates").items():
             entry = f"coordinates.{name}"
             self.name_ok(name, entry)
             raw = self.entry_dict(raw, entry)
             c = Coordinate(name, sp.Symbol(name, real=True), sp.Symbol(f"{name}_dot", real=True),
-                           sp.Symbol(f"{name}_ddot", real=True), str(raw.get("latex", name)),
+                           sp.Symbol(f"{name}_ddot", real=True), self.latex(raw, entry, name),
                            self.text(raw))
             model.coordinates.append(c)
             self.names[name] = c.q
@@ -365,7 +386,7 @@ class _Reader:
             self.name_ok(name, entry)
             raw = self.entry_dict(raw, entry)
             f = sp.Function(name, real=True)
-            model.inputs.append(Input(name, f, str(raw.get("latex", name)), self.text(raw)))
+            model.inputs.append(Input(name, f, self.latex(raw, entry, name), self.text(raw)))
             self.names[name] = f
         if d.get("gravity") is not None:
             model.gravity = self.positive(d["gravity"], "gravity", "gravity", "gravity")
@@ -380,10 +401,12 @@ class _Reader:
             out = model.springs if cls.kind == "spring" else model.dampers
             for name, raw in self.mapping(section, required=False).items():
                 entry = f"{section}.{name}"
+                self.identifier(name, entry)
                 out.append(cls.read(self, name, self.entry_dict(raw, entry), entry))
         for section, cls in _loads.REGISTRY.items():
             for name, raw in self.mapping(section, required=False).items():
                 entry = f"{section}.{name}"
+                self.identifier(name, entry)
                 model.loads.append(cls.read(self, name, self.entry_dict(raw, entry), entry))
         for name, raw in self.mapping("joints", required=False).items():
             model.joints.append(self.read_joint(name, self.entry_dict(raw, f"joints.{name}")))
@@ -490,10 +513,10 @@ class _Reader:
             axis = self.unit(blk.get("axis", [1, 0]), entry, "block.axis")
             shape = {"type": "block", "width": blk.get("width", 1), "height": blk.get("height", 0.8)}
             body = Body(name, "particle", m, sp.S.Zero, at + axis * q, sp.S.Zero, shape, text)
-            jname = str(blk.get("surface", f"N_{name}"))
+            jname = self.identifier(str(blk.get("surface", f"N_{name}")), entry, "block.surface")
             normal = sp.Matrix([-axis[1], axis[0]])
             return self.add_body(body, Surface.build(jname, name, name, normal,
-                                                     str(blk.get("surface_latex", latex_name(jname)))))
+                                                     self.latex(blk, entry, latex_name(jname), "surface_latex", "block.surface_latex")))
         if "rod" in raw:
             rod = raw["rod"]
             if not isinstance(rod, dict):
@@ -517,7 +540,7 @@ class _Reader:
                 inertia = self.positive(raw["inertia"], entry, "inertia", "moment of inertia")
             shape = {"type": "rod", "length": Lr, "pin": pin}
             body = Body(name, "rigid", m, inertia, position, φ, shape, text)
-            return self.add_body(body, Pin.build(str(rod.get("joint", pin)), name, pin))
+            return self.add_body(body, Pin.build(self.identifier(str(rod.get("joint", pin)), entry, "rod.joint"), name, pin))
         if "position" not in raw:
             self.fail("give 'position' (and 'angle', 'inertia'), or use a helper: block, rod", entry, "position")
         position = self.vector(raw["position"], entry, "position")
@@ -533,6 +556,7 @@ class _Reader:
 
     def read_joint(self, name: str, raw: dict):
         entry = f"joints.{name}"
+        self.identifier(name, entry)
         kind = raw.get("type")
         body = raw.get("body")
         if body not in self.model._bodies:
