@@ -25,7 +25,7 @@ import yaml
 from conftest import ROOT
 from mdof import plain
 from mdof.i18n import LANGUAGES
-from mdof.report.systems import discover, generated_source
+from mdof.report.systems import System, discover, generated_source
 from test_site import html_pages, run_builder
 
 #: Every cell marker Jupytext knows (percent, light, the notebook's ``In[ ]``, magics, shell
@@ -104,10 +104,13 @@ def test_a_stem_that_is_not_a_page_name_is_refused(tmp_path):
     from mdof.report.messages import BuildError
     folder = tmp_path / "systems"
     folder.mkdir()
-    (folder / 'x"); import os; os.system("touch pwned").yaml').write_text(model_text({}), encoding="utf-8")
-    [system] = discover(tmp_path)
-    with pytest.raises(BuildError, match="not a page name"):
-        generated_source(system)
+    path = folder / 'x"); import os; os.system("touch pwned").yaml'
+    path.write_text(model_text({}), encoding="utf-8")
+    with pytest.raises(BuildError, match="cannot name a system's pages"):
+        discover(tmp_path)  # refused where the files are found …
+    system = System(path.stem, path, None)
+    with pytest.raises(BuildError, match="cannot name a system's pages"):
+        generated_source(system)  # … and by the writer of the source, for a System made by hand
 
 
 # -- a site built from hostile words -------------------------------------------------------------

@@ -217,7 +217,6 @@ def plan_text(systems: list[System]) -> str:
 
 #: A stem the generated source may name: one part of a page name (``mdof.report.sources.PAGE_NAME``),
 #: so that it is never more than a word in the cell markers and the code.
-SAFE_STEM = re.compile(r"[A-Za-z0-9_-]+")
 
 
 def generated_source(system: System) -> str:
@@ -228,14 +227,14 @@ def generated_source(system: System) -> str:
     it (its title, description, names and meanings could hold a cell marker, ``!cmd`` or code):
     the cells read the model file when they run, and the pages' titles are said by
     :func:`mdof.report.chapter.heading` from the file, as text. Only the file's stem appears,
-    checked to be a page name (:data:`SAFE_STEM`), as a JSON string in the code.
+    checked to be a page name (:data:`STEM`, as at discovery), as a JSON string in the code.
     """
     from mdof.report.messages import BuildError, rel
 
     stem = system.stem
-    if not SAFE_STEM.fullmatch(stem):
-        raise BuildError(f"{rel(system.model)}: the file name {stem!r} is not a page name: rename it with "
-                         "letters, digits, '_' and '-' only (e.g. my_system.yaml)")
+    if not STEM.fullmatch(stem):  # discovery refuses such a file; this holds for a System made by hand
+        raise BuildError(f"{rel(system.model)}: {stem!r} cannot name a system's pages (ASCII letters, digits, "
+                         f"'_' and '-'): rename it {suggested_stem(stem)}{SUFFIX}")
     name = json.dumps(stem)
     cells = [GENERATED_HEADER.rstrip("\n")]
     cells.append(
