@@ -168,7 +168,7 @@ def test_what_a_model_may_write_still_reads():
     assert parse("L/2*sin(theta) + sqrt(k/m)*cos(pi/4)", names) == \
         L / 2 * sp.sin(θ) + sp.sqrt(k / m) * sp.cos(sp.pi / 4)
     assert parse("F(t)*exp(-t)", names) == F(t) * sp.exp(-t)
-    assert parse("0.5*m", names) == sp.Float("0.5") * m
+    assert parse("0.5*m", names) == m / 2   # a decimal is the fraction of its digits
     assert parse("(m + k)**12", names) == (m + k) ** 12
     assert parse("m**-2", names) == m ** -2
     assert parse("Matrix([[m, 0], [0, k]])", names, matrices=True) == sp.diag(m, k)

@@ -25,7 +25,9 @@ The JSON object has the keys:
   reactions (each reaction of the free-body route as an expression of q, q', q'')
   nonlinear_mass_matrix, nonlinear_forcing (only for a nonlinear model: M(q) q'' = f(q, q', t),
       rates written <q>_dot)
-  natural_frequencies (rad/s, ascending) and mode_shapes (columns), with --params
+  natural_frequencies (rad/s, ascending) and mode_shapes (columns), with --params: those of
+      M and K (undamped; with dampers modes_note says so, and a parameter that enters only C
+      may be left out or 0); every other value is positive, between 1e-100 and 1e100
 
 exit status: 0 the methods agree, 1 they do not, 2 bad input (the message names the
 file, the entry and the field).
@@ -51,15 +53,18 @@ def _parse_params(text: str | None) -> dict[str, float] | None:
         if not item.strip():
             continue
         name, sep, value = item.partition("=")
+        if name.strip() in out:
+            raise ModelError(f"{name.strip()} is given twice", entry="--params", field=name.strip())
         if not sep:
             raise ModelError(f"expected NAME=VALUE, got {item!r}", entry="--params")
         try:
             number = float(value)
         except ValueError:
-            raise ModelError(f"the value of {name.strip()} is not a number: {value!r}", entry="--params") from None
+            raise ModelError(f"the value of {name.strip()} is not a number: {value!r}", entry="--params",
+                             field=name.strip()) from None
         if not math.isfinite(number):
             raise ModelError(f"the value of {name.strip()} is not a finite number: {value.strip()!r}",
-                             entry="--params")
+                             entry="--params", field=name.strip())
         out[name.strip()] = number
     return out
 
@@ -94,6 +99,8 @@ def derivation_json(d, params: dict[str, float] | None = None) -> dict:
         out["params"] = params
         out["natural_frequencies"] = [float(w) for w in ω]
         out["mode_shapes"] = [[float(x) for x in row] for row in Φ]
+        if d.linear.C != sp.zeros(*d.linear.C.shape):
+            out["modes_note"] = "undamped: the natural frequencies and modes of M and K, C left out"
     return out
 
 
@@ -109,7 +116,8 @@ def _derive(args) -> int:
             print(f"{title} = {sp.Matrix(d.linear.M.shape[0], d.linear.M.shape[1], sum(data[key], []))}")
         print(f"F = {data['force_vector']}")
         if "natural_frequencies" in data:
-            print("natural frequencies (rad/s): " + ", ".join(f"{w:.6g}" for w in data["natural_frequencies"]))
+            note = " (undamped: of M and K, C left out)" if "modes_note" in data else ""
+            print(f"natural frequencies{note} (rad/s): " + ", ".join(f"{w:.6g}" for w in data["natural_frequencies"]))
         print("the methods agree" if d.agreement.holds else "THE METHODS DISAGREE: " + d.agreement.message)
     if not d.agreement.holds:
         print(f"mdof: {args.file}: {d.agreement.message}", file=sys.stderr)

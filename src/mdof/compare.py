@@ -9,7 +9,8 @@ moment was taken about a moving point (as in the chapter's example 7.3), and the
 
 The checks run cheapest first and stop at the first failure:
 
-1. the accelerations of both routes at random numeric points (floats);
+1. the accelerations of both routes at random numeric points (floats); a point where a value
+   is beyond floating point (inf, nan) is recorded as not compared and decides nothing;
 2. the mass matrices and forcings entry by entry after ``expand`` (T = I);
 3. otherwise each free-body row must lie in the row space of ``[M_lag | f_lag]``: an
    exact determinant test, polynomial in sines and cosines; T = M_fbd M_lag⁻¹ is then
@@ -106,15 +107,28 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     n = Mf.shape[0]
     checks: list[tuple[str, bool, str]] = []
     # 1. Accelerations at random points.
+    compared = 0
     for k, p in enumerate(numeric_points(model, points)):
         at = Evaluator(p)
         A, a, B, b = (at.matrix(X) for X in (Mf, ff, Ml, fl))
+        if not all(np.all(np.isfinite(X)) for X in (A, a, B, b)):
+            # A value beyond floating point (inf, nan) says nothing about agreement: the exact
+            # checks below decide, and exit 1 keeps meaning "the methods disagree".
+            checks.append((f"accelerations at numeric point {k + 1}", True,
+                           "not compared: a value is not finite in floating point (the exact checks decide)"))
+            continue
         for name, X in (("free-body", A), ("Lagrange", B)):
             if matrix_rank(X) < n:
                 msg = f"the {name} mass matrix is singular at a numeric point"
                 checks.append((f"point {k + 1}", False, msg))
                 return Agreement(False, None, checks, msg)
-        qa, qb = np.linalg.solve(A, a[:, 0]), np.linalg.solve(B, b[:, 0])
+        with np.errstate(all="ignore"):
+            qa, qb = np.linalg.solve(A, a[:, 0]), np.linalg.solve(B, b[:, 0])
+        if not (np.all(np.isfinite(qa)) and np.all(np.isfinite(qb))):
+            checks.append((f"accelerations at numeric point {k + 1}", True,
+                           "not compared: the accelerations are not finite in floating point (the exact checks decide)"))
+            continue
+        compared += 1
         err = np.abs(qa - qb)
         scale = 1 + np.abs(qb)
         bad = int(np.argmax(err / scale))
@@ -130,6 +144,9 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
                    f"{model.coordinates[bad].name})")
             return Agreement(False, None, checks, msg)
     if not exact:
+        if not compared:
+            return Agreement(False, None, checks, "no numeric point could be compared (values beyond "
+                             "floating point) and the exact checks were not asked for")
         return Agreement(True, None, checks, "numeric agreement only")
     # 2. Same rows: the cheap exact check.
     same = _same(Mf, Ml) and _same(ff, fl)

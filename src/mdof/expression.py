@@ -10,9 +10,17 @@ an :class:`ExpressionError` before a single object is built.
 
 The work is bounded as well, so that a hostile expression is refused at once instead of
 hanging whatever expands it later: the text is at most :data:`MAX_LENGTH` characters and
-:data:`MAX_NODES` syntax nodes, an exponent is a number no larger than :data:`MAX_POWER`, and
-the number of terms the expression would have once fully expanded is at most
-:data:`MAX_TERMS`.
+:data:`MAX_NODES` syntax nodes, an exponent is a number no larger than :data:`MAX_POWER`, the
+degree of the expression (its exponents multiplied through nested powers, so that
+``((k**12)**12)**12`` is k¹⁷²⁸) is at most :data:`MAX_DEGREE`, ``exp`` is not nested in ``exp``,
+every number in it (``exp(1000)``, ``10**400``) lies within :data:`MAX_MAGNITUDE` of one (floating
+point holds it, and products of a few of them), and the number of terms the expression would
+have once fully expanded is at most :data:`MAX_TERMS`. Past these bounds an expression would
+overflow the numeric stages (a value ``nan``, a false "the methods disagree") or hang them.
+
+A decimal stays the decimal written: it becomes the exact fraction of its digits
+(``0.25`` is 1/4, ``0.1234567890123`` is 1234567890123/10¹³), never a constant it happens to
+approach (``2.718281828459045`` is not e, ``1.4142135623731`` not √2).
 
 Example::
 
@@ -20,6 +28,12 @@ Example::
     >>> m, k = sp.symbols("m k", positive=True)
     >>> parse("2*m + k/3", {"m": m, "k": k})
     k/3 + 2*m
+    >>> parse("0.25*m", {"m": m}), parse("2.718281828459045", {})
+    (m/4, 543656365691809/200000000000000)
+    >>> parse("((k**12)**12)**12", {"k": k})
+    Traceback (most recent call last):
+      ...
+    mdof.expression.ExpressionError: the expression has degree 1728 in k (exponents multiplied through nested powers; at most 24)
     >>> parse("m.__class__", {"m": m})
     Traceback (most recent call last):
       ...
@@ -41,6 +55,12 @@ MAX_NODES = 400
 MAX_POWER = 12
 #: Most terms an expression may have once fully expanded.
 MAX_TERMS = 5000
+#: Largest degree of an expression in any one symbol (exponents multiplied through nested
+#: powers and added over products): k**12*k**12 is 24, (k**12)**12 is 144.
+MAX_DEGREE = 24
+#: Largest size of a number in an expression, and smallest size of a nonzero one: 10**300 and
+#: 10**-300 (floating point ends near 1.8e308 and 4.9e-324).
+MAX_MAGNITUDE = sp.Float("1e300")
 
 #: The functions (and constants) a model file may use by name.
 FUNCTIONS: dict[str, Any] = {
@@ -90,11 +110,10 @@ def parse(text: str, names: Mapping[str, Any], *, evaluate: bool = True,
         raise ExpressionError(f"the expression has {count} parts (at most {MAX_NODES})")
     known = {**FUNCTIONS, **names}
     out = _Builder(known, evaluate, matrices).build(tree.body)
-    if isinstance(out, sp.MatrixBase):
-        for e in out:
-            _check_size(e)
-    else:
-        _check_size(out)
+    for e in (out if isinstance(out, sp.MatrixBase) else [out]):
+        _check_size(e)
+        _check_degree(e)
+        _check_numbers(e)
     return out
 
 
@@ -120,7 +139,7 @@ class _Builder:
         if isinstance(v, float):
             if not math.isfinite(v):
                 raise ExpressionError(f"the number {v!r} is not finite")
-            return sp.Float(repr(v))
+            return decimal(v) if self.evaluate else sp.Float(repr(v))
         return sp.Integer(v)
 
     def _Name(self, node: ast.Name):
@@ -223,6 +242,17 @@ class _Builder:
         return sp.Matrix(data)
 
 
+def decimal(value: float) -> sp.Rational:
+    """The exact number a decimal is written as: the fraction of the shortest text that gives
+    back the same float (``repr``), so ``0.1`` is 1/10 and ``1e-300`` is 10⁻³⁰⁰ (positive),
+    never a constant nsimplify would guess (``2.718281828459045`` is not e).
+
+        >>> decimal(0.1234567890123), decimal(1.4142135623731), decimal(1e-300) > 0
+        (1234567890123/10000000000000, 14142135623731/10000000000000, True)
+    """
+    return sp.Rational(repr(float(value)))
+
+
 class UnknownName(ExpressionError):
     """A name that is neither declared in the file nor one of :data:`FUNCTIONS`."""
 
@@ -260,3 +290,66 @@ def _check_size(e: sp.Basic) -> None:
     terms(e)
     if biggest > MAX_TERMS:
         raise ExpressionError(f"the expression would expand to more than {MAX_TERMS} terms")
+
+
+def _check_degree(e: sp.Basic) -> None:
+    """Refuse an expression whose degree in a symbol exceeds MAX_DEGREE, and exp inside exp:
+    both end as numbers floating point cannot hold ((k**12)**12)**12 at k = 2 is 2¹⁷²⁸)."""
+    def degree(x: sp.Basic, inside_exp: bool) -> dict:
+        if x.is_Symbol:
+            return {x: 1}
+        if x.is_Atom:
+            return {}
+        if x.is_Pow and x.exp.is_number:
+            k = abs(x.exp)
+            out = {s: d * k for s, d in degree(x.base, inside_exp).items()}
+        elif isinstance(x, sp.exp) or (x.is_Pow and x.base == sp.E):
+            if inside_exp:
+                raise ExpressionError("exp inside exp is not allowed (its value overflows floating point)")
+            for a in x.args:
+                degree(a, True)
+            return {}
+        elif x.is_Mul:
+            out = {}
+            for a in x.args:
+                for s, d in degree(a, inside_exp).items():
+                    out[s] = out.get(s, 0) + d
+        else:  # a sum takes the largest degree; a function's arguments are bounded on their own
+            out = {}
+            parts = [degree(a, inside_exp) for a in x.args]
+            if x.is_Add:
+                for part in parts:
+                    for s, d in part.items():
+                        out[s] = max(out.get(s, 0), d)
+        for s, d in out.items():
+            if d > MAX_DEGREE:
+                raise ExpressionError(f"the expression has degree {sp.nsimplify(d)} in {s} (exponents multiplied "
+                                      f"through nested powers; at most {MAX_DEGREE})")
+        return out
+
+    degree(e, False)
+
+
+def _check_numbers(e: sp.Basic) -> None:
+    """Refuse a number in the expression (a constant part such as exp(1000)) larger than
+    MAX_MAGNITUDE or, nonzero, smaller than 1/MAX_MAGNITUDE: floating point would hold it as
+    inf or 0, and a numeric check would read nan."""
+    for x in sp.postorder_traversal(e):
+        if not (isinstance(x, sp.Basic) and x.is_number) or x.is_Integer and abs(x) < 10 ** 15:
+            continue
+        try:
+            v = abs(sp.N(x, 15))
+            if not v.is_Number:
+                continue  # a complex or undecidable constant: not a size question
+            # (a margin, so that 1e300 and 1e-300 themselves, read exactly, are inside)
+            big, small = v > MAX_MAGNITUDE * 1.000001, 0 < v * MAX_MAGNITUDE < 0.999999
+        except (OverflowError, ValueError, TypeError, RecursionError):
+            v, big, small = None, True, False
+        if big or small:
+            shown = sp.sstr(x)
+            if len(shown) > 40:
+                short = sp.N(v, 3) if v is not None else None
+                text = sp.sstr(short) if short is not None and short.is_finite and short.is_nonzero else ""
+                shown = text if 0 < len(text) <= 40 else shown[:40] + "…"
+            raise ExpressionError(f"the number {shown} is {'too large' if big else 'too small'} "
+                                  f"(numbers lie between 1e-300 and 1e300 in size)")

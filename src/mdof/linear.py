@@ -29,6 +29,7 @@ Example::
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Mapping
 
@@ -51,34 +52,71 @@ class LinearSystem:
     K: sp.Matrix
     F: sp.Matrix
 
-    def values(self, params: Mapping[str, float]) -> dict:
-        """Substitution from parameter names; every parameter the matrices use must be given."""
+    #: The range a parameter's value lies in (SI units), so that M, K and ω² = k/m stay inside
+    #: floating point: 1e-300 kg on 1e300 N/m would be ω² = 1e600.
+    VALUE_RANGE = (1e-100, 1e100)
+
+    def values(self, params: Mapping[str, float], *, damping: bool = True) -> dict:
+        """Substitution from parameter names; every parameter the matrices use must be given
+        (those that enter only C need not be when ``damping`` is False). A value is a finite
+        positive number within :data:`VALUE_RANGE`; a parameter that enters only C may be 0
+        (no damping). A mistake is a :class:`ModelError` naming the parameter (``--params``)."""
         names = {p.name: p.symbol for p in self.model.parameters}
+
+        def fail(message: str, name: str | None = None):
+            raise ModelError(message, file=self.model.source, entry="--params", field=name)
+
         unknown = sorted(set(params) - set(names))
         if unknown:
-            raise ModelError(f"unknown parameter(s) {', '.join(unknown)} (known: {', '.join(names)})",
-                             file=self.model.source, entry="--params")
-        sub = {names[k]: sp.nsimplify(v) for k, v in params.items()}
-        needed = (self.M.free_symbols | self.K.free_symbols) & set(names.values())
-        missing = sorted(str(s) for s in needed - set(sub))
+            fail(f"unknown parameter(s) {', '.join(unknown)} (known: {', '.join(names)})", unknown[0])
+        undamped = self.M.free_symbols | self.K.free_symbols
+        damping_only = (self.C.free_symbols - undamped) & set(names.values())   # (and F: c u̇(t))
+        needed = (undamped | (self.C.free_symbols if damping else set())) & set(names.values())
+        missing = sorted(str(s) for s in needed - {names[k] for k in params})
         if missing:
-            raise ModelError(f"give a value for {', '.join(missing)}", file=self.model.source,
-                             entry="--params")
+            fail(f"give a value for {', '.join(missing)}", missing[0])
+        lo, hi = self.VALUE_RANGE
+        sub = {}
         for k, v in params.items():
-            if not float(v) > 0:
-                raise ModelError(f"parameter {k} must be positive, got {v}", file=self.model.source,
-                                 entry="--params")
+            v = float(v)
+            zero_ok = names[k] in damping_only
+            if not math.isfinite(v) or v < 0 or (v == 0 and not zero_ok):
+                fail(f"parameter {k} must be {'zero or ' if zero_ok else ''}positive, got {v:g}", k)
+            if v != 0 and not lo <= v <= hi:
+                fail(f"the value {v:g} of {k} is outside [{lo:g}, {hi:g}] (SI units)", k)
+            sub[names[k]] = sp.Float(repr(v)) if v != 0 else sp.S.Zero
         return sub
+
+    def _arrays(self, params: Mapping[str, float], matrices, damping: bool) -> tuple:
+        sub = self.values(params, damping=damping)
+        out = []
+        for X in matrices:
+            try:
+                A = np.array(X.subs(sub).evalf(), dtype=float)
+            except (TypeError, OverflowError):
+                A = np.full(X.shape, np.nan)
+            if not np.all(np.isfinite(A)):
+                raise ModelError(f"with {_given(params)} a matrix entry is not a finite number",
+                                 file=self.model.source, entry="--params")
+            out.append(A)
+        return tuple(out)
 
     def numeric(self, params: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, C, K as float arrays for the given parameter values."""
-        sub = self.values(params)
-        return tuple(np.array(X.subs(sub), dtype=float) for X in (self.M, self.C, self.K))
+        return self._arrays(params, (self.M, self.C, self.K), damping=True)
 
     def modes(self, params: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
-        """Natural frequencies ω (rad/s, ascending) and mode shapes (columns, largest entry +1)."""
-        M, _, K = self.numeric(params)
-        λ, Φ = scipy.linalg.eigh(K, M)
+        """Natural frequencies ω (rad/s, ascending) and mode shapes (columns, largest entry +1):
+        those of M and K, undamped (a parameter that enters only C need not be given)."""
+        M, K = self._arrays(params, (self.M, self.K), damping=False)
+        try:
+            λ, Φ = scipy.linalg.eigh(K, M)
+        except (np.linalg.LinAlgError, ValueError):
+            raise ModelError(f"with {_given(params)} the mass matrix is not positive definite in floating "
+                             "point", file=self.model.source, entry="--params") from None
+        if not (np.all(np.isfinite(λ)) and np.all(np.isfinite(Φ))):
+            raise ModelError(f"with {_given(params)} the natural frequencies are beyond floating point",
+                             file=self.model.source, entry="--params")
         if np.any(λ < -1e-9 * max(1.0, np.abs(λ).max())):
             raise ModelError("the stiffness matrix is not positive semi-definite: the equilibrium is "
                              "unstable for these values", file=self.model.source, entry="--params")
@@ -115,6 +153,10 @@ class LinearSystem:
         if len(roots) != n:
             return None
         return roots
+
+
+def _given(params: Mapping[str, float]) -> str:
+    return ", ".join(f"{k}={float(v):g}" for k, v in params.items())
 
 
 def rows(lin: LinearSystem) -> list[sp.Expr]:

@@ -64,7 +64,11 @@ class Evaluator:
                 e = e.xreplace(self.derivs)
             if self.functions:
                 e = e.xreplace(self.functions)
-            value = self.memo[expr] = float(e.xreplace(self.symbols))
+            try:
+                value = float(e.xreplace(self.symbols))
+            except OverflowError:   # beyond floating point: the caller sees it is not finite
+                value = float("inf")
+            self.memo[expr] = value
         return value
 
     def matrix(self, M: sp.Matrix) -> np.ndarray:

@@ -139,7 +139,9 @@ class _Reader:
         if isinstance(value, float) and not math.isfinite(value):
             self.fail(f"the number {value!r} is not finite", entry, field)
         if isinstance(value, (int, float)):
-            return sp.nsimplify(value) if isinstance(value, float) else sp.Integer(value)
+            # A number is read as the text it was written as (a decimal is the fraction of its
+            # digits, never a constant it approaches) and with the expression reader's bounds.
+            value = repr(float(value)) if isinstance(value, float) else str(value)
         if not isinstance(value, str):
             self.fail(f"expected an expression, got {type(value).__name__}", entry, field)
         try:
