@@ -178,6 +178,13 @@ def test_analysis_reads_values_units_state_forcing(model):
     ({"forcing": {"signal": {"coordinate": "x1", "force": "t.real"}}}, "attribute access"),
     ({"duration": -1}, "field 'duration'"),
     ({"speed": 3}, "analysis: field 'speed': unknown field"),
+    ({"values": {**GOOD["values"], "m": {"value": "sqrt(-1)", "unit": "kg"}}},
+     "analysis.values.m: field 'value': expected a real number"),
+    ({"forcing": {"signal": {"coordinate": "x1", "force": "tan(t)"}}, "duration": 3},
+     "field 'force': the force 'tan(t)' is singular or not real on the interval [0, 3] s (at t = 1.5708 s)"),
+    ({"forcing": {"signal": {"coordinate": "x1", "force": "1/t"}}}, "field 'force': the force '1/t' is singular"),
+    ({"forcing": {"signal": {"coordinate": "x1", "force": "sqrt(t - 1)"}}}, "field 'force': the force 'sqrt(t - 1)'"),
+    ({"forcing": {"signal": {"coordinate": "x1", "force": "exp(1000)*t"}}}, "field 'force': the number exp(1000) is too large"),
 ])
 def test_analysis_errors_name_file_entry_and_field(model, change, where):
     from mdof.analysis import analysis_from_dict
@@ -186,6 +193,34 @@ def test_analysis_errors_name_file_entry_and_field(model, change, where):
     with pytest.raises(ModelError) as info:
         analysis_from_dict({**GOOD, **change}, model, "f.yaml")
     assert str(info.value).startswith("f.yaml: ") and where in str(info.value), str(info.value)
+
+
+def test_a_signal_regular_on_its_interval_is_read(model):
+    """tan t is singular at π/2 only: over 1.5 s (GOOD's duration) it is a force like any other."""
+    from mdof.analysis import Signal, analysis_from_dict
+
+    a = analysis_from_dict({**GOOD, "forcing": {"signal": {"coordinate": "x1", "force": "tan(t)"}}}, model, "f.yaml")
+    assert isinstance(a.forcing, Signal) and abs(a.forcing(1.5) - __import__("math").tan(1.5)) < 1e-9
+
+
+def test_sistema_1_duration_is_bounded_in_periods_of_its_slowest_mode(model):
+    """duration: 1e4 s on sistema_1 (ω₁ ≈ 15.6 rad/s) is some 25 000 periods: refused naming the
+    field and the longest duration allowed; 100 periods exactly is accepted."""
+    import math
+    import mdof
+    from mdof.analysis import MAX_PERIODS, analysis_from_dict, check_duration
+    from mdof.model import ModelError
+
+    d = mdof.derive(model)
+    a = analysis_from_dict({**GOOD, "duration": 1e4}, model, "f.yaml")
+    ω = d.linear.modes(dict(a.values))[0]
+    longest = MAX_PERIODS * 2 * math.pi / min(ω)
+    with pytest.raises(ModelError) as info:
+        check_duration(a, ω)
+    message = str(info.value)
+    assert message.startswith("f.yaml: analysis: field 'duration': 10000 s is ")
+    assert f"at most {longest:.3g} s" in message and f"{MAX_PERIODS} periods" in message
+    check_duration(analysis_from_dict({**GOOD, "duration": longest * 0.999}, model, "f.yaml"), ω)
 
 
 def test_a_chapter_without_analysis_says_how_to_add_it(tmp_path, monkeypatch, capsys):

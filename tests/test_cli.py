@@ -131,3 +131,39 @@ def test_bad_input_in_a_real_process_is_one_line_on_stderr(tmp_path):
     assert r.returncode == 2 and r.stdout == "" and "Traceback" not in r.stderr
     assert r.stderr.strip().splitlines() == [f"mdof: {path}: springs.k2: field 'stiffness': unknown symbol 'kk' "
                                              "in '2*kk' (declare it under parameters, coordinates or inputs)"]
+
+
+SUPPORT = SYSTEMS.parent.parent / "tests" / "fixtures" / "systems" / "support_motion.yaml"
+
+
+@pytest.mark.parametrize("params, where", [
+    ("m=1e-300,k=1e300", "--params: field 'm': the value 1e-300 of m is outside [1e-100, 1e+100]"),
+    ("m=5e-324,k=1e308", "--params: field 'm': the value 4.94066e-324 of m is outside"),
+    ("m=0,k=100", "--params: field 'm': parameter m must be positive, got 0"),
+    ("m=1,k=-100", "--params: field 'k': parameter k must be positive, got -100"),
+    ("m=1,k=100,q=3", "--params: field 'q': unknown parameter(s) q"),
+    ("m=2,m=3,k=1", "--params: field 'm': m is given twice"),
+    ("m=1", "--params: field 'k': give a value for k"),
+    ("m=1,k=100,c=-1", "--params: field 'c': parameter c must be zero or positive, got -1"),
+])
+def test_support_motion_bad_params_exit_2_naming_the_parameter(params, where):
+    r = run_cli("derive", SUPPORT, "--json", "--params", params)
+    assert r.returncode == 2 and r.stdout == "" and "Traceback" not in r.stderr
+    assert r.stderr.strip().splitlines() == [r.stderr.strip()] and where in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("params", ["m=1,k=100", "m=1,k=100,c=0", "m=1,k=100,c=3"])
+def test_support_motion_modes_are_undamped_and_say_so(params):
+    """The seismic block's natural frequency is √(k/m) = 10 rad/s whatever its damper (left
+    out, zero or given): the modes are those of M and K, and the JSON says so."""
+    r = run_cli("derive", SUPPORT, "--json", "--params", params)
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["natural_frequencies"] == pytest.approx([10.0]) and "undamped" in data["modes_note"]
+    plain = run_cli("derive", SUPPORT, "--params", params)
+    assert "natural frequencies (undamped: of M and K, C left out) (rad/s): 10" in plain.stdout
+
+
+def test_an_undamped_chain_has_no_modes_note():
+    data = json.loads(run_cli("derive", SYSTEMS / "sistema_1.yaml", "--json", "--params", "m=1,k=100").stdout)
+    assert "modes_note" not in data and len(data["natural_frequencies"]) == 3

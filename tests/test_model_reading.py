@@ -120,3 +120,26 @@ def test_three_mass_chain_block_on_a_wall_instead_of_a_floor_is_refused():
     error = raised(data, "sistema_1-wall.yaml")
     assert (error.entry, error.field) == ("joints.wall", "normal")
     assert "'b2' moves across the surface (normal velocity x2_dot)" in str(error)
+
+
+# -- the drawing: section's numbers ---------------------------------------------------------------
+
+@pytest.mark.parametrize("drawing, where", [
+    ({"values": {"L": 1e300}}, "drawing.values: field 'L': 1e+300 is outside [1e-06, 1e+06] in size"),
+    ({"values": {"L": -3}}, "drawing.values: field 'L': a value for drawing must be positive"),
+    ({"values": {"L": "sqrt(-1)"}}, "drawing.values: field 'L': expected a real number"),
+    ({"values": {"Q": 2}}, "drawing.values: field 'Q': unknown name 'Q'"),
+    ({"displaced": {"theta": 1e300}}, "drawing.displaced: field 'theta': 1e+300 is outside"),
+    ({"block_scale": 1e300}, "drawing: field 'block_scale': the block scale must be positive and at most 10"),
+])
+def test_rod_on_two_blocks_drawing_numbers_beyond_a_figure_are_refused(drawing, where):
+    data = shipped("sistema_2")
+    data["drawing"] = drawing
+    e = raised(data, "s2.yaml")
+    assert str(e).startswith("s2.yaml: ") and where in str(e), str(e)
+
+
+def test_rod_on_two_blocks_drawing_numbers_are_read_as_numbers():
+    data = shipped("sistema_2")
+    data["drawing"] = {"values": {"L": "3/2"}, "displaced": {"theta": 0.3}, "block_scale": 0.8}
+    assert model_from_dict(data).drawing == {"values": {"L": 1.5}, "displaced": {"theta": 0.3}, "block_scale": 0.8}

@@ -63,6 +63,15 @@ HOSTILE = {
     "not-finite": "1e400*m",
     "bitwise": "m ^ k",
     "floor-division": "m // k",
+    # past floating point: each would read as inf or nan at a numeric point
+    "tower-of-exp": "exp(exp(exp(exp(exp(exp(k))))))",
+    "nested-powers": "((k**12)**12)**12",
+    "nested-powers-of-a-sum": "((k**12 + 1)**12 + 1)**12",
+    "huge-constant": "exp(1000)*k",
+    "tiny-constant": "exp(-1000)*k",
+    "huge-integer": "1" + "0" * 301 + "*k",
+    "unary-signs": "-" * 900 + "k",
+    "long-sum": "+".join(["k"] * 450),
 }
 
 
@@ -186,3 +195,57 @@ def test_an_unknown_symbol_is_named():
 def test_the_matrix_form_is_only_for_the_report():
     with pytest.raises(ExpressionError):
         parse("Matrix([[1]])", {})
+
+
+@pytest.mark.parametrize("text, message", [
+    ("exp(exp(exp(exp(exp(exp(k))))))", "exp inside exp is not allowed"),
+    ("((k**12)**12)**12", "the expression has degree 1728 in k (exponents multiplied through nested powers; at most 24)"),
+    ("k**12*k**12*k", "degree 25 in k"),
+    ("exp(1000)*k", "the number exp(1000) is too large (numbers lie between 1e-300 and 1e300 in size)"),
+    ("5e-324*k", "the number 5.00e-324 is too small"),
+    ("-" * 900 + "k", "the expression has 1803 parts (at most 400)"),
+])
+def test_an_expression_past_floating_point_is_one_line_naming_the_field(text, message):
+    with pytest.raises(ModelError) as err:
+        model_from_text(model_text("m").replace("stiffness: k", f"stiffness: {yaml.safe_dump(text, default_style=chr(34)).strip()}"),
+                        "block.yaml")
+    assert str(err.value).startswith("block.yaml: springs.k1: field 'stiffness': ") and message in str(err.value)
+
+
+def test_the_bounds_leave_what_a_course_model_writes():
+    m, k = sp.symbols("m k", positive=True)
+    names = {"m": m, "k": k}
+    assert parse("k**12*k**12", names) == k ** 24
+    assert parse("(k**2 + 1)**12", names) == (k ** 2 + 1) ** 12
+    assert parse("exp(-k/m)*exp(690)", names) == sp.exp(-k / m) * sp.exp(690)
+    assert parse("1e300*k", names) == sp.Integer(10) ** 300 * k and parse("1e-300", names) > 0
+
+
+def test_a_block_whose_stiffness_overflows_at_the_numeric_points_still_agrees():
+    """k·exp(k¹²) is inside the bounds, but at the numeric points (k up to 2) exp(4096) is beyond
+    floating point: those points decide nothing, the exact checks prove the agreement, exit 0."""
+    import mdof
+
+    d = mdof.derive(model_from_text(BASE.replace("MASS", "m").replace("stiffness: k", "stiffness: k*exp(k**12)")))
+    assert d.agreement.holds
+    skipped = [c for c in d.agreement.checks if "not finite" in c[2]]
+    assert skipped and all(ok for _, ok, _ in skipped)
+    assert any(name.startswith("M and f equal") for name, ok, _ in d.agreement.checks if ok)
+
+
+@pytest.mark.parametrize("written, exact", [
+    ("0.1234567890123", sp.Rational(1234567890123, 10 ** 13)),
+    ("2.718281828459045", sp.Rational(2718281828459045, 10 ** 15)),
+    ("1.4142135623731", sp.Rational(14142135623731, 10 ** 13)),
+    ("0.25", sp.Rational(1, 4)),
+    ("1.0e-300", sp.Rational(1, 10 ** 300)),
+])
+def test_a_decimal_stays_the_decimal_written(written, exact):
+    """As a YAML number and as an expression text, a decimal is the fraction of its digits:
+    never E, sqrt(2) or a product of radicals, and a tiny one stays positive."""
+    for value in (written, f'"{written}*m"'):
+        model = model_from_text(BASE.replace("MASS", value))
+        mass = model.bodies[0].mass
+        expected = exact if value == written else exact * sp.Symbol("m", positive=True)
+        assert mass == expected and mass.is_positive
+        assert not mass.has(sp.E, sp.sqrt(2)) and not mass.atoms(sp.Pow) - {p for p in mass.atoms(sp.Pow) if p.base.is_Symbol}

@@ -34,7 +34,8 @@ from .expression import ExpressionError, parse
 from .model import Model, ModelError
 from .reader import load_data
 
-__all__ = ["Analysis", "Harmonic", "Signal", "analysis_from_dict", "load_analysis", "raw_section", "UNITS"]
+__all__ = ["Analysis", "Harmonic", "Signal", "analysis_from_dict", "check_duration", "load_analysis",
+           "raw_section", "UNITS"]
 
 #: The SI symbols a unit may be built from (with ``*``, ``/``, ``·``, ``^`` and integer powers).
 UNITS = ("kg", "m", "s", "N", "rad", "J", "W", "Pa", "Hz", "1")
@@ -105,8 +106,8 @@ def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analy
                 e = parse(value, {})
             except ExpressionError as exc:
                 fail(f"{exc}", entry, field)
-            if not e.is_number:
-                fail(f"expected a number, got {value!r}", entry, field)
+            if not (e.is_number and e.is_real):   # sqrt(-1) is a number, not a real one
+                fail(f"expected a real number, got {value!r}", entry, field)
             x = float(e)
         else:
             fail(f"expected a number, got {value!r}", entry, field)
@@ -202,4 +203,58 @@ def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analy
             forcing = Signal(index, force, str(text))
 
     duration = number(raw.get("duration", 2.0), "analysis", "duration", positive=True, allow_zero=False)
+    if isinstance(forcing, Signal):
+        problem = _singular(forcing.force, duration)
+        if problem:
+            fail(f"the force {forcing.text!r} {problem}", f"analysis.forcing.signal", "force")
     return Analysis(values, units, tuple(initial), forcing, duration, source)
+
+
+#: Samples of the time responses (the grid the results page plots and integrates on).
+SAMPLES = 801
+#: Longest time response, in periods of the slowest mode: past that the SAMPLES points no
+#: longer draw its oscillation (eight samples a period), and the integration's work grows without use.
+MAX_PERIODS = 100
+
+
+def _singular(force: sp.Expr, duration: float) -> str:
+    """Why a force of t cannot be integrated over [0, duration] ('' when it can): where sympy
+    finds it discontinuous or not real (tan t at π/2, 1/t at 0), or a sample of the time grid
+    where it is not a finite real number."""
+    from sympy.calculus.util import continuous_domain
+
+    interval = sp.Interval(0, sp.Rational(repr(float(duration))))
+    try:
+        domain = continuous_domain(force, T, interval)
+    except (NotImplementedError, ValueError, TypeError, RecursionError):
+        domain = interval  # sympy cannot tell: the samples below decide
+    if domain != interval:
+        gap = interval - domain
+        where = gap.inf if gap is not sp.S.EmptySet else None
+        at = f" (at t = {float(where):.6g} s)" if where is not None and where.is_number else ""
+        return f"is singular or not real on the interval [0, {duration:g}] s{at}"
+    import numpy as np
+
+    time = np.linspace(0, float(duration), SAMPLES)
+    # lambdify prints the whitelist's own sympy tree (its functions and t), as the results page does
+    with np.errstate(all="ignore"):
+        v = np.broadcast_to(np.asarray(sp.lambdify(T, force, "numpy")(time.astype(complex))), time.shape)
+    bad = ~(np.isfinite(v) & (np.abs(np.imag(v)) <= 1e-12 * (1 + np.abs(np.real(v)))))
+    if bad.any():
+        return f"is not a finite real number at t = {time[int(np.argmax(bad))]:.6g} s"
+    return ""
+
+
+def check_duration(analysis: Analysis, ω) -> None:
+    """Refuse a duration longer than :data:`MAX_PERIODS` periods of the slowest mode (ω in
+    rad/s, ascending; rigid modes, ω = 0, left aside), naming the field and the longest allowed."""
+    slow = [float(w) for w in ω if float(w) > 0]
+    if not slow:
+        return
+    period = 2 * math.pi / min(slow)
+    if analysis.duration > MAX_PERIODS * period:
+        raise ModelError(f"{analysis.duration:g} s is {analysis.duration / period:.3g} periods of the slowest "
+                         f"mode (ω₁ = {min(slow):.4g} rad/s, period {period:.3g} s); the time responses "
+                         f"({SAMPLES} samples) show at most {MAX_PERIODS} periods: at most "
+                         f"{MAX_PERIODS * period:.3g} s", file=analysis.source, entry="analysis",
+                         field="duration")

@@ -238,7 +238,7 @@ class _Reader:
             title=self.text(title) if isinstance(title, dict) else {lang: str(title) for lang in LANGUAGES},
             description=self.text(d["description"]) if isinstance(d.get("description"), dict) else {},
             parameters=[], coordinates=[], inputs=[], bodies=[], points={}, springs=[], dampers=[],
-            loads=[], joints=[], gravity=None, source=self.source, drawing=d.get("drawing") or {})
+            loads=[], joints=[], gravity=None, source=self.source, drawing={})
         for name, raw in self.mapping("parameters").items():
             entry = f"parameters.{name}"
             self.name_ok(name, entry)
@@ -268,6 +268,7 @@ class _Reader:
         if d.get("gravity") is not None:
             model.gravity = self.positive(d["gravity"], "gravity", "gravity", "gravity")
 
+        model.drawing = self.drawing_hints(d.get("drawing"))
         self.read_bodies()
         model.points = {}
         model.index()
@@ -288,6 +289,55 @@ class _Reader:
         model.index()
         self.check(model)
         return model
+
+    #: The size a number of the ``drawing:`` section may have: the figures are drawn in the
+    #: file's units, and beyond this range matplotlib's coordinates overflow or collapse.
+    DRAWING_RANGE = (1e-6, 1e6)
+
+    def drawing_hints(self, raw: Any) -> dict:
+        """The ``drawing:`` section, its numbers checked here (read once, by the reader): each
+        of ``values`` (parameters, positive) and ``displaced`` (coordinates) a finite real number
+        within :data:`DRAWING_RANGE` in size, ``block_scale`` positive and at most 10."""
+        if raw is None:
+            return {}
+        if not isinstance(raw, dict):
+            self.fail("expected a mapping (values, displaced, block_scale)", "drawing")
+        lo, hi = self.DRAWING_RANGE
+
+        def number(value: Any, entry: str, field: str) -> float:
+            e = self.expr(value, entry, field)
+            if not (e.is_number and e.is_real):
+                self.fail(f"expected a real number, got {value!r}", entry, field)
+            return float(e)
+
+        out = dict(raw)
+        for section, names in (("values", [p.name for p in self.model.parameters]),
+                               ("displaced", [c.name for c in self.model.coordinates])):
+            given = raw.get(section)
+            if given is None:
+                continue
+            if not isinstance(given, dict):
+                self.fail(f"expected a mapping of names to numbers", "drawing", section)
+            read = {}
+            for name, value in given.items():
+                entry = f"drawing.{section}"
+                if name not in names:
+                    self.fail(f"unknown name {name!r} (known: {', '.join(names)})", entry, name)
+                v = number(value, entry, name)
+                if section == "values" and not v > 0:
+                    self.fail(f"a value for drawing must be positive, got {value!r}", entry, name)
+                if v != 0 and not lo <= abs(v) <= hi:
+                    self.fail(f"{value!r} is outside [{lo:g}, {hi:g}] in size (the figure is drawn in "
+                              "these numbers)", entry, name)
+                read[name] = v
+            out[section] = read
+        if raw.get("block_scale") is not None:
+            v = number(raw["block_scale"], "drawing", "block_scale")
+            if not 0 < v <= 10:
+                self.fail(f"the block scale must be positive and at most 10, got {raw['block_scale']!r}",
+                          "drawing", "block_scale")
+            out["block_scale"] = v
+        return out
 
     def axis(self, raw: dict, a: str, b: str, entry: str) -> sp.Matrix:
         """An element's line of action: ``axis`` if given, else from ``a`` to ``b`` at rest."""

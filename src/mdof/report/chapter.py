@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from mdof import draw
-from mdof.analysis import Harmonic, Signal, load_analysis
+from mdof.analysis import Harmonic, Signal, check_duration, load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.report import narration as R
 from mdof.report.literate import figure, say
@@ -67,6 +67,7 @@ def results_section(d, model: str | Path, *, intro: bool = True):
     if analysis is None:
         say(**{lang: words("no_analysis", lang, file=file, example=_example(d)) for lang in LANGUAGES})
         return None
+    check_duration(analysis, d.linear.modes(dict(analysis.values))[0])   # before a word of the page
     if intro:
         say(**{lang: words("results_intro", lang) for lang in LANGUAGES})
     units = ", ".join(f"${p.latex}$ [{R.pretty_unit(analysis.units[p.name])}]" for p in d.model.parameters)
