@@ -231,3 +231,48 @@ def test_sign_of_lagrange_route_matters():
             return terms
 
     assert not compare(FreeBodyMethod(model), Flipped(model)).holds
+
+
+INCLINE = """\
+name: incline
+parameters: {m: {latex: m}, k: {latex: k}, alpha: {latex: \\\\alpha}}
+coordinates: {x: {latex: x}}
+bodies:
+  b: {mass: m, block: {coordinate: x, at: [2, 1], axis: ["cos(alpha)", "sin(alpha)"]}}
+points:
+  A: {at: [0, 0]}
+springs:
+  k1: {between: [A, b], stiffness: k, axis: ["cos(alpha)", "sin(alpha)"]}
+"""
+
+
+def test_block_on_an_incline_spring_along_it_has_stiffness_k():
+    """A block sliding along an axis at α on a spring along the same axis: δ = x (cos²α + sin²α) =
+    x, so K is k, not k sin⁴α + 2k sin²α cos²α + k cos⁴α, and the potential is k x²/2."""
+    from mdof.model import model_from_text
+
+    d = mdof.derive(model_from_text(INCLINE))
+    k, x = sp.Symbol("k", positive=True), sp.Symbol("x", real=True)
+    assert d.linear.K == sp.Matrix([[k]]) and d.model.elongation(d.model.springs[0]) == x
+    # The free-body route balances along y, where the normal reaction was solved: its row is
+    # the Lagrange row over sin α, written with sines and cosines (no 1/tan α).
+    α = sp.Symbol("alpha", positive=True)
+    assert d.agreement.holds and d.agreement.relation == sp.Matrix([[1 / sp.sin(α)]])
+    assert sp.simplify(d.linear_fbd.K[0] - k / sp.sin(α)) == 0 and not d.fbd.forcing.has(sp.tan)
+
+
+def test_double_pendulum_with_a_relative_angle_agrees_with_sympy_mechanics():
+    """sympy's test_complete_simple_double_pendulum as a model file: link 2 at q1 + q2. The
+    free-body route solves the tensions with cos(q1 + q2) in their coefficients; the exact test
+    must prove the agreement (it exited 1, "methods disagree", when a tan(q1 + q2) was left),
+    and the Lagrange route is sympy.physics.mechanics' own."""
+    d = mdof.derive(SYSTEMS.parent.parent / "tests" / "fixtures" / "systems" / "double_pendulum_relative.yaml")
+    assert d.agreement.holds, d.agreement.message
+    assert all(ok for _, ok, _ in d.agreement.checks)
+    assert not any(e.has(sp.tan) for e in list(d.fbd.forcing) + list(d.fbd.mass_matrix))
+    M, f = lagranges_method(d.model)
+    assert zero(M - d.lagrange.mass_matrix)
+    assert (f - d.lagrange.forcing).applyfunc(lambda e: sp.simplify(sp.expand(e))) == sp.zeros(*f.shape)
+    m, l, g = (sp.Symbol(s, positive=True) for s in ("m", "l", "g"))
+    assert d.linear.M == sp.Matrix([[5 * l ** 2 * m, 2 * l ** 2 * m], [2 * l ** 2 * m, l ** 2 * m]])
+    assert d.linear.K == sp.Matrix([[3 * g * l * m, g * l * m], [g * l * m, g * l * m]])

@@ -51,18 +51,44 @@ def test_match_printed_statuses():
 
 def test_a_transcription_slip_fails_the_printed_table(derivations, capsys):
     from mdof.report import narration as R
+    from mdof.report.checks import CheckFailed
     d = derivations["example_7_1"]
     good = [dict(label="7.1 (d) K", printed="Matrix([[3*k, -2*k, 0], [-2*k, 3*k, -k], [0, -k, 4*k]])",
                  derived=d.linear.K)]
     R.printed_section(d, good)
     slip = [dict(label="7.1 (d) K", printed="Matrix([[3*k, -2*k, 0], [-2*k, 3*k, -k], [0, -k, 3*k]])",
                  derived=d.linear.K)]
-    with pytest.raises(AssertionError, match=r"7.1 \(d\) K"):
+    with pytest.raises(CheckFailed, match=r"^example_7_1: printed versus derived failed: .*7.1 \(d\) K"):
         R.printed_section(d, slip)
     explained = [dict(slip[0], why={"es": "errata", "en": "misprint"})]
     R.printed_section(d, explained)                      # an explained mismatch is fine
-    with pytest.raises(AssertionError, match="agree where one does"):
+    with pytest.raises(CheckFailed, match="agree where one does"):
         R.printed_section(d, [dict(good[0], why={"es": "-", "en": "-"})])   # a stale explanation is not
+    capsys.readouterr()
+
+
+def test_three_mass_chain_report_checks_name_the_system_and_what_disagreed(derivations, capsys):
+    """The agreement and the influence coefficients are checks (not asserts, which python -O
+    drops): a disagreement stops the page with the system, the check and the entries."""
+    import dataclasses
+
+    from mdof.compare import Agreement
+    from mdof.report import narration as R
+    from mdof.report.checks import CheckFailed
+
+    d = derivations["sistema_1"]
+    broken = dataclasses.replace(d, agreement=Agreement(False, None, [], "the methods disagree: equation of x1"))
+    with pytest.raises(CheckFailed, match=r"^sistema_1: agreement of the free-body and Lagrange routes failed: "
+                                          "the methods disagree: equation of x1$"):
+        R.agreement_section(broken)
+    k = sp.Symbol("k", positive=True)
+    K = d.linear.K.copy()
+    K[0, 0] = 4 * k
+    wrong = dataclasses.replace(d, linear=dataclasses.replace(d.linear, K=K))
+    with pytest.raises(CheckFailed, match=r"^sistema_1: influence coefficients K against Lagrange's K failed: "
+                                          r"\(1,1\): 3\*k vs 4\*k$"):
+        R.influence_section(wrong)
+    R.influence_section(d)
     capsys.readouterr()
 
 

@@ -17,10 +17,15 @@ from .model import ModelError
 _EPILOG = """\
 The JSON object has the keys:
   system, title, coordinates, velocities, parameters, inputs
+  symbols, functions
+      every name the expressions use with its assumption ({"m": "positive", "x": "real",
+      "x_dot": "real", ...}; inputs {"F": "real"}): read a string back with
+      sympy.sympify(s, locals=...) built from them, so that E, I, S, N, O, Q, beta, gamma are
+      the file's symbols, not Euler's number, the imaginary unit or sympy's functions
   mass_matrix, damping_matrix, stiffness_matrix, force_vector
       the linearised M q'' + C q' + K q = F(t) about q = 0, in the symmetric form of the
-      Lagrange route, as lists of strings that sympy.sympify reads back; the file's names
-      appear as plain symbols (m, k, x1, theta), prescribed inputs as F(t), y1(t)
+      Lagrange route, as lists of strings that sympy.sympify(s, locals=...) reads back (see
+      symbols); the file's names appear as written (m, k, x1, theta), inputs as F(t), y1(t)
   methods_agree, agreement (the checks run and the matrix T with M_fbd = T M_lag)
   reactions (each reaction of the free-body route as an expression of q, q', q'')
   nonlinear_mass_matrix, nonlinear_forcing (only for a nonlinear model: M(q) q'' = f(q, q', t),
@@ -69,6 +74,34 @@ def _parse_params(text: str | None) -> dict[str, float] | None:
     return out
 
 
+def _symbols(d) -> dict[str, str]:
+    """Every symbol the JSON's expressions may hold, by name, with its assumption: the
+    parameters (positive), the coordinates and the rates the engine writes ``<q>_dot``,
+    ``<q>_ddot`` (real), and t (real)."""
+    m = d.model
+    out = {p.name: "positive" for p in m.parameters}
+    for c in m.coordinates:
+        for s in (c.q, c.qd, c.qdd):
+            out[s.name] = "real"
+    out["t"] = "real"
+    return out
+
+
+def locals_for(data: dict) -> dict:
+    """The ``locals`` of ``sympy.sympify`` that read the strings of ``data`` (this command's
+    JSON) back as the engine's own symbols and functions.
+
+        >>> import sympy as sp
+        >>> data = {"symbols": {"E": "positive", "x": "real", "t": "real"}, "functions": {"F": "real"}}
+        >>> sp.sympify("E*x + F(t)", locals=locals_for(data)).free_symbols == {sp.Symbol("E", positive=True),
+        ...     sp.Symbol("x", real=True), sp.Symbol("t", real=True)}
+        True
+    """
+    names: dict = {n: sp.Symbol(n, **{a: True}) for n, a in data["symbols"].items()}
+    names.update({n: sp.Function(n, **{a: True}) for n, a in data["functions"].items()})
+    return names
+
+
 def derivation_json(d, params: dict[str, float] | None = None) -> dict:
     """The JSON-ready summary of a :class:`mdof.Derivation`."""
     m = d.model
@@ -79,6 +112,11 @@ def derivation_json(d, params: dict[str, float] | None = None) -> dict:
         "velocities": [c.qd.name for c in m.coordinates],
         "parameters": [p.name for p in m.parameters],
         "inputs": [f"{i.name}(t)" for i in m.inputs],
+        # The names the strings below use, with their assumptions, so that E, I, S, N, O, Q,
+        # beta or gamma read back as the file's symbols and not as sympy's constants
+        # (sympify(s, locals=...), see the README).
+        "symbols": _symbols(d),
+        "functions": {i.name: "real" for i in m.inputs},
         "mass_matrix": _strings(d.linear.M),
         "damping_matrix": _strings(d.linear.C),
         "stiffness_matrix": _strings(d.linear.K),

@@ -47,7 +47,7 @@ from .model import Model
 from .numeric import Evaluator, evaluate, matrix_rank, numeric_points
 from .printed import PrintedMatch, match_printed
 from .routes import EquationsOfMotion
-from .zero import canonical as _canonical, is_zero as _is_zero, tidy as _tidy
+from .zero import canonical as _canonical, is_zero as _is_zero, sin_cos as _sin_cos, tidy as _tidy
 
 __all__ = ["Agreement", "MethodsDisagree", "PrintedMatch", "agree", "compare", "evaluate",
            "match_printed", "numeric_points"]
@@ -176,7 +176,10 @@ def _vanishes(det: sp.Expr) -> bool:
     determinant vanishes when its numerator does. The numerator's canonical form (single
     angles, cosines to the first power) is unique for a polynomial in the sines, cosines and
     other independent quantities, so a nonzero one proves the methods differ; anything else
-    (a square root, a function of a sum) goes to the full simplification."""
+    (a square root) goes to the full simplification. A tangent (which trigsimp makes of
+    sin/cos) is written as sin/cos first, so that its cosine joins the denominators: expand_trig
+    would split tan(q1 + q2) into tangents the canonical form does not know."""
+    det = _sin_cos(det)
     if _canonical(det) == 0:
         return True
     c = _canonical(sp.fraction(sp.together(sp.expand(det)))[0])

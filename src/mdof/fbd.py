@@ -46,7 +46,7 @@ from .kinematics import expand
 from .model import Model, ModelError, cross, derivative
 from .numeric import numeric_points
 from .routes import Route
-from .zero import trigsimp
+from .zero import sin_cos, trigsimp
 
 __all__ = ["Balance", "EliminationStep", "EquationOfMotion", "Force", "FreeBodyMethod"]
 
@@ -220,7 +220,9 @@ class FreeBodyMethod(Route):
             _, R, i, coef = best
             value = -(rows[i].xreplace({R: 0})) / coef
             # A lever-arm pivot (cos θ …) leaves a fraction worth simplifying; ±1 needs none.
-            value = expand(value if coef.is_number else trigsimp(value))
+            # (trigsimp writes cos θ/sin θ as 1/tan θ: back to sines and cosines, which the
+            # agreement's exact test and the pages read)
+            value = expand(value if coef.is_number else sin_cos(trigsimp(value)))
             used.add(i)
             steps.append(EliminationStep(R, i, value))
             for k in sorted(holders[R]):

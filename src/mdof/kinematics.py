@@ -299,6 +299,17 @@ class Kinematics:
             return expr.applyfunc(lambda e: e.xreplace(zero))
         return sp.sympify(expr).xreplace(zero)
 
+    def _constant_trigsimp(self, value: sp.Expr) -> sp.Expr:
+        """A sum whose coefficients hold sines and cosines of constants (an axis at a symbolic
+        angle α), each coefficient simplified: x cos²α + x sin²α is x, so that an inclined
+        spring's K reads k, not k sin⁴α + 2k sin²α cos²α + k cos⁴α."""
+        variables = [c.q for c in self.coordinates] + [i.expr for i in self.inputs] + [t]
+        groups: dict[sp.Expr, list[sp.Expr]] = {}
+        for term in sp.Add.make_args(value):
+            constant, rest = term.as_independent(*variables, as_Add=False)
+            groups.setdefault(rest, []).append(constant)
+        return expand(sp.Add(*[sp.trigsimp(sp.Add(*cs)) * rest for rest, cs in groups.items()]))
+
     def elongation(self, element) -> sp.Expr:
         """δ = axis · (Δr_b − Δr_a) of an element, measured from the equilibrium."""
         cached = self._elongations.get(id(element))
@@ -309,5 +320,7 @@ class Kinematics:
         zero = self._rest()
         d = [(rb[k] - rb[k].xreplace(zero)) - (ra[k] - ra[k].xreplace(zero)) for k in (0, 1)]
         value = expand(element.axis[0] * d[0] + element.axis[1] * d[1])
+        if any(a.has(sp.sin, sp.cos) for a in element.axis):
+            value = self._constant_trigsimp(value)
         self._elongations[id(element)] = (element, value)
         return value

@@ -18,9 +18,26 @@ def _even_cos_to_sin(e: sp.Expr) -> sp.Expr:
                      lambda x: x.base ** (x.exp % 2) * (1 - sp.sin(x.base.args[0]) ** 2) ** (x.exp // 2))
 
 
+def sin_cos(e: sp.Expr) -> sp.Expr:
+    """tan, cot, sec and csc written with sines and cosines (trigsimp likes cos θ/sin θ as
+    1/tan θ; the canonical form below knows sines and cosines only).
+
+        >>> θ = sp.Symbol("theta")
+        >>> sin_cos(sp.tan(θ) + 1 / sp.tan(2 * θ))
+        sin(theta)/cos(theta) + cos(2*theta)/sin(2*theta)
+    """
+    e = sp.sympify(e)
+    if not e.has(sp.tan, sp.cot, sp.sec, sp.csc):
+        return e
+    return e.replace(sp.tan, lambda a: sp.sin(a) / sp.cos(a)).replace(
+        sp.cot, lambda a: sp.cos(a) / sp.sin(a)).replace(
+        sp.sec, lambda a: 1 / sp.cos(a)).replace(sp.csc, lambda a: 1 / sp.sin(a))
+
+
 def canonical(e: sp.Expr) -> sp.Expr:
-    """Single angles, cosines to the first power at most, expanded: zero iff e is zero."""
-    return sp.expand(_even_cos_to_sin(sp.expand(sp.expand_trig(e))))
+    """Single angles, cosines to the first power at most, expanded: zero iff e is zero (a
+    polynomial in sines and cosines; tan is first written sin/cos)."""
+    return sp.expand(_even_cos_to_sin(sp.expand(sp.expand_trig(sin_cos(e)))))
 
 
 def tidy(e: sp.Expr) -> sp.Expr:

@@ -21,6 +21,7 @@ from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
 from mdof.linear import frequency_response, integrate_free_response, modal_free_response
+from mdof.report.checks import require
 from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
 from mdof.report.numbering import figure_ref, label, ref, refs
 
@@ -465,7 +466,8 @@ def check_label(check: str, lang: str) -> str:
 
 def agreement_section(d):
     a = d.agreement
-    assert a.holds, a.message
+    require(a.holds, system=d.model.name, check="agreement of the free-body and Lagrange routes",
+            detail=a.message)
     rows = {lang: [] for lang in LANGUAGES}
     for check, ok, detail in a.checks:
         for lang in LANGUAGES:
@@ -543,8 +545,9 @@ def printed_section(d, items: list[dict]):
     ``Matrix([...])`` or an equation ``lhs = rhs``), ``derived`` (the engine's expression or
     matrix; an equation is compared as lhs − rhs, up to a constant factor), optional ``rows``
     (derived equations a printed one may combine), and for an expected mismatch ``why``
-    (``{"es": …, "en": …}``). Asserts that exactly the items with ``why`` mismatch, so a slip
-    in the transcription shows up as a failure, not as a silent "differs".
+    (``{"es": …, "en": …}``). Requires (:func:`mdof.report.checks.require`) that exactly the items
+    with ``why`` mismatch, so a slip in the transcription shows up as a failure naming the items,
+    not as a silent "differs".
     """
     from mdof.compare import match_printed
 
@@ -601,7 +604,9 @@ def printed_section(d, items: list[dict]):
     say(**{lang: f"### {words('printed_heading', lang)}\n\n{words('printed_intro', lang)}\n\n" + tables[lang]
            for lang in LANGUAGES})
     unexpected = [item["label"] for item, _, _, status, _, _ in results if (status == "differs") != ("why" in item)]
-    assert not unexpected, f"printed and derived disagree where no explanation expects it (or agree where one does): {unexpected}"
+    require(not unexpected, system=m.name, check="printed versus derived",
+            detail="printed and derived disagree where no explanation expects it (or agree where one "
+                   f"does): {', '.join(unexpected)}")
     for item, printed, derived, status, factor, bad in results:
         if status == "differs":
             say(**{lang: f"!!! warning \"{item['label']}\"\n    " + item["why"][lang] for lang in LANGUAGES})
@@ -609,14 +614,26 @@ def printed_section(d, items: list[dict]):
 
 
 def influence_section(d):
-    """K from unit-displacement states and A from unit-force states, asserted against the routes."""
+    """K from unit-displacement states and A from unit-force states, checked against the routes
+    (a :class:`~mdof.report.checks.CheckFailed` naming the system and the entries that differ)."""
     from mdof.influence import flexibility_influence, stiffness_influence
 
+    system = d.model.name
     K = stiffness_influence(d.model)
-    assert (K - d.linear.K).applyfunc(sp.simplify) == sp.zeros(*K.shape), "influence K differs from Lagrange's"
-    assert (K - d.linear_fbd.K).applyfunc(sp.simplify) == sp.zeros(*K.shape) or not d.agreement.identity
+
+    def differing(X: sp.Matrix, Y: sp.Matrix) -> str:
+        D = (X - Y).applyfunc(sp.simplify)
+        return ", ".join(f"({i + 1},{j + 1}): {sp.sstr(X[i, j])} vs {sp.sstr(Y[i, j])}"
+                         for i in range(D.rows) for j in range(D.cols) if D[i, j] != 0)
+
+    bad = differing(K, d.linear.K)
+    require(not bad, system=system, check="influence coefficients K against Lagrange's K", detail=bad)
+    if d.agreement.identity:   # the free-body rows are the Lagrange rows: their K is the same
+        bad = differing(K, d.linear_fbd.K)
+        require(not bad, system=system, check="influence coefficients K against the free-body K", detail=bad)
     A = flexibility_influence(d.model, K)
-    assert (A * d.linear.K).applyfunc(sp.simplify) == sp.eye(K.shape[0]), "A K is not the identity"
+    bad = differing(A * d.linear.K, sp.eye(K.shape[0]))
+    require(not bad, system=system, check="flexibility A times K is the identity", detail=bad)
     one = f"\\mathbf{{K}} = {tex(d, K)}, \\qquad \\mathbf{{A}} = \\mathbf{{K}}^{{-1}} = {tex(d, A)}"
     if width(one) <= BUDGET - TAG:
         md(numbered(one, "influence"))
