@@ -167,3 +167,78 @@ def test_support_motion_modes_are_undamped_and_say_so(params):
 def test_an_undamped_chain_has_no_modes_note():
     data = json.loads(run_cli("derive", SYSTEMS / "sistema_1.yaml", "--json", "--params", "m=1,k=100").stdout)
     assert "modes_note" not in data and len(data["natural_frequencies"]) == 3
+
+
+FIXTURES = sorted((SYSTEMS.parent.parent / "tests" / "fixtures" / "systems").glob("*.yaml"))
+
+
+def _read_back(data: dict) -> dict:
+    names = cli.locals_for(data)
+    read = lambda s: sp.sympify(s, locals=names)  # noqa: E731
+    out = {key: sp.Matrix([[read(e) for e in row] for row in data[key]])
+           for key in ("mass_matrix", "damping_matrix", "stiffness_matrix")}
+    out["force_vector"] = sp.Matrix([read(e) for e in data["force_vector"]])
+    if "nonlinear_mass_matrix" in data:
+        out["nonlinear_mass_matrix"] = sp.Matrix([[read(e) for e in row] for row in data["nonlinear_mass_matrix"]])
+        out["nonlinear_forcing"] = sp.Matrix([read(e) for e in data["nonlinear_forcing"]])
+    out["reactions"] = {R: read(v) for R, v in data["reactions"].items()}
+    return out
+
+
+def _engine(d) -> dict:
+    out = {"mass_matrix": d.linear.M, "damping_matrix": d.linear.C, "stiffness_matrix": d.linear.K,
+           "force_vector": d.linear.F}
+    if d.nonlinear:
+        out["nonlinear_mass_matrix"] = d.lagrange.mass_matrix
+        out["nonlinear_forcing"] = d.lagrange.forcing
+    out["reactions"] = {str(R): v for R, v in d.fbd.reactions.items()}
+    return out
+
+
+def _same(read: dict, engine: dict) -> None:
+    assert read.keys() == engine.keys()
+    for key, value in engine.items():
+        if key == "reactions":
+            assert read[key].keys() == value.keys()
+            for R in value:
+                assert sp.expand(read[key][R] - value[R]) == 0, (key, R)
+        else:
+            assert (read[key] - value).applyfunc(sp.expand) == sp.zeros(*value.shape), key
+
+
+def test_every_shipped_json_reads_back_as_the_engines_equations(derivations):
+    """The strings, read with sympify(s, locals=...) from the JSON's own symbols and
+    functions, are the engine's expressions: same symbols, same assumptions."""
+    for stem, d in derivations.items():
+        data = json.loads(json.dumps(cli.derivation_json(d)))
+        _same(_read_back(data), _engine(d))
+
+
+@pytest.mark.parametrize("path", FIXTURES, ids=[p.stem for p in FIXTURES])
+def test_every_fixture_json_reads_back_as_the_engines_equations(path):
+    import mdof
+
+    d = mdof.derive(path)
+    data = json.loads(json.dumps(cli.derivation_json(d)))
+    _same(_read_back(data), _engine(d))
+
+
+def test_block_on_a_beam_named_E_I_S_N_O_Q_beta_gamma_reads_back_as_its_symbols(capsys):
+    """Without the JSON's names, sympify reads E as Euler's number and I as the imaginary unit;
+    with them, each is the file's positive symbol (and F the input)."""
+    path = [p for p in FIXTURES if p.stem == "beam_names"][0]
+    assert cli.main(["derive", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    names = cli.locals_for(data)
+    K = sp.sympify(data["stiffness_matrix"][0][0], locals=names)
+    E, I, N, beta, gamma = (sp.Symbol(s, positive=True) for s in ("E", "I", "N", "beta", "gamma"))
+    assert K == E * I / N ** 3 + beta * gamma
+    try:   # a bare sympify reads N as sympy's evalf function: an error, or another expression
+        bare = sp.sympify(data["stiffness_matrix"][0][0])
+    except (TypeError, ValueError, sp.SympifyError):
+        bare = None
+    assert bare != K and sp.sympify("E") == sp.E and sp.sympify("E", locals=names) == E
+    assert sp.sympify(data["mass_matrix"][0][0], locals=names) == sp.Symbol("Q", positive=True) * sp.Symbol("S", positive=True)
+    assert sp.sympify(data["force_vector"][0], locals=names) == gamma * sp.Function("F", real=True)(sp.Symbol("t", real=True))
+    assert set(data["symbols"]) == {"E", "I", "S", "N", "O", "Q", "beta", "gamma", "x", "x_dot", "x_ddot", "t"}
+    assert data["functions"] == {"F": "real"}

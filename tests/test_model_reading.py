@@ -143,3 +143,55 @@ def test_rod_on_two_blocks_drawing_numbers_are_read_as_numbers():
     data = shipped("sistema_2")
     data["drawing"] = {"values": {"L": "3/2"}, "displaced": {"theta": 0.3}, "block_scale": 0.8}
     assert model_from_dict(data).drawing == {"values": {"L": 1.5}, "displaced": {"theta": 0.3}, "block_scale": 0.8}
+
+
+# -- names the engine writes itself, and Python's keywords ------------------------------------------
+
+def two_blocks(**renames):
+    """Two blocks on springs, with parameters m, k and coordinates x, y renamed as given (every
+    key and every whole word of a value)."""
+    import re
+
+    data = {"parameters": {"m": {}, "k": {}}, "coordinates": {"x": {}, "y": {}},
+            "bodies": {"b": {"mass": "m", "block": {"coordinate": "x", "at": [2, 0]}},
+                       "c": {"mass": "m", "block": {"coordinate": "y", "at": [4, 0]}}},
+            "points": {"A": {"at": [0, 0]}},
+            "springs": {"k1": {"between": ["A", "b"], "stiffness": "k"}, "k2": {"between": ["b", "c"], "stiffness": "k"}}}
+
+    def rename(x):
+        if isinstance(x, dict):
+            return {renames.get(k, k): rename(v) for k, v in x.items()}
+        if isinstance(x, list):
+            return [rename(v) for v in x]
+        if isinstance(x, str):
+            return re.sub(r"\b\w+\b", lambda w: renames.get(w.group(), w.group()), x)
+        return x
+
+    return rename(data)
+
+
+@pytest.mark.parametrize("old, new, where", [
+    ("y", "N_b", "coordinates.N_b: the name 'N_b' is a reaction the engine writes (joint 'N_b' on body 'b')"),
+    ("y", "x_dot", "coordinates.x_dot: the name 'x_dot' is a rate the engine writes for coordinate 'x' (x_dot, x_ddot)"),
+    ("y", "x_ddot", "coordinates.x_ddot: the name 'x_ddot' is a rate the engine writes for coordinate 'x'"),
+    ("k", "N_c", "parameters.N_c: the name 'N_c' is a reaction the engine writes (joint 'N_c' on body 'c')"),
+    ("k", "lambda", "parameters.lambda: 'lambda' is a Python keyword, which no expression can use"),
+    ("k", "class", "parameters.class: 'class' is a Python keyword"),
+    ("y", "None", "coordinates.None: 'None' is a Python keyword"),
+])
+def test_two_blocks_names_that_clash_with_generated_ones_or_keywords_are_refused(old, new, where):
+    """Before, a coordinate N_b beside block b's floor N_b was one symbol for both (a traceback),
+    x beside x_dot a singular mass matrix, and a parameter 'class' was declared but unusable."""
+    e = raised(two_blocks(**{old: new}), "two.yaml")
+    assert str(e).startswith("two.yaml: ") and where in str(e), str(e)
+
+
+def test_two_blocks_a_parameter_named_omega2_or_E_is_an_ordinary_parameter():
+    """Names sympy or the engine use internally (E, the characteristic polynomial's ω²) are the
+    file's own: the polynomial's variable is a Dummy."""
+    d = mdof.derive(model_from_dict(two_blocks(k="omega2", m="E")))
+    assert d.agreement.holds
+    roots = d.linear.symbolic_frequencies()
+    w, E = d.model.parameters[1].symbol, d.model.parameters[0].symbol
+    assert {str(w), str(E)} == {"omega2", "E"}
+    assert all(r.free_symbols == {w, E} for r in roots)

@@ -131,7 +131,7 @@ class LinearSystem:
 
     def characteristic_polynomial(self, ω2: sp.Symbol | None = None) -> sp.Expr:
         """det(K − ω² M), factored."""
-        ω2 = ω2 or sp.Symbol("omega2", positive=True)
+        ω2 = ω2 or sp.Dummy("omega2", positive=True)   # a Dummy: a parameter may be called omega2
         return sp.factor((self.K - ω2 * self.M).det(method="berkowitz"))
 
     def symbolic_frequencies(self) -> list[sp.Expr] | None:
@@ -139,7 +139,7 @@ class LinearSystem:
         n = self.M.shape[0]
         if n > 4:
             return None
-        ω2 = sp.Symbol("omega2", positive=True)
+        ω2 = sp.Dummy("omega2", positive=True)
         poly = self.characteristic_polynomial(ω2)
         roots: list[sp.Expr] = []
         for factor, mult in sp.factor_list(poly)[1]:

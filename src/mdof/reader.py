@@ -18,6 +18,7 @@ entry (:mod:`mdof.joints`, :mod:`mdof.elements`, :mod:`mdof.loads`).
 """
 from __future__ import annotations
 
+import keyword
 import math
 from pathlib import Path
 from typing import Any
@@ -212,6 +213,10 @@ class _Reader:
     def name_ok(self, name: str, entry: str) -> None:
         if not name.isidentifier():
             self.fail(f"'{name}' is not a valid name (letters, digits and _)", entry)
+        if keyword.iskeyword(name):
+            # An expression is read by Python's own parser, where a keyword cannot be a name.
+            self.fail(f"'{name}' is a Python keyword, which no expression can use: choose another name "
+                      f"(e.g. '{name}_'; its latex can still be anything)", entry)
         if name in self.names and name not in ("t",) and name not in _FUNCTIONS:
             self.fail(f"the name '{name}' is already used", entry)
         if name in _FUNCTIONS or name == "t":
@@ -511,5 +516,25 @@ class _Reader:
             if extra:
                 self.fail("the angle may depend on coordinates, parameters and inputs only (it holds "
                           f"{', '.join(sorted(map(str, extra)))})", f"bodies.{b.name}", "angle")
+        self.check_generated_names(model)
         for j in model.joints:
             j.check(model)
+
+    def check_generated_names(self, model: Model) -> None:
+        """A declared name must not be one the engine writes itself: the rates ``<q>_dot``,
+        ``<q>_ddot`` of a coordinate and the reactions of the joints (N_b of block b's floor).
+        Either would be one symbol for two quantities."""
+        declared = {p.name: f"parameters.{p.name}" for p in model.parameters}
+        declared.update({c.name: f"coordinates.{c.name}" for c in model.coordinates})
+        declared.update({i.name: f"inputs.{i.name}" for i in model.inputs})
+        for c in model.coordinates:
+            for s in (c.qd, c.qdd):
+                if s.name in declared:
+                    self.fail(f"the name '{s.name}' is a rate the engine writes for coordinate '{c.name}' "
+                              f"({c.qd.name}, {c.qdd.name}): choose another name", declared[s.name])
+        for j in model.joints:
+            for R in j.reactions:
+                if R.name in declared:
+                    self.fail(f"the name '{R.name}' is a reaction the engine writes (joint '{j.name}' on body "
+                              f"'{j.body}'): choose another name, or give the joint another one",
+                              declared[R.name])
