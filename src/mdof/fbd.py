@@ -316,10 +316,13 @@ class _Signs:
         self.symbols = {k: v for k, v in point.items() if isinstance(k, sp.Symbol) and k.name != "t"}
 
     def __call__(self, c: sp.Expr) -> float:
+        v = c.xreplace(self.symbols)
         try:
-            return float(c.xreplace(self.symbols))
+            return float(v)
         except TypeError:  # a coefficient with an input or t in it: only its presence counts
             return 1.0
+        except OverflowError:  # beyond floating point: its sign still says the orientation
+            return float("-inf") if v.is_negative else float("inf")
 
 
 def _assignment(weights: list[dict[int, tuple]], n: int) -> list[int]:

@@ -215,7 +215,11 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
 def _check_mass(model: Model, M: sp.Matrix) -> None:
     from .numeric import Evaluator, matrix_rank, numeric_points
     A = Evaluator(numeric_points(model, 1)[0]).matrix(M)   # the non-zero entries only
-    if matrix_rank(A) < M.shape[0]:
+    if not np.all(np.isfinite(A)):   # beyond floating point at that point: the exact rank decides
+        singular = M.rank(simplify=True) < M.shape[0]
+    else:
+        singular = matrix_rank(A) < M.shape[0]
+    if singular:
         dead = [model.coordinates[i].name for i in range(M.shape[0]) if not np.any(A[i])]
         hint = f" (no inertia moves with {', '.join(dead)})" if dead else ""
         raise ModelError("the mass matrix is singular" + hint, file=model.source, entry="bodies")
