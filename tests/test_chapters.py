@@ -183,6 +183,8 @@ def test_analysis_reads_values_units_state_forcing(model):
     ({"forcing": {"signal": {"coordinate": "x1", "force": "tan(t)"}}, "duration": 3},
      "field 'force': the force 'tan(t)' is singular or not real on the interval [0, 3] s (at t = 1.5708 s)"),
     ({"forcing": {"signal": {"coordinate": "x1", "force": "1/t"}}}, "field 'force': the force '1/t' is singular"),
+    ({"values": {**GOOD["values"], "m": {"value": 1e-300, "unit": "kg"}}},
+     "analysis.values.m: field 'value': 1e-300 is outside [1e-100, 1e+100]"),
     ({"forcing": {"signal": {"coordinate": "x1", "force": "sqrt(t - 1)"}}}, "field 'force': the force 'sqrt(t - 1)'"),
     ({"forcing": {"signal": {"coordinate": "x1", "force": "exp(1000)*t"}}}, "field 'force': the number exp(1000) is too large"),
 ])

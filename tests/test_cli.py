@@ -242,3 +242,14 @@ def test_block_on_a_beam_named_E_I_S_N_O_Q_beta_gamma_reads_back_as_its_symbols(
     assert sp.sympify(data["force_vector"][0], locals=names) == gamma * sp.Function("F", real=True)(sp.Symbol("t", real=True))
     assert set(data["symbols"]) == {"E", "I", "S", "N", "O", "Q", "beta", "gamma", "x", "x_dot", "x_ddot", "t"}
     assert data["functions"] == {"F": "real"}
+
+
+def test_an_internal_error_is_exit_3_not_exit_1(monkeypatch, capsys):
+    """Exit 1 means only "the methods disagree": a bug of the engine is one line and exit 3."""
+    def broken(path):
+        raise OverflowError("too many digits in integer")
+
+    monkeypatch.setattr(cli, "derive", broken)
+    assert cli.main(["derive", str(SYSTEMS / "sistema_1.yaml")]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "internal error (OverflowError: too many digits in integer)" in err[0]

@@ -31,11 +31,14 @@ from typing import Any, Mapping
 import sympy as sp
 
 from .expression import ExpressionError, parse
+from .linear import LinearSystem
 from .model import Model, ModelError
 from .reader import load_data
 
 __all__ = ["Analysis", "Harmonic", "Signal", "analysis_from_dict", "check_duration", "load_analysis",
            "raw_section", "UNITS"]
+
+VALUE_RANGE = LinearSystem.VALUE_RANGE
 
 #: The SI symbols a unit may be built from (with ``*``, ``/``, ``·``, ``^`` and integer powers).
 UNITS = ("kg", "m", "s", "N", "rad", "J", "W", "Pa", "Hz", "1")
@@ -147,6 +150,9 @@ def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analy
         if not isinstance(spec, dict) or "value" not in spec or "unit" not in spec:
             fail("expected {value: NUMBER, unit: SI unit} or \"NUMBER UNIT\"", entry)
         values[name] = number(spec["value"], entry, "value", positive=True, allow_zero=False)
+        lo, hi = VALUE_RANGE   # the range the modes and responses compute in (mdof.linear)
+        if not lo <= values[name] <= hi:
+            fail(f"{spec['value']!r} is outside [{lo:g}, {hi:g}] (SI units)", entry, "value")
         unit = spec["unit"]
         if not isinstance(unit, str) or not _UNIT.fullmatch(unit.strip()):
             fail(f"{unit!r} is not an SI unit written with {', '.join(UNITS)} (e.g. N/m, kg*m^2, m/s^2; 1 for none)",

@@ -1,6 +1,7 @@
 """Command line: ``python -m mdof derive FILE.yaml --json [--params m=1,k=100]``.
 
-Exit status: 0 when the two methods agree, 1 when they do not, 2 on bad input.
+Exit status: 0 when the two methods agree, 1 when they do not, 2 on bad input, 3 on an internal
+error (a bug: exit 1 says only that the methods disagree).
 """
 from __future__ import annotations
 
@@ -35,7 +36,7 @@ The JSON object has the keys:
       may be left out or 0); every other value is positive, between 1e-100 and 1e100
 
 exit status: 0 the methods agree, 1 they do not, 2 bad input (the message names the
-file, the entry and the field).
+file, the entry and the field), 3 an internal error of mdof (one line; please report it).
 
 example:
   python -m mdof derive derivations/systems/sistema_1.yaml --json --params m=1,k=100
@@ -183,6 +184,11 @@ def main(argv: list[str] | None = None) -> int:
             exc.file = args.file
         print(f"mdof: {exc}", file=sys.stderr)
         return 2
+    except Exception as exc:  # noqa: BLE001 - a bug of the engine: not exit 1, which says "disagree"
+        text = " ".join(str(exc).split())[:200]
+        print(f"mdof: {getattr(args, 'file', '')}: internal error ({type(exc).__name__}: {text}); "
+              "please report it with the model file", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":
