@@ -70,8 +70,6 @@ HOSTILE = {
     "huge-constant": "exp(1000)*k",
     "tiny-constant": "exp(-1000)*k",
     "huge-integer": "1" + "0" * 301 + "*k",
-    "unary-signs": "-" * 900 + "k",
-    "long-sum": "+".join(["k"] * 450),
 }
 
 
@@ -203,7 +201,6 @@ def test_the_matrix_form_is_only_for_the_report():
     ("k**12*k**12*k", "degree 25 in k"),
     ("exp(1000)*k", "the number exp(1000) is too large (numbers lie between 1e-300 and 1e300 in size)"),
     ("5e-324*k", "the number 5.00e-324 is too small"),
-    ("-" * 900 + "k", "the expression has 1803 parts (at most 400)"),
 ])
 def test_an_expression_past_floating_point_is_one_line_naming_the_field(text, message):
     with pytest.raises(ModelError) as err:
@@ -249,3 +246,32 @@ def test_a_decimal_stays_the_decimal_written(written, exact):
         expected = exact if value == written else exact * sp.Symbol("m", positive=True)
         assert mass == expected and mass.is_positive
         assert not mass.has(sp.E, sp.sqrt(2)) and not mass.atoms(sp.Pow) - {p for p in mass.atoms(sp.Pow) if p.base.is_Symbol}
+
+#: Expressions inside the length bound (< 1000 characters) with more than 400 syntax nodes: only
+#: the node bound stands between them and the builder (900 unary minus signs nest 900 deep).
+MANY_PARTS = {
+    "unary-minus-chain": "-" * 900 + "m",
+    "unary-plus-chain": "+" * 900 + "m",
+    "long-sum": "+".join(["m"] * 450),
+    "long-product": "*".join(["k"] * 450),
+    "alternating-signs": "-+" * 450 + "m",
+}
+
+
+@pytest.mark.parametrize("kind", sorted(MANY_PARTS))
+def test_an_expression_with_too_many_parts_is_refused_by_the_node_bound_alone(kind):
+    text = MANY_PARTS[kind]
+    assert len(text) < 1000  # the length bound lets it through; the node bound must not
+    with pytest.raises(ExpressionError, match="parts"):
+        parse(text, {"m": sp.Symbol("m", positive=True), "k": sp.Symbol("k", positive=True)})
+
+
+@pytest.mark.parametrize("kind", sorted(MANY_PARTS))
+def test_an_expression_with_too_many_parts_exits_2_with_one_line(kind, tmp_path):
+    path = tmp_path / "hostile.yaml"
+    path.write_text(model_text(MANY_PARTS[kind]))
+    run = run_cli("derive", path)
+    assert run.returncode == 2 and run.stdout == ""
+    lines = run.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: bodies.b: field 'mass': "), run.stderr
+    assert "parts" in lines[0]

@@ -7,6 +7,11 @@ its placeholder titles in the chosen language (both languages' titles are there,
 report is bilingual). It refuses to overwrite a file. ``make new NAME=my_system`` calls it; the
 next ``make report`` gives the system its chapter.
 
+Its first line, ``# yaml-language-server: $schema=model.schema.json``, points an editor (VS Code's
+YAML extension) to the schema of the format (``mdof schema``, :func:`mdof.reader.schema`), which it
+writes beside the file when it is not there yet (derivations/systems/ holds it already): the
+editor then completes the keys and underlines a misspelt one as the student types.
+
 Registered in :mod:`mdof.cli` by :func:`register` (one line there).
 """
 from __future__ import annotations
@@ -17,13 +22,14 @@ import sys
 from pathlib import Path
 
 from mdof.i18n import DEFAULT, LANGUAGES
+from mdof.reader import SCHEMA_FILE, schema_text
 
 COMMENTS = {
     "es": {
         "head": "Modelo {name}: un bloque sobre un resorte que lleva un péndulo (plantilla de `mdof new`).\n"
                 "Cambie lo que quiera; `make report` le da a este archivo su capítulo (diagrama de cuerpo libre,\n"
                 "Lagrange, concordancia y resultados). Comprobarlo: .venv/bin/python -m mdof derive {path}",
-        "title": "Nuevo sistema {name}", "description": "Un bloque de masa 2m sobre un resorte k lleva un péndulo de barra de masa m y largo L; una fuerza F(t) empuja la punta.",
+        "title": "Nuevo sistema {name}", "description": "Un bloque de masa 2m sobre un resorte k y un amortiguador c lleva un péndulo de barra de masa m y largo L; una fuerza F(t) empuja la punta.",
         "parameters": "símbolos positivos: nombre LaTeX y significado en cada idioma",
         "coordinates": "medidas desde el equilibrio estático",
         "inputs": "funciones prescritas del tiempo (fuerzas, movimientos de la base)",
@@ -33,7 +39,8 @@ COMMENTS = {
         "points": "en el suelo (`moves: [0, y(t)]` para una base que se mueve), en un cuerpo\n"
                   "# (marco del cuerpo, desde su centro de masa) o en una barra (distancia al pasador)",
         "springs": "actúan según la línea de sus extremos en el equilibrio (`axis:` si coinciden)",
-        "dampers": "misma forma que springs, con `coefficient:` (la página de resultados compara la respuesta libre sin amortiguamiento)",
+        "dampers": "misma forma que springs, con `coefficient:`; la página de resultados usa las ecuaciones amortiguadas\n"
+                   "# (ζ y ω_d de cada modo; `dampers: {}` para un sistema sin amortiguamiento)",
         "forces": "una fuerza en un punto, con su magnitud y su dirección",
         "moments": "un par sobre un cuerpo: {body: bar, magnitude: M(t)}",
         "joints": "uniones extra: {type: pin, body: …, at: PUNTO} o {type: surface, body: …, normal: [0, 1]}",
@@ -48,7 +55,7 @@ COMMENTS = {
         "head": "Model {name}: a block on a spring carrying a pendulum (template of `mdof new`).\n"
                 "Change anything; `make report` gives this file its chapter (free-body diagrams,\n"
                 "Lagrange, agreement and results). Check it: .venv/bin/python -m mdof derive {path}",
-        "title": "New system {name}", "description": "A block of mass 2m on a spring k carries a rod pendulum of mass m and length L; a force F(t) pushes its tip.",
+        "title": "New system {name}", "description": "A block of mass 2m on a spring k and a damper c carries a rod pendulum of mass m and length L; a force F(t) pushes its tip.",
         "parameters": "positive symbols: LaTeX name and meaning in each language",
         "coordinates": "measured from static equilibrium",
         "inputs": "prescribed functions of time (forces, base motions)",
@@ -58,7 +65,8 @@ COMMENTS = {
         "points": "on the ground (`moves: [0, y(t)]` for a moving base), on a body (body frame,\n"
                   "# from its mass centre) or on a rod (distance from its pin)",
         "springs": "act along the line their ends make at equilibrium (`axis:` when they coincide)",
-        "dampers": "same form as springs, with `coefficient:` (the results page checks the undamped free response)",
+        "dampers": "same form as springs, with `coefficient:`; the results page uses the damped equations\n"
+                   "# (each mode's ζ and ω_d; `dampers: {}` for an undamped system)",
         "forces": "a force at a point, with its magnitude and direction",
         "moments": "a couple on a body: {body: bar, magnitude: M(t)}",
         "joints": "extra joints: {type: pin, body: …, at: POINT} or {type: surface, body: …, normal: [0, 1]}",
@@ -74,6 +82,7 @@ TITLES = {"es": "Nuevo sistema {name}", "en": "New system {name}"}
 DESCRIPTIONS = {lang: COMMENTS[lang]["description"] for lang in COMMENTS}
 
 TEMPLATE = """\
+# yaml-language-server: $schema={schema}
 {head}
 name: {name}
 title: {{{titles}}}
@@ -81,6 +90,7 @@ description: {{{descriptions}}}
 parameters:                 # {c[parameters]}
   m: {{latex: m, es: masa de la barra, en: mass of the rod}}
   k: {{latex: k, es: rigidez del resorte, en: spring stiffness}}
+  c: {{latex: c, es: coeficiente del amortiguador, en: damper coefficient}}
   L: {{latex: L, es: largo de la barra, en: length of the rod}}
   g: {{latex: g, es: aceleración de la gravedad, en: acceleration of gravity}}
 coordinates:                # {c[coordinates]}
@@ -98,7 +108,8 @@ points:                     # {c[points]}
   tip: {{body: bar, along: L}}
 springs:                    # {c[springs]}
   k1: {{between: [W, cart], stiffness: k}}
-dampers: {{}}                 # {c[dampers]}: c1: {{between: [W, cart], coefficient: c}}
+dampers:                    # {c[dampers]}
+  c1: {{between: [W, cart], coefficient: c}}
 forces:                     # {c[forces]}
   F: {{point: tip, magnitude: F(t), direction: [1, 0]}}
 moments: {{}}                 # {c[moments]}
@@ -109,6 +120,7 @@ analysis:                   # {c[analysis]}
   values:                   # {c[values]}
     m: {{value: 1, unit: kg}}
     k: {{value: 400, unit: N/m}}
+    c: {{value: 4, unit: N*s/m}}
     L: {{value: 0.5, unit: m}}
     g: {{value: 9.81, unit: m/s^2}}
   initial: {{x: 0.02}}        # {c[initial]}
@@ -126,19 +138,28 @@ def template(name: str, lang: str = DEFAULT, path: str = "") -> str:
     head = "\n".join(f"# {line}" for line in c["head"].format(name=name, path=path or f"{name}.yaml").splitlines())
     titles = ", ".join(f'{code}: "{TITLES[code].format(name=name)}"' for code in LANGUAGES if code in TITLES)
     descriptions = ", ".join(f'{code}: "{DESCRIPTIONS[code]}"' for code in LANGUAGES if code in DESCRIPTIONS)
-    return TEMPLATE.format(head=head, name=name, titles=titles, descriptions=descriptions, c=c)
+    return TEMPLATE.format(head=head, name=name, titles=titles, descriptions=descriptions, c=c,
+                           schema=SCHEMA_FILE)
 
 
 def write(name: str, folder: Path, lang: str = DEFAULT) -> Path:
     """Write ``folder/<name>.yaml``; a FileExistsError when it exists, a ValueError for a bad name."""
     if not NAME.fullmatch(name):
         raise ValueError(f"{name!r} is not a system name (a letter, then letters, digits and _)")
+    from mdof.report.systems import reserved_names  # the names make report refuses, found as it finds them
+
+    taken = reserved_names(Path(folder).parent).get(name.lower())
+    if taken:
+        raise ValueError(f"{name!r} is {taken}: choose another NAME")
     target = Path(folder) / f"{name}.yaml"
     if target.exists():
         raise FileExistsError(f"{target} already exists; it is left as it was (choose another NAME or remove it)")
     target.parent.mkdir(parents=True, exist_ok=True)
     with open(target, "x", encoding="utf-8") as out:  # "x": never overwrite, even in a race
         out.write(template(name, lang, str(target)))
+    schema = target.parent / SCHEMA_FILE
+    if not schema.exists():  # the one the first line names; a file already there is left alone
+        schema.write_text(schema_text(), encoding="utf-8")
     return target
 
 
