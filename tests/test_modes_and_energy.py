@@ -131,7 +131,7 @@ def test_inverted_pendulum_zero_or_negative_parameter_is_refused_by_the_modes(in
     from mdof.errors import ModelError
     _, d = inverted_pendulum
     values = {"m": 1, "L": 1, "g": 9.81, "k": 100, name: value}
-    with pytest.raises(ModelError, match=rf"--params: parameter {name} must be positive"):
+    with pytest.raises(ModelError, match=rf"--params: field '{name}': parameter {name} must be positive"):
         d.linear.modes(values)
 
 
@@ -143,7 +143,7 @@ def test_inverted_pendulum_zero_or_negative_parameter_exits_2_from_the_command_l
     out = run_cli("derive", path, "--json", "--params", params)
     assert out.returncode == 2 and out.stdout == ""
     lines = out.stderr.splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: --params: parameter {name} must be positive")
+    assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: --params: field '{name}': parameter {name} must be positive")
 
 
 # -- the modal free response against the integration, for mass matrices that are not m·I ----------

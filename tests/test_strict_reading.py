@@ -294,4 +294,4 @@ def test_a_name_twice_in_a_list_section_is_refused():
 def test_a_parameter_twice_in_params_is_exit_2():
     result = run_cli("derive", SYSTEMS / "sistema_1.yaml", "--params", "m=2,k=800,m=3")
     assert result.returncode == 2 and result.stdout == ""
-    assert result.stderr.strip().endswith("--params: m is given twice"), result.stderr
+    assert result.stderr.strip().endswith("--params: field 'm': m is given twice"), result.stderr
