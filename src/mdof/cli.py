@@ -2,7 +2,8 @@
 mdof schema`` (the JSON Schema of a model file, :func:`mdof.reader.schema`) and ``python -m mdof
 new NAME`` (:mod:`mdof.new`).
 
-Exit status: 0 when the two methods agree, 1 when they do not, 2 on bad input.
+Exit status: 0 when the two methods agree, 1 when they do not, 2 on bad input, 3 on an internal
+error (a bug: exit 1 says only that the methods disagree).
 """
 from __future__ import annotations
 
@@ -20,18 +21,25 @@ from .reader import SCHEMA_FILE, schema_text
 _EPILOG = """\
 The JSON object has the keys:
   system, title, coordinates, velocities, parameters, inputs
+  symbols, functions
+      every name the expressions use with its assumption ({"m": "positive", "x": "real",
+      "x_dot": "real", ...}; inputs {"F": "real"}): read a string back with
+      sympy.sympify(s, locals=...) built from them, so that E, I, S, N, O, Q, beta, gamma are
+      the file's symbols, not Euler's number, the imaginary unit or sympy's functions
   mass_matrix, damping_matrix, stiffness_matrix, force_vector
       the linearised M q'' + C q' + K q = F(t) about q = 0, in the symmetric form of the
-      Lagrange route, as lists of strings that sympy.sympify reads back; the file's names
-      appear as plain symbols (m, k, x1, theta), prescribed inputs as F(t), y1(t)
+      Lagrange route, as lists of strings that sympy.sympify(s, locals=...) reads back (see
+      symbols); the file's names appear as written (m, k, x1, theta), inputs as F(t), y1(t)
   methods_agree, agreement (the checks run and the matrix T with M_fbd = T M_lag)
   reactions (each reaction of the free-body route as an expression of q, q', q'')
   nonlinear_mass_matrix, nonlinear_forcing (only for a nonlinear model: M(q) q'' = f(q, q', t),
       rates written <q>_dot)
-  natural_frequencies (rad/s, ascending) and mode_shapes (columns), with --params
+  natural_frequencies (rad/s, ascending) and mode_shapes (columns), with --params: those of
+      M and K (undamped; with dampers modes_note says so, and a parameter that enters only C
+      may be left out or 0); every other value is positive, between 1e-100 and 1e100
 
 exit status: 0 the methods agree, 1 they do not, 2 bad input (the message names the
-file, the entry and the field).
+file, the entry and the field), 3 an internal error of mdof (one line; please report it).
 
 example:
   python -m mdof derive derivations/systems/sistema_1.yaml --json --params m=1,k=100
@@ -54,19 +62,48 @@ def _parse_params(text: str | None) -> dict[str, float] | None:
         if not item.strip():
             continue
         name, sep, value = item.partition("=")
+        if name.strip() in out:
+            raise ModelError(f"{name.strip()} is given twice", entry="--params", field=name.strip())
         if not sep:
             raise ModelError(f"expected NAME=VALUE, got {item!r}", entry="--params")
         try:
             number = float(value)
         except ValueError:
-            raise ModelError(f"the value of {name.strip()} is not a number: {value!r}", entry="--params") from None
+            raise ModelError(f"the value of {name.strip()} is not a number: {value!r}", entry="--params",
+                             field=name.strip()) from None
         if not math.isfinite(number):
             raise ModelError(f"the value of {name.strip()} is not a finite number: {value.strip()!r}",
-                             entry="--params")
-        if name.strip() in out:
-            raise ModelError(f"{name.strip()} is given twice", entry="--params")
+                             entry="--params", field=name.strip())
         out[name.strip()] = number
     return out
+
+
+def _symbols(d) -> dict[str, str]:
+    """Every symbol the JSON's expressions may hold, by name, with its assumption: the
+    parameters (positive), the coordinates and the rates the engine writes ``<q>_dot``,
+    ``<q>_ddot`` (real), and t (real)."""
+    m = d.model
+    out = {p.name: "positive" for p in m.parameters}
+    for c in m.coordinates:
+        for s in (c.q, c.qd, c.qdd):
+            out[s.name] = "real"
+    out["t"] = "real"
+    return out
+
+
+def locals_for(data: dict) -> dict:
+    """The ``locals`` of ``sympy.sympify`` that read the strings of ``data`` (this command's
+    JSON) back as the engine's own symbols and functions.
+
+        >>> import sympy as sp
+        >>> data = {"symbols": {"E": "positive", "x": "real", "t": "real"}, "functions": {"F": "real"}}
+        >>> sp.sympify("E*x + F(t)", locals=locals_for(data)).free_symbols == {sp.Symbol("E", positive=True),
+        ...     sp.Symbol("x", real=True), sp.Symbol("t", real=True)}
+        True
+    """
+    names: dict = {n: sp.Symbol(n, **{a: True}) for n, a in data["symbols"].items()}
+    names.update({n: sp.Function(n, **{a: True}) for n, a in data["functions"].items()})
+    return names
 
 
 def derivation_json(d, params: dict[str, float] | None = None) -> dict:
@@ -79,6 +116,11 @@ def derivation_json(d, params: dict[str, float] | None = None) -> dict:
         "velocities": [c.qd.name for c in m.coordinates],
         "parameters": [p.name for p in m.parameters],
         "inputs": [f"{i.name}(t)" for i in m.inputs],
+        # The names the strings below use, with their assumptions, so that E, I, S, N, O, Q,
+        # beta or gamma read back as the file's symbols and not as sympy's constants
+        # (sympify(s, locals=...), see the README).
+        "symbols": _symbols(d),
+        "functions": {i.name: "real" for i in m.inputs},
         "mass_matrix": _strings(d.linear.M),
         "damping_matrix": _strings(d.linear.C),
         "stiffness_matrix": _strings(d.linear.K),
@@ -99,6 +141,8 @@ def derivation_json(d, params: dict[str, float] | None = None) -> dict:
         out["params"] = params
         out["natural_frequencies"] = [float(w) for w in ω]
         out["mode_shapes"] = [[float(x) for x in row] for row in Φ]
+        if d.linear.C != sp.zeros(*d.linear.C.shape):
+            out["modes_note"] = "undamped: the natural frequencies and modes of M and K, C left out"
     return out
 
 
@@ -114,7 +158,8 @@ def _derive(args) -> int:
             print(f"{title} = {sp.Matrix(d.linear.M.shape[0], d.linear.M.shape[1], sum(data[key], []))}")
         print(f"F = {data['force_vector']}")
         if "natural_frequencies" in data:
-            print("natural frequencies (rad/s): " + ", ".join(f"{w:.6g}" for w in data["natural_frequencies"]))
+            note = " (undamped: of M and K, C left out)" if "modes_note" in data else ""
+            print(f"natural frequencies{note} (rad/s): " + ", ".join(f"{w:.6g}" for w in data["natural_frequencies"]))
         print("the methods agree" if d.agreement.holds else "THE METHODS DISAGREE: " + d.agreement.message)
     if not d.agreement.holds:
         print(f"mdof: {args.file}: {d.agreement.message}", file=sys.stderr)
@@ -150,6 +195,11 @@ def main(argv: list[str] | None = None) -> int:
             exc.file = args.file
         print(f"mdof: {exc}", file=sys.stderr)
         return 2
+    except Exception as exc:  # noqa: BLE001 - a bug of the engine: not exit 1, which says "disagree"
+        text = " ".join(str(exc).split())[:200]
+        print(f"mdof: {getattr(args, 'file', '')}: internal error ({type(exc).__name__}: {text}); "
+              "please report it with the model file", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":

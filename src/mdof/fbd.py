@@ -46,7 +46,7 @@ from .kinematics import expand
 from .model import Model, ModelError, cross, derivative
 from .numeric import numeric_points
 from .routes import Route
-from .zero import trigsimp
+from .zero import sin_cos, trigsimp
 
 __all__ = ["Balance", "EliminationStep", "EquationOfMotion", "Force", "FreeBodyMethod"]
 
@@ -220,7 +220,9 @@ class FreeBodyMethod(Route):
             _, R, i, coef = best
             value = -(rows[i].xreplace({R: 0})) / coef
             # A lever-arm pivot (cos θ …) leaves a fraction worth simplifying; ±1 needs none.
-            value = expand(value if coef.is_number else trigsimp(value))
+            # (trigsimp writes cos θ/sin θ as 1/tan θ: back to sines and cosines, which the
+            # agreement's exact test and the pages read)
+            value = expand(value if coef.is_number else sin_cos(trigsimp(value)))
             used.add(i)
             steps.append(EliminationStep(R, i, value))
             for k in sorted(holders[R]):
@@ -314,10 +316,13 @@ class _Signs:
         self.symbols = {k: v for k, v in point.items() if isinstance(k, sp.Symbol) and k.name != "t"}
 
     def __call__(self, c: sp.Expr) -> float:
+        v = c.xreplace(self.symbols)
         try:
-            return float(c.xreplace(self.symbols))
+            return float(v)
         except TypeError:  # a coefficient with an input or t in it: only its presence counts
             return 1.0
+        except OverflowError:  # beyond floating point: its sign still says the orientation
+            return float("-inf") if v.is_negative else float("inf")
 
 
 def _assignment(weights: list[dict[int, tuple]], n: int) -> list[int]:

@@ -22,6 +22,7 @@ are declared beside the code that reads it (here :data:`SYMBOL`, :data:`BODY`, :
 """
 from __future__ import annotations
 
+import keyword
 import math
 from pathlib import Path
 from typing import Any
@@ -237,7 +238,9 @@ class _Reader:
         if isinstance(value, float) and not math.isfinite(value):
             self.fail(f"the number {value!r} is not finite", entry, field)
         if isinstance(value, (int, float)):
-            return sp.nsimplify(value) if isinstance(value, float) else sp.Integer(value)
+            # A number is read as the text it was written as (a decimal is the fraction of its
+            # digits, never a constant it approaches) and with the expression reader's bounds.
+            value = repr(float(value)) if isinstance(value, float) else str(value)
         if not isinstance(value, str):
             self.fail(f"expected an expression, got {type(value).__name__}", entry, field)
         try:
@@ -316,6 +319,10 @@ class _Reader:
     def name_ok(self, name: str, entry: str) -> None:
         if not name.isidentifier():
             self.fail(f"'{name}' is not a valid name (letters, digits and _)", entry)
+        if keyword.iskeyword(name):
+            # An expression is read by Python's own parser, where a keyword cannot be a name.
+            self.fail(f"'{name}' is a Python keyword, which no expression can use: choose another name "
+                      f"(e.g. '{name}_'; its latex can still be anything)", entry)
         if name in self.names and name not in ("t",) and name not in _FUNCTIONS:
             self.fail(f"the name '{name}' is already used", entry)
         if name in _FUNCTIONS or name == "t":
@@ -361,7 +368,7 @@ class _Reader:
             description=(self.text(description) if isinstance(description, dict) else
                          {lang: str(description) for lang in LANGUAGES} if description is not None else {}),
             parameters=[], coordinates=[], inputs=[], bodies=[], points={}, springs=[], dampers=[],
-            loads=[], joints=[], gravity=None, source=self.source, drawing=d.get("drawing") or {})
+            loads=[], joints=[], gravity=None, source=self.source, drawing={})
         for name, raw in self.mapping("parameters").items():
             entry = f"parameters.{name}"
             self.name_ok(name, entry)
@@ -391,6 +398,7 @@ class _Reader:
         if d.get("gravity") is not None:
             model.gravity = self.positive(d["gravity"], "gravity", "gravity", "gravity")
 
+        model.drawing = self.drawing_hints(d.get("drawing"))
         self.read_bodies()
         model.points = {}
         model.index()
@@ -413,6 +421,55 @@ class _Reader:
         model.index()
         self.check(model)
         return model
+
+    #: The size a number of the ``drawing:`` section may have: the figures are drawn in the
+    #: file's units, and beyond this range matplotlib's coordinates overflow or collapse.
+    DRAWING_RANGE = (1e-6, 1e6)
+
+    def drawing_hints(self, raw: Any) -> dict:
+        """The ``drawing:`` section, its numbers checked here (read once, by the reader): each
+        of ``values`` (parameters, positive) and ``displaced`` (coordinates) a finite real number
+        within :data:`DRAWING_RANGE` in size, ``block_scale`` positive and at most 10."""
+        if raw is None:
+            return {}
+        if not isinstance(raw, dict):
+            self.fail("expected a mapping (values, displaced, block_scale)", "drawing")
+        lo, hi = self.DRAWING_RANGE
+
+        def number(value: Any, entry: str, field: str) -> float:
+            e = self.expr(value, entry, field)
+            if not (e.is_number and e.is_real):
+                self.fail(f"expected a real number, got {value!r}", entry, field)
+            return float(e)
+
+        out = dict(raw)
+        for section, names in (("values", [p.name for p in self.model.parameters]),
+                               ("displaced", [c.name for c in self.model.coordinates])):
+            given = raw.get(section)
+            if given is None:
+                continue
+            if not isinstance(given, dict):
+                self.fail(f"expected a mapping of names to numbers", "drawing", section)
+            read = {}
+            for name, value in given.items():
+                entry = f"drawing.{section}"
+                if name not in names:
+                    self.fail(f"unknown name {name!r} (known: {', '.join(names)})", entry, name)
+                v = number(value, entry, name)
+                if section == "values" and not v > 0:
+                    self.fail(f"a value for drawing must be positive, got {value!r}", entry, name)
+                if v != 0 and not lo <= abs(v) <= hi:
+                    self.fail(f"{value!r} is outside [{lo:g}, {hi:g}] in size (the figure is drawn in "
+                              "these numbers)", entry, name)
+                read[name] = v
+            out[section] = read
+        if raw.get("block_scale") is not None:
+            v = number(raw["block_scale"], "drawing", "block_scale")
+            if not 0 < v <= 10:
+                self.fail(f"the block scale must be positive and at most 10, got {raw['block_scale']!r}",
+                          "drawing", "block_scale")
+            out["block_scale"] = v
+        return out
 
     def axis(self, raw: dict, a: str, b: str, entry: str) -> sp.Matrix:
         """An element's line of action: ``axis`` if given, else from ``a`` to ``b`` at rest."""
@@ -587,5 +644,25 @@ class _Reader:
             if extra:
                 self.fail("the angle may depend on coordinates, parameters and inputs only (it holds "
                           f"{', '.join(sorted(map(str, extra)))})", f"bodies.{b.name}", "angle")
+        self.check_generated_names(model)
         for j in model.joints:
             j.check(model)
+
+    def check_generated_names(self, model: Model) -> None:
+        """A declared name must not be one the engine writes itself: the rates ``<q>_dot``,
+        ``<q>_ddot`` of a coordinate and the reactions of the joints (N_b of block b's floor).
+        Either would be one symbol for two quantities."""
+        declared = {p.name: f"parameters.{p.name}" for p in model.parameters}
+        declared.update({c.name: f"coordinates.{c.name}" for c in model.coordinates})
+        declared.update({i.name: f"inputs.{i.name}" for i in model.inputs})
+        for c in model.coordinates:
+            for s in (c.qd, c.qdd):
+                if s.name in declared:
+                    self.fail(f"the name '{s.name}' is a rate the engine writes for coordinate '{c.name}' "
+                              f"({c.qd.name}, {c.qdd.name}): choose another name", declared[s.name])
+        for j in model.joints:
+            for R in j.reactions:
+                if R.name in declared:
+                    self.fail(f"the name '{R.name}' is a reaction the engine writes (joint '{j.name}' on body "
+                              f"'{j.body}'): choose another name, or give the joint another one",
+                              declared[R.name])
