@@ -235,7 +235,7 @@ def test_sign_of_lagrange_route_matters():
 
 INCLINE = """\
 name: incline
-parameters: {m: {latex: m}, k: {latex: k}, alpha: {latex: \\\\alpha}}
+parameters: {m: {latex: m}, k: {latex: k}, alpha: {latex: \\alpha}}
 coordinates: {x: {latex: x}}
 bodies:
   b: {mass: m, block: {coordinate: x, at: [2, 1], axis: ["cos(alpha)", "sin(alpha)"]}}
