@@ -17,6 +17,7 @@ import sympy as sp
 import mdof
 from mdof.fbd import FreeBodyMethod, _linear_coefficient
 from mdof.kinematics import _diff, derivative, expand
+from mdof.zero import sin_cos
 from mdof.numeric import matrix_rank
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -106,7 +107,8 @@ def _reference_elimination(fbd: FreeBodyMethod):
                     best = (key, R, i, coef)
         _, R, i, coef = best
         value = -(rows[i].xreplace({R: 0})) / coef
-        value = sp.expand(value if coef.is_number else sp.trigsimp(value))
+        # cos θ/sin θ, not trigsimp's 1/tan θ, as the engine writes it (mdof.zero.sin_cos)
+        value = sp.expand(value if coef.is_number else sin_cos(sp.trigsimp(value)))
         used.add(i)
         steps.append((R, i, value))
         for k_ in rows:
