@@ -1,14 +1,16 @@
 """A third, independent route for the tests: sympy.physics.mechanics.LagrangesMethod.
 
 It reads only the model's geometry (positions, angles, masses, inertias, element axes,
-loads) and builds everything else with mechanics' own objects: ReferenceFrame, Point
-velocities, Particle, RigidBody, Lagrangian, and a force list for loads and dampers.
+loads, the bodies a twist joins) and builds everything else with mechanics' own objects:
+ReferenceFrame, Point velocities, Particle, RigidBody, Lagrangian, a force list for loads and
+dampers, and TorqueActuator for a torsional spring or damper (the twist of two frames).
 """
 from __future__ import annotations
 
 import sympy as sp
 from sympy.physics import mechanics as me
 
+from mdof.elements import Twist
 from mdof.model import Model, t as T_SYMBOL
 
 
@@ -46,12 +48,25 @@ def lagranges_method(model: Model):
         if model.gravity is not None:
             V += b.mass * model.gravity * dyn(b.position[1])
     forces = []
-    for e in model.springs + model.dampers:
-        ra, rb = model.position(e.a), model.position(e.b)
+    frames = {p.name: p.frame for p in parts if isinstance(p, me.RigidBody)}
+    for e in model.elements:
+        if isinstance(e.path, Twist):
+            # A torsional element as mechanics writes it: a TorqueActuator on body b's frame, the
+            # reaction on a's (or on N, the ground); its torque −k δ or −c δ̇ with δ the angle of
+            # b from a, from the frames' own angular velocity for the rate.
+            a, b = e.path.a, e.path.b
+            A, B = frames.get(a, N), frames.get(b, N)
+            angle = lambda x: 0 if x is None else dyn(model.body(x).angle - model.at_rest(model.body(x).angle))
+            δ = angle(b) - angle(a)
+            rate = B.ang_vel_in(A).dot(N.z)
+            torque = -e.coefficient * (δ if e.law.matrix == "K" else rate)
+            forces += me.TorqueActuator(torque, N.z, B, A).to_loads()
+            continue
+        ra, rb = model.position(e.path.a), model.position(e.path.b)
         d = vec(rb - model.at_rest(rb)) - vec(ra - model.at_rest(ra))
-        axis = e.axis[0] * N.x + e.axis[1] * N.y
+        axis = e.path.axis[0] * N.x + e.path.axis[1] * N.y
         δ = d.dot(axis)
-        if e.kind == "spring":
+        if e.law.matrix == "K":
             V += e.coefficient * δ ** 2 / 2
         else:  # the damper force −c δ̇ along the axis on b, its opposite on a
             Pa, Pb = located(f"a_{e.name}", ra), located(f"b_{e.name}", rb)

@@ -14,7 +14,7 @@ import sympy as sp
 from matplotlib.figure import Figure
 
 from mdof import draw, i18n
-from mdof.draw import sketches
+from mdof.draw import paths, sketches
 from mdof.draw.frame import Frame, displaced
 from mdof.draw.shapes import Bar, Block, Disk, Polygon, Shape, shape_of
 from mdof.draw.sketches import JOINTS, Registry, UnknownKind
@@ -186,7 +186,7 @@ def test_rigid_body_shows_its_effective_forces(systems):
 def test_schematic_draws_every_element_and_coordinate(systems):
     for name, (model, _) in systems.items():
         ax = draw.plot_schematic(model)
-        elements = {e.name for e in model.springs + model.dampers}
+        elements = {e.name for e in model.elements}
         assert {g.split(":", 1)[1] for g in _gids(ax, "element:")} == elements, name
         assert {g.split(":", 1)[1] for g in _gids(ax, "coordinate:")} == {c.name for c in model.coordinates}
         assert {g.split(":", 1)[1] for g in _gids(ax, "body:")} == {b.name for b in model.bodies}
@@ -392,7 +392,8 @@ def test_bodies_become_the_shape_of_their_kind(systems):
 def test_every_kind_of_the_models_has_a_sketch(systems):
     for model, _ in systems.values():
         assert {j.kind for j in model.joints} <= set(sketches.JOINTS.kinds())
-        assert {e.kind for e in model.springs + model.dampers} <= set(sketches.ELEMENTS.kinds())
+        assert {e.kind for e in model.elements} <= set(sketches.ELEMENTS.kinds())
+        assert {e.path.kind for e in model.elements} <= set(paths.PATHS)
         assert {f.kind for f in model.loads} <= set(sketches.LOADS.kinds())
 
 

@@ -49,7 +49,7 @@ def test_schematic_and_free_bodies_draw_every_body_and_force(systems, name, lang
     ax = draw.plot_schematic(model, lang=lang)
     assert set(_gids(ax, "body:")) == {f"body:{b.name}" for b in model.bodies}
     assert set(_gids(ax, "coordinate:")) == {f"coordinate:{c.name}" for c in model.coordinates}
-    assert {g.split(":", 1)[1] for g in _gids(ax, "element:")} == {e.name for e in model.springs + model.dampers}
+    assert {g.split(":", 1)[1] for g in _gids(ax, "element:")} == {e.name for e in model.elements}
     draw.save_svg(ax.figure, tmp_path / "s.svg")
     fig = draw.plot_free_bodies(fbd, lang=lang)
     assert len(fig.axes) == len(model.bodies)

@@ -253,7 +253,7 @@ def test_block_on_an_incline_spring_along_it_has_stiffness_k():
 
     d = mdof.derive(model_from_text(INCLINE))
     k, x = sp.Symbol("k", positive=True), sp.Symbol("x", real=True)
-    assert d.linear.K == sp.Matrix([[k]]) and d.model.elongation(d.model.springs[0]) == x
+    assert d.linear.K == sp.Matrix([[k]]) and d.model.elements[0].deformation(d.model) == x
     # The free-body route balances along y, where the normal reaction was solved: its row is
     # the Lagrange row over sin α, written with sines and cosines (no 1/tan α).
     α = sp.Symbol("alpha", positive=True)

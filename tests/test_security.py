@@ -337,7 +337,7 @@ def test_an_allowed_latex_name_reads(place):
     entry, _, text = LATEX_PLACES[place]
     name = r"\dot{\varphi}_{1}'"
     model = model_from_text(text.replace("NAME", yaml.safe_dump(name, default_style='"').strip()), "ok.yaml")
-    names = ([e.latex for e in model.parameters + model.coordinates + model.inputs + model.springs + model.loads]
+    names = ([e.latex for e in model.parameters + model.coordinates + model.inputs + model.elements + model.loads]
              + [tex for j in model.joints for tex in j.latex])
     assert name in names or rf"N_{{{name}}}" in names or f"{name}_x" in names  # kept as written
 

@@ -98,7 +98,7 @@ def test_each_kind_of_entry_leaves_out_the_keys_that_choose_the_kinds_before_it(
     """So that the schema's anyOf of the kinds means the reader's first match (a block body
     with an angle is refused by both, not read as a block by one and a rotating body by the other)."""
     found = _variants(model_keys())
-    assert len(found) == 3  # bodies, points, joints
+    assert len(found) == 5  # bodies, points, springs and dampers (a line or a twist), joints
     for spec in found:
         for i, case in enumerate(spec.cases):
             for before in spec.cases[:i]:

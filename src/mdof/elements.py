@@ -1,114 +1,296 @@
-"""Elements between two points: the linear :class:`Spring` and the viscous :class:`Damper`.
+"""Elements: a **law** on a **path**, as sympy.physics.mechanics builds ``LinearSpring(k, pathway)``.
 
-Each element kind owns reading its entry (the section it is written in, ``springs:`` or
-``dampers:``, is its kind's key in :data:`REGISTRY`), the forces it puts on the free-body
-diagram of each end's body, and its energy for the Lagrange route: a spring's potential
-k δ²/2, a damper's dissipation c δ̇²/2. An element acts along the fixed unit vector ``axis``
-(from ``a`` to ``b`` at equilibrium); its elongation δ = axis · (Δr_b − Δr_a) is measured from
-equilibrium, so static spring forces are left out.
+An :class:`Element` is a :class:`Law` (how big its load is: :class:`LinearSpring` k δ,
+:class:`ViscousDamper` c δ̇) acting on a :class:`Path` (where it acts and what it measures):
+
+- a :class:`Line` between two points (``between: [a, b]``): its deformation is the elongation
+  δ = axis · (Δr_b − Δr_a) along the fixed unit vector ``axis`` (from ``a`` to ``b`` at
+  equilibrium), its loads a pair of forces along the line at its points;
+- a :class:`Twist` between two bodies, or a body and the ground (``twist: [a, b]``, with
+  :data:`GROUND` for the fixed frame): its deformation is the relative angle
+  δ = (φ_b − φ_b⁰) − (φ_a − φ_a⁰), its loads a pair of couples on its bodies.
+
+Each deformation is measured from equilibrium, so static spring forces are left out. A law gives
+the size of the load from what the path measures (:meth:`Law.measure`: the deformation or its
+rate) and its energy term (V or Rayleigh's D); the path turns the size into the
+:class:`~mdof.forces.Force` records of the free-body route, each carrying its element. The
+routes, the linearisation, the influence coefficients, the drawings and the pages read elements
+through this interface only: ``element.size(model)``, ``element.measure(model)``,
+``element.forces(model)``, ``element.potential(model)``, ``element.dissipation(model)``,
+``element.law.matrix`` (the matrix its coefficient enters, ``"K"`` or ``"C"``) and
+``element.path`` (drawn by :mod:`mdof.draw.paths`, one function per path kind).
+
+The section of the model file an element is written in (``springs:``, ``dampers:``) names its
+law (:data:`REGISTRY`); its keys say its path.
 
     >>> import mdof
     >>> m = mdof.load_model("derivations/systems/sistema_1.yaml")
-    >>> k1 = m.springs[0]
-    >>> k1.kind, m.elongation(k1), k1.potential(m)
-    ('spring', x1, k*x1**2/2)
+    >>> k1 = m.elements[0]
+    >>> k1.kind, k1.path.kind, k1.deformation(m), k1.potential(m)
+    ('spring', 'line', x1, k*x1**2/2)
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import sympy as sp
 
 from .forces import Force
-from .keys import EXPRESSION, NAME_PAIR, PAIR, TEXT, Entry
+from .keys import EXPRESSION, NAME_PAIR, PAIR, TEXT, Case, Entry, Variants
 from .kinematics import expand
 
+#: The reserved name of the fixed frame in a twist (``twist: [ground, disk1]``); no body has it.
+GROUND = "ground"
 
-def _keys(coefficient: str, what: str) -> Entry:
-    """The keys of an element's entry (:mod:`mdof.keys`), with the one that holds its coefficient."""
-    return Entry({"between": NAME_PAIR, coefficient: EXPRESSION, "axis": PAIR, "latex": TEXT},
-                 required=("between", coefficient), what=what)
+
+# -- paths ------------------------------------------------------------------------------------
+class Path:
+    """Where an element acts: what it measures (its deformation from equilibrium) and how a
+    load of a given size acts on the bodies (:meth:`loads`)."""
+    #: The key of its drawing (:mod:`mdof.draw.paths`) and of the Force records' reading.
+    kind: ClassVar[str] = ""
+    #: The unit of its load and of its deformation (SI), for the units of a coefficient.
+    units: ClassVar[tuple[str, str]] = ("", "")
+    #: The keys of an entry that give this path (:mod:`mdof.keys`).
+    KEYS: ClassVar[dict] = {}
+
+    @classmethod
+    def read(cls, reader, raw: dict, entry: str) -> "Path":
+        raise NotImplementedError
+
+    def deformation(self, model) -> sp.Expr:
+        """The deformation from equilibrium, an expression of q and t."""
+        raise NotImplementedError
+
+    def loads(self, model, element: "Element", size: sp.Expr) -> list[Force]:
+        """The Force records a load of ``size`` (positive when it resists a positive
+        deformation) puts on the bodies of the path."""
+        raise NotImplementedError
 
 
 @dataclass(frozen=True)
-class Element:
-    """A two-point element: ``coefficient`` (stiffness or damping) along ``axis``."""
-    name: str
+class Line(Path):
+    """The straight line between points ``a`` and ``b``, along the fixed unit vector ``axis``."""
     a: str
     b: str
-    coefficient: sp.Expr
     axis: sp.Matrix
-    latex: str
 
-    kind: ClassVar[str] = ""
-    #: The field of the entry that holds the coefficient.
-    coefficient_field: ClassVar[str] = ""
-    #: The keys its entry takes (:mod:`mdof.keys`): the reader refuses any other, ``mdof schema``
-    #: publishes them.
-    KEYS: ClassVar[Entry] = Entry({})
+    kind = "line"
+    units = ("N", "m")
+    KEYS = {"between": NAME_PAIR, "axis": PAIR}
 
     @classmethod
-    def read(cls, reader, name: str, raw: dict, entry: str) -> "Element":
+    def read(cls, reader, raw, entry):
         ends = raw.get("between")
         if not (isinstance(ends, list) and len(ends) == 2):
             reader.fail("expected two point names [a, b]", entry, "between")
         a, b = (reader.point_ref(e, entry, "between") for e in ends)
-        field = cls.coefficient_field
-        if field not in raw:
-            reader.fail(f"missing the {field}", entry, field)
-        k = reader.positive(raw[field], entry, field, field)
-        return cls(name, a, b, k, reader.axis(raw, a, b, entry), reader.latex(raw, entry, sp.latex(k)))
+        return cls(a, b, reader.axis(raw, a, b, entry))
 
-    def size(self, model) -> sp.Expr:
-        """The tension (positive when the element pulls its ends together)."""
-        raise NotImplementedError
+    def deformation(self, model):
+        """δ = axis · (Δr_b − Δr_a), expanded."""
+        ra, rb = model.position(self.a), model.position(self.b)
+        # Entry by entry (2 × 1 sympy matrices cost more than their arithmetic).
+        zero = model._rest()
+        d = [(rb[k] - rb[k].xreplace(zero)) - (ra[k] - ra[k].xreplace(zero)) for k in (0, 1)]
+        value = expand(self.axis[0] * d[0] + self.axis[1] * d[1])
+        if any(a.has(sp.sin, sp.cos) for a in self.axis):
+            value = model._constant_trigsimp(value)
+        return value
 
-    def forces(self, model) -> list[Force]:
-        """A positive tension pulls each end towards the other."""
-        size = self.size(model)
+    def loads(self, model, element, size):
+        """A positive size pulls each end towards the other (a tension)."""
         out = []
         for end, sign in ((self.a, 1), (self.b, -1)):
             owner = model.owner(end)
             if owner is not None:
-                out.append(Force(owner, self.kind, self.name, end, model.position(end), size,
-                                 sign * self.axis, self.latex))
+                out.append(Force(owner, element.kind, element.name, end, model.position(end), size,
+                                 sign * self.axis, element.latex, element))
         return out
+
+
+@dataclass(frozen=True)
+class Twist(Path):
+    """The relative rotation of body ``b`` from body ``a`` (either may be :data:`GROUND`, ``None``
+    here): δ = Δφ_b − Δφ_a, the angles as the file writes them."""
+    a: str | None
+    b: str | None
+
+    kind = "twist"
+    units = ("N·m", "rad")
+    KEYS = {"twist": NAME_PAIR}
+
+    @classmethod
+    def read(cls, reader, raw, entry):
+        ends = raw.get("twist")
+        if not (isinstance(ends, list) and len(ends) == 2):
+            reader.fail(f"expected two body names [a, b] ({GROUND} for the fixed frame)", entry, "twist")
+        bodies = reader.model._bodies
+        names = []
+        for e in ends:
+            if e == GROUND:
+                names.append(None)
+                continue
+            if not isinstance(e, str) or e not in bodies:
+                reader.fail(f"unknown body {e!r} (a body name, or {GROUND} for the fixed frame)", entry, "twist")
+            if bodies[e].kind != "rigid":
+                reader.fail(f"body {e!r} does not turn (a particle): a twist joins rotating bodies", entry, "twist")
+            names.append(e)
+        if names[0] == names[1]:
+            reader.fail("a twist joins two different bodies (or a body and the ground)", entry, "twist")
+        return cls(*names)
+
+    @property
+    def bodies(self) -> tuple[str, ...]:
+        """The bodies it acts on (the ground left out)."""
+        return tuple(x for x in (self.a, self.b) if x is not None)
+
+    def _turn(self, model, body: str | None) -> sp.Expr:
+        if body is None:
+            return sp.S.Zero
+        φ = sp.sympify(model.body(body).angle)
+        return φ - model.at_rest(φ)
+
+    def deformation(self, model):
+        return expand(self._turn(model, self.b) - self._turn(model, self.a))
+
+    def loads(self, model, element, size):
+        """A positive size turns ``b`` back (clockwise, −size) and ``a`` on (+size)."""
+        out = []
+        for body, sign in ((self.a, 1), (self.b, -1)):
+            if body is not None:
+                out.append(Force(body, element.kind, element.name, body, model.body(body).position,
+                                 sign * size, None, element.latex, element))
+        return out
+
+
+#: Path kinds, in the order an entry's keys are matched (the first whose key it has; Line last).
+PATHS: tuple[type[Path], ...] = (Twist, Line)
+
+
+# -- laws -------------------------------------------------------------------------------------
+class Law:
+    """How big an element's load is, from what its path measures; its energy term."""
+    #: The kind of the Force records it gives (their colour, legend, table word).
+    kind: ClassVar[str] = ""
+    #: The section of the model file its elements are written in, and the field of the coefficient.
+    section: ClassVar[str] = ""
+    field: ClassVar[str] = ""
+    #: The matrix of ``M q̈ + C q̇ + K q`` its coefficient enters.
+    matrix: ClassVar[str] = ""
+
+    def measure(self, element: "Element", model) -> sp.Expr:
+        """What the coefficient multiplies: the deformation, or its rate."""
+        raise NotImplementedError
+
+    def unit(self, path: Path) -> str:
+        """The SI unit of its coefficient on ``path``."""
+        raise NotImplementedError
+
+    def potential(self, element: "Element", model) -> sp.Expr | None:
+        return None
+
+    def dissipation(self, element: "Element", model) -> sp.Expr | None:
+        return None
+
+
+class LinearSpring(Law):
+    """Size k δ, potential k δ²/2."""
+    kind, section, field, matrix = "spring", "springs", "stiffness", "K"
+
+    def measure(self, element, model):
+        return element.deformation(model)
+
+    def unit(self, path):
+        load, deformation = path.units
+        return f"{load}/{deformation}"
+
+    def potential(self, element, model):
+        return expand(element.coefficient * element.deformation(model) ** 2 / 2)
+
+
+class ViscousDamper(Law):
+    """Size c δ̇, Rayleigh's dissipation c δ̇²/2."""
+    kind, section, field, matrix = "damper", "dampers", "coefficient", "C"
+
+    def measure(self, element, model):
+        return model.dt(element.deformation(model))
+
+    def unit(self, path):
+        load, deformation = path.units
+        return f"{load}·s/{deformation}"
+
+    def dissipation(self, element, model):
+        return expand(element.coefficient * model.dt(element.deformation(model)) ** 2 / 2)
+
+
+# -- elements ---------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Element:
+    """A ``law`` with its ``coefficient`` (stiffness or damping) on a ``path``."""
+    name: str
+    law: Law
+    path: Path
+    coefficient: sp.Expr
+    latex: str
+
+    @property
+    def kind(self) -> str:
+        return self.law.kind
+
+    @classmethod
+    def read(cls, reader, law: Law, name: str, raw: dict, entry: str) -> "Element":
+        path_cls = next(p for p in PATHS if p is Line or any(k in raw for k in p.KEYS))
+        path = path_cls.read(reader, raw, entry)
+        field = law.field
+        if field not in raw:
+            reader.fail(f"missing the {field}", entry, field)
+        k = reader.positive(raw[field], entry, field, field)
+        return cls(name, law, path, k, reader.latex(raw, entry, sp.latex(k)))
+
+    def deformation(self, model) -> sp.Expr:
+        """The path's deformation (computed once per model: the forces and the energy ask both)."""
+        cache: dict[int, Any] = model._deformations
+        hit = cache.get(id(self))
+        if hit is not None and hit[0] is self:
+            return hit[1]
+        value = self.path.deformation(model)
+        cache[id(self)] = (self, value)
+        return value
+
+    def measure(self, model) -> sp.Expr:
+        """What the coefficient multiplies (the deformation for a spring, its rate for a damper)."""
+        return self.law.measure(self, model)
+
+    def size(self, model) -> sp.Expr:
+        """The load's size, positive when it resists a positive deformation."""
+        return self.coefficient * self.measure(model)
+
+    def forces(self, model) -> list[Force]:
+        return self.path.loads(model, self, self.size(model))
 
     def potential(self, model) -> sp.Expr | None:
         """Its term of V (None when it stores no energy)."""
-        return None
+        return self.law.potential(self, model)
 
     def dissipation(self, model) -> sp.Expr | None:
         """Its term of Rayleigh's D (None when it dissipates none)."""
-        return None
+        return self.law.dissipation(self, model)
 
 
-@dataclass(frozen=True)
-class Spring(Element):
-    kind = "spring"
-    coefficient_field = "stiffness"
-    KEYS = _keys(coefficient_field, "a spring")
-
-    def size(self, model):
-        return self.coefficient * model.elongation(self)
-
-    def potential(self, model):
-        return expand(self.coefficient * model.elongation(self) ** 2 / 2)
+def _keys(law: Law, what: str) -> Variants:
+    """The keys of an element's entry (:mod:`mdof.keys`): a twist's, or a line's."""
+    common = {law.field: EXPRESSION, "latex": TEXT}
+    return Variants((
+        Case(Entry({**Twist.KEYS, "between": NAME_PAIR, **common}, required=("twist", law.field),
+                   exclusive=(("between", "twist"),), what=f"a torsional {what}"), when="twist"),
+        Case(Entry({**Line.KEYS, **common}, required=("between", law.field), what=f"a {what}")),
+    ))
 
 
-@dataclass(frozen=True)
-class Damper(Element):
-    kind = "damper"
-    coefficient_field = "coefficient"
-    KEYS = _keys(coefficient_field, "a damper")
-
-    def size(self, model):
-        return self.coefficient * model.dt(model.elongation(self))
-
-    def dissipation(self, model):
-        return expand(self.coefficient * model.dt(model.elongation(self)) ** 2 / 2)
-
-
-#: Element kinds by the section of the model file they are written in.
-REGISTRY: dict[str, type[Element]] = {"springs": Spring, "dampers": Damper}
+#: The laws, by the section of the model file their elements are written in.
+REGISTRY: dict[str, Law] = {"springs": LinearSpring(), "dampers": ViscousDamper()}
+#: The keys of each section's entries.
+KEYS: dict[str, Variants] = {"springs": _keys(REGISTRY["springs"], "spring"),
+                             "dampers": _keys(REGISTRY["dampers"], "damper")}

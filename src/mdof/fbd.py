@@ -109,7 +109,7 @@ class FreeBodyMethod(Route):
     def forces(self) -> dict[str, list[Force]]:
         m = self.model
         out: dict[str, list[Force]] = {b.name: [] for b in m.bodies}
-        for e in m.springs + m.dampers:
+        for e in m.elements:
             for f in e.forces(m):
                 out[f.body].append(f)
         if m.gravity is not None:

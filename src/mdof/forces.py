@@ -12,7 +12,8 @@ equations did not use.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import sympy as sp
 
@@ -26,7 +27,8 @@ class Force:
     vector, fixed or moving with the coordinates, as the line of a link does). A couple
     (``kind='moment'``) has ``direction=None`` and a counter-clockwise ``magnitude``.
     ``kind`` is one of spring, damper, weight, applied, moment, reaction; ``source`` names
-    the element, load or joint it comes from.
+    the element, load or joint it comes from, and ``element`` is that element itself when it is
+    one (:class:`mdof.elements.Element`: its law and path say how to write and draw it).
     """
     body: str
     kind: str
@@ -36,6 +38,7 @@ class Force:
     magnitude: sp.Expr
     direction: sp.Matrix | None
     label: str = ""
+    element: Any = field(default=None, compare=False, repr=False)
 
     @property
     def vector(self) -> sp.Matrix:

@@ -1,8 +1,9 @@
 """Route 3 for linear models: stiffness and flexibility influence coefficients.
 
 Stiffness: put the system in the state q = e_j (a unit value of coordinate j, every
-other coordinate zero, held there statically). Each spring then has the elongation
-δ_e = ∂δ_e/∂q_j and pulls with k_e δ_e; the generalized force needed at coordinate i
+other coordinate zero, held there statically). Each element whose law enters K (a spring, on a
+line or across a twist: :mod:`mdof.elements`) then has the deformation δ_e = ∂δ_e/∂q_j (an
+elongation or an angle) and resists with k_e δ_e; the generalized force needed at coordinate i
 to hold the state is k_ij = Σ_e k_e (∂δ_e/∂q_i)(∂δ_e/∂q_j), plus the restoring
 effect of gravity on bodies whose height changes, Σ_b m_b g ∂²y_G/∂q_i∂q_j at q = 0.
 Column j of K lists those holding forces.
@@ -32,10 +33,15 @@ def unit_state(model: Model, j: int) -> dict:
     return {c.q: (1 if i == j else 0) for i, c in enumerate(model.coordinates)}
 
 
+def stiffening(model: Model) -> list:
+    """The elements whose coefficient enters K (the springs, whatever their path)."""
+    return [e for e in model.elements if e.law.matrix == "K"]
+
+
 def elongation_rates(model: Model) -> list[list[sp.Expr]]:
     """∂δ_e/∂q_j at q = 0 for every spring e (rows) and coordinate j (columns)."""
-    return [[model.at_rest(derivative(model.elongation(e), c.q)) for c in model.coordinates]
-            for e in model.springs]
+    return [[model.at_rest(derivative(e.deformation(model), c.q)) for c in model.coordinates]
+            for e in stiffening(model)]
 
 
 def stiffness_influence(model: Model) -> sp.Matrix:
@@ -45,7 +51,7 @@ def stiffness_influence(model: Model) -> sp.Matrix:
     K = sp.zeros(n, n)
     for j in range(n):
         # Spring forces in the state q = e_j, and the generalized force each needs at q_i.
-        for e, rates in zip(model.springs, B):
+        for e, rates in zip(stiffening(model), B):
             δ = rates[j]
             if δ != 0:
                 for i in range(n):

@@ -5,7 +5,7 @@ helpers :func:`rotation` and :func:`cross`, :func:`split_accelerations` (rows li
 M q̈ = f), and :class:`Kinematics`, the part of :class:`mdof.model.Model` that answers where a
 point is (:meth:`~Kinematics.position`), which body it belongs to (:meth:`~Kinematics.owner`),
 the total time derivative (:meth:`~Kinematics.dt`, the chain rule over q, q̇ and t), the value
-at equilibrium (:meth:`~Kinematics.at_rest`) and the elongation of an element from equilibrium.
+at equilibrium (:meth:`~Kinematics.at_rest`).
 
     >>> import sympy as sp
     >>> rotation(sp.pi / 2) * sp.Matrix([1, 0])
@@ -223,7 +223,7 @@ class Kinematics:
         """(Re)build the index of bodies by name and forget cached positions."""
         self._bodies = {b.name: b for b in self.bodies}
         self._positions: dict[str, sp.Matrix] = {}
-        self._elongations: dict[int, tuple] = {}
+        self._deformations: dict[int, tuple] = {}  # mdof.elements.Element.deformation
         self._rates_cache = None
         self._rest_cache = None
 
@@ -309,18 +309,3 @@ class Kinematics:
             constant, rest = term.as_independent(*variables, as_Add=False)
             groups.setdefault(rest, []).append(constant)
         return expand(sp.Add(*[sp.trigsimp(sp.Add(*cs)) * rest for rest, cs in groups.items()]))
-
-    def elongation(self, element) -> sp.Expr:
-        """δ = axis · (Δr_b − Δr_a) of an element, measured from the equilibrium."""
-        cached = self._elongations.get(id(element))
-        if cached is not None and cached[0] is element:   # the forces and the energy ask both
-            return cached[1]
-        ra, rb = self.position(element.a), self.position(element.b)
-        # Entry by entry (2 × 1 sympy matrices cost more than their arithmetic); expanded.
-        zero = self._rest()
-        d = [(rb[k] - rb[k].xreplace(zero)) - (ra[k] - ra[k].xreplace(zero)) for k in (0, 1)]
-        value = expand(element.axis[0] * d[0] + element.axis[1] * d[1])
-        if any(a.has(sp.sin, sp.cos) for a in element.axis):
-            value = self._constant_trigsimp(value)
-        self._elongations[id(element)] = (element, value)
-        return value

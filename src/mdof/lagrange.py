@@ -96,7 +96,7 @@ class LagrangeMethod(Route):
     @cached_property
     def potential_terms(self) -> list[tuple[str, sp.Expr]]:
         m = self.model
-        out = [(e.name, V) for e in m.springs + m.dampers if (V := e.potential(m)) is not None]
+        out = [(e.name, V) for e in m.elements if (V := e.potential(m)) is not None]
         if m.gravity is not None:
             for b in m.bodies:
                 h = b.position[1] - m.at_rest(b.position[1])
@@ -107,7 +107,7 @@ class LagrangeMethod(Route):
     @cached_property
     def dissipation_terms(self) -> list[tuple[str, sp.Expr]]:
         m = self.model
-        return [(e.name, D) for e in m.springs + m.dampers if (D := e.dissipation(m)) is not None]
+        return [(e.name, D) for e in m.elements if (D := e.dissipation(m)) is not None]
 
     @property
     def kinetic_energy(self) -> sp.Expr:

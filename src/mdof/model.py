@@ -2,8 +2,8 @@
 
 A :class:`Model` holds parameters (positive symbols), generalized coordinates, prescribed
 inputs (functions of time), bodies with the position of their mass centre and their rotation in
-terms of the coordinates, points fixed on a body or on the ground, elements (springs, dampers:
-:mod:`mdof.elements`), applied loads (:mod:`mdof.loads`), joints which carry reactions
+terms of the coordinates, points fixed on a body or on the ground, elements (a law on a path:
+springs and dampers along a line or across a twist, :mod:`mdof.elements`), applied loads (:mod:`mdof.loads`), joints which carry reactions
 (:mod:`mdof.joints`) and uniform gravity. Its kinematics (positions, time derivatives, the state
 of rest) come from :class:`mdof.kinematics.Kinematics`; it is read from a file by
 :func:`load_model` or from a mapping by :func:`model_from_dict` (:mod:`mdof.reader`), which check
@@ -33,15 +33,16 @@ from typing import Any, Mapping
 
 import sympy as sp
 
-from .elements import Damper, Element, Spring
+from .elements import GROUND, Element, Line, LinearSpring, Twist, ViscousDamper
 from .errors import ModelError
 from .expression import FUNCTIONS as _FUNCTIONS, parse
 from .joints import Joint
 from .kinematics import Kinematics, cross, derivative, rotation, split_accelerations, t
 from .loads import Couple, Load, PointForce
 
-__all__ = ["Body", "Coordinate", "Couple", "Damper", "Element", "Input", "Joint", "Load", "Model",
-           "ModelError", "Parameter", "Point", "PointForce", "Spring", "cross", "derivative",
+__all__ = ["GROUND", "Body", "Coordinate", "Couple", "Element", "Input", "Joint", "Line", "LinearSpring",
+           "Load", "Model", "ModelError", "Parameter", "Point", "PointForce", "Twist", "ViscousDamper",
+           "cross", "derivative",
            "dot_names", "load_model", "model_from_dict", "model_from_text", "rotation",
            "split_accelerations", "t"]
 
@@ -139,8 +140,7 @@ class Model(Kinematics):
     inputs: list[Input]
     bodies: list[Body]
     points: dict[str, Point]
-    springs: list[Element]
-    dampers: list[Element]
+    elements: list[Element]
     loads: list[Load]
     joints: list[Joint]
     gravity: sp.Expr | None
@@ -165,11 +165,6 @@ class Model(Kinematics):
 
     def body(self, name: str) -> Body:
         return self._bodies[name]
-
-    @property
-    def elements(self) -> list[Element]:
-        """Springs and dampers, in that order."""
-        return self.springs + self.dampers
 
     @property
     def namespace(self) -> dict[str, Any]:
@@ -201,7 +196,8 @@ class Model(Kinematics):
 
         groups = (free(b.mass for b in self.bodies),
                   {b.inertia for b in self.bodies if getattr(b.inertia, "is_Symbol", False)},
-                  free(e.coefficient for e in self.dampers), free(e.coefficient for e in self.springs),
+                  free(e.coefficient for e in self.elements if e.law.matrix == "C"),
+                  free(e.coefficient for e in self.elements if e.law.matrix == "K"),
                   self.gravity.free_symbols if self.gravity is not None else set())
         symbols = [p.symbol for p in self.parameters]
         rank = {s: next((i for i, g in enumerate(groups) if s in g), len(groups)) for s in symbols}

@@ -94,7 +94,7 @@ def model_keys() -> Entry:
         "name": TEXT, "title": WORDS, "description": WORDS,
         "parameters": named(SYMBOL), "coordinates": named(SYMBOL), "inputs": named(SYMBOL),
         "gravity": {"anyOf": [EXPRESSION, NULL]}, "bodies": named(BODY), "points": named(POINT),
-        **{section: named(cls.KEYS) for section, cls in _elements.REGISTRY.items()},
+        **{section: named(spec) for section, spec in _elements.KEYS.items()},
         **{section: named(cls.KEYS) for section, cls in _loads.REGISTRY.items()},
         "joints": named(_joint_keys()), "drawing": DRAWING, "analysis": ANALYSIS,
     }, required=("parameters", "coordinates", "bodies"), noun="section", what="a model file")
@@ -367,7 +367,7 @@ class _Reader:
             title=self.text(title) if isinstance(title, dict) else {lang: str(title) for lang in LANGUAGES},
             description=(self.text(description) if isinstance(description, dict) else
                          {lang: str(description) for lang in LANGUAGES} if description is not None else {}),
-            parameters=[], coordinates=[], inputs=[], bodies=[], points={}, springs=[], dampers=[],
+            parameters=[], coordinates=[], inputs=[], bodies=[], points={}, elements=[],
             loads=[], joints=[], gravity=None, source=self.source, drawing={})
         for name, raw in self.mapping("parameters").items():
             entry = f"parameters.{name}"
@@ -405,12 +405,11 @@ class _Reader:
         for name, raw in self.mapping("points", required=False).items():
             model.points[name] = self.read_point(name, raw)
         model.index()
-        for section, cls in _elements.REGISTRY.items():
-            out = model.springs if cls.kind == "spring" else model.dampers
+        for section, law in _elements.REGISTRY.items():
             for name, raw in self.mapping(section, required=False).items():
                 entry = f"{section}.{name}"
                 self.identifier(name, entry)
-                out.append(cls.read(self, name, self.entry_dict(raw, entry), entry))
+                model.elements.append(_elements.Element.read(self, law, name, self.entry_dict(raw, entry), entry))
         for section, cls in _loads.REGISTRY.items():
             for name, raw in self.mapping(section, required=False).items():
                 entry = f"{section}.{name}"
@@ -555,6 +554,8 @@ class _Reader:
         entry = f"bodies.{name}"
         if not name.isidentifier():
             self.fail(f"'{name}' is not a valid name", entry)
+        if name == _elements.GROUND:
+            self.fail(f"the name '{name}' is reserved for the fixed frame (twist: [{name}, body])", entry)
         if "mass" not in raw:
             self.fail("missing the mass", entry, "mass")
         m = self.positive(raw["mass"], entry, "mass", "mass")

@@ -253,23 +253,31 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
     """The forces: the weight first (at G), then the others, each where it overlaps least."""
     G = s.center
     tol = 0.09 * ell
-    elements = {e.name: e for e in model.springs + model.dampers}
     joints = {j.name: j for j in model.joints}
     forces = sorted(fbd.forces[s.body], key=lambda f: 0 if f.kind == "weight" else 1)
+    couples = 0
     for f in forces:
         colour = COLOURS[f.kind]
         gid = f"force:{f.source}"
-        if f.kind == "moment":
-            mag = sp.expand(f.magnitude)
-            ccw = not negative(mag)
-            mag = sp.factor_terms(mag if ccw else -mag)
+        term = element_term(f, model)
+        if f.direction is None:
+            if term is not None:
+                # An element's couple as its line's force: drawn in the sense that resists the
+                # twist on this body, labelled k times the twist (with the table's sign).
+                ccw = sp.expand(f.magnitude - f.element.size(model)) == 0
+                label = ("-" if term[0] else "") + term[1]
+            else:
+                mag = sp.expand(f.magnitude)
+                ccw = not negative(mag)
+                label = tex(sp.factor_terms(mag if ccw else -mag), model)
             a0, a1 = (-0.8, 3.4) if ccw else (3.4, -0.8)
-            _, pts = cv.arc(G, 0.4 * ell, a0, a1, color=colour, gid=gid)
+            # Several couples on one body: arcs of growing radius, so that none hides another.
+            _, pts = cv.arc(G, (0.4 + 0.16 * couples) * ell, a0, a1, color=colour, gid=gid)
+            couples += 1
             placed.append(pts)
             q = pts[len(pts) // 3]
-            cv.label(mathtext(tex(mag, model)), q, prefer=[unit(q - G)], color=colour)
+            cv.label(mathtext(label), q, prefer=[unit(q - G)], color=colour)
             continue
-        term = element_term(f, model)
         if term is not None:
             # The procedure's convention: drawn as tension, labelled k times the elongation
             # with its sign (-k x_3 towards the other end is a compression), as tabulated.
@@ -283,9 +291,9 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
         if f.kind == "weight" or (f.kind == "reaction" and type(s) is Disk and np.hypot(*(p - G)) < 1e-9 * ell):
             arrow = _Arrow(p, p + ell * d, p + ell * d)  # at G, or at the axle of a pulley
         else:
-            if f.source in elements:
-                e = elements[f.source]
-                toward = frame.vec(e.axis) * (1 if f.point == e.a else -1)
+            if f.element is not None:
+                line = f.element.path
+                toward = frame.vec(line.axis) * (1 if f.point == line.a else -1)
                 push_first = float(d @ toward) < 0  # a compression pushes on the element's side
             elif getattr(joints.get(f.source), "sketch_pulls", False):
                 push_first = False  # a string or a cable pulls

@@ -22,7 +22,8 @@ from .frame import Frame
 from .geometry import near_segment, perp, rot, unit
 from .layout import finish, new_axes
 from .shapes import Bar, Block, Disk, Shape, block_scale, shape_of, size
-from .sketches import ELEMENTS, JOINTS, LOADS
+from .paths import draw_elements
+from .sketches import JOINTS, LOADS
 from .style import COLOURS, FONT, INK, words
 from .tex import mathtext, tex
 
@@ -167,50 +168,8 @@ def _inside_spot(s: Block, pins: list, bars: list[Bar]) -> np.ndarray:
 
 
 def _elements(sc: Scene) -> None:
-    """Every spring and damper (side by side when several join the same two points), with
-    its coefficient; the ground points they reach become walls or moving supports."""
-    model, frame, shapes, cv, u = sc.model, sc.frame, sc.shapes, sc.cv, sc.u
-    groups: dict[frozenset, list] = {}
-    for e in model.springs + model.dampers:
-        groups.setdefault(frozenset((e.a, e.b)), []).append(e)
-    for members in groups.values():
-        for i, e in enumerate(members):
-            sketch = ELEMENTS.get(e.kind)
-            pa, pb = frame.pos(e.a), frame.pos(e.b)
-            axis = unit(pb - pa)
-            off = (i - (len(members) - 1) / 2) * 0.56 * u * perp(axis)
-            amp = 0.16 * u if len(members) == 1 else 0.1 * u
-            pa, pb = pa + off, pb + off
-            oa, ob = model.owner(e.a), model.owner(e.b)
-            if oa is not None:
-                pa = shapes[oa].exit(pa, axis)
-                sc.faces.setdefault(oa, []).append(axis)
-            if ob is not None:
-                pb = shapes[ob].exit(pb, -axis)
-                sc.faces.setdefault(ob, []).append(-axis)
-            sketch.draw(sc, e, pa, pb, amp)
-            colour = COLOURS.get(e.kind, INK)
-            mid = (pa + pb) / 2
-            n = perp(axis)
-            if n[1] < 0 or (abs(n[1]) < 1e-9 and n[0] < 0):
-                n = -n
-            cv.label(mathtext(e.latex), mid + (amp * 1.1) * n, prefer=[n], color=colour)
-            for end, p, d in ((e.a, pa, axis), (e.b, pb, -axis)):
-                _ground_end(sc, end, p, d)
-
-
-def _ground_end(sc: Scene, end: str, p: np.ndarray, d: np.ndarray) -> None:
-    """An element's end at ``p`` (``d`` into the element): on a moving ground point it is a
-    moving support; on a fixed one, a wall, unless a joint there draws its own support."""
-    model = sc.model
-    if model.owner(end) is not None:
-        return
-    pt = model.points.get(end)
-    if pt is not None and pt.moves is not None:
-        sc.bases.setdefault(end, []).append((p, d))
-    elif not any(j.at == end and JOINTS.get(j.kind).at_point for j in model.joints):
-        key = (end, round(float(d[0]), 6), round(float(d[1]), 6))
-        sc.walls.setdefault(key, []).append(p)
+    """Every element, drawn by its path's function (:mod:`mdof.draw.paths`)."""
+    draw_elements(sc)
 
 
 def _walls(sc: Scene) -> None:

@@ -20,6 +20,7 @@ import sympy as sp
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Polygon as _PolygonPatch, Rectangle
 
+from ..elements import Line as LinePath
 from ..model import Model
 from .frame import Frame
 from .geometry import densify, hull, near_segment, perp, rot, unit
@@ -348,12 +349,14 @@ def block_scale(model: Model, frame: Frame) -> float:
         return float(hint)
     shapes = {b.name: shape_of(model, frame, b.name) for b in model.bodies}
     f = 1.0
-    for e in model.springs + model.dampers:
-        pa, pb = frame.pos(e.a), frame.pos(e.b)
+    for e in model.elements:
+        if not isinstance(e.path, LinePath):  # a twist sits at a pivot: it needs no room between bodies
+            continue
+        pa, pb = frame.pos(e.path.a), frame.pos(e.path.b)
         D = float(np.hypot(*(pb - pa)))
         ax = unit(pb - pa)
         half = 0.0
-        for end in (e.a, e.b):
+        for end in (e.path.a, e.path.b):
             owner = model.owner(end)
             if owner is not None and isinstance(shapes[owner], Block):
                 half += shapes[owner].half_along(ax)

@@ -127,11 +127,12 @@ def element_term(force, model: Model) -> tuple[bool, str]:
     (pulling each end towards the other, ``force.direction``). Returns (negative?, LaTeX of
     the rest): a single negative term shows its minus sign (``-k x_3``: a compression, with
     the arrow unchanged), as the tables of the report write it; a sum keeps its signs inside
-    the parentheses. ``None`` when the force is not an element's."""
-    e = next((e for e in model.springs + model.dampers if e.name == force.source), None)
-    if e is None or force.kind not in ("spring", "damper"):
+    the parentheses. A couple of a twist reads the same, ``k_t (φ_2 - φ_1)``, for the couple
+    drawn in the sense that resists the twist. ``None`` when the force is not an element's."""
+    e = force.element
+    if e is None:
         return None
-    inner = sp.expand(force.magnitude / e.coefficient)
+    inner = sp.expand(e.measure(model))
     negative_ = False
     if inner.could_extract_minus_sign() and not isinstance(inner, sp.Add):
         inner, negative_ = -inner, True

@@ -60,10 +60,6 @@ def termwise(terms, each=lambda e: e) -> sp.Expr:
     return sp.Add(*[sp.factor(each(e)) for _, e in terms])
 
 
-def _element(d, f):
-    return next((e for e in d.model.springs + d.model.dampers if e.name == f.source), None)
-
-
 def _k_times(d, k, inner) -> str:
     return rf"{tex(d, k)}\left({tex(d, inner)}\right)" if isinstance(inner, sp.Add) else tex(d, k * inner)
 
@@ -71,10 +67,10 @@ def _k_times(d, k, inner) -> str:
 def term(d, f, c) -> tuple[bool, str]:
     """(negative?, LaTeX) of one force's contribution; a spring's as k·(elongation), written as
     in the force table (and the figure): ``- 2k(x_2 - x_1)``, not ``2k(x_1 - x_2)``."""
-    e = _element(d, f) if f is not None and f.kind in ("spring", "damper") else None
+    e = f.element if f is not None else None
     if e is not None:
         inner = sp.expand(c / e.coefficient)
-        shown = sp.expand(f.magnitude / e.coefficient)
+        shown = sp.expand(e.measure(d.model))
         if shown != 0 and sp.expand(inner + shown) == 0:
             return True, _k_times(d, e.coefficient, shown)
         sign = 1
@@ -227,16 +223,15 @@ def parameter_units(d) -> dict[str, str]:
 
     masses = free(b.mass for b in m.bodies)
     inertias = {b.inertia for b in m.bodies if getattr(b.inertia, "is_Symbol", False)}
-    dampers = free(e.coefficient for e in m.dampers)
-    springs = free(e.coefficient for e in m.springs)
+    # An element's coefficient has its law's unit on its path (N/m, N·m/rad, N·s/m, N·m·s/rad);
+    # the dampers' before the springs', as a product is written (Model.writing_order).
+    elements = [(free([e.coefficient]), e.law.unit(e.path))
+                for e in sorted(m.elements, key=lambda e: e.law.matrix != "C")]
     gravity = m.gravity.free_symbols if m.gravity is not None else set()
     lengths = free([b.position for b in m.bodies] + [p.local for p in m.points.values()])
     lengths |= free(v for b in m.bodies for v in (b.shape or {}).values()
                     if isinstance(v, (sp.Basic, int, float)))
-    units = []
-    for group, unit in ((masses, "kg"), (inertias, "kg·m²"), (dampers, "N·s/m"), (springs, "N/m"),
-                        (gravity, "m/s²"), (lengths, "m")):
-        units.append((group, unit))
+    units = [(masses, "kg"), (inertias, "kg·m²"), *elements, (gravity, "m/s²"), (lengths, "m")]
     result = {}
     for p in m.parameters:
         result[p.name] = next((unit for group, unit in units if p.symbol in group), "—")
@@ -281,7 +276,7 @@ def fbd_section(d):
            caption={lang: draw.free_body_caption(fbd, lang) for lang in LANGUAGES})
     for b in m.bodies:
         forces = fbd.forces[b.name]
-        rows = {lang: [[words(f"kind_{f.kind}", lang) + (f" ${f.label}$" if f.label and f.kind in ("spring", "damper") else ""),
+        rows = {lang: [[words(f"kind_{f.kind}", lang) + (f" ${f.label}$" if f.label and f.element is not None else ""),
                         "$" + ("-" if term(d, f, f.magnitude)[0] else "") + term(d, f, f.magnitude)[1] + "$",
                         _direction(f, lang)] for f in forces] for lang in LANGUAGES}
         # The reading convention once, at the first body; the next ones name the figure only.
