@@ -17,6 +17,9 @@ from test_site import html_pages, run_builder
 
 #: A model with dampers and an analysis: section, built with the others (issue #17, 5).
 DAMPED = ROOT / "tests" / "fixtures" / "systems" / "damped_chain.yaml"
+#: Torsional systems (issue #18: twist paths), each with an analysis: section, built with the others.
+TORSIONAL = [ROOT / "tests" / "fixtures" / "systems" / f"{stem}.yaml"
+             for stem in ("two_disks_on_a_shaft", "pinned_bar_torsional_spring")]
 README_EXAMPLE = re.search(r"```yaml\n((?:   )?name: my_system\n.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), re.S)
 EXAMPLE = textwrap.dedent(README_EXAMPLE.group(1)) if README_EXAMPLE else ""
 
@@ -48,6 +51,8 @@ def project(tmp_path_factory):
     shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
     (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
     shutil.copy(DAMPED, sources / "systems" / DAMPED.name)
+    for path in TORSIONAL:
+        shutil.copy(path, sources / "systems" / path.name)
     made = run_cli("new", "fresh_start", "--dir", sources / "systems", "--lang", "en")
     assert made.returncode == 0, made.stderr
     first = build(tmp, sources)
@@ -56,7 +61,8 @@ def project(tmp_path_factory):
     return tmp, sources, kept / "site", first
 
 
-@pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain"])
+@pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain", "two_disks_on_a_shaft",
+                                  "pinned_bar_torsional_spring"])
 def test_a_model_file_alone_is_a_chapter_in_both_languages(project, stem):
     _, _, site, first = project
     assert f"build/generated/{stem}.py: running" in first.stdout or f"generated/{stem}.py: running" in first.stdout
@@ -114,6 +120,18 @@ def test_a_damped_system_results_page_gives_zeta_and_the_damped_frequency(projec
         assert re.search(r"F_0 = 50\\\)</span> N (sobre|on)", page), lang
     fresh = article(site / "en" / "results" / "fresh_start.html")
     assert "damping ratio" in fresh and "damped natural frequency" in fresh
+
+
+def test_the_torsional_chapters_show_their_couples_and_units(project):
+    """The disks' free-body page tabulates each shaft's couple as k_t times the twist, with its
+    sense (↺), in both languages; the results page gives the modes from the analysis: values."""
+    _, _, site, _ = project
+    for lang, root in (("es", site), ("en", site / "en")):
+        page = article(root / "fbd" / "two_disks_on_a_shaft.html")
+        assert "k_{t2}" in page and "\\varphi_2 - \\varphi_1" in page and "↺" in page, lang
+        assert ("resorte torsional" if lang == "es" else "torsional spring") in page, lang
+        results = article(root / "results" / "two_disks_on_a_shaft.html")
+        assert ("Frecuencias naturales" if lang == "es" else "Natural frequencies") in results
 
 
 def test_downloads_and_the_notebook_reruns(project, tmp_path):

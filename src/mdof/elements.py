@@ -54,6 +54,9 @@ class Path:
     units: ClassVar[tuple[str, str]] = ("", "")
     #: The keys of an entry that give this path (:mod:`mdof.keys`).
     KEYS: ClassVar[dict] = {}
+    #: What the pages add to the law's word (``kind_spring`` + ``_twist``: "torsional spring" in
+    #: the catalogues ``i18n/<lang>/report.yaml``); empty for the line, the plain word.
+    word: ClassVar[str] = ""
 
     @classmethod
     def read(cls, reader, raw: dict, entry: str) -> "Path":
@@ -119,6 +122,7 @@ class Twist(Path):
 
     kind = "twist"
     units = ("N·m", "rad")
+    word = "_twist"
     KEYS = {"twist": NAME_PAIR}
 
     @classmethod

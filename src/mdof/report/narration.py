@@ -276,7 +276,7 @@ def fbd_section(d):
            caption={lang: draw.free_body_caption(fbd, lang) for lang in LANGUAGES})
     for b in m.bodies:
         forces = fbd.forces[b.name]
-        rows = {lang: [[words(f"kind_{f.kind}", lang) + (f" ${f.label}$" if f.label and f.element is not None else ""),
+        rows = {lang: [[words(f"kind_{f.kind}" + (f.element.path.word if f.element is not None else ""), lang) + (f" ${f.label}$" if f.label and f.element is not None else ""),
                         "$" + ("-" if term(d, f, f.magnitude)[0] else "") + term(d, f, f.magnitude)[1] + "$",
                         _direction(f, lang)] for f in forces] for lang in LANGUAGES}
         # The reading convention once, at the first body; the next ones name the figure only.
