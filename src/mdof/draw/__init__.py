@@ -9,8 +9,9 @@ elsewhere. Words come from the catalogues ``mdof/i18n/<lang>/figures.yaml``
 (:func:`words`); symbols come from the model's LaTeX names (mathtext).
 
 * :func:`plot_schematic` — the system at equilibrium: walls and floors (hatched), blocks,
-  rods and their pins, springs, dampers, applied loads, moving supports, dimensions of
-  the rods and the positive sense of every coordinate.
+  rods and their pins, springs, dampers (on a line, or torsional across a twist: each path
+  drawn by :mod:`mdof.draw.paths`), applied loads, moving supports, dimensions of the rods and
+  the positive sense of every coordinate.
 * :func:`plot_free_body` / :func:`plot_free_bodies` — one body apart (or every body side
   by side), with exactly the forces of ``FreeBodyMethod.forces[body]``: each arrow is
   tagged ``gid = "force:<source>"`` so a drawn force the equations did not use cannot
