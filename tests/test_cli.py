@@ -155,13 +155,20 @@ def test_support_motion_bad_params_exit_2_naming_the_parameter(params, where):
 @pytest.mark.parametrize("params", ["m=1,k=100", "m=1,k=100,c=0", "m=1,k=100,c=3"])
 def test_support_motion_modes_are_undamped_and_say_so(params):
     """The seismic block's natural frequency is √(k/m) = 10 rad/s whatever its damper (left
-    out, zero or given): the modes are those of M and K, and the JSON says so."""
+    out, zero or given): the modes are those of M and K, and the JSON says so; with c given
+    (0 too) it also gives the damping ratio c/(2√(km)), and with c left out it says C is left out."""
     r = run_cli("derive", SUPPORT, "--json", "--params", params)
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
     assert data["natural_frequencies"] == pytest.approx([10.0]) and "undamped" in data["modes_note"]
     plain = run_cli("derive", SUPPORT, "--params", params)
-    assert "natural frequencies (undamped: of M and K, C left out) (rad/s): 10" in plain.stdout
+    given = dict(p.split("=") for p in params.split(","))
+    if "c" in given:
+        assert data["damping_ratios"] == pytest.approx([float(given["c"]) / (2 * 10.0)])
+        assert "natural frequencies (undamped: of M and K) (rad/s): 10" in plain.stdout
+    else:
+        assert "damping_ratios" not in data and "give c for the damping ratios" in data["modes_note"]
+        assert "natural frequencies (undamped: of M and K, C left out) (rad/s): 10" in plain.stdout
 
 
 def test_an_undamped_chain_has_no_modes_note():

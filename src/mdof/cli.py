@@ -12,6 +12,7 @@ import json
 import math
 import sys
 
+import numpy as np
 import sympy as sp
 
 from . import derive
@@ -37,6 +38,12 @@ The JSON object has the keys:
   natural_frequencies (rad/s, ascending) and mode_shapes (columns), with --params: those of
       M and K (undamped; with dampers modes_note says so, and a parameter that enters only C
       may be left out or 0); every other value is positive, between 1e-100 and 1e100
+  damping_ratios, damped_natural_frequencies (rad/s), mode_kinds, proportional_damping
+      with dampers and every parameter of C given: one per mode, in the order of
+      natural_frequencies, from the eigenvalues of the state-space form; mode_kinds is
+      "underdamped", "critical", "overdamped" or "rigid" (zero frequency), and a value a mode
+      does not have is null (no damped frequency unless underdamped; no zeta for a rigid mode);
+      proportional_damping is true when Phi^T C Phi is diagonal (C = a M + b K, for instance)
 
 exit status: 0 the methods agree, 1 they do not, 2 bad input (the message names the
 file, the entry and the field), 3 an internal error of mdof (one line; please report it).
@@ -142,8 +149,35 @@ def derivation_json(d, params: dict[str, float] | None = None) -> dict:
         out["natural_frequencies"] = [float(w) for w in ω]
         out["mode_shapes"] = [[float(x) for x in row] for row in Φ]
         if d.linear.C != sp.zeros(*d.linear.C.shape):
-            out["modes_note"] = "undamped: the natural frequencies and modes of M and K, C left out"
+            out.update(_damped_json(d.linear, params))
     return out
+
+
+def _damped_json(lin, params: dict[str, float]) -> dict:
+    """The damped modes' part of the JSON (a model with dampers): each mode's ζ, ω_d and kind
+    from the state-space eigenvalues, in the order of ``natural_frequencies``, and whether the
+    damping is proportional; only the note when a parameter of C is not given. JSON has no nan:
+    a value a mode does not have (ω_d of a mode that does not oscillate, ζ of a rigid mode) is
+    null, and ``mode_kinds`` says why."""
+    from .linear import damped_modes, mode_kinds, proportional_damping
+
+    missing = lin.damping_missing(params)
+    if missing:
+        return {"modes_note": "undamped: the natural frequencies and modes of M and K, C left out "
+                              f"(give {', '.join(missing)} for the damping ratios)"}
+    M, C, K = lin.numeric(params)
+    modes = damped_modes(M, C, K)
+    kinds = mode_kinds(modes)
+    return {
+        "damping_ratios": [float(z) if np.isfinite(z) else None for z in modes.ζ],
+        "damped_natural_frequencies": [float(w) if kind == "underdamped" else None
+                                       for w, kind in zip(modes.ω_d, kinds)],
+        "mode_kinds": kinds,
+        "proportional_damping": proportional_damping(M, C, K),
+        "modes_note": "natural_frequencies and mode_shapes are undamped (of M and K); damping_ratios, "
+                      "damped_natural_frequencies and mode_kinds come from the eigenvalues of the "
+                      "state-space form, -zeta*|lambda| +- i*omega_d, one per mode in the same order",
+    }
 
 
 def _derive(args) -> int:
@@ -158,8 +192,12 @@ def _derive(args) -> int:
             print(f"{title} = {sp.Matrix(d.linear.M.shape[0], d.linear.M.shape[1], sum(data[key], []))}")
         print(f"F = {data['force_vector']}")
         if "natural_frequencies" in data:
-            note = " (undamped: of M and K, C left out)" if "modes_note" in data else ""
+            note = " (undamped: of M and K" + ("" if "damping_ratios" in data else ", C left out") + ")" if "modes_note" in data else ""
             print(f"natural frequencies{note} (rad/s): " + ", ".join(f"{w:.6g}" for w in data["natural_frequencies"]))
+        if "damping_ratios" in data:
+            print("damping ratios: " + ", ".join("-" if z is None else f"{z:.6g}" for z in data["damping_ratios"])
+                  + " (" + ", ".join(data["mode_kinds"]) + ("; proportional damping" if data["proportional_damping"]
+                                                            else "; not proportional") + ")")
         print("the methods agree" if d.agreement.holds else "THE METHODS DISAGREE: " + d.agreement.message)
     if not d.agreement.holds:
         print(f"mdof: {args.file}: {d.agreement.message}", file=sys.stderr)

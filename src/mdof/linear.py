@@ -144,6 +144,13 @@ class LinearSystem:
     def natural_frequencies(self, params: Mapping[str, float]) -> np.ndarray:
         return self.modes(params)[0]
 
+    def damping_missing(self, params: Mapping[str, float]) -> list[str]:
+        """The parameters of C that ``params`` leaves out (then only the undamped modes can be
+        given), sorted."""
+        given = {p.symbol for p in self.model.parameters if p.name in params}
+        declared = {p.symbol for p in self.model.parameters}
+        return sorted(str(s) for s in (self.C.free_symbols & declared) - given)
+
     def characteristic_polynomial(self, ω2: sp.Symbol | None = None) -> sp.Expr:
         """det(K − ω² M), factored."""
         ω2 = ω2 or sp.Dummy("omega2", positive=True)   # a Dummy: a parameter may be called omega2
@@ -422,3 +429,59 @@ def damped_free_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, q0, v0, ti
             B = Q.T @ T @ Q
             y += np.stack([w @ (Q @ (scipy.linalg.expm(B * s) @ (Q.T @ c))) for s in time], axis=1)
     return y[:n].real
+
+
+# -- proportional damping: the undamped modes diagonalise C -------------------------------------
+
+#: Relative size (to the largest entry) below which an off-diagonal entry of Φᵀ C Φ is zero: the
+#: damping is then proportional (the page's sentence and the CLI's ``proportional_damping``).
+_PROPORTIONAL = 1e-9
+
+
+def modal_damping(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The undamped ω (ascending), the mass-normalised modes Φ (Φᵀ M Φ = I) and Φᵀ C Φ.
+
+    Modes of one repeated frequency are any basis of their plane: the one in which C's block is
+    diagonal is taken (so that proportional damping, C M⁻¹ K = K M⁻¹ C, always shows as a
+    diagonal Φᵀ C Φ)."""
+    M, C, K = (np.atleast_2d(np.asarray(X, float)) for X in (M, C, K))
+    λ, Φ = scipy.linalg.eigh(K, M)
+    scale = max(1.0, float(np.abs(λ).max()))
+    start = 0
+    while start < len(λ):
+        end = start + 1
+        while end < len(λ) and abs(λ[end] - λ[start]) <= 1e-9 * scale:
+            end += 1
+        if end - start > 1:                              # a repeated frequency: turn within its plane
+            block = Φ[:, start:end]
+            _, R = np.linalg.eigh(block.T @ C @ block)
+            Φ[:, start:end] = block @ R
+        start = end
+    return np.sqrt(np.clip(λ, 0, None)), Φ, Φ.T @ C @ Φ
+
+
+def proportional_damping(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> bool:
+    """Whether the damping is proportional (classical): Φᵀ C Φ diagonal for the undamped modes
+    (:func:`modal_damping`), as for C = αM + βK. C = 0 is proportional."""
+    _, _, D = modal_damping(M, C, K)
+    off = D - np.diag(np.diag(D))
+    return bool(np.abs(off).max(initial=0.0) <= _PROPORTIONAL * float(np.abs(D).max(initial=0.0)))
+
+
+def modal_damping_ratios(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """ζᵢ = (Φᵀ C Φ)ᵢᵢ / (2ωᵢ) for the mass-normalised undamped modes, ascending ω: each mode's
+    damping ratio when the damping is proportional (:func:`proportional_damping`); nan for a mode
+    of zero frequency."""
+    ω, _, D = modal_damping(M, C, K)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(ω > 0, np.diag(D) / (2 * np.where(ω > 0, ω, 1)), np.nan)
+
+
+def mode_kinds(modes: DampedModes) -> list[str]:
+    """Each damped mode's kind, as the CLI's JSON writes it: ``underdamped`` (ζ < 1, it
+    oscillates at ω_d), ``critical`` (ζ = 1), ``overdamped`` (ζ > 1) or ``rigid`` (ω = 0: no ζ)."""
+    out = []
+    for r in range(len(modes.ω)):
+        out.append("underdamped" if modes.oscillates[r] else "critical" if modes.critical[r]
+                   else "overdamped" if modes.overdamped[r] else "rigid")
+    return out

@@ -21,7 +21,7 @@ from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
 from mdof.linear import (damped_free_response, damped_modes, frequency_response, integrate_free_response,
-                         modal_free_response)
+                         modal_damping_ratios, modal_free_response, proportional_damping)
 from mdof.report.checks import require
 from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
 from mdof.report.numbering import figure_ref, label, ref, refs
@@ -554,9 +554,16 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
         md(numbered(r"\dot{\mathbf{y}} = \mathbf{A}\,\mathbf{y}, \qquad \mathbf{A} = \begin{bmatrix} \mathbf{0} & \mathbf{I} \\"
                     r" -\mathbf{M}^{-1}\mathbf{K} & -\mathbf{M}^{-1}\mathbf{C} \end{bmatrix}", "state"))
         say_words("damping_note")
-        Minv = np.linalg.inv(Mn)
-        commute = Cn @ Minv @ Kn - Kn @ Minv @ Cn
-        if np.abs(commute).max() > 1e-9 * max(1.0, float(np.abs(Cn @ Minv @ Kn).max())):
+        if proportional_damping(Mn, Cn, Kn):
+            # The undamped modes uncouple C: ζ from Φᵀ C Φ, which must be the state space's.
+            ζ = modal_damping_ratios(Mn, Cn, Kn)
+            both = np.isfinite(ζ) & np.isfinite(modes.ζ)
+            worst = float(np.abs(ζ - modes.ζ)[both].max(initial=0.0))
+            require(worst <= 1e-6 * max(1.0, float(np.abs(ζ[both]).max(initial=0.0))), system=m.name,
+                    check="proportional damping: ζ from Φᵀ C Φ against the state-space eigenvalues",
+                    detail=f"largest difference {worst:.3g}")
+            say_words("proportional_note")
+        else:
             say_words("nonproportional_note")
         head = {lang: [words("head_mode", lang), "ω (rad/s)", "f (Hz)", words("head_damping_ratio", lang),
                        words("head_damped_frequency", lang)] + labels for lang in LANGUAGES}
