@@ -12,8 +12,15 @@ from, the forcing to study and how long to look. A model file says so in one sec
       initial: {x1: 0.01}               # initial displacements (released from rest; others 0)
       forcing:                          # optional; one of
         harmonic: {coordinate: x1, amplitude: 1, frequencies: [1, 60]}   # N (N·m on an angle), rad/s
+        # harmonic: {coordinate: x1, amplitude: "me*w**2", frequencies: [1, 60]}   # F₀(ω): unbalance
         # signal: {coordinate: x1, force: "10*sin(5*t)"}                 # N as a function of t (s)
+        # base: {point: S, amplitude: 0.01, frequencies: [1, 60]}       # a ground point that moves:, m
       duration: 1.5                     # s, of the time responses
+
+A harmonic ``amplitude`` may depend on the forcing frequency ``w`` (rad/s; a reserved name in that
+field only) and on the parameters, as a rotating unbalance's ``me*w**2`` does (:class:`Harmonic`).
+``base:`` moves a ground point that ``moves:`` with an input, ``Y cos ωt`` along its motion
+(:class:`Base`): the results page draws the transmissibility |X/Y| (:meth:`mdof.linear.LinearSystem.base_response`).
 
 It is read here, not by :mod:`mdof.model`, from the file's raw mapping (:func:`load_analysis`,
 :func:`analysis_from_dict`); a mistake is a :class:`~mdof.model.ModelError` naming the file, the
@@ -37,7 +44,7 @@ from .linear import LinearSystem
 from .model import Model, ModelError
 from .reader import load_data
 
-__all__ = ["Analysis", "Harmonic", "Signal", "KEYS", "analysis_from_dict", "check_duration", "load_analysis",
+__all__ = ["Analysis", "Base", "Harmonic", "Signal", "KEYS", "W", "analysis_from_dict", "check_duration", "load_analysis",
            "raw_section", "UNITS"]
 
 VALUE_RANGE = LinearSystem.VALUE_RANGE
@@ -46,6 +53,8 @@ VALUE_RANGE = LinearSystem.VALUE_RANGE
 UNITS = ("kg", "m", "s", "N", "rad", "J", "W", "Pa", "Hz", "1")
 _UNIT = re.compile(r"(?:%s)(?:\^-?\d)?(?:\s*[*/·]\s*(?:%s)(?:\^-?\d)?)*" % (("|".join(UNITS),) * 2))
 T = sp.Symbol("t", real=True)
+#: The forcing frequency ω (rad/s) in a harmonic forcing's ``amplitude``, written ``w`` there.
+W = sp.Symbol("w", positive=True)
 
 #: The keys of the section (:mod:`mdof.keys`), read by :func:`analysis_from_dict`; the model
 #: reader refuses any other key in a model file's ``analysis:``, ``mdof schema`` publishes them.
@@ -59,17 +68,52 @@ KEYS = Entry({
                           required=("coordinate",), what="a harmonic forcing"),
         "signal": Entry({"coordinate": NAME, "force": EXPRESSION}, required=("coordinate", "force"),
                         what="a forcing signal"),
-    }, exclusive=(("harmonic", "signal"),), what="the forcing"),
+        "base": Entry({"point": NAME, "amplitude": EXPRESSION, "frequencies": PAIR},
+                      required=("point", "amplitude", "frequencies"), what="a base motion"),
+    }, exclusive=(("harmonic", "signal", "base"),), what="the forcing"),
     "duration": EXPRESSION,
 }, required=("values",), what="the analysis")
 
 
 @dataclass(frozen=True)
 class Harmonic:
-    """A harmonic force ``amplitude · cos ωt`` on one coordinate, ω over ``frequencies`` (rad/s)."""
+    """A harmonic force ``F₀ cos ωt`` on one coordinate, ω over ``frequencies`` (rad/s).
+
+    F₀ is ``amplitude`` (a number), or, when the file's amplitude depends on the frequency (a
+    rotating unbalance, ``me*w**2``), the law ``law``: an expression of :data:`W` and the
+    parameters (``amplitude`` is then None); :meth:`amplitudes` gives F₀ at given frequencies."""
     coordinate: int
-    amplitude: float
+    amplitude: float | None
     frequencies: tuple[float, float] | None
+    law: sp.Expr | None = None
+    values: tuple[tuple[str, float], ...] = ()
+
+    def amplitudes(self, ω) -> "np.ndarray":
+        """F₀ at each frequency of ``ω`` (rad/s), with the analysis' values of the parameters."""
+        import numpy as np
+
+        ω = np.asarray(ω, float)
+        if self.law is None:
+            return np.full(ω.shape, float(self.amplitude))
+        return _law_values(self.law, dict(self.values), ω)
+
+
+@dataclass(frozen=True)
+class Base:
+    """The ground point ``point`` moving ``Y cos ωt`` along its prescribed motion, ω over
+    ``frequencies`` (rad/s): the point ``moves:`` with the one input ``input``, u(t), as
+    ``direction · u(t)`` to first order; Y (``amplitude``, m) is the point's amplitude, so
+    u = Y/|direction| cos ωt."""
+    point: str
+    input: str
+    direction: tuple[float, float]
+    amplitude: float
+    frequencies: tuple[float, float]
+
+    @property
+    def stroke(self) -> float:
+        """|direction|: how far the point moves per unit of its input."""
+        return math.hypot(*self.direction)
 
 
 @dataclass(frozen=True)
@@ -89,14 +133,14 @@ class Analysis:
     values: Mapping[str, float]
     units: Mapping[str, str]
     initial: tuple[float, ...]
-    forcing: Harmonic | Signal | None
+    forcing: Harmonic | Signal | Base | None
     duration: float
     source: str = "<model>"
 
     @property
     def force_on(self) -> int:
-        """The coordinate the forcing acts on (the first one without forcing)."""
-        return self.forcing.coordinate if self.forcing is not None else 0
+        """The coordinate the forcing acts on (the first one without forcing, or with a base motion)."""
+        return self.forcing.coordinate if isinstance(self.forcing, (Harmonic, Signal)) else 0
 
 
 def raw_section(path: str | Path) -> Any:
@@ -184,29 +228,41 @@ def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analy
     for name, value in start.items():
         initial[coordinate(name, f"analysis.initial.{name}")] = number(value, f"analysis.initial.{name}")
 
-    forcing: Harmonic | Signal | None = None
+    def frequencies(body: dict, entry: str) -> tuple[float, float] | None:
+        band = body.get("frequencies")
+        if band is None:
+            return None
+        if not isinstance(band, list) or len(band) != 2:
+            fail("expected [lowest, highest] in rad/s", entry, "frequencies")
+        lo, hi = (number(v, entry, "frequencies", positive=True) for v in band)
+        if not lo < hi:
+            fail(f"the lowest frequency {lo:g} is not below the highest {hi:g}", entry, "frequencies")
+        return lo, hi
+
+    forcing: Harmonic | Signal | Base | None = None
     spec = raw.get("forcing")
     if spec is not None:
-        if not isinstance(spec, dict) or len(spec) != 1 or next(iter(spec)) not in ("harmonic", "signal"):
-            fail("expected one of harmonic: {coordinate, amplitude, frequencies} or signal: {coordinate, force}",
-                 "analysis", "forcing")
+        if not isinstance(spec, dict) or len(spec) != 1 or next(iter(spec)) not in ("harmonic", "signal", "base"):
+            fail("expected one of harmonic: {coordinate, amplitude, frequencies}, signal: {coordinate, force} "
+                 "or base: {point, amplitude, frequencies}", "analysis", "forcing")
         (kind, body), = spec.items()
         entry = f"analysis.forcing.{kind}"
         if not isinstance(body, dict):
             fail("expected a mapping", entry)
-        index = coordinate(body.get("coordinate"), entry)
-        if kind == "harmonic":
-            amplitude = number(body.get("amplitude", 1), entry, "amplitude", positive=True, allow_zero=False)
-            band = body.get("frequencies")
-            if band is not None:
-                if not isinstance(band, list) or len(band) != 2:
-                    fail("expected [lowest, highest] in rad/s", entry, "frequencies")
-                lo, hi = (number(v, entry, "frequencies", positive=True) for v in band)
-                if not lo < hi:
-                    fail(f"the lowest frequency {lo:g} is not below the highest {hi:g}", entry, "frequencies")
-                band = (lo, hi)
-            forcing = Harmonic(index, amplitude, band)
+        if kind == "base":
+            forcing = _base(model, body, values, entry, fail, number, frequencies(body, entry))
+        elif kind == "harmonic":
+            index = coordinate(body.get("coordinate"), entry)
+            band = frequencies(body, entry)
+            text = body.get("amplitude", 1)
+            law = _law(model, text, values, band, entry, fail) if isinstance(text, str) else None
+            if law is None:   # a number: as before
+                amplitude = number(text, entry, "amplitude", positive=True, allow_zero=False)
+                forcing = Harmonic(index, amplitude, band)
+            else:
+                forcing = Harmonic(index, None, band, law, tuple(sorted(values.items())))
         else:
+            index = coordinate(body.get("coordinate"), entry)
             text = body.get("force")
             if not isinstance(text, (str, int, float)) or isinstance(text, bool):
                 fail("expected an expression of t, e.g. \"10*sin(5*t)\"", entry, "force")
@@ -225,6 +281,91 @@ def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analy
         if problem:
             fail(f"the force {forcing.text!r} {problem}", f"analysis.forcing.signal", "force")
     return Analysis(values, units, tuple(initial), forcing, duration, source)
+
+
+#: Frequencies at which a forcing's band is sampled (the results page's curves, the amplitude law's check).
+BAND_SAMPLES = 1500
+
+
+def band(frequencies: tuple[float, float]) -> "np.ndarray":
+    """The frequencies (rad/s) a forcing's band is drawn at."""
+    import numpy as np
+
+    return np.linspace(frequencies[0], frequencies[1], BAND_SAMPLES)
+
+
+def _law(model: Model, text: str, values: Mapping[str, float], frequencies, entry: str, fail) -> sp.Expr | None:
+    """A harmonic amplitude written with names: F₀ as an expression of the forcing frequency
+    ``w`` (:data:`W`) and the parameters, checked finite, real and not negative over the band,
+    and not zero all over it; None when the text names nothing (a number, read as before)."""
+    import numpy as np
+
+    names = {p.name: p.symbol for p in model.parameters}
+    shadowed = "w" in names
+    names["w"] = W                       # reserved in this field: the forcing frequency
+    try:
+        law = parse(text, names)
+    except ExpressionError as exc:
+        fail(f"{exc} (the amplitude may use the forcing frequency w and the parameters)", entry, "amplitude")
+    if not law.free_symbols:
+        return None
+    if shadowed and W in law.free_symbols:
+        fail("w is the forcing frequency in this field, and also a parameter of the model: rename the "
+             "parameter to use it here", entry, "amplitude")
+    if W in law.free_symbols and frequencies is None:
+        fail(f"the amplitude {text!r} depends on the forcing frequency w: give frequencies: [lowest, highest] "
+             "in rad/s", entry, "frequencies")
+    ω = band(frequencies) if frequencies is not None else np.array([1.0])
+    with np.errstate(all="ignore"):
+        F0 = _law_values(law, values, ω.astype(complex))
+    bad = ~(np.isfinite(F0) & (np.abs(np.imag(F0)) <= 1e-12 * (1 + np.abs(np.real(F0)))) & (np.real(F0) >= 0))
+    if bad.any():
+        fail(f"the amplitude {text!r} is not a finite number of at least 0 at ω = {ω[int(np.argmax(bad))]:.6g} rad/s",
+             entry, "amplitude")
+    if not np.any(np.real(F0) > 0):
+        fail(f"the amplitude {text!r} is 0 over the whole band", entry, "amplitude")
+    return law
+
+
+def _law_values(law: sp.Expr, values: Mapping[str, float], ω) -> "np.ndarray":
+    """F₀(ω) of an amplitude law at the frequencies ``ω``, the parameters at ``values``."""
+    import numpy as np
+
+    symbols = sorted(law.free_symbols - {W}, key=lambda s: s.name)
+    f = sp.lambdify([W, *symbols], law, "numpy")
+    out = np.broadcast_to(np.asarray(f(ω, *(values[s.name] for s in symbols))), np.shape(ω))
+    return np.real(out) if not np.iscomplexobj(ω) else out
+
+
+def _base(model: Model, body: dict, values: Mapping[str, float], entry: str, fail, number, frequencies) -> Base:
+    """``base: {point, amplitude, frequencies}``: the ground point that moves, the one input it
+    moves with, its direction of motion at the analysis' values, and Y."""
+    moving = [p.name for p in model.points.values() if p.body is None and p.moves is not None]
+    listed = f"the ground points that move are {', '.join(moving)}" if moving else \
+        "no ground point moves: give one moves: [u(t), 0] with an input"
+    name = body.get("point")
+    point = model.points.get(name) if isinstance(name, str) else None
+    if point is None:
+        fail(f"unknown point {name!r} ({listed})", entry, "point")
+    if point.body is not None or point.moves is None:
+        where = f"a point of body {point.body}" if point.body is not None else "a ground point that does not move"
+        fail(f"{name} is {where}; a base motion moves a ground point with moves: ({listed})", entry, "point")
+    inputs = [i for i in model.inputs if point.moves.has(i.function)]
+    if len(inputs) != 1:
+        fail(f"the point {name} moves with {len(inputs)} inputs ({', '.join(i.name for i in inputs) or 'none'}); "
+             "a base motion needs one", entry, "point")
+    u = inputs[0]
+    U = sp.Dummy("u")
+    sub = {p.symbol: values[p.name] for p in model.parameters}
+    rest = {i.expr: 0 for i in model.inputs if i is not u}
+    moves = point.moves.xreplace(rest).xreplace({u.expr: U})
+    direction = [sp.diff(x, U).subs(U, 0).xreplace(sub) for x in moves]
+    if not all(x.is_number for x in direction) or all(x == 0 for x in direction):
+        fail(f"the point {name} does not move to first order with {u.name}(t)", entry, "point")
+    amplitude = number(body.get("amplitude"), entry, "amplitude", positive=True, allow_zero=False)
+    if frequencies is None:
+        fail("give frequencies: [lowest, highest] in rad/s", entry, "frequencies")
+    return Base(name, u.name, tuple(float(x) for x in direction), amplitude, frequencies)
 
 
 #: Samples of the time responses (the grid the results page plots and integrates on).

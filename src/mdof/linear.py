@@ -151,6 +151,39 @@ class LinearSystem:
         declared = {p.symbol for p in self.model.parameters}
         return sorted(str(s) for s in (self.C.free_symbols & declared) - given)
 
+    def input_coefficients(self, name: str) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+        """How the force vector depends on the input ``name``, u(t): B₀, B₁, B₂ (n × 1) with
+        F = B₀ u + B₁ u̇ + B₂ ü + (the other inputs), to first order about u = 0. A base that
+        moves u(t) through a spring k and a damper c gives B₀ = k, B₁ = c."""
+        u = next(i for i in self.model.inputs if i.name == name)
+        U = sp.symbols("u0:3", cls=sp.Dummy)
+        F = self.F
+        for d in sorted(F.atoms(sp.Derivative), key=lambda e: -e.derivative_count):
+            if d.expr == u.expr:                     # ü before u̇ before u
+                F = F.xreplace({d: U[min(d.derivative_count, 2)]})
+        F = F.xreplace({u.expr: U[0]})
+        others = {}
+        for i in self.model.inputs:                  # the other inputs (and their rates) at rest
+            if i is not u:
+                others.update({d: 0 for d in F.atoms(sp.Derivative) if d.expr == i.expr})
+                others[i.expr] = 0
+        F = F.xreplace(others)
+        at_rest = dict.fromkeys(U, 0)
+        return tuple(F.diff(Uk).xreplace(at_rest).applyfunc(expand) for Uk in U)
+
+    def base_response(self, params: Mapping[str, float], name: str, ω: np.ndarray) -> np.ndarray:
+        """X/U (complex, n × len(ω)): the steady amplitudes of the coordinates per unit amplitude
+        of the input ``name`` when u(t) = U cos ωt moves a base, from the linear equations and
+        the input's coefficients (:meth:`input_coefficients`):
+        X = (K − ω² M + iω C)⁻¹ (B₀ + iω B₁ − ω² B₂) U."""
+        M, C, K, *B = self._arrays(params, (self.M, self.C, self.K, *self.input_coefficients(name)), damping=True)
+        b0, b1, b2 = (b[:, 0] for b in B)
+        ω = np.asarray(ω, float)
+        out = np.empty((M.shape[0], len(ω)), complex)
+        for j, w in enumerate(ω):
+            out[:, j] = np.linalg.solve(K - w ** 2 * M + 1j * w * C, b0 + 1j * w * b1 - w ** 2 * b2)
+        return out
+
     def characteristic_polynomial(self, ω2: sp.Symbol | None = None) -> sp.Expr:
         """det(K − ω² M), factored."""
         ω2 = ω2 or sp.Dummy("omega2", positive=True)   # a Dummy: a parameter may be called omega2

@@ -22,6 +22,7 @@ elsewhere. Words come from the catalogues ``mdof/i18n/<lang>/figures.yaml``
   shapes, time responses (several computations overlaid) and frequency responses; every
   axis with its quantity and SI unit (:func:`coordinate_units`: rad for a coordinate some
   body's angle depends on, m otherwise), translations and rotations on two y axes.
+* :func:`plot_transmissibility` — |X/Y| of a moving base against the frequency ratio ω/ω₁.
 * :func:`plot_linearity_error` — the error of the linear model against the amplitude.
 * :func:`save_svg` — a reproducible SVG (same figure, same bytes).
 * :func:`one_layout` — a block within which a figure drawn again (in another language) reuses
@@ -76,11 +77,11 @@ from __future__ import annotations
 from .frame import coordinate_units
 from .layout import one_layout, paused_collector
 from .free_body import free_body_caption, plot_free_bodies, plot_free_body
-from .plots import plot_frequency_response, plot_linearity_error, plot_modes, plot_response
+from .plots import plot_frequency_response, plot_linearity_error, plot_modes, plot_response, plot_transmissibility
 from .schematic import plot_schematic
 from .style import words
 from .svg import SVG_HASHSALT, save_svg
 
 __all__ = ["plot_schematic", "plot_free_body", "plot_free_bodies", "plot_modes", "plot_response",
-           "plot_frequency_response", "plot_linearity_error", "save_svg", "words", "SVG_HASHSALT",
+           "plot_frequency_response", "plot_linearity_error", "plot_transmissibility", "save_svg", "words", "SVG_HASHSALT",
            "coordinate_units", "free_body_caption", "one_layout", "paused_collector"]

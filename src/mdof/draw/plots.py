@@ -3,7 +3,8 @@
 Each ``plot_*(…, ax=None, lang="es")`` draws on the given axes (or on a new figure of its
 own, never pyplot's state) and returns the axes it drew on: :func:`plot_modes` (mode
 shapes as bars), :func:`plot_response` (several computations of one time response,
-overlaid), :func:`plot_frequency_response` (steady-state amplitudes, log scale) and
+overlaid), :func:`plot_frequency_response` (steady-state amplitudes, log scale),
+:func:`plot_transmissibility` (|X/Y| of a moving base against ω/ω₁) and
 :func:`plot_linearity_error` (the error of the linear model against the amplitude).
 
 Every axis names its quantity and its SI unit. The coordinates are given either as a
@@ -380,6 +381,54 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
     for u, a in axes.items():
         a.set_ylabel(f"{f'{what}, {quantity(u, lang)}' if mixed else what} ({per[u]})")
     ax.set_xlim(ω[0], ω[-1])
+    ax.grid(alpha=0.3, which="both")
+    list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="lower left", frameon=True,
+                                   framealpha=0.85)
+    return localize_ticks(ax, lang)
+
+
+def plot_transmissibility(r, ratios, coordinate_labels, ax=None, lang: str = "es", natural=None,
+                          units: Sequence[str] | None = None):
+    """Transmissibility |X/Y| of each coordinate against the frequency ratio r = ω/ω₁ (log scale):
+    the steady amplitude X per unit amplitude Y of a moving base (a length), dimensionless for a
+    translation and in rad/m for a rotation (on the right axis). ``ratios`` (n × len(r)) are
+    computed apart (:meth:`mdof.linear.LinearSystem.base_response`); ``natural`` (ratios ωᵢ/ω₁)
+    adds a dashed line at each inside the band; the dotted line |X/Y| = 1 divides amplification
+    from isolation."""
+    words("frequency_ratio", lang)
+    r = np.asarray(r, dtype=float).ravel()
+    T = np.abs(np.atleast_2d(np.asarray(ratios)))
+    n = T.shape[0]
+    if T.shape[1] != len(r):
+        raise ValueError(f"ratios have {T.shape[1]} columns for {len(r)} frequency ratios")
+    labels, units = _coordinates(coordinate_labels, n, units)
+    ax = _axes(ax, (5.7 if len(set(units)) > 1 else 6.3, 3.28))
+    axes = _split(ax, units)
+    per = {u: (words("dimensionless", lang) if u != ROTATION else "rad/m") for u in axes}
+    handles = []
+    for i in range(n):
+        line, = axes[units[i]].semilogy(r, np.where(T[i] > 0, T[i], np.nan), color=f"C{i}", lw=1.6,
+                                        label=f"{labels[i]} ({per[units[i]]})", zorder=3)
+        handles.append(line)
+    if any(u != ROTATION for u in units):
+        first = axes[next(u for u in UNITS if u in axes and u != ROTATION)]
+        handles.append(first.axhline(1.0, color=INK, ls=":", lw=1.0, zorder=2, label="$|X/Y| = 1$"))
+    if natural is not None:
+        shown = [(j, x) for j, x in enumerate(np.asarray(natural, dtype=float).ravel()) if r[0] <= x <= r[-1]]
+        for j, x in shown:
+            line = ax.axvline(x, color="#777777", ls="--", lw=1.0, zorder=2,
+                              label=words("natural", lang) if j == shown[0][0] else None)
+            if j == shown[0][0]:
+                handles.append(line)
+            ax.annotate(f"$\\omega_{{{j + 1}}}$", xy=(x, 1.0), xycoords=("data", "axes fraction"),
+                        xytext=(3, -3), textcoords="offset points", ha="left", va="top",
+                        fontsize=FONT - 1, color="#555555")
+    ax.set_xlabel(words("frequency_ratio", lang))
+    mixed = len(axes) > 1
+    what = words("transmissibility", lang)
+    for u, a in axes.items():
+        a.set_ylabel(f"{f'{what}, {quantity(u, lang)}' if mixed else what} ({per[u]})")
+    ax.set_xlim(r[0], r[-1])
     ax.grid(alpha=0.3, which="both")
     list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="lower left", frameon=True,
                                    framealpha=0.85)

@@ -21,8 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from mdof import draw, plain
-from mdof.analysis import Harmonic, Signal, check_duration, load_analysis
+from mdof.analysis import W, Base, Harmonic, Signal, band, check_duration, load_analysis
 from mdof.i18n import LANGUAGES
+from mdof.model import dot_names
 from mdof.report import narration as R
 from mdof.report.literate import figure, say
 from mdof.report.systems import discover, words
@@ -111,20 +112,36 @@ def forced_section(d, analysis, ω) -> None:
     n = len(labels)
     if isinstance(forcing, Harmonic) and forcing.frequencies:
         lo, hi = forcing.frequencies
-        w = np.linspace(lo, hi, 1500)
+        w = band(forcing.frequencies)
         force = np.zeros(n)
-        force[forcing.coordinate] = forcing.amplitude
-        amp = frequency_response(Mn, Cn, Kn, force, w)   # the amplitudes under F₀, in m or rad
         units = draw.coordinate_units(d.model)
         unit = R.force_unit(units, forcing.coordinate)
-        damped = "harmonic_caption_damped" if np.any(Cn != 0) else "harmonic_caption"
+        damped = "_damped" if np.any(Cn != 0) else ""
+        if forcing.law is None:
+            force[forcing.coordinate] = forcing.amplitude
+            amp = frequency_response(Mn, Cn, Kn, force, w)   # the amplitudes under F₀, in m or rad
+            F0 = forcing.amplitude
+            caption = {lang: ("harmonic_caption" + damped, {"amplitude": R.num(forcing.amplitude, lang, "g", math=True)})
+                       for lang in LANGUAGES}
+        else:
+            # F₀(ω) (a rotating unbalance's m e ω²): the response to a unit force, times F₀ at each ω.
+            force[forcing.coordinate] = 1.0
+            F0 = forcing.amplitudes(w)
+            amp = frequency_response(Mn, Cn, Kn, force, w) * F0[None, :]
+            opts = R._options(d)
+            # ω after the parameters, as a coordinate would be: m₀ e ω², not ω² m₀ e.
+            law = R.latex(forcing.law, **{**opts, "symbol_names": {**opts["symbol_names"], W: r"\omega"},
+                                          "coordinates": opts["coordinates"] + [W]})
+            caption = {lang: ("harmonic_law_caption" + damped, {"law": law}) for lang in LANGUAGES}
         figure("respuesta_armonica",
                lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω, units=units,
-                                                         force=forcing.amplitude).figure,
-               caption={lang: words(damped, lang, amplitude=R.num(forcing.amplitude, lang, "g", math=True),
-                                    unit=unit, coordinate=labels[forcing.coordinate],
-                                    low=R.num(lo, lang, "g"), high=R.num(hi, lang, "g"))
+                                                         force=F0).figure,
+               caption={lang: words(caption[lang][0], lang, **caption[lang][1], unit=unit,
+                                    coordinate=labels[forcing.coordinate], low=R.num(lo, lang, "g"),
+                                    high=R.num(hi, lang, "g"))
                         for lang in LANGUAGES})
+    elif isinstance(forcing, Base):
+        base_section(d, analysis, ω)
     elif isinstance(forcing, Signal):
         import sympy as sp
 
@@ -142,3 +159,41 @@ def forced_section(d, analysis, ω) -> None:
                                                    units=draw.coordinate_units(d.model)).figure,
                caption={lang: words("signal_caption", lang, force=sp.latex(forcing.force),
                                     coordinate=labels[forcing.coordinate]) for lang in LANGUAGES})
+
+
+def base_section(d, analysis, ω) -> None:
+    """The transmissibility of a base motion (``forcing: base:``): |X/Y| of each coordinate
+    against ω/ω₁, from the linear equations and the input's coefficients in the force vector
+    (:meth:`mdof.linear.LinearSystem.base_response`), with each coordinate's largest steady
+    amplitude under the file's Y."""
+    base = analysis.forcing
+    values = dict(analysis.values)
+    m = d.model
+    labels = [f"${c.latex}$" for c in m.coordinates]
+    units = draw.coordinate_units(m)
+    w = band(base.frequencies)
+    T = np.abs(d.linear.base_response(values, base.input, w)) / base.stroke   # |X/Y|: Y = stroke · U
+    moving = ω[ω > 0]
+    ω1 = float(moving[0]) if len(moving) else 1.0
+    r = w / ω1
+    u = next(i for i in m.inputs if i.name == base.input)
+    lo, hi = base.frequencies
+    dot = dot_names(u.latex)[0]
+
+    def peaks(lang):
+        out = []
+        for i in range(len(labels)):
+            j = int(np.argmax(T[i]))
+            out.append(words("base_peak", lang, coordinate=labels[i],
+                             amplitude=R.num(T[i, j] * base.amplitude, lang, ".3g", math=True), unit=units[i],
+                             frequency=R.num(w[j], lang, ".4g")))
+        return "; ".join(out)
+
+    figure("transmisibilidad",
+           lambda lang: draw.plot_transmissibility(r, T, labels, lang=lang, natural=ω / ω1, units=units).figure,
+           caption={lang: words("base_caption" + ("_damped" if np.any(d.linear.numeric(values)[1] != 0) else ""),
+                                lang, point=plain.markdown(base.point), input=f"${u.latex}(t)$",
+                                rate=f"${dot}(t)$", amplitude=R.num(base.amplitude, lang, "g", math=True),
+                                omega1=R.num(ω1, lang, ".4g"), low=R.num(lo, lang, "g"), high=R.num(hi, lang, "g"),
+                                peaks=peaks(lang))
+                    for lang in LANGUAGES})
