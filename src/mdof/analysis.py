@@ -256,8 +256,9 @@ def analysis_from_dict(raw: Any, model: Model, source: str = "<model>") -> Analy
             band = frequencies(body, entry)
             text = body.get("amplitude", 1)
             law = _law(model, text, values, band, entry, fail) if isinstance(text, str) else None
-            if law is None:   # a number: as before
-                amplitude = number(text, entry, "amplitude", positive=True, allow_zero=False)
+            if law is None or not law.free_symbols:   # a number: as before ("0*w" is the number 0)
+                given = float(law) if law is not None and law.is_real else text
+                amplitude = number(given, entry, "amplitude", positive=True, allow_zero=False)
                 forcing = Harmonic(index, amplitude, band)
             else:
                 forcing = Harmonic(index, None, band, law, tuple(sorted(values.items())))
@@ -294,10 +295,10 @@ def band(frequencies: tuple[float, float]) -> "np.ndarray":
     return np.linspace(frequencies[0], frequencies[1], BAND_SAMPLES)
 
 
-def _law(model: Model, text: str, values: Mapping[str, float], frequencies, entry: str, fail) -> sp.Expr | None:
+def _law(model: Model, text: str, values: Mapping[str, float], frequencies, entry: str, fail) -> sp.Expr:
     """A harmonic amplitude written with names: F₀ as an expression of the forcing frequency
     ``w`` (:data:`W`) and the parameters, checked finite, real and not negative over the band,
-    and not zero all over it; None when the text names nothing (a number, read as before)."""
+    and not zero all over it; a number when the text names nothing (then read as before)."""
     import numpy as np
 
     names = {p.name: p.symbol for p in model.parameters}
@@ -308,7 +309,7 @@ def _law(model: Model, text: str, values: Mapping[str, float], frequencies, entr
     except ExpressionError as exc:
         fail(f"{exc} (the amplitude may use the forcing frequency w and the parameters)", entry, "amplitude")
     if not law.free_symbols:
-        return None
+        return law
     if shadowed and W in law.free_symbols:
         fail("w is the forcing frequency in this field, and also a parameter of the model: rename the "
              "parameter to use it here", entry, "amplitude")
@@ -316,6 +317,11 @@ def _law(model: Model, text: str, values: Mapping[str, float], frequencies, entr
         fail(f"the amplitude {text!r} depends on the forcing frequency w: give frequencies: [lowest, highest] "
              "in rad/s", entry, "frequencies")
     ω = band(frequencies) if frequencies is not None else np.array([1.0])
+    if frequencies is not None and W in law.free_symbols:
+        problem = _singular(law.xreplace({p.symbol: sp.Rational(repr(values[p.name])) for p in model.parameters}),
+                            frequencies, W, "rad/s", "ω")
+        if problem:
+            fail(f"the amplitude {text!r} {problem}", entry, "amplitude")
     with np.errstate(all="ignore"):
         F0 = _law_values(law, values, ω.astype(complex))
     bad = ~(np.isfinite(F0) & (np.abs(np.imag(F0)) <= 1e-12 * (1 + np.abs(np.real(F0)))) & (np.real(F0) >= 0))
@@ -362,7 +368,9 @@ def _base(model: Model, body: dict, values: Mapping[str, float], entry: str, fai
     direction = [sp.diff(x, U).subs(U, 0).xreplace(sub) for x in moves]
     if not all(x.is_number for x in direction) or all(x == 0 for x in direction):
         fail(f"the point {name} does not move to first order with {u.name}(t)", entry, "point")
-    amplitude = number(body.get("amplitude"), entry, "amplitude", positive=True, allow_zero=False)
+    if body.get("amplitude") is None:
+        fail("give the amplitude Y of the point's motion (m)", entry, "amplitude")
+    amplitude = number(body["amplitude"], entry, "amplitude", positive=True, allow_zero=False)
     if frequencies is None:
         fail("give frequencies: [lowest, highest] in rad/s", entry, "frequencies")
     return Base(name, u.name, tuple(float(x) for x in direction), amplitude, frequencies)
@@ -375,22 +383,26 @@ SAMPLES = 801
 MAX_PERIODS = 100
 
 
-def _singular(force: sp.Expr, duration: float) -> str:
+def _singular(force: sp.Expr, duration, variable: sp.Symbol = T, unit: str = "s", name: str = "t") -> str:
     """Why a force of t cannot be integrated over [0, duration] ('' when it can): where sympy
     finds it discontinuous or not real (tan t at π/2, 1/t at 0), or a sample of the time grid
-    where it is not a finite real number."""
+    where it is not a finite real number. ``duration`` may be an interval (lo, hi) of another
+    ``variable`` (an amplitude law of ω over its band: then only sympy's test is made here)."""
     from sympy.calculus.util import continuous_domain
 
-    interval = sp.Interval(0, sp.Rational(repr(float(duration))))
+    lo, hi = (0.0, duration) if variable is T else duration
+    interval = sp.Interval(sp.Rational(repr(float(lo))), sp.Rational(repr(float(hi))))
     try:
-        domain = continuous_domain(force, T, interval)
+        domain = continuous_domain(force, variable, interval)
     except (NotImplementedError, ValueError, TypeError, RecursionError):
         domain = interval  # sympy cannot tell: the samples below decide
     if domain != interval:
         gap = interval - domain
         where = gap.inf if gap is not sp.S.EmptySet else None
-        at = f" (at t = {float(where):.6g} s)" if where is not None and where.is_number else ""
-        return f"is singular or not real on the interval [0, {duration:g}] s{at}"
+        at = f" (at {name} = {float(where):.6g} {unit})" if where is not None and where.is_number else ""
+        return f"is singular or not real on the interval [{lo:g}, {hi:g}] {unit}{at}"
+    if variable is not T:
+        return ""
     import numpy as np
 
     time = np.linspace(0, float(duration), SAMPLES)

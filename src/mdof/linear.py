@@ -317,11 +317,12 @@ def modal_free_response(M: np.ndarray, K: np.ndarray, q0, v0, time: np.ndarray) 
 
 def frequency_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, force, ω: np.ndarray) -> np.ndarray:
     """Steady-state amplitudes |X(ω)| (n × len(ω)) for the harmonic force F(t) = force · cos ωt,
-    damped by C: X = (K − ω² M + iω C)⁻¹ force."""
+    damped by C: X = (K − ω² M + iω C)⁻¹ force. ``force`` is one vector (n), or one per
+    frequency (n × len(ω)) when its amplitude depends on ω (a rotating unbalance, m e ω²)."""
     force = np.asarray(force, float)
     out = np.empty((M.shape[0], len(ω)))
     for j, w in enumerate(ω):
-        out[:, j] = np.abs(np.linalg.solve(K - w ** 2 * M + 1j * w * C, force))
+        out[:, j] = np.abs(np.linalg.solve(K - w ** 2 * M + 1j * w * C, force if force.ndim == 1 else force[:, j]))
     return out
 
 

@@ -124,10 +124,10 @@ def forced_section(d, analysis, ω) -> None:
             caption = {lang: ("harmonic_caption" + damped, {"amplitude": R.num(forcing.amplitude, lang, "g", math=True)})
                        for lang in LANGUAGES}
         else:
-            # F₀(ω) (a rotating unbalance's m e ω²): the response to a unit force, times F₀ at each ω.
+            # F₀(ω) (a rotating unbalance's m e ω²): one force vector per frequency.
             force[forcing.coordinate] = 1.0
             F0 = forcing.amplitudes(w)
-            amp = frequency_response(Mn, Cn, Kn, force, w) * F0[None, :]
+            amp = frequency_response(Mn, Cn, Kn, np.outer(force, F0), w)
             opts = R._options(d)
             # ω after the parameters, as a coordinate would be: m₀ e ω², not ω² m₀ e.
             law = R.latex(forcing.law, **{**opts, "symbol_names": {**opts["symbol_names"], W: r"\omega"},
