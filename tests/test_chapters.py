@@ -17,6 +17,8 @@ from test_site import html_pages, run_builder
 
 #: A model with dampers and an analysis: section, built with the others (issue #17, 5).
 DAMPED = ROOT / "tests" / "fixtures" / "systems" / "damped_chain.yaml"
+#: A rotating unbalance (amplitude "me*w**2") and a base motion (forcing: base:), issue #18, 5.
+FORCINGS = [ROOT / "tests" / "fixtures" / "systems" / f"{stem}.yaml" for stem in ("unbalanced_machine", "vehicle_on_moving_base")]
 README_EXAMPLE = re.search(r"```yaml\n((?:   )?name: my_system\n.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), re.S)
 EXAMPLE = textwrap.dedent(README_EXAMPLE.group(1)) if README_EXAMPLE else ""
 
@@ -40,14 +42,16 @@ def nav_links(page: Path) -> list[str]:
 
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
-    """A copy of derivations/ with the README's example, an `mdof new` file (with its damper) and
-    the damped chain of the fixtures, built; then built again without the first two."""
+    """A copy of derivations/ with the README's example, an `mdof new` file (with its damper), the
+    damped chain and the two new forcings of the fixtures, built; then built again without the
+    first two."""
     assert README_EXAMPLE, "README.md lost its example model file"
     tmp = tmp_path_factory.mktemp("chapters")
     sources = tmp / "derivations"
     shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
     (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
-    shutil.copy(DAMPED, sources / "systems" / DAMPED.name)
+    for path in [DAMPED, *FORCINGS]:
+        shutil.copy(path, sources / "systems" / path.name)
     made = run_cli("new", "fresh_start", "--dir", sources / "systems", "--lang", "en")
     assert made.returncode == 0, made.stderr
     first = build(tmp, sources)
@@ -56,7 +60,8 @@ def project(tmp_path_factory):
     return tmp, sources, kept / "site", first
 
 
-@pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain"])
+@pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain", "unbalanced_machine",
+                                  "vehicle_on_moving_base"])
 def test_a_model_file_alone_is_a_chapter_in_both_languages(project, stem):
     _, _, site, first = project
     assert f"build/generated/{stem}.py: running" in first.stdout or f"generated/{stem}.py: running" in first.stdout
@@ -114,6 +119,28 @@ def test_a_damped_system_results_page_gives_zeta_and_the_damped_frequency(projec
         assert re.search(r"F_0 = 50\\\)</span> N (sobre|on)", page), lang
     fresh = article(site / "en" / "results" / "fresh_start.html")
     assert "damping ratio" in fresh and "damped natural frequency" in fresh
+
+
+def test_the_unbalanced_machine_and_the_vehicle_results_pages_draw_their_forcings(project):
+    """The rotating unbalance's figure gives the amplitude law F₀(ω) = m₀e ω² in its caption; the
+    vehicle's page draws the transmissibility |X/Y| against ω/ω₁ with the base R and its Y; in
+    both languages. The machine (one mode) is said proportionally damped, the quarter-car not."""
+    _, _, site, _ = project
+    said = {"unbalanced_machine": {"es": ("F_0(\\omega) = m_0 e \\omega^{2}", "desbalance rotatorio",
+                                          "El amortiguamiento es proporcional"),
+                                   "en": ("F_0(\\omega) = m_0 e \\omega^{2}", "rotating unbalance",
+                                          "The damping is proportional")},
+            "vehicle_on_moving_base": {"es": ("Transmisibilidad del movimiento de la base", "punto R del suelo",
+                                              "Y = 0{,}01", "no es proporcional"),
+                                       "en": ("Transmissibility of the base motion", "ground point R",
+                                              "Y = 0.01", "not proportional")}}
+    figures = {"unbalanced_machine": "respuesta_armonica", "vehicle_on_moving_base": "transmisibilidad"}
+    for stem, langs in said.items():
+        for lang, phrases in langs.items():
+            page = article(site / ("en/" if lang == "en" else "") / "results" / f"{stem}.html")
+            for phrase in phrases:
+                assert phrase in page, (stem, lang, phrase)
+            assert any(figures[stem] in src for src in re.findall(r'src="([^"]+)"', page)), (stem, lang)
 
 
 def test_downloads_and_the_notebook_reruns(project, tmp_path):

@@ -169,7 +169,7 @@ def _damped_json(lin, params: dict[str, float]) -> dict:
     modes = damped_modes(M, C, K)
     kinds = mode_kinds(modes)
     return {
-        "damping_ratios": [float(z) if np.isfinite(z) else None for z in modes.ζ],
+        "damping_ratios": [float(z) + 0.0 if np.isfinite(z) else None for z in modes.ζ],   # + 0.0: no -0.0
         "damped_natural_frequencies": [float(w) if kind == "underdamped" else None
                                        for w, kind in zip(modes.ω_d, kinds)],
         "mode_kinds": kinds,
