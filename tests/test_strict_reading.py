@@ -182,7 +182,7 @@ MISSPELT = {
                        "analysis", "forcing.signal.forse", "did you mean 'force'?"),
     "harmonic and signal": ("sistema_1", {}, ("analysis", "forcing"),
                             rename(None, "signal", {"coordinate": "x1", "force": "sin(t)"}), "analysis",
-                            "forcing.signal", "give 'harmonic' or 'signal', not both"),
+                            "forcing.signal", "give one of 'harmonic', 'signal', 'base', not 'harmonic' and 'signal'"),
 }
 
 

@@ -198,7 +198,9 @@ def check(raw: Any, spec: Any, path: list[str], fail: Fail, declared: Declared |
             given = [k for k in group if k in raw]
             if len(given) > 1:
                 entry, fld = _where(path, given[1])
-                fail(f"give {' or '.join(map(repr, group))}, not both", entry, fld)
+                choice = (f"{group[0]!r} or {group[1]!r}, not both" if len(group) == 2 else
+                          f"one of {', '.join(map(repr, group))}, not {' and '.join(map(repr, given))}")
+                fail(f"give {choice}", entry, fld)
         for key, value in raw.items():
             check(value, spec.keys[key], [*path, str(key)], fail, declared)
     elif isinstance(spec, Names):
