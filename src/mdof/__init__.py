@@ -18,7 +18,8 @@ The engine has one module per concept:
   responses), :mod:`mdof.simulate` (time integration), :mod:`mdof.influence` (stiffness and
   flexibility influence coefficients); :mod:`mdof.cli` the command line.
 
-:func:`derive` runs them all on one model.
+:func:`derive` runs them all on one model. The names above and the submodules are imported
+when first used (``import mdof`` alone imports none of SymPy, SciPy or matplotlib).
 
 Example (paths from the project root)::
 
@@ -34,20 +35,49 @@ Example (paths from the project root)::
 """
 from __future__ import annotations
 
+import importlib
+import importlib.util
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import sympy as sp
-
-from .compare import Agreement, MethodsDisagree, agree, compare
-from .fbd import FreeBodyMethod
-from .lagrange import LagrangeMethod
-from .linear import LinearSystem, check_symmetric, linearize
-from .model import Model, ModelError, load_model, model_from_dict
+if TYPE_CHECKING:
+    from .compare import Agreement
+    from .fbd import FreeBodyMethod
+    from .lagrange import LagrangeMethod
+    from .linear import LinearSystem
+    from .model import Model
 
 __all__ = ["Derivation", "derive", "Model", "ModelError", "load_model", "model_from_dict",
            "FreeBodyMethod", "LagrangeMethod", "Agreement", "MethodsDisagree", "agree", "compare",
            "LinearSystem", "linearize"]
+
+#: Where each name of :data:`__all__` that this module does not define lives. They are imported
+#: on first use (PEP 562), as are the submodules (``mdof.linear``, ``mdof.draw`` …): ``import
+#: mdof`` costs no SymPy, SciPy or matplotlib, so that a tool that only needs part of the package
+#: (the report's builder finding that nothing changed, ``mdof.i18n``) does not wait a second for
+#: them. ``from mdof import derive`` and ``mdof.linear.linearize`` work as before.
+_LAZY = {
+    "Model": "model", "ModelError": "model", "load_model": "model", "model_from_dict": "model",
+    "FreeBodyMethod": "fbd", "LagrangeMethod": "lagrange",
+    "Agreement": "compare", "MethodsDisagree": "compare", "agree": "compare", "compare": "compare",
+    "LinearSystem": "linear", "linearize": "linear",
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    elif not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
+        value = importlib.import_module(f".{name}", __name__)  # a submodule, as if imported
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value  # once: the next lookup is an ordinary one
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
 
 
 @dataclass
@@ -62,6 +92,8 @@ class Derivation:
 
     @property
     def nonlinear(self) -> bool:
+        import sympy as sp
+
         lin = self.linear
         M, f = self.lagrange.mass_matrix, self.lagrange.forcing
         q, qd = self.model.q, self.model.qd
@@ -75,6 +107,12 @@ def derive(source: str | Path | Model, exact: bool = True) -> Derivation:
     Raises :class:`ModelError` on bad input; the agreement is returned, not raised
     (``derivation.agreement.holds``).
     """
+    from .compare import compare
+    from .fbd import FreeBodyMethod
+    from .lagrange import LagrangeMethod
+    from .linear import check_symmetric, linearize
+    from .model import Model, load_model
+
     model = source if isinstance(source, Model) else load_model(source)
     fbd, lag = FreeBodyMethod(model), LagrangeMethod(model)
     lin = linearize(model, lag)

@@ -1,0 +1,53 @@
+"""What importing a part of mdof imports: a tool that needs only part of the package (the report's
+builder finding that nothing changed, the languages) does not wait for SymPy, SciPy, matplotlib,
+the site engine or Jupyter (issue #20, part 1). Structural tests (which modules are in
+``sys.modules``), each in a fresh interpreter; the times are in ``make bench``."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+#: What a build with nothing changed has no use for.
+HEAVY = ("sympy", "scipy", "numpy", "matplotlib", "mkdocs", "properdocs", "material", "jupytext", "nbclient",
+         "nbformat", "jupyter_client", "mdof.model", "mdof.reader")
+
+
+def imported_after(code: str) -> list[str]:
+    """The modules of :data:`HEAVY` in ``sys.modules`` after ``code`` ran in a fresh interpreter."""
+    probe = f"{code}\nimport json, sys\nprint(json.dumps(sorted(m for m in {HEAVY!r} if m in sys.modules)))"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, cwd=ROOT, env=env,
+                            timeout=120)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout.splitlines()[-1])
+
+
+@pytest.mark.parametrize("module", ["mdof", "mdof.report.build", "mdof.i18n", "mdof.report.engine"])
+def test_importing_the_builder_imports_no_engine_sympy_or_jupyter(module):
+    assert imported_after(f"import {module}") == []
+
+
+def test_mdof_imports_its_parts_on_first_use():
+    # the names of mdof and its submodules, as before the imports were deferred
+    assert imported_after("import mdof; mdof.derive; mdof.Derivation") == []
+    assert "sympy" in imported_after("from mdof import LinearSystem")
+    assert "mdof.model" in imported_after("import mdof; mdof.linear.linearize")
+    assert "mdof.reader" in imported_after("import mdof; mdof.load_model")
+
+
+def test_mdof_names_what_it_exports():
+    import mdof
+
+    for name in mdof.__all__:
+        assert getattr(mdof, name) is not None, name
+    assert set(mdof.__all__) <= set(dir(mdof))
+    assert mdof.linear.LinearSystem is mdof.LinearSystem
+    with pytest.raises(AttributeError, match="no attribute 'no_such_part'"):
+        mdof.no_such_part  # noqa: B018
