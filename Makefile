@@ -25,15 +25,16 @@ test: $(STAMP) ## Run every test (engine, CLI, literate sources, site)
 bench: $(STAMP) ## Time the engine (n-mass chains vs sympy.physics.mechanics) and the report build (BENCH_ARGS=--no-report ...)
 	$(PY) tools/bench.py $(BENCH_ARGS)
 
-report: $(STAMP) ## Build the bilingual site into site/ (runs derivations/*.py, cached; REPORT_ARGS=--force ...)
-	$(PY) tools/build_report.py $(REPORT_ARGS)
+SITE_ENGINE ?= mkdocs
+report: $(STAMP) ## Build the bilingual site into site/ (runs derivations/*.py, cached; REPORT_ARGS=--force ..., SITE_ENGINE=properdocs)
+	$(PY) tools/build_report.py --engine $(SITE_ENGINE) $(REPORT_ARGS)
 
 PORT ?= 8000
 pdf: report ## Print the whole report to report-es.pdf and report-en.pdf (needs Debian's chromium)
 	$(PY) tools/make_pdf.py
 
 serve: $(STAMP) ## Live preview at http://127.0.0.1:8000/: rebuilds what an edit changed and reloads the page (PORT=8080)
-	$(PY) -m mdof.report.serve --port $(PORT) $(REPORT_ARGS)
+	$(PY) -m mdof.report.serve --port $(PORT) --engine $(SITE_ENGINE) $(REPORT_ARGS)
 
 LANG_NEW ?= es
 new: $(STAMP) ## Start a new system: make new NAME=my_system [LANG_NEW=en] writes derivations/systems/NAME.yaml

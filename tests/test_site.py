@@ -160,6 +160,85 @@ def test_second_build_is_cached_and_identical(built):
     assert tree(built.tmp / "figures") == built.figures
 
 
+#: What a build with nothing changed has no use for (tests/test_imports.py holds the same list).
+HEAVY = ("sympy", "scipy", "numpy", "matplotlib", "mkdocs", "properdocs", "material", "jupytext", "nbclient",
+         "mdof.reader")
+PROBE = """import json, runpy, sys
+sys.argv = sys.argv[1:]
+try:
+    runpy.run_path(sys.argv[0], run_name="__main__")
+except SystemExit as exc:
+    code = exc.code
+print("imported: " + json.dumps(sorted(m for m in {heavy!r} if m in sys.modules)))
+sys.exit(code)
+"""
+
+
+def probed_builder(tmp: Path, sources: Path, *extra: str, docs: Path = FIXTURES / "docs"):
+    """:func:`run_builder` in an interpreter that says, last, which of :data:`HEAVY` the build imported."""
+    command = [sys.executable, "-c", PROBE.format(heavy=HEAVY), str(BUILDER), "--sources", str(sources),
+               "--docs", str(docs), "--config", str(FIXTURES / "mkdocs.yml"), "--site", str(tmp / "site"),
+               "--build", str(tmp / "build"), "--figures", str(tmp / "figures"), *extra]
+    result = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, timeout=600)
+    line = result.stdout.splitlines()[-1] if result.stdout else ""
+    assert line.startswith("imported: "), result.stdout + result.stderr
+    import json
+
+    return result, json.loads(line.removeprefix("imported: "))
+
+
+def test_nothing_changed_stops_before_staging_running_or_importing_the_engine(built):
+    before = (built.tmp / "build" / "docs").stat().st_mtime_ns
+    result, imported = probed_builder(built.tmp, FIXTURES / "sources")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "demo.py: cached" in result.stdout and "mkdocs skipped" in result.stdout
+    assert imported == []  # neither the engine, nor Jupytext, nor SymPy: the page markers are cached
+    assert (built.tmp / "build" / "docs").stat().st_mtime_ns == before  # nothing staged again
+    assert tree(built.site_dir) == built.site and tree(built.tmp / "figures") == built.figures
+
+
+def test_an_edit_of_a_page_or_a_lost_figure_is_built_again(built, tmp_path):
+    import shutil
+
+    docs = tmp_path / "docs"
+    shutil.copytree(FIXTURES / "docs", docs)
+    for part in ("build", "site", "figures"):
+        shutil.copytree(built.tmp / part, tmp_path / part)
+    first, _ = probed_builder(tmp_path, FIXTURES / "sources", docs=docs)  # other docs: the engine runs
+    assert first.returncode == 0 and "mkdocs build" in first.stdout, first.stdout + first.stderr
+    page = docs / "index.en.md"
+    page.write_text(page.read_text(encoding="utf-8") + "\nA sentence added after the build.\n", encoding="utf-8")
+    edited, imported = probed_builder(tmp_path, FIXTURES / "sources", docs=docs)
+    assert edited.returncode == 0 and "mkdocs build" in edited.stdout and "mkdocs" in imported
+    assert "A sentence added after the build." in (tmp_path / "site" / "en" / "index.html").read_text(encoding="utf-8")
+    assert "running" not in edited.stdout  # the sources are still cached
+    shutil.rmtree(tmp_path / "figures" / "demo")
+    again, _ = probed_builder(tmp_path, FIXTURES / "sources", docs=docs)
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert tree(tmp_path / "figures") == built.figures  # put back; the site itself had not changed
+    assert "mkdocs skipped" in again.stdout
+
+
+def test_parsed_sources_are_kept_under_their_bytes(tmp_path):
+    from mdof.report import cache, sources as literate_sources
+    from mdof.report.messages import BuildError
+
+    path = tmp_path / "demo.py"
+    path.write_text((FIXTURES / "sources" / "demo.py").read_text(encoding="utf-8"), encoding="utf-8")
+    parsed = cache.ParsedSources(tmp_path / "parsed", "digest")
+    assert parsed.pages(path) == literate_sources.Source(path).pages
+    kept = list((tmp_path / "parsed").iterdir())
+    assert len(kept) == 1
+    kept[0].write_text('["from the store"]', encoding="utf-8")
+    assert parsed.pages(path) == ["from the store"]  # read from the store, not parsed again
+    path.write_text('# %% page="other"\nx = 1\n', encoding="utf-8")
+    assert parsed.pages(path) == ["other"]  # new bytes: parsed again
+    path.write_text("# %%\nx = 1\n", encoding="utf-8")
+    for _ in range(2):  # a source that cannot be read says so at every build
+        with pytest.raises(BuildError, match="before any page= marker"):
+            parsed.pages(path)
+
+
 def test_forced_rebuild_gives_the_same_bytes(built):
     again = run_builder(built.tmp, FIXTURES / "sources", "--force")
     assert again.returncode == 0, again.stdout + again.stderr

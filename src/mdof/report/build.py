@@ -1,5 +1,10 @@
 """The build, stage by stage, and its command line (``tools/build_report.py``, ``make report``).
 
+0. stop at once when nothing the site is made from changed since the last build (the digest of
+   the inputs, :func:`mdof.report.cache.site_inputs`: sources, model files, ``docs/``, the
+   configuration, the package, the requirements, the switches): nothing is staged or run, and
+   neither the site engine, Jupytext nor SymPy is imported (the sources' page markers come from
+   the cache, :class:`mdof.report.cache.ParsedSources`);
 1. stage ``docs/`` into ``build/docs/`` (a fresh copy each time, :mod:`mdof.report.site`);
 2. discover the systems (``<sources>/systems/*.yaml``, :mod:`mdof.report.systems`) and write a
    chapter ``build/generated/<stem>.py`` for each one without a source of its own; run every
@@ -11,8 +16,9 @@
    ``build/docs/figures/``; the navigation from the systems (unless the MkDocs configuration
    has a ``nav:``), and the print page of each language;
 4. copy MathJax (from the pinned ``django-static-mathjax``) into ``build/docs``;
-5. ``mkdocs build --strict`` into a temporary folder and swap it for ``site/`` atomically,
-   unless neither ``build/docs`` nor the MkDocs configuration changed since the last build.
+5. the site engine's build (:mod:`mdof.report.engine`: MkDocs, or ProperDocs with ``--engine
+   properdocs``), strict, into a temporary folder, swapped for ``site/`` atomically, unless
+   neither ``build/docs`` nor the configuration changed since the last build.
 
 Any failure stops the build with one message and leaves the previous ``site/`` and
 ``figures/`` untouched. The output is reproducible byte for byte (``SOURCE_DATE_EPOCH`` is
@@ -31,22 +37,23 @@ from pathlib import Path
 from typing import Any
 
 from mdof.i18n import LANGUAGES
-from mdof.report import cache, downloads, execute, literate, site, sources, systems
+from mdof.report import cache, downloads, engine as engines, execute, literate, site, sources, systems
 from mdof.report.messages import BuildError, rel, say
 
 
 def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
-                generated: list[Path] = (), plan: str = "") -> dict[Path, Path]:
+                generated: list[Path] = (), plan: str = "", common: str | None = None) -> dict[Path, Path]:
     """Run every source whose result is not cached; ``{source: its cache entry}``.
 
     ``generated`` are the chapters written for model files alone (:mod:`mdof.report.systems`);
     they run like the sources, from the sources folder. ``plan`` is the list of systems (what
-    the sources that list every system depend on).
+    the sources that list every system depend on); ``common`` the dependencies' digest
+    (:func:`mdof.report.cache.dependencies_digest`), when the caller has taken it.
     """
-    paths = sorted([*sources.find(sources_dir), *generated], key=lambda p: p.stem)
+    paths = all_sources(sources_dir, generated)
     if not paths:
         say(f"no literate sources in {rel(sources_dir)}")
-    common = cache.dependencies_digest(sources_dir, args.root)
+    common = common or cache.dependencies_digest(sources_dir, args.root)
     pool = getattr(args, "pool", None)  # the live preview's warm kernels (mdof.report.execute)
     if pool is not None:
         pool.prepare(str(sources_dir), common)
@@ -85,8 +92,14 @@ def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
     return entries
 
 
+def all_sources(sources_dir: Path, generated: list[Path] = ()) -> list[Path]:
+    """The sources a build runs: the literate sources of the folder and the generated chapters."""
+    return sorted([*sources.find(sources_dir), *generated], key=lambda p: p.stem)
+
+
 def build_report(args: argparse.Namespace) -> None:
     started = time.monotonic()
+    engine = engines.named(args.engine)
     sources_dir, docs, build = args.sources.resolve(), args.docs.resolve(), args.build.resolve()
     site_dir, figures_dir, config_path = args.site.resolve(), args.figures.resolve(), args.config.resolve()
     for path, what in [(sources_dir, "--sources"), (docs, "--docs")]:
@@ -102,15 +115,36 @@ def build_report(args: argparse.Namespace) -> None:
     tmp = (build if same_fs else site_dir.parent) / f".{site_dir.name}.tmp-{os.getpid()}"
 
     # The systems first: a model file discovery cannot take stops the build before it writes.
-    found = systems.discover(sources_dir, docs)
+    common = cache.dependencies_digest(sources_dir, args.root)
+    parsed = cache.ParsedSources(build / "cache" / cache.PARSED, common)
+    found = systems.discover(sources_dir, docs, parsed)
+
+    # 0. nothing changed: stop here (the inputs' digest is the last build's, site/ and figures/
+    #    are as it left them)
+    generated_sources = systems.write_generated(found, build / "generated")
+    plan = systems.plan_text(found)
+    config_files = site.config_files(config_path)
+    inputs = None
+    if config_files is not None:
+        keys = [(rel(path), cache.source_key(common, path, sources_dir, plan))
+                for path in all_sources(sources_dir, generated_sources)]
+        settings = {"engine": engine.name, "strict": args.strict, "sources": sources_dir, "docs": docs,
+                    "site": site_dir, "figures": figures_dir}
+        inputs = cache.site_inputs(common, keys, plan, [docs, args.root / "docs" / "assets", sources_dir / "systems"],
+                                   config_files, settings)
+        if not args.force and cache.inputs_are_current(build, inputs, site_dir, figures_dir):
+            for name, _ in keys:
+                say(f"{name}: cached")
+            say(f"nothing changed since the last build: {rel(site_dir)} is up to date ({engine.name} skipped)")
+            say(f"done in {time.monotonic() - started:.1f} s")
+            return
 
     # 1. stage docs/
     origin = site.stage_docs(docs, args.root / "docs" / "assets", staged)
 
     # 2. the systems: a chapter generated for each model file without a source of its own;
     #    run (or reuse) every literate source
-    generated_sources = systems.write_generated(found, build / "generated")
-    entries = run_sources(sources_dir, build / "cache", args, generated_sources, systems.plan_text(found))
+    entries = run_sources(sources_dir, build / "cache", args, generated_sources, plan, common)
 
     # 3. generated pages, downloads, the print pages and figures into build/docs (and figures/)
     generated: dict[str, dict[str, str]] = {}
@@ -129,40 +163,45 @@ def build_report(args: argparse.Namespace) -> None:
     site.write_generated(staged, generated, origin, drawn)
     site.check_languages(staged, docs)
     navs = systems.navigation(found, set(site.page_files(staged)))
-    config = site.load_config(config_path, staged, tmp, args.strict, navs=navs)
+    config = site.load_config(config_path, staged, tmp, args.strict, navs=navs, engine=engine)
     site.write_print_pages(staged, config)
     site.update_figures(figures_dir, list(entries.values()), staged)
 
     # 4. MathJax, served from the site itself
     site.copy_mathjax(staged)
 
-    # 5. mkdocs, unless nothing changed
+    # 5. the site engine, unless nothing on the site changed
     digest = cache.hash_tree(staged)
-    digest.update(f"\nstrict={args.strict}\n".encode())
-    digest.update(site.config_digest(config_path).encode())
+    digest.update(f"\nstrict={args.strict}\nengine={engine.name}\n".encode())
+    digest.update(site.config_digest(config_path, engine).encode())
     digest.update(json.dumps(site.effective_navs(config), sort_keys=True).encode())
-    cache.hash_tree(cache.PACKAGE / "report", digest)  # the hooks run by mkdocs, among others
+    cache.hash_tree(cache.PACKAGE / "report", digest)  # the hooks run by the engine, among others
     cache.hash_tree(cache.PACKAGE / "i18n", digest)  # the languages mkdocs.yml takes
-    inputs = digest.hexdigest()
+    site_inputs = digest.hexdigest()
     stamp_path = build / "site.stamp"
-    if not args.force and cache.site_is_current(stamp_path, inputs, site_dir):
-        say(f"nothing changed since the last build: {rel(site_dir)} is up to date (mkdocs skipped)")
+    if not args.force and cache.site_is_current(stamp_path, site_inputs, site_dir):
+        if inputs is not None:
+            cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
+        say(f"nothing changed since the last build: {rel(site_dir)} is up to date ({engine.name} skipped)")
         say(f"done in {time.monotonic() - started:.1f} s")
         return
 
     site_dir.parent.mkdir(parents=True, exist_ok=True)
     shutil.rmtree(tmp, ignore_errors=True)
     t0 = time.monotonic()
-    say(f"mkdocs build{' --strict' if args.strict else ''} ({rel(config_path)}) ...")
+    say(f"{engine.name} build{' --strict' if args.strict else ''} ({rel(config_path)}) ...")
+    (build / cache.INPUTS_STAMP).unlink(missing_ok=True)
     try:
-        site.run_mkdocs(config)
+        site.run_engine(config, engine)
         stamp_path.unlink(missing_ok=True)
         site.swap(tmp, site_dir)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    cache.write_stamp(stamp_path, inputs, site_dir)
+    cache.write_stamp(stamp_path, site_inputs, site_dir)
+    if inputs is not None:
+        cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
     count = len(site.page_files(staged))
-    say(f"mkdocs took {time.monotonic() - t0:.1f} s")
+    say(f"{engine.name} took {time.monotonic() - t0:.1f} s")
     say(f"{rel(site_dir)} updated: {count} pages in each of {', '.join(LANGUAGES)}; done in {time.monotonic() - started:.1f} s")
 
 
@@ -182,7 +221,10 @@ def parse_args(argv: list[str] | None = None, root: Path | None = None) -> argpa
     parser.add_argument("--build", type=Path, default=root / "build", metavar="DIR",
                         help="staging folder and cache (default: build/)")
     parser.add_argument("--config", type=Path, default=root / "mkdocs.yml", metavar="FILE",
-                        help="MkDocs configuration (default: mkdocs.yml); its docs_dir is replaced by BUILD/docs")
+                        help="the site's configuration (default: mkdocs.yml); its docs_dir is replaced by BUILD/docs")
+    parser.add_argument("--engine", choices=list(engines.ENGINES), default=None,
+                        help=f"the site engine (default: ${engines.ENV}, else {engines.DEFAULT}); "
+                             "properdocs is the maintained fork of MkDocs 1.6")
     parser.add_argument("--figures", type=Path, default=root / "figures", metavar="DIR",
                         help="where figures are kept (default: figures/)")
     parser.add_argument("--jobs", "-j", type=int, default=2, metavar="N",
@@ -190,21 +232,28 @@ def parse_args(argv: list[str] | None = None, root: Path | None = None) -> argpa
     parser.add_argument("--timeout", type=int, default=900, metavar="S",
                         help="seconds a cell may run (default: 900)")
     parser.add_argument("--force", action="store_true",
-                        help="ignore the cache: run every source and mkdocs")
+                        help="ignore the cache: run every source and the site engine")
     parser.add_argument("--no-strict", dest="strict", action="store_false",
-                        help="let mkdocs warnings pass (default: strict)")
+                        help="let the site engine's warnings pass (default: strict)")
     parser.add_argument("--traceback", action="store_true",
                         help="show the traceback of a failing cell")
     args = parser.parse_args(argv)
+    if args.engine is None:
+        try:
+            args.engine = engines.named().name
+        except BuildError as exc:
+            parser.error(f"${engines.ENV}: {exc}")
     args.root = root
     return args
 
 
-def missing_tools() -> str | None:
-    """The error to show when the builder's own packages are not installed, or ``None``."""
+def missing_tools(engine: str | None = None) -> str | None:
+    """The error to show when the builder's own packages (with the site ``engine``'s) are not
+    installed, or ``None``."""
     import importlib.util
 
-    missing = [name for name in ("jupytext", "nbclient", "mkdocs", "material", "mkdocs_static_i18n")
+    package = engines.named(engine).package
+    missing = [name for name in ("jupytext", "nbclient", package, "material", "mkdocs_static_i18n")
                if importlib.util.find_spec(name) is None]
     if missing:
         return (f"report: error: {', '.join(missing)} not installed for {sys.executable}; "
@@ -229,7 +278,7 @@ def run(args: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None, root: Path | None = None) -> int:
     args = parse_args(argv, root)
-    problem = missing_tools()
+    problem = missing_tools(args.engine)
     if problem:
         print(problem, file=sys.stderr)
         return 1

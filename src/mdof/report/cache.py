@@ -11,7 +11,10 @@ only its chapter and the sources that list every system.
 
 An entry is written whole or not at all (:func:`writing`): into a temporary folder beside it,
 renamed into place when the run succeeded. The stamp of the site (:func:`site_is_current`,
-:func:`write_stamp`) lets a build with nothing changed skip mkdocs.
+:func:`write_stamp`) lets a build whose staged pages did not change skip the site engine; the
+stamp of its inputs (:func:`site_inputs`, :func:`inputs_are_current`) lets a build with nothing
+changed stop before it stages anything, runs anything or imports the engine, Jupytext or SymPy:
+the page markers of each source are kept here too (:class:`ParsedSources`), keyed by its bytes.
 """
 
 from __future__ import annotations
@@ -160,6 +163,87 @@ def site_is_current(stamp_path: Path, inputs: str, site: Path) -> bool:
 
 def write_stamp(stamp_path: Path, inputs: str, site: Path) -> None:
     stamp_path.write_text(json.dumps({"inputs": inputs, "site_dir": str(site), "site": hash_tree(site).hexdigest()}))
+
+
+# --------------------------------------------------------------------------- nothing changed
+
+
+#: The stamp of a build's inputs, beside the site's (:func:`write_inputs_stamp`); a file of its
+#: own, so that the site's stamp changes only when the site does (the live preview reloads the
+#: open pages when it does).
+INPUTS_STAMP = "inputs.stamp"
+
+
+def site_inputs(common: str, keys: list[tuple[str, str]], plan: str, folders: list[Path],
+                files: list[Path], settings: dict[str, Any]) -> str:
+    """A digest of everything the site and ``figures/`` are made from, taken before anything is
+    staged or run: ``common`` (:func:`dependencies_digest`: the package, the requirements, the
+    builder), the sources' keys (``(name, key)``, :func:`source_key`, in order), the list of
+    systems and their pages (``plan``), the handwritten pages and assets and the model files
+    (``folders``), the configuration and the files it inherits (``files``) and the build's
+    ``settings`` (the site engine, strict, the folders). Equal digests, equal site: a build
+    whose digest is the last one's has nothing to do (:func:`inputs_are_current`)."""
+    digest = hashlib.sha256(f"mdof-report-inputs {CACHE_VERSION}\n{common}\n".encode())
+    digest.update(json.dumps(settings, sort_keys=True, default=str).encode())
+    for name, key in keys:
+        digest.update(f"\n[source] {name} {key}".encode())
+    digest.update(f"\n[plan]\n{plan}\n".encode())
+    for label, paths in (("folder", folders), ("file", files)):
+        for path in paths:
+            digest.update(f"\n[{label}] {path}\n".encode())
+            hash_tree(path, digest)
+    return digest.hexdigest()
+
+
+def inputs_are_current(build: Path, inputs: str, site: Path, figures: Path) -> bool:
+    """Whether the last build had the same ``inputs`` (:func:`site_inputs`) and left ``site``
+    (its stamp, :func:`site_is_current`) and ``figures`` as they are now."""
+    try:
+        stamp = json.loads((build / INPUTS_STAMP).read_text())
+    except (OSError, ValueError):
+        return False
+    return (stamp.get("inputs") == inputs and stamp.get("figures_dir") == str(figures)
+            and site_is_current(build / "site.stamp", stamp.get("site_inputs"), site)
+            and stamp.get("figures") == hash_tree(figures).hexdigest())
+
+
+def write_inputs_stamp(build: Path, inputs: str, site_inputs_digest: str, figures: Path) -> None:
+    """Record the inputs of a build that succeeded, with the site's own digest (its stamp)."""
+    write_whole(build / INPUTS_STAMP, json.dumps({
+        "inputs": inputs, "site_inputs": site_inputs_digest, "figures_dir": str(figures),
+        "figures": hash_tree(figures).hexdigest()}).encode())
+
+
+#: The folder, beside the entries, of the sources' parsed page markers (:class:`ParsedSources`).
+PARSED = "_parsed"
+
+
+class ParsedSources:
+    """The page of each cell of a literate source (what discovery needs of it), kept in a store
+    (``build/cache/_parsed``) under a key of the source's bytes and of ``common`` (the package,
+    whose :mod:`mdof.report.sources` reads them, and the pinned Jupytext): reading a source with
+    Jupytext takes a tenth of a second, and discovery reads each one at every build. A source
+    that cannot be read is read again (and its error said) at every build."""
+
+    def __init__(self, folder: Path, common: str):
+        self.store, self.common = Store(Path(folder), ".json"), common
+
+    def pages(self, path: Path) -> list[str]:
+        data = Path(path).read_bytes()
+        key = hashlib.sha256(f"pages\n{self.common}\n{Path(path).name}\n".encode() + data).hexdigest()[:32]
+        found = self.store.find(Path(path).stem, key)
+        if found is not None:
+            try:
+                pages = json.loads(found.read_text(encoding="utf-8"))
+                if isinstance(pages, list) and all(isinstance(p, str) for p in pages):
+                    return pages
+            except (OSError, ValueError):
+                pass
+        from mdof.report.sources import Source
+
+        pages = Source(Path(path)).pages
+        self.store.keep(Path(path).stem, key, json.dumps(pages).encode())
+        return pages
 
 
 # --------------------------------------------------------------------------- stores

@@ -10,13 +10,15 @@ an ``on_config`` hook would come too late (the plugin refuses a configuration wi
 language to build).
 
 ``hooks:`` in ``mkdocs.yml`` names this file (``!!python/name:mdof.report.hooks.__file__``, so
-that a configuration inheriting it, in any folder, finds it too); MkDocs calls its ``on_*``
-functions like a plugin's:
+that a configuration inheriting it, in any folder, finds it too); the site engine
+(:mod:`mdof.report.engine`) calls its ``on_*`` functions like a plugin's:
 
 * :func:`on_post_build` puts a copy of the sitemap in every folder that holds pages
   (:func:`share_sitemap`), once every language is built;
-* :func:`on_config` lists the theme's static files once per process (:class:`_ThemeFiles`);
 * :func:`on_env` keeps Material's compiled templates between builds (:class:`_Templates`).
+
+The theme's static files are listed once per process by the builder itself, for the span of a
+build (:func:`mdof.report.engine.theme_listed_once`), not by a hook.
 """
 
 from __future__ import annotations
@@ -25,9 +27,10 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-from mkdocs.plugins import event_priority
-
 from mdof import i18n
+from mdof.report.engine import current
+
+event_priority = current().plugins().event_priority
 
 
 def _plugin_language(code: str) -> dict[str, Any]:
@@ -116,56 +119,6 @@ class _Templates:
 
         folder.mkdir(parents=True, exist_ok=True)
         return Cache(str(folder))
-
-
-class _ThemeFiles:
-    """The theme's static files (its CSS, scripts, images), listed once per process.
-
-    For every build (and again for every language) MkDocs walks the theme's folders and
-    matches each of its files against its exclusion patterns; Material holds some 14 000 files
-    (its icons), a tenth of a build of this site. A theme installed in the virtual environment
-    does not change while a process lives (the live preview's build server is restarted when
-    the dependencies change), so the list MkDocs made is kept, per theme folders and
-    exclusion patterns (``static_templates``); a theme folder outside the environment (a
-    ``custom_dir`` in the project) is walked every time.
-    """
-
-    listed: dict[tuple, list[str]] = {}
-
-    @classmethod
-    def install(cls, theme: Any) -> None:
-        import sys
-
-        if getattr(theme, "_mdof_listing_once", False):  # each language's build calls on_config
-            return
-        prefix = Path(sys.prefix).resolve()
-        dirs = tuple(str(d) for d in theme.dirs)
-        if not all(Path(d).resolve().is_relative_to(prefix) for d in dirs):
-            return
-        key = (dirs, tuple(theme.static_templates))
-        get_env = theme.get_env
-
-        def get_env_listing_once():
-            env = get_env()
-            real = env.list_templates
-
-            def list_templates(extensions=None, filter_func=None):
-                if extensions is not None or filter_func is None:  # not MkDocs' theme files
-                    return real(extensions, filter_func)
-                if key not in cls.listed:
-                    cls.listed[key] = real(extensions, filter_func)
-                return list(cls.listed[key])
-
-            env.list_templates = list_templates
-            return env
-
-        theme.get_env = get_env_listing_once
-        theme._mdof_listing_once = True
-
-
-def on_config(config: Any) -> Any:
-    _ThemeFiles.install(config.theme)
-    return config
 
 
 def on_env(env: Any, config: Any, files: Any) -> Any:

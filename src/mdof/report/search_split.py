@@ -26,9 +26,7 @@ import re
 import unicodedata
 from pathlib import Path
 
-from mkdocs.plugins import event_priority
-
-from mdof.report.hooks import outermost
+from mdof.report.hooks import event_priority, outermost
 
 from mdof.i18n import DEFAULT, LANGUAGES
 

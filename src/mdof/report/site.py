@@ -1,12 +1,13 @@
-"""The site: staging ``build/docs``, the print page, mkdocs, and the swap of ``site/``.
+"""The site: staging ``build/docs``, the print page, the site engine's build, and the swap of ``site/``.
 
 ``build/docs`` is made fresh on every build from the handwritten pages (``docs/``, one file per
 language, ``page.<lang>.md``), the report's assets, the pages the sources produced, their
 figures and MathJax (served from the site itself, so that it works offline). Every page must
 exist in every language of :mod:`mdof.i18n`.
 
-MkDocs' configuration is read through MkDocs (:func:`load_config`, ``mkdocs.config.load_config``;
-``INHERIT:`` included): the navigation it validated gives the order of the print page
+The configuration (``mkdocs.yml``) is read by the site engine (:mod:`mdof.report.engine`:
+MkDocs, or its fork ProperDocs; :func:`load_config`, ``INHERIT:`` included; :func:`config_files`
+names the files it reads): the navigation it validated gives the order of the print page
 (:func:`print_page`, the whole report on one page per language, for ``make pdf``), the i18n
 plugin's languages give the titles. ``mkdocs.yml`` takes its languages from
 :mod:`mdof.report.hooks`, which also holds the post-build fixes. The site is built into a
@@ -19,7 +20,6 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
-import logging
 import html
 import os
 import re
@@ -217,53 +217,29 @@ def mathjax_root() -> Path:
     return root
 
 
-# --------------------------------------------------------------------------- mkdocs and site/
+# --------------------------------------------------------------------------- the site engine and site/
 
 
-@contextlib.contextmanager
-def mkdocs_log():
-    """MkDocs' warnings and errors on stderr as ``report: mkdocs ...``; yields the list of warnings."""
-    logger = logging.getLogger("mkdocs")
-    handler = logging.StreamHandler(sys.stderr)
-    handler.setLevel(logging.WARNING)
-    handler.setFormatter(logging.Formatter("report: mkdocs %(levelname)s %(message)s"))
-    warnings: list[logging.LogRecord] = []
-
-    class Count(logging.Handler):
-        def emit(self, record: logging.LogRecord) -> None:
-            warnings.append(record)
-
-    counter = Count(logging.WARNING)
-    propagate = logger.propagate
-    logger.addHandler(handler)
-    logger.addHandler(counter)
-    logger.propagate = False
-    try:
-        yield warnings
-    finally:
-        logger.removeHandler(handler)
-        logger.removeHandler(counter)
-        logger.propagate = propagate
-
-
-def load_config(config: Path, docs: Path, site: Path, strict: bool, navs: dict[str, list] | None = None) -> Any:
-    """MkDocs' configuration, loaded and validated by MkDocs, with ``docs_dir`` and ``site_dir``
-    replaced; a :class:`BuildError` when it is invalid (or, strict, has warnings).
+def load_config(config: Path, docs: Path, site: Path, strict: bool, navs: dict[str, list] | None = None,
+                engine: Any = None) -> Any:
+    """The configuration, loaded and validated by the site ``engine`` (:mod:`mdof.report.engine`,
+    default :func:`~mdof.report.engine.current`), with ``docs_dir`` and ``site_dir`` replaced; a
+    :class:`BuildError` when it is invalid (or, strict, has warnings).
 
     ``navs`` is the navigation in each language (:func:`mdof.report.systems.navigation`): when
     the configuration has no ``nav:`` of its own it becomes the site's (the default language's)
     and each language's ``nav`` in the i18n plugin. An explicit ``nav:`` is kept, in the default
     language, and its fixed titles are translated from the catalogue ``chapter``."""
-    from mkdocs.config import load_config as mkdocs_load_config
-    from mkdocs.exceptions import MkDocsException
+    from mdof.report import engine as engines
 
-    with mkdocs_log() as warnings:
+    engine = engine or engines.current()
+    with engine.log() as warnings:
         try:
-            cfg = mkdocs_load_config(config_file=str(config), docs_dir=str(docs), site_dir=str(site), strict=strict)
-        except MkDocsException as exc:
-            raise BuildError(f"mkdocs: the configuration {rel(config)} is invalid: {exc.format_message()}") from None
+            cfg = engine.load_config(str(config), docs_dir=str(docs), site_dir=str(site), strict=strict)
+        except engine.error as exc:
+            raise BuildError(f"{engine.name}: the configuration {rel(config)} is invalid: {exc.format_message()}") from None
     if strict and warnings:  # configuration warnings count in strict mode too
-        raise BuildError(f"mkdocs: {len(warnings)} warning(s) in the configuration {rel(config)} (strict)")
+        raise BuildError(f"{engine.name}: {len(warnings)} warning(s) in the configuration {rel(config)} (strict)")
     set_navigation(cfg, navs)
     return cfg
 
@@ -296,31 +272,57 @@ def effective_navs(cfg: Any) -> dict[str, Any]:
     return out
 
 
-def config_digest(config: Path) -> str:
-    """A digest of the configuration as MkDocs reads it (``INHERIT:`` resolved, tags evaluated)."""
-    from mkdocs.utils.yaml import yaml_load
+def config_digest(config: Path, engine: Any = None) -> str:
+    """A digest of the configuration as the site engine reads it (``INHERIT:`` resolved, tags
+    evaluated)."""
+    from mdof.report import engine as engines
 
     with open(config, "rb") as fd:
-        data = yaml_load(fd)
+        data = (engine or engines.current()).yaml_load(fd)
     return hashlib.sha256(json.dumps(data, sort_keys=True, default=repr).encode()).hexdigest()
 
 
-def run_mkdocs(cfg: Any) -> None:
-    """``mkdocs build`` of a loaded configuration, in this process; a :class:`BuildError` on
-    failure (in strict mode a warning is a failure: mkdocs aborts)."""
-    os.environ["SOURCE_DATE_EPOCH"] = SOURCE_DATE_EPOCH
-    from mkdocs.commands.build import build
-    from mkdocs.exceptions import MkDocsException
+_INHERIT = re.compile(r"^INHERIT:\s*['\"]?([^'\"#\n]+?)['\"]?\s*(?:#.*)?$", re.M)
 
-    with mkdocs_log():
+
+def config_files(config: Path) -> list[Path] | None:
+    """The files the configuration is read from: ``config`` and those it inherits
+    (``INHERIT:``, relative to the file that names it), without loading it; ``None`` when what
+    it reads cannot be told from its files (an ``!ENV`` tag takes the environment's values):
+    such a configuration is loaded at every build."""
+    files: list[Path] = []
+    path = Path(config).resolve()
+    while path not in files:
         try:
-            build(cfg)
-        except MkDocsException as exc:
-            raise BuildError(f"mkdocs build failed: {exc.format_message()}") from None
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError):
+            return None
+        if "!ENV" in text:
+            return None
+        files.append(path)
+        parent = _INHERIT.search(text)
+        if not parent:
+            return files
+        path = (path.parent / parent.group(1).strip()).resolve()
+    return None  # a cycle: the engine says what is wrong
+
+
+def run_engine(cfg: Any, engine: Any = None) -> None:
+    """The site engine's build of a loaded configuration, in this process; a :class:`BuildError`
+    on failure (in strict mode a warning is a failure: the engine aborts)."""
+    from mdof.report import engine as engines
+
+    engine = engine or engines.current()
+    os.environ["SOURCE_DATE_EPOCH"] = SOURCE_DATE_EPOCH
+    with engine.log():
+        try:
+            engine.build(cfg)
+        except engine.error as exc:
+            raise BuildError(f"{engine.name} build failed: {exc.format_message()}") from None
         except BuildError:
             raise
         except Exception as exc:  # noqa: BLE001 - plugins raise anything
-            raise BuildError(f"mkdocs build failed: {type(exc).__name__}: {exc}") from None
+            raise BuildError(f"{engine.name} build failed: {type(exc).__name__}: {exc}") from None
 
 
 def swap(new: Path, target: Path) -> None:

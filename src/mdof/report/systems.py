@@ -33,6 +33,7 @@ import re
 import unicodedata
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from mdof import i18n, plain
 from mdof.i18n import LANGUAGES
@@ -72,10 +73,11 @@ def order_key(stem: str) -> tuple:
     return (group, [int(p) if p.isdigit() else p.lower() for p in re.split(r"(\d+)", stem)])
 
 
-def model_files(sources: Path, docs: Path | None = None) -> list[Path]:
+def model_files(sources: Path, docs: Path | None = None, parsed: Any = None) -> list[Path]:
     """The model files of ``sources/systems/``, in the order of :func:`order_key`, checked by
-    :func:`find_models` against the names the report uses (:func:`reserved_names`)."""
-    files = find_models(Path(sources) / "systems", reserved_names(sources, docs))
+    :func:`find_models` against the names the report uses (:func:`reserved_names`; ``parsed``
+    as there)."""
+    files = find_models(Path(sources) / "systems", reserved_names(sources, docs, parsed))
     return sorted(files, key=lambda p: order_key(p.stem))
 
 
@@ -117,10 +119,12 @@ def find_models(folder: Path, reserved: dict[str, str] | None = None) -> list[Pa
     return sorted(found.values())
 
 
-def reserved_names(sources: Path | None = None, docs: Path | None = None) -> dict[str, str]:
+def reserved_names(sources: Path | None = None, docs: Path | None = None, parsed: Any = None) -> dict[str, str]:
     """The names a system cannot take, each with what of the report uses it (lower case): the
     sections, the first pages, the builder's folders and print page, the top-level names of
-    ``docs`` and the top-level pages and stems of the sources that are no system's chapter."""
+    ``docs`` and the top-level pages and stems of the sources that are no system's chapter.
+    ``parsed`` (:class:`mdof.report.cache.ParsedSources`) gives a source's pages from the
+    cache; without it each source is read (:class:`mdof.report.sources.Source`)."""
     from mdof.report import downloads, site
     from mdof.report import sources as literate_sources
     from mdof.report.literate import FIGURE_PREFIX
@@ -138,7 +142,7 @@ def reserved_names(sources: Path | None = None, docs: Path | None = None) -> dic
             out.setdefault(path.name.split(".")[0], f"a page or folder of {rel(docs)} ({rel(path)})")
     if sources is not None and Path(sources).is_dir():
         for path in literate_sources.find(Path(sources)):
-            pages = literate_sources.Source(path).pages
+            pages = source_pages(path, parsed)
             if not any(page == f"{kind}/{path.stem}" for page in pages for kind in SECTIONS):
                 out.setdefault(path.stem, f"the stem of {rel(path)}, which is no system's chapter")
             for page in pages:
@@ -153,7 +157,16 @@ class System:
     model: Path
     source: Path | None
     pages: list[str] = field(default_factory=list)
-    titles: dict[str, str] = field(default_factory=dict)
+    _titles: dict[str, str] | None = field(default=None, repr=False)
+
+    @property
+    def titles(self) -> dict[str, str]:
+        """The model's title in each language (:func:`titles_of`), read from the model file when
+        first asked: a build that finds nothing changed reads no model file (nor imports the
+        reader)."""
+        if self._titles is None:
+            self._titles = titles_of(self.model)
+        return self._titles
 
     @property
     def generated(self) -> bool:
@@ -189,18 +202,27 @@ def titles_of(model: Path) -> dict[str, str]:
     return {lang: model.stem for lang in LANGUAGES}
 
 
-def discover(sources: Path, docs: Path | None = None) -> list[System]:
-    """Every system of ``sources`` (ordered), with the pages its chapter produces; a
-    :class:`BuildError` for a model file it cannot take (:func:`model_files`)."""
+def source_pages(path: Path, parsed: Any = None) -> list[str]:
+    """The page of each cell of the literate source ``path``: from ``parsed`` (the cache of
+    parsed sources, :class:`mdof.report.cache.ParsedSources`) when given, else read now."""
+    if parsed is not None:
+        return parsed.pages(path)
     from mdof.report.sources import Source
 
+    return Source(path).pages
+
+
+def discover(sources: Path, docs: Path | None = None, parsed: Any = None) -> list[System]:
+    """Every system of ``sources`` (ordered), with the pages its chapter produces; a
+    :class:`BuildError` for a model file it cannot take (:func:`model_files`). ``parsed``: the
+    cache of parsed sources (:func:`source_pages`)."""
     sources = Path(sources)
     out = []
-    for model in model_files(sources, docs):
+    for model in model_files(sources, docs, parsed):
         own = sources / f"{model.stem}.py"
-        system = System(model.stem, model, own if own.is_file() else None, titles=titles_of(model))
+        system = System(model.stem, model, own if own.is_file() else None)
         if system.source is not None:
-            system.pages = list(dict.fromkeys(Source(own).pages))
+            system.pages = list(dict.fromkeys(source_pages(own, parsed)))
         else:
             system.pages = [f"{kind}/{model.stem}" for kind in ("fbd", "lagrange", "results")]
         out.append(system)
