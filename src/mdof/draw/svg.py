@@ -6,6 +6,13 @@ of the figure, a save can be skipped: with a ``store`` (a folder kept between bu
 :func:`save_svg` keys the figure by its whole state (:func:`figure_key`) and copies the SVG a
 previous save of the same state wrote; an edit that changes one plot of a page redraws all
 of them but renders only that one again.
+
+The report's build also shares one cache of parsed mathtext between every renderer
+(:func:`share_mathtext`, a patch of matplotlib's private ``MathTextParser._parse_cached``):
+installed by the build (the first figure a source saves into the builder's store, or the live
+preview's replay of the labels, :func:`replay_mathtext`), never by importing this module, and
+removed by :func:`unshare_mathtext` (or scoped by :func:`shared_mathtext`). The bytes are the
+same with it and without it.
 """
 from __future__ import annotations
 
@@ -18,12 +25,13 @@ import matplotlib
 #: Salt of the SVG ids, so that two saves of one figure give the same bytes.
 SVG_HASHSALT = "mdof-figures"
 
-#: Size of the shared cache of parsed mathtext (see :func:`_share_mathtext_cache`).
+#: Size of the shared cache of parsed mathtext (see :func:`share_mathtext`).
 MATHTEXT_CACHE = 4096
 
 
-def _share_mathtext_cache(size: int = MATHTEXT_CACHE) -> None:
-    """One cache of parsed mathtext for every renderer, of ``size`` entries.
+def share_mathtext(size: int = MATHTEXT_CACHE) -> bool:
+    """One cache of parsed mathtext for every renderer, of ``size`` entries, from now on in this
+    process (until :func:`unshare_mathtext`); ``True`` if this call installed it.
 
     matplotlib caches a parse per ``MathTextParser`` instance (50 entries), and every renderer
     (one per figure and per save) makes its own: each label of a page's figures was parsed anew
@@ -33,9 +41,11 @@ def _share_mathtext_cache(size: int = MATHTEXT_CACHE) -> None:
     """
     from matplotlib.mathtext import MathTextParser
 
-    if getattr(MathTextParser, "_mdof_shared", False):
-        return
-    compute = MathTextParser._parse_cached.__wrapped__
+    global _shared, _original
+    if _shared is not None:
+        return False
+    original = MathTextParser.__dict__["_parse_cached"]
+    compute = original.__wrapped__  # matplotlib's own parse, under its per-instance lru_cache
     instances: dict[str, MathTextParser] = {}
 
     @functools.lru_cache(size)
@@ -48,12 +58,35 @@ def _share_mathtext_cache(size: int = MATHTEXT_CACHE) -> None:
         return shared(self._output_type, s, dpi, prop, antialiased, load_glyph_flags)
 
     MathTextParser._parse_cached = _parse_cached
-    MathTextParser._mdof_shared = True
-    global _shared
-    _shared = shared
+    _shared, _original = shared, original
+    return True
 
 
-_shared = None  # the shared cache (functools.lru_cache), once installed
+def unshare_mathtext() -> None:
+    """matplotlib's own ``_parse_cached`` again (each renderer its own cache)."""
+    from matplotlib.mathtext import MathTextParser
+
+    global _shared, _original
+    if _shared is not None:
+        MathTextParser._parse_cached = _original
+        _shared = _original = None
+        _parsed.clear()
+
+
+@contextlib.contextmanager
+def shared_mathtext(size: int = MATHTEXT_CACHE):
+    """A block within which every renderer shares one cache of parsed mathtext
+    (:func:`share_mathtext`); the patch is removed after it if the block installed it."""
+    installed = share_mathtext(size)
+    try:
+        yield
+    finally:
+        if installed:
+            unshare_mathtext()
+
+
+_shared = None  # the shared cache (functools.lru_cache), while installed
+_original = None  # matplotlib's MathTextParser._parse_cached, while the shared cache replaces it
 
 
 #: The mathtext this process asked to parse since it started (or since its last replay), in
@@ -72,9 +105,10 @@ def recorded_mathtext() -> str:
 
 def replay_mathtext(*paths: Path | str) -> int:
     """Parse again the mathtext recorded in ``paths`` (:func:`recorded_mathtext`), filling the
-    shared cache ahead of the figures that need it: the live preview's waiting kernels parse
-    the labels of the sources the last build ran (a fifth of a page's figure time). A file
-    that is missing or not such a record is skipped. Returns the number of parses.
+    shared cache ahead of the figures that need it (installing it, :func:`share_mathtext`): the
+    live preview's waiting kernels parse the labels of the sources the last build ran (a fifth
+    of a page's figure time). A file that is missing or not such a record is skipped. Returns
+    the number of parses.
 
     The parse of a label depends only on its arguments, which the record holds whole, so a
     replayed entry is the one the figure would have made.
@@ -85,6 +119,7 @@ def replay_mathtext(*paths: Path | str) -> int:
     from matplotlib.ft2font import LoadFlags
     from matplotlib.mathtext import MathTextParser
 
+    share_mathtext()
     parsers: dict[str, MathTextParser] = {}
     count = 0
     for path in paths:
@@ -106,9 +141,6 @@ def replay_mathtext(*paths: Path | str) -> int:
                 continue
     _parsed.clear()  # what the process needs is recorded from here on, not what was replayed
     return count
-
-
-_share_mathtext_cache()
 
 
 @contextlib.contextmanager

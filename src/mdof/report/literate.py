@@ -204,6 +204,10 @@ def figure(
 
     kept, context = os.environ.get(ENV_SVG_STORE), os.environ.get(ENV_DERIVED_KEY, "")
     store = Store(Path(kept), ".svg") if kept else None
+    if kept:  # a build: every renderer of this kernel shares the parsed labels (same bytes)
+        from mdof.draw.svg import share_mathtext
+
+        share_mathtext()
     layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
     for lang in LANGUAGES:
         # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).

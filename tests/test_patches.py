@@ -1,0 +1,135 @@
+"""The speed-ups that patch a pinned dependency's private parts (issue #20, part 5): each is
+installed by the build, for its span, and each test here fails when the pinned version no longer
+has what the patch relies on, or when the patch's effect is no longer seen.
+
+* the figures' shared cache of parsed mathtext (matplotlib's ``MathTextParser._parse_cached``,
+  :func:`mdof.draw.svg.share_mathtext`), installed by a figure saved into the build's store and
+  by the live preview's replay of the labels;
+* the theme's files listed once per process (the site engine's ``Theme.get_env`` and
+  ``Files.add_files_from_theme``, :func:`mdof.report.engine.theme_listed_once`), installed by
+  the engine's build.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def labelled_figure():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2, 1.5))
+    ax = fig.add_subplot()
+    ax.set_xlabel(r"$\ddot{x}_{1}$ (m/s²)")
+    ax.set_ylabel(r"$\theta_{2}$")
+    return fig
+
+
+def test_the_shared_mathtext_cache_relies_on_what_matplotlib_has(tmp_path):
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.mathtext import MathTextParser
+
+    from mdof.draw import svg
+
+    svg.unshare_mathtext()  # matplotlib's own, whatever ran before in this process
+    original = MathTextParser.__dict__["_parse_cached"]
+    # what the patch relies on: a per-instance lru_cache over the parse, its arguments, and the
+    # output type each instance keeps (the replay makes a parser from it)
+    assert hasattr(original, "cache_info") and callable(original.__wrapped__)
+    assert list(inspect.signature(original.__wrapped__).parameters) == [
+        "self", "s", "dpi", "prop", "antialiased", "load_glyph_flags"]
+    assert (MathTextParser("path")._output_type, MathTextParser("agg")._output_type) == ("vector", "raster")
+    plain = svg.save_svg(labelled_figure(), tmp_path / "plain.svg", svg_id="f").read_bytes()
+    assert svg._parsed == {}  # not installed by importing or saving: nothing recorded
+
+    with svg.shared_mathtext():
+        assert MathTextParser.__dict__["_parse_cached"] is not original
+        before = svg._shared.cache_info()
+        for _ in range(2):  # two renderers, one parse
+            MathTextParser("path").parse(r"$\ddot{q}_{7}$", dpi=72, prop=FontProperties(size=9))
+        after = svg._shared.cache_info()
+        assert (after.misses - before.misses, after.hits - before.hits) == (1, 1)
+        shared = svg.save_svg(labelled_figure(), tmp_path / "shared.svg", svg_id="f").read_bytes()
+        assert any(call[1] == r"$\theta_{2}$" for call in json.loads(svg.recorded_mathtext()))
+    assert MathTextParser.__dict__["_parse_cached"] is original  # removed after the block
+    assert svg._shared is None
+    assert shared == plain  # the same bytes with it and without it
+
+
+def test_a_figure_of_a_build_installs_the_shared_cache(tmp_path, monkeypatch):
+    from matplotlib.mathtext import MathTextParser
+
+    from mdof.draw import svg
+    from mdof.report import literate
+
+    svg.unshare_mathtext()
+    original = MathTextParser.__dict__["_parse_cached"]
+    monkeypatch.setenv(literate.ENV_FIGURES, str(tmp_path / "figures"))
+    monkeypatch.setenv(literate.ENV_STEM, "patches")
+    try:
+        literate.figure("outside", lambda lang: labelled_figure(), caption="x")
+        assert MathTextParser.__dict__["_parse_cached"] is original  # no store: not a build
+        monkeypatch.setenv(literate.ENV_SVG_STORE, str(tmp_path / "store"))
+        literate.figure("inside", lambda lang: labelled_figure(), caption="x")
+        assert MathTextParser.__dict__["_parse_cached"] is not original
+        assert (tmp_path / "store" / "mathtext" / "patches.json").is_file()
+    finally:
+        svg.unshare_mathtext()
+
+
+THEME_PROBE = """
+import json, sys
+from pathlib import Path
+import jinja2
+from mdof.report import engine as engines, site
+
+engine = engines.named(sys.argv[1]).activate()
+files = engine.module("structure.files")
+config = site.load_config(Path(sys.argv[2]), Path(sys.argv[3]), Path(sys.argv[4]), strict=True, engine=engine)
+theme = config.theme
+import inspect
+relies = {"get_env": callable(vars(type(theme)).get("get_env")),
+          "walk": "env.list_templates(filter_func=" in inspect.getsource(files.Files.add_files_from_theme),
+          "dirs": bool(list(theme.dirs)), "static_templates": hasattr(theme, "static_templates")}
+walks = []
+real = jinja2.Environment.list_templates
+def counted(self, *args, **kwargs):
+    walks.append(kwargs.get("filter_func") or (args[1:2] or [None])[0])
+    return real(self, *args, **kwargs)
+jinja2.Environment.list_templates = counted
+
+def listed():
+    found = files.Files([])
+    found.add_files_from_theme(theme.get_env(), config)
+    return sorted(f.src_uri for f in found)
+
+plain = listed()
+with engines.theme_listed_once(theme) as installed:
+    inside = [listed(), listed()]
+    walks_inside = len(walks) - 1
+after = listed()
+print(json.dumps({"relies": relies, "installed": installed, "same": inside == [plain, plain] and after == plain,
+                  "count": len(plain), "walks_inside": walks_inside, "walks": len(walks),
+                  "removed": "get_env" not in vars(theme)}))
+"""
+
+
+@pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
+def test_the_theme_listed_once_relies_on_what_the_engine_has(name, tmp_path):
+    result = subprocess.run([sys.executable, "-c", THEME_PROBE, name, str(ROOT / "mkdocs.yml"), str(ROOT / "docs"),
+                             str(tmp_path / "site")], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    assert seen["relies"] == {"get_env": True, "walk": True, "dirs": True, "static_templates": True}
+    assert seen["installed"] and seen["removed"]
+    assert seen["same"] and seen["count"] > 10  # the theme's files (its scripts, styles, images), the same with the patch
+    assert seen["walks_inside"] == 1  # two listings in the block, one walk of the theme
+    assert seen["walks"] == 3  # and the engine's own walk before and after it
