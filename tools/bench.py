@@ -11,7 +11,8 @@ After the engine table, a report table (``--no-report`` skips it, ``--report-onl
 engine): a clean build of the report (every source, mkdocs), a build with nothing changed, one
 source edited (make report after an edit) and the slowest source alone, beside
 the floor measured in the same run: an empty kernel that imports sympy, numpy, scipy,
-matplotlib and mdof; and the live preview's refresh, measured on ``make serve`` itself (its
+matplotlib and mdof (and, for the build with nothing changed, the bare interpreter: ``python
+-c pass``, least of 5, the build least of 5); and the live preview's refresh, measured on ``make serve`` itself (its
 kernels ready, ``systems/sistema_1.yaml`` edited, from the write to the swapped ``site/``),
 for two edits (:data:`PREVIEW_EDITS`): the initial condition, which changes one figure of the
 page (the others come from the store of saved SVGs), and a spring's stiffness, which changes
@@ -145,6 +146,16 @@ def floor() -> dict[str, float]:
         import shutil
 
         shutil.rmtree(sock, ignore_errors=True)
+    return {"wall": time.perf_counter() - w0, "cpu": _children_cpu() - c0}
+
+
+def interpreter() -> dict[str, float]:
+    """Seconds to start this environment's interpreter and stop it (``python -c pass``): what a
+    build with nothing changed cannot go below."""
+    import subprocess
+
+    c0, w0 = _children_cpu(), time.perf_counter()
+    subprocess.run([sys.executable, "-c", "pass"], check=True)
     return {"wall": time.perf_counter() - w0, "cpu": _children_cpu() - c0}
 
 
@@ -309,9 +320,10 @@ def report_table() -> None:
         shutil.copytree(os.path.join(ROOT, "derivations"), os.path.join(tmp, "derivations"),
                         ignore=shutil.ignore_patterns("figures", "__pycache__"))
         fl = min((floor() for _ in range(2)), key=lambda r: r["wall"])
+        bare = min((interpreter() for _ in range(5)), key=lambda r: r["wall"])
         clean = build(tmp, "--force")
         slow_name = max(clean["ran"], key=clean["ran"].get) if clean["ran"] else None
-        same = min((build(tmp) for _ in range(2)), key=lambda r: r["wall"])
+        same = min((build(tmp) for _ in range(5)), key=lambda r: r["wall"])
         edits = []
         for _ in range(2):
             _edit(tmp, "sistema_1.py")
@@ -332,7 +344,9 @@ def report_table() -> None:
         print(f"{'slowest source alone (' + os.path.basename(slow_name) + ', + mkdocs)':<50}{cell(slow):>16}")
         print(f"{'clean build (every source, mkdocs)':<50}{cell(clean):>16}  "
               f"{clean['wall'] / slow['wall']:>8.2f} × slowest source (goal ≤ 2.5)")
-    print(f"{'nothing changed':<50}{cell(same):>16}  {same['wall'] / fl['wall']:>8.2f} × floor")
+    print(f"{'bare interpreter (python -c pass)':<50}{cell(bare):>16}")
+    print(f"{'nothing changed':<50}{cell(same):>16}  {same['wall'] / fl['wall']:>8.2f} × floor, "
+          f"{same['wall'] - bare['wall']:.2f} s beyond the bare interpreter (goal ≤ 0.5)")
     print(f"{'one source edited (sistema_1.py, make report)':<50}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
     print(f"{'':<50}ran: {', '.join(os.path.basename(k) for k in edit['ran']) or 'nothing'}")
     print("preview refresh (make serve: warm kernels; from the write of sistema_1.yaml to site/ swapped)")
