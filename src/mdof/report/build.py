@@ -116,6 +116,9 @@ def build_report(args: argparse.Namespace) -> None:
 
     # The systems first: a model file discovery cannot take stops the build before it writes.
     common = cache.dependencies_digest(sources_dir, args.root)
+    pool = getattr(args, "pool", None)  # the live preview's warm kernels: ready for the next edit
+    if pool is not None:  # even when this build finds nothing changed
+        pool.prepare(str(sources_dir), common)
     parsed = cache.ParsedSources(build / "cache" / cache.PARSED, common)
     found = systems.discover(sources_dir, docs, parsed)
 
