@@ -337,7 +337,7 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
     from mdof.report import build, execute
 
     args = build.parse_args(extra, Path(root))
-    problem = build.missing_tools()
+    problem = build.missing_tools(args.engine)
     if problem:  # the supervisor prints it
         conn.send({"error": problem})
         return
