@@ -210,6 +210,7 @@ def test_an_edit_of_a_page_or_a_lost_figure_is_built_again(built, tmp_path):
     page.write_text(page.read_text(encoding="utf-8") + "\nA sentence added after the build.\n", encoding="utf-8")
     edited, imported = probed_builder(tmp_path, FIXTURES / "sources", docs=docs)
     assert edited.returncode == 0 and "mkdocs build" in edited.stdout and "mkdocs" in imported
+    assert "sympy" not in imported and "jupytext" not in imported  # only the engine had to run
     assert "A sentence added after the build." in (tmp_path / "site" / "en" / "index.html").read_text(encoding="utf-8")
     assert "running" not in edited.stdout  # the sources are still cached
     shutil.rmtree(tmp_path / "figures" / "demo")
@@ -228,7 +229,7 @@ def test_parsed_sources_are_kept_under_their_bytes(tmp_path):
     parsed = cache.ParsedSources(tmp_path / "parsed", "digest")
     assert parsed.pages(path) == literate_sources.Source(path).pages
     kept = list((tmp_path / "parsed").iterdir())
-    assert len(kept) == 1
+    assert len(kept) == 1 and kept[0].name.startswith("pages-demo-")
     kept[0].write_text('["from the store"]', encoding="utf-8")
     assert parsed.pages(path) == ["from the store"]  # read from the store, not parsed again
     path.write_text('# %% page="other"\nx = 1\n', encoding="utf-8")
@@ -237,6 +238,11 @@ def test_parsed_sources_are_kept_under_their_bytes(tmp_path):
     for _ in range(2):  # a source that cannot be read says so at every build
         with pytest.raises(BuildError, match="before any page= marker"):
             parsed.pages(path)
+    from mdof.report.systems import titles_of
+
+    model = tmp_path / "sistema_1.yaml"
+    model.write_bytes((ROOT / "derivations" / "systems" / "sistema_1.yaml").read_bytes())
+    assert parsed.titles(model) == titles_of(model) and parsed.titles(model)["en"].startswith("System 1")
 
 
 def test_forced_rebuild_gives_the_same_bytes(built):

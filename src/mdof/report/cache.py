@@ -219,31 +219,47 @@ PARSED = "_parsed"
 
 
 class ParsedSources:
-    """The page of each cell of a literate source (what discovery needs of it), kept in a store
-    (``build/cache/_parsed``) under a key of the source's bytes and of ``common`` (the package,
-    whose :mod:`mdof.report.sources` reads them, and the pinned Jupytext): reading a source with
-    Jupytext takes a tenth of a second, and discovery reads each one at every build. A source
-    that cannot be read is read again (and its error said) at every build."""
+    """What the builder reads of a file before anything runs, kept in a store
+    (``build/cache/_parsed``) under a key of the file's bytes and of ``common`` (the package,
+    whose readers read them, and the pinned Jupytext and PyYAML): the page of each cell of a
+    literate source (:meth:`pages`; reading a source with Jupytext takes a tenth of a second,
+    and discovery reads each one at every build) and the titles of a model file
+    (:meth:`titles`; the model reader imports SymPy). A file that cannot be read is read again
+    (and its error said) at every build."""
 
     def __init__(self, folder: Path, common: str):
         self.store, self.common = Store(Path(folder), ".json"), common
 
-    def pages(self, path: Path) -> list[str]:
-        data = Path(path).read_bytes()
-        key = hashlib.sha256(f"pages\n{self.common}\n{Path(path).name}\n".encode() + data).hexdigest()[:32]
-        found = self.store.find(Path(path).stem, key)
+    def _kept(self, kind: str, path: Path, read: Any, valid: Any) -> Any:
+        path = Path(path)
+        data = path.read_bytes()
+        key = hashlib.sha256(f"{kind}\n{self.common}\n{path.name}\n".encode() + data).hexdigest()[:32]
+        name = f"{kind}-{path.stem}"
+        found = self.store.find(name, key)
         if found is not None:
             try:
-                pages = json.loads(found.read_text(encoding="utf-8"))
-                if isinstance(pages, list) and all(isinstance(p, str) for p in pages):
-                    return pages
+                value = json.loads(found.read_text(encoding="utf-8"))
+                if valid(value):
+                    return value
             except (OSError, ValueError):
                 pass
+        value = read(path)
+        self.store.keep(name, key, json.dumps(value, ensure_ascii=False).encode())
+        return value
+
+    def pages(self, path: Path) -> list[str]:
+        """The page of each cell of the literate source ``path`` (:class:`mdof.report.sources.Source`)."""
         from mdof.report.sources import Source
 
-        pages = Source(Path(path)).pages
-        self.store.keep(Path(path).stem, key, json.dumps(pages).encode())
-        return pages
+        return self._kept("pages", path, lambda p: Source(p).pages,
+                          lambda v: isinstance(v, list) and all(isinstance(x, str) for x in v))
+
+    def titles(self, model: Path) -> dict[str, str]:
+        """The title of the model file ``model`` in each language (:func:`mdof.report.systems.titles_of`)."""
+        from mdof.report.systems import titles_of
+
+        return self._kept("titles", model, titles_of,
+                          lambda v: isinstance(v, dict) and all(isinstance(x, str) for x in v.values()))
 
 
 # --------------------------------------------------------------------------- stores

@@ -158,14 +158,16 @@ class System:
     source: Path | None
     pages: list[str] = field(default_factory=list)
     _titles: dict[str, str] | None = field(default=None, repr=False)
+    _parsed: Any = field(default=None, repr=False, compare=False)  # the cache of what discovery read
 
     @property
     def titles(self) -> dict[str, str]:
         """The model's title in each language (:func:`titles_of`), read from the model file when
-        first asked: a build that finds nothing changed reads no model file (nor imports the
-        reader)."""
+        first asked (a build that finds nothing changed reads no model file), or from the
+        cache discovery was given (:class:`mdof.report.cache.ParsedSources`: the model reader
+        is not imported)."""
         if self._titles is None:
-            self._titles = titles_of(self.model)
+            self._titles = self._parsed.titles(self.model) if self._parsed is not None else titles_of(self.model)
         return self._titles
 
     @property
@@ -220,7 +222,7 @@ def discover(sources: Path, docs: Path | None = None, parsed: Any = None) -> lis
     out = []
     for model in model_files(sources, docs, parsed):
         own = sources / f"{model.stem}.py"
-        system = System(model.stem, model, own if own.is_file() else None)
+        system = System(model.stem, model, own if own.is_file() else None, _parsed=parsed)
         if system.source is not None:
             system.pages = list(dict.fromkeys(source_pages(own, parsed)))
         else:
