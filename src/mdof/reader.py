@@ -615,13 +615,10 @@ class _Reader:
         entry = f"joints.{name}"
         self.identifier(name, entry)
         kind = raw.get("type")
-        body = raw.get("body")
-        if body not in self.model._bodies:
-            self.fail(f"unknown body {body!r}", entry, "body")
-        at = self.point_ref(raw.get("at", body), entry, "at")
         cls = joint_class(kind)
         if cls is None:
             self.fail(f"unknown joint type {kind!r} ({', '.join(JOINTS)})", entry, "type")
+        body, at = cls.subject(self, name, raw)  # body and at (a gear pair reads its bodies)
         return cls.read(self, name, raw, body, at)
 
     # -- whole-model checks ------------------------------------------------------------------

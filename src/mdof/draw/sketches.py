@@ -1,7 +1,7 @@
 """How each kind of joint, element and load is drawn in a schematic: one function per kind.
 
 Three registries, keyed by the model's ``kind`` strings: :data:`JOINTS` (``j.kind``:
-``pin``, ``surface``), :data:`ELEMENTS` (``e.kind``: ``spring``, ``damper``) and
+``pin``, ``surface``, ``gear``), :data:`ELEMENTS` (``e.kind``: ``spring``, ``damper``) and
 :data:`LOADS` (``load.kind``: ``force``, ``moment``). A new kind adds its drawing by
 registering one function here, without touching the schematic::
 
@@ -41,7 +41,7 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
-from .canvas import hatch, pin, damper, spring
+from .canvas import damper, dot, hatch, pin, spring
 from .geometry import perp, unit
 from .shapes import Block
 from .style import COLOURS, FONT, words
@@ -201,6 +201,26 @@ def _pin(sc: "Scene", j) -> None:
         cv.label(f"${j.at}$", p, prefer=[(-1, 1), (1, 1)], fontsize=FONT - 1)
     sc.named.add(j.at)
     pin(cv, p, r)
+
+
+@JOINTS.register("gear")
+def _gear(sc: "Scene", j) -> None:
+    """A gear pair: the two pitch circles (dash-dotted, as a drawing of gears shows them)
+    touching at the pitch point, a stretch of their common tangent there, the point named."""
+    frame, cv, u = sc.frame, sc.cv, sc.u
+    gid = f"joint:{j.name}"
+    a = np.linspace(0.0, 2 * np.pi, 121)
+    for body, r in zip(j.bodies, j.radii):
+        c, rn = frame.pos(body), frame.num(r)
+        cv.line(c + rn * np.c_[np.cos(a), np.sin(a)], lw=0.9, ls="-.", zorder=4, gid=gid)
+    P = frame.vec(j.pitch_point(sc.model))
+    t = unit(frame.vec(j.tangent(sc.model)))
+    cv.line([P - 0.3 * u * t, P + 0.3 * u * t], lw=0.9, zorder=4, gid=gid)
+    dot(cv, P, 0.05 * u, filled=True)
+    if j.name not in sc.named:
+        sc.named.add(j.name)
+        e = perp(t)
+        cv.label(f"${j.name}$", P + t * 0.1 * u, prefer=[t, -t, e], fontsize=FONT - 1)
 
 
 # ----------------------------------------------------------------------------------------

@@ -10,12 +10,13 @@ from __future__ import annotations
 from ..keys import Case, Entry, Variants
 from .base import COMMON, REGISTRY, Joint, latex_name, register
 from .cable import Cable
+from .gear import Gear
 from .link import Link
 from .pin import Pin
 from .rolling import Rolling
 from .surface import Surface
 
-__all__ = ["REGISTRY", "Cable", "Joint", "Link", "Pin", "Rolling", "Surface", "entry_keys", "joint_class",
+__all__ = ["REGISTRY", "Cable", "Gear", "Joint", "Link", "Pin", "Rolling", "Surface", "entry_keys", "joint_class",
            "latex_name", "register"]
 
 
@@ -25,8 +26,8 @@ def joint_class(kind: str) -> type[Joint] | None:
 
 
 def entry_keys() -> Variants:
-    """The keys of a ``joints:`` entry (:mod:`mdof.keys`), by its ``type``: :data:`base.COMMON`
-    and the kind's own ``KEYS``."""
+    """The keys of a ``joints:`` entry (:mod:`mdof.keys`), by its ``type``: the kind's ``common``
+    (:data:`base.COMMON` for most) and its own ``KEYS``."""
     kinds = dict.fromkeys(REGISTRY.values())  # each class once, with its aliases
-    return Variants(tuple(Case(COMMON + cls.KEYS + Entry({}, what=f"a {cls.kind} joint"), when="type",
+    return Variants(tuple(Case(cls.common + cls.KEYS + Entry({}, what=f"a {cls.kind} joint"), when="type",
                                equals=(cls.kind, *cls.aliases)) for cls in kinds))

@@ -5,8 +5,10 @@ is a small subclass (modelled on ``sympy.physics.mechanics.Joint``) that owns, t
 hooks:
 
 * :meth:`Joint.read` — reading its entry of the model file (``joints: {NAME: {type: KIND, …}}``),
-  whose keys beyond the ones every joint has (:data:`COMMON`) it declares in ``KEYS``
-  (:mod:`mdof.keys`: the reader refuses any other key, ``mdof schema`` publishes them);
+  whose keys beyond the ones every joint has (``common``, :data:`COMMON` unless the kind names
+  its bodies otherwise) it declares in ``KEYS`` (:mod:`mdof.keys`: the reader refuses any other
+  key, ``mdof schema`` publishes them); :meth:`Joint.subject` reads which body it is on and
+  where (``body`` and ``at``, unless the kind reads them otherwise: a gear pair's ``bodies``);
 * its reaction symbols and their LaTeX names (``reactions``, ``latex``);
 * :meth:`Joint.forces` — the :class:`~mdof.forces.Force` records it puts on each body's
   free-body diagram (by default the reactions along :meth:`Joint.directions` at ``at``);
@@ -28,7 +30,7 @@ Adding a kind: a module in :mod:`mdof.joints` with a subclass decorated by :func
 imported from ``mdof/joints/__init__.py``.
 
     >>> sorted(REGISTRY)
-    ['cable', 'guide', 'link', 'pin', 'rolling', 'surface']
+    ['cable', 'gear', 'guide', 'link', 'pin', 'rolling', 'surface']
 """
 from __future__ import annotations
 
@@ -88,13 +90,26 @@ class Joint:
 
     kind: ClassVar[str] = ""
     aliases: ClassVar[tuple[str, ...]] = ()
-    #: The keys its entry takes besides :data:`COMMON`.
+    #: The keys its entry takes besides ``common``.
     KEYS: ClassVar[Entry] = Entry({})
+    #: The keys every joint of the kind shares: :data:`COMMON` (a kind that does not read
+    #: ``body`` and ``at`` replaces it).
+    common: ClassVar[Entry] = COMMON
     sketch_stage: ClassVar[str] = "joints"  # when ``sketch`` (if the class has one) draws
     sketch_at_point: ClassVar[bool] = False  # ``sketch`` draws a support at ``at``
     sketch_pulls: ClassVar[bool] = False  # its forces are drawn pulling away from the body (a tension)
 
     # -- reading -------------------------------------------------------------------------------
+    @classmethod
+    def subject(cls, reader, name: str, raw: dict) -> tuple[str, str]:
+        """(body, at) of a ``joints:`` entry, checked: ``body`` a body of the model, ``at`` a
+        point or a body (the body's centre when left out)."""
+        entry = f"joints.{name}"
+        body = raw.get("body")
+        if not isinstance(body, str) or body not in reader.model._bodies:
+            reader.fail(f"unknown body {body!r}", entry, "body")
+        return body, reader.point_ref(raw.get("at", body), entry, "at")
+
     @classmethod
     def read(cls, reader, name: str, raw: dict, body: str, at: str) -> "Joint":
         """The joint of a ``joints:`` entry; ``body`` and ``at`` are already checked names.

@@ -425,6 +425,59 @@ def lagrange_section(d):
     shown = linearised_steps(d, lin, [t.lhs for t in lag.terms], "lag", eom)
     matrix_form(shown or eom, linearised=bool(shown), note="lagrange_symmetric")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "lag-matrix"))
+    equivalent_shaft(d)
+
+
+def referred_shaft(d):
+    """For a one-coordinate model with a gear pair, what the equivalent shaft is read from:
+    ``(gear, other, ratio, J_eq, k_eq)`` with ``gear`` the gear whose angle is ± the coordinate
+    (the shaft everything is referred to), ``ratio`` r_gear/r_other (the other gear turns by
+    ∓ratio times that angle), J_eq = M₁₁ and k_eq = K₁₁ of the linear model (nothing typed: a
+    gear's inertia enters M by ½ J φ̇², φ = ratio·θ); ``None`` when there is no such gear."""
+    m = d.model
+    if len(m.q) != 1:
+        return None
+    q = m.q[0]
+    for j in m.joints:
+        if j.kind != "gear":
+            continue
+        for ref, other, (r_ref, r_other) in ((j.body, j.other, j.radii), (j.other, j.body, j.radii[::-1])):
+            if abs(sp.diff(m.body(ref).angle, q)) == 1:
+                return ref, other, r_ref / r_other, d.linear.M[0, 0], d.linear.K[0, 0]
+    return None
+
+
+def equivalent_shaft(d):
+    """A gear pair referred to one shaft: the equivalent inertia J_eq = M₁₁ and stiffness
+    k_eq = K₁₁ of the one-coordinate model, written with the gear ratio, J₁ + J₂ (r₁/r₂)²
+    as a textbook writes them (the ratio kept whole when it is a ratio of two parameters)."""
+    found = referred_shaft(d)
+    if found is None:
+        return
+    ref, other, ratio, J_eq, k_eq = found
+    options = _options(d)
+    num_, den = sp.fraction(ratio)
+    shown = {}
+    if num_.is_Symbol and den.is_Symbol:
+        # r₁ = n r₂, n shown as (r₁/r₂): the other shaft's terms carry n², the ratio squared.
+        n = sp.Dummy("n", positive=True)
+        names = dict(options["symbol_names"])
+        names[n] = rf"\left(\frac{{{tex(d, num_)}}}{{{tex(d, den)}}}\right)"
+        options = {**options, "symbol_names": names, "parameters": [*options["parameters"], n]}
+        for key, value in (("J", J_eq), ("k", k_eq)):
+            with_n = sp.expand(value.subs(num_, n * den))
+            require(sp.expand(with_n.subs(n, ratio) - value) == 0, system=Path(d.model.source).stem,
+                    check="equivalent shaft", detail=f"{key}_eq written with the gear ratio")
+            shown[key] = latex(with_n, **options)
+    J_tex = shown.get("J")
+    k_tex = shown.get("k")
+    lines = [rf"J_{{eq}} &= M_{{11}} = {J_tex + ' = ' if J_tex and J_tex != tex(d, J_eq) else ''}{tex(d, J_eq)}",
+             rf"k_{{eq}} &= K_{{11}} = {k_tex + ' = ' if k_tex and k_tex != tex(d, k_eq) else ''}{tex(d, k_eq)}"]
+    say(**{lang: words("equivalent_shaft", lang, gear=plain.markdown(name(d, ref, lang)),
+                       other=plain.markdown(name(d, other, lang)), coordinate=d.model.coordinates[0].latex,
+                       ratio=tex(d, ratio))
+           for lang in LANGUAGES})
+    md(numbered(r"\begin{aligned} " + r" \\ ".join(lines) + r" \end{aligned}", "equivalent-shaft"))
 
 
 def pivot_inertia(d):
@@ -440,6 +493,8 @@ def pivot_inertia(d):
         rest = {s: 0 for s in d.model.q}
         arm = (b.position.subs(rest) - point.local)
         d2 = sp.simplify(arm.dot(arm))
+        if d2 == 0:  # pinned at its centre (a gear, a pulley): I_O is I_G, no step to show
+            continue
         io = sp.factor(b.inertia + b.mass * d2)
         dist = sp.sqrt(d2)
         say_words("pivot_inertia_intro", pivot=pivot)

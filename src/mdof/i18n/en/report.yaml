@@ -50,6 +50,7 @@ from_potential: '$V$'
 from_potential_or_dissipation: '$V$ or $D$'
 coordinate_title: '**Coordinate** ${coordinate}$: the terms of {general} and the equation they give'
 lagrange_symmetric: '(symmetric matrices)'
+equivalent_shaft: '**Equivalent shaft.** Referred to the shaft that turns by the coordinate ${coordinate}$ (that of {gear}), the gear pair is one disk on one shaft: the one-coordinate mass matrix is the equivalent inertia and the stiffness matrix the equivalent stiffness. The inertia and the stiffness of the other shaft ({other}) enter multiplied by the square of the gear ratio ${ratio}$: that shaft turns ${ratio}$ times as far, and its kinetic and potential energies grow with the square of its angle.'
 
 # -- agreement of the two routes (check_*: the engine's names of its checks, translated)
 check_numeric: 'same accelerations at test state {n} (positions and velocities chosen at random)'

@@ -50,6 +50,7 @@ from_potential: '$V$'
 from_potential_or_dissipation: '$V$ ni de $D$'
 coordinate_title: '**Coordenada** ${coordinate}$: los términos de {general} y la ecuación que resulta'
 lagrange_symmetric: '(matrices simétricas)'
+equivalent_shaft: '**Eje equivalente.** Referido al eje que gira la coordenada ${coordinate}$ (el de {gear}), el par de engranajes equivale a un solo disco sobre un solo eje: la matriz de masa de una coordenada es la inercia equivalente y la de rigidez, la rigidez equivalente. La inercia y la rigidez del otro eje ({other}) entran multiplicadas por el cuadrado de la relación de transmisión ${ratio}$: ese eje gira ${ratio}$ veces lo que gira el primero, y sus energías cinética y potencial crecen con el cuadrado de su ángulo.'
 
 # -- agreement of the two routes (check_*: the engine's names of its checks, translated)
 check_numeric: 'mismas aceleraciones en el estado de prueba {n} (posiciones y velocidades elegidas al azar)'
