@@ -294,7 +294,8 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
             else:
                 push_first = f.kind == "reaction" and isinstance(s, Block)
             pulls = getattr(joints.get(f.source), "sketch_pulls", False)  # a string: from its point
-            arrow = _best(_candidates(s, p, d, ell, push_first, shift=not pulls), s, placed, tol)
+            on_point = pulls or getattr(joints.get(f.source), "sketch_on_point", False)  # a mesh force: at P
+            arrow = _best(_candidates(s, p, d, ell, push_first, shift=not on_point), s, placed, tol)
         cv.arrow(arrow.tail, arrow.head, color=colour, gid=gid)
         placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))
         _label_arrow(cv, arrow, label, colour)

@@ -206,15 +206,22 @@ def _pin(sc: "Scene", j) -> None:
 @JOINTS.register("gear")
 def _gear(sc: "Scene", j) -> None:
     """A gear pair: the two pitch circles (dash-dotted, as a drawing of gears shows them)
-    touching at the pitch point, a stretch of their common tangent there, the point named."""
+    touching at the pitch point, short teeth outside them (none where they mesh, at P), a
+    stretch of their common tangent at P, the point named."""
     frame, cv, u = sc.frame, sc.cv, sc.u
     gid = f"joint:{j.name}"
     a = np.linspace(0.0, 2 * np.pi, 121)
+    P = frame.vec(j.pitch_point(sc.model))
+    t = unit(frame.vec(j.tangent(sc.model)))
     for body, r in zip(j.bodies, j.radii):
         c, rn = frame.pos(body), frame.num(r)
         cv.line(c + rn * np.c_[np.cos(a), np.sin(a)], lw=0.9, ls="-.", zorder=4, gid=gid)
-    P = frame.vec(j.pitch_point(sc.model))
-    t = unit(frame.vec(j.tangent(sc.model)))
+        depth = min(0.12 * rn, 0.08 * u)
+        count = max(12, int(2 * np.pi * rn / (0.12 * u)))  # teeth about as far apart on both
+        for b in np.linspace(0.0, 2 * np.pi, count, endpoint=False):
+            e = np.array([np.cos(b), np.sin(b)])
+            if np.hypot(*(c + rn * e - P)) > 0.25 * u:
+                cv.line([c + rn * e, c + (rn + depth) * e], lw=1.1, zorder=4, gid=gid)
     cv.line([P - 0.3 * u * t, P + 0.3 * u * t], lw=0.9, zorder=4, gid=gid)
     dot(cv, P, 0.05 * u, filled=True)
     if j.name not in sc.named:
@@ -230,10 +237,14 @@ def _gear(sc: "Scene", j) -> None:
 
 @LOADS.register("moment")
 def _moment(sc: "Scene", load) -> None:
-    """A couple: a circular arrow round the body's centre."""
+    """A couple: a circular arrow round the body's centre; several on one body (a shaft's
+    restoring moment and a driving torque) on arcs of growing radius, each turned a little
+    further, so that neither hides the other."""
     colour = COLOURS["applied"]
     s = sc.shapes[load.body]
-    _, pts = sc.cv.arc(s.center, 0.45 * sc.u, -0.6, 3.6, color=colour, gid=f"load:{load.name}")
+    i = [x.name for x in sc.model.loads if x.kind == "moment" and x.body == load.body].index(load.name)
+    _, pts = sc.cv.arc(s.center, (0.45 + 0.2 * i) * sc.u, -0.6 + 0.9 * i, 3.6 + 0.9 * i, color=colour,
+                       gid=f"load:{load.name}")
     sc.cv.label(mathtext(load.latex), pts[-1], prefer=[(1, 1)], color=colour)
 
 

@@ -20,7 +20,9 @@ hooks:
   no engine module imports matplotlib), at the stage ``sketch_stage`` (``ground``: before the
   floors and walls, ``joints``: after them); ``sketch_at_point`` says it draws the support at
   ``at`` (no wall goes there); ``sketch_pulls`` that the free-body diagram draws its forces
-  pulling away from the body, as a string's or a cable's tension. A kind without it is drawn by a function of
+  pulling away from the body, as a string's or a cable's tension; ``sketch_on_point`` that they are
+  drawn through their point, not shifted across their line to clear the body (a gear's mesh
+  force at the pitch point). A kind without it is drawn by a function of
   :mod:`mdof.draw.sketches`.
 
 An ideal joint does no work, so the Lagrange route needs nothing from it: its constraint is in
@@ -98,6 +100,7 @@ class Joint:
     sketch_stage: ClassVar[str] = "joints"  # when ``sketch`` (if the class has one) draws
     sketch_at_point: ClassVar[bool] = False  # ``sketch`` draws a support at ``at``
     sketch_pulls: ClassVar[bool] = False  # its forces are drawn pulling away from the body (a tension)
+    sketch_on_point: ClassVar[bool] = False  # its forces are drawn at their point, never shifted off it
 
     # -- reading -------------------------------------------------------------------------------
     @classmethod

@@ -49,6 +49,7 @@ class Gear(Joint):
     #: A gear pair names its two bodies in ``bodies``: no ``body``, no ``at`` (P is computed).
     common: ClassVar[Entry] = Entry({"type": NAME, "latex": TEXT}, required=("type",))
     KEYS = Entry({"bodies": NAME_PAIR, "radii": PAIR}, required=("bodies", "radii"))
+    sketch_on_point = True  # the mesh force is drawn at the pitch point, along the tangent there
 
     # -- reading -------------------------------------------------------------------------------
     @classmethod
@@ -118,7 +119,7 @@ class Gear(Joint):
         d = model.position(self.other) - model.position(self.body)
         gap = sp.simplify(sp.trigsimp(sp.expand(d[0] ** 2 + d[1] ** 2)) - (r1 + r2) ** 2)
         if gap != 0:
-            apart = sp.sqrt(sp.simplify(sp.trigsimp(sp.expand(d[0] ** 2 + d[1] ** 2))))
+            apart = sp.sqrt(sp.factor(sp.simplify(sp.trigsimp(sp.expand(d[0] ** 2 + d[1] ** 2)))))
             self.fail(model, f"the pitch circles of '{self.body}' and '{self.other}' do not touch: their "
                              f"centres are {sp.sstr(apart)} apart, the radii add up to {sp.sstr(r1 + r2)}", "radii")
         b1, b2 = model.body(self.body), model.body(self.other)
