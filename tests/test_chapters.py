@@ -17,6 +17,9 @@ from test_site import html_pages, run_builder
 
 #: A model with dampers and an analysis: section, built with the others (issue #17, 5).
 DAMPED = ROOT / "tests" / "fixtures" / "systems" / "damped_chain.yaml"
+#: A gear pair on elastic shafts with an analysis: section (issue #18, 2): its Lagrange page
+#: gives the equivalent shaft.
+GEARS = ROOT / "tests" / "fixtures" / "systems" / "gear_pair.yaml"
 README_EXAMPLE = re.search(r"```yaml\n((?:   )?name: my_system\n.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), re.S)
 EXAMPLE = textwrap.dedent(README_EXAMPLE.group(1)) if README_EXAMPLE else ""
 
@@ -40,14 +43,16 @@ def nav_links(page: Path) -> list[str]:
 
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
-    """A copy of derivations/ with the README's example, an `mdof new` file (with its damper) and
-    the damped chain of the fixtures, built; then built again without the first two."""
+    """A copy of derivations/ with the README's example, an `mdof new` file (with its damper),
+    the damped chain and the gear pair of the fixtures, built; then built again without the
+    first two."""
     assert README_EXAMPLE, "README.md lost its example model file"
     tmp = tmp_path_factory.mktemp("chapters")
     sources = tmp / "derivations"
     shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
     (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
     shutil.copy(DAMPED, sources / "systems" / DAMPED.name)
+    shutil.copy(GEARS, sources / "systems" / GEARS.name)
     made = run_cli("new", "fresh_start", "--dir", sources / "systems", "--lang", "en")
     assert made.returncode == 0, made.stderr
     first = build(tmp, sources)
@@ -56,7 +61,7 @@ def project(tmp_path_factory):
     return tmp, sources, kept / "site", first
 
 
-@pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain"])
+@pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain", "gear_pair"])
 def test_a_model_file_alone_is_a_chapter_in_both_languages(project, stem):
     _, _, site, first = project
     assert f"build/generated/{stem}.py: running" in first.stdout or f"generated/{stem}.py: running" in first.stdout
@@ -114,6 +119,20 @@ def test_a_damped_system_results_page_gives_zeta_and_the_damped_frequency(projec
         assert re.search(r"F_0 = 50\\\)</span> N (sobre|on)", page), lang
     fresh = article(site / "en" / "results" / "fresh_start.html")
     assert "damping ratio" in fresh and "damped natural frequency" in fresh
+
+
+def test_a_gear_pair_lagrange_page_gives_the_equivalent_shaft(project):
+    """The gear pair's generated chapter says, in both languages, what its one-coordinate M and K
+    are: the equivalent inertia and stiffness referred to shaft 1, J_eq = J₁ + J₂ (r₁/r₂)²; its
+    free-body page has the mesh force F_P among the reactions."""
+    _, _, site, _ = project
+    said = {"es": ("Eje equivalente", "relación de transmisión"), "en": ("Equivalent shaft", "gear ratio")}
+    for lang, root in (("es", site), ("en", site / "en")):
+        page = article(root / "lagrange" / "gear_pair.html")
+        for words in said[lang]:
+            assert words in page, (lang, words)
+        assert r"J_{eq} &amp;= M_{11} = J_1 + J_2 \left(\frac{r_1}{r_2}\right)^{2}" in page, lang
+        assert "F_{P}" in article(root / "fbd" / "gear_pair.html"), lang
 
 
 def test_downloads_and_the_notebook_reruns(project, tmp_path):

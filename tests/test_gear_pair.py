@@ -68,6 +68,16 @@ def test_gear_pair_is_one_shaft_of_equivalent_inertia_and_stiffness(d):
     assert same(d.lagrange.rows[0], J_EQ * θdd + K_EQ * θ - τ)
 
 
+def test_gear_pair_natural_frequency_is_the_equivalent_shafts(d):
+    """ω² = k_eq / J_eq in closed form (the characteristic polynomial is a fraction: J₂ r₁²/r₂²),
+    and at the analysis' values ω = √(700/0.04) rad/s."""
+    ω2, = d.linear.symbolic_frequencies()
+    assert same(ω2, K_EQ / J_EQ)
+    values = {"J1": 0.02, "J2": 0.08, "r1": 0.1, "r2": 0.2, "k1": 400, "k2": 1200, "m1": 4, "m2": 8}
+    ω, _ = d.linear.modes(values)
+    assert np.isclose(ω[0], np.sqrt((400 + 1200 * 0.25) / (0.02 + 0.08 * 0.25)))
+
+
 def test_gear_pair_matches_sympy_mechanics(d):
     """sympy.physics.mechanics.LagrangesMethod on the same bodies and moments: the same θ̈."""
     M, f = lagranges_method(d.model)

@@ -155,7 +155,9 @@ class LinearSystem:
         if n > 4:
             return None
         ω2 = sp.Dummy("omega2", positive=True)
-        poly = self.characteristic_polynomial(ω2)
+        # Its roots are its numerator's: an inertia over a radius squared (J₂ r₁²/r₂², I_p/r²)
+        # makes det(K − ω² M) a fraction, whose denominator holds parameters only.
+        poly = sp.numer(sp.together(self.characteristic_polynomial(ω2)))
         roots: list[sp.Expr] = []
         for factor, mult in sp.factor_list(poly)[1]:
             if not factor.has(ω2):

@@ -1,6 +1,6 @@
 """A gear pair in mesh: the pitch circles of two rotating ``bodies`` roll on each other.
 
-``joints: {G: {type: gear, bodies: [gear1, gear2], radii: [r1, r2]}}`` joins two rigid bodies
+``joints: {P: {type: gear, bodies: [gear1, gear2], radii: [r1, r2]}}`` joins two rigid bodies
 whose mass centres are the centres of their pitch circles, of radii r₁ and r₂ (external mesh:
 the centres are r₁ + r₂ apart). Each gear turns about its own pin (a ``pin`` joint of its own);
 this joint only makes them roll. As for a rolling wheel, the constraint is in the kinematics:
@@ -14,7 +14,8 @@ reaction is the tangential mesh force F at P, along t = (−e_y, e_x): −F t on
 +F t on the second (action and reaction), so that F > 0 when the first gear drives the second
 (it resists the first gear's positive turn: moment −r₁ F about G₁, −r₂ F about G₂). The radial
 (separating) component of a real tooth force is left out: ideal involute teeth with zero
-pressure angle, as the textbooks' equivalent-shaft model has it.
+pressure angle, as the textbooks' equivalent-shaft model has it. The drawing (the two pitch
+circles touching at P) is :mod:`mdof.draw.sketches`'s, registered for ``gear``.
 
     >>> import mdof
     >>> m = mdof.load_model("tests/fixtures/systems/gear_pair.yaml")
@@ -57,7 +58,7 @@ class Gear(Joint):
         entry = f"joints.{name}"
         bodies = raw.get("bodies")
         if not (isinstance(bodies, list) and len(bodies) == 2):
-            reader.fail(f"a gear pair needs its two bodies, bodies: [gear1, gear2], got {bodies!r}", entry, "bodies")
+            reader.fail("a gear pair needs its two bodies, bodies: [gear1, gear2]", entry, "bodies")
         for b in bodies:
             if not isinstance(b, str) or b not in reader.model._bodies:
                 reader.fail(f"unknown body {b!r}", entry, "bodies")
@@ -70,7 +71,7 @@ class Gear(Joint):
         entry = f"joints.{name}"
         radii = raw.get("radii")
         if not (isinstance(radii, list) and len(radii) == 2):
-            reader.fail(f"a gear pair needs the two pitch radii, radii: [r1, r2], got {radii!r}", entry, "radii")
+            reader.fail("a gear pair needs the two pitch radii, radii: [r1, r2]", entry, "radii")
         r = tuple(reader.positive(v, entry, "radii", "pitch radius") for v in radii)
         latex = reader.latex(raw, entry, latex_name(name))
         return cls(name, body, at, (sp.Symbol(f"F_{name}", real=True),), (f"F_{{{latex}}}",), None,
