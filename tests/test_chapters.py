@@ -22,6 +22,9 @@ TORSIONAL = [ROOT / "tests" / "fixtures" / "systems" / f"{stem}.yaml"
              for stem in ("two_disks_on_a_shaft", "pinned_bar_torsional_spring")]
 #: A rotating unbalance (amplitude "me*w**2") and a base motion (forcing: base:), issue #18, 5.
 FORCINGS = [ROOT / "tests" / "fixtures" / "systems" / f"{stem}.yaml" for stem in ("unbalanced_machine", "vehicle_on_moving_base")]
+#: A gear pair on elastic shafts with an analysis: section (issue #18, 2): its Lagrange page
+#: gives the equivalent shaft.
+GEARS = ROOT / "tests" / "fixtures" / "systems" / "gear_pair.yaml"
 README_EXAMPLE = re.search(r"```yaml\n((?:   )?name: my_system\n.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), re.S)
 EXAMPLE = textwrap.dedent(README_EXAMPLE.group(1)) if README_EXAMPLE else ""
 
@@ -46,14 +49,14 @@ def nav_links(page: Path) -> list[str]:
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
     """A copy of derivations/ with the README's example, an `mdof new` file (with its damper), the
-    damped chain and the two new forcings of the fixtures, built; then built again without the
+    damped chain, the torsional systems, the two new forcings and the gear pair of the fixtures, built; then built again without the
     first two."""
     assert README_EXAMPLE, "README.md lost its example model file"
     tmp = tmp_path_factory.mktemp("chapters")
     sources = tmp / "derivations"
     shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
     (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
-    for path in [DAMPED, *TORSIONAL, *FORCINGS]:
+    for path in [DAMPED, *TORSIONAL, *FORCINGS, GEARS]:
         shutil.copy(path, sources / "systems" / path.name)
     made = run_cli("new", "fresh_start", "--dir", sources / "systems", "--lang", "en")
     assert made.returncode == 0, made.stderr
@@ -64,7 +67,8 @@ def project(tmp_path_factory):
 
 
 @pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain", "two_disks_on_a_shaft",
-                                  "pinned_bar_torsional_spring", "unbalanced_machine", "vehicle_on_moving_base"])
+                                  "pinned_bar_torsional_spring", "unbalanced_machine", "vehicle_on_moving_base",
+                                  "gear_pair"])
 def test_a_model_file_alone_is_a_chapter_in_both_languages(project, stem):
     _, _, site, first = project
     assert f"build/generated/{stem}.py: running" in first.stdout or f"generated/{stem}.py: running" in first.stdout
@@ -156,6 +160,20 @@ def test_the_unbalanced_machine_and_the_vehicle_results_pages_draw_their_forcing
             for phrase in phrases:
                 assert phrase in page, (stem, lang, phrase)
             assert any(figures[stem] in src for src in re.findall(r'src="([^"]+)"', page)), (stem, lang)
+
+
+def test_a_gear_pair_lagrange_page_gives_the_equivalent_shaft(project):
+    """The gear pair's generated chapter says, in both languages, what its one-coordinate M and K
+    are: the equivalent inertia and stiffness referred to shaft 1, J_eq = J₁ + J₂ (r₁/r₂)²; its
+    free-body page has the mesh force F_P among the reactions."""
+    _, _, site, _ = project
+    said = {"es": ("Eje equivalente", "relación de transmisión"), "en": ("Equivalent shaft", "gear ratio")}
+    for lang, root in (("es", site), ("en", site / "en")):
+        page = article(root / "lagrange" / "gear_pair.html")
+        for words in said[lang]:
+            assert words in page, (lang, words)
+        assert r"J_{eq} &amp;= M_{11} = J_1 + J_2 \left(\frac{r_1}{r_2}\right)^{2}" in page, lang
+        assert "F_{P}" in article(root / "fbd" / "gear_pair.html"), lang
 
 
 def test_downloads_and_the_notebook_reruns(project, tmp_path):
