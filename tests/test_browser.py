@@ -45,13 +45,35 @@ def need_chromium() -> None:
         pytest.skip("Debian's chromium is not installed (apt-get install chromium); browser tests skipped")
 
 
+#: How long a page may take to load (ms). The print pages hold every figure and formula of the
+#: report and take 8–15 s to load on a busy 2-core machine; Playwright's default of 30 s made
+#: the browser tests fail under load (they measure what a reader sees, not how fast).
+PAGE_TIMEOUT = 120_000
+
+
+class _Browser:
+    """The browser, whose pages wait up to :data:`PAGE_TIMEOUT` for a navigation or an action."""
+
+    def __init__(self, browser):
+        self._browser = browser
+
+    def new_page(self, **options):
+        page = self._browser.new_page(**options)
+        page.set_default_timeout(PAGE_TIMEOUT)
+        page.set_default_navigation_timeout(PAGE_TIMEOUT)
+        return page
+
+    def __getattr__(self, name):
+        return getattr(self._browser, name)
+
+
 @pytest.fixture(scope="module")
 def browser():
     need_chromium()
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
-        yield b
+        yield _Browser(b)
         b.close()
 
 

@@ -103,8 +103,10 @@ def print_pdfs(site: Path, out: Path) -> list[Path]:
             for lang in LANGUAGES:
                 started = time.monotonic()
                 page = browser.new_page()
+                # The print page holds the whole report: on a busy machine it loads in tens of seconds.
+                page.set_default_navigation_timeout(180_000)
                 page.goto(base + ("print.html" if lang == DEFAULT else f"{lang}/print.html"), wait_until="load")
-                page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30000)
+                page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=60000)
                 page.evaluate("MathJax.startup.promise")
                 page.emulate_media(media="print")
                 target = out / f"report-{lang}.pdf"
