@@ -1,7 +1,7 @@
 """A gear pair on elastic shafts (issue #18, 2): ``tests/fixtures/systems/gear_pair.yaml``.
 
 Two gears (J₁, r₁ and J₂, r₂), each pinned at its centre on a shaft of torsional stiffness k₁,
-k₂ (for now each shaft a restoring moment −k φ on its gear), a torque τ(t) on gear 1, the
+k₂ (each shaft a torsional spring from the ground to its gear, −k φ on it), a torque τ(t) on gear 1, the
 coordinate θ the angle of gear 1 and gear 2 turning by φ₂ = −(r₁/r₂) θ. By hand (e.g. Rao,
 *Mechanical Vibrations*, the equivalent shaft of a geared system; Thomson, §geared systems),
 with F the tangential mesh force at the pitch point, taken on gear 1 against its positive turn:
@@ -152,9 +152,9 @@ def test_gear_pair_entry_names_what_is_wrong(old, new, field, message):
 def test_a_gear_must_be_a_rotating_body():
     text = TEXT.replace("gear2: {mass: m2, inertia: J2, position: [r1 + r2, 0], angle: -r1/r2*th,",
                         "gear2: {mass: m2, position: [r1 + r2, 0],")
-    text = text.replace("  shaft2: {body: gear2, magnitude: k2*r1/r2*th, latex: \"M_{k_2}\"}\n", "")
+    text = text.replace("  shaft2: {twist: [ground, gear2], stiffness: k2}    # −k2·(−r1/r2·θ) on gear2\n", "")
     text = text.replace("  O2: {type: pin, body: gear2, at: O2}\n", "")
-    assert text.count("gear2") == TEXT.count("gear2") - 2
+    assert text.count("gear2") == TEXT.count("gear2") - 3
     with pytest.raises(ModelError, match=r"joints.P: field 'bodies': 'gear2' must be a rigid body"):
         model_from_text(text, "gear_pair.yaml")
 
@@ -227,8 +227,8 @@ def test_gear_pair_referred_to_the_other_shaft(tmp_path):
     referred to shaft 2: J_eq = J₂ + J₁ (r₂/r₁)²."""
     from mdof.report import narration as R
 
-    text = (TEXT.replace("angle: th,", "angle: -r2/r1*th,").replace("angle: -r1/r2*th,", "angle: th,")
-            .replace("magnitude: -k1*th", "magnitude: k1*r2/r1*th").replace("magnitude: k2*r1/r2*th", "magnitude: -k2*th"))
+    # only the angles change: each shaft's torsional spring follows its gear's angle
+    text = TEXT.replace("angle: th,", "angle: -r2/r1*th,").replace("angle: -r1/r2*th,", "angle: th,")
     path = tmp_path / "gear_pair.yaml"
     path.write_text(text, encoding="utf-8")
     d2 = mdof.derive(path)

@@ -186,6 +186,7 @@ def _pin(sc: "Scene", j) -> None:
             base = p + away * 0.5 * u
             tri = np.array([p, base + side * 0.3 * u, base - side * 0.3 * u, p])
             cv.line(tri, lw=1.3, zorder=5)
+            spot = p + side * 0.45 * u
         else:  # an axle (a pulley's): a bracket behind the body, away from the other bodies
             others = [x.center for x in sc.shapes.values() if x.body != j.body]
             away = unit(p - np.mean(others, axis=0)) if others else np.array([0.0, 1.0])
@@ -194,9 +195,12 @@ def _pin(sc: "Scene", j) -> None:
             base = p + away * (s.half_along(away) + 0.35 * u)
             tri = np.array([p, base + side * 0.3 * u, base - side * 0.3 * u, p])
             cv.line(tri, lw=1.3, zorder=3)
+            # Named from just outside the body: from inside a large disk (a gear's) every
+            # spot within reach of the label covers the body's drawing.
+            spot = p + side * (s.half_along(side) + 0.1 * u)
         hatch(cv, base + side * 0.55 * u, base - side * 0.55 * u, away, 0.22 * u)
         cv.label(f"${name(j.at, sc.model)}$ ({words('pin', sc.lang)})",
-                 p + side * 0.45 * u, prefer=[side, -side], fontsize=FONT - 1)
+                 spot, prefer=[side, -side], fontsize=FONT - 1)
     elif j.at not in sc.named:
         cv.label(f"${j.at}$", p, prefer=[(-1, 1), (1, 1)], fontsize=FONT - 1)
     sc.named.add(j.at)
