@@ -1,3 +1,8 @@
+import contextlib
+import fcntl
+import inspect
+import os
+import re
 from pathlib import Path
 
 import pytest
@@ -42,14 +47,46 @@ def derivations():
     return {stem: mdof.derive(SYSTEMS / f"{stem}.yaml") for stem in SYSTEM_STEMS}
 
 
+@contextlib.contextmanager
+def _locked(path: Path):
+    """Hold an exclusive lock on ``path`` (created) while the block runs: the pytest-xdist workers
+    of one run (``make test``) take turns."""
+    with open(path, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+def run_folder(tmp_path_factory) -> Path:
+    """The temporary folder of the whole run: under pytest-xdist each worker has a folder of its
+    own (``popen-gw0``, …) in it, so what is built there is seen by every worker."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
 @pytest.fixture(scope="session")
 def real_build(tmp_path_factory):
     """The real report (every source of derivations/, the real docs and mkdocs.yml), built once
-    per session into a temporary folder; returns that folder (site/, figures/, build/)."""
+    per test run into a temporary folder; returns that folder (site/, figures/, build/). A
+    session fixture runs once per pytest-xdist worker: the first worker that needs the site
+    builds it, under a lock, and every other one waits for it and reads the same folder (a failed
+    build fails them with its output, without building again). Tests only read it: a test
+    that edits a site copies it (``shutil.copytree``)."""
     from test_site import run_builder
-    tmp = tmp_path_factory.mktemp("real")
-    result = run_builder(tmp, ROOT / "derivations", "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
-    assert result.returncode == 0, result.stdout + result.stderr
+    shared = run_folder(tmp_path_factory)
+    tmp, failed = shared / "real", shared / "real.failed"
+    with _locked(shared / "real.lock"):
+        if failed.exists():
+            pytest.fail(failed.read_text(encoding="utf-8"), pytrace=False)
+        if not (shared / "real.done").exists():
+            tmp.mkdir(exist_ok=True)
+            result = run_builder(tmp, ROOT / "derivations", "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
+            if result.returncode != 0:
+                failed.write_text(f"the real build failed:\n{result.stdout}{result.stderr}", encoding="utf-8")
+            assert result.returncode == 0, result.stdout + result.stderr
+            (shared / "real.done").touch()
     return tmp
 
 
@@ -84,3 +121,125 @@ def run_cli(*args):
         except SystemExit as exc:  # argparse: --help and usage errors
             code = exc.code
     return types.SimpleNamespace(returncode=code, stdout=out.getvalue(), stderr=err.getvalue())
+
+
+# --------------------------------------------------------------------------- slow tests, groups, order
+
+#: What makes a test slow: it builds a site (``run_builder``, the shared ``real_build``), runs
+#: sources in Jupyter kernels (``run_sources``, ``KernelPool``, ``NotebookClient``, the preview's
+#: ``Builder``) or drives Chromium. ``make test-fast`` runs every test without it (``-m "not
+#: slow"``); ``make test`` runs them all.
+SLOW = re.compile(r"\b(?:real_build|run_builder|run_sources|KernelPool|NotebookClient|Builder|sync_playwright|need_chromium)\b")
+#: Of those, what starts a build of its own (not only reads the shared one or a browser).
+BUILDS = re.compile(r"\b(?:run_builder|run_sources|KernelPool|NotebookClient|Builder)\b")
+
+
+_SOURCES: dict = {}
+
+
+def _source(function) -> str:
+    """The code of ``function``: a module of tests/ is parsed once for all its functions."""
+    module = inspect.getmodule(function)
+    if module not in _SOURCES:
+        import ast
+
+        try:
+            text = inspect.getsource(module)
+            lines = text.splitlines()
+            _SOURCES[module] = {node.name: "\n".join(lines[node.lineno - 1:node.end_lineno])
+                                for node in ast.parse(text).body
+                                if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))}
+        except (OSError, TypeError, SyntaxError):
+            _SOURCES[module] = {}
+    text = _SOURCES[module].get(function.__name__) if function.__qualname__ == function.__name__ else None
+    if text is None:  # a method, or a function made at run time
+        try:
+            text = inspect.getsource(function)
+        except (OSError, TypeError):
+            text = ""
+    return text
+
+
+def _module_helpers(module, pattern: re.Pattern) -> re.Pattern | None:
+    """The calls of ``module``'s own functions that do what ``pattern`` finds, directly or
+    through another of them (a helper ``build()`` that calls ``run_builder``)."""
+    own = {name: _source(f) for name, f in vars(module).items()
+           if inspect.isfunction(f) and f.__module__ == module.__name__}
+    found: set[str] = set()
+    while True:
+        calls = re.compile(r"(?<![\w.])(?:" + "|".join(map(re.escape, sorted(found))) + r")\s*\(") if found else None
+        more = {name for name, text in own.items() if name not in found
+                and (pattern.search(text) or (calls and calls.search(text)))}
+        if not more:
+            return calls
+        found |= more
+
+
+def _does(item, pattern: re.Pattern, cache: dict, shared: tuple[str, ...] = ()) -> bool:
+    """Whether ``item``'s test function, or a fixture of tests/ it uses (but those ``shared``),
+    or a helper of their modules they call, does what ``pattern`` finds."""
+    functions = [getattr(item, "function", None)]
+    infos = getattr(item, "_fixtureinfo", None)
+    for name in item.fixturenames:
+        if name not in shared:
+            functions += [d.func for d in (infos.name2fixturedefs.get(name, ()) if infos else ())]
+    for function in filter(None, functions):
+        module = inspect.getmodule(function)
+        if module is None or not str(getattr(module, "__file__", "")).startswith(str(ROOT / "tests")):
+            continue
+        key = (pattern.pattern, module.__name__)
+        if key not in cache:
+            cache[key] = _module_helpers(module, pattern)
+        text = _source(function)
+        if pattern.search(text) or (cache[key] and cache[key].search(text)):
+            return True
+    return False
+
+
+def _module_scoped(item) -> bool:
+    infos = getattr(item, "_fixtureinfo", None)
+    return any(d.scope in ("module", "class", "package")
+               for name in item.fixturenames for d in (infos.name2fixturedefs.get(name, ()) if infos else ()))
+
+
+_CACHE: dict = {}
+
+
+def pytest_itemcollected(item):
+    """Mark each test from what they do, so that a new test module lands in the right place
+    without a list to edit:
+
+    - ``slow``: the test (or a fixture it uses, or a helper of its module they call) builds a
+      site, starts kernels or drives Chromium (:data:`SLOW`); ``make test-fast`` leaves it out;
+    - ``xdist_group``: the tests that share a module-scoped fixture run on one pytest-xdist
+      worker (``make test`` runs ``--dist loadgroup``), so that the fixture (a site built for the
+      module, say) is made once, not once per worker (and not again after another module's test).
+    """
+    slow = item.get_closest_marker("slow") is not None
+    if not slow and _does(item, SLOW, _CACHE):
+        item.add_marker(pytest.mark.slow)
+        slow = True
+    if item.get_closest_marker("xdist_group") is None and _module_scoped(item):
+        item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
+    grouped = item.get_closest_marker("xdist_group") is not None
+    item.stash[_RANK] = (0 if slow and _does(item, BUILDS, _CACHE, shared=("real_build",))
+                         else 1 if slow else 2 if grouped else 3)
+
+
+@pytest.hookimpl(trylast=True)  # after pytest's own reordering and the selection
+def pytest_collection_modifyitems(items):
+    """The order: tests that start builds of their own first, then the other slow ones, then
+    the groups, then the rest one by one, which fill the workers' gaps at the end (``make test``
+    runs ``--no-loadscope-reorder``, so pytest-xdist hands the work out in this order). The tests
+    of one group stay together and in their order."""
+    first: dict[str, list[int]] = {}
+    for index, item in enumerate(items):
+        mark = item.get_closest_marker("xdist_group")
+        unit = item.stash[_UNIT] = str(mark.args[0]) if mark and mark.args else item.nodeid
+        rank = item.stash.get(_RANK, 3)
+        first[unit] = [min(first[unit][0], rank), first[unit][1]] if unit in first else [rank, index]
+    items.sort(key=lambda item: tuple(first[item.stash[_UNIT]]))
+
+
+_RANK = pytest.StashKey[int]()
+_UNIT = pytest.StashKey[str]()
