@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 .DEFAULT_GOAL := help
 
 help: ## List the targets
-	@awk 'BEGIN {FS = ":.*## "} /^[a-z-]+:.*## / {printf "  make %-8s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
+	@awk 'BEGIN {FS = ":.*## "} /^[a-z-]+:.*## / {printf "  make %-9s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
 
 $(STAMP): requirements.txt pyproject.toml
 	@echo "==> creating $(VENV) and installing the pinned dependencies"
@@ -19,8 +19,17 @@ $(STAMP): requirements.txt pyproject.toml
 
 venv: $(STAMP) ## Create the virtual environment with the pinned dependencies
 
-test: $(STAMP) ## Run every test (engine, CLI, literate sources, site)
-	$(PY) -m pytest
+# The tests run on TEST_JOBS processes (pytest-xdist): the tests that share a module's fixture
+# (a site built for the module) on one of them, the real site built once for all, the builds
+# handed out first (tests/conftest.py). TEST_JOBS=0 runs them in this process.
+TEST_JOBS ?= 2
+XDIST = $(if $(filter-out 0,$(TEST_JOBS)),-n $(TEST_JOBS) --dist loadgroup --no-loadscope-reorder)
+
+test: $(STAMP) ## Run every test (engine, CLI, literate sources, site, browser) on TEST_JOBS=2 processes (TEST_ARGS=-x ...)
+	$(PY) -m pytest $(XDIST) $(TEST_ARGS)
+
+test-fast: $(STAMP) ## The edit-test loop: every test not marked slow (engine, CLI, reading, security, doctests), under a minute
+	$(PY) -m pytest -m "not slow" $(XDIST) $(TEST_ARGS)
 
 bench: $(STAMP) ## Time the engine (n-mass chains vs sympy.physics.mechanics) and the report build (BENCH_ARGS=--no-report ...)
 	$(PY) tools/bench.py $(BENCH_ARGS)
@@ -43,4 +52,4 @@ new: $(STAMP) ## Start a new system: make new NAME=my_system [LANG_NEW=en] write
 clean: ## Remove generated files (site, build, figures); keeps the virtual environment
 	rm -rf site build figures/*/ 
 
-.PHONY: help venv test bench report pdf serve new clean
+.PHONY: help venv test test-fast bench report pdf serve new clean

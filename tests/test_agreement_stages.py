@@ -149,14 +149,21 @@ def test_three_mass_chain_more_numeric_points_still_catch_a_flipped_spring(model
     assert "equation of x2" in result.message
 
 
+@pytest.fixture(scope="module")
+def bobs():
+    """The double pendulum of bobs and the exact stage alone on its correct pair (a few seconds:
+    once for the module, not once per mistake)."""
+    model = load_model(Path(__file__).parent / "fixtures" / "systems" / "double_pendulum.yaml")
+    return model, compare(FreeBodyMethod(model), LagrangeMethod(model), points=0)
+
+
 @pytest.mark.parametrize("mistake", [drop("bob2", "g"), flip("bob1", "T2")], ids=["bob 2 weightless",
                                                                                   "link 2 pushing bob 1"])
-def test_double_pendulum_of_bobs_fails_the_exact_stage_alone(mistake):
+def test_double_pendulum_of_bobs_fails_the_exact_stage_alone(bobs, mistake):
     """The bobs' free-body route solves each link's tension from a row with a cos θ coefficient,
     so its equations carry cos θ in denominators: the determinant test then works on the
     numerator. A correct pair passes it; a weightless bob or a link pushing the wrong way fails."""
-    model = load_model(Path(__file__).parent / "fixtures" / "systems" / "double_pendulum.yaml")
-    good = compare(FreeBodyMethod(model), LagrangeMethod(model), points=0)
+    model, good = bobs
     assert good.holds and not good.identity
     bad = compare(BrokenDiagram(model, mistake), LagrangeMethod(model), points=0)
     assert not bad.holds and "disagree" in bad.message

@@ -39,18 +39,24 @@ def nav_links(page: Path) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def project(tmp_path_factory):
+def project(tmp_path_factory, real_build):
     """A copy of derivations/ with the README's example, an `mdof new` file (with its damper) and
-    the damped chain of the fixtures, built; then built again without the first two."""
+    the damped chain of the fixtures, built; then built again without the first two. The build
+    starts from the real site's cache, as a student's next `make report` does: the shipped
+    chapters are cached (their results do not depend on the new files), the new ones run, and
+    so do the summaries that list every system."""
     assert README_EXAMPLE, "README.md lost its example model file"
     tmp = tmp_path_factory.mktemp("chapters")
     sources = tmp / "derivations"
     shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
+    shutil.copytree(real_build / "build" / "cache", tmp / "build" / "cache")
     (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
     shutil.copy(DAMPED, sources / "systems" / DAMPED.name)
     made = run_cli("new", "fresh_start", "--dir", sources / "systems", "--lang", "en")
     assert made.returncode == 0, made.stderr
     first = build(tmp, sources)
+    said = first.stdout + first.stderr
+    assert re.search(r"sistema_1\.py: cached", said) and re.search(r"comparison\.py: running", said), said
     kept = tmp / "first"
     shutil.copytree(tmp / "site", kept / "site")
     return tmp, sources, kept / "site", first
