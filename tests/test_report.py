@@ -95,10 +95,12 @@ def test_nonlinear_example_has_its_figures(report):
             assert resolve(page, src, report).is_file()
 
 
-def test_two_clean_builds_give_the_same_bytes(real_build, tmp_path):
+def test_two_clean_builds_give_the_same_bytes(request, tmp_path):
     from test_site import tree
     again = run_builder(tmp_path, DERIVATIONS, "--config", str(ROOT / "mkdocs.yml"), "--force", docs=ROOT / "docs")
     assert again.returncode == 0, again.stdout + again.stderr
+    # The shared build only now: under pytest-xdist it is built meanwhile by another process.
+    real_build = request.getfixturevalue("real_build")
     for part in ("site", "figures"):
         first, second = tree(real_build / part), tree(tmp_path / part)
         assert first.keys() == second.keys()
