@@ -23,14 +23,20 @@ def pdfs(real_build, tmp_path_factory):
     return load("make_pdf").print_pdfs(real_build / "site", out)
 
 
-def test_one_pdf_per_language_with_the_whole_report(pdfs):
+@pytest.fixture(scope="module")
+def page_texts(pdfs):
+    """The text of every page of each PDF, extracted once for the module (pypdf reads a page in
+    tenths of a second: the two tests read the same pages)."""
     from pypdf import PdfReader
 
+    return [[page.extract_text() or "" for page in PdfReader(p).pages] for p in pdfs]
+
+
+def test_one_pdf_per_language_with_the_whole_report(pdfs, page_texts):
     assert [p.name for p in pdfs] == ["report-es.pdf", "report-en.pdf"]
-    readers = [PdfReader(p) for p in pdfs]
-    counts = [len(r.pages) for r in readers]
+    counts = [len(pages) for pages in page_texts]
     assert min(counts) >= 25 and abs(counts[0] - counts[1]) <= 3, counts
-    texts = ["\n".join(page.extract_text() or "" for page in r.pages) for r in readers]
+    texts = ["\n".join(pages) for pages in page_texts]
     for text, words in zip(texts, (("Introducción", "Ejemplos 7.3 y 7.6", "Impreso frente a derivado"),
                                    ("Introduction", "Examples 7.3 and 7.6", "Printed versus derived"))):
         for w in words:
@@ -38,17 +44,14 @@ def test_one_pdf_per_language_with_the_whole_report(pdfs):
         for raw in ("$$", "\\frac", "\\begin{", "\\left"):
             assert raw not in text, raw          # every formula was typeset before printing
     # Page numbers in the footer: "n / total" on the last page.
-    assert f"{counts[0]} / {counts[0]}" in (readers[0].pages[-1].extract_text() or "")
+    assert f"{counts[0]} / {counts[0]}" in page_texts[0][-1]
 
 
-def test_the_pdf_has_a_cover_and_a_table_of_contents_with_page_numbers(pdfs):
+def test_the_pdf_has_a_cover_and_a_table_of_contents_with_page_numbers(page_texts):
     import re
 
-    from pypdf import PdfReader
-
-    for pdf, (contents, part) in zip(pdfs, (("Comparación de los métodos", "2.b.1 Sistema 1"),
+    for pages, (contents, part) in zip(page_texts, (("Comparación de los métodos", "2.b.1 Sistema 1"),
                                            ("Comparison of the methods", "2.b.1 System 1"))):
-        pages = [page.extract_text() or "" for page in PdfReader(pdf).pages]
         cover, toc = pages[0], pages[1]
         assert "Nombre del estudiante" in cover or "Student's name" in cover      # mkdocs.yml, extra.report
         assert "2025" in cover
