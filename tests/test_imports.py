@@ -51,3 +51,15 @@ def test_mdof_names_what_it_exports():
     assert mdof.linear.LinearSystem is mdof.LinearSystem
     with pytest.raises(AttributeError, match="no attribute 'no_such_part'"):
         mdof.no_such_part  # noqa: B018
+
+
+def test_mdof_compare_is_the_function_even_after_its_module_was_imported():
+    """Importing the submodule mdof.compare binds it on the package; the exported name must stay
+    the function (the suite failed when a test that imported the module ran first)."""
+    code = ("import sys, types\nimport mdof.compare\nfrom mdof import compare\nimport mdof\n"
+            "assert isinstance(compare, types.FunctionType), compare\nassert mdof.compare is compare\n"
+            "from mdof.compare import MethodsDisagree\nprint('ok')")
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env,
+                            timeout=120)
+    assert result.returncode == 0 and result.stdout.strip() == "ok", result.stderr

@@ -37,6 +37,8 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import sys
+import types
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -80,6 +82,27 @@ def __dir__() -> list[str]:
     return sorted({*globals(), *__all__})
 
 
+#: Names that are both a submodule and a name the package exports from it (``mdof.compare``, the
+#: function, from ``mdof/compare.py``).
+_SHADOWED = frozenset(name for name, module in _LAZY.items() if name == module)
+
+
+class _Package(types.ModuleType):
+    """The package ``mdof`` itself. Importing a submodule binds it as an attribute of its
+    package, so once anything had imported ``mdof.compare`` (the module), ``from mdof import
+    compare`` gave the module instead of the function, depending on which test ran first. The
+    exported name keeps the function, as when it was imported eagerly; the module stays in
+    ``sys.modules['mdof.compare']`` for ``from mdof.compare import …``."""
+
+    def __setattr__(self, name, value):
+        if name in _SHADOWED and isinstance(value, types.ModuleType):
+            value = getattr(value, name)
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
+
+
 @dataclass
 class Derivation:
     """Everything the engine derives for one model."""
@@ -107,15 +130,15 @@ def derive(source: str | Path | Model, exact: bool = True) -> Derivation:
     Raises :class:`ModelError` on bad input; the agreement is returned, not raised
     (``derivation.agreement.holds``).
     """
-    from .compare import compare
-    from .fbd import FreeBodyMethod
-    from .lagrange import LagrangeMethod
-    from .linear import check_symmetric, linearize
-    from .model import Model, load_model
+    from .linear import check_symmetric
 
-    model = source if isinstance(source, Model) else load_model(source)
-    fbd, lag = FreeBodyMethod(model), LagrangeMethod(model)
-    lin = linearize(model, lag)
+    # The routes and the check through the package's names (mdof.FreeBodyMethod …), as when they
+    # were imported eagerly: a test or a user that replaces one of them replaces it here too.
+    package = sys.modules[__name__]
+    Model = package.Model
+    model = source if isinstance(source, Model) else package.load_model(source)
+    fbd, lag = package.FreeBodyMethod(model), package.LagrangeMethod(model)
+    lin = package.linearize(model, lag)
     check_symmetric(model, lin)
-    agreement = compare(fbd, lag, exact=exact)
-    return Derivation(model, fbd, lag, agreement, lin, linearize(model, fbd))
+    agreement = package.compare(fbd, lag, exact=exact)
+    return Derivation(model, fbd, lag, agreement, lin, package.linearize(model, fbd))
