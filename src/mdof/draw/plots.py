@@ -364,23 +364,37 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
         line, = a.semilogy(ω, np.where(A[i] > 0, A[i], np.nan), color=f"C{i}", lw=1.6,
                            label=f"{labels[i]} ({per[units[i]]})", zorder=3)
         handles.append(line)
-    if natural is not None:
-        # Every natural frequency keeps its number; those outside the band are not drawn.
-        shown = [(j, w) for j, w in enumerate(np.asarray(natural, dtype=float).ravel()) if ω[0] <= w <= ω[-1]]
-        for j, w in shown:
-            first = j == shown[0][0]
-            line = ax.axvline(w, color="#777777", ls="--", lw=1.0, zorder=2,
-                              label=words("natural", lang) if first else None)
-            if first:
-                handles.append(line)
-            ax.annotate(f"$\\omega_{{{j + 1}}}$", xy=(w, 1.0), xycoords=("data", "axes fraction"),
-                        xytext=(3, -3), textcoords="offset points", ha="left", va="top",
-                        fontsize=FONT - 1, color="#555555")
-    ax.set_xlabel(words("frequency", lang))
+    _natural_lines(ax, natural, ω, handles, lang)
+    return _finish_band(ax, axes, handles, ω, words("frequency", lang), what, per, lang)
+
+
+def _natural_lines(ax, natural, band, handles: list, lang: str) -> None:
+    """A dashed line at each natural frequency (or ratio) inside ``band``, numbered ω₁, ω₂, … in
+    the order given; every one keeps its number, those outside the band are not drawn. The first
+    joins the legend's ``handles``."""
+    if natural is None:
+        return
+    shown = [(j, w) for j, w in enumerate(np.asarray(natural, dtype=float).ravel()) if band[0] <= w <= band[-1]]
+    for j, w in shown:
+        first = j == shown[0][0]
+        line = ax.axvline(w, color="#777777", ls="--", lw=1.0, zorder=2,
+                          label=words("natural", lang) if first else None)
+        if first:
+            handles.append(line)
+        ax.annotate(f"$\\omega_{{{j + 1}}}$", xy=(w, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(3, -3), textcoords="offset points", ha="left", va="top",
+                    fontsize=FONT - 1, color="#555555")
+
+
+def _finish_band(ax, axes: dict, handles: list, band, xlabel: str, what: str, per: dict, lang: str):
+    """The axis words (``what`` and each axis' unit ``per[u]``, with the quantity when
+    translations and rotations share the plot), the band as the x range, the grid and the legend
+    of a log-scale curve over a band of frequencies."""
+    ax.set_xlabel(xlabel)
     mixed = len(axes) > 1
     for u, a in axes.items():
         a.set_ylabel(f"{f'{what}, {quantity(u, lang)}' if mixed else what} ({per[u]})")
-    ax.set_xlim(ω[0], ω[-1])
+    ax.set_xlim(band[0], band[-1])
     ax.grid(alpha=0.3, which="both")
     list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="lower left", frameon=True,
                                    framealpha=0.85)
@@ -413,26 +427,9 @@ def plot_transmissibility(r, ratios, coordinate_labels, ax=None, lang: str = "es
     if any(u != ROTATION for u in units):
         first = axes[next(u for u in UNITS if u in axes and u != ROTATION)]
         handles.append(first.axhline(1.0, color=INK, ls=":", lw=1.0, zorder=2, label="$|X/Y| = 1$"))
-    if natural is not None:
-        shown = [(j, x) for j, x in enumerate(np.asarray(natural, dtype=float).ravel()) if r[0] <= x <= r[-1]]
-        for j, x in shown:
-            line = ax.axvline(x, color="#777777", ls="--", lw=1.0, zorder=2,
-                              label=words("natural", lang) if j == shown[0][0] else None)
-            if j == shown[0][0]:
-                handles.append(line)
-            ax.annotate(f"$\\omega_{{{j + 1}}}$", xy=(x, 1.0), xycoords=("data", "axes fraction"),
-                        xytext=(3, -3), textcoords="offset points", ha="left", va="top",
-                        fontsize=FONT - 1, color="#555555")
-    ax.set_xlabel(words("frequency_ratio", lang))
-    mixed = len(axes) > 1
-    what = words("transmissibility", lang)
-    for u, a in axes.items():
-        a.set_ylabel(f"{f'{what}, {quantity(u, lang)}' if mixed else what} ({per[u]})")
-    ax.set_xlim(r[0], r[-1])
-    ax.grid(alpha=0.3, which="both")
-    list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="lower left", frameon=True,
-                                   framealpha=0.85)
-    return localize_ticks(ax, lang)
+    _natural_lines(ax, natural, r, handles, lang)
+    return _finish_band(ax, axes, handles, r, words("frequency_ratio", lang), words("transmissibility", lang),
+                        per, lang)
 
 
 def plot_linearity_error(amplitudes, errors, threshold: float = 0.05, ax=None, lang: str = "es",
