@@ -65,7 +65,7 @@ F3 = {"es": "El ejemplo 7.4 aplica la forma conservativa de las ecuaciones de La
             "la ecuación correcta es $m\\ddot{x}_3 - kx_2 + 4kx_3 = F(t)$. Solo con ese término es "
             "cierta la conclusión del propio ejemplo: que coincide con el 7.1.",
       "en": "Example 7.4 applies the conservative form of Lagrange's equations (7.10), with no "
-            "generalized forces, and prints $m\\ddot{x}_3 - kx_2 + 4kx_3 = 0$. But the force $F(t)$ of "
+            "generalised forces, and prints $m\\ddot{x}_3 - kx_2 + 4kx_3 = 0$. But the force $F(t)$ of "
             "example 7.1 does the virtual work $F\\,\\delta x_3$, so $Q_{x_3} = F(t)$ and the right "
             "equation is $m\\ddot{x}_3 - kx_2 + 4kx_3 = F(t)$. Only with that term does the example's "
             "own conclusion hold: that it matches 7.1."}

@@ -182,7 +182,9 @@ def draw_bump(lang):
     road.set_ylabel({"es": "carretera (cm)", "en": "road (cm)"}[lang])
     road.legend(fontsize=8, loc="upper right")
     road.grid(alpha=0.3)
-    draw.plot_response(time, {"DOP853": q, "Radau": q_check}, ["$x_1$", "$\\theta$", "$x_2$"],
+    # Named for what a reader tells apart (an explicit and an implicit method), not for scipy's codes.
+    methods = {"es": ("método explícito", "método implícito"), "en": ("explicit method", "implicit method")}[lang]
+    draw.plot_response(time, {methods[0]: q, methods[1]: q_check}, ["$x_1$", "$\\theta$", "$x_2$"],
                        ax=body, lang=lang, units=draw.coordinate_units(d.model))
     # A fixed layout, the one tight_layout finds for these words in both languages: the plot
     # areas are the same in every language, and no save measures every label twice more.
@@ -194,12 +196,12 @@ err_es, peak_es = number(err, "es", ".1e"), number(100 * seat_peak, "es", ".1f")
 err_en, peak_en = number(err, "en", ".1e"), number(100 * seat_peak, "en", ".1f")
 figure("baden", draw_bump,
        caption={"es": f"Respuesta al badén a 10 m/s: carrocería ($x_1$ en m, $\\theta$ en rad) y asiento ($x_2$ en m); "
-                      f"arriba, el perfil bajo cada rueda. Dos integradores (DOP853, línea; Radau, marcas) difieren "
-                      f"en {err_es}. Pico del asiento: {peak_es} cm. Sin amortiguamiento, la "
+                      f"arriba, el perfil bajo cada rueda. Dos métodos de integración numérica, uno explícito (línea) y uno "
+                      f"implícito (marcas), difieren en {err_es}. Pico del asiento: {peak_es} cm. Sin amortiguamiento, la "
                       f"oscilación no decae.",
                 "en": f"Response to the bump at 10 m/s: body ($x_1$ in m, $\\theta$ in rad) and seat ($x_2$ in m); above, the "
-                      f"profile under each wheel. Two integrators (DOP853, line; Radau, markers) differ by "
-                      f"{err_en}. Seat peak: {peak_en} cm. With no damping, the oscillation does "
+                      f"profile under each wheel. Two numerical integration methods, an explicit one (line) and an "
+                      f"implicit one (markers), differ by {err_en}. Seat peak: {peak_en} cm. With no damping, the oscillation does "
                       f"not decay."})
 figure("modos", lambda lang: draw.plot_modes(ω, Φ, ["$x_1$", "$\\theta$", "$x_2$"], lang=lang, units=draw.coordinate_units(d.model)).figure,
        caption={"es": "Formas modales: " + ", ".join(word["es"][n] for n in names) + ".",

@@ -42,9 +42,9 @@ signal_caption: "Response to the force $F(t) = {force}$ on {coordinate}, from th
 legend_forced: 'forced'
 
 # -- downloads
-downloads_title: 'Take it with you'
+downloads_title: 'Files of this system'
 downloads_intro: 'This system as files that run in Jupyter with the package `mdof` installed:'
 download_model: 'the model'
-download_source: 'the literate source'
+download_source: 'the source document of this page (Jupytext), with its text and its code'
 download_notebook: 'the executed notebook'
 download_bundle: 'all three together, ready to run'

@@ -8,7 +8,7 @@ figure_label: 'Figure {n}.'
 # -- the model
 schematic_caption: '{title}: sketch at the equilibrium position.'
 parameters_heading: '**Parameters** of the sketch (Figure {figure})'
-coordinates_heading: '**Generalized coordinates** (measured from static equilibrium)'
+coordinates_heading: '**Generalised coordinates** (measured from static equilibrium)'
 head_symbol: 'symbol'
 head_meaning: 'meaning'
 head_unit: 'SI unit'
@@ -47,7 +47,7 @@ energies_with_dissipation: 'Kinetic energy, potential energy (from equilibrium) 
 energies_without_dissipation: 'Kinetic energy and potential energy (from equilibrium) at an arbitrary instant; with no dampers there is no dissipation function:'
 lagrangian_intro: 'The Lagrangian is $\mathcal{{L}} = T - V${note}. Lagrange''s equation for each coordinate $q_i$ is'
 lagrangian_not_length: ' (a script letter, not to be confused with the length $L$)'
-generalized_forces_note: 'where $Q_i$ is the generalized force of the forces that do not derive from {functions}: their virtual work per unit $\delta q_i$.'
+generalized_forces_note: 'where $Q_i$ is the generalised force of the forces that do not derive from {functions}: their virtual work per unit $\delta q_i$.'
 from_potential: '$V$'
 from_potential_or_dissipation: '$V$ or $D$'
 coordinate_title: '**Coordinate** ${coordinate}$: the terms of {general} and the equation they give'
@@ -109,4 +109,4 @@ printed_heading: 'Printed versus derived'
 printed_intro: 'Each result the chapter prints, next to the one derived here (equations are compared as "left side − right side", allowing a constant factor):'
 
 # -- influence coefficients
-influence_note: 'The stiffness matrix from influence coefficients is identical to Lagrange''s (and to the free-body one), and $\mathbf{{A}}\mathbf{{K}} = \mathbf{{I}}$: checked when this page is built.'
+influence_note: 'The stiffness matrix from influence coefficients is identical to Lagrange''s (and to the free-body one), and $\mathbf{{A}}\mathbf{{K}} = \mathbf{{I}}$: verified when the report was generated.'

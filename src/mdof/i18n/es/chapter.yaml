@@ -42,9 +42,9 @@ signal_caption: 'Respuesta a la fuerza $F(t) = {force}$ sobre {coordinate}, desd
 legend_forced: 'forzada'
 
 # -- downloads
-downloads_title: 'Para llevar'
+downloads_title: 'Archivos de este sistema'
 downloads_intro: 'Este sistema en archivos que se ejecutan en Jupyter con el paquete `mdof` instalado:'
 download_model: 'el modelo'
-download_source: 'la fuente literaria'
+download_source: 'el documento fuente de esta página (Jupytext), con su texto y su código'
 download_notebook: 'el cuaderno ejecutado'
 download_bundle: 'los tres juntos, listos para ejecutar'

@@ -109,4 +109,4 @@ printed_heading: 'Impreso frente a derivado'
 printed_intro: 'Cada resultado que imprime el capítulo, junto al obtenido aquí (las ecuaciones se comparan como «lado izquierdo − lado derecho», admitiendo un factor constante):'
 
 # -- influence coefficients
-influence_note: 'La matriz de rigidez de los coeficientes de influencia es idéntica a la de Lagrange (y a la del diagrama de cuerpo libre), y $\mathbf{{A}}\mathbf{{K}} = \mathbf{{I}}$: comprobado al construir esta página.'
+influence_note: 'La matriz de rigidez de los coeficientes de influencia es idéntica a la de Lagrange (y a la del diagrama de cuerpo libre), y $\mathbf{{A}}\mathbf{{K}} = \mathbf{{I}}$: se verificó al generar el informe.'
