@@ -189,6 +189,9 @@ def test_downloads_and_the_notebook_reruns(project, tmp_path):
     assert (folder / "my_system.yaml").read_text(encoding="utf-8") == EXAMPLE
     with zipfile.ZipFile(folder / "my_system.zip") as bundle:
         bundle.extractall(tmp_path)
+    # The schema the model's first line may name travels with it, the same bytes as the project's.
+    assert (tmp_path / "my_system" / "systems" / "model.schema.json").read_bytes() == \
+        (ROOT / "derivations" / "systems" / "model.schema.json").read_bytes()
     import nbformat
     from nbclient import NotebookClient
 

@@ -400,3 +400,58 @@ def test_a_name_that_would_become_tex_is_a_name(place, name):
     with pytest.raises(ModelError, match="not a valid name") as err:
         model_from_text(text.replace("NAME", quoted), "names.yaml")
     assert (err.value.entry, err.value.field) == (entry.replace("NAME", name), field)
+
+
+#: The sizes only the drawing uses: a block's width and height, a general body's shape sizes.
+DRAWN_SIZES = {
+    "block.width": BASE.replace("block: {coordinate: x, at: [0, 0]}", "block: {coordinate: x, at: [0, 0], width: PAYLOAD}"),
+    "block.height": BASE.replace("block: {coordinate: x, at: [0, 0]}", "block: {coordinate: x, at: [0, 0], height: PAYLOAD}"),
+    "shape.radius": BASE.replace("block: {coordinate: x, at: [0, 0]}",
+                                 "position: [x, 0], shape: {type: disk, radius: PAYLOAD}"),
+    "shape.length": BASE.replace("block: {coordinate: x, at: [0, 0]}",
+                                 "position: [x, 0], shape: {type: bar, length: PAYLOAD}"),
+}
+
+
+@pytest.mark.parametrize("field", sorted(DRAWN_SIZES))
+def test_a_size_only_the_drawing_reads_runs_no_code(field, tmp_path):
+    """A block's width or a shape's radius went to the drawing as the text written, and the
+    drawing's sympify ran it: `make report` created the file. Now the reader reads it like any
+    expression and refuses the payload, naming the field."""
+    target = tmp_path / "pwned"
+    payload = yaml.safe_dump(f"__import__('os').system('touch {target}') or 1", default_style='"').strip()
+    path = tmp_path / "model.yaml"
+    path.write_text(DRAWN_SIZES[field].replace("MASS", "m").replace("PAYLOAD", payload), encoding="utf-8")
+    run = run_cli("derive", path)
+    assert run.returncode == 2, run.stderr
+    assert f"field '{field}'" in run.stderr and run.stderr.count("\n") == 1
+    assert not target.exists()
+
+
+def test_the_drawing_refuses_a_text_where_an_expression_belongs():
+    """Defence in depth: should a text of a file reach the drawing, it is not evaluated."""
+    from mdof import draw
+    from mdof.draw.frame import Frame
+    model = model_from_text(BASE.replace("MASS", "m"))
+    frame = Frame(model, {})
+    assert frame.num(sp.Symbol("m", positive=True) * 0 + 2) == 2.0
+    with pytest.raises(TypeError, match="a text, not an expression"):
+        frame.num("__import__('os')")
+    draw.plot_schematic(model)   # the model's own sizes are expressions
+
+
+def test_a_shape_is_one_of_the_drawn_kinds():
+    text = BASE.replace("block: {coordinate: x, at: [0, 0]}", "position: [x, 0], shape: {type: disc, radius: 1}")
+    with pytest.raises(ModelError, match=r"field 'shape.type': unknown shape type 'disc' \(did you mean 'disk'\?\)"):
+        model_from_text(text.replace("MASS", "m"))
+
+
+def test_a_general_body_drawn_as_a_rod_is_a_bar():
+    """`shape: {type: rod}` on a body given by its position had no pin to hang from: the drawing
+    failed with KeyError 'pin'. It is read as a bar of its length."""
+    from mdof import draw
+    text = BASE.replace("block: {coordinate: x, at: [0, 0]}",
+                        "position: [x, 0], angle: 0, inertia: m, shape: {type: rod, length: 2}")
+    model = model_from_text(text.replace("MASS", "m"))
+    assert model.body("b").shape == {"type": "bar", "length": 2}
+    draw.plot_schematic(model)

@@ -35,7 +35,7 @@ from .errors import ModelError
 from .i18n import LANGUAGES
 from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
 from .joints import Pin, Surface, entry_keys as _joint_keys, joint_class, latex_name, REGISTRY as JOINTS
-from .keys import EXPRESSION, NAME, NULL, NUMBER, PAIR, TEXT, Case, Entry, Names, Variants
+from .keys import EXPRESSION, NAME, NULL, NUMBER, PAIR, TEXT, Case, Entry, Names, Variants, unknown
 from .kinematics import t
 from .latex import problem as latex_problem
 from .model import Body, Coordinate, Input, Model, Parameter, Point
@@ -58,9 +58,13 @@ BLOCK = Entry({"coordinate": NAME, "at": PAIR, "axis": PAIR, "width": EXPRESSION
 #: ``rod:``, a slender rod hanging from a pin (and the pin it brings).
 ROD = Entry({"length": EXPRESSION, "pin": NAME, "angle": EXPRESSION, "joint": NAME},
             required=("length", "pin", "angle"), what="a rod")
+#: The kinds of ``shape:`` a general body may be drawn as (mdof.draw.shapes.shape_of).
+SHAPE_TYPES = ("bar", "block", "bob", "disk", "plate", "rod")
 #: ``shape:`` of a general body, for the drawing (mdof.draw.shapes.shape_of reads it).
-SHAPE = Entry({"type": NAME, "radius": EXPRESSION, "width": EXPRESSION, "height": EXPRESSION,
-               "length": EXPRESSION}, what="a shape")
+SHAPE = Entry({"type": {"enum": list(SHAPE_TYPES)}, "radius": EXPRESSION, "width": EXPRESSION,
+               "height": EXPRESSION, "length": EXPRESSION}, what="a shape")
+#: The sizes of a shape: read as expressions here, so that the drawing never reads a text.
+_SIZES = ("radius", "width", "height", "length")
 _MASS = Entry({"mass": EXPRESSION, **TEXTS}, required=("mass",))
 #: A body, by the way it is given (:meth:`_Reader.read_body`): the first case it matches.
 BODY = Variants((
@@ -328,6 +332,24 @@ class _Reader:
         if name in _FUNCTIONS or name == "t":
             self.fail(f"the name '{name}' is reserved", entry)
 
+    def size(self, value: Any, entry: str, field: str) -> sp.Expr:
+        """A drawn size (a width, a radius): a positive constant, read by the expression reader
+        like every other expression of the file (the drawing evaluates it, never the text)."""
+        return self.positive(value, entry, field, "size")
+
+    def shape(self, raw: Any, entry: str, default: str) -> dict:
+        """A general body's ``shape:``: its type among :data:`SHAPE_TYPES`, its sizes read."""
+        if raw is None:
+            return {"type": default}
+        if not isinstance(raw, dict):
+            self.fail("expected a mapping such as {type: disk, radius: R}", entry, "shape")
+        kind = str(raw.get("type", default))
+        if kind not in SHAPE_TYPES:
+            self.fail(unknown("shape type", kind, SHAPE_TYPES), entry, "shape.type")
+        if kind == "rod":   # "rod" elsewhere is a rod hung from its pin (rod:); drawn alike, a bar
+            kind = "bar"
+        return {"type": kind, **{k: self.size(raw[k], entry, f"shape.{k}") for k in _SIZES if k in raw}}
+
     def identifier(self, name: str, entry: str, field: str | None = None) -> str:
         """An element's, a load's or a joint's name: letters, digits and _, for it becomes a
         symbol and, without a ``latex:``, the TeX of its formulas (:mod:`mdof.latex`)."""
@@ -569,7 +591,8 @@ class _Reader:
                 self.fail(f"unknown coordinate {blk['coordinate']!r}", entry, "block.coordinate")
             at = self.vector(blk.get("at", [0, 0]), entry, "block.at")
             axis = self.unit(blk.get("axis", [1, 0]), entry, "block.axis")
-            shape = {"type": "block", "width": blk.get("width", 1), "height": blk.get("height", 0.8)}
+            shape = {"type": "block", "width": self.size(blk.get("width", 1), entry, "block.width"),
+                     "height": self.size(blk.get("height", 0.8), entry, "block.height")}
             body = Body(name, "particle", m, sp.S.Zero, at + axis * q, sp.S.Zero, shape, text)
             jname = self.identifier(str(blk.get("surface", f"N_{name}")), entry, "block.surface")
             normal = sp.Matrix([-axis[1], axis[0]])
@@ -607,9 +630,9 @@ class _Reader:
             if "inertia" not in raw:
                 self.fail("a rotating body needs its centroidal moment of inertia", entry, "inertia")
             inertia = self.positive(raw["inertia"], entry, "inertia", "moment of inertia")
-            shape = dict(raw.get("shape") or {"type": "plate"})
+            shape = self.shape(raw.get("shape"), entry, "plate")
             return self.add_body(Body(name, "rigid", m, inertia, position, φ, shape, text))
-        shape = dict(raw.get("shape") or {"type": "block"})
+        shape = self.shape(raw.get("shape"), entry, "block")
         return self.add_body(Body(name, "particle", m, sp.S.Zero, position, sp.S.Zero, shape, text))
 
     def read_joint(self, name: str, raw: dict):

@@ -67,6 +67,8 @@ class Frame:
 
     def num(self, expr) -> float:
         """An expression as a number at this configuration."""
+        if isinstance(expr, str):   # a text of a model file is read by mdof.expression, never here
+            raise TypeError(f"the drawing got a text, not an expression: {expr[:40]!r}")
         v = sp.sympify(sp.sympify(expr).xreplace(self.sub))
         return float(v) if v.is_Number else float(v.evalf())
 

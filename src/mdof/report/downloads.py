@@ -1,4 +1,4 @@
-"""Take it with you: every system's page offers its files.
+"""A system's files: every system's page offers them for download.
 
 For each system (:mod:`mdof.report.systems`) the builder stages ``downloads/<stem>/`` in
 ``build/docs``:
@@ -9,7 +9,9 @@ For each system (:mod:`mdof.report.systems`) the builder stages ``downloads/<ste
 * ``<stem>.ipynb`` -- the notebook as the build executed it (:func:`mdof.report.execute.portable_notebook`:
   no set-up cell, fixed ids, no times), which reruns in Jupyter with ``mdof`` installed;
 * ``<stem>.zip`` -- the three laid out to rerun as they are (``<stem>/<stem>.ipynb``,
-  ``<stem>/<stem>.py``, ``<stem>/systems/<stem>.yaml``), with fixed dates (same bytes each build);
+  ``<stem>/<stem>.py``, ``<stem>/systems/<stem>.yaml``), with the schema the model file names
+  (``systems/model.schema.json``, when it sits beside the model: an editor checks the keys
+  offline), with fixed dates (same bytes each build);
 
 and ends every page of the system with a box linking them, in each language.
 """
@@ -24,6 +26,7 @@ from mdof.report import cache
 from mdof.report.systems import System, words
 
 FOLDER = "downloads"
+SCHEMA = "model.schema.json"
 _EPOCH = (2000, 1, 1, 0, 0, 0)
 
 
@@ -58,11 +61,17 @@ def stage(staged: Path, system: System, source: Path, entry: Path, pages: dict[s
     shutil.copyfile(system.model, folder / names["model"])
     shutil.copyfile(source, folder / names["source"])
     shutil.copyfile(cache.notebook(entry), folder / names["notebook"])
-    write_bundle(folder / names["bundle"], system.stem, {
+    members = {
         names["notebook"]: folder / names["notebook"],
         names["source"]: folder / names["source"],
         f"systems/{names['model']}": folder / names["model"],
-    })
+    }
+    # `mdof new` writes a first line naming model.schema.json beside the model: the bundle
+    # keeps that name valid once unpacked.
+    schema = Path(system.model).parent / SCHEMA
+    if schema.is_file():
+        members[f"systems/{SCHEMA}"] = schema
+    write_bundle(folder / names["bundle"], system.stem, members)
     for page in cache.read_pages(entry):
         texts = pages[page]
         for lang in LANGUAGES:
