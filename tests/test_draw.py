@@ -116,7 +116,7 @@ def test_block_1_of_sistema_1_reads_as_the_chapter_draws_it(systems):
     assert list(direction("force:g")) == [0, -1]       # weight down
     assert list(direction("force:N_b1")) == [0, 1]     # normal reaction up
     texts = [t.get_text() for t in ax.texts]
-    for label in ("$k x_1$", r"$2 k \left(x_2 - x_1\right)$", "$m g$", "$N_{b1}$"):
+    for label in ("$k x_1$", r"$2 k\left(x_2 - x_1\right)$", "$m g$", "$N_{b1}$"):
         assert label in texts
     # The spring k from the right wall on block 3, as the procedure draws a spring force and the
     # report's table writes it: as tension, towards the wall, -k x3 (its sign makes it a
@@ -219,19 +219,18 @@ def test_svg_is_reproducible(systems, tmp_path):
 
 @pytest.mark.parametrize("name", ["sistema_1", "sistema_2", "example_7_2", "example_7_3"])
 def test_a_force_of_a_diagram_lists_its_terms_as_its_table_does(name):
-    """The figures' printer (mdof.draw.tex) and the pages' (StudentPrinter, with the options the
-    narration gives it) put the terms of every force and effective force in the same order."""
+    """The figures (mdof.draw.tex, the inputs y(t) stood for by symbols) and the pages (the
+    narration's settings) print through the one printer (mdof.writing) and put the terms of
+    every force and effective force in the same order."""
+    from mdof import writing
     from mdof.draw import tex as T
-    from mdof.report.literate import ordered_terms
 
     model = load_model(SYSTEMS / f"{name}.yaml")
     fbd = FreeBodyMethod(model)
     table, inputs = T.names(model)
     back = {s: e for e, s in inputs.items()}
-    pages = {"parameters": model.writing_order,
-             "coordinates": list(model.qdd) + list(model.qd) + list(model.q) + [i.expr for i in model.inputs]}
-    figures = T._Printer({"parameters": model.writing_order,
-                          "coordinates": [*model.qdd, *model.qd, *model.q, *(inputs[i.expr] for i in model.inputs)]})
+    pages = writing.settings(model)
+    figures = writing.Printer(writing.settings(model, inputs=[inputs[i.expr] for i in model.inputs], symbol_names=table))
     sums = 0
     written = [(f.source, f.magnitude) for forces in fbd.forces.values() for f in forces]
     written += [(f"effective {b.body} {b.axis}", b.effective) for b in fbd.balances]
@@ -239,7 +238,7 @@ def test_a_force_of_a_diagram_lists_its_terms_as_its_table_does(name):
         for part in sp.preorder_traversal(sp.expand(expr)):
             if isinstance(part, sp.Add):
                 drawn = [t.xreplace(back) for t in figures._as_ordered_terms(part.xreplace(inputs))]
-                assert drawn == ordered_terms(part, **pages), (what, part)
+                assert drawn == writing.terms(part, **pages), (what, part)
                 sums += 1
     assert sums  # every one of these systems has a force that is a sum
 

@@ -63,7 +63,7 @@ def test_every_display_formula_is_legible(browser, server, lang, width):
 
 
 def test_no_formula_is_wider_than_the_text_column_at_1280(browser, server):
-    """Long formulas are broken into lines (mdof.report.literate.broken): none scrolls on a laptop."""
+    """Long formulas are broken into lines (mdof.report.lines.broken): none scrolls on a laptop."""
     base, site = server
     page = browser.new_page(viewport={"width": 1280, "height": 900})
     wide = []

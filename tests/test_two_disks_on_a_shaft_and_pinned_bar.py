@@ -148,7 +148,7 @@ def test_a_twists_figure_label_is_its_coefficient_times_the_twist(disks):
     assert f.element is not None and f.element.path.kind == "twist"
     assert sp.expand(f.magnitude + f.element.size(m)) == 0  # resists: clockwise on disk 2
     negative, body = element_term(f, m)
-    assert not negative and body == r"k_{t2} \left(\varphi_2 - \varphi_1\right)"
+    assert not negative and body == r"k_{t2}\left(\varphi_2 - \varphi_1\right)"
 
 
 def test_a_twist_whose_couple_has_the_wrong_sign_on_one_body_fails_the_agreement(monkeypatch):

@@ -33,6 +33,7 @@ from typing import Any, Mapping
 
 import sympy as sp
 
+from . import writing
 from .elements import GROUND, Element, Line, LinearSpring, Twist, ViscousDamper
 from .errors import ModelError
 from .expression import FUNCTIONS as _FUNCTIONS, parse
@@ -187,21 +188,9 @@ class Model(Kinematics):
     def writing_order(self) -> list[sp.Symbol]:
         """The parameters in the order a person writes them in a product: masses, inertias,
         damping, stiffness, gravity, then the rest (lengths), each group in the file's order
-        (``m g L``, ``\\frac{1}{2} m L``); the pages and the figures print products in it."""
-        def free(exprs) -> set:
-            out: set = set()
-            for e in exprs:
-                out |= getattr(e, "free_symbols", set())
-            return out
-
-        groups = (free(b.mass for b in self.bodies),
-                  {b.inertia for b in self.bodies if getattr(b.inertia, "is_Symbol", False)},
-                  free(e.coefficient for e in self.elements if e.law.matrix == "C"),
-                  free(e.coefficient for e in self.elements if e.law.matrix == "K"),
-                  self.gravity.free_symbols if self.gravity is not None else set())
-        symbols = [p.symbol for p in self.parameters]
-        rank = {s: next((i for i, g in enumerate(groups) if s in g), len(groups)) for s in symbols}
-        return sorted(symbols, key=lambda s: (rank[s], symbols.index(s)))
+        (``m g L``, ``\\frac{1}{2} m L``); the pages and the figures print products in it
+        (:func:`mdof.writing.writing_order`, from the one grouping of the parameters)."""
+        return writing.writing_order(self)
 
     @property
     def symbol_names(self) -> dict[sp.Basic, str]:

@@ -32,7 +32,7 @@ _ENTITIES = {"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "$": "&#36;"
              "[": "&#91;", "]": "&#93;"}
 #: Characters that mean something anywhere in a line (emphasis, code, attribute lists, the
 #: backslash itself), escaped with a backslash wherever they are. (A table cell's ``|`` is
-#: escaped by :func:`mdof.report.literate.table`, which makes every cell.)
+#: escaped by :func:`mdof.report.markup.table`, which makes every cell.)
 _INLINE = "\\`*_{}"
 #: What makes a block of the first characters of a line (a heading, a list, an admonition, a
 #: numbered list): escaped there only, the one line start a word keeps.

@@ -4,7 +4,7 @@
 labels and grows the limits until they hold them; for a figure made here it also sets
 the axes in rows and sizes the figure at a given number of inches per data unit.
 
-Within :func:`one_layout` (``mdof.report.literate.figure`` draws each figure in every
+Within :func:`one_layout` (``mdof.report.figures.figure`` draws each figure in every
 language inside one), a figure whose geometry and labels are those of one laid out before
 (the same free-body diagrams in another language: only titles and the legend change) takes
 that layout instead of measuring every label again; the result is the same, to the byte.

@@ -37,7 +37,7 @@ from pathlib import Path
 from typing import Any
 
 from mdof.i18n import LANGUAGES
-from mdof.report import cache, downloads, engine as engines, execute, literate, site, sources, systems
+from mdof.report import cache, downloads, engine as engines, execute, figures, site, sources, systems
 from mdof.report.messages import BuildError, rel, say
 
 
@@ -85,7 +85,7 @@ def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
         cache_dir.mkdir(parents=True, exist_ok=True)
         errors = execute.run_all(jobs, args.jobs, pool)
         if pool is not None:  # the next kernels parse ahead the labels these sources drew
-            pool.prime = [str(literate.mathtext_record(cache_dir / cache.SVG_STORE, Path(job["path"]).stem))
+            pool.prime = [str(figures.mathtext_record(cache_dir / cache.SVG_STORE, Path(job["path"]).stem))
                           for job in jobs]
         if errors:
             raise BuildError("\n".join(sorted(errors)))

@@ -318,7 +318,7 @@ ENV_DERIVED = "MDOF_DERIVED_DIR"
 ENV_DERIVED_KEY = "MDOF_DERIVED_KEY"
 DERIVED = "_derived"  # beside the entries; a stem starting with "_" is a helper, never a source
 #: The folder, beside the entries, of the SVGs kept between builds (mdof.draw.save_svg), and in
-#: it the mathtext each source parsed (:func:`mdof.report.literate.mathtext_record`).
+#: it the mathtext each source parsed (:func:`mdof.report.figures.mathtext_record`).
 SVG_STORE = "_svg"
 #: The folder, beside the entries, of Material's compiled templates (mdof.report.hooks).
 JINJA = "_jinja"

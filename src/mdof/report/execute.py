@@ -73,7 +73,7 @@ del _warm
 """
 
 #: Run by a kernel of the live preview's pool after :data:`WARM_UP`: the mathtext the sources
-#: of the last build parsed (their records, :func:`mdof.report.literate.mathtext_record`) is
+#: of the last build parsed (their records, :func:`mdof.report.figures.mathtext_record`) is
 #: parsed ahead, into the cache the figures share (:func:`mdof.draw.svg.replay_mathtext`).
 #: A cache only: what a source prints does not depend on it.
 PRIME = """\

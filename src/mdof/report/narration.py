@@ -16,14 +16,16 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
-from mdof import draw, i18n, plain
+from mdof import draw, i18n, plain, writing
 from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
 from mdof.linear import (damped_free_response, damped_modes, frequency_response, integrate_free_response,
                          modal_damping_ratios, modal_free_response, proportional_damping)
 from mdof.report.checks import require
-from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
+from mdof.report.lines import BUDGET, broken, signed, width
+from mdof.report.literate import figure, md, say
+from mdof.report.markup import eq, latex, table
 from mdof.report.numbering import figure_ref, label, ref, refs
 
 #: The room, in em, an equation's number takes at the right margin.
@@ -44,14 +46,12 @@ def say_words(key: str, **values) -> None:
 # -- formatting ---------------------------------------------------------------------------------
 
 def _options(d) -> dict:
-    m = d.model
-    # sin θ, not sin(θ): as a student writes it and as the figures label it (mdof.draw.tex).
-    return {"symbol_names": m.symbol_names, "parameters": m.writing_order, "fold_func_brackets": True,
-            "coordinates": list(m.qdd) + list(m.qd) + list(m.q) + [i.expr for i in m.inputs]}
+    # sin θ, not sin(θ): as a student writes it and as the figures label it (the one printer).
+    return writing.settings(d.model)
 
 
 def tex(d, expr) -> str:
-    """LaTeX of ``expr`` with the terms and factors in a student's order (literate.StudentPrinter)."""
+    """LaTeX of ``expr`` with the terms and factors in a student's order (:class:`mdof.writing.Printer`)."""
     return latex(expr, **_options(d))
 
 
@@ -60,23 +60,18 @@ def termwise(terms, each=lambda e: e) -> sp.Expr:
     return sp.Add(*[sp.factor(each(e)) for _, e in terms])
 
 
-def _k_times(d, k, inner) -> str:
-    return rf"{tex(d, k)}\left({tex(d, inner)}\right)" if isinstance(inner, sp.Add) else tex(d, k * inner)
-
-
 def term(d, f, c) -> tuple[bool, str]:
     """(negative?, LaTeX) of one force's contribution; a spring's as k·(elongation), written as
-    in the force table (and the figure): ``- 2k(x_2 - x_1)``, not ``2k(x_1 - x_2)``."""
+    in the force table (and the figure, :func:`mdof.writing.element_term`): ``- 2k(x_2 - x_1)``,
+    not ``2k(x_1 - x_2)``."""
     e = f.element if f is not None else None
     if e is not None:
         inner = sp.expand(c / e.coefficient)
         shown = sp.expand(e.measure(d.model))
         if shown != 0 and sp.expand(inner + shown) == 0:
-            return True, _k_times(d, e.coefficient, shown)
-        sign = 1
-        if inner.could_extract_minus_sign() and not isinstance(inner, sp.Add):
-            inner, sign = -inner, -1
-        return sign < 0, _k_times(d, e.coefficient, inner)
+            negative, body = writing.element_term(e, d.model, shown, print_=lambda x: tex(d, x))
+            return not negative, body
+        return writing.element_term(e, d.model, inner, print_=lambda x: tex(d, x))
     c = sp.factor(c)
     if c.could_extract_minus_sign():
         return True, tex(d, -c)
@@ -107,7 +102,7 @@ def _coordinate_of(d):
 
 def expr_pieces(d, expr) -> tuple[list[str], list[int]]:
     """The signed terms of ``expr`` (expanded) in a student's order, and each one's coordinate."""
-    terms = ordered_terms(sp.expand(expr), **_options(d))
+    terms = writing.terms(sp.expand(expr), **_options(d))
     group = _coordinate_of(d)
     pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
     return pieces, [group(t) for t in terms]
@@ -122,7 +117,7 @@ def equation_tex(d, expr, budget: float = BUDGET) -> str:
     coords = set(m.q) | set(m.qd) | set(m.qdd)
     left = sp.Add(*[t for t in sp.Add.make_args(e) if t.free_symbols & coords])
     right = -(e - left)
-    terms = ordered_terms(left, **_options(d))
+    terms = writing.terms(left, **_options(d))
     if terms and terms[0].could_extract_minus_sign():
         left, right = -left, -right
     pieces, groups = expr_pieces(d, left)
@@ -201,9 +196,10 @@ def pretty_unit(unit: str) -> str:
 
 def parameter_units(d) -> dict[str, str]:
     """Each parameter's SI unit: from the model file's ``analysis:`` values when it has them, else
-    from what the parameter is in the model (a body's mass kg, an inertia kg·m², a damper's
-    coefficient N·s/m, a spring's stiffness N/m, gravity m/s², a length in the geometry m), else
-    ``—`` (it cannot be told)."""
+    from what the parameter is in the model (:func:`mdof.writing.parameter_groups`, the grouping
+    the writing order reads too: a body's mass kg, an inertia kg·m², a damper's coefficient
+    N·s/m, a spring's stiffness N/m, gravity m/s², a length in the geometry m), else ``—`` (it
+    cannot be told)."""
     m = d.model
     source = Path(m.source)
     analysis = None
@@ -214,28 +210,8 @@ def parameter_units(d) -> dict[str, str]:
             analysis = None
     if analysis is not None:
         return {p.name: pretty_unit(analysis.units[p.name]) for p in m.parameters}
-
-    def free(exprs):
-        out = set()
-        for e in exprs:
-            out |= getattr(sp.sympify(e), "free_symbols", set())
-        return out
-
-    masses = free(b.mass for b in m.bodies)
-    inertias = {b.inertia for b in m.bodies if getattr(b.inertia, "is_Symbol", False)}
-    # An element's coefficient has its law's unit on its path (N/m, N·m/rad, N·s/m, N·m·s/rad);
-    # the dampers' before the springs', as a product is written (Model.writing_order).
-    elements = [(free([e.coefficient]), e.law.unit(e.path))
-                for e in sorted(m.elements, key=lambda e: e.law.matrix != "C")]
-    gravity = m.gravity.free_symbols if m.gravity is not None else set()
-    lengths = free([b.position for b in m.bodies] + [p.local for p in m.points.values()])
-    lengths |= free(v for b in m.bodies for v in (b.shape or {}).values()
-                    if isinstance(v, (sp.Basic, int, float)))
-    units = [(masses, "kg"), (inertias, "kg·m²"), *elements, (gravity, "m/s²"), (lengths, "m")]
-    result = {}
-    for p in m.parameters:
-        result[p.name] = next((unit for group, unit in units if p.symbol in group), "—")
-    return result
+    groups = writing.parameter_groups(m)
+    return {p.name: writing.role(p.symbol, groups)[1] or "—" for p in m.parameters}
 
 
 def model_section(d):

@@ -7,7 +7,7 @@ numbers in every language: the pages hold the same formulas and figures):
 * ``\tag{@@eq:NAME}`` in a display formula defines equation ``NAME`` (:func:`label`); the
   formula gets its number, ``(n)``, at the right margin;
 * ``@@fig:NAME`` at the start of a figure's caption defines figure ``NAME`` (written by
-  :func:`mdof.report.literate.figure` for every figure); it becomes "Figura n." / "Figure n.";
+  :func:`mdof.report.figures.figure` for every figure); it becomes "Figura n." / "Figure n.";
 * ``@eq:NAME`` in the text is replaced by ``(n)``, ``@fig:NAME`` by ``n``, so a sentence reads
   "las ecuaciones @eq:a–@eq:b" → "las ecuaciones (1)–(4)", "la figura @fig:dcl" → "la figura 2".
 

@@ -1,0 +1,126 @@
+"""The figures of a page: each one drawn once per language, saved as reproducible SVG into the
+build's folder (or copied from the store of figures saved before, :mod:`mdof.draw.svg`), and
+shown with its caption through the output protocol (:func:`mdof.report.literate` ``_emit``);
+and where a source's run records the mathtext its figures parsed, for the live preview.
+
+A literate source imports :func:`figure` from :mod:`mdof.report.literate`, which hands it on.
+"""
+from __future__ import annotations
+
+import os
+import re
+import sys
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from mdof.i18n import LANGUAGES
+from mdof.report.literate import ENV_FIGURES, ENV_STEM, ENV_SVG_STORE, FIGURE_PREFIX, _clean, _emit
+
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
+_saved: set[tuple[str, str]] = set()
+
+
+def _stem() -> str:
+    stem = os.environ.get(ENV_STEM)
+    if not stem:
+        main = sys.modules.get("__main__")
+        stem = Path(getattr(main, "__file__", "untitled")).stem
+    return stem
+
+
+def _figures_dir() -> Path:
+    return Path(os.environ.get(ENV_FIGURES) or "figures")
+
+
+def _alt(caption: str) -> str:
+    """A plain-text alternative for an image from its (Markdown) caption."""
+    text = re.sub(r"\$([^$]*)\$", r"\1", caption)
+    text = re.sub(r"[\\*_`\[\]{}]", "", text)
+    return " ".join(text.split()).replace('"', "'")
+
+
+def figure(
+    name: str,
+    draw: Callable[[str], Any],
+    caption: Mapping[str, str] | str,
+    *,
+    width: str | None = None,
+) -> None:
+    """Draw, save and show a figure in each language.
+
+    ``draw(lang)`` must return a :class:`matplotlib.figure.Figure` whose words (labels, titles,
+    legends) are in the language ``lang`` (one of :data:`mdof.i18n.LANGUAGES`). Each one is saved as
+    ``figures/<stem>/<name>.<lang>.svg`` (``stem`` = the source file's stem) reproducibly: fixed
+    ``svg.hashsalt`` and ``svg.id``, no date in the metadata, text as paths (no fonts needed
+    by the reader). The figure is closed afterwards.
+
+    ``caption`` is one text per language, ``{"es": ..., "en": ...}`` (Markdown, inline math allowed) or one string for
+    both languages. ``width`` is an optional CSS width for the image, e.g. ``"60%"``.
+
+    On each language's page, the image appears with its caption under it.
+    """
+    if not isinstance(name, str) or not _NAME.fullmatch(name):
+        raise ValueError(f"figure name {name!r}: use letters, digits, '_' and '-' only")
+    if isinstance(caption, str):
+        captions = {lang: caption for lang in LANGUAGES}
+    else:
+        missing = [lang for lang in LANGUAGES if not caption.get(lang)]
+        if missing:
+            raise ValueError(f"figure {name!r}: caption missing for {', '.join(missing)}")
+        captions = {lang: caption[lang] for lang in LANGUAGES}
+    stem = _stem()
+    if os.environ.get(ENV_STEM) and (stem, name) in _saved:  # within a build, names are unique
+        raise ValueError(f"figure {name!r} is drawn twice in {stem}; give each figure its own name")
+    _saved.add((stem, name))
+
+    from matplotlib.figure import Figure
+
+    from mdof.draw import one_layout, paused_collector, save_svg
+
+    folder = _figures_dir() / stem
+    folder.mkdir(parents=True, exist_ok=True)
+    # Within a build, figures whose state was saved before are copied (mdof.draw.svg); the key
+    # also holds the digest of the engine and the requirements the builder passes.
+    from mdof.report.cache import ENV_DERIVED_KEY, Store
+
+    kept, context = os.environ.get(ENV_SVG_STORE), os.environ.get(ENV_DERIVED_KEY, "")
+    store = Store(Path(kept), ".svg") if kept else None
+    if kept:  # a build: every renderer of this kernel shares the parsed labels (same bytes)
+        from mdof.draw.svg import share_mathtext
+
+        share_mathtext()
+    layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
+    for lang in LANGUAGES:
+        # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
+        with paused_collector():
+            with one_layout(layouts):
+                fig = draw(lang)
+            if not isinstance(fig, Figure):
+                raise TypeError(
+                    f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
+                    "expected a matplotlib Figure"
+                )
+            # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
+            save_svg(fig, folder / f"{name}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}", store=store, context=context)
+        src = f"{FIGURE_PREFIX}{stem}/{name}.{lang}.svg"
+        attrs = f'{{ width="{width}" }}' if width else ""
+        _emit(
+            f'<figure markdown="span">\n'
+            f'![{_alt(captions[lang])}]({src}){attrs}\n'
+            # The figure's number comes from the builder, page by page (mdof.report.numbering).
+            f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
+            f"</figure>",
+            lang,
+        )
+    if kept:  # the labels parsed so far, for the live preview's next kernels
+        from mdof.draw.svg import recorded_mathtext
+        from mdof.report.cache import write_whole
+
+        write_whole(mathtext_record(kept, stem), recorded_mathtext().encode())
+
+
+def mathtext_record(store: str | Path, stem: str) -> Path:
+    """Where a source's run records the mathtext its figures parsed (in the store of saved SVGs;
+    :func:`mdof.draw.svg.recorded_mathtext`); the live preview's waiting kernels parse it ahead."""
+    return Path(store) / "mathtext" / f"{stem}.json"
