@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from mdof import draw, i18n, plain, writing
 from mdof.analysis import load_analysis
@@ -100,12 +101,44 @@ def _coordinate_of(d):
     return group
 
 
+def collected(d, expr) -> list[tuple[sp.Expr, sp.Expr]]:
+    """The terms of ``expr`` (expanded) with the same coordinates and inputs added up, as a
+    student collects them: ``[(coefficient, what it multiplies)]``, ``(k_1 + k_2 + k_3, x_1)``
+    for ``k_1 x_1 + k_2 x_1 + k_3 x_1``; the coefficient holds only numbers and parameters."""
+    m = d.model
+    variables = set(m.q) | set(m.qd) | set(m.qdd)
+    groups: dict = {}
+    for t in sp.Add.make_args(sp.expand(expr)):
+        coefficient, part = [], []
+        for f in sp.Mul.make_args(t):
+            varies = f.free_symbols & variables or f.atoms(AppliedUndef) or f.has(sp.Derivative)
+            (part if varies else coefficient).append(f)
+        groups.setdefault(sp.Mul(*part), []).append(sp.Mul(*coefficient))
+    return [(sp.factor_terms(sp.Add(*cs)), v) for v, cs in groups.items()]
+
+
 def expr_pieces(d, expr) -> tuple[list[str], list[int]]:
-    """The signed terms of ``expr`` (expanded) in a student's order, and each one's coordinate."""
-    terms = writing.terms(sp.expand(expr), **_options(d))
+    """The signed terms of ``expr`` (expanded) in a student's order, terms in the same coordinates
+    collected (``(k_1 + k_2 + k_3) x_1``, :func:`collected`), and each one's coordinate."""
     group = _coordinate_of(d)
-    pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
-    return pieces, [group(t) for t in terms]
+    sums = collected(d, expr)
+    if all(not isinstance(c.as_coeff_Mul()[1], sp.Add) for c, _ in sums):
+        terms = writing.terms(sp.expand(expr), **_options(d))
+        pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
+        return pieces, [group(t) for t in terms]
+    order = {s: i for i, s in enumerate(_options(d)["coordinates"])}
+    written = []
+    for c, v in sorted(sums, key=lambda cv: writing.term_key(sp.Mul(cv[0], cv[1], evaluate=False), order)):
+        number, rest = c.as_coeff_Mul()
+        if isinstance(rest, sp.Add):
+            head = "" if abs(number) == 1 else f"{tex(d, abs(number))} "
+            body = rf"{head}\left({tex(d, rest)}\right)" + ("" if v == 1 else f" {tex(d, v)}")
+            written.append((number < 0, body, v))
+        else:
+            t = sp.expand(c * v)
+            negative = t.could_extract_minus_sign()
+            written.append((negative, tex(d, -t if negative else t), v))
+    return signed([(n, b) for n, b, _ in written]), [group(v) for _, _, v in written]
 
 
 def equation_tex(d, expr, budget: float = BUDGET) -> str:
@@ -244,6 +277,17 @@ def _direction(f, lang) -> str:
                       f"({x:.2f}, {y:.2f})")
 
 
+def balance_head(d, bal) -> str:
+    """The label of a balance, with the body's own mass: ``\\sum F_x = 2 m\\,a_{Gx}:`` on a
+    body of mass 2m; a moment about the centre of mass ``\\sum M_G = I_G\\,\\alpha:`` (the
+    inertia about G, whatever the model names it), about a pivot O ``I_O``."""
+    if bal.axis in "xy":
+        return rf"\sum F_{bal.axis} = {tex(d, d.model.body(bal.body).mass)}\,a_{{G{bal.axis}}}:"
+    if bal.about == "G":
+        return r"\sum M_G = I_G\,\alpha:"
+    return rf"\sum M_{{{bal.about}}} = I_{{{bal.about}}}\,\alpha:"
+
+
 def fbd_section(d):
     m, fbd = d.model, d.fbd
     balances: dict[int, str] = {}  # balance index -> its equation label
@@ -267,12 +311,7 @@ def fbd_section(d):
                 continue
             balances[j] = f"bal-{j + 1}"
             lhs = signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
-            if bal.axis in "xy":
-                head = rf"\sum F_{bal.axis} = m\,a_{{G{bal.axis}}}:"
-            elif bal.about == "G":
-                head = r"\sum M_G = I_G\,\alpha:"
-            else:
-                head = rf"\sum M_{{{bal.about}}} = I_{{{bal.about}}}\,\alpha:"
+            head = balance_head(d, bal)
             rhs = tex(d, sp.factor(bal.effective)) if bal.effective != 0 else "0"
             one = broken(lhs, rhs=rhs, head=head + r"\quad", budget=BUDGET - TAG)
             if one.startswith(r"\begin{aligned}") and width(rhs) > BUDGET / 2:

@@ -1,0 +1,54 @@
+"""The system pages read as a student writes (#19 §1): terms collected in the printed equations,
+the balance labels with the body's own mass. Formulas are language-free: the same Markdown goes
+to both languages' pages (``md``)."""
+from __future__ import annotations
+
+import mdof
+from mdof.report import narration as R
+from conftest import SYSTEMS
+
+
+def _derive(name):
+    return mdof.derive(SYSTEMS / f"{name}.yaml")
+
+
+def test_example_7_2s_body_equation_collects_its_springs():
+    """7.2 eq. 6: (k₁ + k₂ + k₃) x₁ and (k₁a − k₂b + k₃c) sin θ, not k₁x₁ + k₂x₁ + k₃x₁."""
+    d = _derive("example_7_2")
+    body = R.equation_tex(d, d.fbd.rows[0])
+    assert r"\left(k_1 + k_2 + k_3\right) x_1" in body, body
+    assert r"\left(k_1 a - k_2 b + k_3 c\right) \sin {\theta}" in body, body
+    assert "k_1 x_1 + k_2 x_1" not in body
+
+
+def test_sistema_1s_equations_have_one_term_per_coordinate():
+    """A chain of springs: each coordinate's stiffness terms are one collected term."""
+    d = _derive("sistema_1")
+    for row in d.fbd.rows:
+        pieces, _ = R.expr_pieces(d, row)
+        held = [next(iter(sorted(str(s) for s in v.free_symbols))) for _, v in R.collected(d, row) if v != 1]
+        assert len(held) == len(set(held)), pieces
+
+
+def test_a_collected_equation_is_the_same_expression():
+    """Collecting changes the writing, not the sum: the collected terms add up to the row."""
+    import sympy as sp
+
+    for name in ("example_7_2", "sistema_2", "example_7_3"):
+        d = _derive(name)
+        for row in d.fbd.rows:
+            assert sp.expand(sum(c * v for c, v in R.collected(d, row)) - row) == 0
+
+
+def test_sistema_2s_balance_labels_carry_each_bodys_mass():
+    """Block 2 of sistema_2 has mass 2m: ΣF_x = 2m a_Gx; the bar's moments about its pivot O."""
+    d = _derive("sistema_2")
+    heads = {(b.body, b.axis): R.balance_head(d, b) for b in d.fbd.balances}
+    masses = {b.name: b.mass for b in d.model.bodies}
+    two_m = next(name for name, mass in masses.items() if str(mass) == "2*m")
+    assert heads[(two_m, "x")] == r"\sum F_x = 2 m\,a_{Gx}:"
+    assert any(h.startswith(r"\sum M_{O} = I_{O}") for h in heads.values())
+    e72 = _derive("example_7_2")
+    assert {R.balance_head(e72, b) for b in e72.fbd.balances if b.axis == "y"} == {
+        r"\sum F_y = m_1\,a_{Gy}:", r"\sum F_y = m_2\,a_{Gy}:"}
+    assert [R.balance_head(e72, b) for b in e72.fbd.balances if b.axis not in "xy"] == [r"\sum M_G = I_G\,\alpha:"]
