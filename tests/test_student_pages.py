@@ -52,3 +52,24 @@ def test_sistema_2s_balance_labels_carry_each_bodys_mass():
     assert {R.balance_head(e72, b) for b in e72.fbd.balances if b.axis == "y"} == {
         r"\sum F_y = m_1\,a_{Gy}:", r"\sum F_y = m_2\,a_{Gy}:"}
     assert [R.balance_head(e72, b) for b in e72.fbd.balances if b.axis not in "xy"] == [r"\sum M_G = I_G\,\alpha:"]
+
+
+def test_sistema_2s_potential_energy_is_written_as_its_free_body_diagram():
+    """V = ½k(x₁ − ⅔L sin θ)² + ½(2k)(x₂ − x₁)² − …, the elongations of the forces as the diagram
+    labels them (mdof.draw.tex.element_term), not 1/18·k(3x₁ − 2L sin θ)²."""
+    from mdof.draw.tex import element_term
+
+    d = _derive("sistema_2")
+    V = R.energy(d, "V", d.lagrange.potential_terms, "V")
+    assert r"\frac{1}{2} k \left(x_1 - \frac{2}{3} L \sin {\theta}\right)^{2}" in V, V
+    assert r"\frac{1}{2} \left(2 k\right) \left(x_2 - x_1\right)^{2}" in V, V
+    assert r"\frac{1}{18}" not in V
+    drawn = {element_term(f, d.model)[1] for forces in d.fbd.forces.values() for f in forces if f.element is not None}
+    assert r"k\left(x_1 - \frac{2}{3} L \sin {\theta}\right)" in drawn  # the same elongation in the figure
+
+
+def test_example_7_1s_energy_keeps_each_spring_its_term():
+    """A spring of stiffness 3k: ½(3k)x₃², as its force 3k x₃ is written."""
+    d = _derive("example_7_1")
+    V = R.energy(d, "V", d.lagrange.potential_terms, "V")
+    assert r"\frac{1}{2} \left(3 k\right) x_3^{2}" in V, V

@@ -177,13 +177,31 @@ def matrix_eq(d, M, C, K, F, name: str | None = None) -> str:
     return numbered(broken(parts, rhs=tex(d, F), budget=BUDGET - TAG), name)
 
 
+def element_energy(d, element, e) -> str | None:
+    """A spring's (or damper's) term of V (or D), ``e``, in the form its free-body diagram uses:
+    one half its coefficient times the square of the elongation (or its rate) as the force is
+    written, ``\\frac{1}{2} k\\left(x_1 - \\frac{2}{3} L \\sin\\theta\\right)^{2}``,
+    ``\\frac{1}{2} \\left(2 k\\right) \\left(x_2 - x_1\\right)^{2}``, not ``\\frac{1}{18} k (3 x_1 - 2 L
+    \\sin\\theta)^{2}``. ``None`` when ``e`` is not an element's or not of that form."""
+    if element is None:
+        return None
+    inner = sp.expand(element.measure(d.model))
+    k = element.coefficient
+    if inner == 0 or sp.expand(k * inner**2 / 2 - e) != 0:
+        return None
+    coefficient = tex(d, k) if k.is_Symbol else rf"\left({tex(d, k)}\right)"
+    square = rf"\left({tex(d, inner)}\right)^{{2}}" if isinstance(inner, sp.Add) else tex(d, inner**2)
+    return rf"\frac{{1}}{{2}} {coefficient} {square}"
+
+
 def energy(d, symbol, terms, name: str | None = None) -> str:
     """``T = …`` (or V, D) as the sum of its elements' terms, each factored; a factored term too
     long for a line is expanded into its own terms."""
     pieces = []
-    for _, e in terms:
+    elements = {el.name: el for el in d.model.elements}
+    for who, e in terms:
         negative = e.could_extract_minus_sign()
-        one = tex(d, sp.factor(-e if negative else e))
+        one = element_energy(d, elements.get(who), e) or tex(d, sp.factor(-e if negative else e))
         if width(one) > BUDGET - 4:
             more, _ = expr_pieces(d, e)
             pieces += more if not pieces else [p if p.startswith(("+", "-")) else f"+ {p}" for p in more]
