@@ -76,3 +76,25 @@ for system in C.systems():  # every model file of systems/, in the report's orde
                            f"{n_checks}/{len(d.agreement.checks)} ✔"])
 say(es=table(rows["es"], ["sistema", "n", "reacciones eliminadas", "relación", "comprobaciones"]),
     en=table(rows["en"], ["system", "n", "reactions eliminated", "relation", "checks"]))
+
+# %% [markdown] page="about/checks" tags=["es"]
+# # Las comprobaciones de la concordancia, sistema por sistema
+#
+# Lo que la construcción del informe comprobó en cada sistema para afirmar que los dos métodos
+# dan las mismas aceleraciones: primero en estados de prueba (posiciones y velocidades elegidas
+# al azar), después en forma exacta. Volver a [cómo se hizo este informe](../about.md).
+
+# %% [markdown] tags=["en"]
+# # The agreement checks, system by system
+#
+# What the build of the report checked on each system before saying that both methods give the
+# same accelerations: first at test states (positions and velocities chosen at random), then
+# exactly. Back to [how this report was made](../about.md).
+
+# %%
+from mdof.i18n import LANGUAGES
+from mdof.report import narration as R
+
+for system in C.systems():
+    d = derived(system.model)
+    say(**{lang: f"## {plain.markdown(d.model.title[lang])}\n\n" + R.agreement_checks(d, lang) for lang in LANGUAGES})

@@ -73,3 +73,27 @@ def test_example_7_1s_energy_keeps_each_spring_its_term():
     d = _derive("example_7_1")
     V = R.energy(d, "V", d.lagrange.potential_terms, "V")
     assert r"\frac{1}{2} \left(3 k\right) x_3^{2}" in V, V
+
+
+def test_sistema_1s_agreement_is_said_once_without_the_test_states(capsys, monkeypatch):
+    """The system page says in words that both methods agree (and how exactly: R = I); the
+    random test-state rows are on the page on how the report was built (narration.agreement_checks,
+    shown by derivations/comparison.py on about/checks), in both languages."""
+    from mdof.report import literate
+
+    monkeypatch.delenv(literate.ENV_STEM, raising=False)
+    d = _derive("sistema_1")
+    R.agreement_section(d)
+    page = capsys.readouterr().out
+    for lang, state, exact in (("es", "estado de prueba", "la matriz que las relaciona es"),
+                               ("en", "test state", "the matrix relating them is")):
+        said = page.split(f"<!-- {lang} -->")[1].split("<!--")[0]
+        assert state not in said and exact in said, said
+        assert "../about/checks.md" in said
+        checks = R.agreement_checks(d, lang)
+        assert f"{state} 1" in checks and checks.count("✔") == len(d.agreement.checks)
+
+
+def test_the_checks_page_is_written_by_the_comparison_source():
+    text = (SYSTEMS.parent / "comparison.py").read_text(encoding="utf-8")
+    assert 'page="about/checks"' in text and "R.agreement_checks(d, lang)" in text

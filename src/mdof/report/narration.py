@@ -550,17 +550,21 @@ def check_label(check: str, lang: str) -> str:
     return check
 
 
+def agreement_checks(d, lang: str) -> str:
+    """The table of every agreement check the build ran on ``d`` (the test states chosen at
+    random, then the exact test), for the page on how the report was built, not the system's."""
+    rows = [[check_label(check, lang), "✔" if ok else "✘"] for check, ok, _ in d.agreement.checks]
+    return table(rows, [words("head_check", lang), ""])
+
+
 def agreement_section(d):
+    """The agreement of the two routes, said once as a student says it; the checks that prove it
+    (:func:`agreement_checks`) are on the page on how the report was built."""
     a = d.agreement
     require(a.holds, system=d.model.name, check="agreement of the free-body and Lagrange routes",
             detail=a.message)
-    rows = {lang: [] for lang in LANGUAGES}
-    for check, ok, detail in a.checks:
-        for lang in LANGUAGES:
-            rows[lang].append([check_label(check, lang), "✔" if ok else "✘"])
-    say(**{lang: f"### {words('agreement_heading', lang)}\n\n{words('agreement_intro', lang)}\n\n"
-           + table(rows[lang], [words("head_check", lang), ""]) for lang in LANGUAGES})
-    say_words("identity_note" if a.identity else "combination_note")
+    say(**{lang: f"### {words('agreement_heading', lang)}\n\n{words('agreement_intro', lang)} "
+           + words("identity_note" if a.identity else "combination_note", lang) for lang in LANGUAGES})
     if not a.identity:
         md(f"$$ \\mathbf{{R}}(0) = {tex(d, a.relation_at_rest)} $$")
 

@@ -59,7 +59,7 @@ check_numeric: 'same accelerations at test state {n} (positions and velocities c
 check_expand: 'same equations, term by term, for every state ($\mathbf{{R}} = \mathbf{{I}}$)'
 check_combination: 'each free-body equation is a combination of the Lagrange ones: same accelerations for every state'
 agreement_heading: 'Agreement of the two methods'
-agreement_intro: 'Both methods give the same accelerations for every state (positions and velocities) of the system. This is checked first at particular states, then exactly:'
+agreement_intro: 'Both methods must give the same accelerations in every state of the system (positions and velocities), and they do: the build of the report checks it at randomly chosen states, then exactly ([how it was checked](../about/checks.md)).'
 head_check: 'check'
 identity_note: 'Each free-body equation is exactly the Lagrange equation of its coordinate. Written as $\mathbf{{M}}_\text{{FBD}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$, the matrix relating them is $\mathbf{{R}} = \mathbf{{I}}$.'
 combination_note: 'The free-body equations are combinations of Lagrange''s, $\mathbf{{M}}_\text{{FBD}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$ with $\mathbf{{R}}$ invertible: they give the same accelerations. At equilibrium:'

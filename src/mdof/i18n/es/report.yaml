@@ -59,7 +59,7 @@ check_numeric: 'mismas aceleraciones en el estado de prueba {n} (posiciones y ve
 check_expand: 'mismas ecuaciones, término a término, para cualquier estado ($\mathbf{{R}} = \mathbf{{I}}$)'
 check_combination: 'cada ecuación del diagrama de cuerpo libre es una combinación de las de Lagrange: mismas aceleraciones para cualquier estado'
 agreement_heading: 'Concordancia de los dos métodos'
-agreement_intro: 'Los dos métodos dan las mismas aceleraciones para cualquier estado (posiciones y velocidades) del sistema. Se comprueba primero en estados concretos y después en forma exacta:'
+agreement_intro: 'Los dos métodos tienen que dar las mismas aceleraciones en cualquier estado del sistema (posiciones y velocidades), y las dan: la construcción del informe lo comprueba en estados elegidos al azar y después en forma exacta ([cómo se comprobó](../about/checks.md)).'
 head_check: 'comprobación'
 identity_note: 'Cada ecuación del diagrama de cuerpo libre es exactamente la ecuación de Lagrange de su coordenada. Escritas como $\mathbf{{M}}_\text{{DCL}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$, la matriz que las relaciona es $\mathbf{{R}} = \mathbf{{I}}$.'
 combination_note: 'Las ecuaciones del diagrama de cuerpo libre son combinaciones de las de Lagrange, $\mathbf{{M}}_\text{{DCL}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$ con $\mathbf{{R}}$ invertible: dan las mismas aceleraciones. En el equilibrio:'
