@@ -15,15 +15,18 @@ from pathlib import Path
 
 import numpy as np
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
-from mdof import draw, i18n, plain
+from mdof import draw, i18n, plain, writing
 from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
 from mdof.linear import (damped_free_response, damped_modes, frequency_response, integrate_free_response,
                          modal_damping_ratios, modal_free_response, proportional_damping)
 from mdof.report.checks import require
-from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
+from mdof.report.lines import BUDGET, broken, signed, width
+from mdof.report.literate import figure, md, say
+from mdof.report.markup import eq, latex, table
 from mdof.report.numbering import figure_ref, label, ref, refs
 
 #: The room, in em, an equation's number takes at the right margin.
@@ -44,14 +47,12 @@ def say_words(key: str, **values) -> None:
 # -- formatting ---------------------------------------------------------------------------------
 
 def _options(d) -> dict:
-    m = d.model
-    # sin θ, not sin(θ): as a student writes it and as the figures label it (mdof.draw.tex).
-    return {"symbol_names": m.symbol_names, "parameters": m.writing_order, "fold_func_brackets": True,
-            "coordinates": list(m.qdd) + list(m.qd) + list(m.q) + [i.expr for i in m.inputs]}
+    # sin θ, not sin(θ): as a student writes it and as the figures label it (the one printer).
+    return writing.settings(d.model)
 
 
 def tex(d, expr) -> str:
-    """LaTeX of ``expr`` with the terms and factors in a student's order (literate.StudentPrinter)."""
+    """LaTeX of ``expr`` with the terms and factors in a student's order (:class:`mdof.writing.Printer`)."""
     return latex(expr, **_options(d))
 
 
@@ -60,23 +61,18 @@ def termwise(terms, each=lambda e: e) -> sp.Expr:
     return sp.Add(*[sp.factor(each(e)) for _, e in terms])
 
 
-def _k_times(d, k, inner) -> str:
-    return rf"{tex(d, k)}\left({tex(d, inner)}\right)" if isinstance(inner, sp.Add) else tex(d, k * inner)
-
-
 def term(d, f, c) -> tuple[bool, str]:
     """(negative?, LaTeX) of one force's contribution; a spring's as k·(elongation), written as
-    in the force table (and the figure): ``- 2k(x_2 - x_1)``, not ``2k(x_1 - x_2)``."""
+    in the force table (and the figure, :func:`mdof.writing.element_term`): ``- 2k(x_2 - x_1)``,
+    not ``2k(x_1 - x_2)``."""
     e = f.element if f is not None else None
     if e is not None:
         inner = sp.expand(c / e.coefficient)
         shown = sp.expand(e.measure(d.model))
         if shown != 0 and sp.expand(inner + shown) == 0:
-            return True, _k_times(d, e.coefficient, shown)
-        sign = 1
-        if inner.could_extract_minus_sign() and not isinstance(inner, sp.Add):
-            inner, sign = -inner, -1
-        return sign < 0, _k_times(d, e.coefficient, inner)
+            negative, body = writing.element_term(e, d.model, shown, print_=lambda x: tex(d, x))
+            return not negative, body
+        return writing.element_term(e, d.model, inner, print_=lambda x: tex(d, x))
     c = sp.factor(c)
     if c.could_extract_minus_sign():
         return True, tex(d, -c)
@@ -105,12 +101,44 @@ def _coordinate_of(d):
     return group
 
 
+def collected(d, expr) -> list[tuple[sp.Expr, sp.Expr]]:
+    """The terms of ``expr`` (expanded) with the same coordinates and inputs added up, as a
+    student collects them: ``[(coefficient, what it multiplies)]``, ``(k_1 + k_2 + k_3, x_1)``
+    for ``k_1 x_1 + k_2 x_1 + k_3 x_1``; the coefficient holds only numbers and parameters."""
+    m = d.model
+    variables = set(m.q) | set(m.qd) | set(m.qdd)
+    groups: dict = {}
+    for t in sp.Add.make_args(sp.expand(expr)):
+        coefficient, part = [], []
+        for f in sp.Mul.make_args(t):
+            varies = f.free_symbols & variables or f.atoms(AppliedUndef) or f.has(sp.Derivative)
+            (part if varies else coefficient).append(f)
+        groups.setdefault(sp.Mul(*part), []).append(sp.Mul(*coefficient))
+    return [(sp.factor_terms(sp.Add(*cs)), v) for v, cs in groups.items()]
+
+
 def expr_pieces(d, expr) -> tuple[list[str], list[int]]:
-    """The signed terms of ``expr`` (expanded) in a student's order, and each one's coordinate."""
-    terms = ordered_terms(sp.expand(expr), **_options(d))
+    """The signed terms of ``expr`` (expanded) in a student's order, terms in the same coordinates
+    collected (``(k_1 + k_2 + k_3) x_1``, :func:`collected`), and each one's coordinate."""
     group = _coordinate_of(d)
-    pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
-    return pieces, [group(t) for t in terms]
+    sums = collected(d, expr)
+    if all(not isinstance(c.as_coeff_Mul()[1], sp.Add) for c, _ in sums):
+        terms = writing.terms(sp.expand(expr), **_options(d))
+        pieces = signed([(t.could_extract_minus_sign(), tex(d, -t if t.could_extract_minus_sign() else t)) for t in terms])
+        return pieces, [group(t) for t in terms]
+    order = {s: i for i, s in enumerate(_options(d)["coordinates"])}
+    written = []
+    for c, v in sorted(sums, key=lambda cv: writing.term_key(sp.Mul(cv[0], cv[1], evaluate=False), order)):
+        number, rest = c.as_coeff_Mul()
+        if isinstance(rest, sp.Add):
+            head = "" if abs(number) == 1 else f"{tex(d, abs(number))} "
+            body = rf"{head}\left({tex(d, rest)}\right)" + ("" if v == 1 else f" {tex(d, v)}")
+            written.append((number < 0, body, v))
+        else:
+            t = sp.expand(c * v)
+            negative = t.could_extract_minus_sign()
+            written.append((negative, tex(d, -t if negative else t), v))
+    return signed([(n, b) for n, b, _ in written]), [group(v) for _, _, v in written]
 
 
 def equation_tex(d, expr, budget: float = BUDGET) -> str:
@@ -122,7 +150,7 @@ def equation_tex(d, expr, budget: float = BUDGET) -> str:
     coords = set(m.q) | set(m.qd) | set(m.qdd)
     left = sp.Add(*[t for t in sp.Add.make_args(e) if t.free_symbols & coords])
     right = -(e - left)
-    terms = ordered_terms(left, **_options(d))
+    terms = writing.terms(left, **_options(d))
     if terms and terms[0].could_extract_minus_sign():
         left, right = -left, -right
     pieces, groups = expr_pieces(d, left)
@@ -149,13 +177,31 @@ def matrix_eq(d, M, C, K, F, name: str | None = None) -> str:
     return numbered(broken(parts, rhs=tex(d, F), budget=BUDGET - TAG), name)
 
 
+def element_energy(d, element, e) -> str | None:
+    """A spring's (or damper's) term of V (or D), ``e``, in the form its free-body diagram uses:
+    one half its coefficient times the square of the elongation (or its rate) as the force is
+    written, ``\\frac{1}{2} k\\left(x_1 - \\frac{2}{3} L \\sin\\theta\\right)^{2}``,
+    ``\\frac{1}{2} \\left(2 k\\right) \\left(x_2 - x_1\\right)^{2}``, not ``\\frac{1}{18} k (3 x_1 - 2 L
+    \\sin\\theta)^{2}``. ``None`` when ``e`` is not an element's or not of that form."""
+    if element is None:
+        return None
+    inner = sp.expand(element.measure(d.model))
+    k = element.coefficient
+    if inner == 0 or sp.expand(k * inner**2 / 2 - e) != 0:
+        return None
+    coefficient = tex(d, k) if k.is_Symbol else rf"\left({tex(d, k)}\right)"
+    square = rf"\left({tex(d, inner)}\right)^{{2}}" if isinstance(inner, sp.Add) else tex(d, inner**2)
+    return rf"\frac{{1}}{{2}} {coefficient} {square}"
+
+
 def energy(d, symbol, terms, name: str | None = None) -> str:
     """``T = …`` (or V, D) as the sum of its elements' terms, each factored; a factored term too
     long for a line is expanded into its own terms."""
     pieces = []
-    for _, e in terms:
+    elements = {el.name: el for el in d.model.elements}
+    for who, e in terms:
         negative = e.could_extract_minus_sign()
-        one = tex(d, sp.factor(-e if negative else e))
+        one = element_energy(d, elements.get(who), e) or tex(d, sp.factor(-e if negative else e))
         if width(one) > BUDGET - 4:
             more, _ = expr_pieces(d, e)
             pieces += more if not pieces else [p if p.startswith(("+", "-")) else f"+ {p}" for p in more]
@@ -201,9 +247,10 @@ def pretty_unit(unit: str) -> str:
 
 def parameter_units(d) -> dict[str, str]:
     """Each parameter's SI unit: from the model file's ``analysis:`` values when it has them, else
-    from what the parameter is in the model (a body's mass kg, an inertia kg·m², a damper's
-    coefficient N·s/m, a spring's stiffness N/m, gravity m/s², a length in the geometry m), else
-    ``—`` (it cannot be told)."""
+    from what the parameter is in the model (:func:`mdof.writing.parameter_groups`, the grouping
+    the writing order reads too: a body's mass kg, an inertia kg·m², a damper's coefficient
+    N·s/m, a spring's stiffness N/m, gravity m/s², a length in the geometry m), else ``—`` (it
+    cannot be told)."""
     m = d.model
     source = Path(m.source)
     analysis = None
@@ -214,28 +261,8 @@ def parameter_units(d) -> dict[str, str]:
             analysis = None
     if analysis is not None:
         return {p.name: pretty_unit(analysis.units[p.name]) for p in m.parameters}
-
-    def free(exprs):
-        out = set()
-        for e in exprs:
-            out |= getattr(sp.sympify(e), "free_symbols", set())
-        return out
-
-    masses = free(b.mass for b in m.bodies)
-    inertias = {b.inertia for b in m.bodies if getattr(b.inertia, "is_Symbol", False)}
-    # An element's coefficient has its law's unit on its path (N/m, N·m/rad, N·s/m, N·m·s/rad);
-    # the dampers' before the springs', as a product is written (Model.writing_order).
-    elements = [(free([e.coefficient]), e.law.unit(e.path))
-                for e in sorted(m.elements, key=lambda e: e.law.matrix != "C")]
-    gravity = m.gravity.free_symbols if m.gravity is not None else set()
-    lengths = free([b.position for b in m.bodies] + [p.local for p in m.points.values()])
-    lengths |= free(v for b in m.bodies for v in (b.shape or {}).values()
-                    if isinstance(v, (sp.Basic, int, float)))
-    units = [(masses, "kg"), (inertias, "kg·m²"), *elements, (gravity, "m/s²"), (lengths, "m")]
-    result = {}
-    for p in m.parameters:
-        result[p.name] = next((unit for group, unit in units if p.symbol in group), "—")
-    return result
+    groups = writing.parameter_groups(m)
+    return {p.name: writing.role(p.symbol, groups)[1] or "—" for p in m.parameters}
 
 
 def model_section(d):
@@ -268,6 +295,17 @@ def _direction(f, lang) -> str:
                       f"({x:.2f}, {y:.2f})")
 
 
+def balance_head(d, bal) -> str:
+    """The label of a balance, with the body's own mass: ``\\sum F_x = 2 m\\,a_{Gx}:`` on a
+    body of mass 2m; a moment about the centre of mass ``\\sum M_G = I_G\\,\\alpha:`` (the
+    inertia about G, whatever the model names it), about a pivot O ``I_O``."""
+    if bal.axis in "xy":
+        return rf"\sum F_{bal.axis} = {tex(d, d.model.body(bal.body).mass)}\,a_{{G{bal.axis}}}:"
+    if bal.about == "G":
+        return r"\sum M_G = I_G\,\alpha:"
+    return rf"\sum M_{{{bal.about}}} = I_{{{bal.about}}}\,\alpha:"
+
+
 def fbd_section(d):
     m, fbd = d.model, d.fbd
     balances: dict[int, str] = {}  # balance index -> its equation label
@@ -291,12 +329,7 @@ def fbd_section(d):
                 continue
             balances[j] = f"bal-{j + 1}"
             lhs = signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
-            if bal.axis in "xy":
-                head = rf"\sum F_{bal.axis} = m\,a_{{G{bal.axis}}}:"
-            elif bal.about == "G":
-                head = r"\sum M_G = I_G\,\alpha:"
-            else:
-                head = rf"\sum M_{{{bal.about}}} = I_{{{bal.about}}}\,\alpha:"
+            head = balance_head(d, bal)
             rhs = tex(d, sp.factor(bal.effective)) if bal.effective != 0 else "0"
             one = broken(lhs, rhs=rhs, head=head + r"\quad", budget=BUDGET - TAG)
             if one.startswith(r"\begin{aligned}") and width(rhs) > BUDGET / 2:
@@ -517,17 +550,21 @@ def check_label(check: str, lang: str) -> str:
     return check
 
 
+def agreement_checks(d, lang: str) -> str:
+    """The table of every agreement check the build ran on ``d`` (the test states chosen at
+    random, then the exact test), for the page on how the report was built, not the system's."""
+    rows = [[check_label(check, lang), "✔" if ok else "✘"] for check, ok, _ in d.agreement.checks]
+    return table(rows, [words("head_check", lang), ""])
+
+
 def agreement_section(d):
+    """The agreement of the two routes, said once as a student says it; the checks that prove it
+    (:func:`agreement_checks`) are on the page on how the report was built."""
     a = d.agreement
     require(a.holds, system=d.model.name, check="agreement of the free-body and Lagrange routes",
             detail=a.message)
-    rows = {lang: [] for lang in LANGUAGES}
-    for check, ok, detail in a.checks:
-        for lang in LANGUAGES:
-            rows[lang].append([check_label(check, lang), "✔" if ok else "✘"])
-    say(**{lang: f"### {words('agreement_heading', lang)}\n\n{words('agreement_intro', lang)}\n\n"
-           + table(rows[lang], [words("head_check", lang), ""]) for lang in LANGUAGES})
-    say_words("identity_note" if a.identity else "combination_note")
+    say(**{lang: f"### {words('agreement_heading', lang)}\n\n{words('agreement_intro', lang)} "
+           + words("identity_note" if a.identity else "combination_note", lang) for lang in LANGUAGES})
     if not a.identity:
         md(f"$$ \\mathbf{{R}}(0) = {tex(d, a.relation_at_rest)} $$")
 

@@ -1,0 +1,99 @@
+"""The system pages read as a student writes (#19 §1): terms collected in the printed equations,
+the balance labels with the body's own mass. Formulas are language-free: the same Markdown goes
+to both languages' pages (``md``)."""
+from __future__ import annotations
+
+import mdof
+from mdof.report import narration as R
+from conftest import SYSTEMS
+
+
+def _derive(name):
+    return mdof.derive(SYSTEMS / f"{name}.yaml")
+
+
+def test_example_7_2s_body_equation_collects_its_springs():
+    """7.2 eq. 6: (k₁ + k₂ + k₃) x₁ and (k₁a − k₂b + k₃c) sin θ, not k₁x₁ + k₂x₁ + k₃x₁."""
+    d = _derive("example_7_2")
+    body = R.equation_tex(d, d.fbd.rows[0])
+    assert r"\left(k_1 + k_2 + k_3\right) x_1" in body, body
+    assert r"\left(k_1 a - k_2 b + k_3 c\right) \sin {\theta}" in body, body
+    assert "k_1 x_1 + k_2 x_1" not in body
+
+
+def test_sistema_1s_equations_have_one_term_per_coordinate():
+    """A chain of springs: each coordinate's stiffness terms are one collected term."""
+    d = _derive("sistema_1")
+    for row in d.fbd.rows:
+        pieces, _ = R.expr_pieces(d, row)
+        held = [next(iter(sorted(str(s) for s in v.free_symbols))) for _, v in R.collected(d, row) if v != 1]
+        assert len(held) == len(set(held)), pieces
+
+
+def test_a_collected_equation_is_the_same_expression():
+    """Collecting changes the writing, not the sum: the collected terms add up to the row."""
+    import sympy as sp
+
+    for name in ("example_7_2", "sistema_2", "example_7_3"):
+        d = _derive(name)
+        for row in d.fbd.rows:
+            assert sp.expand(sum(c * v for c, v in R.collected(d, row)) - row) == 0
+
+
+def test_sistema_2s_balance_labels_carry_each_bodys_mass():
+    """Block 2 of sistema_2 has mass 2m: ΣF_x = 2m a_Gx; the bar's moments about its pivot O."""
+    d = _derive("sistema_2")
+    heads = {(b.body, b.axis): R.balance_head(d, b) for b in d.fbd.balances}
+    masses = {b.name: b.mass for b in d.model.bodies}
+    two_m = next(name for name, mass in masses.items() if str(mass) == "2*m")
+    assert heads[(two_m, "x")] == r"\sum F_x = 2 m\,a_{Gx}:"
+    assert any(h.startswith(r"\sum M_{O} = I_{O}") for h in heads.values())
+    e72 = _derive("example_7_2")
+    assert {R.balance_head(e72, b) for b in e72.fbd.balances if b.axis == "y"} == {
+        r"\sum F_y = m_1\,a_{Gy}:", r"\sum F_y = m_2\,a_{Gy}:"}
+    assert [R.balance_head(e72, b) for b in e72.fbd.balances if b.axis not in "xy"] == [r"\sum M_G = I_G\,\alpha:"]
+
+
+def test_sistema_2s_potential_energy_is_written_as_its_free_body_diagram():
+    """V = ½k(x₁ − ⅔L sin θ)² + ½(2k)(x₂ − x₁)² − …, the elongations of the forces as the diagram
+    labels them (mdof.draw.tex.element_term), not 1/18·k(3x₁ − 2L sin θ)²."""
+    from mdof.draw.tex import element_term
+
+    d = _derive("sistema_2")
+    V = R.energy(d, "V", d.lagrange.potential_terms, "V")
+    assert r"\frac{1}{2} k \left(x_1 - \frac{2}{3} L \sin {\theta}\right)^{2}" in V, V
+    assert r"\frac{1}{2} \left(2 k\right) \left(x_2 - x_1\right)^{2}" in V, V
+    assert r"\frac{1}{18}" not in V
+    drawn = {element_term(f, d.model)[1] for forces in d.fbd.forces.values() for f in forces if f.element is not None}
+    assert r"k\left(x_1 - \frac{2}{3} L \sin {\theta}\right)" in drawn  # the same elongation in the figure
+
+
+def test_example_7_1s_energy_keeps_each_spring_its_term():
+    """A spring of stiffness 3k: ½(3k)x₃², as its force 3k x₃ is written."""
+    d = _derive("example_7_1")
+    V = R.energy(d, "V", d.lagrange.potential_terms, "V")
+    assert r"\frac{1}{2} \left(3 k\right) x_3^{2}" in V, V
+
+
+def test_sistema_1s_agreement_is_said_once_without_the_test_states(capsys, monkeypatch):
+    """The system page says in words that both methods agree (and how exactly: R = I); the
+    random test-state rows are on the page on how the report was built (narration.agreement_checks,
+    shown by derivations/comparison.py on about/checks), in both languages."""
+    from mdof.report import literate
+
+    monkeypatch.delenv(literate.ENV_STEM, raising=False)
+    d = _derive("sistema_1")
+    R.agreement_section(d)
+    page = capsys.readouterr().out
+    for lang, state, exact in (("es", "estado de prueba", "la matriz que las relaciona es"),
+                               ("en", "test state", "the matrix relating them is")):
+        said = page.split(f"<!-- {lang} -->")[1].split("<!--")[0]
+        assert state not in said and exact in said, said
+        assert "../about/checks.md" in said
+        checks = R.agreement_checks(d, lang)
+        assert f"{state} 1" in checks and checks.count("✔") == len(d.agreement.checks)
+
+
+def test_the_checks_page_is_written_by_the_comparison_source():
+    text = (SYSTEMS.parent / "comparison.py").read_text(encoding="utf-8")
+    assert 'page="about/checks"' in text and "R.agreement_checks(d, lang)" in text
