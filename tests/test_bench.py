@@ -182,3 +182,14 @@ def test_figures_table_without_history_says_its_ratio_is_recorded(tmp_path, caps
     bench.table([], root=str(tmp_path))
     out = capsys.readouterr().out
     assert "NOT measured in this run" in out and f"recorded at {bench.BASE_COMMIT}" in out
+
+
+def test_every_preview_edit_finds_its_text():
+    """The preview rows edit files of the project: each text an edit replaces is in its file
+    once (else `make bench` stops before timing), and the new model file's stem is free."""
+    bench = _bench()
+    for name, (rel, old, new) in bench.PREVIEW_EDITS.items():
+        text = (ROOT / rel).read_text(encoding="utf-8")
+        assert text.count(old) == 1 and new not in text, name
+    assert set(bench.PREVIEW_ROWS) == {*bench.PREVIEW_EDITS, "new"}
+    assert not (ROOT / "derivations" / "systems" / f"{bench.NEW_STEM}.yaml").exists()

@@ -13,10 +13,10 @@ source edited (make report after an edit) and the slowest source alone, beside
 the floor measured in the same run: an empty kernel that imports sympy, numpy, scipy,
 matplotlib and mdof (and, for the build with nothing changed, the bare interpreter: ``python
 -c pass``, least of 5, the build least of 5); and the live preview's refresh, measured on ``make serve`` itself (its
-kernels ready, ``systems/sistema_1.yaml`` edited, from the write to the swapped ``site/``),
-for two edits (:data:`PREVIEW_EDITS`): the initial condition, which changes one figure of the
-page (the others come from the store of saved SVGs), and a spring's stiffness, which changes
-every figure.
+kernels ready, from the write of a file to the swapped ``site/``), for each edit of
+:data:`PREVIEW_EDITS` (sistema_1's initial condition, which changes one figure of the page,
+the others coming from the store of saved SVGs; k in its ``analysis:``; a spring's stiffness,
+which changes every figure; its title; a page of ``docs/``) and a new model file.
 Builds go to a temporary folder (a copy of ``derivations/``), never to ``site/`` or
 ``figures/``. Times are wall seconds, with the CPU seconds of the builder's processes in
 brackets: the builder runs its kernels itself and waits for them, so they are counted
@@ -212,7 +212,7 @@ class Preview:
         import threading
 
         cmd = [sys.executable, "-u", "-m", "mdof.report.serve", "--port", "0",
-               "--sources", os.path.join(tmp, "derivations"), "--build", os.path.join(tmp, "build"),
+               "--sources", os.path.join(tmp, "derivations"), "--docs", os.path.join(tmp, "docs"), "--build", os.path.join(tmp, "build"),
                "--site", os.path.join(tmp, "site"), "--figures", os.path.join(tmp, "figures")]
         self.proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         self.lines: queue.Queue = queue.Queue()
@@ -257,54 +257,96 @@ class Preview:
                 self.proc.kill()
 
 
-#: The preview's edits of ``systems/sistema_1.yaml``, each a pair of texts written in turn: its
-#: initial condition (the free response and its caption change: one figure of five, the rest
-#: copied from the store of saved SVGs) and the stiffness of a spring (every equation, table
-#: and figure of the page changes).
+#: The preview's edits, each a file of the copy (from its root) and a pair of texts written in
+#: turn: sistema_1's initial condition (the free response and its caption change: one figure of
+#: five, the rest copied from the store of saved SVGs), the value of k in its ``analysis:`` (the
+#: results page), the stiffness of a spring (every equation, table and figure of the page), its
+#: title (every page's navigation), and a page of ``docs/`` (no source runs).
 PREVIEW_EDITS = {
-    "initial": ("initial: {x1: 0.01}", "initial: {x1: 0.015}"),
-    "spring": ("k3: {between: [b2, b3], stiffness: k}", "k3: {between: [b2, b3], stiffness: 3*k}"),
+    "initial": ("derivations/systems/sistema_1.yaml", "initial: {x1: 0.01}", "initial: {x1: 0.015}"),
+    "analysis": ("derivations/systems/sistema_1.yaml", "k: {value: 800, unit: N/m}", "k: {value: 900, unit: N/m}"),
+    "spring": ("derivations/systems/sistema_1.yaml", "k3: {between: [b2, b3], stiffness: k}",
+               "k3: {between: [b2, b3], stiffness: 3*k}"),
+    "title": ("derivations/systems/sistema_1.yaml", 'es: "Sistema 1: cadena de tres masas"',
+              'es: "Sistema 1: cadena de tres bloques"'),
+    "docs": ("docs/index.es.md", "# 1. Introducción", "# 1. Introducción general"),
 }
+#: What each row of the table says.
+PREVIEW_ROWS = {
+    "initial": "sistema_1's initial condition (1 figure of 5)",
+    "analysis": "k in sistema_1's analysis: (results page)",
+    "spring": "a spring's stiffness (every figure changes)",
+    "title": "sistema_1's title (every page's navigation)",
+    "docs": "a page of docs/ (index.es.md)",
+    "new": "a new model file, to its first pages",
+}
+#: The model file the "new" row adds: what ``mdof new`` writes, under a stem of its own.
+NEW_STEM = "bench_new_system"
 
 
 def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str, float]]:
-    """The live preview's refresh: ``make serve`` running with its kernels ready, one model file
-    (``systems/sistema_1.yaml``) edited (each of :data:`PREVIEW_EDITS` named in ``edits``,
-    ``repeats`` times, back and forth); wall seconds from the write to the line saying the new
-    ``site/`` is in place (printed after the swap), and the CPU seconds of serve's processes
-    (the build server and its kernels) meanwhile; the least of the repeats for each edit."""
-    model = os.path.join(tmp, "derivations", "systems", "sistema_1.yaml")
-    with open(model, encoding="utf-8") as f:
-        original = f.read()
+    """The live preview's refresh: ``make serve`` running on the copy in ``tmp`` with its kernels
+    ready; each of :data:`PREVIEW_EDITS` named in ``edits`` written ``repeats`` times, back and
+    forth, and (``"new"`` in ``edits``) a new model file written, then removed; wall seconds from
+    the write to the line saying the new ``site/`` is in place (printed after the swap), and the
+    CPU seconds of serve's processes (the build server and its kernels) meanwhile; the least of
+    the repeats for each edit."""
+    originals: dict[str, str] = {}
     for name in edits:
-        if PREVIEW_EDITS[name][0] not in original:
-            raise SystemExit(f"bench: {PREVIEW_EDITS[name][0]!r} is not in systems/sistema_1.yaml; update tools/bench.py")
+        if name == "new":
+            continue
+        rel, old, _ = PREVIEW_EDITS[name]
+        path = os.path.join(tmp, rel)
+        originals.setdefault(path, open(path, encoding="utf-8").read())
+        if old not in originals[path]:
+            raise SystemExit(f"bench: {old!r} is not in {rel}; update tools/bench.py")
     run = Preview(tmp)
     runs: dict[str, list[dict[str, float]]] = {name: [] for name in edits}
-    text = original
+    texts = dict(originals)
+
+    def write(path: str, text: str | None) -> dict[str, float]:
+        c0 = _tree_cpu(run.proc.pid)
+        w0 = time.perf_counter()
+        if text is None:
+            os.remove(path)
+        else:
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(text)
+        w1 = run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
+        return {"wall": w1 - w0, "cpu": _tree_cpu(run.proc.pid) - c0}
+
+    def ready() -> None:
+        run.wait_for("serve: ", containing=" ready (started")  # the preview waits for an edit
+        time.sleep(0.5)
+
     try:
         run.wait_for("serve: http://")
         for name in edits:
+            if name == "new":
+                from mdof.new import template
+                new = os.path.join(tmp, "derivations", "systems", f"{NEW_STEM}.yaml")
+                for _ in range(repeats):
+                    ready()
+                    runs[name].append(write(new, template(NEW_STEM)))
+                    ready()
+                    write(new, None)
+                continue
+            rel, old, changed = PREVIEW_EDITS[name]
+            path = os.path.join(tmp, rel)
             for i in range(repeats):
-                run.wait_for("serve: ", containing=" ready (started")  # the preview waits for an edit
-                time.sleep(0.5)
-                old, new = PREVIEW_EDITS[name] if i % 2 == 0 else PREVIEW_EDITS[name][::-1]
-                text = text.replace(old, new)
-                c0 = _tree_cpu(run.proc.pid)
-                w0 = time.perf_counter()
-                with open(model, "w", encoding="utf-8") as f:
-                    f.write(text)
-                w1 = run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
-                runs[name].append({"wall": w1 - w0, "cpu": _tree_cpu(run.proc.pid) - c0})
+                ready()
+                a, b = (old, changed) if i % 2 == 0 else (changed, old)
+                texts[path] = texts[path].replace(a, b)
+                runs[name].append(write(path, texts[path]))
             if repeats % 2:  # back to the original text before the next edit
-                text = text.replace(PREVIEW_EDITS[name][1], PREVIEW_EDITS[name][0])
-                with open(model, "w", encoding="utf-8") as f:
-                    f.write(text)
-                run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
+                ready()
+                texts[path] = texts[path].replace(changed, old)
+                write(path, texts[path])
     finally:
         run.stop()
-        with open(model, "w", encoding="utf-8") as f:
-            f.write(original)
+        for path, text in originals.items():
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(text)
     return {name: min(r, key=lambda r: r["wall"]) for name, r in runs.items()}
 
 
@@ -319,6 +361,7 @@ def report_table() -> None:
     with tempfile.TemporaryDirectory(prefix="mdof-bench-") as tmp:
         shutil.copytree(os.path.join(ROOT, "derivations"), os.path.join(tmp, "derivations"),
                         ignore=shutil.ignore_patterns("figures", "__pycache__"))
+        shutil.copytree(os.path.join(ROOT, "docs"), os.path.join(tmp, "docs"))  # the docs edit's copy
         fl = min((floor() for _ in range(2)), key=lambda r: r["wall"])
         bare = min((interpreter() for _ in range(5)), key=lambda r: r["wall"])
         clean = build(tmp, "--force")
@@ -329,7 +372,7 @@ def report_table() -> None:
             _edit(tmp, "sistema_1.py")
             edits.append(build(tmp))
         edit = min(edits, key=lambda r: r["wall"])
-        live = preview(tmp, list(PREVIEW_EDITS))
+        live = preview(tmp, [*PREVIEW_EDITS, "new"])
         slow = None
         if slow_name:
             _edit(tmp, os.path.basename(slow_name))
@@ -349,9 +392,8 @@ def report_table() -> None:
           f"{same['wall'] - bare['wall']:.2f} s beyond the bare interpreter (goal ≤ 0.5)")
     print(f"{'one source edited (sistema_1.py, make report)':<50}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
     print(f"{'':<50}ran: {', '.join(os.path.basename(k) for k in edit['ran']) or 'nothing'}")
-    print("preview refresh (make serve: warm kernels; from the write of sistema_1.yaml to site/ swapped)")
-    for name, what in [("initial", "its initial condition (1 figure of 5 changes)"),
-                       ("spring", "a spring's stiffness (every figure changes)")]:
+    print("preview refresh (make serve: warm kernels; from the write of a file to site/ swapped)")
+    for name, what in PREVIEW_ROWS.items():
         print(f"{'  ' + what:<50}{cell(live[name]):>16}  {live[name]['wall'] / fl['wall']:>8.2f} × floor (goal ≤ 2)")
     if clean["ran"]:
         print()
