@@ -2,8 +2,8 @@
 
 For every model file of ``tests/fixtures/systems`` and every language the schematic and the
 free-body diagrams draw, and every force record of every body is an arrow of its free-body
-diagram (gid ``force:<source>``, as many as there are records); a joint class that defines
-``sketch`` is drawn with no edit to ``mdof/draw``."""
+diagram (gid ``force:<source>``, as many as there are records); every joint kind is drawn by the
+one function :mod:`mdof.draw.sketches` registers for it, never by its class."""
 from __future__ import annotations
 
 import dataclasses
@@ -60,10 +60,14 @@ def test_schematic_and_free_bodies_draw_every_body_and_force(systems, name, lang
     assert b'id="force:' in (tmp_path / "f.svg").read_bytes()
 
 
-def test_the_new_joint_kinds_draw_themselves(systems):
-    assert {"rolling", "link", "cable"} <= set(JOINTS.kinds())
-    for kind in ("rolling", "link", "cable"):
-        assert JOINTS.get(kind).stage == getattr(joints.joint_class(kind), "sketch_stage")
+def test_the_new_joint_kinds_are_drawn_by_their_registered_sketch(systems):
+    assert set(joints.REGISTRY) - {"guide"} <= set(JOINTS.kinds())
+    # a rolling floor and a link's gap in the floors are drawn before the floors; a link draws
+    # its own support; strings and cables pull; a mesh force stays on its point
+    hints = {k: (JOINTS.get(k).stage, JOINTS.get(k).at_point, JOINTS.get(k).pulls, JOINTS.get(k).on_point)
+             for k in ("rolling", "link", "cable", "gear")}
+    assert hints == {"rolling": ("ground", False, False, False), "link": ("ground", True, True, False),
+                     "cable": ("joints", False, True, False), "gear": ("joints", False, False, True)}
     for name, kind in (("simple_pendulum", "link"), ("double_pendulum", "link"), ("block_pendulum", "link"),
                        ("pulley_cable", "cable")):
         model, _ = systems[name]
@@ -105,29 +109,35 @@ def test_contact_forces_push_and_tensions_pull(systems):
     assert head[1] < tail[1] and np.isclose(tail[0], 1.0)  # down, from the tangent point (r, 0)
 
 
-def test_a_joint_class_with_a_sketch_is_drawn_with_no_edit_to_draw(monkeypatch):
-    drawn = []
+def test_a_joint_class_with_a_sketch_method_is_not_how_it_is_drawn(monkeypatch):
+    """One home for drawing: a ``sketch`` method on a joint class is not called; its kind is
+    drawn by the function :mod:`mdof.draw.sketches` registers (here the pin's)."""
+    called = []
 
     @dataclasses.dataclass(frozen=True)
     class Axle(Pin):
-        kind = "odd_axle"
-        sketch_stage = "joints"
-        sketch_at_point = True
-
         def sketch(self, sc):
-            drawn.append(self.name)
-            p = sc.frame.pos(self.at)
-            sc.cv.line([p, p + 0.1], gid=f"joint:{self.name}")
+            called.append(self.name)
 
-    monkeypatch.setitem(joints.REGISTRY, "odd_axle", Axle)
-    assert "odd_axle" in JOINTS and JOINTS.get("odd_axle").at_point
     model = load_model(ROOT / "derivations" / "systems" / "sistema_2.yaml")
     odd = dataclasses.replace(model, joints=[
         Axle(**{f.name: getattr(j, f.name) for f in dataclasses.fields(j) if f.init}) if j.kind == "pin" else j
         for j in model.joints])
-    ax = draw.plot_schematic(odd)
-    pins = [j.name for j in model.joints if j.kind == "pin"]
-    assert drawn == pins and set(_gids(ax, "joint:")) == {f"joint:{n}" for n in pins}
+    drawn = []
+    monkeypatch.setattr(JOINTS, "_sketches", dict(JOINTS._sketches))
+    pin = JOINTS.get("pin")
+    monkeypatch.setitem(JOINTS._sketches, "pin", dataclasses.replace(
+        pin, draw=lambda sc, j: (drawn.append(j.name), pin.draw(sc, j))))
+    draw.plot_schematic(odd)
+    assert called == [] and drawn == [j.name for j in model.joints if j.kind == "pin"]
+
+
+def test_a_link_swings_its_end_about_its_anchor(systems):
+    model, _ = systems["double_pendulum"]
+    swing = JOINTS.get("link").swing
+    assert [swing(j, model) for j in model.joints if j.kind == "link"] == [(j.end, j.at) for j in model.joints
+                                                                           if j.kind == "link"]
+    assert JOINTS.get("pin").swing is None
 
 
 @pytest.mark.parametrize("name", [p.stem for p in FIXTURES])

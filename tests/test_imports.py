@@ -63,3 +63,65 @@ def test_mdof_compare_is_the_function_even_after_its_module_was_imported():
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env,
                             timeout=120)
     assert result.returncode == 0 and result.stdout.strip() == "ok", result.stderr
+
+
+def _imports_of(path: Path, package: str) -> set[str]:
+    """Every module a source file imports, at its top or inside a function, relative imports
+    resolved against ``package``."""
+    import ast
+
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
+            head = ".".join([*base, node.module] if node.module else base)
+            out.add(head)
+            out |= {f"{head}.{a.name}" for a in node.names}  # ``from .. import draw``
+    return out
+
+
+def _is_drawing(module: str) -> bool:
+    return any(module == m or module.startswith(m + ".") for m in ("matplotlib", "mdof.draw"))
+
+
+def test_the_joints_hold_no_drawing_code_and_never_import_draw():
+    """Layering: ``draw`` imports the engine, never the reverse. The drawing of every joint kind
+    is in mdof/draw/sketches.py (issue #18); a joint module that imports matplotlib or mdof.draw
+    again, even inside a method, fails here, as does a class with a drawing hook."""
+    modules = sorted((ROOT / "src" / "mdof" / "joints").glob("*.py"))
+    assert len(modules) >= 7
+    found = {p.name: sorted(m for m in _imports_of(p, "mdof.joints") if _is_drawing(m)) for p in modules}
+    assert {name: ms for name, ms in found.items() if ms} == {}
+    # the check itself sees an import hidden in a method, relative or absolute
+    hidden = _imports_of_text("def f():\n    from ..draw.canvas import dot\n    import matplotlib.pyplot\n"
+                              "from .. import draw\n", "mdof.joints")
+    assert {"mdof.draw.canvas", "matplotlib.pyplot", "mdof.draw"} <= {m for m in hidden if _is_drawing(m)}
+    assert not _is_drawing("mdof.drawing_words")
+    from mdof import joints
+
+    hooks = {cls.__name__: [a for a in dir(cls) if a.startswith("sketch")] for cls in set(joints.REGISTRY.values())}
+    assert {name: attrs for name, attrs in hooks.items() if attrs} == {}
+
+
+def _imports_of_text(text: str, package: str) -> set[str]:
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "probe.py"
+        path.write_text(text, encoding="utf-8")
+        return _imports_of(path, package)
+
+
+def test_reading_and_deriving_every_joint_kind_imports_no_matplotlib():
+    code = ("import mdof\nfrom mdof.model import load_model\nfrom mdof.fbd import FreeBodyMethod\n"
+            "for name in ('rolling_disk', 'double_pendulum', 'pulley_cable', 'block_pendulum', 'gear_pair'):\n"
+            "    m = load_model(f'tests/fixtures/systems/{name}.yaml')\n"
+            "    FreeBodyMethod(m).equations\n"
+            "import sys\nprint(sorted(k for k in sys.modules if k == 'matplotlib' or k.startswith('mdof.draw')))")
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env,
+                            timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip().splitlines()[-1] == "[]"

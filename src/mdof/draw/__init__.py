@@ -44,7 +44,7 @@ One module per concern:
   hatch, pin);
 * :mod:`~mdof.draw.layout` — limits, figure size, room for the labels;
 * :mod:`~mdof.draw.sketches` — how each kind of joint, element and load is drawn (one
-  registered function per kind, or, for a joint, the ``sketch`` method of its class);
+  registered function per kind: the engine holds no drawing);
 * :mod:`~mdof.draw.schematic`, :mod:`~mdof.draw.free_body`, :mod:`~mdof.draw.plots`,
   :mod:`~mdof.draw.svg` — the figures themselves and their saving.
 

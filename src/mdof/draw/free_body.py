@@ -23,6 +23,7 @@ from .frame import Frame, displaced
 from .geometry import densify, perp, rot, unit
 from .layout import finish, new_axes, new_figure
 from .shapes import Bar, Block, Disk, Shape, shape_of
+from .sketches import JOINTS, Sketch
 from .style import COLOURS, FONT, INK, LEGEND_KEYS, words
 from .tex import display, element_term, mathtext, negative, tex
 
@@ -249,6 +250,16 @@ def _points(cv, fbd, model, frame, s, b, side, ell) -> None:
                 cv.label(f"${f.point}$", p, prefer=[side], fontsize=FONT - 1)
 
 
+#: What the figures know of a force that no drawn joint kind gives (a weight, an element's).
+_UNDRAWN = Sketch("joint", "", lambda sc, j: None)
+
+
+def _joint_sketch(joint) -> Sketch:
+    """The registered sketch of a joint's kind (:mod:`mdof.draw.sketches`: does its force pull,
+    is it drawn at its point), or :data:`_UNDRAWN` when the force is no joint's."""
+    return JOINTS.get(joint.kind) if joint is not None and joint.kind in JOINTS else _UNDRAWN
+
+
 def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
     """The forces: the weight first (at G), then the others, each where it overlaps least."""
     G = s.center
@@ -295,14 +306,14 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
                 line = f.element.path
                 toward = frame.vec(line.axis) * (1 if f.point == line.a else -1)
                 push_first = float(d @ toward) < 0  # a compression pushes on the element's side
-            elif getattr(joints.get(f.source), "sketch_pulls", False):
+            elif _joint_sketch(joints.get(f.source)).pulls:
                 push_first = False  # a string or a cable pulls
             elif f.kind == "reaction" and not isinstance(s, Block):
                 push_first = _onto_edge(s, p, d, ell)  # a contact pushes from outside (a rolling N)
             else:
                 push_first = f.kind == "reaction" and isinstance(s, Block)
-            pulls = getattr(joints.get(f.source), "sketch_pulls", False)  # a string: from its point
-            on_point = pulls or getattr(joints.get(f.source), "sketch_on_point", False)  # a mesh force: at P
+            drawn = _joint_sketch(joints.get(f.source))
+            on_point = drawn.pulls or drawn.on_point  # a string from its point; a mesh force at P
             arrow = _best(_candidates(s, p, d, ell, push_first, shift=not on_point), s, placed, tol)
         cv.arrow(arrow.tail, arrow.head, color=colour, gid=gid)
         placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))

@@ -349,13 +349,13 @@ def _coordinate_roles(model: Model) -> list[tuple[Any, str, str]]:
 
 def _swing(model: Model, c) -> tuple[str, str] | None:
     """(point, centre) when a joint's point swings about its centre with ``c`` alone (a bob on a
-    link: the joint's ``sketch_swing``), for a curved arrow there."""
+    link: the ``swing`` its kind's sketch registers), for a curved arrow there."""
     others = set(model.q) - {c.q}
     for j in model.joints:
-        hook = getattr(j, "sketch_swing", None)
+        hook = JOINTS.get(j.kind).swing
         if hook is None:
             continue
-        end, centre = hook(model)
+        end, centre = hook(j, model)
         rel = model.position(end) - model.position(centre)
         if c.q in rel.free_symbols and not (rel.free_symbols & others):
             return end, centre

@@ -1,9 +1,11 @@
 """How each kind of joint, element and load is drawn in a schematic: one function per kind.
 
 Three registries, keyed by the model's ``kind`` strings: :data:`JOINTS` (``j.kind``:
-``pin``, ``surface``, ``gear``), :data:`ELEMENTS` (``e.kind``: ``spring``, ``damper``) and
-:data:`LOADS` (``load.kind``: ``force``, ``moment``). A new kind adds its drawing by
-registering one function here, without touching the schematic::
+``pin``, ``surface``, ``rolling``, ``link``, ``cable``, ``gear``), :data:`ELEMENTS` (``e.kind``:
+``spring``, ``damper``) and :data:`LOADS` (``load.kind``: ``force``, ``moment``). This module is
+the one home of their drawing: the engine's classes (:mod:`mdof.joints`, :mod:`mdof.elements`)
+hold none and never import :mod:`mdof.draw`. A new kind adds its drawing by registering one
+function here, without touching the schematic::
 
     @JOINTS.register("rolling", stage="ground")
     def _rolling(sc, joint):
@@ -15,24 +17,14 @@ The function receives the schematic's :class:`~mdof.draw.schematic.Scene` (the c
 model's joint, element or load; an element's function also receives its two ends, already
 moved to the outline of the bodies, and the half-width ``amp``. A joint is drawn at one of
 two stages: ``ground`` (before the floors and walls are drawn: it adds to them) or
-``joints`` (after them, on top). Asking for a kind nobody registered raises
+``joints`` (after them, on top). What else the figures need to know of a joint kind is
+registered with its drawing: ``at_point`` (it draws a support at the joint's point, so no
+wall goes there), ``pulls`` (the free-body diagrams draw its forces pulling away from the
+body, as a string's or a cable's tension), ``on_point`` (they are drawn through their point,
+never shifted across their line to clear the body: a gear's mesh force at the pitch point) and
+``swing`` (``swing(joint, model) -> (end, centre)``: the point that swings about a centre, for
+the curved arrow of an angle, a bob on a link). Asking for a kind nobody registered raises
 :class:`UnknownKind`, which names it.
-
-A joint class may instead own its drawing (so that a new kind is one module in
-:mod:`mdof.joints`, with nothing to add here): a method ``sketch(self, scene)`` that draws
-with the scene's canvas only (``scene.cv.line``, ``scene.cv.arrow``, the primitives of
-:mod:`mdof.draw.canvas` imported inside the method), with the class attributes
-``sketch_stage`` and ``sketch_at_point``. :data:`JOINTS` falls back to it for a kind no
-function is registered for::
-
-    @register
-    class Hinge(Joint):
-        kind = "hinge"
-        sketch_stage = "joints"
-
-        def sketch(self, sc):
-            from mdof.draw.canvas import pin
-            pin(sc.cv, sc.frame.pos(self.at), 0.09 * sc.u)
 """
 from __future__ import annotations
 
@@ -44,7 +36,7 @@ import numpy as np
 from .canvas import damper, dot, hatch, pin, spring
 from .geometry import perp, unit
 from .shapes import Block
-from .style import COLOURS, FONT, words
+from .style import COLOURS, FONT, ROD_COLOUR, words
 from .tex import mathtext, name
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -59,24 +51,27 @@ class UnknownKind(ValueError):
 
 @dataclass(frozen=True)
 class Sketch:
-    """One registered drawing: what it draws, of which kind, at which stage."""
+    """One registered drawing: what it draws, of which kind, at which stage, and the hints the
+    figures read for a joint kind (see the module's docstring)."""
     what: str
     kind: str
     draw: Callable
     stage: str = "joints"
     at_point: bool = False  # it draws a support at the joint's point (no wall goes there)
+    pulls: bool = False  # its forces are drawn pulling away from the body (a tension)
+    on_point: bool = False  # its forces are drawn at their point, never shifted off it
+    swing: Callable | None = None  # (joint, model) -> (end, centre): ``end`` swings about ``centre``
 
 
 class Registry:
-    """The drawings of one family (``joint``, ``element`` or ``load``), by kind; ``fallback``
-    (a kind → :class:`Sketch` or None) is asked for a kind no function is registered for."""
+    """The drawings of one family (``joint``, ``element`` or ``load``), by kind."""
 
-    def __init__(self, what: str, fallback: Callable[[str], "Sketch | None"] | None = None):
+    def __init__(self, what: str):
         self.what = what
         self._sketches: dict[str, Sketch] = {}
-        self._fallback = fallback
 
-    def register(self, kind: str, stage: str = "joints", at_point: bool = False):
+    def register(self, kind: str, stage: str = "joints", at_point: bool = False, pulls: bool = False,
+                 on_point: bool = False, swing: Callable | None = None):
         """Decorator: ``fn`` draws every ``kind`` of this family."""
         if stage not in STAGES:
             raise ValueError(f"unknown stage {stage!r} for a {self.what} sketch; expected one of {', '.join(STAGES)}")
@@ -84,55 +79,27 @@ class Registry:
         def add(fn: Callable) -> Callable:
             if kind in self._sketches:
                 raise ValueError(f"a drawing for a {self.what} of kind {kind!r} is already registered")
-            self._sketches[kind] = Sketch(self.what, kind, fn, stage, at_point)
+            self._sketches[kind] = Sketch(self.what, kind, fn, stage, at_point, pulls, on_point, swing)
             return fn
         return add
 
     def get(self, kind: str) -> Sketch:
-        """The drawing of ``kind`` (a registered function, else the fallback's);
-        :class:`UnknownKind` naming it when there is none."""
-        if kind in self._sketches:
-            return self._sketches[kind]
-        found = self._fallback(kind) if self._fallback is not None else None
-        if found is None:
+        """The drawing of ``kind``; :class:`UnknownKind` naming it when there is none."""
+        if kind not in self._sketches:
             raise UnknownKind(
                 f"no drawing for a {self.what} of kind {kind!r} (known: {', '.join(self.kinds())}); "
-                f"register one in mdof/draw/sketches.py with @{self.what.upper()}S.register({kind!r})"
-                + (" or give its class a sketch(self, scene) method" if self._fallback is not None else ""))
-        return found
+                f"register one in mdof/draw/sketches.py with @{self.what.upper()}S.register({kind!r})")
+        return self._sketches[kind]
 
     def kinds(self) -> list[str]:
-        """The kinds drawn: the registered ones and those the fallback knows."""
-        extra = self._fallback(None) if self._fallback is not None else []
-        return sorted(set(self._sketches) | set(extra or []))
+        """The kinds drawn."""
+        return sorted(self._sketches)
 
     def __contains__(self, kind: str) -> bool:
-        return kind in self._sketches or (self._fallback is not None and self._fallback(kind) is not None)
+        return kind in self._sketches
 
 
-def _joint_hook(kind: str | None):
-    """The drawing a joint class owns (its ``sketch`` method) for ``kind``; for ``None``, the
-    kinds whose class owns one."""
-    from ..joints import REGISTRY
-
-    if kind is None:
-        return [k for k, cls in REGISTRY.items() if callable(getattr(cls, "sketch", None))]
-    cls = REGISTRY.get(kind) if isinstance(kind, str) else None
-    hook = getattr(cls, "sketch", None)
-    if not callable(hook):
-        return None
-    stage = getattr(cls, "sketch_stage", "joints")
-    if stage not in STAGES:
-        raise ValueError(f"unknown sketch_stage {stage!r} of joint class {cls.__name__}; "
-                         f"expected one of {', '.join(STAGES)}")
-    return Sketch("joint", kind, _call_sketch, stage, bool(getattr(cls, "sketch_at_point", False)))
-
-
-def _call_sketch(sc: "Scene", joint) -> None:
-    joint.sketch(sc)
-
-
-JOINTS = Registry("joint", fallback=_joint_hook)
+JOINTS = Registry("joint")
 ELEMENTS = Registry("element")
 LOADS = Registry("load")
 
@@ -207,7 +174,7 @@ def _pin(sc: "Scene", j) -> None:
     pin(cv, p, r)
 
 
-@JOINTS.register("gear")
+@JOINTS.register("gear", on_point=True)  # the mesh force at the pitch point, along the tangent
 def _gear(sc: "Scene", j) -> None:
     """A gear pair: the two pitch circles (dash-dotted, as a drawing of gears shows them)
     touching at the pitch point, short teeth outside them (none where they mesh, at P), a
@@ -232,6 +199,78 @@ def _gear(sc: "Scene", j) -> None:
         sc.named.add(j.name)
         e = perp(t)
         cv.label(f"${j.name}$", P + t * 0.1 * u, prefer=[t, -t, e], fontsize=FONT - 1)
+
+
+@JOINTS.register("rolling", stage="ground")  # its floor joins the others
+def _rolling(sc: "Scene", j) -> None:
+    """A wheel rolling without slipping: the rough floor under the body, and the contact
+    point, named."""
+    nrm = unit(sc.frame.vec(j.normal))
+    c = sc.frame.pos(j.body) - nrm * sc.frame.num(j.radius)  # G − radius · normal
+    sc.floor(nrm, c, max(sc.frame.num(j.radius), 0.5 * sc.u), word="rough")
+    dot(sc.cv, c, 0.05 * sc.u, filled=True)
+    sc.cv.mark(c[None, :])
+    if j.name not in sc.named:
+        sc.named.add(j.name)
+        sc.cv.label(f"${j.name}$", c + nrm * 0.05 * sc.u, prefer=[(1, 1), (-1, 1)], fontsize=10)
+
+
+def _link_swing(j, model) -> tuple[str, str]:
+    """For the drawing of an angle: a link's ``end`` swings about its ``at``."""
+    return j.end, j.at
+
+
+# Drawn before the floors (a floor it crosses leaves a gap for it); on the ground it draws its
+# own support at ``at``; its tension pulls.
+@JOINTS.register("link", stage="ground", at_point=True, pulls=True, swing=_link_swing)
+def _link(sc: "Scene", j) -> None:
+    """A link or a string: a thin rod from ``at`` to the body's outline; a pin at ``at``, on a
+    hatched support when ``at`` is on the ground."""
+    model, cv, u = sc.model, sc.cv, sc.u
+    a, b = sc.frame.pos(j.at), sc.frame.pos(j.end)
+    e = unit(b - a)  # from the anchor to the body
+    ends = [a, b]
+    for i, (point, into) in enumerate(((j.at, e), (j.end, -e))):
+        owner = model.owner(point)
+        if owner is not None and point == owner:  # a body's centre: start at its outline
+            ends[i] = sc.shapes[owner].exit(ends[i], into)
+    cv.line(ends, color=ROD_COLOUR, lw=1.6, zorder=3, gid=f"joint:{j.name}", solid_capstyle="round")
+    sc.crossings.append(ends)
+    if model.owner(j.at) is None:
+        up = -e
+        side = perp(up)
+        top = a + up * 0.35 * u
+        cv.line([a, top], lw=1.3, zorder=3)
+        hatch(cv, top + side * 0.45 * u, top - side * 0.45 * u, up, 0.2 * u)
+    if model.owner(j.at) != j.at:
+        pin(cv, a, 0.07 * u)
+        if j.at not in sc.named:
+            sc.named.add(j.at)
+            side = perp(e)
+            cv.label(f"${j.at}$", a, prefer=[side, -side], fontsize=10)
+
+
+@JOINTS.register("cable", pulls=True)  # its tension pulls
+def _cable(sc: "Scene", j) -> None:
+    """A cable: wound on the pulley's rim up to the tangent point, then straight along its
+    direction to the body's outline."""
+    model, frame, cv = sc.model, sc.frame, sc.cv
+    P = frame.vec(j.tangent_point(model))
+    O = frame.pos(j.pulley)
+    d = unit(frame.vec(j.direction))
+    end = frame.pos(j.at)
+    owner = model.owner(j.at)
+    if owner is not None and j.at == owner:
+        end = sc.shapes[owner].exit(end, -d)
+    gid = f"joint:{j.name}"
+    cv.line([P, end], lw=1.5, zorder=3, gid=gid)
+    # A quarter turn of cable on the rim, ending at P (it arrives tangent to the rim).
+    r = float(np.hypot(*(P - O)))
+    a1 = float(np.arctan2(*(P - O)[::-1]))
+    r0 = P - O
+    turn = 1.0 if r0[0] * d[1] - r0[1] * d[0] < 0 else -1.0  # the side the cable comes from
+    a = np.linspace(a1 + turn * np.pi / 2, a1, 16)
+    cv.line(O + (r + 0.012 * sc.u) * np.c_[np.cos(a), np.sin(a)], lw=1.5, zorder=5, gid=gid)
 
 
 # ----------------------------------------------------------------------------------------

@@ -14,22 +14,15 @@ hooks:
   free-body diagram (by default the reactions along :meth:`Joint.directions` at ``at``);
 * :meth:`Joint.check` — that the model's kinematics respect it (raise :class:`ModelError`);
 * :meth:`Joint.pivot` — the fixed point a body turns about, when the joint gives one;
-* ``kind`` — the name written in the file, which the drawing looks up too;
-* ``sketch(self, scene)`` (optional) — how the schematic draws it, with the scene's canvas only
-  (``scene.cv``, the primitives of :mod:`mdof.draw.canvas` imported inside the method, so that
-  no engine module imports matplotlib), at the stage ``sketch_stage`` (``ground``: before the
-  floors and walls, ``joints``: after them); ``sketch_at_point`` says it draws the support at
-  ``at`` (no wall goes there); ``sketch_pulls`` that the free-body diagram draws its forces
-  pulling away from the body, as a string's or a cable's tension; ``sketch_on_point`` that they are
-  drawn through their point, not shifted across their line to clear the body (a gear's mesh
-  force at the pitch point). A kind without it is drawn by a function of
-  :mod:`mdof.draw.sketches`.
+* ``kind`` — the name written in the file, by which :mod:`mdof.draw.sketches` finds its
+  drawing too (the engine holds no drawing code and never imports :mod:`mdof.draw`).
 
 An ideal joint does no work, so the Lagrange route needs nothing from it: its constraint is in
 the kinematics (positions and angles of the bodies in terms of the coordinates).
 
 Adding a kind: a module in :mod:`mdof.joints` with a subclass decorated by :func:`register`,
-imported from ``mdof/joints/__init__.py``.
+imported from ``mdof/joints/__init__.py``, and its drawing, one function registered in
+:mod:`mdof.draw.sketches`.
 
     >>> sorted(REGISTRY)
     ['cable', 'gear', 'guide', 'link', 'pin', 'rolling', 'surface']
@@ -97,10 +90,6 @@ class Joint:
     #: The keys every joint of the kind shares: :data:`COMMON` (a kind that does not read
     #: ``body`` and ``at`` replaces it).
     common: ClassVar[Entry] = COMMON
-    sketch_stage: ClassVar[str] = "joints"  # when ``sketch`` (if the class has one) draws
-    sketch_at_point: ClassVar[bool] = False  # ``sketch`` draws a support at ``at``
-    sketch_pulls: ClassVar[bool] = False  # its forces are drawn pulling away from the body (a tension)
-    sketch_on_point: ClassVar[bool] = False  # its forces are drawn at their point, never shifted off it
 
     # -- reading -------------------------------------------------------------------------------
     @classmethod

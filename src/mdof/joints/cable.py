@@ -34,32 +34,6 @@ class Cable(Joint):
 
     kind = "cable"
     KEYS = Entry({"pulley": NAME, "leaves": PAIR, "direction": PAIR}, required=("pulley", "leaves", "direction"))
-    sketch_pulls = True  # its forces are drawn pulling away from the bodies (a tension)
-
-    def sketch(self, sc) -> None:
-        """The drawing: the cable wound on the pulley's rim up to the tangent point, then
-        straight along its direction to the body's outline."""
-        import numpy as np
-
-        from ..draw.geometry import unit
-
-        model, frame, cv = sc.model, sc.frame, sc.cv
-        P = frame.vec(self.tangent_point(model))
-        O = frame.pos(self.pulley)
-        d = unit(frame.vec(self.direction))
-        end = frame.pos(self.at)
-        owner = model.owner(self.at)
-        if owner is not None and self.at == owner:
-            end = sc.shapes[owner].exit(end, -d)
-        gid = f"joint:{self.name}"
-        cv.line([P, end], lw=1.5, zorder=3, gid=gid)
-        # A quarter turn of cable on the rim, ending at P (it arrives tangent to the rim).
-        r = float(np.hypot(*(P - O)))
-        a1 = float(np.arctan2(*(P - O)[::-1]))
-        r0 = P - O
-        turn = 1.0 if r0[0] * d[1] - r0[1] * d[0] < 0 else -1.0  # the side the cable comes from
-        a = np.linspace(a1 + turn * np.pi / 2, a1, 16)
-        cv.line(O + (r + 0.012 * sc.u) * np.c_[np.cos(a), np.sin(a)], lw=1.5, zorder=5, gid=gid)
 
     @classmethod
     def read(cls, reader, name, raw, body, at):

@@ -50,7 +50,6 @@ class Gear(Joint):
     #: A gear pair names its two bodies in ``bodies``: no ``body``, no ``at`` (P is computed).
     common: ClassVar[Entry] = Entry({"type": NAME, "latex": TEXT}, required=("type",))
     KEYS = Entry({"bodies": NAME_PAIR, "radii": PAIR}, required=("bodies", "radii"))
-    sketch_on_point = True  # the mesh force is drawn at the pitch point, along the tangent there
 
     # -- reading -------------------------------------------------------------------------------
     @classmethod

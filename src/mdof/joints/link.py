@@ -30,43 +30,6 @@ class Link(Joint):
 
     kind = "link"
     KEYS = Entry({"end": NAME}, required=("at",))
-    sketch_stage = "ground"  # before the floors: a floor it crosses leaves a gap for it
-    sketch_at_point = True  # on the ground, it draws its own support at ``at``
-    sketch_pulls = True  # its force is drawn pulling away from the body (a tension)
-
-    def sketch_swing(self, model) -> tuple[str, str]:
-        """For the drawing of an angle: ``end`` swings about ``at``."""
-        return self.end, self.at
-
-    def sketch(self, sc) -> None:
-        """The drawing: a thin rod (or string) from ``at`` to the body's outline; a pin at
-        ``at``, on a hatched support when ``at`` is on the ground."""
-        from ..draw.canvas import hatch, pin
-        from ..draw.geometry import perp, unit
-        from ..draw.style import ROD_COLOUR
-
-        model, cv, u = sc.model, sc.cv, sc.u
-        a, b = sc.frame.pos(self.at), sc.frame.pos(self.end)
-        e = unit(b - a)  # from the anchor to the body
-        ends = [a, b]
-        for i, (name, into) in enumerate(((self.at, e), (self.end, -e))):
-            owner = model.owner(name)
-            if owner is not None and name == owner:  # a body's centre: start at its outline
-                ends[i] = sc.shapes[owner].exit(ends[i], into)
-        cv.line(ends, color=ROD_COLOUR, lw=1.6, zorder=3, gid=f"joint:{self.name}", solid_capstyle="round")
-        sc.crossings.append(ends)
-        if model.owner(self.at) is None:
-            up = -e
-            side = perp(up)
-            top = a + up * 0.35 * u
-            cv.line([a, top], lw=1.3, zorder=3)
-            hatch(cv, top + side * 0.45 * u, top - side * 0.45 * u, up, 0.2 * u)
-        if model.owner(self.at) != self.at:
-            pin(cv, a, 0.07 * u)
-            if self.at not in sc.named:
-                sc.named.add(self.at)
-                side = perp(e)
-                cv.label(f"${self.at}$", a, prefer=[side, -side], fontsize=10)
 
     @classmethod
     def read(cls, reader, name, raw, body, at):

@@ -33,21 +33,6 @@ class Rolling(Joint):
 
     kind = "rolling"
     KEYS = Entry({"normal": PAIR, "radius": EXPRESSION}, required=("normal", "radius"))
-    sketch_stage = "ground"  # its floor joins the others
-
-    def sketch(self, sc) -> None:
-        """The drawing: the rough floor under the body, and the contact point, named."""
-        from ..draw.canvas import dot
-        from ..draw.geometry import unit
-
-        nrm = unit(sc.frame.vec(self.normal))
-        c = sc.frame.pos(self.body) - nrm * sc.frame.num(self.radius)  # G − radius · normal
-        sc.floor(nrm, c, max(sc.frame.num(self.radius), 0.5 * sc.u), word="rough")
-        dot(sc.cv, c, 0.05 * sc.u, filled=True)
-        sc.cv.mark(c[None, :])
-        if self.name not in sc.named:
-            sc.named.add(self.name)
-            sc.cv.label(f"${self.name}$", c + nrm * 0.05 * sc.u, prefer=[(1, 1), (-1, 1)], fontsize=10)
 
     @classmethod
     def read(cls, reader, name, raw, body, at):
