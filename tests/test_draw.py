@@ -18,7 +18,7 @@ from mdof.draw import paths, sketches
 from mdof.draw.frame import Frame, displaced
 from mdof.draw.shapes import Bar, Block, Disk, Polygon, Shape, shape_of
 from mdof.draw.sketches import JOINTS, Registry, UnknownKind
-from mdof.draw.tex import display
+from mdof.draw.tex import display, element_term
 from mdof.fbd import FreeBodyMethod
 from mdof.model import load_model, model_from_dict
 
@@ -118,19 +118,55 @@ def test_block_1_of_sistema_1_reads_as_the_chapter_draws_it(systems):
     texts = [t.get_text() for t in ax.texts]
     for label in ("$k x_1$", r"$2 k \left(x_2 - x_1\right)$", "$m g$", "$N_{b1}$"):
         assert label in texts
-    # The spring k from the right wall on block 3, as the procedure draws a spring force and the
-    # report's table writes it: as tension, towards the wall, -k x3 (its sign makes it a
-    # compression when x3 > 0, with no change to the drawing).
+    # The spring k from the right wall on block 3 is compressed when x3 > 0: as a student draws
+    # it, the arrow pushes the block away from the wall with a positive size, k x_3 <-, not
+    # -k x_3 -> (the procedure's convention, docs/fbd).
     ax = draw.plot_free_body(fbd, "b3")
     arrows = {a.get_gid(): a.mdof_ends for a in ax.patches if hasattr(a, "mdof_ends")}
     tail, head = arrows["force:k4"]
-    assert head[0] > tail[0] and "$-k x_3$" in [t.get_text() for t in ax.texts]
+    texts = [t.get_text() for t in ax.texts]
+    assert head[0] < tail[0] and "$k x_3$" in texts and "$-k x_3$" not in texts
 
 
-def test_every_spring_force_is_drawn_as_tension_and_labelled_as_tabulated():
-    """The figure's label of a spring force is coefficient x elongation with the table's sign,
-    and its arrow is the force's tension direction, for every shipped model."""
-    from mdof.draw.tex import element_term
+def _elongation_shown(f, model):
+    """(sign, size) of an element's force as the diagram should show it: the coefficient times
+    the elongation with a printed minus taken off (sign -1), computed here from the element."""
+    e = f.element
+    inner = sp.expand(e.measure(model))
+    if inner.could_extract_minus_sign() and not isinstance(inner, sp.Add):
+        return -1, sp.expand(-e.coefficient * inner)
+    return 1, sp.expand(e.coefficient * inner)
+
+
+def test_sistema_1s_arrows_point_the_way_the_forces_act_with_positive_labels(systems):
+    """Sistema 1's free-body diagram: no arrow label starts with a minus, and for every spring
+    force the arrow's direction (+1 along the force record's direction, -1 against) times the
+    label's size is the force's component along that direction, its magnitude in the equations."""
+    model, fbd = systems["sistema_1"]
+    fig = draw.plot_free_bodies(fbd, lang="en")
+    labels = [t.get_text() for ax in fig.axes for t in ax.texts if t.get_text().startswith("$")]
+    assert labels and [t for t in labels if t.lstrip("$").lstrip().startswith(("-", "−"))] == []
+    frame = Frame(model, displaced(model))
+    flipped = 0
+    for ax, b in zip(fig.axes, model.bodies):
+        arrows = {a.get_gid(): a.mdof_ends for a in ax.patches if hasattr(a, "mdof_ends")}
+        for f in fbd.forces[b.name]:
+            if f.element is None:
+                continue
+            tail, head = arrows[f"force:{f.source}"]
+            along = int(np.sign(float(np.dot(head - tail, frame.vec(f.direction)))))
+            sign, size = _elongation_shown(f, model)
+            assert sp.expand(along * size - f.magnitude) == 0, (b.name, f.source)
+            negative, body = element_term(f, model)  # the label drawn, and whether it was turned
+            assert f"${body}$" in [t.get_text() for t in ax.texts] and negative == (sign < 0), (b.name, f.source)
+            flipped += along < 0
+    assert flipped >= 1  # k4 on block 3, compressed
+
+
+def test_every_element_force_points_the_way_it_acts_with_its_size_positive():
+    """For every shipped model: an element's label is coefficient x elongation with no leading
+    minus, and its arrow is the tension direction unless the elongation printed as one negative
+    term, which turns it (the force acts the other way, k x_3 <-)."""
     for path in sorted(SYSTEMS.glob("*.yaml")):
         model = load_model(path)
         fbd = FreeBodyMethod(model)
@@ -140,13 +176,13 @@ def test_every_spring_force_is_drawn_as_tension_and_labelled_as_tabulated():
             texts = [t.get_text() for t in ax.texts]
             frame = Frame(model, displaced(model))
             for f in fbd.forces[b.name]:
-                if f.kind not in ("spring", "damper"):
+                if f.kind not in ("spring", "damper") or f.direction is None:
                     continue
                 negative, body = element_term(f, model)
-                assert f"${'-' if negative else ''}{body}$" in texts, (path.stem, b.name, f.source)
+                assert f"${body}$" in texts and not body.startswith("-"), (path.stem, b.name, f.source)
                 tail, head = arrows[f"force:{f.source}"]
                 d = frame.vec(f.direction)
-                assert float(np.dot(head - tail, d)) > 0, (path.stem, b.name, f.source)
+                assert float(np.dot(head - tail, d)) * (-1 if negative else 1) > 0, (path.stem, b.name, f.source)
 
 
 def test_a_legend_names_only_what_the_diagram_holds(systems):
@@ -454,3 +490,32 @@ def test_figures_name_symbols_with_the_models_table(systems):
     texts = " ".join(t.get_text() for t in ax.texts)
     c = next(c for c in model.coordinates if c.q in sp.sympify(model.body("rod").angle).free_symbols)
     assert model.symbol_names[c.qdd] in texts  # the effective I_G α reads the engine's name of θ̈
+
+
+_FACTOR_THEN_FUNCTION = re.compile(r"[A-Za-z0-9}]\s+\\(?:sin|cos|tan)\b")
+
+
+def test_a_factor_and_a_function_are_set_apart_by_a_thin_space_as_a_typesetter_does():
+    """``a\\,\\sin\\theta``, ``\\frac{2}{3} L\\,\\sin\\theta``: mathtext puts no space between a
+    factor and sin (``a sinθ`` reads like arcsin), so the figures' printer puts TeX's thin space.
+    Every label of the shipped systems' figures that multiplies a function has it."""
+    from mdof.draw.tex import tex
+
+    model = load_model(SYSTEMS / "sistema_2.yaml")
+    θ, L = model.q[0], next(s for s in model.writing_order if s.name == "L")
+    a = sp.Symbol("a")
+    for expr in (L * sp.sin(θ), sp.Rational(2, 3) * L * sp.sin(θ), 2 * sp.cos(θ), L * sp.cos(θ) * sp.sin(θ),
+                 a * sp.sin(θ) ** 2):
+        printed = tex(expr, model)
+        assert not _FACTOR_THEN_FUNCTION.search(printed), printed
+        assert printed.count(r"\,\s") + printed.count(r"\,\c") == sum(
+            1 for f in sp.Mul.make_args(expr) if (f.base if f.is_Pow else f).is_Function), printed
+    assert r"\," not in tex(sp.sin(θ), model)  # nothing to set apart
+    spaced = 0
+    for path in sorted(SYSTEMS.glob("*.yaml")):
+        model = load_model(path)
+        figs = [draw.plot_schematic(model, lang="en").figure, draw.plot_free_bodies(FreeBodyMethod(model), lang="en")]
+        for text in (t for fig in figs for t in _texts(fig)):
+            assert not _FACTOR_THEN_FUNCTION.search(text), (path.stem, text)
+            spaced += bool(re.search(r"\\,\\(?:sin|cos)", text))
+    assert spaced >= 1

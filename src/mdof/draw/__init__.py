@@ -16,8 +16,10 @@ elsewhere. Words come from the catalogues ``mdof/i18n/<lang>/figures.yaml``
   by side), with exactly the forces of ``FreeBodyMethod.forces[body]``: each arrow is
   tagged ``gid = "force:<source>"`` so a drawn force the equations did not use cannot
   exist. For a rigid body the effective forces (m a_G and I_G α) are drawn beside it,
-  after an "=". A spring or damper force is drawn as tension and labelled as the report's
-  tables write it (:func:`~mdof.draw.tex.element_term`); the legend, and
+  after an "=". Every arrow points the way its force acts and carries a positive size: a
+  spring or damper force is drawn as tension labelled k times the elongation
+  (:func:`~mdof.draw.tex.element_term`), turned to push when the elongation is one term with a
+  minus (``k x_3`` pushing, not ``-k x_3`` pulling); the legend, and
   :func:`free_body_caption`, name only what the diagrams hold.
 * :func:`plot_modes`, :func:`plot_response`, :func:`plot_frequency_response` — mode
   shapes, time responses (several computations overlaid) and frequency responses; every

@@ -274,9 +274,10 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
         if f.direction is None:
             if term is not None:
                 # An element's couple as its line's force: drawn in the sense that resists the
-                # twist on this body, labelled k times the twist (with the table's sign).
-                ccw = sp.expand(f.magnitude - f.element.size(model)) == 0
-                label = ("-" if term[0] else "") + term[1]
+                # twist on this body, labelled k times the twist; a twist that prints as one term
+                # with a minus turns the couple the other way, with the size positive.
+                ccw = (sp.expand(f.magnitude - f.element.size(model)) == 0) != term[0]
+                label = term[1]
             else:
                 mag = sp.expand(f.magnitude)
                 ccw = not negative(mag)
@@ -290,10 +291,12 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
             cv.label(mathtext(label), q, prefer=[unit(q - G)], color=colour)
             continue
         if term is not None:
-            # The procedure's convention: drawn as tension, labelled k times the elongation
-            # with its sign (-k x_3 towards the other end is a compression), as tabulated.
-            d = unit(frame.vec(f.direction))
-            label = ("-" if term[0] else "") + term[1]
+            # The procedure's convention: an arrow points the way the force acts and carries a
+            # positive size. Drawn as tension, labelled k times the elongation; an elongation
+            # that prints as one term with a minus (-x_3: the spring is compressed) turns the
+            # arrow and drops the minus, k x_3 pushing (the equations keep -k x_3 as tension).
+            d = unit(frame.vec(f.direction)) * (-1.0 if term[0] else 1.0)
+            label = term[1]
         else:
             mag, d = display(f.magnitude, frame.vec(f.direction))
             d = unit(d)

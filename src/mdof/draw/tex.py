@@ -1,8 +1,10 @@
 """The LaTeX of expressions in figures (mathtext): names of symbols, signs, fractions.
 
 :func:`tex` prints an expression with the model's names, its terms and factors in the pages'
-order (:mod:`mdof.writing`) and short fractions folded (``2 L/3``); :func:`display` turns a force so that its magnitude reads
-positive; :func:`mathtext` wraps a label in dollars.
+order (:mod:`mdof.writing`), short fractions folded (``2 L/3``) and a thin space before a
+function, as a typesetter sets it (``a\\,\\sin\\theta``: mathtext, unlike TeX, puts none, and ``a sinθ``
+reads like arcsin); :func:`display` turns a force so that its magnitude reads positive;
+:func:`mathtext` wraps a label in dollars.
 """
 from __future__ import annotations
 
@@ -12,6 +14,18 @@ from sympy.printing.latex import LatexPrinter
 
 from ..model import Model
 from ..writing import factor_key, ordered_terms
+
+
+#: The thin space a typesetter puts between a factor and a function such as sin (TeX's space
+#: between an ordinary atom and an operator, which mathtext leaves out: ``a sinθ`` reads like
+#: ``asin θ``, arcsin).
+THIN = r"\,"
+
+
+def _operator(f) -> bool:
+    """A factor printed as a named function (``\\sin\\theta``, ``\\cos^{2}\\theta``)."""
+    base = f.base if f.is_Pow else f
+    return bool(base.is_Function) and not isinstance(base, sp.core.function.AppliedUndef)
 
 
 class _Printer(LatexPrinter):
@@ -41,7 +55,11 @@ class _Printer(LatexPrinter):
                      or (f.is_Pow and f.exp.is_Integer and f.exp > 0)) for f in factors):
             return None
         factors.sort(key=self._factor_key)
-        return " ".join(rf"\left({self._print(f)}\right)" if f.is_Add else self._print(f) for f in factors)
+        out = ""
+        for i, f in enumerate(factors):
+            text = rf"\left({self._print(f)}\right)" if f.is_Add else self._print(f)
+            out += (THIN if _operator(f) else " ") + text if i else text
+        return out
 
     def _as_ordered_terms(self, expr, order=None):
         if isinstance(expr, sp.Add) and self._coord:
@@ -51,6 +69,10 @@ class _Printer(LatexPrinter):
             terms.sort(key=lambda a: bool(a.could_extract_minus_sign()))
         return terms
 
+    def _first(self, expr):
+        """The factor of a product printed first (in the writing order)."""
+        return min(sp.Mul.make_args(expr), key=self._factor_key)
+
     def _print_Mul(self, expr):
         c, rest = expr.as_coeff_Mul()
         if c.is_Rational and c.q != 1 and rest != 1:
@@ -59,13 +81,16 @@ class _Printer(LatexPrinter):
             if isinstance(rest, sp.Add):
                 body = rf"\left({body}\right)"
             if self._settings.get("fold_short_frac"):
-                head = "" if abs(c.p) == 1 else f"{abs(c.p)} "
+                head = "" if abs(c.p) == 1 else f"{abs(c.p)}" + (THIN if _operator(rest) else " ")
                 return rf"{sign}{head}{body}/{c.q}"
-            return rf"{sign}\frac{{{abs(c.p)}}}{{{c.q}}} {body}"
+            return rf"{sign}\frac{{{abs(c.p)}}}{{{c.q}}}" + (THIN if _operator(rest) else " ") + body
         if c.is_Integer:
             body = self._ordered(rest)
             if body is not None:
-                return {1: body, -1: f"- {body}"}.get(int(c), f"{c} {body}" if c > 0 else f"- {-c} {body}")
+                gap = THIN if _operator(self._first(rest)) else " "
+                return {1: body, -1: f"- {body}"}.get(int(c), f"{c}{gap}{body}" if c > 0 else f"- {-c}{gap}{body}")
+            if _operator(rest) and abs(c) != 1:  # 2 sin θ
+                return f"{c}{THIN}{self._print(rest)}" if c > 0 else f"- {-c}{THIN}{self._print(rest)}"
         return super()._print_Mul(expr)
 
 
@@ -125,10 +150,12 @@ def element_term(force, model: Model) -> tuple[bool, str]:
     """The force of a spring or damper as the procedure writes it: its coefficient times its
     elongation (or rate of elongation), ``2 k (x_2 - x_1)``, for the force drawn as tension
     (pulling each end towards the other, ``force.direction``). Returns (negative?, LaTeX of
-    the rest): a single negative term shows its minus sign (``-k x_3``: a compression, with
-    the arrow unchanged), as the tables of the report write it; a sum keeps its signs inside
-    the parentheses. A couple of a twist reads the same, ``k_t (φ_2 - φ_1)``, for the couple
-    drawn in the sense that resists the twist. ``None`` when the force is not an element's."""
+    the rest): for an elongation that is a single term with a minus (``-x_3``: a compression)
+    ``negative`` is true and the rest is ``k x_3``, which the free-body diagram draws with the
+    arrow turned (it acts the other way, with a positive size), while the tables and equations
+    keep ``-k x_3``; a sum keeps its signs inside the parentheses. A couple of a twist reads the
+    same, ``k_t (φ_2 - φ_1)``, for the couple drawn in the sense that resists the twist.
+    ``None`` when the force is not an element's."""
     e = force.element
     if e is None:
         return None

@@ -259,10 +259,11 @@ def model_section(d):
     say(**{lang: tables(lang) for lang in LANGUAGES})
 
 
-def _direction(f, lang) -> str:
+def _direction(f, lang, flip: bool = False) -> str:
+    """The sense of a force (or ↺/↻ of a couple) for the force table, turned when ``flip``."""
     if f.direction is None:
-        return "↺"
-    x, y = (float(v) for v in f.direction)
+        return "↻" if flip else "↺"
+    x, y = (-float(v) if flip else float(v) for v in f.direction)
     arrows = {(1, 0): "→", (-1, 0): "←", (0, 1): "↑", (0, -1): "↓"}
     return arrows.get((round(x), round(y)) if abs(abs(x) + abs(y) - 1) < 1e-12 else None,
                       f"({x:.2f}, {y:.2f})")
@@ -276,9 +277,12 @@ def fbd_section(d):
            caption={lang: draw.free_body_caption(fbd, lang) for lang in LANGUAGES})
     for b in m.bodies:
         forces = fbd.forces[b.name]
+        # As the figure draws it: the sense the force acts in, its size positive (a printed
+        # minus turns the sense: k x_3 ←, not -k x_3 →); the equations keep their signs.
+        shown = [term(d, f, f.magnitude) for f in forces]
         rows = {lang: [[words(f"kind_{f.kind}" + (f.element.path.word if f.element is not None else ""), lang) + (f" ${f.label}$" if f.label and f.element is not None else ""),
-                        "$" + ("-" if term(d, f, f.magnitude)[0] else "") + term(d, f, f.magnitude)[1] + "$",
-                        _direction(f, lang)] for f in forces] for lang in LANGUAGES}
+                        f"${body}$", _direction(f, lang, flip=minus)] for f, (minus, body) in zip(forces, shown)]
+                for lang in LANGUAGES}
         # The reading convention once, at the first body; the next ones name the figure only.
         intro = "forces_intro" if b is m.bodies[0] else "forces_intro_again"
         say(**{lang: f"### {plain.markdown(upper_first(name(d, b.name, lang)))}\n\n" + words(intro, lang, figure=figure_ref("dcl")) + "\n\n"
