@@ -45,6 +45,11 @@ R.model_section(d)
 #     pequeños. Sin amortiguadores, como en el capítulo.
 #
 # ## Diagramas de cuerpo libre (ejemplo 7.2)
+#
+# Los resortes sujetan la carrocería en tres puntos de su eje, marcados en el esquema (figura
+# @fig:esquema) con sus distancias al centro de masa $G$: $A$, donde actúa la suspensión
+# delantera, a la distancia $a$ por delante de $G$; $B$, la trasera, a $b$ por detrás; y $C$, el
+# resorte del asiento, a $c$ por delante.
 
 # %% [markdown] tags=["en"]
 # !!! note "Assumptions"
@@ -55,6 +60,11 @@ R.model_section(d)
 #     the chapter.
 #
 # ## Free-body diagrams (example 7.2)
+#
+# The springs hold the body at three points of its axis, marked in the sketch (Figure
+# @fig:esquema) with their distances from the mass centre $G$: $A$, where the front suspension
+# acts, a distance $a$ ahead of $G$; $B$, the rear one, $b$ behind it; and $C$, the seat
+# spring, $c$ ahead.
 
 # %%
 R.fbd_section(d)

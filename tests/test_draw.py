@@ -519,3 +519,58 @@ def test_a_factor_and_a_function_are_set_apart_by_a_thin_space_as_a_typesetter_d
             assert not _FACTOR_THEN_FUNCTION.search(text), (path.stem, text)
             spaced += bool(re.search(r"\\,\\(?:sin|cos)", text))
     assert spaced >= 1
+
+
+def _label_gap(fig, ax, text) -> float:
+    """How far (points) the label ``text`` of ``ax`` sits from the point it names, once placed."""
+    renderer = fig.canvas.get_renderer()
+    t = next(t for t in ax.texts if t.get_text() == text)
+    box, (x, y) = t.get_window_extent(renderer), ax.transData.transform(t.xy)
+    return float(np.hypot(max(box.x0 - x, 0.0, x - box.x1), max(box.y0 - y, 0.0, y - box.y1))) * 72 / fig.dpi
+
+
+def test_example_7_2s_sketch_shows_G_and_the_distances_a_b_c_to_A_B_C():
+    """Its table is headed "parameters of the sketch": the sketch holds them. a, b and c are each
+    measured from G, and A, B, C are named at the points they measure to."""
+    model = load_model(SYSTEMS / "example_7_2.yaml")
+    for lang in i18n.LANGUAGES:
+        texts = set(_texts(draw.plot_schematic(model, lang=lang).figure))
+        assert {"$G$", "$a$", "$b$", "$c$", "$A$", "$B$", "$C$"} <= texts, lang
+    fig = draw.plot_schematic(model, lang="en").figure
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    for name in ("A", "B", "C", "G"):  # within the label engine's rings round its point (22 pt at most)
+        assert _label_gap(fig, ax, f"${name}$") < 23.0, name
+    arrows = [a.mdof_ends for a in ax.patches if hasattr(a, "mdof_ends")]
+    G = Frame(model).pos("car")
+    for length, point in (("a", "A"), ("b", "B"), ("c", "C")):
+        p = Frame(model).pos(point)
+        # a dimension arrow from G's station to the point's, along the body
+        span = sorted([p[0], G[0]])
+        assert any(np.allclose(sorted([t[0], h[0]]), span) and np.isclose(t[1], h[1]) for t, h in arrows), length
+
+
+def test_example_7_2s_free_body_point_C_is_named_beside_it():
+    """C (the seat spring's point, near G and crossed by the guide's reaction) is named as close
+    to its point as A and B are to theirs."""
+    model = load_model(SYSTEMS / "example_7_2.yaml")
+    fig = draw.plot_free_bodies(FreeBodyMethod(model), lang="en")
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    assert _label_gap(fig, ax, "$C$") <= max(_label_gap(fig, ax, "$A$"), _label_gap(fig, ax, "$B$")) + 1.0
+
+
+def test_example_7_3s_sketch_names_the_free_end_C_and_each_bars_G():
+    model = load_model(SYSTEMS / "example_7_3.yaml")
+    fig = draw.plot_schematic(model, lang="es").figure
+    texts = _texts(fig)
+    assert "$C$" in texts and texts.count("$G$") == sum(1 for b in model.bodies if b.kind == "rigid") == 2
+    fig.canvas.draw()
+    assert _label_gap(fig, fig.axes[0], "$C$") < 23.0
+
+
+def test_example_7_2s_text_defines_the_points_A_B_C_of_its_free_body_diagram():
+    source = (ROOT / "derivations" / "example_7_2.py").read_text(encoding="utf-8")
+    for heading in ("## Diagramas de cuerpo libre", "## Free-body diagrams"):
+        cell = source[source.index(heading):].split("# %%")[0]
+        assert all(f"${p}$" in cell for p in ("A", "B", "C", "G", "a", "b", "c")), heading

@@ -70,4 +70,4 @@ joints:
   # The body is taken to move only up and down and to pitch: a guide holds it horizontally.
   H: {type: guide, body: car, at: car, normal: [1, 0]}
 drawing:
-  values: {a: 1.4, b: 1.6, c: 0.3}
+  values: {a: 1.4, b: 1.6, c: 0.6}

@@ -39,6 +39,7 @@ points:
   W: {at: [-3, 0]}
   A: {body: cart, at: [0, 0]}
   B: {body: bar1, along: L}
+  C: {body: bar2, along: L}        # the free end of bar BC, as the chapter's figure names it
 springs:
   k1: {between: [W, cart], stiffness: k}
 drawing:

@@ -199,7 +199,7 @@ def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool, own: bool = 
         side = -side
     if b.kind == "rigid":
         _rotation(cv, model, frame, s, b, along, ref, placed)
-    _points(cv, fbd, model, frame, s, b, side, ell)
+    _points(cv, fbd, model, frame, s, b, side, along, ell)
     _forces(cv, fbd, model, frame, s, ell, placed)
     if effective and b.kind == "rigid":
         _effective(cv, fbd, model, s, b, side, ell, lang)
@@ -227,7 +227,7 @@ def _rotation(cv, model, frame, s, b, along, ref, placed) -> None:
     cv.label(mathtext(tex(rel, model)), mid, prefer=[unit(mid - centre)], color="#555555")
 
 
-def _points(cv, fbd, model, frame, s, b, side, ell) -> None:
+def _points(cv, fbd, model, frame, s, b, side, along, ell) -> None:
     """The mass centre (or the mass of a particle) and the named points forces act at."""
     G = s.center
     if b.kind == "rigid":
@@ -247,7 +247,9 @@ def _points(cv, fbd, model, frame, s, b, side, ell) -> None:
             else:
                 dot(cv, p, 0.03 * ell, filled=True)
             if f.point in model.points or f.point not in forces:  # not "T" at the T of a cable
-                cv.label(f"${f.point}$", p, prefer=[side], fontsize=FONT - 1)
+                # Beside its point: across the bar, else across and back along it (clear of a force
+                # drawn through the point across the bar), else the other side.
+                cv.label(f"${f.point}$", p, prefer=[side, side - along, -side], fontsize=FONT - 1)
 
 
 #: What the figures know of a force that no drawn joint kind gives (a weight, an element's).

@@ -18,7 +18,7 @@ import sympy as sp
 from matplotlib.patches import Circle
 
 from ..model import Model
-from .canvas import Canvas, hatch
+from .canvas import Canvas, dot, hatch
 from .frame import Frame
 from .geometry import near_segment, perp, rot, unit
 from .layout import finish, new_axes
@@ -468,11 +468,73 @@ def _rod_stations(model: Model, name: str) -> list[tuple[sp.Expr, str | None]]:
     return out
 
 
+def _centre(sc: Scene, b) -> None:
+    """A rigid bar's mass centre: a dot named G, as the free-body diagrams name it."""
+    s = sc.shapes[b.name]
+    if b.kind != "rigid" or not isinstance(s, Bar):
+        return
+    dot(sc.cv, s.center, 0.045 * sc.u)
+    sc.cv.label("$G$", s.center, prefer=[sc.dim_side[b.name], -sc.dim_side[b.name]], fontsize=FONT - 1)
+
+
+def _bar_stations(sc: Scene, name: str) -> list[tuple[float, sp.Expr, str]]:
+    """A free bar's named points on its axis: (signed distance from G in the figure, the distance
+    written, the name), or none when one of them is off the axis."""
+    model, s = sc.model, sc.shapes[name]
+    e = unit(s.ends[1] - s.ends[0])
+    out = []
+    for pname, p in model.points.items():
+        if p.body != name:
+            continue
+        if sp.simplify(p.local[1]) != 0:
+            return []
+        v = float((sc.frame.pos(pname) - s.center) @ e)
+        if abs(v) > 1e-9:
+            along = sp.sympify(p.local[0])  # its offset from G along the body's axis, written positive
+            out.append((v, along if sc.frame.num(along) > 0 else -along, pname))
+    return out
+
+
+def _bar_dimensions(sc: Scene, b) -> None:
+    """The distances from a free bar's mass centre G to each of its points (a, b, c of a vehicle
+    body), each from G, nearest first on each side and further out, and the points' names."""
+    cv, u, s = sc.cv, sc.u, sc.shapes[b.name]
+    stations = _bar_stations(sc, b.name)
+    if not stations:
+        return
+    e = unit(s.ends[1] - s.ends[0])
+    n = sc.dim_side[b.name]
+    G = s.center
+    levels = {}
+    for side in (-1, 1):
+        mine = sorted((x for x in stations if x[0] * side > 0), key=lambda x: abs(x[0]))
+        for i, x in enumerate(mine):
+            levels[x[2]] = i
+    deepest = max(levels.values())
+    off = lambda i: (0.3 + 0.3 * i) * u  # noqa: E731  (close to the bar: springs and supports hang beyond)
+    cv.line([G + n * 0.08 * u, G + n * (off(deepest) + 0.08 * u)], lw=0.7, color=_DIMENSION)
+    for v, dist, pname in stations:
+        i = levels[pname]
+        q0, q1 = G + n * off(i), G + v * e + n * off(i)
+        cv.line([G + v * e + n * 0.08 * u, q1 + n * 0.08 * u], lw=0.7, color=_DIMENSION)
+        cv.arrow(q0, q1, style="<|-|>", lw=0.9, color=_DIMENSION, scale=9, zorder=3)
+        cv.label(mathtext(tex(dist, sc.model, fold=True)), (q0 + q1) / 2, prefer=[n], color="#333333",
+                 fontsize=FONT - 1)
+        if pname not in sc.named:
+            sc.named.add(pname)
+            out = e if v > 0 else -e  # diagonally outwards next: clear of what hangs across the bar
+            cv.label(f"${pname}$", G + v * e, prefer=[-n, -n + out, n + out, n], fontsize=FONT - 1)
+
+
 def _dimensions(sc: Scene) -> None:
-    """Dimensions along every rod, from its pin to each of its points, and the points' names."""
+    """Dimensions along every rod, from its pin to each of its points, and along every free bar,
+    from its mass centre; the points' names and the mass centres."""
     model, cv, u = sc.model, sc.cv, sc.u
     for b in model.bodies:
         s = sc.shapes[b.name]
+        _centre(sc, b)
+        if isinstance(s, Bar) and b.shape.get("type") != "rod" and not s.pin:
+            _bar_dimensions(sc, b)
         if b.shape.get("type") != "rod":
             continue
         stations = {}
