@@ -247,9 +247,10 @@ def _points(cv, fbd, model, frame, s, b, side, along, ell) -> None:
             else:
                 dot(cv, p, 0.03 * ell, filled=True)
             if f.point in model.points or f.point not in forces:  # not "T" at the T of a cable
-                # Beside its point: across the bar, else across and back along it (clear of a force
+                # Beside its point: across a bar, else across and back along it (clear of a force
                 # drawn through the point across the bar), else the other side.
-                cv.label(f"${f.point}$", p, prefer=[side, side - along, -side], fontsize=FONT - 1)
+                prefer = [side, side - along, -side] if isinstance(s, Bar) else [side]
+                cv.label(f"${f.point}$", p, prefer=prefer, fontsize=FONT - 1)
 
 
 #: What the figures know of a force that no drawn joint kind gives (a weight, an element's).

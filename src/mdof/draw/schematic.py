@@ -3,9 +3,10 @@
 :func:`plot_schematic` runs a few named steps on one :class:`Scene`: the bodies (with their
 masses), the springs and dampers (which find the walls and moving supports they hang
 from), the floors and walls, the joints, the moving supports, the applied loads, the
-positive sense of every coordinate and the dimensions of the rods. Joints, the laws of
-elements on a line and loads are drawn by the function registered for their ``kind`` in
-:mod:`mdof.draw.sketches`, each element's path (a line, a twist) by :mod:`mdof.draw.paths`.
+positive sense of every coordinate, each bar's mass centre G and the dimensions of the rods
+(from the pin) and of the free bars (from G). Joints, the laws of elements on a line and loads
+are drawn by the function registered for their ``kind`` in :mod:`mdof.draw.sketches`, each
+element's path (a line, a twist) by :mod:`mdof.draw.paths`.
 """
 from __future__ import annotations
 
