@@ -140,11 +140,15 @@ class Printer(LatexPrinter):
       functions (``\\frac{3}{2} m g L \\sin\\theta``); unknown symbols (reactions) go before
       the parameters. With ``fold_short_frac`` (a figure's label) a fraction of a product is
       written on the line: ``2 L/3``.
+    * With ``thin_space`` (a figure's label) a factor and a function are set apart by TeX's thin
+      space, ``a\\,\\sin\\theta``: TeX puts it by itself between an ordinary atom and an
+      operator, mathtext does not, and ``a sinθ`` reads like arcsin.
 
     Without ``coordinates`` and ``parameters`` it prints as SymPy does.
     """
 
-    _default_settings = {**LatexPrinter._default_settings, "coordinates": (), "parameters": ()}
+    _default_settings = {**LatexPrinter._default_settings, "coordinates": (), "parameters": (),
+                         "thin_space": False}
 
     def __init__(self, settings=None):
         super().__init__(settings)
@@ -176,14 +180,22 @@ class Printer(LatexPrinter):
     def _factor_key(self, f):
         return factor_key(f, self._param, self._coord)
 
+    def _gap(self, f) -> str:
+        """The space written before the factor ``f`` of a product."""
+        if self._settings["thin_space"]:
+            base = f.base if f.is_Pow else f
+            if base.is_Function and not isinstance(base, AppliedUndef):   # sin θ, not F(t)
+                return r"\,"
+        return " "
+
     def _product(self, factors):
-        out = []
+        out = ""
         for i, f in enumerate(factors):
             text = self._print(f)
             if f.is_Add or (i and f.is_Rational and f.is_negative):
                 text = rf"\left({text}\right)"
-            out.append(text)
-        return " ".join(out)
+            out += (self._gap(f) + text) if i else text
+        return out
 
     def _print_Mul(self, expr):
         if not self._coord and not self._param:
@@ -205,17 +217,17 @@ class Printer(LatexPrinter):
         den.sort(key=self._factor_key)
         p, q = coeff.p, coeff.q
         if den:
-            top = " ".join(x for x in ((str(p) if p != 1 or not num else ""),
-                                       self._print(num[0]) if len(num) == 1 and p == 1 else self._product(num)) if x)
+            top = (str(p) if p != 1 or not num else "") + (self._gap(num[0]) if p != 1 and num else "") + (
+                (self._print(num[0]) if len(num) == 1 and p == 1 else self._product(num)) if num else "")
             bottom = " ".join(x for x in ((str(q) if q != 1 else ""), self._product(den)) if x)
             return rf"\frac{{{top}}}{{{bottom}}}"
         if q != 1 and num and self._settings.get("fold_short_frac"):
-            return f"{'' if p == 1 else f'{p} '}{self._product(num)}/{q}"  # 2 L/3, on the line
+            return f"{'' if p == 1 else f'{p}{self._gap(num[0])}'}{self._product(num)}/{q}"  # 2 L/3, on the line
         if p == 1 and q != 1 and len(num) == 1 and num[0].is_Symbol:
             return rf"\frac{{{self._print(num[0])}}}{{{q}}}"  # L/2, as written
         lead = "" if coeff == 1 else (str(p) if q == 1 else rf"\frac{{{p}}}{{{q}}}")
         body = self._product(num)
-        return f"{lead} {body}".strip() if body else (lead or "1")
+        return (f"{lead}{self._gap(num[0])}{body}" if lead else body) if body else (lead or "1")
 
 
 def latex(expr: Any, **options: Any) -> str:

@@ -23,6 +23,7 @@ from .frame import Frame, displaced
 from .geometry import densify, perp, rot, unit
 from .layout import finish, new_axes, new_figure
 from .shapes import Bar, Block, Disk, Shape, shape_of
+from .sketches import JOINTS, Sketch
 from .style import COLOURS, FONT, INK, LEGEND_KEYS, words
 from .tex import display, element_term, mathtext, negative, tex
 
@@ -198,7 +199,7 @@ def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool, own: bool = 
         side = -side
     if b.kind == "rigid":
         _rotation(cv, model, frame, s, b, along, ref, placed)
-    _points(cv, fbd, model, frame, s, b, side, ell)
+    _points(cv, fbd, model, frame, s, b, side, along, ell)
     _forces(cv, fbd, model, frame, s, ell, placed)
     if effective and b.kind == "rigid":
         _effective(cv, fbd, model, s, b, side, ell, lang)
@@ -226,7 +227,7 @@ def _rotation(cv, model, frame, s, b, along, ref, placed) -> None:
     cv.label(mathtext(tex(rel, model)), mid, prefer=[unit(mid - centre)], color="#555555")
 
 
-def _points(cv, fbd, model, frame, s, b, side, ell) -> None:
+def _points(cv, fbd, model, frame, s, b, side, along, ell) -> None:
     """The mass centre (or the mass of a particle) and the named points forces act at."""
     G = s.center
     if b.kind == "rigid":
@@ -246,7 +247,20 @@ def _points(cv, fbd, model, frame, s, b, side, ell) -> None:
             else:
                 dot(cv, p, 0.03 * ell, filled=True)
             if f.point in model.points or f.point not in forces:  # not "T" at the T of a cable
-                cv.label(f"${f.point}$", p, prefer=[side], fontsize=FONT - 1)
+                # Beside its point: across a bar, else across and back along it (clear of a force
+                # drawn through the point across the bar), else the other side.
+                prefer = [side, side - along, -side] if isinstance(s, Bar) else [side]
+                cv.label(f"${f.point}$", p, prefer=prefer, fontsize=FONT - 1)
+
+
+#: What the figures know of a force that no drawn joint kind gives (a weight, an element's).
+_UNDRAWN = Sketch("joint", "", lambda sc, j: None)
+
+
+def _joint_sketch(joint) -> Sketch:
+    """The registered sketch of a joint's kind (:mod:`mdof.draw.sketches`: does its force pull,
+    is it drawn at its point), or :data:`_UNDRAWN` when the force is no joint's."""
+    return JOINTS.get(joint.kind) if joint is not None and joint.kind in JOINTS else _UNDRAWN
 
 
 def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
@@ -263,9 +277,10 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
         if f.direction is None:
             if term is not None:
                 # An element's couple as its line's force: drawn in the sense that resists the
-                # twist on this body, labelled k times the twist (with the table's sign).
-                ccw = sp.expand(f.magnitude - f.element.size(model)) == 0
-                label = ("-" if term[0] else "") + term[1]
+                # twist on this body, labelled k times the twist; a twist that prints as one term
+                # with a minus turns the couple the other way, with the size positive.
+                ccw = (sp.expand(f.magnitude - f.element.size(model)) == 0) != term[0]
+                label = term[1]
             else:
                 mag = sp.expand(f.magnitude)
                 ccw = not negative(mag)
@@ -279,10 +294,12 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
             cv.label(mathtext(label), q, prefer=[unit(q - G)], color=colour)
             continue
         if term is not None:
-            # The procedure's convention: drawn as tension, labelled k times the elongation
-            # with its sign (-k x_3 towards the other end is a compression), as tabulated.
-            d = unit(frame.vec(f.direction))
-            label = ("-" if term[0] else "") + term[1]
+            # The procedure's convention: an arrow points the way the force acts and carries a
+            # positive size. Drawn as tension, labelled k times the elongation; an elongation
+            # that prints as one term with a minus (-x_3: the spring is compressed) turns the
+            # arrow and drops the minus, k x_3 pushing (the equations keep -k x_3 as tension).
+            d = unit(frame.vec(f.direction)) * (-1.0 if term[0] else 1.0)
+            label = term[1]
         else:
             mag, d = display(f.magnitude, frame.vec(f.direction))
             d = unit(d)
@@ -295,14 +312,14 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
                 line = f.element.path
                 toward = frame.vec(line.axis) * (1 if f.point == line.a else -1)
                 push_first = float(d @ toward) < 0  # a compression pushes on the element's side
-            elif getattr(joints.get(f.source), "sketch_pulls", False):
+            elif _joint_sketch(joints.get(f.source)).pulls:
                 push_first = False  # a string or a cable pulls
             elif f.kind == "reaction" and not isinstance(s, Block):
                 push_first = _onto_edge(s, p, d, ell)  # a contact pushes from outside (a rolling N)
             else:
                 push_first = f.kind == "reaction" and isinstance(s, Block)
-            pulls = getattr(joints.get(f.source), "sketch_pulls", False)  # a string: from its point
-            on_point = pulls or getattr(joints.get(f.source), "sketch_on_point", False)  # a mesh force: at P
+            drawn = _joint_sketch(joints.get(f.source))
+            on_point = drawn.pulls or drawn.on_point  # a string from its point; a mesh force at P
             arrow = _best(_candidates(s, p, d, ell, push_first, shift=not on_point), s, placed, tol)
         cv.arrow(arrow.tail, arrow.head, color=colour, gid=gid)
         placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))

@@ -2,8 +2,10 @@
 
 :func:`tex` prints an expression with the model's names through the pages' printer
 (:class:`mdof.writing.Printer`: the same order of terms and factors), each input y(t) named so,
-short fractions folded when asked (``2 L/3``); :func:`display` turns a force so that its
-magnitude reads positive; :func:`mathtext` wraps a label in dollars.
+short fractions folded when asked (``2 L/3``) and a thin space before a function, as a
+typesetter sets it (``a\\,\\sin\\theta``: mathtext, unlike TeX, puts none, and ``a sinθ``
+reads like arcsin); :func:`display` turns a force so that its magnitude reads positive;
+:func:`mathtext` wraps a label in dollars.
 """
 from __future__ import annotations
 
@@ -33,7 +35,8 @@ def tex(expr, model: Model, fold: bool = False) -> str:
     expr = sp.sympify(expr).xreplace(inputs)
     # The pages' settings (mdof.writing), with the symbols standing for the inputs y(t).
     return writing.Printer(writing.settings(model, inputs=[inputs[i.expr] for i in model.inputs],
-                                            symbol_names=table, fold_short_frac=fold)).doprint(expr)
+                                            symbol_names=table, fold_short_frac=fold,
+                                            thin_space=True)).doprint(expr)
 
 
 def name(symbol: str, model: Model) -> str:
