@@ -1,9 +1,12 @@
 """A third, independent route for the tests: sympy.physics.mechanics.LagrangesMethod.
 
 It reads only the model's geometry (positions, angles, masses, inertias, element axes,
-loads, the bodies a twist joins) and builds everything else with mechanics' own objects:
-ReferenceFrame, Point velocities, Particle, RigidBody, Lagrangian, a force list for loads and
-dampers, and TorqueActuator for a torsional spring or damper (the twist of two frames).
+loads, the bodies a twist joins, a spring's preload) and builds everything else with mechanics'
+own objects: ReferenceFrame, Point velocities, Particle, RigidBody, Lagrangian, a force list for
+loads and dampers, TorqueActuator for a torsional spring or damper (the twist of two frames), and
+for a preloaded spring along a line mechanics' LinearSpring on a LinearPathway, the true length of
+the line, of natural length ℓ − P/k: its equations agree with the engine's to first order (the
+engine keeps the elongation to second order), so compare such a model linearised.
 """
 from __future__ import annotations
 
@@ -59,14 +62,22 @@ def lagranges_method(model: Model):
             angle = lambda x: 0 if x is None else dyn(model.body(x).angle - model.at_rest(model.body(x).angle))
             δ = angle(b) - angle(a)
             rate = B.ang_vel_in(A).dot(N.z)
-            torque = -e.coefficient * (δ if e.law.matrix == "K" else rate)
+            torque = -e.coefficient * (δ if e.law.matrix == "K" else rate) - e.preload
             forces += me.TorqueActuator(torque, N.z, B, A).to_loads()
             continue
         ra, rb = model.position(e.path.a), model.position(e.path.b)
         d = vec(rb - model.at_rest(rb)) - vec(ra - model.at_rest(ra))
         axis = e.path.axis[0] * N.x + e.path.axis[1] * N.y
         δ = d.dot(axis)
-        if e.law.matrix == "K":
+        if e.law.matrix == "K" and e.preload != 0:
+            # The real spring: force k (ℓ − ℓ₀) along the line between its ends as they move.
+            ℓ = e.path.length(model)
+            assert ℓ != 0, "a preloaded spring whose ends coincide has no line to turn"
+            Pa, Pb = located(f"a_{e.name}", ra), located(f"b_{e.name}", rb)
+            spring = me.LinearSpring(e.coefficient, me.LinearPathway(Pa, Pb),
+                                     equilibrium_length=ℓ - e.preload / e.coefficient)
+            forces += spring.to_loads()
+        elif e.law.matrix == "K":
             V += e.coefficient * δ ** 2 / 2
         else:  # the damper force −c δ̇ along the axis on b, its opposite on a
             Pa, Pb = located(f"a_{e.name}", ra), located(f"b_{e.name}", rb)

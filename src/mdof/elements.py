@@ -10,7 +10,14 @@ An :class:`Element` is a :class:`Law` (how big its load is: :class:`LinearSpring
   :data:`GROUND` for the fixed frame): its deformation is the relative angle
   δ = (φ_b − φ_b⁰) − (φ_a − φ_a⁰), its loads a pair of couples on its bodies.
 
-Each deformation is measured from equilibrium, so static spring forces are left out. A law gives
+Each deformation is measured from equilibrium. A spring may carry a static force there, its
+**preload** P (a tension along a line, a moment across a twist: what holds a weight up), found
+from the equilibrium at q = 0 by :mod:`mdof.statics` or written in the file (``preload:``); its
+load is then P + k δ and its energy P δ + k δ²/2. A preloaded line whose direction turns as its
+ends move sideways (a bob hung from a spring swings) measures its elongation to second order,
+δ = axis · Δ + t²/(2ℓ) (t the sideways displacement, ℓ its length at equilibrium), and its force
+acts along the turned line, axis + (t/ℓ) n: the preload's stiffness P/ℓ across the line, what
+makes a pendulum of a bob on a spring. A law gives
 the size of the load from what the path measures (:meth:`Law.measure`: the deformation or its
 rate) and its energy term (V or Rayleigh's D); the path turns the size into the
 :class:`~mdof.forces.Force` records of the free-body route, each carrying its element. The
@@ -35,6 +42,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from .forces import Force
 from .keys import EXPRESSION, NAME_PAIR, PAIR, TEXT, Case, Entry, Variants
@@ -62,9 +70,15 @@ class Path:
     def read(cls, reader, raw: dict, entry: str) -> "Path":
         raise NotImplementedError
 
-    def deformation(self, model) -> sp.Expr:
-        """The deformation from equilibrium, an expression of q and t."""
+    def deformation(self, model, turning: bool = False) -> sp.Expr:
+        """The deformation from equilibrium, an expression of q and t (with ``turning``, a
+        preloaded line's elongation to second order as its direction turns)."""
         raise NotImplementedError
+
+    def turns(self, model) -> bool:
+        """Whether its direction turns to first order as its bodies move (a preload then stiffens
+        it sideways): never for a twist."""
+        return False
 
     def loads(self, model, element: "Element", size: sp.Expr) -> list[Force]:
         """The Force records a load of ``size`` (positive when it resists a positive
@@ -91,25 +105,65 @@ class Line(Path):
         a, b = (reader.point_ref(e, entry, "between") for e in ends)
         return cls(a, b, reader.axis(raw, a, b, entry))
 
-    def deformation(self, model):
-        """δ = axis · (Δr_b − Δr_a), expanded."""
+    def _along(self, model, u: sp.Matrix) -> sp.Expr:
+        """u · (Δr_b − Δr_a), expanded: the relative displacement of the ends along u."""
         ra, rb = model.position(self.a), model.position(self.b)
         # Entry by entry (2 × 1 sympy matrices cost more than their arithmetic).
         zero = model._rest()
         d = [(rb[k] - rb[k].xreplace(zero)) - (ra[k] - ra[k].xreplace(zero)) for k in (0, 1)]
-        value = expand(self.axis[0] * d[0] + self.axis[1] * d[1])
-        if any(a.has(sp.sin, sp.cos) for a in self.axis):
+        value = expand(u[0] * d[0] + u[1] * d[1])
+        if any(a.has(sp.sin, sp.cos) for a in u):
             value = model._constant_trigsimp(value)
         return value
 
+    @property
+    def normal(self) -> sp.Matrix:
+        """The unit vector across the line (the axis turned a quarter turn counter-clockwise)."""
+        return sp.Matrix([-self.axis[1], self.axis[0]])
+
+    def length(self, model) -> sp.Expr:
+        """ℓ, the distance between the ends at equilibrium (0 when they coincide)."""
+        r = model.at_rest(model.position(self.b) - model.position(self.a))
+        return sp.sqrt(sp.expand(r[0] ** 2 + r[1] ** 2))
+
+    def transverse(self, model) -> sp.Expr:
+        """t = n · (Δr_b − Δr_a), the sideways displacement of b from a."""
+        return self._along(model, self.normal)
+
+    def turns(self, model):
+        """Its direction turns to first order: the ends are apart at equilibrium and t has a
+        part linear in the coordinates or the inputs. (Ends that coincide, ``axis:`` given, are
+        taken as a long spring that does not turn.)"""
+        if self.length(model) == 0:
+            return False
+        t_ = self.transverse(model)
+        variables = list(model.q) + [i.expr for i in model.inputs]
+        return any(model.at_rest(sp.diff(t_, v)) != 0 for v in variables if t_.has(v))
+
+    def deformation(self, model, turning=False):
+        """δ = axis · (Δr_b − Δr_a), expanded; ``turning``: + t²/(2ℓ), the elongation to second
+        order of a line whose direction turns."""
+        value = self._along(model, self.axis)
+        if turning:
+            value = expand(value + self.transverse(model) ** 2 / (2 * self.length(model)))
+        return value
+
+    def direction(self, model, turning: bool = False) -> sp.Matrix:
+        """The line's direction from a to b: the fixed axis, or (``turning``) axis + (t/ℓ) n, the
+        turned line to first order (the gradient of the second-order elongation)."""
+        if not turning:
+            return self.axis
+        return self.axis + (self.transverse(model) / self.length(model)) * self.normal
+
     def loads(self, model, element, size):
         """A positive size pulls each end towards the other (a tension)."""
+        u = self.direction(model, element.turning(model))
         out = []
         for end, sign in ((self.a, 1), (self.b, -1)):
             owner = model.owner(end)
             if owner is not None:
                 out.append(Force(owner, element.kind, element.name, end, model.position(end), size,
-                                 sign * self.axis, element.latex, element))
+                                 sign * u, element.latex, element))
         return out
 
 
@@ -156,7 +210,7 @@ class Twist(Path):
         φ = sp.sympify(model.body(body).angle)
         return φ - model.at_rest(φ)
 
-    def deformation(self, model):
+    def deformation(self, model, turning=False):
         return expand(self._turn(model, self.b) - self._turn(model, self.a))
 
     def loads(self, model, element, size):
@@ -176,6 +230,8 @@ PATHS: tuple[type[Path], ...] = (Twist, Line)
 # -- laws -------------------------------------------------------------------------------------
 class Law:
     """How big an element's load is, from what its path measures; its energy term."""
+    #: Whether it may carry a static force at equilibrium (a preload): a spring's does.
+    preloads: ClassVar[bool] = False
     #: The kind of the Force records it gives (their colour, legend, table word).
     kind: ClassVar[str] = ""
     #: The section of the model file its elements are written in, and the field of the coefficient.
@@ -187,6 +243,10 @@ class Law:
     def measure(self, element: "Element", model) -> sp.Expr:
         """What the coefficient multiplies: the deformation, or its rate."""
         raise NotImplementedError
+
+    def size(self, element: "Element", model) -> sp.Expr:
+        """The load's size: the coefficient times the measure."""
+        return element.coefficient * self.measure(element, model)
 
     def unit(self, path: Path) -> str:
         """The SI unit of its coefficient on ``path``."""
@@ -200,18 +260,24 @@ class Law:
 
 
 class LinearSpring(Law):
-    """Size k δ, potential k δ²/2."""
+    """Size P + k δ, potential P δ + k δ²/2 (P its preload, the static force at equilibrium)."""
     kind, section, field, matrix = "spring", "springs", "stiffness", "K"
+    #: It may carry a static force at equilibrium (``preload:``, :mod:`mdof.statics`).
+    preloads: ClassVar[bool] = True
 
     def measure(self, element, model):
         return element.deformation(model)
+
+    def size(self, element, model):
+        return element.preload + element.coefficient * self.measure(element, model)
 
     def unit(self, path):
         load, deformation = path.units
         return f"{load}/{deformation}"
 
     def potential(self, element, model):
-        return expand(element.coefficient * element.deformation(model) ** 2 / 2)
+        δ = element.deformation(model)
+        return expand(element.preload * δ + element.coefficient * δ ** 2 / 2)
 
 
 class ViscousDamper(Law):
@@ -232,12 +298,16 @@ class ViscousDamper(Law):
 # -- elements ---------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Element:
-    """A ``law`` with its ``coefficient`` (stiffness or damping) on a ``path``."""
+    """A ``law`` with its ``coefficient`` (stiffness or damping) on a ``path``; a spring's
+    ``preload`` P is its static force at equilibrium (a tension along a line, a moment across a
+    twist), ``given`` when the file writes it (``preload:``), else found by :mod:`mdof.statics`."""
     name: str
     law: Law
     path: Path
     coefficient: sp.Expr
     latex: str
+    preload: sp.Expr = sp.S.Zero
+    given: bool = False
 
     @property
     def kind(self) -> str:
@@ -251,7 +321,19 @@ class Element:
         if field not in raw:
             reader.fail(f"missing the {field}", entry, field)
         k = reader.positive(raw[field], entry, field, field)
-        return cls(name, law, path, k, reader.latex(raw, entry, sp.latex(k)))
+        preload, given = sp.S.Zero, "preload" in raw
+        if given:
+            preload = reader.expr(raw["preload"], entry, "preload")
+            extra = preload.free_symbols - {p.symbol for p in reader.model.parameters}
+            if extra or preload.atoms(AppliedUndef):
+                reader.fail("a preload is a static force: an expression of the parameters only "
+                            f"(it holds {', '.join(sorted(map(str, extra))) or 'a function of time'})",
+                            entry, "preload")
+        return cls(name, law, path, k, reader.latex(raw, entry, sp.latex(k)), preload, given)
+
+    def turning(self, model) -> bool:
+        """Its preload turns with its line (the second-order elongation is kept)."""
+        return self.law.preloads and self.preload != 0 and self.path.turns(model)
 
     def deformation(self, model) -> sp.Expr:
         """The path's deformation (computed once per model: the forces and the energy ask both)."""
@@ -259,7 +341,7 @@ class Element:
         hit = cache.get(id(self))
         if hit is not None and hit[0] is self:
             return hit[1]
-        value = self.path.deformation(model)
+        value = self.path.deformation(model, self.turning(model))
         cache[id(self)] = (self, value)
         return value
 
@@ -268,8 +350,9 @@ class Element:
         return self.law.measure(self, model)
 
     def size(self, model) -> sp.Expr:
-        """The load's size, positive when it resists a positive deformation."""
-        return self.coefficient * self.measure(model)
+        """The load's size, positive when it resists a positive deformation (a spring's
+        preload included)."""
+        return self.law.size(self, model)
 
     def forces(self, model) -> list[Force]:
         return self.path.loads(model, self, self.size(model))
@@ -285,7 +368,7 @@ class Element:
 
 def _keys(law: Law, what: str) -> Variants:
     """The keys of an element's entry (:mod:`mdof.keys`): a twist's, or a line's."""
-    common = {law.field: EXPRESSION, "latex": TEXT}
+    common = {law.field: EXPRESSION, "latex": TEXT, **({"preload": EXPRESSION} if law.preloads else {})}
     return Variants((
         Case(Entry({**Twist.KEYS, "between": NAME_PAIR, **common}, required=("twist", law.field),
                    exclusive=(("between", "twist"),), what=f"a torsional {what}"), when="twist"),

@@ -1,10 +1,10 @@
 """Linear analysis about the equilibrium q = 0.
 
 :func:`linearize` turns ``M(q) q̈ = f(q, q̇, t)`` into ``M q̈ + C q̇ + K q = F(t)``
-the way the chapter does: coordinates from equilibrium, static forces that
-balance each other already gone (the model measures spring elongations from
-equilibrium), gravity on a rotating body kept through its potential. It checks
-that q = 0 is an equilibrium. :class:`LinearSystem` holds the matrices and gives
+the way the chapter does: coordinates from equilibrium, the springs' static forces
+(preloads, :mod:`mdof.statics`) balancing the weights there, gravity on a rotating body kept
+through its potential and a preload where its spring turns. It checks that q = 0 is an
+equilibrium (a preload given wrong, a static load that nothing balances, is refused). :class:`LinearSystem` holds the matrices and gives
 natural frequencies and mode shapes for numeric values (``scipy.linalg.eigh``)
 and, where sympy manages, in closed form; :func:`modal_free_response` and
 :func:`frequency_response` are the closed-form responses. With damping, :func:`damped_modes`
@@ -256,9 +256,15 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
             continue
         free = fi.free_symbols
         static = expand(fi.xreplace(rest).xreplace(inputs))
+        if static != 0 and sp.cancel(sp.together(static)) == 0:
+            static = sp.S.Zero   # fractions over (L² + h²)² and 2 (L² + h²)²: an inclined line's
         if static != 0:
+            given = [e for e in model.elements if e.law.preloads and e.given]
+            why = ("a static force that nothing balances" if not given else
+                   "the preloads given, " + ", ".join(f"{e.name}: {sp.sstr(e.preload)}" for e in given)
+                   + ", do not balance the weights")
             raise ModelError(f"q = 0 is not an equilibrium: the equation of {model.coordinates[i].name} "
-                             f"keeps {sp.sstr(static)} there (a static force that nothing balances)",
+                             f"keeps {sp.sstr(static)} there ({why})",
                              file=model.source, entry=f"coordinates.{model.coordinates[i].name}")
         # Only the coordinates and rates the equation holds (a chain's holds three of n).
         for kind, j in sorted(place[s] for s in free if s in place):

@@ -146,6 +146,9 @@ class Model(Kinematics):
     gravity: sp.Expr | None
     source: str = "<model>"
     drawing: Mapping[str, Any] = field(default_factory=dict)
+    #: The static equilibrium at q = 0 that gave the springs' preloads (:mod:`mdof.statics`), or
+    #: None when no weight and no preload is there.
+    statics: Any = None
 
     def __post_init__(self) -> None:
         self.index()

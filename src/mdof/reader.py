@@ -30,7 +30,7 @@ from typing import Any
 import sympy as sp
 import yaml
 
-from . import elements as _elements, keys, loads as _loads
+from . import elements as _elements, keys, loads as _loads, statics as _statics
 from .errors import ModelError
 from .i18n import LANGUAGES
 from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
@@ -419,6 +419,8 @@ class _Reader:
             model.joints.append(self.read_joint(name, self.entry_dict(raw, f"joints.{name}")))
         model.index()
         self.check(model)
+        # Each spring's static force, from the equilibrium at q = 0 (the weights it carries).
+        model.elements, model.statics = _statics.solve(model, self.fail)
         return model
 
     #: The size a number of the ``drawing:`` section may have: the figures are drawn in the

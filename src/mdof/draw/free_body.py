@@ -222,7 +222,8 @@ def _rotation(cv, model, frame, s, b, along, ref, placed) -> None:
     _, pts = cv.arc(centre, 0.55 * r_ref, a0, a1, color="#555555", lw=1.0)
     placed.append(pts)
     mid = centre + 0.55 * r_ref * np.array([math.cos((a0 + a1) / 2), math.sin((a0 + a1) / 2)])
-    rel = sp.expand(b.angle - sp.nsimplify(φ0)) if abs(φ0) > 1e-12 else b.angle
+    # The turn from equilibrium, exactly (a bar written horizontal, angle pi/2 + θ, turns by θ).
+    rel = sp.expand(b.angle - model.at_rest(b.angle)) if abs(φ0) > 1e-12 else b.angle
     cv.label(mathtext(tex(rel, model)), mid, prefer=[unit(mid - centre)], color="#555555")
 
 

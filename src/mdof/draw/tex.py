@@ -11,6 +11,7 @@ import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
 from ..model import Model
+from ..statics import plus_deflection
 from ..writing import factor_key, ordered_terms
 
 
@@ -133,6 +134,10 @@ def element_term(force, model: Model) -> tuple[bool, str]:
     if e is None:
         return None
     inner = sp.expand(e.measure(model))
+    if e.law.preloads and e.preload != 0:
+        # A preloaded spring: its static part with it, k (δ_st + δ), drawn as tension (as the
+        # page's static balance says, that part holds the weights up).
+        return False, plus_deflection(model, e, tex(e.coefficient, model), tex(inner, model))
     negative_ = False
     if inner.could_extract_minus_sign() and not isinstance(inner, sp.Add):
         inner, negative_ = -inner, True

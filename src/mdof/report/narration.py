@@ -23,6 +23,7 @@ from mdof.model import ModelError
 from mdof.linear import (damped_free_response, damped_modes, frequency_response, integrate_free_response,
                          modal_damping_ratios, modal_free_response, proportional_damping)
 from mdof.report.checks import require
+from mdof.statics import deflection_latex, plus_deflection
 from mdof.report.literate import BUDGET, broken, eq, figure, latex, md, ordered_terms, say, signed, table, width
 from mdof.report.numbering import figure_ref, label, ref, refs
 
@@ -68,6 +69,14 @@ def term(d, f, c) -> tuple[bool, str]:
     """(negative?, LaTeX) of one force's contribution; a spring's as k·(elongation), written as
     in the force table (and the figure): ``- 2k(x_2 - x_1)``, not ``2k(x_1 - x_2)``."""
     e = f.element if f is not None else None
+    if e is not None and e.law.preloads and e.preload != 0:
+        # A preloaded spring's force with its static part, k (δ_st + δ), times what the
+        # balance takes of it (1, −1, a component or an arm).
+        body = plus_deflection(d.model, e, tex(d, e.coefficient), tex(d, sp.expand(e.measure(d.model))))
+        share = sp.factor(sp.cancel(c / e.size(d.model)))
+        if share.could_extract_minus_sign():
+            return True, body if share == -1 else rf"{tex(d, -share)}\,{body}"
+        return False, body if share == 1 else rf"{tex(d, share)}\,{body}"
     if e is not None:
         inner = sp.expand(c / e.coefficient)
         shown = sp.expand(e.measure(d.model))
@@ -259,18 +268,59 @@ def model_section(d):
     say(**{lang: tables(lang) for lang in LANGUAGES})
 
 
-def _direction(f, lang) -> str:
+def _direction(f, lang, model=None) -> str:
     if f.direction is None:
         return "↺"
-    x, y = (float(v) for v in f.direction)
+    # A direction that moves with the coordinates (a link's, a preloaded spring's as its line
+    # turns) is told by its sense at equilibrium.
+    x, y = (float(v) for v in (model.at_rest(f.direction) if model is not None else f.direction))
     arrows = {(1, 0): "→", (-1, 0): "←", (0, 1): "↑", (0, -1): "↓"}
     return arrows.get((round(x), round(y)) if abs(abs(x) + abs(y) - 1) < 1e-12 else None,
                       f"({x:.2f}, {y:.2f})")
 
 
+def statics_step(d) -> None:
+    """The static equilibrium at q = 0, as a student writes it before the free-body diagrams:
+    each coordinate's balance of the springs' static forces k δ_st against the weights
+    (k δ_st = (m₁ + m₂) g), and each static deflection δ_st = P/k (:mod:`mdof.statics`). The
+    diagrams then draw each preloaded spring's force with its static part, k (δ_st + δ)."""
+    m, st = d.model, d.model.statics
+    if st is None:
+        return
+    preloaded = st.preloaded(m)
+    if not preloaded:
+        return
+    δ = {e.name: sp.Symbol(f"delta_st_{e.name}") for e in m.elements if e.law.preloads}
+    options = _options(d)
+    options["symbol_names"] = {**options["symbol_names"],
+                               **{s: deflection_latex(m, e) for e in m.elements if e.law.preloads
+                                  for s in [δ.get(e.name)] if s is not None}}
+    options["coordinates"] = options["coordinates"] + list(δ.values())
+    lines = []
+    for bal in st.balances:
+        lhs = sp.Add(*[r * e.coefficient * δ[e.name] for e, r in bal.terms])
+        rhs = bal.rhs
+        if lhs == 0 and rhs == 0:
+            continue
+        if (lhs != 0 and sp.Add.make_args(sp.expand(lhs))[0].could_extract_minus_sign()) or (lhs == 0 and rhs.could_extract_minus_sign()):
+            lhs, rhs = -lhs, -rhs
+        lines.append(rf"{bal.coordinate.latex}:\quad & {latex(lhs, **options)} = {latex(sp.factor(rhs), **options)}")
+    say(**{lang: f"### {words('statics_heading', lang)}\n\n{words('statics_intro', lang)}" for lang in LANGUAGES})
+    md("$$ \\begin{aligned} " + r" \\ ".join(lines) + " \\end{aligned} $$")
+    if st.determined:
+        say_words("statics_deflections")
+        rows = [rf"{deflection_latex(m, e)} &= {tex(d, sp.factor(e.preload / e.coefficient))}" for e in preloaded]
+        md("$$ \\begin{aligned} " + r" \\ ".join(rows) + " \\end{aligned} $$")
+    else:
+        say_words("statics_indeterminate")
+    turns = any(e.turning(m) for e in preloaded)
+    say(**{lang: words("statics_cancel", lang, turn=words("statics_turn", lang) if turns else "") for lang in LANGUAGES})
+
+
 def fbd_section(d):
     m, fbd = d.model, d.fbd
     balances: dict[int, str] = {}  # balance index -> its equation label
+    statics_step(d)
     # The caption names only what the diagrams hold (reactions, effective forces), as drawn.
     figure("dcl", lambda lang: draw.plot_free_bodies(fbd, lang=lang),
            caption={lang: draw.free_body_caption(fbd, lang) for lang in LANGUAGES})
@@ -278,7 +328,7 @@ def fbd_section(d):
         forces = fbd.forces[b.name]
         rows = {lang: [[words(f"kind_{f.kind}" + (f.element.path.word if f.element is not None else ""), lang) + (f" ${f.label}$" if f.label and f.element is not None else ""),
                         "$" + ("-" if term(d, f, f.magnitude)[0] else "") + term(d, f, f.magnitude)[1] + "$",
-                        _direction(f, lang)] for f in forces] for lang in LANGUAGES}
+                        _direction(f, lang, m)] for f in forces] for lang in LANGUAGES}
         # The reading convention once, at the first body; the next ones name the figure only.
         intro = "forces_intro" if b is m.bodies[0] else "forces_intro_again"
         say(**{lang: f"### {plain.markdown(upper_first(name(d, b.name, lang)))}\n\n" + words(intro, lang, figure=figure_ref("dcl")) + "\n\n"
