@@ -5,7 +5,8 @@ other coordinate zero, held there statically). Each element whose law enters K (
 line or across a twist: :mod:`mdof.elements`) then has the deformation δ_e = ∂δ_e/∂q_j (an
 elongation or an angle) and resists with k_e δ_e; the generalized force needed at coordinate i
 to hold the state is k_ij = Σ_e k_e (∂δ_e/∂q_i)(∂δ_e/∂q_j), plus the restoring
-effect of gravity on bodies whose height changes, Σ_b m_b g ∂²y_G/∂q_i∂q_j at q = 0.
+effect of gravity on bodies whose height changes, Σ_b m_b g ∂²y_G/∂q_i∂q_j at q = 0, and a
+preloaded spring's static force on the second-order part of its elongation, Σ_e P_e ∂²δ_e/∂q_i∂q_j.
 Column j of K lists those holding forces.
 
 Flexibility: apply a unit generalized force at coordinate j and find the static
@@ -64,6 +65,17 @@ def stiffness_influence(model: Model) -> sp.Matrix:
                     continue
                 for j, cj in enumerate(model.coordinates):
                     K[i, j] += b.mass * model.gravity * model.at_rest(derivative(derivative(y, ci.q), cj.q))
+    # A preloaded spring's static force P does work on the second-order part of its elongation
+    # (its line turning, its elongation curved in the coordinates): P ∂²δ/∂q_i∂q_j.
+    for e in stiffening(model):
+        if e.preload == 0:
+            continue
+        δ = e.deformation(model)
+        for i, ci in enumerate(model.coordinates):
+            if not δ.has(ci.q):
+                continue
+            for j, cj in enumerate(model.coordinates):
+                K[i, j] += e.preload * model.at_rest(derivative(derivative(δ, ci.q), cj.q))
     return K.applyfunc(sp.expand)
 
 
