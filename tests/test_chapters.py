@@ -25,6 +25,10 @@ FORCINGS = [ROOT / "tests" / "fixtures" / "systems" / f"{stem}.yaml" for stem in
 #: A gear pair on elastic shafts with an analysis: section (issue #18, 2): its Lagrange page
 #: gives the equivalent shaft.
 GEARS = ROOT / "tests" / "fixtures" / "systems" / "gear_pair.yaml"
+#: Gravity carried by preloaded springs (issue #18, 3): a block hung from a spring carrying a
+#: pendulum, a horizontal bar held up by a spring; their free-body pages state the static balance.
+PRELOADED = [ROOT / "tests" / "fixtures" / "systems" / f"{stem}.yaml"
+             for stem in ("hanging_block_pendulum", "bar_held_by_a_spring")]
 README_EXAMPLE = re.search(r"```yaml\n((?:   )?name: my_system\n.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), re.S)
 EXAMPLE = textwrap.dedent(README_EXAMPLE.group(1)) if README_EXAMPLE else ""
 
@@ -59,7 +63,7 @@ def project(tmp_path_factory, real_build):
     shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
     shutil.copytree(real_build / "build" / "cache", tmp / "build" / "cache")
     (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
-    for path in [DAMPED, *TORSIONAL, *FORCINGS, GEARS]:
+    for path in [DAMPED, *TORSIONAL, *FORCINGS, GEARS, *PRELOADED]:
         shutil.copy(path, sources / "systems" / path.name)
     made = run_cli("new", "fresh_start", "--dir", sources / "systems", "--lang", "en")
     assert made.returncode == 0, made.stderr
@@ -73,7 +77,7 @@ def project(tmp_path_factory, real_build):
 
 @pytest.mark.parametrize("stem", ["my_system", "fresh_start", "damped_chain", "two_disks_on_a_shaft",
                                   "pinned_bar_torsional_spring", "unbalanced_machine", "vehicle_on_moving_base",
-                                  "gear_pair"])
+                                  "gear_pair", "hanging_block_pendulum", "bar_held_by_a_spring"])
 def test_a_model_file_alone_is_a_chapter_in_both_languages(project, stem):
     _, _, site, first = project
     assert f"build/generated/{stem}.py: running" in first.stdout or f"generated/{stem}.py: running" in first.stdout
@@ -179,6 +183,25 @@ def test_a_gear_pair_lagrange_page_gives_the_equivalent_shaft(project):
             assert words in page, (lang, words)
         assert r"J_{eq} &amp;= M_{11} = J_1 + J_2 \left(\frac{r_1}{r_2}\right)^{2}" in page, lang
         assert "F_{P}" in article(root / "fbd" / "gear_pair.html"), lang
+
+
+def test_the_preloaded_chapters_state_the_static_balance(project):
+    """The hanging block's free-body page states, in both languages, the static balance
+    k δ_st = g (m₁ + m₂) and δ_st, and tabulates the spring's force k (δ_st − y); the bar's its
+    balance k a δ_st = m g L/2; both results pages give the modes from the analysis: values."""
+    _, _, site, _ = project
+    said = {"es": ("Equilibrio estático", "cancela los pesos"), "en": ("Static equilibrium", "cancels the weights")}
+    for lang, root in (("es", site), ("en", site / "en")):
+        page = article(root / "fbd" / "hanging_block_pendulum.html")
+        for words in said[lang]:
+            assert words in page, (lang, words)
+        assert r"k \delta_{\mathrm{st}} = g \left(m_1 + m_2\right)" in page, lang
+        assert r"k \left(\delta_{\mathrm{st}} - y\right)" in page, lang
+        bar = article(root / "fbd" / "bar_held_by_a_spring.html")
+        assert r"k a \delta_{\mathrm{st}} = \frac{1}{2} m g L" in bar, lang
+        for stem in ("hanging_block_pendulum", "bar_held_by_a_spring"):
+            results = article(root / "results" / f"{stem}.html")
+            assert ("Frecuencias naturales" if lang == "es" else "Natural frequencies") in results, (stem, lang)
 
 
 def test_downloads_and_the_notebook_reruns(project, tmp_path):

@@ -33,7 +33,8 @@ COMMENTS = {
         "parameters": "símbolos positivos: nombre LaTeX y significado en cada idioma",
         "coordinates": "medidas desde el equilibrio estático",
         "inputs": "funciones prescritas del tiempo (fuerzas, movimientos de la base)",
-        "gravity": "uniforme, hacia −y; omítala cuando las fuerzas estáticas se cancelan",
+        "gravity": "uniforme, hacia −y; con las coordenadas desde el equilibrio, cada resorte lleva\n"
+                   "# la fuerza estática que sostiene los pesos (hallada del equilibrio, o `preload:` en el resorte)",
         "bodies": "un bloque desliza según su coordenada; una barra esbelta cuelga de un pasador;\n"
                   "# un cuerpo general: {mass: …, position: [x_G, y_G], angle: …, inertia: …}",
         "points": "en el suelo (`moves: [0, y(t)]` para una base que se mueve), en un cuerpo\n"
@@ -59,7 +60,8 @@ COMMENTS = {
         "parameters": "positive symbols: LaTeX name and meaning in each language",
         "coordinates": "measured from static equilibrium",
         "inputs": "prescribed functions of time (forces, base motions)",
-        "gravity": "uniform, along −y; leave it out when static forces cancel",
+        "gravity": "uniform, along −y; with the coordinates from equilibrium, each spring carries the\n"
+                   "# static force that holds the weights up (found from the equilibrium, or `preload:` on the spring)",
         "bodies": "a block slides along its coordinate; a slender rod hangs from a pin;\n"
                   "# a general body: {mass: …, position: [x_G, y_G], angle: …, inertia: …}",
         "points": "on the ground (`moves: [0, y(t)]` for a moving base), on a body (body frame,\n"
