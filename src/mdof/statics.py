@@ -21,18 +21,20 @@ preload is zero (the springs at their natural length at equilibrium, as the file
 Applied loads are not balanced here: a static load that nothing balances is refused by
 :func:`mdof.linear.linearize`, as is a preload given wrong.
 
-    >>> import mdof
-    >>> m = mdof.model_from_text('''
+A block m hung from a spring k above it, y up: the spring carries the weight, k δ_st = m g::
+
+    >>> from mdof.model import model_from_text
+    >>> m = model_from_text('''
     ... parameters: {m: {}, k: {}, g: {}}
     ... coordinates: {y: {}}
     ... gravity: g
-    ... bodies: {b: {mass: m, position: [0, y]}}
-    ... points: {C: {at: [0, 1]}}
+    ... bodies: {b: {mass: m, block: {coordinate: y, axis: [0, 1]}}}
+    ... points: {C: {at: [0, 2]}}
     ... springs: {k: {between: [C, b], stiffness: k}}
-    ... joints: {G: {type: surface, body: b, normal: [1, 0]}}
     ... ''')
-    >>> m.elements[0].preload, m.statics.balances[0].rhs
-    (-g*m, -g*m)
+    >>> (e, rate), = m.statics.balances[0].terms
+    >>> e.name, rate, m.statics.balances[0].rhs, m.elements[0].preload
+    ('k', -1, -g*m, g*m)
 """
 from __future__ import annotations
 

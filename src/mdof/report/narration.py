@@ -165,6 +165,8 @@ def energy(d, symbol, terms, name: str | None = None) -> str:
     for _, e in terms:
         negative = e.could_extract_minus_sign()
         one = tex(d, sp.factor(-e if negative else e))
+        if one.startswith("-"):  # its factored form leads with a minus (a preload's P δ + k δ²/2)
+            negative, one = not negative, one[1:].lstrip()
         if width(one) > BUDGET - 4:
             more, _ = expr_pieces(d, e)
             pieces += more if not pieces else [p if p.startswith(("+", "-")) else f"+ {p}" for p in more]
