@@ -322,3 +322,25 @@ def test_the_page_states_the_static_balance_and_the_deflection(hanging, bar, mon
 def test_a_system_without_weights_to_carry_states_no_static_step():
     d = mdof.derive(FIXTURES / "block_pendulum.yaml")
     assert d.model.statics is None and all(e.preload == 0 for e in d.model.elements)
+
+
+def test_a_bar_held_horizontal_by_a_torsional_spring_at_its_pin():
+    """A twist carries a weight too: the bar pinned at O, horizontal, its torsional spring k_t
+    holding it up. Its static moment on the bar, −P = m g L/2 counter-clockwise (P = −m g L/2 in
+    the twist's sense), cancels the weight's moment; K = k_t, M = m L²/3; mechanics'
+    TorqueActuator with the same static moment is in equilibrium and agrees."""
+    text = """
+parameters: {m: {}, L: {}, kt: {}, g: {}}
+coordinates: {theta: {}}
+gravity: g
+bodies: {bar: {mass: m, rod: {length: L, pin: O, angle: pi/2 + theta}}}
+points: {O: {at: [0, 0]}}
+springs: {kt: {twist: [ground, bar], stiffness: kt}}
+"""
+    d = mdof.derive(model_from_text(text, "twist.yaml"))
+    m, L, kt, g = (S(n) for n in ("m", "L", "kt", "g"))
+    assert d.agreement.holds
+    assert d.model.elements[0].preload == -m * g * L / 2
+    assert d.linear.K == sp.Matrix([[kt]]) and d.linear.M == sp.Matrix([[m * L ** 2 / 3]])
+    f0, M, K = mechanics_linearised(d.model)
+    assert f0 == sp.zeros(1, 1) and same(K, d.linear.K)

@@ -163,8 +163,10 @@ def _refuse_if_needed(model, unknown, P, point, left, fail) -> None:
         for e, v in zip(unknown, direction):
             if v != 0:
                 K += v * H[e.name]
-        if K.applyfunc(expand) != sp.zeros(*K.shape):
+        # Exactly zero, fractions over an inclined line's length combined (ℓ² and 2ℓ²).
+        if any(sp.cancel(sp.together(x)) != 0 for x in K if x != 0):
             names = [e.name for e, v in zip(unknown, direction) if v != 0]
             fail(f"statically indeterminate: the weights do not determine the static forces of "
                  f"{', '.join(names)}, and the linear equations depend on them; write the static "
-                 f"force of one of them as preload: (a tension, N)", f"springs.{names[0]}", "preload")
+                 f"force of one of them as preload: (a tension along a line, N; a moment across a twist, "
+                 f"N·m)", f"springs.{names[0]}", "preload")
