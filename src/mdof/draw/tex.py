@@ -14,6 +14,7 @@ import sympy as sp
 
 from .. import writing
 from ..model import Model
+from ..statics import plus_deflection
 
 
 def names(model: Model) -> tuple[dict, dict]:
@@ -77,4 +78,8 @@ def element_term(force, model: Model) -> tuple[bool, str]:
     e = force.element
     if e is None:
         return None
+    if e.law.preloads and e.preload != 0:
+        # A preloaded spring: its static part with it, k (δ_st + δ), drawn as tension (as the
+        # page's static balance says, that part holds the weights up).
+        return False, plus_deflection(model, e, tex(e.coefficient, model), tex(sp.expand(e.measure(model)), model))
     return writing.element_term(e, model, print_=lambda x: tex(x, model))
