@@ -40,7 +40,10 @@ def page(entry: Path) -> str:
 
 @pytest.fixture
 def pool():
-    p = execute.KernelPool(warm=2)
+    """The preview's pool, keeping one kernel ready (``make serve`` keeps more): each test runs
+    one source at a time, and every kernel started beyond the first is stopped unused when the
+    test's next folder (another key) or its end comes; each is a second of imports."""
+    p = execute.KernelPool(warm=1)
     yield p
     p.close()
 
