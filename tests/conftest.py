@@ -41,10 +41,23 @@ def system(request) -> str:
 
 
 @pytest.fixture(scope="session")
-def derivations():
-    """Every shipped model, derived once per test session."""
+def derivations(tmp_path_factory):
+    """Every shipped model, derived once per test run: under pytest-xdist the first worker that
+    needs them derives them (under a lock) and pickles them into the run's folder, and the other
+    workers load that file (a Derivation pickles whole; example_7_3 alone takes seconds to
+    derive). The tests only read them."""
+    import pickle
+
     import mdof
-    return {stem: mdof.derive(SYSTEMS / f"{stem}.yaml") for stem in SYSTEM_STEMS}
+
+    shared = run_folder(tmp_path_factory)
+    store = shared / "derivations.pickle"
+    with _locked(shared / "derivations.lock"):
+        if store.is_file():
+            return pickle.loads(store.read_bytes())
+        derived = {stem: mdof.derive(SYSTEMS / f"{stem}.yaml") for stem in SYSTEM_STEMS}
+        store.write_bytes(pickle.dumps(derived, protocol=pickle.HIGHEST_PROTOCOL))
+        return derived
 
 
 @contextlib.contextmanager
