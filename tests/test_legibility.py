@@ -36,49 +36,59 @@ MEASURE = """() => {
 }"""
 
 
+@pytest.fixture(scope="module")
+def measured(browser, server):
+    """``measure(lang, width)``: :data:`MEASURE` on every page of ``lang`` at ``width`` px, as
+    ``[(page, measures), …]``, each page loaded and typeset once for the module (a test that asks
+    again reads what was measured: the 1280 px pages serve the legibility test and the test of
+    the text column). The first Lagrange page is kept as a screenshot at each width."""
+    base, site = server
+    done: dict[tuple[str, int], list[tuple[str, dict]]] = {}
+
+    def measure(lang: str, width: int) -> list[tuple[str, dict]]:
+        if (lang, width) not in done:
+            page = browser.new_page(viewport={"width": width, "height": 900})
+            out = []
+            try:
+                for rel in pages_of(site, lang):
+                    page.goto(base + rel, wait_until="load")
+                    page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
+                    page.evaluate("MathJax.startup.promise")
+                    out.append((rel, page.evaluate(MEASURE)))
+                    if rel.endswith("lagrange/sistema_1.html"):
+                        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+                        page.screenshot(path=str(ARTIFACTS / f"legible-{lang}-{width}.png"), full_page=False)
+            finally:
+                page.close()
+            done[(lang, width)] = out
+        return done[(lang, width)]
+
+    return measure
+
+
 @pytest.mark.parametrize("width", WIDTHS)
 @pytest.mark.parametrize("lang", LANGUAGES)
-def test_every_display_formula_is_legible(browser, server, lang, width):
-    base, site = server
-    page = browser.new_page(viewport={"width": width, "height": 900})
+def test_every_display_formula_is_legible(measured, lang, width):
     bad, seen = [], 0
-    try:
-        for rel in pages_of(site, lang):
-            page.goto(base + rel, wait_until="load")
-            page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
-            page.evaluate("MathJax.startup.promise")
-            m = page.evaluate(MEASURE)
-            assert m["overflow"] <= 1, (rel, width, "the page scrolls sideways by", m["overflow"])
-            for f in m["formulas"]:
-                seen += 1
-                if f.get("missing") or f["width"] < 4 or f["height"] < 4 or f["em"] < 0.85 * m["body"]:
-                    bad.append((rel, f))
-            if rel.endswith("lagrange/sistema_1.html"):
-                ARTIFACTS.mkdir(parents=True, exist_ok=True)
-                page.screenshot(path=str(ARTIFACTS / f"legible-{lang}-{width}.png"), full_page=False)
-    finally:
-        page.close()
+    for rel, m in measured(lang, width):
+        assert m["overflow"] <= 1, (rel, width, "the page scrolls sideways by", m["overflow"])
+        for f in m["formulas"]:
+            seen += 1
+            if f.get("missing") or f["width"] < 4 or f["height"] < 4 or f["em"] < 0.85 * m["body"]:
+                bad.append((rel, f))
     assert seen > 100
     assert not bad, f"{len(bad)} of {seen} display formulas illegible at {width} px: {bad[:5]}"
 
 
-def test_no_formula_is_wider_than_the_text_column_at_1280(browser, server):
+def test_no_formula_is_wider_than_the_text_column_at_1280(measured):
     """Long formulas are broken into lines (mdof.report.literate.broken): none scrolls on a laptop."""
-    base, site = server
-    page = browser.new_page(viewport={"width": 1280, "height": 900})
     wide = []
-    try:
-        for lang in LANGUAGES:
-            for rel in pages_of(site, lang):
-                if rel.endswith("print.html"):
-                    continue
-                page.goto(base + rel, wait_until="load")
-                page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
-                page.evaluate("MathJax.startup.promise")
-                wide += [(rel, f["tex"], round(f["width"]), round(f["column"]))
-                         for f in page.evaluate(MEASURE)["formulas"] if f.get("width", 0) > f.get("column", 1e9) + 1]
-    finally:
-        page.close()
+    for lang in LANGUAGES:
+        for rel, m in measured(lang, 1280):
+            if rel.endswith("print.html"):
+                continue
+            wide += [(rel, f["tex"], round(f["width"]), round(f["column"]))
+                     for f in m["formulas"] if f.get("width", 0) > f.get("column", 1e9) + 1]
     assert not wide, wide[:5]
 
 
