@@ -13,8 +13,13 @@ The checks run cheapest first and stop at the first failure:
    is beyond floating point (inf, nan) is recorded as not compared and decides nothing;
 2. the mass matrices and forcings entry by entry after ``expand`` (T = I);
 3. otherwise each free-body row must lie in the row space of ``[M_lag | f_lag]``: an
-   exact determinant test, polynomial in sines and cosines; T = M_fbd M_lag⁻¹ is then
-   reported (and ``relation_at_rest``, T at q = 0, which relates the linear equations).
+   exact determinant test, polynomial in sines and cosines, worked in sympy's sparse
+   polynomial rings (:mod:`mdof.trigring`: the Lagrange rows eliminated once, fraction-free,
+   each free-body row reduced against them); T = M_fbd M_lag⁻¹ is then reported, by Cramer's
+   rule in the same ring (and ``relation_at_rest``, T at q = 0, which relates the linear
+   equations). The stage has a budget of work (:data:`BUDGET` term products, deterministic):
+   past it the check says which rows it proved and which it could not decide
+   (``Agreement.proved`` is then False; the numeric points still agree).
 
 :func:`agree` raises :class:`MethodsDisagree` with the equation and the terms that
 differ; :func:`compare` returns an :class:`Agreement` either way. The random points come from
@@ -47,6 +52,7 @@ from .model import Model
 from .numeric import Evaluator, evaluate, matrix_rank, numeric_points
 from .printed import PrintedMatch, match_printed
 from .routes import EquationsOfMotion
+from .trigring import Elimination, NotRational, OutOfBudget, TrigRing, Work, det as _det
 from .zero import canonical as _canonical, is_zero as _is_zero, sin_cos as _sin_cos, tidy as _tidy
 
 __all__ = ["Agreement", "MethodsDisagree", "PrintedMatch", "agree", "compare", "evaluate",
@@ -64,6 +70,7 @@ class Agreement:
     checks: list[tuple[str, bool, str]] = field(default_factory=list)
     message: str = ""
     relation_at_rest: sp.Matrix | None = None   # T at q = 0: relates the linearised equations
+    proved: bool = True   # False: the exact stage was not asked for, or did not finish (checks say which rows)
 
     @property
     def identity(self) -> bool:
@@ -100,8 +107,11 @@ def _describe_row(model: Model, i: int, fbd_row: sp.Expr, lag_row: sp.Expr) -> s
             + (" + …" if len(sp.Add.make_args(diff)) > 6 else ""))
 
 
-def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exact: bool = True, tol: float = 1e-9) -> Agreement:
-    """Compare the free-body route and the Lagrange route of the same model."""
+def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exact: bool = True, tol: float = 1e-9,
+            budget: int | None = None) -> Agreement:
+    """Compare the free-body route and the Lagrange route of the same model. ``budget`` bounds
+    the exact stage's work (:data:`BUDGET` by default)."""
+    budget = BUDGET if budget is None else budget
     model = fbd.model
     Mf, ff, Ml, fl = fbd.mass_matrix, fbd.forcing, lag.mass_matrix, lag.forcing
     n = Mf.shape[0]
@@ -147,7 +157,7 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
         if not compared:
             return Agreement(False, None, checks, "no numeric point could be compared (values beyond "
                              "floating point) and the exact checks were not asked for")
-        return Agreement(True, None, checks, "numeric agreement only")
+        return Agreement(True, None, checks, "numeric agreement only", proved=False)
     # 2. Same rows: the cheap exact check.
     same = _same(Mf, Ml) and _same(ff, fl)
     if same:
@@ -157,6 +167,126 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     # 3. Rows related by an invertible T(q): every free-body row [M_fbd,i | f_fbd,i] lies in the
     #    row space of [M_lag | f_lag], i.e. det([[M_lag, f_lag], [M_fbd,i, f_fbd,i]]) = 0. This is a
     #    polynomial in sines and cosines, so the zero test needs no division.
+    T0 = _relation_at_rest(model, Mf, Ml)
+    try:
+        return _row_space(model, fbd, lag, checks, T0, budget)
+    except NotRational:   # a square root, a float …: sympy's own expressions decide
+        return _row_space_sympy(model, fbd, lag, checks, T0)
+
+
+#: The exact stage's work budget, in term products of its polynomial arithmetic (deterministic: the
+#: same matrices cost the same anywhere). A planar course system of up to six coordinates takes
+#: far less; past it the check says which rows it proved and stops.
+BUDGET = 20_000_000
+
+_ROWS_PROVED = "each free-body row is a combination of the Lagrange rows (exact determinant test)"
+
+
+def _row_space(model: Model, fbd, lag, checks, T0, budget: int) -> Agreement:
+    """The determinant test in the ring of sines and cosines (:mod:`mdof.trigring`): the Lagrange
+    rows eliminated once, each free-body row (times its denominator) reduced against them; then
+    T = M_fbd M_lag⁻¹ by Cramer's rule, cancelled. Each stage within the work budget."""
+    Mf, ff, Ml, fl = fbd.mass_matrix, fbd.forcing, lag.mass_matrix, lag.forcing
+    n = Mf.shape[0]
+    ring = TrigRing(list(Mf) + list(ff) + list(Ml) + list(fl))
+    P = [_poly_row(ring, list(Mf.row(i)) + [ff[i]]) for i in range(n)]
+    Q = [_poly_row(ring, list(Ml.row(i)) + [fl[i]]) for i in range(n)]
+    work = Work(budget)
+    proved: list[int] = []
+    try:
+        elimination = Elimination([q for q, _ in Q], work)
+        for i in range(n):
+            residue = ring.reduce(elimination.residue(P[i][0]))
+            if residue != 0:
+                det = A_row = None
+                if not ring.independent:   # not a proof of a difference: sympy decides this row
+                    A_row = Ml.row_join(fl).col_join(Mf.row(i).row_join(ff.row(i)))
+                    det = A_row.det(method="berkowitz")
+                if det is None or not _vanishes(det):
+                    msg = "the methods disagree: " + _describe_row(model, i, _row(fbd, i), _row(lag, i))
+                    checks.append((f"row {i + 1} of the free-body equations is a combination of the Lagrange rows", False, msg))
+                    return Agreement(False, None, checks, msg)
+            proved.append(i)
+    except (OutOfBudget, ZeroDivisionError) as why:
+        names = ", ".join(model.coordinates[i].name for i in range(n) if i not in proved)
+        done = ", ".join(model.coordinates[i].name for i in proved) or "none"
+        reason = (f"the work budget ({budget:,} term products) ran out" if isinstance(why, OutOfBudget)
+                  else "the Lagrange mass matrix is singular as written")
+        detail = (f"not decided: {reason}; proved exactly for the rows of {done}, not for those of {names}; "
+                  f"the accelerations agree at every numeric point")
+        checks.append((_ROWS_PROVED, False, detail))
+        msg = ("the methods agree at every numeric point; the exact determinant test proved the rows of "
+               f"{done} and could not decide those of {names} ({reason})")
+        return Agreement(True, None, checks, msg, T0, proved=False)
+    checks.append((_ROWS_PROVED, True, ""))
+    try:
+        T = _relation(ring, P, Q, elimination.det, work)
+    except OutOfBudget:
+        return Agreement(True, None, checks, "the free-body equations are combinations T of the Lagrange "
+                         f"equations (proved); T itself was not written out within the work budget "
+                         f"({budget:,} term products): T at rest is given", T0)
+    return Agreement(True, T, checks, "the free-body equations are combinations T of the Lagrange equations", T0)
+
+
+def _poly_row(ring: TrigRing, entries: list) -> tuple[list, object]:
+    """The entries of one row over their common denominator d: (d · entries, d), polynomials."""
+    fractions = [ring.fraction(e) for e in entries]
+    d = ring.ring.one
+    for _, den in fractions:
+        d = d.lcm(den)
+    return [ring.reduce(num * d.exquo(den)) for num, den in fractions], d
+
+
+def _relation(ring: TrigRing, P, Q, det_M, work: Work, tidy=None) -> sp.Matrix:
+    """T = M_fbd M_lag⁻¹ by Cramer's rule on the rows as polynomials (row i of the free-body
+    route and row j of Lagrange's times their denominators d_i, e_j):
+    T_ij = e_j det(M_lag with row j replaced by M_fbd,i) / (d_i det M_lag), each fraction cancelled
+    and, when small, tidied (``tidy``, :func:`mdof.zero.tidy` by default)."""
+    tidy = tidy or _tidy
+    n = len(P)
+    M = [q[:n] for q, _ in Q]
+    D = ring.reduce(det_M)
+    T = sp.zeros(n, n)
+    for i, (p, d_i) in enumerate(P):
+        for j, (_, e_j) in enumerate(Q):
+            rows = M[:j] + [p[:n]] + M[j + 1:]
+            num = ring.reduce(work.mul(e_j, _det(rows, work)))
+            if num == 0:
+                continue
+            den = ring.reduce(work.mul(d_i, D))
+            work.charge(len(num) * len(den))
+            _, num, den = num.cofactors(den)
+            if den.LC < 0:
+                num, den = -num, -den
+            e = ring.as_expr(num) / ring.as_expr(den)
+            T[i, j] = tidy(e) if sp.count_ops(e) <= _TIDY_OPS else e
+    return T
+
+
+#: Entries of T up to this many operations are tidied (trigsimp, factor): a small entry reads
+#: better, and its tidying costs little.
+_TIDY_OPS = 40
+
+
+def _relation_at_rest(model: Model, Mf: sp.Matrix, Ml: sp.Matrix) -> sp.Matrix:
+    """T at q = 0 from the mass matrices at rest: T(0) = M_fbd(0) M_lag(0)⁻¹, in the ring of the
+    parameters (sympy's simplify on LU's nested fractions of a larger system takes minutes)."""
+    A, B = model.at_rest(Mf), model.at_rest(Ml)
+    try:
+        ring = TrigRing(list(A) + list(B))
+        P = [_poly_row(ring, list(A.row(i))) for i in range(A.rows)]
+        Q = [_poly_row(ring, list(B.row(i))) for i in range(B.rows)]
+        work = Work(BUDGET)
+        return _relation(ring, P, Q, _det([q for q, _ in Q], work), work, tidy=sp.simplify)
+    except (NotRational, OutOfBudget):
+        return (B.T.LUsolve(A.T)).T.applyfunc(sp.simplify)
+
+
+def _row_space_sympy(model: Model, fbd, lag, checks, T0) -> Agreement:
+    """The determinant test on sympy's expressions, for matrices outside the ring of sines and
+    cosines (a square root, a floating-point number …)."""
+    Mf, ff, Ml, fl = fbd.mass_matrix, fbd.forcing, lag.mass_matrix, lag.forcing
+    n = Mf.shape[0]
     A = Ml.row_join(fl)
     for i in range(n):
         det = A.col_join(Mf.row(i).row_join(ff.row(i))).det(method="berkowitz")
@@ -164,9 +294,8 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
             msg = "the methods disagree: " + _describe_row(model, i, _row(fbd, i), _row(lag, i))
             checks.append((f"row {i + 1} of the free-body equations is a combination of the Lagrange rows", False, msg))
             return Agreement(False, None, checks, msg)
-    checks.append(("each free-body row is a combination of the Lagrange rows (exact determinant test)", True, ""))
+    checks.append((_ROWS_PROVED, True, ""))
     T = (Ml.T.LUsolve(Mf.T)).T.applyfunc(_tidy)
-    T0 = model.at_rest(T).applyfunc(sp.simplify)
     return Agreement(True, T, checks, "the free-body equations are combinations T of the Lagrange equations", T0)
 
 

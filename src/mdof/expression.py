@@ -42,6 +42,7 @@ Example::
 from __future__ import annotations
 
 import ast
+from collections import ChainMap
 import math
 from typing import Any, Mapping
 
@@ -108,7 +109,9 @@ def parse(text: str, names: Mapping[str, Any], *, evaluate: bool = True,
     count = sum(1 for _ in ast.walk(tree))
     if count > MAX_NODES:
         raise ExpressionError(f"the expression has {count} parts (at most {MAX_NODES})")
-    known = {**FUNCTIONS, **names}
+    # The text's names before the functions, looked up in place: a copy of a model's names for
+    # each of its expressions costs O(n²) reading a chain of n bodies.
+    known = ChainMap(names, FUNCTIONS)
     out = _Builder(known, evaluate, matrices).build(tree.body)
     for e in (out if isinstance(out, sp.MatrixBase) else [out]):
         _check_size(e)

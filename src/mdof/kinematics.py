@@ -227,6 +227,15 @@ class Kinematics:
         self._rates_cache = None
         self._rest_cache = None
 
+    def index_body(self, body) -> None:
+        """:meth:`index` after one body was appended: the index gains it, the caches are
+        forgotten."""
+        self._bodies[body.name] = body
+        self._positions = {}
+        self._deformations = {}
+        self._rates_cache = None
+        self._rest_cache = None
+
     def dt(self, expr):
         """Total time derivative of an expression (or matrix) of q, q̇ and t."""
         if isinstance(expr, sp.MatrixBase):

@@ -14,6 +14,7 @@ left-over equation there (:mod:`mdof.fbd`), and the linearisation tests the mass
 """
 from __future__ import annotations
 
+import math
 import random
 
 import numpy as np
@@ -55,21 +56,60 @@ class Evaluator:
         # An expression met again (the same entry in both routes, a mass on every diagonal
         # place) gets the float it got the first time: the evaluation is deterministic.
         self.memo: dict[sp.Expr, float] = {}
+        self.floats = {k: float(v) for k, v in self.symbols.items()}
+        self.values = {k: float(v) for k, v in {**self.functions, **self.derivs}.items()}
 
     def __call__(self, expr: sp.Expr) -> float:
         value = self.memo.get(expr)
         if value is None:
-            e = expr
-            if self.derivs:
-                e = e.xreplace(self.derivs)
-            if self.functions:
-                e = e.xreplace(self.functions)
             try:
-                value = float(e.xreplace(self.symbols))
+                value = self._walk(expr)
             except OverflowError:   # beyond floating point: the caller sees it is not finite
                 value = float("inf")
             self.memo[expr] = value
         return value
+
+    def _walk(self, e: sp.Expr) -> float:
+        """The float of e by a walk of its tree in floats (sums, products, powers, sines and
+        cosines, the point's symbols and inputs): no expression is rebuilt, which xreplace does
+        at every node. Any other node goes to :meth:`_substitute`."""
+        value = self.memo.get(e)
+        if value is not None:
+            return value
+        if e.is_Symbol:
+            value = self.floats.get(e)
+            if value is None:
+                value = self._substitute(e)
+        elif e.is_Number:
+            value = float(e)
+        elif e.is_Add:
+            value = 0.0
+            for a in e.args:
+                value += self._walk(a)
+        elif e.is_Mul:
+            value = 1.0
+            for a in e.args:
+                value *= self._walk(a)
+        elif e.is_Pow and e.exp.is_Integer:
+            b = self._walk(e.base)
+            value = b ** int(e.exp) if b != 0 or e.exp > 0 else self._substitute(e)
+        elif isinstance(e, (sp.sin, sp.cos)):
+            x = self._walk(e.args[0])
+            value = math.sin(x) if isinstance(e, sp.sin) else math.cos(x)
+        elif e in self.values:
+            value = self.values[e]
+        else:
+            value = self._substitute(e)
+        self.memo[e] = value
+        return value
+
+    def _substitute(self, e: sp.Expr) -> float:
+        """The float of e by substitution (derivatives of the inputs, inputs, symbols)."""
+        if self.derivs:
+            e = e.xreplace(self.derivs)
+        if self.functions:
+            e = e.xreplace(self.functions)
+        return float(e.xreplace(self.symbols))
 
     def matrix(self, M: sp.Matrix) -> np.ndarray:
         """A float array of a sympy matrix, evaluating its non-zero entries only."""

@@ -547,7 +547,7 @@ class _Reader:
     def add_body(self, body: Body, *joints) -> None:
         self.model.bodies.append(body)
         self.model.joints.extend(joints)
-        self.model.index()
+        self.model.index_body(body)   # not index(): rebuilding it for each body is O(n²)
 
     def read_body(self, name: str, raw: dict) -> None:
         """One body, and the joint its helper (block, rod) brings with it."""
