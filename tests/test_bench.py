@@ -146,12 +146,16 @@ def test_bench_chain_agrees_and_is_a_chain():
 def test_bench_prints_its_table(capsys, monkeypatch):
     bench = _bench()
     monkeypatch.setattr(sys, "argv", ["bench.py"])
-    assert bench.main(["3", "5", "--lm-up-to", "3", "--no-report"]) == 0  # the report table builds the site: make bench only
+    # the report table builds the site, the carts table derives systems of 4 coordinates: make bench only
+    assert bench.main(["3", "5", "--lm-up-to", "3", "--no-report", "--no-carts"]) == 0
     out = capsys.readouterr().out
-    assert "LagrangesMethod" in out and "growth exponent" in out
+    assert "LagrangesMethod" in out and "KanesMethod" in out and "growth exponent" in out
+    assert "Systems on a cart" not in out
     assert "left out for n = 5" in out
     rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
     assert [r[0] for r in rows] == ["3", "5"]
+    # n = 3: both peers timed, each with its ratio; n = 5: neither.
+    assert len(rows[0]) == 11 and rows[1][-4:] == ["—"] * 4
 
 
 def _bench_figures():

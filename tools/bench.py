@@ -1,6 +1,9 @@
 """make bench: an n-mass chain through both routes, the agreement check (every stage, the exact
-one included) and the linearisation, beside sympy.physics.mechanics.LagrangesMethod on the same
-chain. Prints a table and the growth exponent of the engine.
+one included) and the linearisation, beside sympy.physics.mechanics.LagrangesMethod and
+KanesMethod on the same chain. Prints a table and the growth exponent of the engine; then the
+systems on a cart (:data:`CARTS`: sympy's n_link_pendulum_on_cart for n = 1, 2, 3 as model
+files, and two bobs hanging from a free cart), beside sympy's own model (``--no-carts`` skips
+them; ``--write-models DIR`` writes their model files).
 
 Times are CPU seconds of this process (``time.process_time``), the least of a few repeats, with
 sympy's cache cleared before every run; wall seconds (``perf_counter``) are printed beside them,
@@ -58,6 +61,94 @@ def chain(n: int) -> dict:
             "springs": springs}
 
 
+def pendulum_on_cart(n: int, hanging: bool = False) -> dict:
+    """sympy.physics.mechanics.models.n_link_pendulum_on_cart(n) as a model file: a cart q0 on a
+    smooth floor pushed by F(t), carrying n bobs m1 … mn on massless links l0 … l(n−1), each
+    angle q_i measured from the upward vertical (the pendulum inverted, as sympy's model;
+    ``hanging=True``: from the downward vertical, the bobs hanging below the cart)."""
+    s = "+" if hanging else "-"
+    up = "-" if hanging else "+"
+    params = {"m0": {"latex": "m_{0}"}, **{f"m{i}": {"latex": f"m_{{{i}}}"} for i in range(1, n + 1)},
+              **{f"l{i}": {"latex": f"l_{{{i}}}"} for i in range(n)}, "g": {"latex": "g"}}
+    bodies = {"cart": {"mass": "m0", "block": {"coordinate": "q0", "at": [0, 0]}}}
+    joints = {}
+    x, y, prev = "q0", "0", "A"
+    for i in range(1, n + 1):
+        x, y = f"{x} {s} l{i - 1}*sin(q{i})", f"{y} {up} l{i - 1}*cos(q{i})"
+        bodies[f"bob{i}"] = {"mass": f"m{i}", "position": [x, y], "shape": {"type": "bob"}}
+        joints[f"T{i}"] = {"type": "link", "body": f"bob{i}", "at": prev}
+        prev = f"bob{i}"
+    return {"name": f"{'bobs' if hanging else 'pendulum'}_on_cart_{n}", "parameters": params,
+            "coordinates": {f"q{i}": {"latex": f"q_{{{i}}}"} for i in range(n + 1)},
+            "inputs": {"F": {"latex": "F"}}, "gravity": "g", "bodies": bodies,
+            "points": {"A": {"body": "cart", "at": [0, 0]}}, "joints": joints,
+            "forces": {"F": {"point": "cart", "magnitude": "F(t)", "direction": [1, 0], "latex": "F(t)"}}}
+
+
+#: The systems on a cart of make bench: (label, model, the sympy model to compare with or None).
+CARTS = [(f"n-link pendulum on a cart, n = {n}", lambda n=n: pendulum_on_cart(n), n) for n in (1, 2, 3)] + \
+    [("two bobs hanging from a free cart", lambda: pendulum_on_cart(2, hanging=True), None)]
+
+
+def cart_ours(make) -> dict:
+    """CPU and wall seconds to read and derive a system by both routes, then to prove the
+    agreement (every stage) and linearise; what the exact stage proved."""
+    clear_cache()
+    c0, w0 = _clock()
+    model = model_from_dict(make())
+    fbd, lag = FreeBodyMethod(model), LagrangeMethod(model)
+    fbd.mass_matrix, lag.mass_matrix
+    c1, w1 = _clock()
+    result = agree(fbd, lag)
+    linearize(model, lag)
+    c2, w2 = _clock()
+    return {"derive": c1 - c0, "total": c2 - c0, "derive_wall": w1 - w0, "total_wall": w2 - w0,
+            "proved": result.proved}
+
+
+def cart_sympy(n: int) -> dict:
+    """sympy's own model (KanesMethod), its equations formed."""
+    from sympy.physics.mechanics import models
+
+    clear_cache()
+    c0, w0 = _clock()
+    kane = models.n_link_pendulum_on_cart(n)
+    kane.mass_matrix_full, kane.forcing_full
+    c1, w1 = _clock()
+    return {"total": c1 - c0, "total_wall": w1 - w0}
+
+
+def write_models(folder: str) -> None:
+    """The systems on a cart as model files (YAML), to derive with ``mdof derive``."""
+    import yaml
+
+    os.makedirs(folder, exist_ok=True)
+    for _, make, _ in CARTS:
+        model = make()
+        path = os.path.join(folder, model["name"] + ".yaml")
+        with open(path, "w", encoding="utf-8") as f:
+            yaml.safe_dump(model, f, sort_keys=False, allow_unicode=True)
+        print(path)
+
+
+def carts_table() -> None:
+    print()
+    print("Systems on a cart (sympy.physics.mechanics.models.n_link_pendulum_on_cart): both routes, "
+          "the agreement (exact stage included) and the linearisation; CPU seconds, wall in brackets.")
+    print()
+    head = f"{'system':<38}  {'derive (s)':>14}  {'+ agree + lin. (s)':>19}  {'exact':>7}  {'sympy model (s)':>16}"
+    print(head)
+    print("-" * len(head), flush=True)
+    for label, make, n in CARTS:
+        r = cart_ours(make)
+        peer = "—"
+        if n is not None:
+            k = cart_sympy(n)
+            peer = f"{k['total']:.2f} [{k['total_wall']:.1f}]"
+        print(f"{label:<38}  {r['derive']:>7.2f} [{r['derive_wall']:>4.1f}]  {r['total']:>10.2f} [{r['total_wall']:>5.1f}]  "
+              f"{'proved' if r['proved'] else 'partial':>7}  {peer:>16}", flush=True)
+
+
 def _clock() -> tuple[float, float]:
     return time.process_time(), time.perf_counter()
 
@@ -99,6 +190,31 @@ def mechanics(n: int) -> dict[str, float]:
     lm = me.LagrangesMethod(L, q)
     lm.form_lagranges_equations()
     lm.mass_matrix, lm.forcing
+    c1, w1 = _clock()
+    return {"total": c1 - c0, "total_wall": w1 - w0}
+
+
+def kane(n: int) -> dict[str, float]:
+    """The same chain by sympy.physics.mechanics.KanesMethod (each spring's force on its
+    particles), its mass matrix and forcing formed."""
+    clear_cache()
+    c0, w0 = _clock()
+    m, k = sp.symbols("m k", positive=True)
+    q = me.dynamicsymbols(f"x1:{n + 1}")
+    u = me.dynamicsymbols(f"u1:{n + 1}")
+    N = me.ReferenceFrame("N")
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    parts, loads = [], []
+    ext = [0] + list(q) + [0]
+    for i in range(n):
+        P = O.locatenew(f"P{i}", q[i] * N.x)
+        P.set_vel(N, u[i] * N.x)
+        parts.append(me.Particle(f"p{i}", P, m))
+        loads.append((P, (-k * (ext[i + 1] - ext[i]) + k * (ext[i + 2] - ext[i + 1])) * N.x))
+    km = me.KanesMethod(N, q_ind=q, u_ind=u, kd_eqs=[qi.diff() - ui for qi, ui in zip(q, u)])
+    km.kanes_equations(parts, loads)
+    km.mass_matrix, km.forcing
     c1, w1 = _clock()
     return {"total": c1 - c0, "total_wall": w1 - w0}
 
@@ -378,8 +494,14 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--no-report", action="store_true", help="skip the report table (and the figures table)")
     parser.add_argument("--report-only", action="store_true", help="skip the engine table")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures table")
+    parser.add_argument("--no-carts", action="store_true", help="skip the table of the systems on a cart")
+    parser.add_argument("--write-models", metavar="DIR", help="write the model files of the systems on a cart "
+                        "to DIR and stop")
     args = parser.parse_args(argv)
-    report, engine, figures = not args.no_report, not args.report_only, not args.no_figures
+    report, engine, figures, carts = not args.no_report, not args.report_only, not args.no_figures, not args.no_carts
+    if args.write_models:
+        write_models(args.write_models)
+        return 0
     if not engine:
         report_table()
         if figures:
@@ -393,7 +515,8 @@ def main(argv: list[str]) -> int:
     print("CPU seconds of this process, least of 3 runs (1 for n > 100), sympy's cache cleared "
           "before each; wall seconds in brackets.")
     print()
-    head = f"{'n':>5}  {'derive (s)':>16}  {'+ agree + linearise (s)':>24}  {'LagrangesMethod (s)':>20}  {'ratio':>6}"
+    head = (f"{'n':>5}  {'derive (s)':>16}  {'+ agree + linearise (s)':>24}  {'LagrangesMethod (s)':>20}  {'ratio':>6}"
+            f"  {'KanesMethod (s)':>18}  {'ratio':>6}")
     print(head)
     print("-" * len(head), flush=True)
     totals: dict[int, float] = {}
@@ -403,22 +526,27 @@ def main(argv: list[str]) -> int:
         totals[n] = r["total"]
         derive = f"{r['derive']:.3f} [{r['derive_wall']:.2f}]"
         total = f"{r['total']:.3f} [{r['total_wall']:.2f}]"
-        if n <= lm_up_to:
-            lm = best(mechanics, n, 1 if n >= 100 else _repeats(n))
-            lm_s, ratio = f"{lm['total']:.3f} [{lm['total_wall']:.1f}]", f"{lm['total'] / r['total']:.1f}"
-        else:
+        peers = []
+        for run in (mechanics, kane):
+            if n <= lm_up_to:
+                lm = best(run, n, 1 if n >= 100 else _repeats(n))
+                peers += [f"{lm['total']:.3f} [{lm['total_wall']:.1f}]", f"{lm['total'] / r['total']:.1f}"]
+            else:
+                peers += ["—", "—"]
+        if n > lm_up_to:
             skipped.append(n)
-            lm_s, ratio = "—", "—"
-        print(f"{n:>5}  {derive:>16}  {total:>24}  {lm_s:>20}  {ratio:>6}", flush=True)
+        print(f"{n:>5}  {derive:>16}  {total:>24}  {peers[0]:>20}  {peers[1]:>6}  {peers[2]:>18}  {peers[3]:>6}", flush=True)
     print()
     if skipped:
-        print(f"LagrangesMethod is left out for n = {', '.join(map(str, skipped))}: its time grows roughly "
-              f"as n³ (minutes at n = 300); the rows there time the engine alone.")
+        print(f"LagrangesMethod and KanesMethod are left out for n = {', '.join(map(str, skipped))}: their time "
+              f"grows roughly as n³ (minutes at n = 300); the rows there time the engine alone.")
     big = sorted(totals)[-2:]
     if len(big) == 2 and big[0] > 0 and totals[big[0]] > 0:
         a, b = big
         slope = math.log(totals[b] / totals[a]) / math.log(b / a)
         print(f"growth exponent of the engine (slope of log time vs log n, n = {a} → {b}): {slope:.2f}")
+    if carts:
+        carts_table()
     if report:
         report_table()
         if figures:

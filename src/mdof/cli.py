@@ -137,6 +137,7 @@ def derivation_json(d, params: dict[str, float] | None = None) -> dict:
             "checks": [{"check": name, "passed": ok, "detail": detail} for name, ok, detail in d.agreement.checks],
             "relation": _strings(d.agreement.relation) if d.agreement.relation is not None else None,
             "message": d.agreement.message,
+            "proved": bool(d.agreement.proved),
         },
         "reactions": {str(R): sp.sstr(v) for R, v in d.fbd.reactions.items()},
     }
@@ -198,7 +199,12 @@ def _derive(args) -> int:
             print("damping ratios: " + ", ".join("-" if z is None else f"{z:.6g}" for z in data["damping_ratios"])
                   + " (" + ", ".join(data["mode_kinds"]) + ("; proportional damping" if data["proportional_damping"]
                                                             else "; not proportional") + ")")
-        print("the methods agree" if d.agreement.holds else "THE METHODS DISAGREE: " + d.agreement.message)
+        if not d.agreement.holds:
+            print("THE METHODS DISAGREE: " + d.agreement.message)
+        elif d.agreement.proved:
+            print("the methods agree")
+        else:   # the exact stage ran out of its work budget: say what it proved
+            print("the methods agree at every numeric point, not proved exactly: " + d.agreement.message)
     if not d.agreement.holds:
         print(f"mdof: {args.file}: {d.agreement.message}", file=sys.stderr)
     return 0 if d.agreement.holds else 1

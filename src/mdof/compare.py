@@ -179,6 +179,9 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
 #: far less; past it the check says which rows it proved and stops.
 BUDGET = 20_000_000
 
+#: T = M_fbd M_lag⁻¹, which the proof does not need, gets 1/RELATION_SHARE of the budget.
+RELATION_SHARE = 20
+
 _ROWS_PROVED = "each free-body row is a combination of the Lagrange rows (exact determinant test)"
 
 
@@ -219,12 +222,14 @@ def _row_space(model: Model, fbd, lag, checks, T0, budget: int) -> Agreement:
                f"{done} and could not decide those of {names} ({reason})")
         return Agreement(True, None, checks, msg, T0, proved=False)
     checks.append((_ROWS_PROVED, True, ""))
+    # T is a report, not part of the proof: it gets a share of the budget of its own.
+    relation_budget = budget // RELATION_SHARE
     try:
-        T = _relation(ring, P, Q, elimination.det, work)
+        T = _relation(ring, P, Q, elimination.det, Work(relation_budget))
     except OutOfBudget:
         return Agreement(True, None, checks, "the free-body equations are combinations T of the Lagrange "
-                         f"equations (proved); T itself was not written out within the work budget "
-                         f"({budget:,} term products): T at rest is given", T0)
+                         f"equations (proved); T itself was not written out within its work budget "
+                         f"({relation_budget:,} term products): T at rest is given", T0)
     return Agreement(True, T, checks, "the free-body equations are combinations T of the Lagrange equations", T0)
 
 

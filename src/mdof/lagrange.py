@@ -129,7 +129,7 @@ class LagrangeMethod(Route):
     def generalized_force(self, i: int) -> list[tuple[str, sp.Expr]]:
         """Q_i, load by load: F · ∂r/∂q_i for forces, M ∂φ/∂q_i for couples."""
         m = self.model
-        q = m.q[i]
+        q = m.coordinates[i].q   # not m.q[i]: the list of every q, built for each i, is O(n²)
         parts = []
         for load in m.loads:
             c = load.generalized_force(m, q)
