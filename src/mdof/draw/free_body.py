@@ -21,9 +21,9 @@ from ..model import Model
 from .canvas import Canvas, dot, pin
 from .frame import Frame, displaced
 from .geometry import densify, perp, rot, unit
-from .layout import finish, new_axes, new_figure
+from .layout import finish, narrow, new_axes, new_figure
 from .shapes import Bar, Block, Disk, Shape, shape_of
-from .style import COLOURS, FONT, INK, LEGEND_KEYS, words
+from .style import COLOURS, FONT, INK, LEGEND_KEYS, SMALL, words
 from .tex import display, element_term, mathtext, negative, tex
 
 _THICK = 7.0  # width of a bar (points)
@@ -113,7 +113,7 @@ def plot_free_body(fbd, body: str, ax=None, lang: str = "es", effective: bool = 
     if legend:
         handles = _legend_handles(fbd, [body], effective, lang)
         ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=len(handles),
-                  frameon=False, fontsize=FONT - 2, handlelength=1.5)
+                  frameon=False, fontsize=SMALL, handlelength=1.5)
     return ax
 
 
@@ -126,10 +126,14 @@ def plot_free_bodies(fbd, lang: str = "es", effective: bool = True) -> Figure:
     for name in names:
         ax = fig.add_axes([0, 0, 1, 1])
         canvases.append(_draw_free_body(fbd, name, ax, lang, effective, True))
-    finish(canvases, True, [0.8 / c.ell for c in canvases], top=0.4, bottom=0.1, gap=0.45, legend=0.4)
     handles = _legend_handles(fbd, names, effective, lang)
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), frameon=False,
-               fontsize=FONT - 2, handlelength=1.5)
+    # On a narrow page (mdof.draw.layout.narrow_page) the bodies go in rows and the legend in two columns.
+    ncol = min(2, len(handles)) if narrow() else len(handles)
+    inches = 0.6 if narrow() else 0.8  # per arrow: on a phone the words take the room, not the drawing
+    finish(canvases, True, [inches / c.ell for c in canvases], top=0.4, bottom=0.1, gap=0.45,
+           legend=0.1 + 0.3 * -(-len(handles) // ncol))
+    fig.legend(handles=handles, loc="lower center", ncol=ncol, frameon=False,
+               fontsize=SMALL, handlelength=1.5)
     return fig
 
 
@@ -171,6 +175,38 @@ def _onto_edge(s: Shape, p: np.ndarray, d: np.ndarray, ell: float) -> bool:
     """Whether a force at ``p`` on the edge of ``s`` points into it (it pushes from outside)."""
     eps = 1e-2 * ell
     return s.contains(p) and s.contains(p + eps * d, pad=0.0) and not s.contains(p - eps * d, pad=0.0)
+
+
+#: A label of more TeX characters than this is set on two lines on a narrow page.
+_LONG = 70
+
+
+def _two_lines(text: str) -> str:
+    """A long m a_G, ``m \\left(a + b - c\\right)``, on two lines for a narrow page: broken at
+    the sign inside the outer parentheses nearest the middle (``\\right.`` and ``\\left.`` close
+    and open the lines), as a typesetter breaks a long product; any other text as it is."""
+    text = text.strip("$")
+    if len(text) <= _LONG:
+        return text
+    braces = parens = 0
+    breaks = []
+    i = 0
+    while i < len(text):
+        if text.startswith("\\left", i):
+            parens += 1
+            i += 5
+        elif text.startswith("\\right", i):
+            parens -= 1
+            i += 6
+        elif text[i] in "{}":
+            braces += 1 if text[i] == "{" else -1
+        elif text[i] in "+-" and braces == 0 and parens == 1 and text[i - 1] == " ":
+            breaks.append(i)
+        i += 1
+    if not breaks or not text.rstrip().endswith("\\right)"):
+        return text
+    k = min(breaks, key=lambda j: abs(j - len(text) / 2))
+    return f"${text[:k].rstrip()}\\right.$\n$\\left. {text[k:]}$"
 
 
 def _label_arrow(cv: Canvas, arrow: _Arrow, text: str, colour) -> None:
@@ -310,18 +346,24 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
 
 
 def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
-    """The effective forces m a_G and I_G α, on a faint copy of the body beside it, after "="."""
+    """The effective forces m a_G and I_G α, on a faint copy of the body beside it, after "=";
+    on a narrow page (:func:`mdof.draw.layout.narrow`), under it, after an "=" on its left."""
     G = s.center
     tol = 0.09 * ell
     x0, x1, y0, y1 = cv.bounds
-    gap = 3.2 * ell
-    s2 = s.moved(np.array([x1 + gap - (s.extent()[0]), 0.0]))
+    below = narrow()
+    gap = (1.8 if below else 3.2) * ell
+    if below:  # the copy under the body: the row is as wide as the wider of the two
+        s2 = s.moved(np.array([0.0, y0 - gap - s.extent()[3]]))
+    else:
+        s2 = s.moved(np.array([x1 + gap - (s.extent()[0]), 0.0]))
     shift = s2.center - s.center
     s2.draw(cv, _THICK, alpha=0.55)
     G2 = G + shift
     dot(cv, G2, 0.05 * ell)
     cv.label("$G$", G2, prefer=[side], fontsize=FONT - 1)
-    cv.label("$=$", np.array([x1 + gap / 2, G[1]]), fixed=True, fontsize=FONT + 9, ha="center", va="center")
+    equals = np.array([s2.extent()[0] - 1.1 * ell, G2[1]]) if below else np.array([x1 + gap / 2, G[1]])
+    cv.label("$=$", equals, fixed=True, fontsize=FONT + 9, ha="center", va="center")
     colour = COLOURS["effective"]
     eff_placed = [s2.samples(cv.step)]
     for bal in fbd.balances:
@@ -333,7 +375,8 @@ def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
         arrow = _best(cands, s2, eff_placed, tol)
         cv.arrow(arrow.tail, arrow.head, color=colour, gid=f"effective:{bal.axis}")
         eff_placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))
-        _label_arrow(cv, arrow, tex(mag, model), colour)
+        text = tex(mag, model)
+        _label_arrow(cv, arrow, _two_lines(text) if below else text, colour)
     Iα = sp.expand(b.inertia * model.dt(model.dt(b.angle)))
     if Iα != 0:
         ccw = not negative(Iα)
@@ -342,9 +385,11 @@ def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
         _, pts = cv.arc(G2, 0.35 * ell, a0, a1, color=colour, gid="effective:M")
         cv.label(mathtext(tex(Iα, model)), pts[-1], prefer=[unit(pts[-1] - G2)], color=colour)
     bottom = min(y0, s2.extent()[2]) - 0.15 * ell
-    for text, xc in ((words("external", lang), (x0 + x1) / 2), (words("effective", lang), G2[0])):
-        cv.label(text, np.array([xc, bottom]), prefer=[(0, -1)], fontsize=FONT - 1, color="#555555",
-                 style="italic")
+    under = ((words("external", lang), np.array([(x0 + x1) / 2, y0 - 0.15 * ell])),
+             (words("effective", lang), np.array([G2[0], s2.extent()[2] - 0.15 * ell]))) if below else \
+        ((words("external", lang), np.array([(x0 + x1) / 2, bottom])), (words("effective", lang), np.array([G2[0], bottom])))
+    for text, at in under:
+        cv.label(text, at, prefer=[(0, -1)], fontsize=FONT - 1, color="#555555", style="italic")
 
 
 def free_body_caption(fbd, lang: str = "es", effective: bool = True) -> str:

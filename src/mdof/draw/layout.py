@@ -12,6 +12,13 @@ A figure whose labels differ only in their words (a schematic's "pared" and "wal
 too when each new word fits the box the first one took: the same spot, alignment and limits,
 its text inside that box, so it covers nothing the first did not; a word that does not fit
 makes a fresh layout, as outside the block.
+
+How wide a figure may be is the page's: :func:`page_width` (inches), :data:`WIDE` unless drawn
+within :func:`narrow_page`, the arrangement a phone is shown (free bodies in rows of fewer
+bodies, plots with a narrower plot area, the modes' legend under the bars). A figure at most
+that wide, its smallest words at :data:`~mdof.draw.style.SMALL` points, reads at 9 px or more
+where it is shown: the narrow one on a phone's column (358 CSS px at 390 px), the wide one on a
+tablet's, a laptop's and A4's (688 CSS px and more; on paper 7 pt or more).
 """
 from __future__ import annotations
 
@@ -41,6 +48,36 @@ def new_axes(ax):
     if ax is not None:
         return ax, False
     return new_figure().add_axes([0, 0, 1, 1]), True
+
+
+#: The widest a figure is drawn (inches) for a wide page (a tablet, a laptop, the A4 sheet of
+#: ``make pdf``) and for a narrow one (a phone): the text column is about 688 and 358 CSS px there,
+#: and a figure W inches wide shown in a column C px wide sets its s-point words at s·C/(72·W) px.
+WIDE = 9.0
+NARROW = 4.9
+
+_PAGE: contextvars.ContextVar[float] = contextvars.ContextVar("mdof_page_width", default=WIDE)
+
+
+def page_width() -> float:
+    """The widest (inches) a figure drawn now may be: :data:`WIDE`, or :data:`NARROW` within
+    :func:`narrow_page`."""
+    return _PAGE.get()
+
+
+def narrow() -> bool:
+    """Whether the figure drawn now is the arrangement for a narrow page (a phone)."""
+    return _PAGE.get() < WIDE
+
+
+@contextlib.contextmanager
+def narrow_page(width: float = NARROW):
+    """Within: figures are drawn for a narrow page, at most ``width`` inches wide."""
+    token = _PAGE.set(width)
+    try:
+        yield
+    finally:
+        _PAGE.reset(token)
 
 
 #: The layouts of the current :func:`one_layout`: signature of finish's inputs → what it measured.
@@ -194,11 +231,12 @@ def finish(canvases: Sequence[Canvas], own: bool, scale, top: float = 0.1,
     """Fix the limits (equal aspect), place the labels and grow the limits to hold them.
 
     With ``own`` (a figure made here) the axes are laid out in rows (at most ``max_width``
-    inches wide) at ``scale`` inches per data unit (one number, or one per axes) and the
+    inches wide, and never wider than :func:`page_width`) at ``scale`` inches per data unit (one number, or one per axes) and the
     figure is sized to them, with ``legend`` inches left at the bottom.
     """
     fig = canvases[0].ax.figure
     scales = list(scale) if isinstance(scale, (list, tuple)) else [scale] * len(canvases)
+    max_width = min(max_width, page_width() - 0.2)  # _rows adds 0.2 in of margin
     layouts = _LAYOUTS.get()
     record = replay = None
     if layouts is not None:

@@ -30,8 +30,8 @@ from matplotlib.transforms import offset_copy
 from .. import i18n
 from ..model import Model
 from .frame import RATIO, ROTATION, TRANSLATION, coordinate_units
-from .layout import new_figure
-from .style import FONT, INK, words
+from .layout import narrow, new_figure, page_width
+from .style import FONT, INK, SMALL, words
 from .tex import mathtext
 
 #: The units a coordinate may have, in the order their axes take (left axis first).
@@ -107,6 +107,9 @@ def localize_ticks(ax, lang: str):
 #: Room (inches) left around the plot area of a figure made here: left, bottom, right, top.
 #: Only a canvas to draw on: the saved figure is cropped to what is drawn (``save_svg``).
 _MARGINS = (1.0, 1.3, 1.0, 0.3)
+#: What a plot's words take beside its plot area, once cropped (inches): the left axis' tick
+#: labels and label, and a twin axis' on the right.
+_LABELS = 1.7
 
 
 def _axes(ax, area=(5.85, 3.28), right: float = 0.0):
@@ -124,6 +127,9 @@ def _axes(ax, area=(5.85, 3.28), right: float = 0.0):
         return ax
     left, bottom, r, top = _MARGINS
     w, h = area
+    # No wider than the page (mdof.draw.layout.page_width): the cropped figure is the plot area,
+    # its tick labels and axis labels (about _LABELS inches) and what is on the right.
+    w = max(min(w, page_width() - _LABELS - right), 2.4)
     W, H = left + w + r + right, bottom + h + top
     fig = new_figure()
     fig.set_size_inches(W, H)
@@ -216,7 +222,8 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
     if len(ω) != nm:
         raise ValueError(f"{len(ω)} frequencies for {nm} mode shapes")
     labels, units = _coordinates(coordinate_labels, n, units)
-    ax = _axes(ax, (3.2 if len(set(units)) > 1 else 2.6, 3.27), right=3.0)
+    below = narrow()  # on a phone the legend goes under the bars, not beside them
+    ax = _axes(ax, (3.2 if len(set(units)) > 1 else 2.6, 3.27), right=0.0 if below else 3.0)
     axes = _split(ax, units)
     width = 0.8 / nm
     x = np.arange(n)
@@ -252,9 +259,10 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
     top = list(axes.values())[-1]
     # Right of the axes, past the right axis' label when there is one (an offset in points).
     shift = offset_copy(ax.transAxes, fig=ax.figure, x=62 if mixed else 6, y=0, units="points")
-    top.legend(handles=handles, fontsize=FONT - 2, loc="upper left", bbox_to_anchor=(1.0, 1.0),
-               bbox_transform=shift, frameon=False,
-               title=words("mode_scaling", lang) if normalize else None, title_fontsize=FONT - 2,
+    place = (dict(loc="upper center", bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6) if below else
+             dict(loc="upper left", bbox_to_anchor=(1.0, 1.0), bbox_transform=shift))
+    top.legend(handles=handles, fontsize=SMALL, **place, frameon=False,
+               title=words("mode_scaling", lang) if normalize else None, title_fontsize=SMALL,
                alignment="left")
     return localize_ticks(ax, lang)
 
@@ -326,7 +334,7 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
                if coords else methods)
     # Below the x label at a distance in font sizes, not in axes fractions, so that a short
     # axes (a panel of a larger figure) does not bring it onto its label.
-    list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="upper center",
+    list(axes.values())[-1].legend(handles=handles, fontsize=SMALL, loc="upper center",
                                    bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6, ncol=2, frameon=False)
     return localize_ticks(ax, lang)
 
@@ -396,7 +404,7 @@ def _finish_band(ax, axes: dict, handles: list, band, xlabel: str, what: str, pe
         a.set_ylabel(f"{f'{what}, {quantity(u, lang)}' if mixed else what} ({per[u]})")
     ax.set_xlim(band[0], band[-1])
     ax.grid(alpha=0.3, which="both")
-    list(axes.values())[-1].legend(handles=handles, fontsize=FONT - 2, loc="lower left", frameon=True,
+    list(axes.values())[-1].legend(handles=handles, fontsize=SMALL, loc="lower left", frameon=True,
                                    framealpha=0.85)
     return localize_ticks(ax, lang)
 

@@ -21,11 +21,11 @@ from ..model import Model
 from .canvas import Canvas, hatch
 from .frame import Frame
 from .geometry import near_segment, perp, rot, unit
-from .layout import finish, new_axes
+from .layout import finish, new_axes, page_width
 from .shapes import Bar, Block, Disk, Shape, block_scale, shape_of, size
 from .paths import draw_elements
 from .sketches import JOINTS, LOADS
-from .style import COLOURS, FONT, INK, words
+from .style import COLOURS, FONT, INK, SMALL, words
 from .tex import mathtext, tex
 
 _THICK = 7.0  # width of a bar (points)
@@ -95,7 +95,8 @@ def plot_schematic(model: Model, ax=None, lang: str = "es"):
     _coordinates(sc)
     _dimensions(sc)
     cv, u = sc.cv, sc.u
-    scale = min(0.9 / u, 12.0 / max(cv.bounds[1] - cv.bounds[0], 1e-9), 7.0 / max(cv.bounds[3] - cv.bounds[2], 1e-9))
+    across = page_width() - 1.4  # the page's width (mdof.draw.layout) less the pads and the labels beside
+    scale = min(0.9 / u, across / max(cv.bounds[1] - cv.bounds[0], 1e-9), 7.0 / max(cv.bounds[3] - cv.bounds[2], 1e-9))
     finish([cv], own, scale, pad=0.3 * u)
     return ax
 
@@ -210,7 +211,7 @@ def _floors(sc: Scene) -> None:
         if pieces:
             p0, p1 = max(pieces, key=lambda p: p[1] - p[0])
             cv.label(word, level * nrm + (p0 + p1) / 2 * t - nrm * 0.3 * u, prefer=[-nrm],
-                     fontsize=FONT - 2, color="#555555", style="italic")
+                     fontsize=SMALL, color="#555555", style="italic")
 
 
 def _meet_walls(sc: Scene, nrm, t, level: float, lo: float, hi: float) -> tuple[float, float]:
@@ -269,7 +270,7 @@ def _draw_walls(sc: Scene) -> None:
     for wa, wb, d in sc.wall_segs:
         hatch(sc.cv, wa, wb, -d, 0.25 * sc.u)
         foot = wa if (wa[1] < wb[1] or (wa[1] == wb[1] and wa[0] < wb[0])) else wb
-        sc.cv.label(words("wall", sc.lang), foot - d * 0.12 * sc.u, prefer=[-d, (0, -1)], fontsize=FONT - 2,
+        sc.cv.label(words("wall", sc.lang), foot - d * 0.12 * sc.u, prefer=[-d, (0, -1)], fontsize=SMALL,
                     color="#555555", style="italic")
 
 

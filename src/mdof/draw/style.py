@@ -19,6 +19,11 @@ BODY_FACE = "#d9dee5"
 ROD_COLOUR = "#56606b"
 INK = "#222222"
 FONT = 11
+#: The smallest type of a figure (legends, notes, tick labels, walls): with the page widths of
+#: :mod:`mdof.draw.layout` (``WIDE``, ``NARROW``) it reads at 9 px or more on every screen and
+#: at 7 pt or more on A4 (issue 19: 8 and 9 pt type in figures up to 12 in wide came out at 4 to
+#: 6 px on a phone and about 6 pt on paper).
+SMALL = 10
 
 
 def words(key: str, lang: str = "es") -> str:

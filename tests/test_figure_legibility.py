@@ -1,0 +1,144 @@
+"""What a reader sees of the figures, measured: every word of every figure at least 9 px on a
+phone (390 px), a tablet (768 px) and a laptop (1280 px), and at least 7 pt on paper.
+
+A figure's words are paths in its SVG (``mdof.draw.save_svg``: text as paths): each is a group
+``translate(…) scale(s -s)`` whose font size, in the SVG's units, is 100 × s (matplotlib's
+``TextToPath`` draws glyphs at 100 units per em). As rendered, that size is multiplied by the
+image's width on the page over its viewBox width. The smallest word of each figure placement is
+measured in the browser, on every page of both languages, at the three widths (screen media) and
+on the print page laid out at A4's text width (182 mm = 688 CSS px, print media; a CSS px on
+paper is 0.75 pt). Screenshots of a page with free-body diagrams and plots at each width, and of
+the print page, are kept in build/test-artifacts/figures/ to look at.
+"""
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+import pytest
+
+from mdof.i18n import LANGUAGES
+
+from test_browser import ARTIFACTS, browser, pages_of, server  # noqa: F401  (fixtures)
+
+WIDTHS = (390, 768, 1280)
+#: The goal of issue 19: the smallest word of a figure, as rendered.
+SCREEN_PX = 9.0
+PAPER_PT = 7.0
+#: A4's text width between make_pdf's margins (210 − 2 × 14 mm), in CSS px (96 per inch).
+PRINT_WIDTH = round((210 - 28) / 25.4 * 96)
+
+_VIEWBOX = re.compile(r'<svg[^>]*\bviewBox="([-0-9.e ]+)"')
+_TEXT = re.compile(r'<!-- (.*?) -->\s*<g (?:style="[^"]*" )?transform="[^"]*?scale\(([0-9.e-]+) -[0-9.e-]+\)"', re.S)
+
+
+@lru_cache(maxsize=None)
+def words_of(path: Path) -> tuple[float, tuple[tuple[float, str], ...]]:
+    """The viewBox width of an SVG figure and each of its words: (font size in SVG units, text)."""
+    text = path.read_text(encoding="utf-8")
+    box = _VIEWBOX.search(text)
+    width = float(box.group(1).split()[2])
+    return width, tuple((100 * float(s), w) for w, s in _TEXT.findall(text))
+
+
+PLACED = """() => [...document.querySelectorAll('article img')].map(i => {
+  const r = i.getBoundingClientRect();
+  return {src: i.currentSrc || i.src, width: r.width, shown: r.width > 0 && r.height > 0};
+})"""
+
+
+def _file(site: Path, base: str, url: str) -> Path:
+    return site / unquote(urlparse(url).path)[len(urlparse(base).path):]
+
+
+def smallest_words(page, site: Path, base: str, rel: str) -> list[dict]:
+    """Each figure shown on the page (SVG images with words): its file, the px of its smallest word."""
+    out = []
+    for img in page.evaluate(PLACED):
+        if not img["shown"] or not img["src"].endswith(".svg"):
+            continue
+        path = _file(site, base, img["src"])
+        width, words = words_of(path)
+        if not words:
+            continue
+        size, word = min(words)
+        out.append({"page": rel, "figure": path.relative_to(site).as_posix(),
+                    "px": size * img["width"] / width, "word": word})
+    return out
+
+
+def measure_screens(browser, server, widths=WIDTHS, langs=LANGUAGES) -> dict[int, list[dict]]:
+    """Every figure placement of every page of ``langs`` at each width: its smallest word (px)."""
+    base, site = server
+    found = {}
+    for width in widths:
+        page = browser.new_page(viewport={"width": width, "height": 900})
+        found[width] = []
+        try:
+            for lang in langs:
+                for rel in pages_of(site, lang):
+                    if rel.endswith("print.html"):
+                        continue
+                    page.goto(base + rel, wait_until="load")
+                    found[width] += smallest_words(page, site, base, rel)
+        finally:
+            page.close()
+    return found
+
+
+def measure_print(browser, server, lang: str) -> list[dict]:
+    """Every figure of the print page of ``lang`` laid out at A4's text width (print media)."""
+    base, site = server
+    page = browser.new_page(viewport={"width": PRINT_WIDTH, "height": 1000})
+    try:
+        page.emulate_media(media="print")
+        rel = "print.html" if lang == "es" else f"{lang}/print.html"
+        page.goto(base + rel, wait_until="load")
+        return smallest_words(page, site, base, rel)
+    finally:
+        page.close()
+
+
+def _screenshots(browser, server, lang: str, width: int) -> None:
+    base, _ = server
+    folder = ARTIFACTS / "figures"
+    folder.mkdir(parents=True, exist_ok=True)
+    page = browser.new_page(viewport={"width": width, "height": 900})
+    try:
+        prefix = "" if lang == "es" else f"{lang}/"
+        for rel in ("fbd/sistema_2.html", "results/sistema_2.html"):
+            if not (server[1] / (prefix + rel)).is_file():
+                continue
+            page.goto(base + prefix + rel, wait_until="load")
+            page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
+            page.evaluate("MathJax.startup.promise")
+            for k, handle in enumerate(page.query_selector_all("article figure")[:3]):
+                handle.scroll_into_view_if_needed()
+                handle.screenshot(path=str(folder / f"{lang}-{width}-{rel.replace('/', '_')}-{k + 1}.png"))
+    finally:
+        page.close()
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+def test_every_figure_word_is_legible_on_screen(browser, server, width):
+    found = measure_screens(browser, server, widths=(width,))[width]
+    for lang in LANGUAGES:
+        _screenshots(browser, server, lang, width)
+    assert len(found) > 20, found  # every system page has its figures
+    small = sorted((f for f in found if f["px"] < SCREEN_PX), key=lambda f: f["px"])
+    assert not small, (f"{len(small)} of {len(found)} figure placements at {width} px have words under "
+                       f"{SCREEN_PX} px, the smallest {small[0]['px']:.1f} px: "
+                       + "; ".join(f"{f['page']} {f['figure']} {f['px']:.1f} px {f['word']!r}" for f in small[:6]))
+
+
+@pytest.mark.parametrize("lang", LANGUAGES)
+def test_every_figure_word_is_legible_on_paper(browser, server, lang):
+    found = measure_print(browser, server, lang)
+    assert len(found) > 20, found
+    pt = [dict(f, pt=0.75 * f["px"]) for f in found]
+    small = sorted((f for f in pt if f["pt"] < PAPER_PT), key=lambda f: f["pt"])
+    assert not small, (f"{len(small)} of {len(pt)} figures on paper have words under {PAPER_PT} pt, the "
+                       f"smallest {small[0]['pt']:.1f} pt: "
+                       + "; ".join(f"{f['figure']} {f['pt']:.1f} pt {f['word']!r}" for f in small[:6]))
