@@ -175,12 +175,12 @@ seat_peak = float(np.abs(q[2]).max())
 
 def draw_bump(lang):
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(7.5, 5.2))
+    fig = Figure(figsize=(min(7.5, draw.page_width() - 0.4), 5.2))  # narrower on a phone (draw.narrow_page)
     road, body = fig.subplots(2, 1, sharex=True, height_ratios=[1, 3])
     road.plot(time, 100 * bump(time), color="0.4", lw=1.4, label="$y_1(t)$")
     road.plot(time, 100 * bump(time - delay), color="0.4", lw=1.4, ls=":", label="$y_2(t)$")
     road.set_ylabel({"es": "carretera (cm)", "en": "road (cm)"}[lang])
-    road.legend(fontsize=8, loc="upper right")
+    road.legend(fontsize=10, loc="upper right")
     road.grid(alpha=0.3)
     draw.plot_response(time, {"DOP853": q, "Radau": q_check}, ["$x_1$", "$\\theta$", "$x_2$"],
                        ax=body, lang=lang, units=draw.coordinate_units(d.model))

@@ -171,7 +171,7 @@ assert error(np.radians(0.1)) < 1e-3
 
 def draw_cases(lang):
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(7.5, 6.4))
+    fig = Figure(figsize=(min(7.5, draw.page_width() - 0.4), 6.4))  # narrower on a phone (draw.narrow_page)
     axes = fig.subplots(2, 1, sharex=True)
     for ax, (θ0, (nl, lin)) in zip(axes, cases.items()):
         name = {"es": ("no lineal", "lineal"), "en": ("nonlinear", "linear")}[lang]

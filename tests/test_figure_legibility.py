@@ -142,3 +142,89 @@ def test_every_figure_word_is_legible_on_paper(browser, server, lang):
     assert not small, (f"{len(small)} of {len(pt)} figures on paper have words under {PAPER_PT} pt, the "
                        f"smallest {small[0]['pt']:.1f} pt: "
                        + "; ".join(f"{f['figure']} {f['pt']:.1f} pt {f['word']!r}" for f in small[:6]))
+
+
+# ------------------------------------------------------------------ the figures themselves, no browser
+
+
+def _smallest_and_width(path: Path) -> tuple[float, float]:
+    width, words = words_of(path)
+    return min(words)[0], width / 72
+
+
+@pytest.mark.parametrize("stem", ["sistema_2", "example_7_3"])
+def test_free_bodies_of_a_chain_stack_for_a_phone(tmp_path, stem):
+    """sistema_2 (a rod and two blocks) and example_7_3 (a cart and two bars, whose effective
+    forces are the longest labels): drawn for a narrow page, every body and its effective forces
+    fit 4.9 in (their labels at least 10 pt), where side by side they take 8.8 to 10 in; the same
+    bytes when drawn again."""
+    from mdof import draw
+    from mdof.fbd import FreeBodyMethod
+    from mdof.model import load_model
+    from mdof.draw.layout import NARROW
+    from mdof.draw.style import SMALL
+
+    fbd = FreeBodyMethod(load_model(f"derivations/systems/{stem}.yaml"))
+    wide = draw.save_svg(draw.plot_free_bodies(fbd, lang="es"), tmp_path / "wide.svg", svg_id="f")
+    saved = []
+    for k in range(2):
+        with draw.narrow_page():
+            saved.append(draw.save_svg(draw.plot_free_bodies(fbd, lang="es"), tmp_path / f"n{k}.svg", svg_id="f"))
+    small, inches = _smallest_and_width(saved[0])
+    assert small >= SMALL and inches <= NARROW + 0.2, (small, inches)
+    assert _smallest_and_width(wide)[1] > NARROW + 1
+    assert saved[0].read_bytes() == saved[1].read_bytes()
+
+
+def test_a_plot_of_modes_puts_its_legend_under_the_bars_for_a_phone(tmp_path):
+    import numpy as np
+
+    from mdof import draw
+    from mdof.draw.layout import NARROW, WIDE
+
+    def modes():
+        return draw.plot_modes(np.array([3.2, 7.5, 12.0]), np.eye(3) + 0.3, ["$x_1$", "$\\theta$", "$x_2$"],
+                               lang="en", units=["m", "rad", "m"]).figure
+
+    wide = draw.save_svg(modes(), tmp_path / "wide.svg", svg_id="m")
+    with draw.narrow_page():
+        narrow = draw.save_svg(modes(), tmp_path / "narrow.svg", svg_id="m")
+    (small_w, w), (small_n, n) = _smallest_and_width(wide), _smallest_and_width(narrow)
+    assert n <= NARROW + 0.2 < w <= WIDE, (n, w)
+    assert min(small_w, small_n) >= 10
+
+
+def test_a_wide_figure_is_emitted_with_its_narrow_arrangement(tmp_path, monkeypatch, capsys):
+    """literate.figure: a figure wider than a phone's page gets a narrow arrangement beside it
+    (name.narrow.lang.svg, drawn within draw.narrow_page), classes for the stylesheet; a figure
+    that fits a phone is one image, as before."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from mdof.draw import page_width
+    from mdof.report import literate
+
+    monkeypatch.setenv(literate.ENV_FIGURES, str(tmp_path))
+    monkeypatch.setenv(literate.ENV_STEM, "unit")
+
+    def draw(lang):
+        fig = Figure(figsize=(min(8.0, page_width() - 0.4), 3))
+        fig.add_subplot().plot([0, 1], [1, 0])
+        return fig
+
+    def small(lang):
+        fig = Figure(figsize=(3, 2))
+        fig.add_subplot().plot([0, 1], [1, 0])
+        return fig
+
+    literate.figure("wide", draw, caption="A")
+    literate.figure("small", small, caption="B")
+    out = capsys.readouterr().out
+    assert "![A](@figures/unit/wide.en.svg){ .figure-wide }" in out
+    assert "![A](@figures/unit/wide.narrow.en.svg){ .figure-narrow }" in out
+    assert "![B](@figures/unit/small.en.svg)\n" in out and "small.narrow" not in out
+    from mdof.draw.svg import width_of
+    assert width_of(tmp_path / "unit" / "wide.narrow.es.svg") < 5 < width_of(tmp_path / "unit" / "wide.es.svg")
+    assert not (tmp_path / "unit" / "small.narrow.es.svg").exists()

@@ -122,7 +122,8 @@ def test_sistema_1_with_a_new_initial_condition_renders_only_its_free_response(r
     shutil.copytree(real_build / "figures", tmp_path / "figures")
     store = tmp_path / "build" / "cache" / "_svg"
     before = {p.name for p in store.glob("sistema_1-*.svg")}
-    assert len(before) == 10  # five figures, two languages
+    # five figures, two languages, and the narrow arrangement (for a phone) of each wider one
+    assert len(before) == len(list((real_build / "figures" / "sistema_1").glob("*.svg"))) > 10
     model = tmp_path / "derivations" / "systems" / "sistema_1.yaml"
     text = model.read_text(encoding="utf-8")
     assert "initial: {x1: 0.01}" in text
@@ -131,11 +132,15 @@ def test_sistema_1_with_a_new_initial_condition_renders_only_its_free_response(r
     assert result.returncode == 0, result.stdout + result.stderr
     assert "sistema_1.py: ran in" in result.stdout + result.stderr
     after = {p.name for p in store.glob("sistema_1-*.svg")}
-    assert {n.rsplit("-", 1)[0] for n in before - after} == {"sistema_1-respuesta_libre-es", "sistema_1-respuesta_libre-en"}
-    assert len(after) == 10
+    assert {n.rsplit("-", 1)[0] for n in before - after} == {"sistema_1-respuesta_libre-es", "sistema_1-respuesta_libre-en",
+                                                           "sistema_1-respuesta_libre-es-narrow",
+                                                           "sistema_1-respuesta_libre-en-narrow"}
+    assert len(after) == len(before)
     old, new = tree(real_build / "figures" / "sistema_1"), tree(tmp_path / "figures" / "sistema_1")
     assert old.keys() == new.keys()
-    assert sorted(name for name in old if old[name] != new[name]) == ["respuesta_libre.en.svg", "respuesta_libre.es.svg"]
+    assert sorted(name for name in old if old[name] != new[name]) == ["respuesta_libre.en.svg", "respuesta_libre.es.svg",
+                                                                      "respuesta_libre.narrow.en.svg",
+                                                                      "respuesta_libre.narrow.es.svg"]
 
 
 def test_no_broken_internal_link_or_anchor(report):

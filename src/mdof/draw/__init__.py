@@ -28,6 +28,9 @@ elsewhere. Words come from the catalogues ``mdof/i18n/<lang>/figures.yaml``
 * :func:`save_svg` — a reproducible SVG (same figure, same bytes).
 * :func:`one_layout` — a block within which a figure drawn again (in another language) reuses
   the label layout measured the first time, when nothing it depends on changed.
+* :func:`page_width` / :func:`narrow_page` — how wide a figure may be (inches), and a block
+  within which figures are drawn for a phone (``mdof.report.literate.figure`` draws each wide
+  figure once more there).
 * :func:`paused_collector` — a block in which Python's cyclic garbage collector waits (a
   figure's many small objects would start full collections of a kernel's whole heap).
 
@@ -76,7 +79,7 @@ Example::
 from __future__ import annotations
 
 from .frame import coordinate_units
-from .layout import one_layout, paused_collector
+from .layout import narrow_page, one_layout, page_width, paused_collector
 from .free_body import free_body_caption, plot_free_bodies, plot_free_body
 from .plots import plot_frequency_response, plot_linearity_error, plot_modes, plot_response, plot_transmissibility
 from .schematic import plot_schematic
@@ -85,4 +88,4 @@ from .svg import SVG_HASHSALT, save_svg
 
 __all__ = ["plot_schematic", "plot_free_body", "plot_free_bodies", "plot_modes", "plot_response",
            "plot_frequency_response", "plot_linearity_error", "plot_transmissibility", "save_svg", "words", "SVG_HASHSALT",
-           "coordinate_units", "free_body_caption", "one_layout", "paused_collector"]
+           "coordinate_units", "free_body_caption", "one_layout", "paused_collector", "page_width", "narrow_page"]

@@ -260,3 +260,12 @@ def save_svg(fig, path, svg_id: str | None = None, store=None, context: str = ""
             if manager.canvas.figure is fig:
                 Gcf.destroy(num)
     return path
+
+
+def width_of(path) -> float:
+    """The width of a saved SVG figure, in inches (its viewBox is in points)."""
+    import re
+
+    head = Path(path).read_bytes()[:2000].decode("utf-8", "replace")
+    box = re.search(r'viewBox="[-0-9.e]+ [-0-9.e]+ ([0-9.e]+) ', head)
+    return float(box.group(1)) / 72 if box else 0.0

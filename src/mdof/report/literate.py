@@ -39,6 +39,7 @@ This module is glue only: it imports matplotlib and sympy lazily, when a helper 
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import sys
@@ -195,6 +196,7 @@ def figure(
     from matplotlib.figure import Figure
 
     from mdof.draw import one_layout, paused_collector, save_svg
+    from mdof.draw.layout import narrow_page
 
     folder = _figures_dir() / stem
     folder.mkdir(parents=True, exist_ok=True)
@@ -209,23 +211,27 @@ def figure(
 
         share_mathtext()
     layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
+    narrow_layouts: dict = {}
     for lang in LANGUAGES:
-        # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
-        with paused_collector():
-            with one_layout(layouts):
-                fig = draw(lang)
-            if not isinstance(fig, Figure):
-                raise TypeError(
-                    f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
-                    "expected a matplotlib Figure"
-                )
-            # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
-            save_svg(fig, folder / f"{name}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}", store=store, context=context)
-        src = f"{FIGURE_PREFIX}{stem}/{name}.{lang}.svg"
-        attrs = f'{{ width="{width}" }}' if width else ""
+        def save(variant: str, layouts: dict) -> Path:
+            # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
+            with paused_collector():
+                with one_layout(layouts), (narrow_page() if variant else contextlib.nullcontext()):
+                    fig = draw(lang)
+                if not isinstance(fig, Figure):
+                    raise TypeError(
+                        f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
+                        "expected a matplotlib Figure"
+                    )
+                # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
+                return save_svg(fig, folder / f"{name}{variant}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}{variant.replace('.', '-')}",
+                                store=store, context=context)
+
+        wide = save("", layouts)
+        images = _images(name, stem, lang, _alt(captions[lang]), width, wide, lambda: save(".narrow", narrow_layouts))
         _emit(
             f'<figure markdown="span">\n'
-            f'![{_alt(captions[lang])}]({src}){attrs}\n'
+            f'{images}\n'
             # The figure's number comes from the builder, page by page (mdof.report.numbering).
             f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
             f"</figure>",
@@ -236,6 +242,23 @@ def figure(
         from mdof.report.cache import write_whole
 
         write_whole(mathtext_record(kept, stem), recorded_mathtext().encode())
+
+
+def _images(name: str, stem: str, lang: str, alt: str, width: str | None, wide: Path, narrow: Callable[[], Path]) -> str:
+    """The figure's image, and for one wider than a phone's page its narrow arrangement beside it
+    (``narrow()`` draws it within :func:`mdof.draw.layout.narrow_page`, saved as
+    ``<name>.narrow.<lang>.svg``): the site's stylesheet shows the narrow one on a narrow screen
+    and the wide one elsewhere and on paper (classes ``figure-wide``, ``figure-narrow``)."""
+    from mdof.draw.layout import NARROW
+    from mdof.draw.svg import width_of
+
+    size = f'width="{width}" ' if width else ""
+    src = f"{FIGURE_PREFIX}{stem}/{name}.{lang}.svg"
+    if width_of(wide) <= NARROW + 0.2:  # it fits a phone as it is
+        return f"![{alt}]({src})" + (f"{{ {size.strip()} }}" if width else "")
+    narrow()
+    return (f"![{alt}]({src}){{ {size}.figure-wide }}\n"
+            f"![{alt}]({FIGURE_PREFIX}{stem}/{name}.narrow.{lang}.svg){{ {size}.figure-narrow }}")
 
 
 def mathtext_record(store: str | Path, stem: str) -> Path:
