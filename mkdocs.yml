@@ -89,6 +89,18 @@ plugins:
       reconfigure_material: true
       reconfigure_search: true
       languages: !!python/name:mdof.report.hooks.I18N_LANGUAGES
+  # A figure opens at the size of the screen, to zoom and drag, when tapped or clicked (its script
+  # and style are copied into the site: nothing is fetched from outside, from disk too). A
+  # complement to the figures' own sizes (each word 9 px or more as the page shows it, issue 19),
+  # not instead of them. A figure drawn in two arrangements (wide and narrow) shows both, one after
+  # the other.
+  - glightbox:
+      touchNavigation: true
+      loop: false
+      effect: zoom
+      zoomable: true
+      draggable: true
+      auto_caption: false
   # Search from disk: pages load search/search_index.js (the index as a script) when opened as
   # file://, where no JSON can be fetched; mdof.report.search_split writes one per language.
   - offline

@@ -88,15 +88,21 @@ def measure_screens(browser, server, widths=WIDTHS, langs=LANGUAGES) -> dict[int
     return found
 
 
-def measure_print(browser, server, lang: str) -> list[dict]:
-    """Every figure of the print page of ``lang`` laid out at A4's text width (print media)."""
+def measure_print(browser, server, lang: str, shots: int = 0) -> list[dict]:
+    """Every figure of the print page of ``lang`` laid out at A4's text width (print media); the
+    first ``shots`` figures kept as screenshots."""
     base, site = server
     page = browser.new_page(viewport={"width": PRINT_WIDTH, "height": 1000})
     try:
         page.emulate_media(media="print")
         rel = "print.html" if lang == "es" else f"{lang}/print.html"
         page.goto(base + rel, wait_until="load")
-        return smallest_words(page, site, base, rel)
+        found = smallest_words(page, site, base, rel)
+        if shots:
+            (ARTIFACTS / "figures").mkdir(parents=True, exist_ok=True)
+            for k, handle in enumerate(page.query_selector_all("article figure")[:shots]):
+                handle.screenshot(path=str(ARTIFACTS / "figures" / f"{lang}-print-{k + 1}.png"))
+        return found
     finally:
         page.close()
 
@@ -108,13 +114,13 @@ def _screenshots(browser, server, lang: str, width: int) -> None:
     page = browser.new_page(viewport={"width": width, "height": 900})
     try:
         prefix = "" if lang == "es" else f"{lang}/"
-        for rel in ("fbd/sistema_2.html", "results/sistema_2.html"):
+        for rel in ("fbd/sistema_2.html", "results/sistema_2.html", "examples/example_7_3.html"):
             if not (server[1] / (prefix + rel)).is_file():
                 continue
             page.goto(base + prefix + rel, wait_until="load")
             page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
             page.evaluate("MathJax.startup.promise")
-            for k, handle in enumerate(page.query_selector_all("article figure")[:3]):
+            for k, handle in enumerate(page.query_selector_all("article figure")[:4]):
                 handle.scroll_into_view_if_needed()
                 handle.screenshot(path=str(folder / f"{lang}-{width}-{rel.replace('/', '_')}-{k + 1}.png"))
     finally:
@@ -135,7 +141,7 @@ def test_every_figure_word_is_legible_on_screen(browser, server, width):
 
 @pytest.mark.parametrize("lang", LANGUAGES)
 def test_every_figure_word_is_legible_on_paper(browser, server, lang):
-    found = measure_print(browser, server, lang)
+    found = measure_print(browser, server, lang, shots=8)
     assert len(found) > 20, found
     pt = [dict(f, pt=0.75 * f["px"]) for f in found]
     small = sorted((f for f in pt if f["pt"] < PAPER_PT), key=lambda f: f["pt"])
