@@ -19,6 +19,7 @@ rotations on the right (rad), never on one unlabelled axis.
 from __future__ import annotations
 
 import re
+import textwrap
 from typing import Any, Mapping, Sequence
 
 import numpy as np
@@ -318,6 +319,8 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
             text = f"{name} ({words('maxdiff', lang)} {first_key}: {i18n.number(diff, lang, '.2g')})"
         # One coordinate: its colour on the computations' entries too, so that each entry looks
         # like what is drawn (a grey line that is nowhere in the plot read as a missing curve).
+        if narrow() and "$" not in text:  # on a phone a long entry takes two lines or more
+            text = textwrap.fill(text, 34)
         methods.append(Line2D([], [], color="C0" if n == 1 else "#555555", label=text, **style))
     ax.axhline(0, color=INK, lw=0.6, zorder=1)
     ax.set_xlabel(words("time", lang))
@@ -332,10 +335,13 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
     blank = [Line2D([], [], ls="none", label=" ") for _ in range(rows)]
     handles = ((coords + blank)[:rows] + (methods + blank)[:rows]  # coordinates | computations
                if coords else methods)
+    columns = 2
+    if narrow() and coords:  # on a phone: the coordinates in a row, then the computations
+        handles, columns = coords + methods, 1
     # Below the x label at a distance in font sizes, not in axes fractions, so that a short
     # axes (a panel of a larger figure) does not bring it onto its label.
     list(axes.values())[-1].legend(handles=handles, fontsize=SMALL, loc="upper center",
-                                   bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6, ncol=2, frameon=False)
+                                   bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6, ncol=columns, frameon=False)
     return localize_ticks(ax, lang)
 
 
