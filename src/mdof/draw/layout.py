@@ -55,8 +55,6 @@ def new_axes(ax):
 #: and a figure W inches wide shown in a column C px wide sets its s-point words at s·C/(72·W) px.
 WIDE = 9.0
 NARROW = 4.9
-#: The tallest a figure is drawn for a wide page (inches): it fits an A4 sheet at full size.
-TALL = 8.6
 
 _PAGE: contextvars.ContextVar[float] = contextvars.ContextVar("mdof_page_width", default=WIDE)
 
@@ -202,28 +200,19 @@ def renderer(fig):
 def _rows(canvases, bounds, scales, gap, top, bottom, legend, max_width) -> None:
     """Set the axes in rows (at most ``max_width`` inches) and size the figure to them."""
     fig = canvases[0].ax.figure
-    # On a wide page no taller than a sheet holds at full size (print CSS: at most 235 mm): a
-    # taller one was shrunk on paper, its words with it. Drawn smaller instead, its words not.
-    tallest = TALL if not narrow() else float("inf")
-    shrink = 1.0
-    for _ in range(3):
-        widths = [(b[1] - b[0]) * k * shrink for b, k in zip(bounds, scales)]
-        heights = [(b[3] - b[2]) * k * shrink for b, k in zip(bounds, scales)]
-        rows: list[list[int]] = [[]]
-        used = 0.0
-        for i, w in enumerate(widths):  # fill rows up to max_width inches
-            if rows[-1] and used + gap + w > max_width:
-                rows.append([])
-                used = 0.0
-            used += (gap if rows[-1] else 0.0) + w
-            rows[-1].append(i)
-        row_w = [sum(widths[i] for i in r) + gap * (len(r) - 1) for r in rows]
-        row_h = [max(heights[i] for i in r) + top + bottom for r in rows]
-        W, H = max(row_w) + 0.2, sum(row_h) + legend
-        fixed = len(rows) * (top + bottom) + legend
-        if H <= tallest + 1e-9 or H <= fixed:
-            break
-        shrink *= max((tallest - fixed) / (H - fixed), 0.5)
+    widths = [(b[1] - b[0]) * k for b, k in zip(bounds, scales)]
+    heights = [(b[3] - b[2]) * k for b, k in zip(bounds, scales)]
+    rows: list[list[int]] = [[]]
+    used = 0.0
+    for i, w in enumerate(widths):  # fill rows up to max_width inches
+        if rows[-1] and used + gap + w > max_width:
+            rows.append([])
+            used = 0.0
+        used += (gap if rows[-1] else 0.0) + w
+        rows[-1].append(i)
+    row_w = [sum(widths[i] for i in r) + gap * (len(r) - 1) for r in rows]
+    row_h = [max(heights[i] for i in r) + top + bottom for r in rows]
+    W, H = max(row_w) + 0.2, sum(row_h) + legend
     fig.set_size_inches(W, H)
     y = H
     for r, rw, rh in zip(rows, row_w, row_h):
