@@ -185,12 +185,12 @@ seat_peak = float(np.abs(q[2]).max())
 
 def draw_bump(lang):
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(7.5, 5.2))
+    fig = Figure(figsize=(min(7.5, draw.page_width() - 0.4), 5.2))  # narrower on a phone (draw.narrow_page)
     road, body = fig.subplots(2, 1, sharex=True, height_ratios=[1, 3])
     road.plot(time, 100 * bump(time), color="0.4", lw=1.4, label="$y_1(t)$")
     road.plot(time, 100 * bump(time - delay), color="0.4", lw=1.4, ls=":", label="$y_2(t)$")
     road.set_ylabel({"es": "carretera (cm)", "en": "road (cm)"}[lang])
-    road.legend(fontsize=8, loc="upper right")
+    road.legend(fontsize=10, loc="upper right")
     road.grid(alpha=0.3)
     # Named for what a reader tells apart (an explicit and an implicit method), not for scipy's codes.
     methods = {"es": ("método explícito", "método implícito"), "en": ("explicit method", "implicit method")}[lang]
