@@ -65,7 +65,8 @@ def test_sistema_2s_potential_energy_is_written_as_its_free_body_diagram():
     assert r"\frac{1}{2} \left(2 k\right) \left(x_2 - x_1\right)^{2}" in V, V
     assert r"\frac{1}{18}" not in V
     drawn = {element_term(f, d.model)[1] for forces in d.fbd.forces.values() for f in forces if f.element is not None}
-    assert r"k\left(x_1 - \frac{2}{3} L \sin {\theta}\right)" in drawn  # the same elongation in the figure
+    # the same elongation in the figure (with the thin space mathtext needs before sin)
+    assert r"k\left(x_1 - \frac{2}{3} L\,\sin {\theta}\right)" in drawn
 
 
 def test_example_7_1s_energy_keeps_each_spring_its_term():

@@ -38,7 +38,9 @@ def test_sistema_2_prints_the_same_in_its_figure_and_on_its_page():
     L, k, th = (m.namespace[s] for s in ("L", "k", "theta"))
     for expr in (k * (m.q[0] - 2 * L * sp.sin(th) / 3), sp.Rational(1, 3) * m.namespace["m"] * L**2 * m.qdd[1],
                  2 * k * (m.q[1] - m.q[0]) * L * sp.cos(th)):
-        assert T.tex(expr, m) == R.tex(d, expr)
+        # The same printer; a figure adds the thin space before a function that mathtext,
+        # unlike TeX on the pages, does not put by itself (writing.Printer's thin_space).
+        assert T.tex(expr, m).replace(r"\,", " ") == R.tex(d, expr)
     assert not hasattr(T, "_Printer")
 
 
