@@ -53,7 +53,7 @@ extra_css:
   - assets/stylesheets/report.css
 extra_javascript:
   - assets/javascripts/mathjax-config.js
-  - assets/javascripts/mathjax/tex-svg.js   # copied from django-static-mathjax by the builder
+  - assets/javascripts/mathjax/tex-svg.js   # MathJax 4, vendored: docs/assets/javascripts/mathjax/SOURCE.txt
 
 markdown_extensions:
   - admonition

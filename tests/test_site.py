@@ -9,6 +9,7 @@ warning). The fixture's mkdocs.yml inherits the project's and only replaces the 
 from __future__ import annotations
 
 import gzip
+import hashlib
 import html.parser
 import importlib.util
 import os
@@ -320,16 +321,45 @@ def test_no_script_link_or_image_from_outside(built):
     assert "fonts.googleapis" not in built.site["index.html"].decode()
 
 
+VENDORED_MATHJAX = ROOT / "docs" / "assets" / "javascripts" / "mathjax"
+
+
 def test_mathjax_is_served_from_the_site(built):
-    spec = importlib.util.find_spec("mathjax")
-    shipped = Path(list(spec.submodule_search_locations)[0]) / "static" / "mathjax" / "es5" / "tex-svg.js"
-    assert built.site[MATHJAX] == shipped.read_bytes()
+    assert built.site[MATHJAX] == (VENDORED_MATHJAX / "tex-svg.js").read_bytes()
+    fonts = "assets/javascripts/mathjax/fonts/mathjax-newcm-font/svg/dynamic/calligraphic.js"
+    assert built.site[fonts] == (VENDORED_MATHJAX / fonts.split("mathjax/", 1)[1]).read_bytes()
     for page in html_pages(built.site_dir):
         scripts = [attrs["src"] for tag, attrs in refs(page) if tag == "script"]
         names = [PurePosixPath(s).name for s in scripts]
         assert "tex-svg.js" in names and names.index("mathjax-config.js") < names.index("tex-svg.js"), page
         for src in scripts:
             assert resolve(page, src, built.site_dir).is_file(), f"{page}: missing {src}"
+
+
+def test_the_vendored_mathjax_is_the_recorded_release():
+    """Every file of the vendored MathJax is one SOURCE.txt records, with its sha256, and every
+    file it records is there: MathJax 4.1 and its font, as npm ships them."""
+    source = (VENDORED_MATHJAX / "SOURCE.txt").read_text(encoding="utf-8")
+    recorded = dict((name, digest) for digest, name in re.findall(r"^  ([0-9a-f]{64})  (\S+)$", source, re.M))
+    present = {p.relative_to(VENDORED_MATHJAX).as_posix() for p in VENDORED_MATHJAX.rglob("*") if p.is_file()}
+    assert present - {"SOURCE.txt", "LICENSE"} == set(recorded)
+    for name, digest in recorded.items():
+        assert hashlib.sha256((VENDORED_MATHJAX / name).read_bytes()).hexdigest() == digest, name
+    assert re.search(r"^MathJax 4\.1\.\d+ with its font mathjax-newcm 4\.1\.\d+", source)
+    assert {"tex-svg.js", "fonts/mathjax-newcm-font/svg/dynamic/calligraphic.js"} <= set(recorded)
+    assert "Apache License" in (VENDORED_MATHJAX / "LICENSE").read_text(encoding="utf-8")
+    size = sum((VENDORED_MATHJAX / name).stat().st_size for name in present)
+    assert size < 5_000_000, f"the vendored MathJax grew to {size / 1e6:.1f} MB: keep only what the site loads"
+
+
+def test_mathjax_config_breaks_display_formulas_and_stays_on_the_site():
+    """The configuration asks MathJax 4 to break wide display formulas, loads its fonts from the
+    site (the default path is a CDN) and turns off the enrichment whose worker blocks file://."""
+    config = (ROOT / "docs" / "assets" / "javascripts" / "mathjax-config.js").read_text(encoding="utf-8")
+    assert re.search(r'displayOverflow:\s*"linebreak"', config)
+    assert re.search(r'fonts:\s*"\[mathjax\]/fonts"', config)
+    assert re.search(r"enrich:\s*false", config)
+    assert (VENDORED_MATHJAX / "fonts" / "mathjax-newcm-font").is_dir()
 
 
 # --------------------------------------------------------------------------- configuration and helpers

@@ -1,6 +1,12 @@
-// MathJax 3 configuration for pymdownx.arithmatex (generic mode): only the elements it marks
-// with class "arithmatex" are typeset. MathJax itself (tex-svg.js) is served from this site.
+// MathJax 4 configuration for pymdownx.arithmatex (generic mode): only the elements it marks
+// with class "arithmatex" are typeset. MathJax itself (tex-svg.js, vendored beside this file in
+// mathjax/, see mathjax/SOURCE.txt) and every file it loads are served from this site.
 window.MathJax = {
+  loader: {
+    // The fonts' default path is a CDN: the font files MathJax loads on demand (the
+    // characters beyond the basic ones) are served from the site, beside tex-svg.js.
+    paths: { fonts: "[mathjax]/fonts" }
+  },
   tex: {
     inlineMath: [["\\(", "\\)"]],
     displayMath: [["\\[", "\\]"]],
@@ -10,7 +16,15 @@ window.MathJax = {
   },
   options: {
     ignoreHtmlClass: ".*|",
-    processHtmlClass: "arithmatex"
+    processHtmlClass: "arithmatex",
+    // The semantic enrichment (for speech) runs in a web worker, which a page opened from disk
+    // (file://) may not start: typesetting then never finishes.
+    menuOptions: { settings: { enrich: false } }
+  },
+  output: {
+    // A display formula wider than the column is broken into lines at its operators, as a
+    // typesetter would, instead of scrolling sideways (a phone's column is about 20 em).
+    displayOverflow: "linebreak"
   },
   svg: {
     fontCache: "global"

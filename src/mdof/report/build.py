@@ -15,7 +15,9 @@
    downloads (:mod:`mdof.report.downloads`), figures into ``figures/<stem>/`` and
    ``build/docs/figures/``; the navigation from the systems (unless the MkDocs configuration
    has a ``nav:``), and the print page of each language;
-4. copy MathJax (from the pinned ``django-static-mathjax``) into ``build/docs``;
+4. give the site's pages the screen form of the formulas broken by hand for paper
+   (:mod:`mdof.report.screen`; the print pages keep the rows); MathJax is vendored under
+   ``docs/assets/javascripts/mathjax/`` and staged with the other assets;
 5. the site engine's build (:mod:`mdof.report.engine`: MkDocs, or ProperDocs with ``--engine
    properdocs``), strict, into a temporary folder, swapped for ``site/`` atomically, unless
    neither ``build/docs`` nor the configuration changed since the last build.
@@ -37,7 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from mdof.i18n import LANGUAGES
-from mdof.report import cache, downloads, engine as engines, execute, literate, site, sources, systems
+from mdof.report import cache, downloads, engine as engines, execute, literate, screen, site, sources, systems
 from mdof.report.messages import BuildError, rel, say
 
 
@@ -170,8 +172,8 @@ def build_report(args: argparse.Namespace) -> None:
     site.write_print_pages(staged, config)
     site.update_figures(figures_dir, list(entries.values()), staged)
 
-    # 4. MathJax, served from the site itself
-    site.copy_mathjax(staged)
+    # 4. the screen form of the formulas broken by hand, on every page but the print pages
+    screen.write_screen_forms(staged, skip={f"{site.PRINT_PAGE}.{lang}.md" for lang in LANGUAGES})
 
     # 5. the site engine, unless nothing on the site changed
     digest = cache.hash_tree(staged)

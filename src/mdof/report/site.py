@@ -2,7 +2,7 @@
 
 ``build/docs`` is made fresh on every build from the handwritten pages (``docs/``, one file per
 language, ``page.<lang>.md``), the report's assets, the pages the sources produced, their
-figures and MathJax (served from the site itself, so that it works offline). Every page must
+figures and MathJax (vendored in ``docs/assets``, served from the site itself, so that it works offline). Every page must
 exist in every language of :mod:`mdof.i18n`.
 
 The configuration (``mkdocs.yml``) is read by the site engine (:mod:`mdof.report.engine`:
@@ -34,9 +34,8 @@ from mdof.report.messages import BuildError, rel, say
 from mdof.report.sources import figure_targets, rewrite_figures
 
 SOURCE_DATE_EPOCH = "946684800"  # 2000-01-01T00:00:00Z: the "build date" mkdocs writes
+#: MathJax 4, vendored in docs/assets (its SOURCE.txt says which files, from where, their sums).
 MATHJAX_DEST = "assets/javascripts/mathjax"
-# tex-svg.js, plus what it loads on demand: TeX extensions (autoload) and the a11y menu's parts.
-MATHJAX_PARTS = ("tex-svg.js", "input/tex/extensions", "a11y", "sre")
 PRINT_PAGE = "print"
 _LINK = re.compile(r"(!?)\[([^\]\n]*)\]\(([^)\s]+)\)")
 
@@ -119,18 +118,6 @@ def update_figures(figures_dir: Path, entries: list[Path], staged: Path) -> None
             shutil.rmtree(target, ignore_errors=True)
 
 
-def copy_mathjax(staged: Path) -> None:
-    """MathJax, served from the site itself."""
-    mathjax = mathjax_root()
-    for part in MATHJAX_PARTS:
-        src, dst = mathjax / part, staged / MATHJAX_DEST / part
-        if src.is_dir():
-            copy_tree(src, dst)
-        else:
-            dst.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(src, dst)
-
-
 # --------------------------------------------------------------------------- the print page
 
 
@@ -203,18 +190,6 @@ def print_page(staged: Path, pages: list[str], lang: str, title: str, cover: dic
         body = re.sub(r"^(#{1,5}) ", r"#\1 ", body, flags=re.M)
         parts.append(f'<div class="print-page" markdown>\n\n{body}\n\n</div>\n')
     return "\n".join(parts)
-
-
-def mathjax_root() -> Path:
-    import importlib.util
-
-    spec = importlib.util.find_spec("mathjax")
-    if spec is None or not spec.submodule_search_locations:
-        raise BuildError("MathJax is missing: the package django-static-mathjax is not installed (make venv)")
-    root = Path(list(spec.submodule_search_locations)[0]) / "static" / "mathjax" / "es5"
-    if not (root / "tex-svg.js").is_file():
-        raise BuildError(f"MathJax's tex-svg.js is not where django-static-mathjax should put it: {root}")
-    return root
 
 
 # --------------------------------------------------------------------------- the site engine and site/

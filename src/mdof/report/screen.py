@@ -1,0 +1,107 @@
+"""The screen form of a display formula that the narration broke into lines by hand for paper.
+
+The narration breaks a long formula into the rows of an ``aligned`` block
+(:func:`mdof.report.literate.broken`): the first row ``& …`` or ``lhs &= …``, each continuation
+``&\\quad …``, a last ``&= rhs``; a balance may open with a head row ``& \\sum F_x = m\\,a_{Gx}:``.
+The rows fit the column of the print page (A4) and of a wide screen, but a phone's column is
+about 20 em: there the rows ran past its edge and the reader scrolled sideways. MathJax 4 breaks
+a display formula at the column (``output.displayOverflow: "linebreak"``,
+``docs/assets/javascripts/mathjax-config.js``), but not inside the cells of an ``aligned`` block.
+So the site's pages carry the screen form of each such formula (:func:`screen_form`): the
+continuation rows joined to the row they continue, the ``&`` dropped, rows that remain (a head,
+the next reaction of a list) set one under the other by ``\\\\`` — MathJax then breaks each at
+the column of whatever screen reads it. The print page keeps the rows broken by hand
+(:mod:`mdof.report.site` writes it before the pages are given their screen form).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+#: A display formula of a page: ``$$ … $$`` (pymdownx.arithmatex).
+_DISPLAY = re.compile(r"\$\$(.+?)\$\$", re.S)
+#: A display body that is one ``aligned`` block, with what follows it (a ``\tag``).
+_ALIGNED = re.compile(r"^\s*\\begin\{aligned\}(.*)\\end\{aligned\}(\s*(?:\\tag\{[^{}]*\})?\s*)$", re.S)
+_CONTINUED = re.compile(r"^\s*&\s*\\quad\b\s*")
+#: A row that goes on with ``= …``: ``&= rhs``, or ``\\qquad &= …`` under a left side of its own.
+_EQUALS = re.compile(r"^\s*(?:\\qquad\s*)?&\s*=")
+
+
+def _top_level(body: str):
+    """Yield ``(index, token)`` for each ``\\\\`` and ``&`` of ``body`` outside braces and nested
+    environments (a matrix keeps its own rows and columns)."""
+    depth, i = 0, 0
+    while i < len(body):
+        if body.startswith(r"\begin{", i) or body.startswith(r"\end{", i):
+            close = body.find("}", i)
+            depth += 1 if body.startswith(r"\begin{", i) else -1
+            i = close + 1 if close >= 0 else len(body)
+            continue
+        ch = body[i]
+        if ch == "\\":
+            if depth == 0 and body.startswith("\\\\", i):
+                yield i, "\\\\"
+            i += 2  # a command's first character, or an escaped one (\{, \&, \\)
+            continue
+        if ch == "{":
+            depth += 1
+        elif ch == "}":
+            depth -= 1
+        elif ch == "&" and depth == 0:
+            yield i, "&"
+        i += 1
+
+
+def _rows(body: str) -> list[str]:
+    rows, start = [], 0
+    for i, token in _top_level(body):
+        if token == "\\\\":
+            rows.append(body[start:i])
+            start = i + 2
+    rows.append(body[start:])
+    return rows
+
+
+def _without_ampersands(row: str) -> str:
+    cuts = [i for i, token in _top_level(row) if token == "&"]
+    for i in reversed(cuts):
+        row = row[:i] + row[i + 1:]
+    return " ".join(row.split())
+
+
+def screen_form(tex: str) -> str:
+    """The body of a display formula as the site shows it: an ``aligned`` block of rows broken by
+    hand becomes the formula on one line, or its remaining rows set one under the other (``\\\\``),
+    for MathJax to break at the column. Any other body is returned as it is."""
+    match = _ALIGNED.match(tex)
+    if not match:
+        return tex
+    body, after = match.groups()
+    lines: list[str] = []
+    for row in _rows(body):
+        if lines and _CONTINUED.match(row):
+            lines[-1] += " " + _without_ampersands(_CONTINUED.sub("", row, count=1))
+        elif lines and _EQUALS.match(row):
+            lines[-1] += " " + _without_ampersands(re.sub(r"^\s*\\qquad", "", row, count=1))
+        elif row.strip():
+            lines.append(_without_ampersands(row))
+    return " " + r" \\ ".join(lines) + after.rstrip() + " "
+
+
+def screen_page(text: str) -> str:
+    """A page's Markdown with each display formula in its :func:`screen_form`."""
+    return _DISPLAY.sub(lambda m: "$$" + screen_form(m.group(1)) + "$$", text)
+
+
+def write_screen_forms(staged: Path, skip: set[str]) -> None:
+    """Give every staged page but those named in ``skip`` (the print pages: paper keeps the
+    rows broken by hand) its screen form, in place."""
+    for path in sorted(staged.rglob("*.md")):
+        name = path.relative_to(staged).as_posix()
+        if name in skip:
+            continue
+        text = path.read_text(encoding="utf-8")
+        shown = screen_page(text)
+        if shown != text:
+            path.write_text(shown, encoding="utf-8")
