@@ -169,3 +169,103 @@ def test_search_finds_a_term(browser, server, lang, term):
     outside = [u for u in requests if not u.startswith((base, "data:", "blob:", "about:"))]
     page.close()
     assert results > 0 and not outside and not errors
+
+
+#: At 390 px (a phone): each display formula's drawn width against the text column, whether its
+#: equation number (MathJax's ``svg[data-labels]``) lies inside the column and the formula's own
+#: visible box, and whether the page itself scrolls sideways.
+PHONE_FORMULAS = """() => {
+  const column = document.querySelector('article');
+  const style = getComputedStyle(column), box = column.getBoundingClientRect();
+  const left = box.left + parseFloat(style.paddingLeft), right = box.right - parseFloat(style.paddingRight);
+  const out = {column: right - left, blocks: 0, wide: [], numbers: 0, hidden: [], scrolls: false};
+  document.querySelectorAll('article div.arithmatex').forEach((block, i) => {
+    out.blocks += 1;
+    let lo = Infinity, hi = -Infinity;
+    for (const svg of block.querySelectorAll('mjx-container svg')) {
+      const r = svg.getBoundingClientRect();
+      if (r.width > 0) { lo = Math.min(lo, r.left); hi = Math.max(hi, r.right); }
+    }
+    if (hi - lo > right - left + 1 || block.scrollWidth > block.clientWidth + 1)
+      out.wide.push([i, Math.round(hi - lo)]);
+    const shown = block.getBoundingClientRect();
+    for (const label of block.querySelectorAll('svg[data-labels]')) {
+      const r = label.getBoundingClientRect();
+      out.numbers += 1;
+      if (r.right > Math.min(right, shown.right, innerWidth) + 1 || r.left < Math.max(left, shown.left, 0) - 1)
+        out.hidden.push([i, Math.round(r.left), Math.round(r.right)]);
+    }
+  });
+  const root = document.scrollingElement;
+  out.scrolls = Math.max(root.scrollWidth, document.body.scrollWidth) > innerWidth + 1;
+  return out;
+}"""
+
+
+def test_display_formulas_fit_a_phone(browser, server):
+    """At 390 px, at most 5 % of the display formulas of the site (both languages) are wider than
+    the text column (MathJax 4 breaks them at the column: with 3.2.2 236 of 428 were), every
+    equation number is on screen and no page scrolls sideways."""
+    base, site = server
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    blocks, wide, numbers, hidden, scrolling = 0, {}, 0, {}, []
+    pages = [rel for lang in LANGUAGES for rel in pages_of(site, lang) if not rel.endswith("print.html")]
+    for rel in pages:
+        page = browser.new_page(viewport={"width": 390, "height": 844})
+        try:
+            page.goto(base + rel, wait_until="load")
+            page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise")
+            page.evaluate("MathJax.startup.promise")
+            seen = page.evaluate(PHONE_FORMULAS)
+            if rel in ("lagrange/sistema_2.html", "en/examples/example_7_3.html"):
+                page.screenshot(path=str(ARTIFACTS / f"phone-{rel.replace('/', '_')}.png"), full_page=True)
+        finally:
+            page.close()
+        blocks += seen["blocks"]
+        numbers += seen["numbers"]
+        if seen["wide"]:
+            wide[rel] = seen["wide"]
+        if seen["hidden"]:
+            hidden[rel] = seen["hidden"]
+        if seen["scrolls"]:
+            scrolling.append(rel)
+    too_wide = sum(len(v) for v in wide.values())
+    assert blocks >= 300 and numbers >= 200, (blocks, numbers)  # the report's formulas were measured
+    assert too_wide <= 0.05 * blocks, f"{too_wide} of {blocks} display formulas wider than the column: {wide}"
+    assert not hidden, f"equation numbers off the screen: {hidden}"
+    assert not scrolling, f"pages that scroll sideways at 390 px: {scrolling}"
+
+
+def test_the_site_typesets_from_disk_without_network(browser, real_build):
+    """Opened from disk (file://) with every request that leaves the site refused, a page's
+    formulas are all typeset (MathJax's startup promise settles: the speech worker that would
+    block it is off) and nothing outside the site was asked for."""
+    site = (real_build / "site").resolve()
+    refused = []
+
+    def only_the_site(route):
+        url = route.request.url
+        if url.startswith(site.as_uri() + "/") or url.startswith(("data:", "blob:", "about:")):
+            route.continue_()
+        else:
+            refused.append(url)
+            route.abort()
+
+    for rel in ("lagrange/sistema_2.html", "en/examples/example_7_3.html"):
+        page = browser.new_page(viewport={"width": 390, "height": 844})
+        errors = []
+        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.route("**/*", only_the_site)
+        try:
+            page.goto((site / rel).as_uri(), wait_until="load")
+            page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise")
+            page.evaluate("MathJax.startup.promise")
+            math = page.evaluate(MATH_STATE)
+            version = page.evaluate("MathJax.version")
+        finally:
+            page.close()
+        assert version.startswith("4."), version
+        assert math["blocks"] > 10 and math["typeset"] == math["blocks"] and math["errors"] == 0, (rel, math)
+        assert not errors, (rel, errors)
+    assert not refused, refused

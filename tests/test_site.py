@@ -356,7 +356,7 @@ def test_mathjax_config_breaks_display_formulas_and_stays_on_the_site():
     """The configuration asks MathJax 4 to break wide display formulas, loads its fonts from the
     site (the default path is a CDN) and turns off the enrichment whose worker blocks file://."""
     config = (ROOT / "docs" / "assets" / "javascripts" / "mathjax-config.js").read_text(encoding="utf-8")
-    assert re.search(r'displayOverflow:\s*"linebreak"', config)
+    assert re.search(r'displayOverflow:[^,\n]*"linebreak"', config)
     assert re.search(r'fonts:\s*"\[mathjax\]/fonts"', config)
     assert re.search(r"enrich:\s*false", config)
     assert (VENDORED_MATHJAX / "fonts" / "mathjax-newcm-font").is_dir()
@@ -509,3 +509,31 @@ def test_literate_figure_is_reproducible(tmp_path, monkeypatch, capsys):
         literate.figure("a", draw, caption="x")
     with pytest.raises(ValueError, match="caption missing for en"):
         literate.figure("c", draw, caption={"es": "solo"})
+
+
+def test_the_cover_leaves_off_a_field_left_unset_and_prints_the_date_as_a_date():
+    from mdof.report.site import cover_lines
+
+    report = {"course": {"es": "Vibraciones mecánicas", "en": "Mechanical vibrations"},
+              "author": "Ana Pérez Soto", "professor": {"es": "Luis Gómez"}, "date": "2025-06-13"}
+    assert cover_lines(report, "es") == {"course": "Vibraciones mecánicas", "author": "Ana Pérez Soto",
+                                         "professor": "Profesor: Luis Gómez", "date": "13 de junio de 2025"}
+    # No English professor's name: no line, never "Professor: professor's name".
+    assert cover_lines(report, "en") == {"course": "Mechanical vibrations", "author": "Ana Pérez Soto",
+                                         "date": "13 June 2025"}
+    import datetime
+    assert cover_lines({"date": datetime.date(2026, 1, 2)}, "en") == {"date": "2 January 2026"}  # as YAML reads it
+    assert cover_lines({"author": "", "date": None}, "es") == {}
+
+
+@pytest.mark.parametrize("report, message", [
+    ({"date": "2025"}, "mkdocs.yml: extra.report.date: '2025' is not a date (write it as year-month-day: 2025-06-13)"),
+    ({"autor": "Ana"}, "mkdocs.yml: extra.report.autor: not a field of the cover (the cover takes course, author, professor, date)"),
+])
+def test_a_cover_field_that_cannot_be_printed_is_named(report, message):
+    from mdof.report.messages import BuildError
+    from mdof.report.site import cover_lines
+
+    with pytest.raises(BuildError) as caught:
+        cover_lines(report, "es")
+    assert str(caught.value) == message

@@ -22,9 +22,12 @@ window.MathJax = {
     menuOptions: { settings: { enrich: false } }
   },
   output: {
-    // A display formula wider than the column is broken into lines at its operators, as a
-    // typesetter would, instead of scrolling sideways (a phone's column is about 20 em).
-    displayOverflow: "linebreak"
+    // On screen a display formula wider than the column is broken into lines at its operators,
+    // as a typesetter would, instead of scrolling sideways (a phone's column is about 20 em):
+    // the site's pages carry the formulas the narration broke by hand as one line for this
+    // (mdof.report.screen). The print page (make pdf) keeps the rows broken by hand for the A4
+    // column; there MathJax breaks nothing, as the screen it is loaded on is not the sheet.
+    displayOverflow: document.querySelector(".print-page") ? "overflow" : "linebreak"
   },
   svg: {
     fontCache: "global"
