@@ -33,21 +33,19 @@ extra:
   # the site itself (version, licence and how to update it beside the file, in SOURCE.txt).
   polyfills:
     - assets/javascripts/iframe-worker/shim.js
-  # The report's cover (the first sheet of `make pdf`): edit these lines, one value per language.
-  # The date is what is written here, never the clock's, so that two builds give the same bytes.
+  # The report's cover (the first sheet of `make pdf`): the course, the student, the professor
+  # and the date. Each field is one text for every language (`author: "Ana Pérez Soto"`) or one
+  # per language (`es: …` / `en: …`); a field left out (as the student, the professor and the date
+  # are below, commented) is left off the cover. The date is written year-month-day and printed
+  # as a date of each language ("13 de junio de 2025", "13 June 2025"): what is written here,
+  # never the clock's, so that two builds give the same bytes.
   report:
     course:
       es: "Vibraciones mecánicas — Trabajo de vibraciones"
       en: "Mechanical vibrations — Vibrations assignment"
-    author:
-      es: "Nombre del estudiante"
-      en: "Student's name"
-    professor:
-      es: "Profesor: nombre del profesor"
-      en: "Professor: professor's name"
-    date:
-      es: "2025"
-      en: "2025"
+    # author: "Nombre y apellidos del estudiante"
+    # professor: "Nombre del profesor"
+    # date: 2025-06-13
 
 extra_css:
   - assets/stylesheets/report.css

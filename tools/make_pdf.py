@@ -27,8 +27,15 @@ FOOTER = ('<div style="font-size:8px;width:100%;text-align:center;color:#555">'
           '<span class="pageNumber"></span> / <span class="totalPages"></span></div>')
 
 
+#: A running header: the report's title (the document's, set from the cover by TITLE) at the
+#: left, the page number at the right, over a hairline.
+HEADER = ('<div style="font-size:8px;width:100%;margin:0 14mm;padding-bottom:1mm;color:#555;'
+          'border-bottom:0.5px solid #999;display:flex;justify-content:space-between">'
+          '<span class="title"></span><span class="pageNumber"></span></div>')
+
+
 PDF_OPTIONS = dict(format="A4", print_background=True, display_header_footer=True,
-                   header_template="<span></span>", footer_template=FOOTER,
+                   header_template=HEADER, footer_template=FOOTER,
                    margin={"top": "16mm", "bottom": "16mm", "left": "14mm", "right": "14mm"})
 
 #: The entries of the print page's table of contents that get a page number (the parts of the
@@ -42,6 +49,16 @@ TOC_ENTRIES = """() => {
     a.after(n);
   }
   return links.map(a => a.textContent.trim());
+}"""
+#: The document's title, which Chromium writes as the PDF's title: the report's (the cover's
+#: heading), not the page's ("Print - …").
+TITLE = """() => {
+  const heading = document.querySelector('.cover h1');
+  if (!heading) return document.title;
+  const copy = heading.cloneNode(true);
+  copy.querySelectorAll('.headerlink').forEach(a => a.remove());
+  document.title = copy.textContent.trim();
+  return document.title;
 }"""
 TOC_NUMBERS = """(numbers) => {
   const spans = [...document.querySelectorAll('.print-toc .toc-page')];
@@ -107,7 +124,8 @@ def print_pdfs(site: Path, out: Path) -> list[Path]:
                 page.set_default_navigation_timeout(180_000)
                 page.goto(base + ("print.html" if lang == DEFAULT else f"{lang}/print.html"), wait_until="load")
                 page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=60000)
-                page.evaluate("MathJax.startup.promise")
+                page.evaluate("MathJax.startup.promise")  # MathJax 4: settles once every formula is typeset
+                page.evaluate(TITLE)
                 page.emulate_media(media="print")
                 target = out / f"report-{lang}.pdf"
                 # Two passes: the first finds the sheet each part starts on, the second prints the

@@ -153,11 +153,55 @@ def write_print_pages(staged: Path, config: Any) -> None:
     if order:
         titles = site_names(config)
         report = (config["extra"] or {}).get("report") or {}  # the cover: mkdocs.yml, extra.report
+        where = Path(config["config_file_path"]).name if config.get("config_file_path") else "mkdocs.yml"
         for lang in LANGUAGES:
-            cover = {key: (value.get(lang, "") if isinstance(value, dict) else str(value))
-                     for key, value in report.items()}
+            cover = cover_lines(report, lang, where)
             (staged / f"{PRINT_PAGE}.{lang}.md").write_text(
                 print_page(staged, order, lang, titles.get(lang, ""), cover), encoding="utf-8")
+
+
+#: The cover's fields (``extra.report`` of ``mkdocs.yml``), in the order they are printed.
+COVER_FIELDS = ("course", "author", "professor", "date")
+
+
+def cover_lines(report: dict, lang: str, where: str = "mkdocs.yml") -> dict[str, str]:
+    """The cover's lines in ``lang`` from ``extra.report``: a field is one text for every language
+    or one per language; a field left out, empty or without a text in ``lang`` is left off the
+    cover (never a placeholder). The professor's name is introduced by the catalogue's word; the
+    date, written ``2025-06-13``, is printed as a date of ``lang`` (``13 de junio de 2025``): what
+    is written, never the build's clock, so that two builds give the same bytes."""
+    import datetime
+
+    from mdof import i18n
+
+    unknown = sorted(set(report) - set(COVER_FIELDS))
+    if unknown:
+        raise BuildError(f"{where}: extra.report.{unknown[0]}: not a field of the cover "
+                         f"(the cover takes {', '.join(COVER_FIELDS)})")
+    lines: dict[str, str] = {}
+    for key in COVER_FIELDS:
+        value = report.get(key)
+        if isinstance(value, dict):
+            value = value.get(lang)
+        if value is None or (isinstance(value, str) and not value.strip()):
+            continue
+        if key == "date":
+            if isinstance(value, datetime.datetime):
+                value = value.date()
+            if not isinstance(value, datetime.date):
+                try:
+                    value = datetime.date.fromisoformat(str(value).strip())
+                except ValueError:
+                    raise BuildError(f"{where}: extra.report.date: {str(value)!r} is not a date "
+                                     f"(write it as year-month-day: 2025-06-13)") from None
+            months = i18n.word("chapter", "cover_months", lang).split()
+            lines[key] = i18n.word("chapter", "cover_date", lang).format(
+                day=value.day, month=months[value.month - 1], year=value.year)
+        elif key == "professor":
+            lines[key] = i18n.word("chapter", "cover_professor", lang).format(name=str(value).strip())
+        else:
+            lines[key] = str(value).strip()
+    return lines
 
 
 def print_page(staged: Path, pages: list[str], lang: str, title: str, cover: dict | None = None) -> str:

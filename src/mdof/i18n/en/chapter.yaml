@@ -48,3 +48,8 @@ download_model: 'the model'
 download_source: 'the literate source'
 download_notebook: 'the executed notebook'
 download_bundle: 'all three together, ready to run'
+
+# -- the cover of the print page (mkdocs.yml, extra.report; src/mdof/report/site.py)
+cover_professor: 'Professor: {name}'
+cover_date: '{day} {month} {year}'
+cover_months: 'January February March April May June July August September October November December'

@@ -48,3 +48,8 @@ download_model: 'el modelo'
 download_source: 'la fuente literaria'
 download_notebook: 'el cuaderno ejecutado'
 download_bundle: 'los tres juntos, listos para ejecutar'
+
+# -- the cover of the print page (mkdocs.yml, extra.report; src/mdof/report/site.py)
+cover_professor: 'Profesor: {name}'
+cover_date: '{day} de {month} de {year}'
+cover_months: 'enero febrero marzo abril mayo junio julio agosto septiembre octubre noviembre diciembre'
