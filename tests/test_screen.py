@@ -60,3 +60,18 @@ def test_the_print_pages_keep_the_rows_broken_by_hand(tmp_path):
     page = (tmp_path / "lagrange" / "sistema_2.es.md").read_text(encoding="utf-8")
     assert page == "Texto\n\n" + screen_page(paper) + "\n" and r"\begin{aligned}" not in page
     assert _squash(page) == _squash("Texto $$ a + b $$")
+
+
+def test_a_balance_on_a_page_is_its_head_then_its_equation_each_a_display_formula():
+    """Sistema 2's bar: the head ΣM_O and the balance, which MathJax 4 then breaks at the column
+    (it breaks no line of a body set in several with ``\\\\``); in a paragraph, one body."""
+    paper = (r"$$ \begin{aligned} & \sum M_O = I_O\,\alpha:\quad \\ & - k L x_1 \\ &\quad + m g L \theta"
+             r" \\ &= \frac{1}{3} m L^{2} \ddot{\theta} \end{aligned} \tag{@@eq:bal-1} $$")
+    page = screen_page(f"Sobre la barra:\n\n{paper}\n\nY luego $$ x $$ {paper} fin.\n")
+    text, head, balance, paragraph = page.split("\n\n")
+    assert text == "Sobre la barra:"
+    assert _squash(head) == _squash(r"$$ \sum M_O = I_O\,\alpha:\quad $$")
+    assert _squash(balance) == _squash(
+        r"$$ - k L x_1 + m g L \theta = \frac{1}{3} m L^{2} \ddot{\theta} \tag{@@eq:bal-1} $$")
+    assert paragraph.startswith("Y luego $$ x $$ $$ ") and paragraph.count(r"\\") == 1  # one body
+    assert page.count(r"\tag{@@eq:bal-1}") == 2 and r"\begin{aligned}" not in page

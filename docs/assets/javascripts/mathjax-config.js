@@ -31,8 +31,31 @@ window.MathJax = {
   },
   svg: {
     fontCache: "global"
+  },
+  startup: {
+    pageReady: function () {
+      return MathJax.startup.defaultPageReady().then(fitWideFormulas);
+    }
   }
 };
+
+// What MathJax cannot break stays wider than a phone's column: a matrix of the equations of
+// motion (its rows and columns are one piece). Such a formula a little wider than the column
+// (up to a fifth) is set a little smaller to fit, so that its equation number is on screen;
+// a wider one keeps the text's size and scrolls. Not on the print page, whose rows fit the sheet.
+function fitWideFormulas() {
+  if (document.querySelector(".print-page")) return;
+  document.querySelectorAll("div.arithmatex > mjx-container[display]").forEach(function (box) {
+    var svg = box.querySelector("svg");
+    if (!svg) return;
+    box.style.fontSize = "";
+    var room = box.parentNode.clientWidth, wide = svg.getBoundingClientRect().width;
+    if (wide > room + 0.5 && room / wide >= 0.8) {
+      var size = parseFloat(getComputedStyle(box).fontSize);
+      box.style.fontSize = (Math.floor(size * room / wide * 10) / 10) + "px";
+    }
+  });
+}
 
 // With Material's instant navigation the page body is replaced without a reload: typeset again.
 if (typeof document$ !== "undefined") {
@@ -42,7 +65,7 @@ if (typeof document$ !== "undefined") {
         MathJax.typesetClear();
         MathJax.texReset();
         return MathJax.typesetPromise();
-      });
+      }).then(fitWideFormulas);
     }
   });
 }

@@ -7,10 +7,10 @@ The rows fit the column of the print page (A4) and of a wide screen, but a phone
 about 20 em: there the rows ran past its edge and the reader scrolled sideways. MathJax 4 breaks
 a display formula at the column (``output.displayOverflow: "linebreak"``,
 ``docs/assets/javascripts/mathjax-config.js``), but not inside the cells of an ``aligned`` block.
-So the site's pages carry the screen form of each such formula (:func:`screen_form`): the
-continuation rows joined to the row they continue, the ``&`` dropped, rows that remain (a head,
-the next reaction of a list) set one under the other by ``\\\\`` — MathJax then breaks each at
-the column of whatever screen reads it. The print page keeps the rows broken by hand
+So the site's pages carry the screen form of each such formula (:func:`screen_page`): the
+continuation rows joined to the row they continue, the ``&`` dropped, and each row that remains
+(a balance's head, the next reaction of a list) a display formula of its own — MathJax then
+breaks each at the column of whatever screen reads it. The print page keeps the rows broken by hand
 (:mod:`mdof.report.site` writes it before the pages are given their screen form).
 """
 
@@ -70,13 +70,13 @@ def _without_ampersands(row: str) -> str:
     return " ".join(row.split())
 
 
-def screen_form(tex: str) -> str:
-    """The body of a display formula as the site shows it: an ``aligned`` block of rows broken by
-    hand becomes the formula on one line, or its remaining rows set one under the other (``\\\\``),
-    for MathJax to break at the column. Any other body is returned as it is."""
+def screen_lines(tex: str) -> list[str] | None:
+    """The lines of the screen form of a display formula's body: an ``aligned`` block of rows
+    broken by hand becomes its equations, each on one line (a continuation row joined to the row it
+    continues, the ``&`` dropped), the ``\\tag`` on the last; ``None`` for any other body."""
     match = _ALIGNED.match(tex)
     if not match:
-        return tex
+        return None
     body, after = match.groups()
     lines: list[str] = []
     for row in _rows(body):
@@ -86,11 +86,36 @@ def screen_form(tex: str) -> str:
             lines[-1] += " " + _without_ampersands(re.sub(r"^\s*\\qquad", "", row, count=1))
         elif row.strip():
             lines.append(_without_ampersands(row))
-    return " " + r" \\ ".join(lines) + after.rstrip() + " "
+    if not lines:
+        return None
+    lines[-1] += after.rstrip()
+    return lines
+
+
+def screen_form(tex: str) -> str:
+    """The body of a display formula as one body for the screen: its :func:`screen_lines` set one
+    under the other (``\\\\``); any other body is returned as it is."""
+    lines = screen_lines(tex)
+    return tex if lines is None else " " + r" \\ ".join(lines) + " "
+
+
+#: A display formula that is a block of its own (a paragraph of the page: blank lines around it).
+_BLOCK = re.compile(r"(?:(?<=\n\n)|\A)\$\$((?:(?!\$\$).)+)\$\$(?=\n\n|\n?\Z)", re.S)
 
 
 def screen_page(text: str) -> str:
-    """A page's Markdown with each display formula in its :func:`screen_form`."""
+    """A page's Markdown with each display formula in its screen form: a formula that is a block
+    of its own becomes one display formula per line (MathJax 4 breaks each one at the column; it
+    breaks no line of a body set in several with ``\\\\``), one inside a paragraph its
+    :func:`screen_form`."""
+
+    def blocks(m: re.Match) -> str:
+        lines = screen_lines(m.group(1))
+        if lines is None:
+            return m.group(0)
+        return "\n\n".join(f"$$ {line} $$" for line in lines)
+
+    text = _BLOCK.sub(blocks, text)
     return _DISPLAY.sub(lambda m: "$$" + screen_form(m.group(1)) + "$$", text)
 
 
