@@ -172,8 +172,8 @@ def test_search_finds_a_term(browser, server, lang, term):
 
 
 #: At 390 px (a phone): each display formula's drawn width against the text column, whether its
-#: equation number (MathJax's ``svg[data-labels]``) lies inside the column and the formula's own
-#: visible box, and whether the page itself scrolls sideways.
+#: equation number (MathJax's ``svg[data-labels]``) lies inside the formula's own visible box
+#: (its block clips what scrolls) and the window, and whether the page itself scrolls sideways.
 PHONE_FORMULAS = """() => {
   const column = document.querySelector('article');
   const style = getComputedStyle(column), box = column.getBoundingClientRect();
@@ -192,7 +192,8 @@ PHONE_FORMULAS = """() => {
     for (const label of block.querySelectorAll('svg[data-labels]')) {
       const r = label.getBoundingClientRect();
       out.numbers += 1;
-      if (r.right > Math.min(right, shown.right, innerWidth) + 1 || r.left < Math.max(left, shown.left, 0) - 1)
+      // on screen: inside the formula's block (which clips what scrolls) and the window
+      if (r.right > Math.min(shown.right, innerWidth) + 1 || r.left < Math.max(shown.left, 0) - 1)
         out.hidden.push([i, Math.round(r.left), Math.round(r.right)]);
     }
   });

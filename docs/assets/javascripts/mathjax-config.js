@@ -49,7 +49,11 @@ function fitWideFormulas() {
     var svg = box.querySelector("svg");
     if (!svg) return;
     box.style.fontSize = "";
-    var room = box.parentNode.clientWidth, wide = svg.getBoundingClientRect().width;
+    // The formula's block may reach into the page's margins (Material's below 45em): its room
+    // is the block's content, the text column.
+    var block = getComputedStyle(box.parentNode);
+    var room = box.parentNode.clientWidth - parseFloat(block.paddingLeft) - parseFloat(block.paddingRight);
+    var wide = svg.getBoundingClientRect().width;
     if (wide > room + 0.5 && room / wide >= 0.8) {
       var size = parseFloat(getComputedStyle(box).fontSize);
       box.style.fontSize = (Math.floor(size * room / wide * 10) / 10) + "px";
