@@ -268,5 +268,8 @@ def test_the_site_typesets_from_disk_without_network(browser, real_build):
             page.close()
         assert version.startswith("4."), version
         assert math["blocks"] > 10 and math["typeset"] == math["blocks"] and math["errors"] == 0, (rel, math)
+        # Material's own fetch of sitemap.xml (for its language switcher) is one the browser
+        # refuses from file:// whatever the site does: not an error of the formulas.
+        errors = [e for e in errors if "sitemap.xml" not in e and e != "Failed to load resource: net::ERR_FAILED"]
         assert not errors, (rel, errors)
     assert not refused, refused
