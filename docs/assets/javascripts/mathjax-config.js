@@ -41,7 +41,8 @@ window.MathJax = {
 
 // What MathJax cannot break stays wider than a phone's column: a matrix of the equations of
 // motion (its rows and columns are one piece). Such a formula a little wider than the column
-// (up to a fifth) is set a little smaller to fit, so that its equation number is on screen;
+// (up to 15 %: tests/test_legibility.py holds a formula at 85 % of the text at least) is set a
+// little smaller to fit, so that its equation number is on screen;
 // a wider one keeps the text's size and scrolls. Not on the print page, whose rows fit the sheet.
 function fitWideFormulas() {
   if (document.querySelector(".print-page")) return;
@@ -54,7 +55,7 @@ function fitWideFormulas() {
     var block = getComputedStyle(box.parentNode);
     var room = box.parentNode.clientWidth - parseFloat(block.paddingLeft) - parseFloat(block.paddingRight);
     var wide = svg.getBoundingClientRect().width;
-    if (wide > room + 0.5 && room / wide >= 0.8) {
+    if (wide > room + 0.5 && room / wide >= 0.85) {
       var size = parseFloat(getComputedStyle(box).fontSize);
       box.style.fontSize = (Math.floor(size * room / wide * 10) / 10) + "px";
     }
