@@ -2,7 +2,7 @@
 
 ``build/docs`` is made fresh on every build from the handwritten pages (``docs/``, one file per
 language, ``page.<lang>.md``), the report's assets, the pages the sources produced, their
-figures and MathJax (served from the site itself, so that it works offline). Every page must
+figures and MathJax (vendored in ``docs/assets``, served from the site itself, so that it works offline). Every page must
 exist in every language of :mod:`mdof.i18n`.
 
 The configuration (``mkdocs.yml``) is read by the site engine (:mod:`mdof.report.engine`:
@@ -34,9 +34,8 @@ from mdof.report.messages import BuildError, rel, say
 from mdof.report.sources import figure_targets, rewrite_figures
 
 SOURCE_DATE_EPOCH = "946684800"  # 2000-01-01T00:00:00Z: the "build date" mkdocs writes
+#: MathJax 4, vendored in docs/assets (its SOURCE.txt says which files, from where, their sums).
 MATHJAX_DEST = "assets/javascripts/mathjax"
-# tex-svg.js, plus what it loads on demand: TeX extensions (autoload) and the a11y menu's parts.
-MATHJAX_PARTS = ("tex-svg.js", "input/tex/extensions", "a11y", "sre")
 PRINT_PAGE = "print"
 _LINK = re.compile(r"(!?)\[([^\]\n]*)\]\(([^)\s]+)\)")
 
@@ -119,18 +118,6 @@ def update_figures(figures_dir: Path, entries: list[Path], staged: Path) -> None
             shutil.rmtree(target, ignore_errors=True)
 
 
-def copy_mathjax(staged: Path) -> None:
-    """MathJax, served from the site itself."""
-    mathjax = mathjax_root()
-    for part in MATHJAX_PARTS:
-        src, dst = mathjax / part, staged / MATHJAX_DEST / part
-        if src.is_dir():
-            copy_tree(src, dst)
-        else:
-            dst.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(src, dst)
-
-
 # --------------------------------------------------------------------------- the print page
 
 
@@ -166,11 +153,55 @@ def write_print_pages(staged: Path, config: Any) -> None:
     if order:
         titles = site_names(config)
         report = (config["extra"] or {}).get("report") or {}  # the cover: mkdocs.yml, extra.report
+        where = Path(config["config_file_path"]).name if config.get("config_file_path") else "mkdocs.yml"
         for lang in LANGUAGES:
-            cover = {key: (value.get(lang, "") if isinstance(value, dict) else str(value))
-                     for key, value in report.items()}
+            cover = cover_lines(report, lang, where)
             (staged / f"{PRINT_PAGE}.{lang}.md").write_text(
                 print_page(staged, order, lang, titles.get(lang, ""), cover), encoding="utf-8")
+
+
+#: The cover's fields (``extra.report`` of ``mkdocs.yml``), in the order they are printed.
+COVER_FIELDS = ("course", "author", "professor", "date")
+
+
+def cover_lines(report: dict, lang: str, where: str = "mkdocs.yml") -> dict[str, str]:
+    """The cover's lines in ``lang`` from ``extra.report``: a field is one text for every language
+    or one per language; a field left out, empty or without a text in ``lang`` is left off the
+    cover (never a placeholder). The professor's name is introduced by the catalogue's word; the
+    date, written ``2025-06-13``, is printed as a date of ``lang`` (``13 de junio de 2025``): what
+    is written, never the build's clock, so that two builds give the same bytes."""
+    import datetime
+
+    from mdof import i18n
+
+    unknown = sorted(set(report) - set(COVER_FIELDS))
+    if unknown:
+        raise BuildError(f"{where}: extra.report.{unknown[0]}: not a field of the cover "
+                         f"(the cover takes {', '.join(COVER_FIELDS)})")
+    lines: dict[str, str] = {}
+    for key in COVER_FIELDS:
+        value = report.get(key)
+        if isinstance(value, dict):
+            value = value.get(lang)
+        if value is None or (isinstance(value, str) and not value.strip()):
+            continue
+        if key == "date":
+            if isinstance(value, datetime.datetime):
+                value = value.date()
+            if not isinstance(value, datetime.date):
+                try:
+                    value = datetime.date.fromisoformat(str(value).strip())
+                except ValueError:
+                    raise BuildError(f"{where}: extra.report.date: {str(value)!r} is not a date "
+                                     f"(write it as year-month-day: 2025-06-13)") from None
+            months = i18n.word("chapter", "cover_months", lang).split()
+            lines[key] = i18n.word("chapter", "cover_date", lang).format(
+                day=value.day, month=months[value.month - 1], year=value.year)
+        elif key == "professor":
+            lines[key] = i18n.word("chapter", "cover_professor", lang).format(name=str(value).strip())
+        else:
+            lines[key] = str(value).strip()
+    return lines
 
 
 def print_page(staged: Path, pages: list[str], lang: str, title: str, cover: dict | None = None) -> str:
@@ -203,18 +234,6 @@ def print_page(staged: Path, pages: list[str], lang: str, title: str, cover: dic
         body = re.sub(r"^(#{1,5}) ", r"#\1 ", body, flags=re.M)
         parts.append(f'<div class="print-page" markdown>\n\n{body}\n\n</div>\n')
     return "\n".join(parts)
-
-
-def mathjax_root() -> Path:
-    import importlib.util
-
-    spec = importlib.util.find_spec("mathjax")
-    if spec is None or not spec.submodule_search_locations:
-        raise BuildError("MathJax is missing: the package django-static-mathjax is not installed (make venv)")
-    root = Path(list(spec.submodule_search_locations)[0]) / "static" / "mathjax" / "es5"
-    if not (root / "tex-svg.js").is_file():
-        raise BuildError(f"MathJax's tex-svg.js is not where django-static-mathjax should put it: {root}")
-    return root
 
 
 # --------------------------------------------------------------------------- the site engine and site/
