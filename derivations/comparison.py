@@ -82,14 +82,14 @@ say(es=table(rows["es"], ["sistema", "n", "reacciones eliminadas", "relación", 
 #
 # Lo que la construcción del informe comprobó en cada sistema para afirmar que los dos métodos
 # dan las mismas aceleraciones: primero en estados de prueba (posiciones y velocidades elegidas
-# al azar), después en forma exacta. Volver a [cómo se hizo este informe](../about.md).
+# al azar), después en forma exacta.
 
 # %% [markdown] tags=["en"]
 # # The agreement checks, system by system
 #
 # What the build of the report checked on each system before saying that both methods give the
 # same accelerations: first at test states (positions and velocities chosen at random), then
-# exactly. Back to [how this report was made](../about.md).
+# exactly.
 
 # %%
 from mdof.i18n import LANGUAGES

@@ -181,7 +181,8 @@ def test_a_gear_pair_lagrange_page_gives_the_equivalent_shaft(project):
         page = article(root / "lagrange" / "gear_pair.html")
         for words in said[lang]:
             assert words in page, (lang, words)
-        assert r"J_{eq} &amp;= M_{11} = J_1 + J_2 \left(\frac{r_1}{r_2}\right)^{2}" in page, lang
+        # the site's screen form (mdof.report.screen) sets each row of the aligned block alone
+        assert r"J_{eq} = M_{11} = J_1 + J_2 \left(\frac{r_1}{r_2}\right)^{2}" in page, lang
         assert "F_{P}" in article(root / "fbd" / "gear_pair.html"), lang
 
 

@@ -2,7 +2,7 @@
 the rows are joined for MathJax 4 to break at the column; the print page keeps them."""
 from __future__ import annotations
 
-from mdof.report.literate import broken
+from mdof.report.lines import broken
 from mdof.report.screen import screen_form, screen_page, write_screen_forms
 
 #: The first balance of example 7.3's rod (ΣM_G), as the narration writes its pieces.

@@ -401,6 +401,7 @@ def test_mkdocs_yml_navigation_and_languages():
         "Resultados",
         "Ejemplos del capítulo",
         "Cómo se hizo este informe",
+        "Las comprobaciones de la concordancia, sistema por sistema",
     ]
     assert nav[1]["Método del diagrama de cuerpo libre"] == [
         {"Procedimiento": "fbd/index.md"}, {"Sistema 1": "fbd/sistema_1.md"}, {"Sistema 2": "fbd/sistema_2.md"}

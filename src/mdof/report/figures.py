@@ -94,26 +94,31 @@ def figure(
         share_mathtext()
     layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
     narrow_layouts: dict = {}
-    for lang in LANGUAGES:
-        def save(variant: str, layouts: dict) -> Path:
-            # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
-            with paused_collector():
-                with one_layout(layouts), (narrow_page() if variant else contextlib.nullcontext()):
-                    fig = draw(lang)
-                if not isinstance(fig, Figure):
-                    raise TypeError(
-                        f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
-                        "expected a matplotlib Figure"
-                    )
-                # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
-                return save_svg(fig, folder / f"{name}{variant}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}{variant.replace('.', '-')}",
-                                store=store, context=context)
 
-        wide = save("", layouts)
-        images = _images(name, stem, lang, _alt(captions[lang]), width, wide, lambda: save(".narrow", narrow_layouts))
+    def save(lang: str, variant: str, layouts: dict) -> Path:
+        # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
+        with paused_collector():
+            with one_layout(layouts), (narrow_page() if variant else contextlib.nullcontext()):
+                fig = draw(lang)
+            if not isinstance(fig, Figure):
+                raise TypeError(
+                    f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
+                    "expected a matplotlib Figure"
+                )
+            # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
+            return save_svg(fig, folder / f"{name}{variant}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}{variant.replace('.', '-')}",
+                            store=store, context=context)
+
+    wide = {lang: save(lang, "", layouts) for lang in LANGUAGES}
+    # One decision for every language (the pages of both say the same): a figure wider than a
+    # phone's page in any language gets its narrow arrangement in each.
+    narrow = _wider_than_a_phone(wide.values())
+    for lang in LANGUAGES:
+        if narrow:
+            save(lang, ".narrow", narrow_layouts)
         _emit(
             f'<figure markdown="span">\n'
-            f'{images}\n'
+            f'{_images(name, stem, lang, _alt(captions[lang]), width, narrow)}\n'
             # The figure's number comes from the builder, page by page (mdof.report.numbering).
             f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
             f"</figure>",
@@ -126,19 +131,23 @@ def figure(
         write_whole(mathtext_record(kept, stem), recorded_mathtext().encode())
 
 
-def _images(name: str, stem: str, lang: str, alt: str, width: str | None, wide: Path, narrow: Callable[[], Path]) -> str:
-    """The figure's image, and for one wider than a phone's page its narrow arrangement beside it
-    (``narrow()`` draws it within :func:`mdof.draw.layout.narrow_page`, saved as
-    ``<name>.narrow.<lang>.svg``): the site's stylesheet shows the narrow one on a narrow screen
-    and the wide one elsewhere and on paper (classes ``figure-wide``, ``figure-narrow``)."""
+def _wider_than_a_phone(svgs) -> bool:
+    """Whether a figure, as saved (one SVG per language), is wider than a phone's page."""
     from mdof.draw.layout import NARROW
     from mdof.draw.svg import width_of
 
+    return any(width_of(svg) > NARROW + 0.2 for svg in svgs)
+
+
+def _images(name: str, stem: str, lang: str, alt: str, width: str | None, narrow: bool) -> str:
+    """The figure's image, and with ``narrow`` (a figure wider than a phone's page) its narrow
+    arrangement beside it (drawn within :func:`mdof.draw.layout.narrow_page`, saved as
+    ``<name>.narrow.<lang>.svg``): the site's stylesheet shows the narrow one on a narrow screen
+    and the wide one elsewhere and on paper (classes ``figure-wide``, ``figure-narrow``)."""
     size = f'width="{width}" ' if width else ""
     src = f"{FIGURE_PREFIX}{stem}/{name}.{lang}.svg"
-    if width_of(wide) <= NARROW + 0.2:  # it fits a phone as it is
+    if not narrow:  # it fits a phone as it is
         return f"![{alt}]({src})" + (f"{{ {size.strip()} }}" if width else "")
-    narrow()
     return (f"![{alt}]({src}){{ {size}.figure-wide }}\n"
             f"![{alt}]({FIGURE_PREFIX}{stem}/{name}.narrow.{lang}.svg){{ {size}.figure-narrow }}")
 

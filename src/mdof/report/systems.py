@@ -327,6 +327,7 @@ def navigation(systems: list[System], pages: set[str]) -> dict[str, list]:
             section("nav_results", "results", ("nav_summary", f"results/{INDEX}")),
             section("nav_examples", "examples"),
             entry("nav_about", "about"),  # how the report was made: last, apart from the physics
+            entry("nav_checks", "about/checks"),  # the agreement checks of every system, for a grader
         ]
         navs[lang] = [item for item in nav if item]
     return navs

@@ -12,6 +12,7 @@ nav_results: 'Results'
 nav_summary: 'Summary'
 nav_examples: 'Chapter examples'
 nav_about: 'How this report was made'
+nav_checks: 'The agreement checks, system by system'
 
 # -- a generated chapter
 fbd_title: '{title} — free-body diagrams'

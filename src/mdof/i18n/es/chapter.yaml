@@ -12,6 +12,7 @@ nav_results: 'Resultados'
 nav_summary: 'Resumen'
 nav_examples: 'Ejemplos del capítulo'
 nav_about: 'Cómo se hizo este informe'
+nav_checks: 'Las comprobaciones de la concordancia, sistema por sistema'
 
 # -- a generated chapter
 fbd_title: '{title} — diagrama de cuerpo libre'
