@@ -262,6 +262,19 @@ def test_mdof_new_refuses_to_overwrite(tmp_path):
         assert re.search(rf"^{section}:", text, re.M), section
 
 
+def test_mdof_new_beside_a_script_that_is_no_literate_source(tmp_path):
+    """A folder of one's own beside a plain script takes the file; a `systems/` folder, whose
+    parent a build reads as its sources, gets one line naming the script a build would refuse
+    (it was a traceback from the sources reader)."""
+    (tmp_path / "helper.py").write_text("print('hi')\n", encoding="utf-8")
+    own = run_cli("new", "beside", "--dir", tmp_path / "mine")
+    assert own.returncode == 0 and (tmp_path / "mine" / "beside.yaml").is_file(), own.stderr
+    build = run_cli("new", "beside", "--dir", tmp_path / "systems")
+    assert build.returncode == 2 and "Traceback" not in build.stderr
+    assert build.stderr.count("\n") == 1 and "helper.py" in build.stderr and "page=" in build.stderr
+    assert not (tmp_path / "systems" / "beside.yaml").exists()
+
+
 def test_the_order_of_the_systems():
     from mdof.report.systems import order_key
 

@@ -148,9 +148,15 @@ def write(name: str, folder: Path, lang: str = DEFAULT) -> Path:
     """Write ``folder/<name>.yaml``; a FileExistsError when it exists, a ValueError for a bad name."""
     if not NAME.fullmatch(name):
         raise ValueError(f"{name!r} is not a system name (a letter, then letters, digits and _)")
+    from mdof.report.messages import BuildError
     from mdof.report.systems import reserved_names  # the names make report refuses, found as it finds them
 
-    taken = reserved_names(Path(folder).parent).get(name.lower())
+    taken = None
+    if Path(folder).name == "systems":  # a build's folder of models: its parent holds the sources
+        try:
+            taken = reserved_names(Path(folder).parent).get(name.lower())
+        except BuildError as exc:  # a source make report would refuse as well
+            raise ValueError(f"the names the report takes cannot be checked: {exc}") from None
     if taken:
         raise ValueError(f"{name!r} is {taken}: choose another NAME")
     target = Path(folder) / f"{name}.yaml"
