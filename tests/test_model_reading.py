@@ -286,6 +286,20 @@ def test_a_direction_that_moves_is_refused(case, variant):
     assert str(error) == f"{stem}.yaml: {entry}: field '{field}': a direction must be fixed (no coordinate, no t)"
 
 
+@pytest.mark.parametrize("case", list(DIRECTIONS))
+def test_a_direction_whose_sense_depends_on_the_parameters_is_refused(case):
+    """[k − m, 0] points one way when k > m and the other when k < m: it was read as
+    (k − m)/|k − m|, so a force or an axis flipped with the values given in `analysis:` while the
+    figures and the words kept one sense. It is refused at reading, naming the entry and the field."""
+    stem, path, _, entry, field, _ = DIRECTIONS[case]
+    data = model_data(stem)
+    names = list(data["parameters"])
+    put(data, path, [f"{names[0]} - {names[1]}", 0])
+    error = raised(data, f"{stem}.yaml")
+    assert (error.entry, error.field) == (entry, field)
+    assert "the sense of this direction depends on the parameters" in str(error) and "\n" not in str(error)
+
+
 IMAGINARY = {
     # [2√−1, 1] has a real length √3: it passed as a force with an imaginary part ("the methods
     # agree"); [√−1, 2] ended in a TypeError, [√−1, 1] was called the zero vector.

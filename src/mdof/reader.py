@@ -276,6 +276,10 @@ class _Reader:
             self.fail("a direction cannot be the zero vector", entry, field)
         if (v.free_symbols & self._coordinate_set()) or t in v.free_symbols:
             self.fail("a direction must be fixed (no coordinate, no t)", entry, field)
+        if n.has(sp.Abs):  # its sense would change with the parameters' values, silently
+            self.fail(f"the sense of this direction depends on the parameters (its length is {n}): "
+                      "write one whose sense is fixed, e.g. [1, 0], and put a sign in the magnitude",
+                      entry, field)
         return (v / n).applyfunc(sp.simplify)
 
     def positive(self, value: Any, entry: str, field: str, what: str) -> sp.Expr:
