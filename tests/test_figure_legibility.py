@@ -245,9 +245,9 @@ def test_a_wide_figure_is_emitted_with_its_narrow_arrangement(tmp_path, monkeypa
     literate.figure("wide", draw, caption="A")
     literate.figure("small", small, caption="B")
     out = capsys.readouterr().out
-    assert "![A](@figures/unit/wide.en.svg){ .figure-wide }" in out
-    assert "![A](@figures/unit/wide.narrow.en.svg){ .figure-narrow }" in out
-    assert "![B](@figures/unit/small.en.svg)\n" in out and "small.narrow" not in out
+    assert '![A](@figures/unit/wide.en.svg){ .figure-wide data-gallery="unit.wide" }' in out
+    assert '![A](@figures/unit/wide.narrow.en.svg){ .figure-narrow data-gallery="unit.wide.narrow" }' in out
+    assert '![B](@figures/unit/small.en.svg){ data-gallery="unit.small" }\n' in out and "small.narrow" not in out
     from mdof.draw.svg import width_of
     assert width_of(tmp_path / "unit" / "wide.narrow.es.svg") < 5 < width_of(tmp_path / "unit" / "wide.es.svg")
     assert not (tmp_path / "unit" / "small.narrow.es.svg").exists()

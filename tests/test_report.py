@@ -3,6 +3,7 @@ assertions hold) and the site builds with --strict in both languages; a source w
 deliberately flipped sign stops the build."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -43,6 +44,21 @@ def test_every_figure_a_page_references_exists(report):
                 count += 1
     # schematic, free-body diagrams, modes, free response, frequency response, per system and language
     assert count >= 2 * 2 * 5
+
+
+def test_tapping_a_figure_enlarges_it_alone(report):
+    """Every figure opens in the tap-to-enlarge view (glightbox) as a gallery of its own: one
+    gallery per page swiped through the arrangements the screen hides (a figure wide on a
+    phone came twice, once in each arrangement)."""
+    anchors = 0
+    for page in html_pages(report):
+        text = page.read_text(encoding="utf-8")
+        images = len(re.findall(r'<img [^>]*src="[^"]*figures/', text))
+        galleries = re.findall(r'<a [^>]*class="glightbox"[^>]*data-gallery="([^"]+)"', text)
+        assert len(galleries) == images, page
+        assert len(set(galleries)) == len(galleries), (page, galleries)
+        anchors += len(galleries)
+    assert anchors >= 2 * 2 * 5
 
 
 def test_pages_show_the_agreement_and_the_equations(report):

@@ -143,13 +143,17 @@ def _images(name: str, stem: str, lang: str, alt: str, width: str | None, narrow
     """The figure's image, and with ``narrow`` (a figure wider than a phone's page) its narrow
     arrangement beside it (drawn within :func:`mdof.draw.layout.narrow_page`, saved as
     ``<name>.narrow.<lang>.svg``): the site's stylesheet shows the narrow one on a narrow screen
-    and the wide one elsewhere and on paper (classes ``figure-wide``, ``figure-narrow``)."""
+    and the wide one elsewhere and on paper (classes ``figure-wide``, ``figure-narrow``).
+
+    Each image is a gallery of its own for the tap-to-enlarge view (glightbox's
+    ``data-gallery``): in one gallery for the page, swiping went through the arrangements the
+    screen hides, so a phone showed every figure twice."""
     size = f'width="{width}" ' if width else ""
     src = f"{FIGURE_PREFIX}{stem}/{name}.{lang}.svg"
     if not narrow:  # it fits a phone as it is
-        return f"![{alt}]({src})" + (f"{{ {size.strip()} }}" if width else "")
-    return (f"![{alt}]({src}){{ {size}.figure-wide }}\n"
-            f"![{alt}]({FIGURE_PREFIX}{stem}/{name}.narrow.{lang}.svg){{ {size}.figure-narrow }}")
+        return f'![{alt}]({src}){{ {size}data-gallery="{stem}.{name}" }}'
+    return (f'![{alt}]({src}){{ {size}.figure-wide data-gallery="{stem}.{name}" }}\n'
+            f'![{alt}]({FIGURE_PREFIX}{stem}/{name}.narrow.{lang}.svg){{ {size}.figure-narrow data-gallery="{stem}.{name}.narrow" }}')
 
 
 def mathtext_record(store: str | Path, stem: str) -> Path:
