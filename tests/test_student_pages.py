@@ -98,3 +98,102 @@ def test_sistema_1s_agreement_is_said_once_without_the_test_states(capsys, monke
 def test_the_checks_page_is_written_by_the_comparison_source():
     text = (SYSTEMS.parent / "comparison.py").read_text(encoding="utf-8")
     assert 'page="about/checks"' in text and "R.agreement_checks(d, lang)" in text
+
+
+def _page(capsys, monkeypatch, call):
+    """What a narration call shows, per language (run outside a kernel, with no figure drawn)."""
+    from mdof.report import literate
+
+    monkeypatch.delenv(literate.ENV_STEM, raising=False)
+    monkeypatch.setattr(R, "figure", lambda *a, **k: None)
+    call()
+    out = capsys.readouterr().out
+    return {lang: "".join(part.split("-->", 1)[1] for part in out.split("<!-- ")[1:]
+                          if part.startswith((lang, "es+en")))
+            for lang in ("es", "en")}
+
+
+def test_sistema_2s_kinematics_derives_a_G_and_why_P_moves_two_thirds_L_sin_theta(capsys, monkeypatch):
+    """Before ΣF = m a_G: the rod's G at ½L from the pin, its acceleration by the chain rule, and
+    P at ⅔L along the rod, so x_P = ⅔L sin θ (the spring's elongation x₁ − ⅔L sin θ); in both
+    languages, before the first balance."""
+    import sympy as sp
+
+    d = _derive("sistema_2")
+    m = d.model
+    rod = m.body("rod")
+    θ, L = m.q[0], next(p.symbol for p in m.parameters if p.name == "L")
+    θd, θdd = m.qd[0], m.qdd[0]
+    rows = R.kinematics_rows(d, rod)
+    # by hand: G at (½L sin θ, −½L cos θ), P at (⅔L sin θ, −⅔L cos θ) from the pin O
+    a_Gx = sp.Rational(1, 2) * L * (θdd * sp.cos(θ) - θd**2 * sp.sin(θ))
+    expected = [rf"x_G &= {R.tex(d, L * sp.sin(θ) / 2)}",
+                rf"a_{{Gx}} = \ddot{{x}}_G &= {R.tex(d, a_Gx)}",
+                rf"x_{{P}} &= {R.tex(d, 2 * L * sp.sin(θ) / 3)}",
+                rf"\dot{{x}}_{{P}} &= {R.tex(d, 2 * L * θd * sp.cos(θ) / 3)}",
+                r"\omega &= \dot{\theta}, \qquad \alpha = \ddot{\theta}"]
+    for line in expected:
+        assert any(row.startswith(line) for row in rows), (line, rows)
+    # the a_G the balance ΣF_x = m a_Gx uses is the one derived here
+    bal = next(b for b in d.fbd.balances if b.body == "rod" and b.axis == "x")
+    assert sp.expand(bal.effective - rod.mass * a_Gx) == 0
+    page = _page(capsys, monkeypatch, lambda: R.fbd_section(d))
+    for lang, heading, body in (("es", "### Cinemática", "**Barra**: centro de masa $G$ y punto $P$."),
+                                ("en", "### Kinematics", "**Rod**: mass centre $G$ and point $P$.")):
+        text = page[lang]
+        assert heading in text and body in text, text[:2000]
+        assert text.index(heading) < text.index(expected[2]) < text.index(r"\sum F_x = m\,a_{Gx}:")
+    # block 2 moves with x₂ alone
+    assert R.kinematics_rows(d, m.body("b2"))[2].startswith(r"a_{Gx} = \ddot{x}_G &= \ddot{x}_{2}")
+
+
+def test_example_7_3s_second_bar_moves_with_the_cart_and_both_angles():
+    """Bar BC hangs from B at the end of bar AB on the cart: x_G = x + L sin θ₁ + ½L sin θ₂, and
+    B, where the pin's force acts, at x + L sin θ₁; the cart's points listed, no fixed point."""
+    import sympy as sp
+
+    d = _derive("example_7_3")
+    m = d.model
+    x, θ1, θ2 = m.q
+    L = next(p.symbol for p in m.parameters if p.name == "L")
+    rows = R.kinematics_rows(d, m.body("bar2"))
+    assert rows[0] == rf"x_G &= {R.tex(d, x + L * sp.sin(θ1) + L * sp.sin(θ2) / 2)}", rows
+    assert rf"x_{{B}} &= {R.tex(d, x + L * sp.sin(θ1))}, \qquad y_{{B}} = {R.tex(d, -L * sp.cos(θ1))}" in rows
+    assert R.force_points(d, m.body("bar1")) == ["A", "B"]
+    assert "W" not in R.force_points(d, m.body("cart"))  # the wall's end of the spring is fixed
+
+
+def test_sistema_2s_moment_is_force_times_arm():
+    """ΣM_O on the rod: the spring's force as its table writes it times its arm ⅔L cos θ, the
+    weight times ½L sin θ; not k(⅔L x₁ cos θ − 4/9 L² cos θ sin θ)."""
+    d = _derive("sistema_2")
+    bal = next(b for b in d.fbd.balances if b.axis == "M")
+    pieces = R.balance_pieces(d, bal)
+    assert pieces == [r"k\left(x_1 - \frac{2}{3} L \sin {\theta}\right) \cdot \frac{2}{3} L \cos {\theta}",
+                      r"- m g \cdot \frac{1}{2} L \sin {\theta}"], pieces
+    spring = next(f for f, _ in bal.terms if f.kind == "spring")
+    assert R.term(d, spring, spring.magnitude)[1] in pieces[0]  # the force as in its table
+
+
+def test_each_moment_is_its_force_times_the_arm_the_engine_gives():
+    """For every moment balance of the shipped systems and the fixtures, force × arm adds up to
+    the balance's contribution (the arm is the engine's, not the page's), and the car of 7.2
+    shows its spring at C times c cos θ."""
+    from mdof.zero import is_zero
+
+    fixtures = SYSTEMS.parent.parent / "tests" / "fixtures" / "systems"
+    bodies_that_turn = [SYSTEMS / f"{n}.yaml" for n in ("sistema_2", "example_7_2", "example_7_3")] + [
+        fixtures / f"{n}.yaml" for n in ("bar_held_by_a_spring", "gear_pair", "pinned_bar_torsional_spring",
+                                         "pulley_cable", "rolling_disk", "two_disks_on_a_shaft")]
+    for path in bodies_that_turn:
+        d = mdof.derive(path)
+        for bal in d.fbd.balances:
+            for f, c in bal.terms:
+                arm = bal.arm(f)
+                if bal.axis != "M" or f.direction is None:
+                    assert arm is None
+                else:
+                    assert is_zero(f.magnitude * arm - c), (path.name, f.source)
+    d = _derive("example_7_2")
+    bal = next(b for b in d.fbd.balances if b.axis == "M")
+    assert r"+ k_3\left(x_2 - x_1 - c \sin {\theta}\right) \cdot c \cos {\theta}" in R.balance_pieces(d, bal)

@@ -56,13 +56,23 @@ class Balance:
     """One balance equation of one body: ``external`` = ``effective``.
 
     ``axis`` is ``'x'``, ``'y'`` or ``'M'``; ``about`` names the moment centre
-    (``'G'`` or a pivot point). ``terms`` pairs each force with its contribution.
+    (``'G'`` or a pivot point) and ``centre`` is its position. ``terms`` pairs each force with
+    its contribution.
     """
     body: str
     axis: str
     about: str | None
     terms: list[tuple[Force, sp.Expr]]
     effective: sp.Expr
+    centre: sp.Matrix | None = None
+
+    def arm(self, force: Force) -> sp.Expr | None:
+        """The moment arm of ``force`` about the centre of this moment balance: the signed
+        perpendicular distance ``(r − r_centre) × direction`` (counter-clockwise positive), so
+        that its contribution is ``magnitude · arm``; ``None`` for a force balance or a couple."""
+        if self.axis != "M" or self.centre is None or force.direction is None:
+            return None
+        return expand(trigsimp(expand(cross(force.position - self.centre, force.direction))))
 
     @property
     def external(self) -> sp.Expr:
@@ -156,7 +166,7 @@ class FreeBodyMethod(Route):
                     c = expand(trigsimp(expand(c)))
                     if c != 0:
                         terms.append((f, c))
-                out.append(Balance(b.name, "M", pivot or "G", terms, expand(inertia * α)))
+                out.append(Balance(b.name, "M", pivot or "G", terms, expand(inertia * α), centre))
         n_reactions = sum(len(j.reactions) for j in m.joints)
         n = len(m.coordinates)
         if len(out) != n + n_reactions:

@@ -270,3 +270,22 @@ def element_term(element, model, inner: sp.Expr | None = None, print_=None) -> t
     if isinstance(element.coefficient, sp.Add):
         k = rf"\left({k}\right)"
     return negative, rf"{k}\left({print_(inner)}\right)"
+
+
+def moment_term(force: tuple[bool, str], arm: sp.Expr, print_=None, model=None) -> tuple[bool, str]:
+    """A force's moment as the procedure writes it: the force as its table writes it (``force``,
+    (negative?, LaTeX) as :func:`element_term` gives it) times its arm, with the arm shown,
+    ``k\\left(x_1 - \\frac{2}{3} L \\sin\\theta\\right) \\cdot \\frac{2}{3} L \\cos\\theta``, not
+    the product multiplied out. A negative arm turns the sign; an arm that is a sum is put in
+    parentheses. Returns (negative?, LaTeX)."""
+    print_ = print_ or (lambda e: latex(e, **settings(model)))
+    negative, body = force
+    arm = sp.factor(arm)
+    if arm.could_extract_minus_sign():
+        arm, negative = -arm, not negative
+    if arm == 1:
+        return negative, body
+    shown = print_(arm)
+    if isinstance(arm, sp.Add):
+        shown = rf"\left({shown}\right)"
+    return negative, rf"{body} \cdot {shown}"

@@ -28,10 +28,14 @@ from mdof.report.lines import BUDGET, broken, signed, width
 from mdof.report.literate import figure, md, say
 from mdof.report.markup import eq, latex, table
 from mdof.statics import deflection_latex, plus_deflection
+from mdof.zero import is_zero
 from mdof.report.numbering import figure_ref, label, ref, refs
 
 #: The room, in em, an equation's number takes at the right margin.
 TAG = 2.5
+#: The widest row, in em, that holds a position's (or velocity's) x and y side by side; a wider
+#: pair is written one component per row, as a student does with a long acceleration.
+PAIR = 24.0
 
 
 
@@ -86,6 +90,29 @@ def term(d, f, c) -> tuple[bool, str]:
     if c.could_extract_minus_sign():
         return True, tex(d, -c)
     return False, tex(d, c)
+
+
+def moment(d, bal, f, c) -> tuple[bool, str]:
+    r"""(negative?, LaTeX) of one force's moment in a moment balance as force × arm, the force as
+    its table writes it and the arm shown (:func:`mdof.writing.moment_term`):
+    ``k\left(x_1 - \frac{2}{3} L \sin\theta\right) \cdot \frac{2}{3} L \cos\theta``, not
+    ``k\left(\frac{2}{3} L x_1 \cos\theta - \frac{4}{9} L^2 \cos\theta \sin\theta\right)``.
+    A couple, or a moment the engine's arm does not give back exactly, is written as before."""
+    arm = bal.arm(f)
+    if arm is None or arm == 0 or not is_zero(f.magnitude * arm - c):
+        return term(d, f, c)
+    negative, body = term(d, f, f.magnitude)
+    if f.element is None and isinstance(sp.factor(f.magnitude), sp.Add):
+        body = rf"\left({body}\right)"
+    return writing.moment_term((negative, body), arm, print_=lambda x: tex(d, x))
+
+
+def balance_pieces(d, bal) -> list[str]:
+    """The signed terms of a balance's external side: each force as its table writes it, in a
+    moment balance times its arm (:func:`moment`)."""
+    if bal.axis != "M":
+        return signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
+    return signed([moment(d, bal, f, c) for f, c in bal.terms])
 
 
 def signed_sum(d, parts, forces=None) -> str:
@@ -358,9 +385,115 @@ def statics_step(d) -> None:
     say(**{lang: words("statics_cancel", lang, turn=words("statics_turn", lang) if turns else "") for lang in LANGUAGES})
 
 
+def _component(d, e) -> str:
+    """One component of a position, velocity or acceleration, factored when that is shorter
+    (``\\frac{1}{2} L \\left(\\ddot\\theta \\cos\\theta - \\dot\\theta^2 \\sin\\theta\\right)``)."""
+    e = sp.expand(e)
+    factored = sp.factor(e)
+    return tex(d, factored if width(tex(d, factored)) <= width(tex(d, e)) else e)
+
+
+def _position(d, e, constant: str) -> str:
+    """A position component: a bare number in it (where the model file placed a block in its
+    sketch, ``at: [2, 0]``) is no length of the problem and is written as the constant
+    ``constant`` (``x_{G0} + x_1``, not ``x_1 + 2``); lengths of the problem stay (``L + x_1``)."""
+    e = sp.expand(e)
+    number = sp.Add(*[t for t in sp.Add.make_args(e) if not t.free_symbols])
+    if number == 0:
+        return _component(d, e)
+    rest = e - number
+    if rest == 0:
+        return constant
+    shown = _component(d, rest)
+    return f"{constant} {shown}" if shown.startswith("-") else f"{constant} + {shown}"
+
+
+def _point_motion(d, r) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    """A point's position r(q, t), its velocity ṙ and its acceleration r̈ (the chain rule over
+    q, q̇ and t, :meth:`mdof.model.Model.dt`)."""
+    m = d.model
+    v = m.dt(r).applyfunc(sp.expand)
+    return r.applyfunc(sp.expand), v, m.dt(v).applyfunc(sp.expand)
+
+
+def force_points(d, body) -> list[str]:
+    """The named points of ``body`` (other than its mass centre) where a force of its free-body
+    diagram acts and that move: a fixed pivot is left out (its velocity is zero)."""
+    m = d.model
+    out = []
+    for f in d.fbd.forces[body.name]:
+        if f.point == body.name or f.point in out or f.point not in m.points:
+            continue
+        if any(sp.expand(c) != 0 for c in m.dt(f.position)):
+            out.append(f.point)
+    return out
+
+
+def kinematics_rows(d, body) -> list[str]:
+    """The rows of a body's kinematics, as a student writes them before the balances: the
+    position of its mass centre G in terms of the coordinates, its velocity and acceleration
+    (the a_G of ΣF = m a_G), its angular velocity and acceleration (the α of ΣM = I α), and the
+    position and velocity of each moving point where a force acts (the spring's and damper's
+    ends: why P moves ⅔L sin θ). Each row is ``name &= value``, an x and a y component on one
+    row when they fit the line."""
+    m = d.model
+    rows: list[str] = []
+
+    def pair(names, values):
+        (nx, ny), (vx, vy) = names, values
+        one = rf"{nx} &= {vx}, \qquad {ny} = {vy}"
+        if width(one) <= PAIR:
+            rows.append(one)
+        else:
+            rows.extend([rf"{nx} &= {vx}", rf"{ny} &= {vy}"])
+
+    r, v, a = _point_motion(d, body.position)
+    pair(("x_G", "y_G"), [_position(d, c, x) for c, x in zip(r, ("x_{G0}", "y_{G0}"))])
+    pair((r"\dot{x}_G", r"\dot{y}_G"), [_component(d, c) for c in v])
+    pair((r"a_{Gx} = \ddot{x}_G", r"a_{Gy} = \ddot{y}_G"), [_component(d, c) for c in a])
+    ω = sp.expand(m.dt(body.angle))
+    if body.kind == "rigid" and ω != 0:
+        rows.append(rf"\omega &= {_component(d, ω)}, \qquad \alpha = {_component(d, m.dt(ω))}")
+    for p in force_points(d, body):
+        r, v, _ = _point_motion(d, m.position(p))
+        pair((f"x_{{{p}}}", f"y_{{{p}}}"), [_position(d, c, x) for c, x in zip(r, (f"x_{{{p}0}}", f"y_{{{p}0}}"))])
+        pair((rf"\dot{{x}}_{{{p}}}", rf"\dot{{y}}_{{{p}}}"), [_component(d, c) for c in v])
+    return rows
+
+
+def _named_points(points: list[str], lang: str) -> str:
+    """``punto $P$``, ``puntos $A$, $B$ y $C$``: the points named as a sentence lists them."""
+    if not points:
+        return ""
+    names = [f"${p}$" for p in points]
+    listed = names[0] if len(names) == 1 else f"{', '.join(names[:-1])} {words('list_and', lang)} {names[-1]}"
+    return words("kinematics_point" if len(names) == 1 else "kinematics_points", lang, names=listed)
+
+
+def kinematics_step(d) -> None:
+    """Before the balances, the kinematics they use, body by body (:func:`kinematics_rows`):
+    every position derived from the model's coordinates, every rate by the engine's chain rule."""
+    m = d.model
+    shown = {b.name: kinematics_rows(d, b) for b in m.bodies}
+    # the sentence on a placement constant x_{G0} only where a position holds one
+    placed = any(re.search(r"_\{\w+0\}", row) for rows in shown.values() for row in rows)
+    say(**{lang: f"### {words('kinematics_heading', lang)}\n\n"
+                 + words("kinematics_intro", lang, placement=" " + words("kinematics_placement", lang) if placed else "")
+           for lang in LANGUAGES})
+    for b in m.bodies:
+        points = force_points(d, b)
+        say(**{lang: words("kinematics_body" + ("_points" if points else ""), lang,
+                           body=f"**{plain.markdown(upper_first(name(d, b.name, lang)))}**",
+                           points=_named_points(points, lang))
+               for lang in LANGUAGES})
+        md("$$ \\begin{aligned} " + r" \\ ".join(shown[b.name]) + " \\end{aligned} $$")
+
+
 def fbd_section(d):
     m, fbd = d.model, d.fbd
     balances: dict[int, str] = {}  # balance index -> its equation label
+    arms_said = False
+    kinematics_step(d)
     statics_step(d)
     # The caption names only what the diagrams hold (reactions, effective forces), as drawn.
     figure("dcl", lambda lang: draw.plot_free_bodies(fbd, lang=lang),
@@ -384,7 +517,7 @@ def fbd_section(d):
             if not bal.terms and bal.effective == 0:
                 continue
             balances[j] = f"bal-{j + 1}"
-            lhs = signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
+            lhs = balance_pieces(d, bal)
             head = balance_head(d, bal)
             rhs = tex(d, sp.factor(bal.effective)) if bal.effective != 0 else "0"
             one = broken(lhs, rhs=rhs, head=head + r"\quad", budget=BUDGET - TAG)
@@ -396,6 +529,10 @@ def fbd_section(d):
                 body = broken(pieces, lhs=first, groups=groups).replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "")
                 one = r"\begin{aligned} " + " \\\\ ".join(rows + [body if "&" in body else body.replace(" = ", " &= ", 1)]) + r" \end{aligned}"
             md(numbered(one, balances[j]))
+            if bal.axis == "M" and not arms_said and any(bal.arm(f) for f, _ in bal.terms):
+                # force × arm, said once at the first moment balance that has an arm
+                arms_said = True
+                say_words("moments_as_arms", centre=bal.about)
         pivot = fbd.pivot(b.name)
         if pivot:
             say_words("pivot_note", pivot=pivot)
