@@ -101,10 +101,11 @@ def test_the_checks_page_is_written_by_the_comparison_source():
 
 
 def _page(capsys, monkeypatch, call):
-    """What a narration call shows, per language (run outside a kernel, with no figure drawn)."""
+    """What a narration call shows, per language (run outside a kernel, with no figure drawn), its
+    equation labels and references left as the builder receives them."""
     from mdof.report import literate
 
-    monkeypatch.delenv(literate.ENV_STEM, raising=False)
+    monkeypatch.setenv(literate.ENV_STEM, "student_pages")
     monkeypatch.setattr(R, "figure", lambda *a, **k: None)
     call()
     out = capsys.readouterr().out
@@ -197,3 +198,33 @@ def test_each_moment_is_its_force_times_the_arm_the_engine_gives():
     d = _derive("example_7_2")
     bal = next(b for b in d.fbd.balances if b.axis == "M")
     assert r"+ k_3\left(x_2 - x_1 - c \sin {\theta}\right) \cdot c \cos {\theta}" in R.balance_pieces(d, bal)
+
+
+def test_example_7_3s_moments_about_G_are_said_to_be_combinations_of_lagranges(capsys, monkeypatch):
+    """7.3's free-body equation of θ₁ (moments about the moving G of bar AB) reads −(3/2) m g L θ₁:
+    the pages say it is no stiffness and show the row as R(0)'s combination of Lagrange's linear
+    equations (the engine's relation), in both languages; a row of the matrix form with the
+    opposite sign to its equation is said so. sistema_2 (R = I) says none of it."""
+    from mdof.report import numbering
+    from mdof.report.numbering import ref
+
+    d = _derive("example_7_3")
+    R0 = d.agreement.relation_at_rest
+    page = _page(capsys, monkeypatch, lambda: (R.fbd_section(d), R.lagrange_section(d), R.agreement_section(d)))
+    theta1 = d.model.coordinates[1].latex
+    # the row of θ₁ turned as the free-body page writes it (its first term positive)
+    sign = -1 if R.turned(d, R.linear_rows(d.linear_fbd)[1]) else 1
+    combination = " ".join(R.signed([(c.could_extract_minus_sign(), (f"{R.tex(d, -c if c.could_extract_minus_sign() else c)} \\cdot " if abs(c) != 1 else "") + ref(f"lag-lin-{j + 1}"))
+                                     for j, c in enumerate(sign * R0[1, :]) if c != 0]))
+    assert combination.startswith(r"L \cdot @eq:lag-lin-1") and combination.endswith(ref("lag-lin-2")), combination
+    for lang, said, stiffness, turned in (
+            ("es", f"no es la ecuación de Lagrange de ${theta1}$", "no es una rigidez", "cambiada de signo"),
+            ("en", f"is not Lagrange's equation of ${theta1}$", "is no stiffness", "with its sign changed")):
+        text = page[lang]
+        assert said in text and stiffness in text and turned in text, text[-4000:]
+        assert f"&= {combination}" in text, text[-4000:]
+        assert r"- \frac{3}{2} m g L" in text.split(stiffness)[0][-200:]
+        numbering.resolve(text.replace("@fig:dcl", "1"), lang)  # every reference on the page it names
+    d2 = _derive("sistema_2")
+    page = _page(capsys, monkeypatch, lambda: (R.fbd_section(d2), R.lagrange_section(d2), R.agreement_section(d2)))
+    assert "no es una rigidez" not in page["es"] and "cambiada de signo" not in page["es"]

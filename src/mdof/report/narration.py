@@ -21,6 +21,7 @@ from mdof import draw, i18n, plain, writing
 from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
+from mdof.linear import rows as linear_rows
 from mdof.linear import (damped_free_response, damped_modes, frequency_response, integrate_free_response,
                          modal_damping_ratios, modal_free_response, proportional_damping)
 from mdof.report.checks import require
@@ -177,6 +178,27 @@ def expr_pieces(d, expr) -> tuple[list[str], list[int]]:
     return signed([(n, b) for n, b, _ in written]), [group(v) for _, _, v in written]
 
 
+def turned(d, expr) -> bool:
+    """Whether :func:`equation_tex` writes ``expr = 0`` turned (times −1): its first term, in a
+    student's order, is negative."""
+    m = d.model
+    coords = set(m.q) | set(m.qd) | set(m.qdd)
+    left = sp.Add(*[t for t in sp.Add.make_args(sp.expand(expr)) if t.free_symbols & coords])
+    terms = writing.terms(left, **_options(d))
+    return bool(terms) and terms[0].could_extract_minus_sign()
+
+
+def turned_rows(d, shown_exprs, names: list[str], matrix: str) -> None:
+    """Where an equation is written turned (:func:`turned`) and its row of the matrix form keeps
+    the sign the method gives it (its own acceleration's coefficient positive), say so: row 3 of
+    example 7.3's (15) is (14) times −1."""
+    for i, e in enumerate(shown_exprs):
+        if turned(d, e):
+            say(**{lang: words("matrix_row_turned", lang, row=i + 1, matrix=ref(matrix), equation=ref(names[i]),
+                               acceleration=tex(d, d.model.qdd[i]))
+                   for lang in LANGUAGES})
+
+
 def equation_tex(d, expr, budget: float = BUDGET) -> str:
     """``expr = 0`` as a student writes it: terms with the coordinates on the left, inertia then
     damping then stiffness, grouped by coordinate; inputs (terms without coordinates) on the
@@ -186,8 +208,7 @@ def equation_tex(d, expr, budget: float = BUDGET) -> str:
     coords = set(m.q) | set(m.qd) | set(m.qdd)
     left = sp.Add(*[t for t in sp.Add.make_args(e) if t.free_symbols & coords])
     right = -(e - left)
-    terms = writing.terms(left, **_options(d))
-    if terms and terms[0].could_extract_minus_sign():
+    if turned(d, e):
         left, right = -left, -right
     pieces, groups = expr_pieces(d, left)
     return broken(pieces, groups=groups, rhs=tex(d, right) if right != 0 else "0", budget=budget)
@@ -465,9 +486,15 @@ def _named_points(points: list[str], lang: str) -> str:
     """``punto $P$``, ``puntos $A$, $B$ y $C$``: the points named as a sentence lists them."""
     if not points:
         return ""
-    names = [f"${p}$" for p in points]
-    listed = names[0] if len(names) == 1 else f"{', '.join(names[:-1])} {words('list_and', lang)} {names[-1]}"
-    return words("kinematics_point" if len(names) == 1 else "kinematics_points", lang, names=listed)
+    return words("kinematics_point" if len(points) == 1 else "kinematics_points", lang,
+                 names=_listed([f"${p}$" for p in points], lang))
+
+
+def _listed(items: list[str], lang: str) -> str:
+    """``a``, ``a y b``, ``a, b y c``: items as a sentence lists them in ``lang``."""
+    if len(items) < 2:
+        return "".join(items)
+    return f"{', '.join(items[:-1])} {words('list_and', lang)} {items[-1]}"
 
 
 def kinematics_step(d) -> None:
@@ -565,10 +592,21 @@ def fbd_section(d):
         md(equation(d, e.lhs, tag))
     lin = d.linear_fbd
     shown = linearised_steps(d, lin, [e.lhs for e in fbd.equations], "fbd", eom)
+    R0 = d.agreement.relation_at_rest
+    if R0 is not None and not d.agreement.identity:
+        n = len(m.q)
+        mixed = [i for i in range(n) if any(R0[i, j] != (1 if i == j else 0) for j in range(n))]
+        if mixed:
+            names = shown or eom
+            say(**{lang: words("fbd_combination_rows" + ("" if len(mixed) > 1 else "_one"), lang,
+                               equations=_listed([ref(names[i]) for i in mixed], lang),
+                               coordinates=_listed([f"${m.coordinates[i].latex}$" for i in mixed], lang))
+                   for lang in LANGUAGES})
     symmetric = lin.M == lin.M.T and lin.K == lin.K.T and lin.C == lin.C.T
     matrix_form(shown or eom, linearised=bool(shown),
                 note="" if symmetric else "fbd_not_symmetric")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "fbd-matrix"))
+    turned_rows(d, linear_rows(lin) if shown else [e.lhs for e in fbd.equations], shown or eom, "fbd-matrix")
 
 
 def matrix_form(names: list[str], linearised: bool, note: str = "") -> None:
@@ -579,6 +617,14 @@ def matrix_form(names: list[str], linearised: bool, note: str = "") -> None:
                        note=(" " + words(note, lang)) if note else "") for lang in LANGUAGES})
 
 
+def _nonlinear(d, exact) -> bool:
+    """Whether equations ``exact`` (expressions equal to zero) are not linear in q, q̇, q̈: then
+    their linear form is shown and numbered apart (:func:`linearised_steps`)."""
+    q = list(d.model.q) + list(d.model.qd) + list(d.model.qdd)
+    return any(sp.Poly(sp.expand(e), *q).total_degree() > 1 if sp.expand(e).is_polynomial(*q) else True
+               for e in exact)
+
+
 def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
     """Between the exact equations and the matrix form, what a grader looks for: the small-motion
     substitutions used and the linear scalar equations they leave (nothing when the equations
@@ -586,10 +632,7 @@ def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
     the linear ones (``[]`` when nothing was shown)."""
     from mdof.linear import rows
 
-    q = list(d.model.q) + list(d.model.qd) + list(d.model.qdd)
-    nonlinear = any(sp.Poly(sp.expand(e), *q).total_degree() > 1 if sp.expand(e).is_polynomial(*q) else True
-                    for e in exact)
-    if not nonlinear:
+    if not _nonlinear(d, exact):
         return []
     trig = any(e.has(sp.sin, sp.cos) for e in exact)
     q = set(d.model.q)
@@ -646,6 +689,7 @@ def lagrange_section(d):
     shown = linearised_steps(d, lin, [t.lhs for t in lag.terms], "lag", eom)
     matrix_form(shown or eom, linearised=bool(shown), note="lagrange_symmetric")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "lag-matrix"))
+    turned_rows(d, linear_rows(lin) if shown else [t.lhs for t in lag.terms], shown or eom, "lag-matrix")
     equivalent_shaft(d)
 
 
@@ -760,6 +804,66 @@ def agreement_section(d):
            + words("identity_note" if a.identity else "combination_note", lang) for lang in LANGUAGES})
     if not a.identity:
         md(f"$$ \\mathbf{{R}}(0) = {tex(d, a.relation_at_rest)} $$")
+        combinations(d)
+
+
+def _balance_words(d, bal, lang: str) -> str:
+    """What a balance is, in words: the moments about the body's mass centre G (or a pivot), or
+    the sum of forces along x or y."""
+    if bal.axis in "xy":
+        return words("balance_forces", lang, axis=bal.axis)
+    if bal.about == "G":
+        return words("balance_moments_G", lang)
+    return words("balance_moments_about", lang, point=bal.about)
+
+
+def combinations(d) -> None:
+    """Each free-body equation that is not the Lagrange equation of its coordinate (a row of
+    R(0) other than the identity's: moments taken about a moving centre of mass, as in the
+    chapter's example 7.3), said so and shown as the combination of Lagrange's linear equations
+    that it is, with R(0)'s coefficients (the engine's relation, :class:`mdof.compare.Agreement`);
+    where that mixes a coordinate's stiffness with the other coordinates' equations (a negative
+    coefficient where Lagrange's is positive), said what the coefficient is not."""
+    m, a = d.model, d.agreement
+    R0 = a.relation_at_rest
+    if R0 is None:
+        return
+    from mdof.linear import rows
+
+    fbd_rows, lag_rows = rows(d.linear_fbd), rows(d.linear)
+    prefix = "lag-lin" if _nonlinear(d, [t.lhs for t in d.lagrange.terms]) else "lag"
+    n = len(m.q)
+    for i in range(n):
+        if all(R0[i, j] == (1 if i == j else 0) for j in range(n)):
+            continue
+        combination = sp.Add(*[R0[i, j] * lag_rows[j] for j in range(n)])
+        require(sp.expand(fbd_rows[i] - combination) == 0, system=m.name,
+                check=f"free-body equation {i + 1} as R(0)'s combination of Lagrange's",
+                detail=f"{sp.expand(fbd_rows[i] - combination)} left over")
+        # the row as the free-body page writes it: turned when its first term is negative
+        row, turn = (-fbd_rows[i], -1) if turned(d, fbd_rows[i]) else (fbd_rows[i], 1)
+        pieces, groups = expr_pieces(d, row)
+        parts = []
+        for j in range(n):
+            r = sp.factor(turn * R0[i, j])
+            if r == 0:
+                continue
+            negative = r.could_extract_minus_sign()
+            r = -r if negative else r
+            parts.append((negative, ref(f"{prefix}-{j + 1}") if r == 1 else rf"{tex(d, r)} \cdot {ref(f'{prefix}-{j + 1}')}"))
+        bal = d.fbd.balances[d.fbd.equations[i].balance]
+        q = m.coordinates[i].latex
+        say(**{lang: words("combination_row", lang, coordinate=q, balance=_balance_words(d, bal, lang),
+                           body=plain.markdown(upper_first(name(d, bal.body, lang))))
+               for lang in LANGUAGES})
+        md(numbered(broken(pieces, groups=groups, rhs=" ".join(signed(parts))), None))
+        Kf, Kl = sp.factor(turn * d.linear_fbd.K[i, i]), sp.factor(d.linear.K[i, i])
+        if Kf != 0 and Kl != 0 and Kf.could_extract_minus_sign() != Kl.could_extract_minus_sign():
+            others = [j for j in range(n) if j != i and d.linear_fbd.M[i, j] != 0]
+            accelerations = [f"${tex(d, m.qdd[j])}$" for j in others]
+            say(**{lang: words("combination_stiffness", lang, coordinate=q, fbd=tex(d, Kf), lagrange=tex(d, Kl),
+                               accelerations=_listed(accelerations, lang), equation=ref(f"{prefix}-{i + 1}"))
+                   for lang in LANGUAGES})
 
 
 def force_unit(units, i: int) -> str:

@@ -55,6 +55,9 @@ reactions_values: 'Their values:'
 equations_intro: 'Substituting the reactions into {balances} leaves the equations of motion, one per coordinate:'
 matrix_form_linear: 'Equations {equations} are linear already; in matrix form{note}:'
 matrix_form_linearised: 'Equations {equations} in matrix form{note}:'
+fbd_combination_rows: 'Equations {equations} (of {coordinates}) come from moments about mass centres that move: they are not Lagrange''s equations of those coordinates but combinations of them, shown in the agreement of the two methods; so their coefficients are not read as stiffnesses.'
+fbd_combination_rows_one: 'Equation {equations} (of {coordinates}) comes from moments about a mass centre that moves: it is not Lagrange''s equation of that coordinate but a combination of them, shown in the agreement of the two methods; so its coefficients are not read as stiffnesses.'
+matrix_row_turned: 'Row {row} of {matrix} is equation {equation} with its sign changed: the equation is written with its first term positive, the matrix keeps the sign the method gives, with the coefficient of ${acceleration}$ positive.'
 fbd_not_symmetric: '(the matrices are not symmetric: each free-body equation is a combination of Lagrange''s, see the agreement of the two methods)'
 
 # -- Lagrange's equations
@@ -79,6 +82,11 @@ agreement_intro: 'Both methods must give the same accelerations in every state o
 head_check: 'check'
 identity_note: 'Each free-body equation is exactly the Lagrange equation of its coordinate. Written as $\mathbf{{M}}_\text{{FBD}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$, the matrix relating them is $\mathbf{{R}} = \mathbf{{I}}$.'
 combination_note: 'The free-body equations are combinations of Lagrange''s, $\mathbf{{M}}_\text{{FBD}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$ with $\mathbf{{R}}$ invertible: they give the same accelerations. At equilibrium:'
+balance_forces: 'the sum of forces along ${axis}$'
+balance_moments_G: 'moments about its mass centre $G$, a moving point'
+balance_moments_about: 'moments about ${point}$'
+combination_row: 'The free-body equation of ${coordinate}$ ({body}: {balance}) is not Lagrange''s equation of ${coordinate}$: it is a combination of Lagrange''s, with the coefficients of its row of $\mathbf{{R}}(0)$. Linearised:'
+combination_stiffness: 'So the coefficient of ${coordinate}$ in that equation, ${fbd}$, is no stiffness and does not say the equilibrium is unstable: the equation also holds {accelerations}. In Lagrange''s equation of ${coordinate}$, {equation}, the coefficient is ${lagrange}$.'
 
 small_angles: 'For small motions about the equilibrium, $\sin\theta \approx \theta$ and $\cos\theta \approx 1${differences} are substituted in {equations}, and products of small quantities (coordinates and velocities, such as $\dot\theta^2$ or $\theta\,\ddot x$) are dropped. The linear equations are left:'
 angle_differences: ' (for differences of angles too)'

@@ -55,6 +55,9 @@ reactions_values: 'Sus valores:'
 equations_intro: 'Al sustituir las reacciones en {balances} quedan las ecuaciones de movimiento, una por coordenada:'
 matrix_form_linear: 'Las ecuaciones {equations} ya son lineales; en forma matricial{note}:'
 matrix_form_linearised: 'Las ecuaciones {equations} en forma matricial{note}:'
+fbd_combination_rows: 'Las ecuaciones {equations} (de {coordinates}) vienen de momentos respecto de centros de masa que se mueven: no son las ecuaciones de Lagrange de esas coordenadas sino combinaciones de ellas, que se muestran en la concordancia de los dos métodos; por eso sus coeficientes no se leen como rigideces.'
+fbd_combination_rows_one: 'La ecuación {equations} (de {coordinates}) viene de momentos respecto de un centro de masa que se mueve: no es la ecuación de Lagrange de esa coordenada sino una combinación de ellas, que se muestra en la concordancia de los dos métodos; por eso sus coeficientes no se leen como rigideces.'
+matrix_row_turned: 'La fila {row} de {matrix} es la ecuación {equation} cambiada de signo: la ecuación se escribe con su primer término positivo y la matriz conserva el signo que da el método, con el coeficiente de ${acceleration}$ positivo.'
 fbd_not_symmetric: '(las matrices no son simétricas: cada ecuación del diagrama de cuerpo libre es una combinación de las de Lagrange, véase la concordancia de los dos métodos)'
 
 # -- Lagrange's equations
@@ -79,6 +82,11 @@ agreement_intro: 'Los dos métodos tienen que dar las mismas aceleraciones en cu
 head_check: 'comprobación'
 identity_note: 'Cada ecuación del diagrama de cuerpo libre es exactamente la ecuación de Lagrange de su coordenada. Escritas como $\mathbf{{M}}_\text{{DCL}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$, la matriz que las relaciona es $\mathbf{{R}} = \mathbf{{I}}$.'
 combination_note: 'Las ecuaciones del diagrama de cuerpo libre son combinaciones de las de Lagrange, $\mathbf{{M}}_\text{{DCL}} = \mathbf{{R}}\,\mathbf{{M}}_\text{{Lag}}$ con $\mathbf{{R}}$ invertible: dan las mismas aceleraciones. En el equilibrio:'
+balance_forces: 'la suma de fuerzas en ${axis}$'
+balance_moments_G: 'momentos respecto de su centro de masa $G$, un punto que se mueve'
+balance_moments_about: 'momentos respecto de ${point}$'
+combination_row: 'La ecuación de ${coordinate}$ del diagrama de cuerpo libre ({body}: {balance}) no es la ecuación de Lagrange de ${coordinate}$: es una combinación de ellas, con los coeficientes de su fila de $\mathbf{{R}}(0)$. Linealizada:'
+combination_stiffness: 'Por eso el coeficiente de ${coordinate}$ en esa ecuación, ${fbd}$, no es una rigidez ni dice que el equilibrio sea inestable: la ecuación contiene también {accelerations}. En la ecuación de Lagrange de ${coordinate}$, {equation}, el coeficiente es ${lagrange}$.'
 
 small_angles: 'Para movimientos pequeños alrededor del equilibrio se sustituye en {equations} $\sin\theta \approx \theta$ y $\cos\theta \approx 1${differences} y se desprecian los productos de cantidades pequeñas (coordenadas y velocidades, como $\dot\theta^2$ o $\theta\,\ddot x$). Quedan las ecuaciones lineales:'
 angle_differences: ' (también para las diferencias de ángulos)'
