@@ -228,3 +228,16 @@ def test_example_7_3s_moments_about_G_are_said_to_be_combinations_of_lagranges(c
     d2 = _derive("sistema_2")
     page = _page(capsys, monkeypatch, lambda: (R.fbd_section(d2), R.lagrange_section(d2), R.agreement_section(d2)))
     assert "no es una rigidez" not in page["es"] and "cambiada de signo" not in page["es"]
+
+
+def test_example_7_2s_transcribed_matrix_prints_minus_k3_c(capsys, monkeypatch):
+    """The chapter's K of 7.2 (d), transcribed as written (-k3*c), prints − k₃ c on the page, not
+    c(−k₃); the comparison still finds it equal to the derived K."""
+    d = _derive("example_7_2")
+    chapter = ("Matrix([[k1 + k2 + k3, k1*a - k2*b + k3*c, -k3], [k1*a - k2*b + k3*c, k1*a**2 + k2*b**2 + k3*c**2,"
+               " -k3*c], [-k3, -k3*c, k3]])")
+    page = _page(capsys, monkeypatch, lambda: R.printed_section(d, [dict(label="7.2 (d) K", printed=chapter,
+                                                                        derived=d.linear_fbd.K)]))
+    for text in page.values():
+        assert r"c \left(- k_3\right)" not in text
+        assert r"& - k_3 c\\" in text, text

@@ -200,6 +200,16 @@ class Printer(LatexPrinter):
     def _print_Mul(self, expr):
         if not self._coord and not self._param:
             return super()._print_Mul(expr)
+        if any(a.is_Mul for a in expr.args):
+            # A product read as written (unevaluated) may hold a signed product: -k3*c read as
+            # c·(−k₃). Its factors in one product, the numbers first, so it prints − c k₃.
+            flat = list(expr.args)
+            while any(a.is_Mul for a in flat):
+                flat = [b for a in flat for b in (a.args if a.is_Mul else (a,))]
+            number = sp.Mul(*[a for a in flat if a.is_Number])
+            factors = ([abs(number)] if abs(number) != 1 else []) + [a for a in flat if not a.is_Number]
+            body = factors[0] if len(factors) == 1 else sp.Mul(*factors, evaluate=False)
+            return ("- " if number.is_negative else "") + self._print(body)
         coeff, rest = expr.as_coeff_Mul()
         if coeff.is_negative:
             return "- " + self._print(-expr)
