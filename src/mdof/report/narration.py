@@ -460,25 +460,33 @@ def kinematics_rows(d, body) -> list[str]:
     m = d.model
     rows: list[str] = []
 
-    def pair(names, values):
+    def pair(names, values, exprs=None):
         (nx, ny), (vx, vy) = names, values
         one = rf"{nx} &= {vx}, \qquad {ny} = {vy}"
         if width(one) <= PAIR:
             rows.append(one)
-        else:
-            rows.extend([rf"{nx} &= {vx}", rf"{ny} &= {vy}"])
+            return
+        for n_, v_, e_ in zip(names, values, exprs or (None, None)):
+            row = rf"{n_} &= {v_}"
+            if width(row) > BUDGET and e_ is not None:
+                # too long for a line even alone: broken at its terms, as every long formula
+                pieces, groups = expr_pieces(d, e_)
+                row = broken(pieces, lhs="LHS", groups=groups)  # its name may hold an "=" itself
+                row = (row.replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "") if "&" in row
+                       else row.replace(" = ", " &= ", 1)).replace("LHS", n_, 1)
+            rows.append(row)
 
     r, v, a = _point_motion(d, body.position)
     pair(("x_G", "y_G"), [_position(d, c, x) for c, x in zip(r, ("x_{G0}", "y_{G0}"))])
-    pair((r"\dot{x}_G", r"\dot{y}_G"), [_component(d, c) for c in v])
-    pair((r"a_{Gx} = \ddot{x}_G", r"a_{Gy} = \ddot{y}_G"), [_component(d, c) for c in a])
+    pair((r"\dot{x}_G", r"\dot{y}_G"), [_component(d, c) for c in v], v)
+    pair((r"a_{Gx} = \ddot{x}_G", r"a_{Gy} = \ddot{y}_G"), [_component(d, c) for c in a], a)
     ω = sp.expand(m.dt(body.angle))
     if body.kind == "rigid" and ω != 0:
         rows.append(rf"\omega &= {_component(d, ω)}, \qquad \alpha = {_component(d, m.dt(ω))}")
     for p in force_points(d, body):
         r, v, _ = _point_motion(d, m.position(p))
         pair((f"x_{{{p}}}", f"y_{{{p}}}"), [_position(d, c, x) for c, x in zip(r, (f"x_{{{p}0}}", f"y_{{{p}0}}"))])
-        pair((rf"\dot{{x}}_{{{p}}}", rf"\dot{{y}}_{{{p}}}"), [_component(d, c) for c in v])
+        pair((rf"\dot{{x}}_{{{p}}}", rf"\dot{{y}}_{{{p}}}"), [_component(d, c) for c in v], v)
     return rows
 
 
