@@ -512,8 +512,10 @@ def kinematics_step(d) -> None:
     shown = {b.name: kinematics_rows(d, b) for b in m.bodies}
     # the sentence on a placement constant x_{G0} only where a position holds one
     placed = any(re.search(r"_\{\w+0\}", row) for rows in shown.values() for row in rows)
+    balances = [r"$\sum F = m\,a_G$"] + ([r"$\sum M = I\,\alpha$"] if any(b.kind == "rigid" for b in m.bodies) else [])
     say(**{lang: f"### {words('kinematics_heading', lang)}\n\n"
-                 + words("kinematics_intro", lang, placement=" " + words("kinematics_placement", lang) if placed else "")
+                 + words("kinematics_intro", lang, balances=_listed(balances, lang),
+                         placement=" " + words("kinematics_placement", lang) if placed else "")
            for lang in LANGUAGES})
     for b in m.bodies:
         points = force_points(d, b)

@@ -26,7 +26,7 @@ kind_moment: 'applied couple'
 kind_reaction: 'reaction'
 # -- the kinematics before the balances (narration.kinematics_step)
 kinematics_heading: 'Kinematics'
-kinematics_intro: 'Before writing $\sum F = m\,a_G$ and $\sum M = I\,\alpha$: the position of each mass centre $G$ and of each moving point where a force acts, in terms of the coordinates ($x$ horizontal, $y$ vertical upwards, from a fixed origin), and their time derivatives, the velocity and acceleration the equations use.{placement}'
+kinematics_intro: 'The balances {balances} need the motion of each body. First, the position of each mass centre $G$ and of each moving point where a force acts, in terms of the coordinates ($x$ horizontal, $y$ vertical upwards, from a fixed origin); then, differentiating with respect to time, their velocities and the accelerations the balances use.{placement}'
 kinematics_placement: 'A constant with subscript 0, such as $x_{{G0}}$, is the body''s fixed place in the sketch, which drops out of the derivatives.'
 kinematics_body: '{body}: mass centre $G$.'
 kinematics_body_points: '{body}: mass centre $G$ and {points}.'

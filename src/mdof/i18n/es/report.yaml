@@ -26,7 +26,7 @@ kind_moment: 'par aplicado'
 kind_reaction: 'reacción'
 # -- the kinematics before the balances (narration.kinematics_step)
 kinematics_heading: 'Cinemática'
-kinematics_intro: 'Antes de plantear $\sum F = m\,a_G$ y $\sum M = I\,\alpha$, la posición de cada centro de masa $G$ y de cada punto móvil donde actúa una fuerza, en función de las coordenadas ($x$ horizontal, $y$ vertical hacia arriba, desde un origen fijo), y sus derivadas respecto del tiempo: la velocidad y la aceleración que usan las ecuaciones.{placement}'
+kinematics_intro: 'Las ecuaciones {balances} necesitan el movimiento de cada cuerpo. Primero, la posición de cada centro de masa $G$ y de cada punto móvil donde actúa una fuerza, en función de las coordenadas ($x$ horizontal, $y$ vertical hacia arriba, desde un origen fijo); después, derivando respecto del tiempo, sus velocidades y las aceleraciones que usan las ecuaciones.{placement}'
 kinematics_placement: 'Una constante con subíndice 0, como $x_{{G0}}$, es la posición fija del cuerpo en el esquema, que no entra en las derivadas.'
 kinematics_body: '{body}: centro de masa $G$.'
 kinematics_body_points: '{body}: centro de masa $G$ y {points}.'
