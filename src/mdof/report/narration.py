@@ -21,9 +21,9 @@ from mdof import draw, i18n, plain, writing
 from mdof.analysis import load_analysis
 from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
-from mdof.linear import rows as linear_rows
 from mdof.linear import (damped_free_response, damped_modes, frequency_response, integrate_free_response,
                          modal_damping_ratios, modal_free_response, proportional_damping)
+from mdof.linear import rows as linear_rows
 from mdof.report.checks import require
 from mdof.report.lines import BUDGET, broken, signed, width
 from mdof.report.literate import figure, md, say
@@ -838,9 +838,7 @@ def combinations(d) -> None:
     R0 = a.relation_at_rest
     if R0 is None:
         return
-    from mdof.linear import rows
-
-    fbd_rows, lag_rows = rows(d.linear_fbd), rows(d.linear)
+    fbd_rows, lag_rows = linear_rows(d.linear_fbd), linear_rows(d.linear)
     prefix = "lag-lin" if _nonlinear(d, [t.lhs for t in d.lagrange.terms]) else "lag"
     n = len(m.q)
     for i in range(n):
