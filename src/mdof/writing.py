@@ -200,6 +200,16 @@ class Printer(LatexPrinter):
     def _print_Mul(self, expr):
         if not self._coord and not self._param:
             return super()._print_Mul(expr)
+        if any(a.is_Mul for a in expr.args):
+            # A product read as written (unevaluated) may hold a signed product: -k3*c read as
+            # c·(−k₃). Its factors in one product, the numbers first, so it prints − c k₃.
+            flat = list(expr.args)
+            while any(a.is_Mul for a in flat):
+                flat = [b for a in flat for b in (a.args if a.is_Mul else (a,))]
+            number = sp.Mul(*[a for a in flat if a.is_Number])
+            factors = ([abs(number)] if abs(number) != 1 else []) + [a for a in flat if not a.is_Number]
+            body = factors[0] if len(factors) == 1 else sp.Mul(*factors, evaluate=False)
+            return ("- " if number.is_negative else "") + self._print(body)
         coeff, rest = expr.as_coeff_Mul()
         if coeff.is_negative:
             return "- " + self._print(-expr)
@@ -270,3 +280,22 @@ def element_term(element, model, inner: sp.Expr | None = None, print_=None) -> t
     if isinstance(element.coefficient, sp.Add):
         k = rf"\left({k}\right)"
     return negative, rf"{k}\left({print_(inner)}\right)"
+
+
+def moment_term(force: tuple[bool, str], arm: sp.Expr, print_=None, model=None) -> tuple[bool, str]:
+    """A force's moment as the procedure writes it: the force as its table writes it (``force``,
+    (negative?, LaTeX) as :func:`element_term` gives it) times its arm, with the arm shown,
+    ``k\\left(x_1 - \\frac{2}{3} L \\sin\\theta\\right) \\cdot \\frac{2}{3} L \\cos\\theta``, not
+    the product multiplied out. A negative arm turns the sign; an arm that is a sum is put in
+    parentheses. Returns (negative?, LaTeX)."""
+    print_ = print_ or (lambda e: latex(e, **settings(model)))
+    negative, body = force
+    arm = sp.factor(arm)
+    if arm.could_extract_minus_sign():
+        arm, negative = -arm, not negative
+    if arm == 1:
+        return negative, body
+    shown = print_(arm)
+    if isinstance(arm, sp.Add):
+        shown = rf"\left({shown}\right)"
+    return negative, rf"{body} \cdot {shown}"

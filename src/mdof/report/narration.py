@@ -23,15 +23,20 @@ from mdof.i18n import LANGUAGES
 from mdof.model import ModelError
 from mdof.linear import (damped_free_response, damped_modes, frequency_response, integrate_free_response,
                          modal_damping_ratios, modal_free_response, proportional_damping)
+from mdof.linear import rows as linear_rows
 from mdof.report.checks import require
 from mdof.report.lines import BUDGET, broken, signed, width
 from mdof.report.literate import figure, md, say
 from mdof.report.markup import eq, latex, table
 from mdof.statics import deflection_latex, plus_deflection
+from mdof.zero import is_zero
 from mdof.report.numbering import figure_ref, label, ref, refs
 
 #: The room, in em, an equation's number takes at the right margin.
 TAG = 2.5
+#: The widest row, in em, that holds a position's (or velocity's) x and y side by side; a wider
+#: pair is written one component per row, as a student does with a long acceleration.
+PAIR = 24.0
 
 
 
@@ -86,6 +91,29 @@ def term(d, f, c) -> tuple[bool, str]:
     if c.could_extract_minus_sign():
         return True, tex(d, -c)
     return False, tex(d, c)
+
+
+def moment(d, bal, f, c) -> tuple[bool, str]:
+    r"""(negative?, LaTeX) of one force's moment in a moment balance as force × arm, the force as
+    its table writes it and the arm shown (:func:`mdof.writing.moment_term`):
+    ``k\left(x_1 - \frac{2}{3} L \sin\theta\right) \cdot \frac{2}{3} L \cos\theta``, not
+    ``k\left(\frac{2}{3} L x_1 \cos\theta - \frac{4}{9} L^2 \cos\theta \sin\theta\right)``.
+    A couple, or a moment the engine's arm does not give back exactly, is written as before."""
+    arm = bal.arm(f)
+    if arm is None or arm == 0 or not is_zero(f.magnitude * arm - c):
+        return term(d, f, c)
+    negative, body = term(d, f, f.magnitude)
+    if f.element is None and isinstance(sp.factor(f.magnitude), sp.Add):
+        body = rf"\left({body}\right)"
+    return writing.moment_term((negative, body), arm, print_=lambda x: tex(d, x))
+
+
+def balance_pieces(d, bal) -> list[str]:
+    """The signed terms of a balance's external side: each force as its table writes it, in a
+    moment balance times its arm (:func:`moment`)."""
+    if bal.axis != "M":
+        return signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
+    return signed([moment(d, bal, f, c) for f, c in bal.terms])
 
 
 def signed_sum(d, parts, forces=None) -> str:
@@ -150,6 +178,27 @@ def expr_pieces(d, expr) -> tuple[list[str], list[int]]:
     return signed([(n, b) for n, b, _ in written]), [group(v) for _, _, v in written]
 
 
+def turned(d, expr) -> bool:
+    """Whether :func:`equation_tex` writes ``expr = 0`` turned (times −1): its first term, in a
+    student's order, is negative."""
+    m = d.model
+    coords = set(m.q) | set(m.qd) | set(m.qdd)
+    left = sp.Add(*[t for t in sp.Add.make_args(sp.expand(expr)) if t.free_symbols & coords])
+    terms = writing.terms(left, **_options(d))
+    return bool(terms) and terms[0].could_extract_minus_sign()
+
+
+def turned_rows(d, shown_exprs, names: list[str], matrix: str) -> None:
+    """Where an equation is written turned (:func:`turned`) and its row of the matrix form keeps
+    the sign the method gives it (its own acceleration's coefficient positive), say so: row 3 of
+    example 7.3's (15) is (14) times −1."""
+    for i, e in enumerate(shown_exprs):
+        if turned(d, e):
+            say(**{lang: words("matrix_row_turned", lang, row=i + 1, matrix=ref(matrix), equation=ref(names[i]),
+                               acceleration=tex(d, d.model.qdd[i]))
+                   for lang in LANGUAGES})
+
+
 def equation_tex(d, expr, budget: float = BUDGET) -> str:
     """``expr = 0`` as a student writes it: terms with the coordinates on the left, inertia then
     damping then stiffness, grouped by coordinate; inputs (terms without coordinates) on the
@@ -159,8 +208,7 @@ def equation_tex(d, expr, budget: float = BUDGET) -> str:
     coords = set(m.q) | set(m.qd) | set(m.qdd)
     left = sp.Add(*[t for t in sp.Add.make_args(e) if t.free_symbols & coords])
     right = -(e - left)
-    terms = writing.terms(left, **_options(d))
-    if terms and terms[0].could_extract_minus_sign():
+    if turned(d, e):
         left, right = -left, -right
     pieces, groups = expr_pieces(d, left)
     return broken(pieces, groups=groups, rhs=tex(d, right) if right != 0 else "0", budget=budget)
@@ -358,9 +406,131 @@ def statics_step(d) -> None:
     say(**{lang: words("statics_cancel", lang, turn=words("statics_turn", lang) if turns else "") for lang in LANGUAGES})
 
 
+def _component(d, e) -> str:
+    """One component of a position, velocity or acceleration, factored when that is shorter
+    (``\\frac{1}{2} L \\left(\\ddot\\theta \\cos\\theta - \\dot\\theta^2 \\sin\\theta\\right)``)."""
+    e = sp.expand(e)
+    factored = sp.factor(e)
+    return tex(d, factored if width(tex(d, factored)) <= width(tex(d, e)) else e)
+
+
+def _position(d, e, constant: str) -> str:
+    """A position component: a bare number in it (where the model file placed a block in its
+    sketch, ``at: [2, 0]``) is no length of the problem and is written as the constant
+    ``constant`` (``x_{G0} + x_1``, not ``x_1 + 2``); lengths of the problem stay (``L + x_1``)."""
+    e = sp.expand(e)
+    number = sp.Add(*[t for t in sp.Add.make_args(e) if not t.free_symbols])
+    if number == 0:
+        return _component(d, e)
+    rest = e - number
+    if rest == 0:
+        return constant
+    shown = _component(d, rest)
+    return f"{constant} {shown}" if shown.startswith("-") else f"{constant} + {shown}"
+
+
+def _point_motion(d, r) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    """A point's position r(q, t), its velocity ṙ and its acceleration r̈ (the chain rule over
+    q, q̇ and t, :meth:`mdof.model.Model.dt`)."""
+    m = d.model
+    v = m.dt(r).applyfunc(sp.expand)
+    return r.applyfunc(sp.expand), v, m.dt(v).applyfunc(sp.expand)
+
+
+def force_points(d, body) -> list[str]:
+    """The named points of ``body`` (other than its mass centre) where a force of its free-body
+    diagram acts and that move: a fixed pivot is left out (its velocity is zero)."""
+    m = d.model
+    out = []
+    for f in d.fbd.forces[body.name]:
+        if f.point == body.name or f.point in out or f.point not in m.points:
+            continue
+        if any(sp.expand(c) != 0 for c in m.dt(f.position)):
+            out.append(f.point)
+    return out
+
+
+def kinematics_rows(d, body) -> list[str]:
+    """The rows of a body's kinematics, as a student writes them before the balances: the
+    position of its mass centre G in terms of the coordinates, its velocity and acceleration
+    (the a_G of ΣF = m a_G), its angular velocity and acceleration (the α of ΣM = I α), and the
+    position and velocity of each moving point where a force acts (the spring's and damper's
+    ends: why P moves ⅔L sin θ). Each row is ``name &= value``, an x and a y component on one
+    row when they fit the line."""
+    m = d.model
+    rows: list[str] = []
+
+    def pair(names, values, exprs=None):
+        (nx, ny), (vx, vy) = names, values
+        one = rf"{nx} &= {vx}, \qquad {ny} = {vy}"
+        if width(one) <= PAIR:
+            rows.append(one)
+            return
+        for n_, v_, e_ in zip(names, values, exprs or (None, None)):
+            row = rf"{n_} &= {v_}"
+            if width(row) > BUDGET and e_ is not None:
+                # too long for a line even alone: broken at its terms, as every long formula
+                pieces, groups = expr_pieces(d, e_)
+                row = broken(pieces, lhs="LHS", groups=groups)  # its name may hold an "=" itself
+                row = (row.replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "") if "&" in row
+                       else row.replace(" = ", " &= ", 1)).replace("LHS", n_, 1)
+            rows.append(row)
+
+    r, v, a = _point_motion(d, body.position)
+    pair(("x_G", "y_G"), [_position(d, c, x) for c, x in zip(r, ("x_{G0}", "y_{G0}"))])
+    pair((r"\dot{x}_G", r"\dot{y}_G"), [_component(d, c) for c in v], v)
+    pair((r"a_{Gx} = \ddot{x}_G", r"a_{Gy} = \ddot{y}_G"), [_component(d, c) for c in a], a)
+    ω = sp.expand(m.dt(body.angle))
+    if body.kind == "rigid" and ω != 0:
+        rows.append(rf"\omega &= {_component(d, ω)}, \qquad \alpha = {_component(d, m.dt(ω))}")
+    for p in force_points(d, body):
+        r, v, _ = _point_motion(d, m.position(p))
+        pair((f"x_{{{p}}}", f"y_{{{p}}}"), [_position(d, c, x) for c, x in zip(r, (f"x_{{{p}0}}", f"y_{{{p}0}}"))])
+        pair((rf"\dot{{x}}_{{{p}}}", rf"\dot{{y}}_{{{p}}}"), [_component(d, c) for c in v], v)
+    return rows
+
+
+def _named_points(points: list[str], lang: str) -> str:
+    """``punto $P$``, ``puntos $A$, $B$ y $C$``: the points named as a sentence lists them."""
+    if not points:
+        return ""
+    return words("kinematics_point" if len(points) == 1 else "kinematics_points", lang,
+                 names=_listed([f"${p}$" for p in points], lang))
+
+
+def _listed(items: list[str], lang: str) -> str:
+    """``a``, ``a y b``, ``a, b y c``: items as a sentence lists them in ``lang``."""
+    if len(items) < 2:
+        return "".join(items)
+    return f"{', '.join(items[:-1])} {words('list_and', lang)} {items[-1]}"
+
+
+def kinematics_step(d) -> None:
+    """Before the balances, the kinematics they use, body by body (:func:`kinematics_rows`):
+    every position derived from the model's coordinates, every rate by the engine's chain rule."""
+    m = d.model
+    shown = {b.name: kinematics_rows(d, b) for b in m.bodies}
+    # the sentence on a placement constant x_{G0} only where a position holds one
+    placed = any(re.search(r"_\{\w+0\}", row) for rows in shown.values() for row in rows)
+    balances = [r"$\sum F = m\,a_G$"] + ([r"$\sum M = I\,\alpha$"] if any(b.kind == "rigid" for b in m.bodies) else [])
+    say(**{lang: f"### {words('kinematics_heading', lang)}\n\n"
+                 + words("kinematics_intro", lang, balances=_listed(balances, lang),
+                         placement=" " + words("kinematics_placement", lang) if placed else "")
+           for lang in LANGUAGES})
+    for b in m.bodies:
+        points = force_points(d, b)
+        say(**{lang: words("kinematics_body" + ("_points" if points else ""), lang,
+                           body=f"**{plain.markdown(upper_first(name(d, b.name, lang)))}**",
+                           points=_named_points(points, lang))
+               for lang in LANGUAGES})
+        md("$$ \\begin{aligned} " + r" \\ ".join(shown[b.name]) + " \\end{aligned} $$")
+
+
 def fbd_section(d):
     m, fbd = d.model, d.fbd
     balances: dict[int, str] = {}  # balance index -> its equation label
+    arms_said = False
+    kinematics_step(d)
     statics_step(d)
     # The caption names only what the diagrams hold (reactions, effective forces), as drawn.
     figure("dcl", lambda lang: draw.plot_free_bodies(fbd, lang=lang),
@@ -384,7 +554,7 @@ def fbd_section(d):
             if not bal.terms and bal.effective == 0:
                 continue
             balances[j] = f"bal-{j + 1}"
-            lhs = signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
+            lhs = balance_pieces(d, bal)
             head = balance_head(d, bal)
             rhs = tex(d, sp.factor(bal.effective)) if bal.effective != 0 else "0"
             one = broken(lhs, rhs=rhs, head=head + r"\quad", budget=BUDGET - TAG)
@@ -396,6 +566,10 @@ def fbd_section(d):
                 body = broken(pieces, lhs=first, groups=groups).replace(r"\begin{aligned} ", "").replace(r" \end{aligned}", "")
                 one = r"\begin{aligned} " + " \\\\ ".join(rows + [body if "&" in body else body.replace(" = ", " &= ", 1)]) + r" \end{aligned}"
             md(numbered(one, balances[j]))
+            if bal.axis == "M" and not arms_said and any(bal.arm(f) for f, _ in bal.terms):
+                # force × arm, said once at the first moment balance that has an arm
+                arms_said = True
+                say_words("moments_as_arms", centre=bal.about)
         pivot = fbd.pivot(b.name)
         if pivot:
             say_words("pivot_note", pivot=pivot)
@@ -428,10 +602,21 @@ def fbd_section(d):
         md(equation(d, e.lhs, tag))
     lin = d.linear_fbd
     shown = linearised_steps(d, lin, [e.lhs for e in fbd.equations], "fbd", eom)
+    R0 = d.agreement.relation_at_rest
+    if R0 is not None and not d.agreement.identity:
+        n = len(m.q)
+        mixed = [i for i in range(n) if any(R0[i, j] != (1 if i == j else 0) for j in range(n))]
+        if mixed:
+            names = shown or eom
+            say(**{lang: words("fbd_combination_rows" + ("" if len(mixed) > 1 else "_one"), lang,
+                               equations=_listed([ref(names[i]) for i in mixed], lang),
+                               coordinates=_listed([f"${m.coordinates[i].latex}$" for i in mixed], lang))
+                   for lang in LANGUAGES})
     symmetric = lin.M == lin.M.T and lin.K == lin.K.T and lin.C == lin.C.T
     matrix_form(shown or eom, linearised=bool(shown),
                 note="" if symmetric else "fbd_not_symmetric")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "fbd-matrix"))
+    turned_rows(d, linear_rows(lin) if shown else [e.lhs for e in fbd.equations], shown or eom, "fbd-matrix")
 
 
 def matrix_form(names: list[str], linearised: bool, note: str = "") -> None:
@@ -442,6 +627,14 @@ def matrix_form(names: list[str], linearised: bool, note: str = "") -> None:
                        note=(" " + words(note, lang)) if note else "") for lang in LANGUAGES})
 
 
+def _nonlinear(d, exact) -> bool:
+    """Whether equations ``exact`` (expressions equal to zero) are not linear in q, q̇, q̈: then
+    their linear form is shown and numbered apart (:func:`linearised_steps`)."""
+    q = list(d.model.q) + list(d.model.qd) + list(d.model.qdd)
+    return any(sp.Poly(sp.expand(e), *q).total_degree() > 1 if sp.expand(e).is_polynomial(*q) else True
+               for e in exact)
+
+
 def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
     """Between the exact equations and the matrix form, what a grader looks for: the small-motion
     substitutions used and the linear scalar equations they leave (nothing when the equations
@@ -449,10 +642,7 @@ def linearised_steps(d, lin, exact, prefix: str, names: list[str]) -> list[str]:
     the linear ones (``[]`` when nothing was shown)."""
     from mdof.linear import rows
 
-    q = list(d.model.q) + list(d.model.qd) + list(d.model.qdd)
-    nonlinear = any(sp.Poly(sp.expand(e), *q).total_degree() > 1 if sp.expand(e).is_polynomial(*q) else True
-                    for e in exact)
-    if not nonlinear:
+    if not _nonlinear(d, exact):
         return []
     trig = any(e.has(sp.sin, sp.cos) for e in exact)
     q = set(d.model.q)
@@ -509,6 +699,7 @@ def lagrange_section(d):
     shown = linearised_steps(d, lin, [t.lhs for t in lag.terms], "lag", eom)
     matrix_form(shown or eom, linearised=bool(shown), note="lagrange_symmetric")
     md(matrix_eq(d, lin.M, lin.C, lin.K, lin.F, "lag-matrix"))
+    turned_rows(d, linear_rows(lin) if shown else [t.lhs for t in lag.terms], shown or eom, "lag-matrix")
     equivalent_shaft(d)
 
 
@@ -623,6 +814,64 @@ def agreement_section(d):
            + words("identity_note" if a.identity else "combination_note", lang) for lang in LANGUAGES})
     if not a.identity:
         md(f"$$ \\mathbf{{R}}(0) = {tex(d, a.relation_at_rest)} $$")
+        combinations(d)
+
+
+def _balance_words(d, bal, lang: str) -> str:
+    """What a balance is, in words: the moments about the body's mass centre G (or a pivot), or
+    the sum of forces along x or y."""
+    if bal.axis in "xy":
+        return words("balance_forces", lang, axis=bal.axis)
+    if bal.about == "G":
+        return words("balance_moments_G", lang)
+    return words("balance_moments_about", lang, point=bal.about)
+
+
+def combinations(d) -> None:
+    """Each free-body equation that is not the Lagrange equation of its coordinate (a row of
+    R(0) other than the identity's: moments taken about a moving centre of mass, as in the
+    chapter's example 7.3), said so and shown as the combination of Lagrange's linear equations
+    that it is, with R(0)'s coefficients (the engine's relation, :class:`mdof.compare.Agreement`);
+    where that mixes a coordinate's stiffness with the other coordinates' equations (a negative
+    coefficient where Lagrange's is positive), said what the coefficient is not."""
+    m, a = d.model, d.agreement
+    R0 = a.relation_at_rest
+    if R0 is None:
+        return
+    fbd_rows, lag_rows = linear_rows(d.linear_fbd), linear_rows(d.linear)
+    prefix = "lag-lin" if _nonlinear(d, [t.lhs for t in d.lagrange.terms]) else "lag"
+    n = len(m.q)
+    for i in range(n):
+        if all(R0[i, j] == (1 if i == j else 0) for j in range(n)):
+            continue
+        combination = sp.Add(*[R0[i, j] * lag_rows[j] for j in range(n)])
+        require(sp.expand(fbd_rows[i] - combination) == 0, system=m.name,
+                check=f"free-body equation {i + 1} as R(0)'s combination of Lagrange's",
+                detail=f"{sp.expand(fbd_rows[i] - combination)} left over")
+        # the row as the free-body page writes it: turned when its first term is negative
+        row, turn = (-fbd_rows[i], -1) if turned(d, fbd_rows[i]) else (fbd_rows[i], 1)
+        pieces, groups = expr_pieces(d, row)
+        parts = []
+        for j in range(n):
+            r = sp.factor(turn * R0[i, j])
+            if r == 0:
+                continue
+            negative = r.could_extract_minus_sign()
+            r = -r if negative else r
+            parts.append((negative, ref(f"{prefix}-{j + 1}") if r == 1 else rf"{tex(d, r)} \cdot {ref(f'{prefix}-{j + 1}')}"))
+        bal = d.fbd.balances[d.fbd.equations[i].balance]
+        q = m.coordinates[i].latex
+        say(**{lang: words("combination_row", lang, coordinate=q, balance=_balance_words(d, bal, lang),
+                           body=plain.markdown(upper_first(name(d, bal.body, lang))))
+               for lang in LANGUAGES})
+        md(numbered(broken(pieces, groups=groups, rhs=" ".join(signed(parts))), None))
+        Kf, Kl = sp.factor(turn * d.linear_fbd.K[i, i]), sp.factor(d.linear.K[i, i])
+        if Kf != 0 and Kl != 0 and Kf.could_extract_minus_sign() != Kl.could_extract_minus_sign():
+            others = [j for j in range(n) if j != i and d.linear_fbd.M[i, j] != 0]
+            accelerations = [f"${tex(d, m.qdd[j])}$" for j in others]
+            say(**{lang: words("combination_stiffness", lang, coordinate=q, fbd=tex(d, Kf), lagrange=tex(d, Kl),
+                               accelerations=_listed(accelerations, lang), equation=ref(f"{prefix}-{i + 1}"))
+                   for lang in LANGUAGES})
 
 
 def force_unit(units, i: int) -> str:
