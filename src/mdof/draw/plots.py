@@ -359,27 +359,42 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
     Translations on the left axis, rotations on the right one.
     """
     words("frequency", lang)
-    ω = np.asarray(ω, dtype=float).ravel()
-    A = np.abs(np.atleast_2d(np.asarray(amplitudes)))
-    n = A.shape[0]
-    if A.shape[1] != len(ω):
-        raise ValueError(f"amplitudes have {A.shape[1]} columns for {len(ω)} frequencies")
+
+    def per(u):
+        if force is not None:
+            return unit_text(u, lang)
+        return f"1/{force_unit}" if u == RATIO else f"{u}/{force_unit}"
+
+    what = words("receptance" if force is None else "steady_amplitude", lang)
+    return _band_plot(ω, amplitudes, coordinate_labels, ax, lang, natural, units, per,
+                      words("frequency", lang), what, "amplitudes", "frequencies")
+
+
+def _band_plot(band, values, coordinate_labels, ax, lang: str, natural, units, per, xlabel: str,
+               what: str, of: str, over: str, unity: bool = False):
+    """The one body of the frequency response and the transmissibility: |values| (n × len(band))
+    of each coordinate on a log scale, in the unit ``per(u)`` of its axis, with ``unity`` the
+    dotted line 1 (amplification above, isolation below) on the first axis that is not a
+    rotation's, the natural frequencies, the axis words and the legend (:func:`_finish_band`)."""
+    band = np.asarray(band, dtype=float).ravel()
+    Y = np.abs(np.atleast_2d(np.asarray(values)))
+    n = Y.shape[0]
+    if Y.shape[1] != len(band):
+        raise ValueError(f"{of} have {Y.shape[1]} columns for {len(band)} {over}")
     labels, units = _coordinates(coordinate_labels, n, units)
     ax = _axes(ax, (5.7 if len(set(units)) > 1 else 6.3, 3.28))
     axes = _split(ax, units)
-    if force is None:
-        per = {u: (f"1/{force_unit}" if u == RATIO else f"{u}/{force_unit}") for u in axes}
-    else:
-        per = {u: unit_text(u, lang) for u in axes}
-    what = words("receptance" if force is None else "steady_amplitude", lang)
+    unit = {u: per(u) for u in axes}
     handles = []
     for i in range(n):
-        a = axes[units[i]]
-        line, = a.semilogy(ω, np.where(A[i] > 0, A[i], np.nan), color=f"C{i}", lw=1.6,
-                           label=f"{labels[i]} ({per[units[i]]})", zorder=3)
+        line, = axes[units[i]].semilogy(band, np.where(Y[i] > 0, Y[i], np.nan), color=f"C{i}", lw=1.6,
+                                        label=f"{labels[i]} ({unit[units[i]]})", zorder=3)
         handles.append(line)
-    _natural_lines(ax, natural, ω, handles, lang)
-    return _finish_band(ax, axes, handles, ω, words("frequency", lang), what, per, lang)
+    if unity and any(u != ROTATION for u in units):
+        first = axes[next(u for u in UNITS if u in axes and u != ROTATION)]
+        handles.append(first.axhline(1.0, color=INK, ls=":", lw=1.0, zorder=2, label="$|X/Y| = 1$"))
+    _natural_lines(ax, natural, band, handles, lang)
+    return _finish_band(ax, axes, handles, band, xlabel, what, unit, lang)
 
 
 def _natural_lines(ax, natural, band, handles: list, lang: str) -> None:
@@ -402,17 +417,110 @@ def _natural_lines(ax, natural, band, handles: list, lang: str) -> None:
 
 def _finish_band(ax, axes: dict, handles: list, band, xlabel: str, what: str, per: dict, lang: str):
     """The axis words (``what`` and each axis' unit ``per[u]``, with the quantity when
-    translations and rotations share the plot), the band as the x range, the grid and the legend
-    of a log-scale curve over a band of frequencies."""
+    translations and rotations share the plot), the band as the x range, matched ranges on two
+    y axes, the grid and the legend of a log-scale curve over a band of frequencies: the one
+    finish of the frequency response and the transmissibility."""
     ax.set_xlabel(xlabel)
     mixed = len(axes) > 1
     for u, a in axes.items():
         a.set_ylabel(f"{f'{what}, {quantity(u, lang)}' if mixed else what} ({per[u]})")
     ax.set_xlim(band[0], band[-1])
+    if mixed:  # one scale on both axes, as the caption says: 1 m/N on the left is level with 1 rad/N
+        lows, highs = zip(*(a.get_ylim() for a in axes.values()))
+        for a in axes.values():
+            a.set_ylim(min(lows), max(highs))
     ax.grid(alpha=0.3, which="both")
-    list(axes.values())[-1].legend(handles=handles, fontsize=SMALL, loc="lower left", frameon=True,
-                                   framealpha=0.85)
+    place_legend(ax, list(axes.values())[-1], handles, fontsize=SMALL, frameon=True, framealpha=0.85)
     return localize_ticks(ax, lang)
+
+
+#: Where a legend may go inside a plot area, in the order tried (the corners first).
+INSIDE = ("upper right", "lower right", "lower left", "upper left", "center right", "center left",
+          "upper center", "lower center")
+
+
+def drawn_points(ax) -> list[tuple[np.ndarray, bool]]:
+    """What the lines of ``ax`` and its twins draw, in display coordinates: for each line its
+    points and whether they are joined (a line) or not (markers only)."""
+    out = []
+    for a in {ax, *ax.get_shared_x_axes().get_siblings(ax)}:
+        a.get_xlim(), a.get_ylim()  # the limits as drawn (autoscaling is lazy)
+        for line in a.get_lines():
+            if not line.get_visible():
+                continue
+            xy = line.get_transform().transform(np.asarray(line.get_xydata(), float))
+            out.append((xy, line.get_linestyle() not in ("None", "none", "", " ")))
+    return out
+
+
+def covers(box, points: Sequence[tuple[np.ndarray, bool]], pad: float = 2.0) -> bool:
+    """Whether the display box ``box`` (grown by ``pad`` px) holds a point of ``points``
+    (:func:`drawn_points`) or is crossed by a segment joining two of a line's points (a peak
+    drawn between two samples, a dashed vertical line through the whole plot)."""
+    x0, y0, x1, y1 = box.x0 - pad, box.y0 - pad, box.x1 + pad, box.y1 + pad
+    for xy, joined in points:
+        xy = xy[np.all(np.isfinite(xy), axis=1)] if not joined else xy
+        inside = (xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0) & (xy[:, 1] <= y1)
+        if np.any(inside):
+            return True
+        if not joined or len(xy) < 2:
+            continue
+        p, q = xy[:-1], xy[1:]
+        ok = np.all(np.isfinite(p), axis=1) & np.all(np.isfinite(q), axis=1)
+        p, q = p[ok], q[ok]
+        # Liang–Barsky: the part of each segment p + t (q − p), 0 ≤ t ≤ 1, inside the box.
+        d = q - p
+        t0, t1 = np.zeros(len(p)), np.ones(len(p))
+        hit = np.ones(len(p), bool)
+        for k, (lo, hi) in enumerate(((x0, x1), (y0, y1))):
+            for den, num in ((-d[:, k], p[:, k] - lo), (d[:, k], hi - p[:, k])):
+                flat = den == 0
+                hit &= ~(flat & (num < 0))
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    r = np.where(flat, 0.0, num / np.where(flat, 1.0, den))
+                t0 = np.where(~flat & (den < 0), np.maximum(t0, r), t0)
+                t1 = np.where(~flat & (den > 0), np.minimum(t1, r), t1)
+        if np.any(hit & (t0 <= t1)):
+            return True
+    return False
+
+
+def place_legend(ax, top, handles: list, **style):
+    """The legend of ``handles`` on ``top`` (the last of ``ax``'s y axes, drawn over the others)
+    where it covers no drawn point, no segment of a line and no annotation: the first place of
+    :data:`INSIDE` that is clear, measured in display coordinates; when none is, under the x
+    axis' label, in as many columns as the plot area's width holds. The figure's size and the
+    axes' limits are final when this is called, so what is measured is what is saved."""
+    from .layout import renderer
+
+    r = renderer(ax.figure)
+    points = drawn_points(ax)
+    notes = [t.get_window_extent(r) for a in {ax, *ax.get_shared_x_axes().get_siblings(ax)} for t in a.texts]
+    for loc in INSIDE:
+        legend = top.legend(handles=handles, loc=loc, **style)
+        box = legend.get_window_extent(r)
+        if not covers(box, points) and not any(box.overlaps(n) for n in notes):
+            return legend
+    return legend_below(ax, top, handles, **{**style, "frameon": False})
+
+
+def legend_below(ax, top, handles: list, columns: int | None = None, **style):
+    """The legend under ``ax``'s x label (at a distance in font sizes, not in axes fractions, so
+    that a short axes does not bring it onto its label), in ``columns`` columns, or in as many as
+    the plot area's width holds (all the entries in one row when they fit)."""
+    from .layout import renderer
+
+    style.setdefault("frameon", False)
+    place = dict(loc="upper center", bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6)
+    if columns is not None:
+        return top.legend(handles=handles, ncol=columns, **place, **style)
+    r = renderer(ax.figure)
+    width = ax.get_window_extent(r).width
+    for n in range(len(handles), 0, -1):
+        legend = top.legend(handles=handles, ncol=n, **place, **style)
+        if n == 1 or legend.get_window_extent(r).width <= width:
+            return legend
+    return legend
 
 
 def plot_transmissibility(r, ratios, coordinate_labels, ax=None, lang: str = "es", natural=None,
@@ -424,26 +532,10 @@ def plot_transmissibility(r, ratios, coordinate_labels, ax=None, lang: str = "es
     adds a dashed line at each inside the band; the dotted line |X/Y| = 1 divides amplification
     from isolation."""
     words("frequency_ratio", lang)
-    r = np.asarray(r, dtype=float).ravel()
-    T = np.abs(np.atleast_2d(np.asarray(ratios)))
-    n = T.shape[0]
-    if T.shape[1] != len(r):
-        raise ValueError(f"ratios have {T.shape[1]} columns for {len(r)} frequency ratios")
-    labels, units = _coordinates(coordinate_labels, n, units)
-    ax = _axes(ax, (5.7 if len(set(units)) > 1 else 6.3, 3.28))
-    axes = _split(ax, units)
-    per = {u: (words("dimensionless", lang) if u != ROTATION else "rad/m") for u in axes}
-    handles = []
-    for i in range(n):
-        line, = axes[units[i]].semilogy(r, np.where(T[i] > 0, T[i], np.nan), color=f"C{i}", lw=1.6,
-                                        label=f"{labels[i]} ({per[units[i]]})", zorder=3)
-        handles.append(line)
-    if any(u != ROTATION for u in units):
-        first = axes[next(u for u in UNITS if u in axes and u != ROTATION)]
-        handles.append(first.axhline(1.0, color=INK, ls=":", lw=1.0, zorder=2, label="$|X/Y| = 1$"))
-    _natural_lines(ax, natural, r, handles, lang)
-    return _finish_band(ax, axes, handles, r, words("frequency_ratio", lang), words("transmissibility", lang),
-                        per, lang)
+    return _band_plot(r, ratios, coordinate_labels, ax, lang, natural, units,
+                      lambda u: words("dimensionless", lang) if u != ROTATION else "rad/m",
+                      words("frequency_ratio", lang), words("transmissibility", lang), "ratios",
+                      "frequency ratios", unity=True)
 
 
 def plot_linearity_error(amplitudes, errors, threshold: float = 0.05, ax=None, lang: str = "es",
