@@ -30,7 +30,7 @@ import mdof
 from mdof.report import narration as R
 from mdof import draw
 from mdof.linear import integrate_forced_response, quadratic_part, rows
-from mdof.i18n import LANGUAGES, number
+from mdof.i18n import LANGUAGES, RESULT, number
 from mdof.report.literate import figure, md, say, table
 
 d = mdof.derive("systems/example_7_2.yaml")
@@ -153,9 +153,10 @@ for r in range(3):
     names.append(["bounce", "pitch", "seat"][int(np.argmax(energy))])
 word = {"es": {"bounce": "rebote", "pitch": "cabeceo", "seat": "asiento"},
         "en": {"bounce": "bounce", "pitch": "pitch", "seat": "seat"}}
-# Numbers as every table of the report writes them: four significant digits, the language's decimal mark.
-rows_ = {lang: [[str(r + 1), word[lang][names[r]], number(ω[r], lang, ".4g"), number(ω[r] / 2 / np.pi, lang, ".4g"),
-                 *(number(Φ[i, r], lang, ".4g") for i in range(3))] for r in range(3)] for lang in LANGUAGES}
+# Numbers as every table of the report writes them: four significant figures, trailing zeros kept
+# (mdof.i18n.RESULT), the language's decimal mark.
+rows_ = {lang: [[str(r + 1), word[lang][names[r]], number(ω[r], lang, RESULT), number(ω[r] / 2 / np.pi, lang, RESULT),
+                 *(number(Φ[i, r], lang, RESULT) for i in range(3))] for r in range(3)] for lang in LANGUAGES}
 say(es="Modos naturales (cada uno lleva el nombre de la coordenada que concentra la mayor parte de su "
        "energía cinética):\n\n" +
        table(rows_["es"], ["modo", "tipo", "ω (rad/s)", "f (Hz)", "$x_1$", "$\\theta$", "$x_2$"]),
@@ -208,11 +209,19 @@ figure("baden", draw_bump,
        caption={"es": f"Respuesta al badén a 10 m/s: carrocería ($x_1$ en m, $\\theta$ en rad) y asiento ($x_2$ en m); "
                       f"arriba, el perfil bajo cada rueda. Dos métodos de integración numérica, uno explícito (línea) y uno "
                       f"implícito (marcas), difieren en {err_es}. Pico del asiento: {peak_es} cm. Sin amortiguamiento, la "
-                      f"oscilación no decae.",
+                      f"oscilación no decae. Parte del reposo en el equilibrio: $x_1(0) = 0\\,\\mathrm{{m}}$, "
+                      f"$\\theta(0) = 0\\,\\mathrm{{rad}}$, $x_2(0) = 0\\,\\mathrm{{m}}$, velocidades nulas."
+                      + R.twin_note(draw.coordinate_units(d.model), "twin_zero")["es"],
                 "en": f"Response to the bump at 10 m/s: body ($x_1$ in m, $\\theta$ in rad) and seat ($x_2$ in m); above, the "
                       f"profile under each wheel. Two numerical integration methods, an explicit one (line) and an "
                       f"implicit one (markers), differ by {err_en}. Seat peak: {peak_en} cm. With no damping, the oscillation does "
-                      f"not decay."})
+                      f"not decay. It starts at rest in equilibrium: $x_1(0) = 0\\,\\mathrm{{m}}$, "
+                      f"$\\theta(0) = 0\\,\\mathrm{{rad}}$, $x_2(0) = 0\\,\\mathrm{{m}}$, zero velocities."
+                      + R.twin_note(draw.coordinate_units(d.model), "twin_zero")["en"]})
 figure("modos", lambda lang: draw.plot_modes(ω, Φ, ["$x_1$", "$\\theta$", "$x_2$"], lang=lang, units=draw.coordinate_units(d.model)).figure,
-       caption={"es": "Formas modales: " + ", ".join(word["es"][n] for n in names) + ".",
-                "en": "Mode shapes: " + ", ".join(word["en"][n] for n in names) + "."})
+       caption={"es": "Formas modales (" + ", ".join(word["es"][n] for n in names) + "), cada una escalada para que su "
+                      "mayor componente valga 1. " + R.mode_reading(Φ, ["$x_1$", "$\\theta$", "$x_2$"],
+                                                                   draw.coordinate_units(d.model), "es"),
+                "en": "Mode shapes (" + ", ".join(word["en"][n] for n in names) + "), each scaled so that its largest "
+                      "component is 1. " + R.mode_reading(Φ, ["$x_1$", "$\\theta$", "$x_2$"],
+                                                          draw.coordinate_units(d.model), "en")})

@@ -27,7 +27,7 @@ import mdof
 from mdof.report import narration as R
 from mdof import draw
 from mdof.linear import integrate_free_response, rows
-from mdof.i18n import number
+from mdof.i18n import RESULT, number
 from mdof.report.literate import figure, md, say
 from mdof.simulate import first_crossing, integrate_nonlinear
 
@@ -43,7 +43,9 @@ R.model_section(d)
 # ## Diagramas de cuerpo libre (ejemplo 7.3)
 #
 # Los pasadores entre cuerpos dan reacciones iguales y opuestas en cada lado. Como ningún
-# pasador de las barras está fijo, los momentos se toman respecto de cada centro de masa.
+# pasador de las barras está fijo, los momentos se toman respecto del centro de masa de cada
+# barra: $G_1$, en el punto medio de AB, y $G_2$, en el de BC (figura @fig:esquema). En el
+# diagrama de cada barra, y en sus balances, ese centro se llama simplemente $G$.
 
 # %% [markdown] tags=["en"]
 # !!! note "Assumptions"
@@ -54,7 +56,9 @@ R.model_section(d)
 # ## Free-body diagrams (example 7.3)
 #
 # Pins between bodies give equal and opposite reactions on each side. Since no pin of the bars is
-# fixed, moments are taken about each mass centre.
+# fixed, moments are taken about each bar's mass centre: $G_1$, at the middle of AB, and $G_2$,
+# at the middle of BC (figure @fig:esquema). On each bar's diagram, and in its balances, that
+# centre is simply called $G$.
 
 # %%
 R.fbd_section(d)
@@ -175,8 +179,9 @@ def draw_cases(lang):
     axes = fig.subplots(2, 1, sharex=True)
     for ax, (θ0, (nl, lin)) in zip(axes, cases.items()):
         name = {"es": ("no lineal", "lineal"), "en": ("nonlinear", "linear")}[lang]
+        # Two models, each a whole line (models=True): the linear one seen all along, not as markers.
         draw.plot_response(time, {name[0]: nl[1:2] / θ0, name[1]: lin[1:2] / θ0}, ["$\\theta_1/\\theta_0$"],
-                           ax=ax, lang=lang, units=["1"])  # a ratio of angles: dimensionless
+                           ax=ax, lang=lang, units=["1"], models=True)  # a ratio of angles: dimensionless
         ax.set_title(f"$\\theta_0 = {np.degrees(θ0):.0f}°$", fontsize=10)
     axes[0].set_xlabel("")
     fig.subplots_adjust(hspace=0.75)
@@ -195,6 +200,15 @@ def closeness(e, lang):
     return words_[lang][0 if e < 0.05 else 1 if e < 0.5 else 2]
 
 
+def start(lang):
+    """The initial state of both cases, each value with its unit: θ₁(0) = θ₀ (5° or 45°, in rad
+    too), x(0) = 0 m, θ₂(0) = 0 rad."""
+    cases_ = f" {'o' if lang == 'es' else 'or'} ".join(
+        f"${np.degrees(θ0):.0f}^\\circ = {number(θ0, lang, RESULT, math=True)}\\,\\mathrm{{rad}}$" for θ0 in (small, large))
+    return (f"$\\theta_1(0) = \\theta_0$ ({cases_}), $x(0) = 0\\,\\mathrm{{m}}$, "
+            f"$\\theta_2(0) = 0\\,\\mathrm{{rad}}$")
+
+
 def pct(e, lang):
     text = f"{100 * e:.0f} %"
     return text
@@ -202,11 +216,13 @@ def pct(e, lang):
 
 figure("no_lineal", draw_cases,
        caption={"es": f"Giro de la barra AB, normalizado por la amplitud inicial, durante dos periodos del modo "
-                      f"más lento. Con 5° las respuestas no lineal y lineal {closeness(e_small, 'es')} (diferencia "
+                      f"más lento, desde el reposo con {start('es')}: modelo no lineal (línea continua) y lineal "
+                      f"(discontinua). Con 5° las respuestas no lineal y lineal {closeness(e_small, 'es')} (diferencia "
                       f"máxima del {pct(e_small, 'es')} de la amplitud, acumulada en el desfase); con 45° "
                       f"{closeness(e_large, 'es')} (del {pct(e_large, 'es')}): la no lineal se retrasa y cambia de forma.",
                 "en": f"Rotation of bar AB, normalised by the initial amplitude, over two periods of the slowest "
-                      f"mode. At 5° the nonlinear and linear responses {closeness(e_small, 'en')} (largest "
+                      f"mode, from rest with {start('en')}: nonlinear model (solid line) and linear one (dashed). "
+                      f"At 5° the nonlinear and linear responses {closeness(e_small, 'en')} (largest "
                       f"difference {pct(e_small, 'en')} of the amplitude, piled up as phase drift); at 45° they "
                       f"{closeness(e_large, 'en')} ({pct(e_large, 'en')}): the nonlinear one lags and changes shape."})
 

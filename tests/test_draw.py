@@ -573,3 +573,12 @@ def test_example_7_2s_text_defines_the_points_A_B_C_of_its_free_body_diagram():
     for heading in ("## Diagramas de cuerpo libre", "## Free-body diagrams"):
         cell = source[source.index(heading):].split("# %%")[0]
         assert all(f"${p}$" in cell for p in ("A", "B", "C", "G", "a", "b", "c")), heading
+
+
+def test_two_bars_of_a_cart_with_a_double_pendulum_have_their_own_centres(systems):
+    """Example 7.3's schematic names its two bars' mass centres G₁ and G₂ (both were "G"), in the
+    order of the bodies, as the page's text does; a system with one bar keeps "G"."""
+    cart = load_model(SYSTEMS / "example_7_3.yaml")
+    texts = _texts(draw.plot_schematic(cart, lang="es").figure)
+    assert texts.count("$G_{1}$") == 1 and texts.count("$G_{2}$") == 1 and "$G$" not in texts, texts
+    assert "$G$" in _texts(draw.plot_schematic(systems["sistema_2"][0], lang="es").figure)

@@ -78,7 +78,8 @@ def test_translations_and_rotations_never_share_an_axis(path):
         ylabels = [ax.get_ylabel() for ax in fig.axes if ax.axison and ax.yaxis.get_visible()]
         assert len(ylabels) == len(set(units))
         for u in set(units):
-            assert sum(f"({u}" in y for y in ylabels) == 1, (path.stem, ylabels)
+            # the unit an axis ends with (a mode shape's "(largest = 1)" is no unit)
+            assert sum(bool(re.search(rf"\({u}(/[^()]*)?\)\s*$", y)) for y in ylabels) == 1, (path.stem, ylabels)
 
 
 def test_the_units_come_from_the_model():
@@ -91,8 +92,8 @@ def test_the_units_come_from_the_model():
     ax = draw.plot_response(np.linspace(0, 1, 5), {"a": np.ones((1, 5))}, [r"$\theta_1/\theta_0$"], lang="en")
     assert ax.get_ylabel() == r"$\theta_1/\theta_0$ (dimensionless)"  # one coordinate names its axis
     ax = draw.plot_modes([1.0, 2.0], np.eye(2), ["x", r"\varphi"], lang="es")
-    assert [a.get_ylabel() for a in ax.figure.axes] == ["componente modal, desplazamiento (m)",
-                                                        "componente modal, giro (rad)"]
+    assert [a.get_ylabel() for a in ax.figure.axes] == ["forma modal (mayor = 1), desplazamiento (m)",
+                                                        "forma modal (mayor = 1), giro (rad)"]
     with pytest.raises(ValueError, match="unknown unit"):
         draw.plot_modes([1.0], np.eye(1), ["x"], units=["kg"])
 
@@ -117,10 +118,11 @@ def test_the_frequency_response_axis_is_right_for_any_amplitude():
 
 
 def test_the_scaling_of_the_mode_shapes_is_said_on_the_plot():
+    """The y axis says how each mode is scaled (its largest component = 1), in every language (it
+    was the legend's title, beside the bars, where the legend took 45 % of the width)."""
     for lang in i18n.LANGUAGES:
         ax = draw.plot_modes([1.0, 2.0], np.array([[2.0, 1.0], [1.0, -4.0]]), ["x_1", "x_2"], lang=lang)
-        legend = ax.figure.axes[-1].get_legend()
-        assert "+1" in legend.get_title().get_text()
+        assert "= 1)" in ax.get_ylabel(), ax.get_ylabel()
         heights = sorted(round(p.get_height(), 9) for p in ax.patches)
         assert heights == [-0.25, 0.5, 1.0, 1.0]
 
@@ -144,3 +146,151 @@ def test_the_checker_finds_an_unlabelled_axis():
     ax.set_axis_off()  # a diagram, not a plot: its axes are not shown
     twin.set_axis_off()
     assert axes_without_units(fig) == []
+
+
+# -- legends that cover no data (issue 19 §6) ---------------------------------------------------
+
+
+def _display_samples(line) -> np.ndarray:
+    """The points a line draws, in display coordinates, with its segments sampled every pixel
+    or less (a peak between two samples, a dashed vertical line through the plot); a line of
+    markers only is its points."""
+    xy = line.get_transform().transform(np.asarray(line.get_xydata(), float))
+    xy = xy[np.all(np.isfinite(xy), axis=1)]
+    if line.get_linestyle() in ("None", "none", "", " ") or len(xy) < 2:
+        return xy
+    out = [xy[:1]]
+    for p, q in zip(xy[:-1], xy[1:]):
+        steps = max(1, int(np.ceil(np.hypot(*(q - p)))))
+        out.append(p + np.outer(np.arange(1, steps + 1) / steps, q - p))
+    return np.vstack(out)
+
+
+def legend_overlaps(fig) -> list[str]:
+    """Every drawn thing a legend of ``fig`` covers, measured in display coordinates as drawn:
+    a line's sampled points inside the legend's box, a bar whose box overlaps it."""
+    from mdof.draw.layout import renderer
+
+    r = renderer(fig)
+    fig.draw_without_rendering()
+    found = []
+    for leg in [a.get_legend() for a in fig.axes if a.get_legend() is not None] + list(fig.legends):
+        box = leg.get_window_extent(r)
+        for k, ax in enumerate(fig.axes):
+            for line in ax.get_lines():
+                xy = _display_samples(line)
+                inside = (xy[:, 0] > box.x0) & (xy[:, 0] < box.x1) & (xy[:, 1] > box.y0) & (xy[:, 1] < box.y1)
+                if inside.any():
+                    found.append(f"axes {k}: line {line.get_label()!r}, {int(inside.sum())} points")
+            for patch in ax.patches:
+                if patch.get_window_extent(r).overlaps(box):
+                    found.append(f"axes {k}: bar at {patch.get_x():.3g}")
+    return found
+
+
+@pytest.fixture(scope="module")
+def results():
+    """The numbers the results pages draw, for the assigned systems (their analysis: values) and
+    the vehicle on a moving base (a transmissibility)."""
+    import mdof
+    from mdof.analysis import band, load_analysis
+    from mdof.linear import frequency_response, modal_free_response
+
+    out = {}
+    for path in [ROOT / "derivations" / "systems" / f"{s}.yaml" for s in ("sistema_1", "sistema_2")] + \
+            [ROOT / "tests" / "fixtures" / "systems" / "vehicle_on_moving_base.yaml"]:
+        d = mdof.derive(path)
+        a = load_analysis(path, d.model)
+        values = dict(a.values)
+        ω, Φ = d.linear.modes(values)
+        M, C, K = d.linear.numeric(values)
+        labels = [f"${c.latex}$" for c in d.model.coordinates]
+        units = coordinate_units(d.model)
+        force = np.zeros(len(ω))
+        force[a.force_on] = 1.0
+        w = np.linspace(0.05 * ω[0], 1.5 * ω[-1], 1500)
+        t = np.linspace(0, a.duration, 801)
+        q0 = np.asarray(a.initial, float)
+        plots = {"modes": lambda lang: draw.plot_modes(ω, Φ, labels, lang=lang, units=units),
+                 "frequency response": lambda lang: draw.plot_frequency_response(
+                     w, frequency_response(M, C, K, force, w), labels, lang=lang, natural=ω, units=units),
+                 "free response": lambda lang: draw.plot_response(
+                     t, {"a": modal_free_response(M, K, q0, 0 * q0, t)}, labels, lang=lang, units=units)}
+        if getattr(a.forcing, "input", None):
+            wb = band(a.forcing.frequencies)
+            T = np.abs(d.linear.base_response(values, a.forcing.input, wb))
+            plots["transmissibility"] = lambda lang: draw.plot_transmissibility(
+                wb / ω[0], T, labels, lang=lang, natural=ω / ω[0], units=units)
+        out[path.stem] = plots
+    return out
+
+
+@pytest.mark.parametrize("system", ["sistema_1", "sistema_2", "vehicle_on_moving_base"])
+def test_no_legend_covers_a_plotted_line(results, system):
+    """Each plot of a system's results, in both languages and both arrangements (wide, phone):
+    its legend's box, as drawn, holds no point of any plotted line (sampled every pixel along
+    each segment) and overlaps no bar. sistema_2's frequency response had its legend over the
+    antiresonance of x₂ near 14 rad/s; its modes had it beside the bars, 45 % of the width."""
+    from mdof.draw.layout import narrow_page
+
+    for what, plot in results[system].items():
+        for lang in i18n.LANGUAGES:
+            for phone in (False, True):
+                if phone:
+                    with narrow_page():
+                        fig = plot(lang).figure
+                else:
+                    fig = plot(lang).figure
+                assert legend_overlaps(fig) == [], (system, what, lang, "phone" if phone else "wide")
+
+
+def test_the_legend_check_sees_a_legend_over_a_line():
+    """The checker itself: a legend placed over a curve's peak is found, one beside it is not."""
+    fig = Figure(figsize=(4, 3))
+    ax = fig.add_axes([0.15, 0.15, 0.8, 0.8])
+    x = np.linspace(0, 1, 3)
+    ax.plot(x, [0.0, 1.0, 0.0], label="peak")  # three samples: the segments make the peak
+    ax.set_ylim(0, 1.1)
+    ax.legend(loc="upper center")
+    assert legend_overlaps(fig)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2))
+    assert legend_overlaps(fig) == []
+    # and what plots.covers decides agrees
+    from mdof.draw.layout import renderer
+    from mdof.draw.plots import covers, drawn_points
+    legend = ax.legend(loc="upper center")
+    assert covers(legend.get_window_extent(renderer(fig)), drawn_points(ax))
+    legend = ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2))
+    assert not covers(legend.get_window_extent(renderer(fig)), drawn_points(ax))
+
+
+def test_a_nonlinear_and_a_linear_model_are_each_a_whole_line():
+    """plot_response(models=True) (example 7.3's 45° plot): the second model is a dashed line in
+    a colour of its own, not markers every few samples; the default keeps markers for a check of
+    one solution computed twice."""
+    t = np.linspace(0, 1, 400)
+    both = {"nonlinear": np.sin(5 * t)[None], "linear": np.sin(6 * t)[None]}
+    ax = draw.plot_response(t, both, [r"$\theta_1/\theta_0$"], units=["1"], models=True)
+    lines = [line for line in ax.get_lines() if len(line.get_xdata()) == len(t)]
+    assert [line.get_linestyle() for line in lines] == ["-", "--"]
+    assert lines[0].get_color() != lines[1].get_color() and lines[1].get_marker() in ("None", "none", "")
+    ax = draw.plot_response(t, both, [r"$\theta_1/\theta_0$"], units=["1"])
+    assert [line.get_marker() for line in ax.get_lines() if len(line.get_xdata()) == len(t)][1] == "o"
+
+
+def test_captions_give_units_precision_and_the_reading_of_the_modes():
+    """A caption's initial state carries units (x₁(0) = 0,01 m, θ(0) = 0,05 rad); results have
+    four significant figures, trailing zeros kept (15,60 beside 29,85); a mode that mixes m and
+    rad is read as a ratio in m per rad, and the reason for one scale on both axes is given."""
+    from mdof.report import narration as R
+
+    assert R.initial_state(["$\\theta$", "$x_1$"], ["rad", "m"], [0.05, 0.0], "es") == \
+        "\\theta(0) = 0{,}05\\,\\mathrm{rad},\\ x_1(0) = 0\\,\\mathrm{m}"
+    assert [R.num(x, "es") for x in (15.6, 29.85, 4.75, 1.0)] == ["15,60", "29,85", "4,750", "1,000"]
+    Φ = np.array([[1.0, 1.0], [0.8229, -0.2]])
+    for lang, per in (("es", "m de $x_1$ por rad de $\\theta$"), ("en", "m of $x_1$ per rad of $\\theta$")):
+        text = R.mode_reading(Φ, ["$\\theta$", "$x_1$"], ["rad", "m"], lang)
+        assert "x_1 = " + R.num(0.8229, lang, math=True) + "\\,\\theta" in text and per in text, text
+        assert "1 m" in text and "1 rad" in text
+        assert R.mode_reading(Φ, ["$x_2$", "$x_1$"], ["m", "m"], lang).count("$") == 2
+        assert R.twin_note(["m", "m"], "twin_zero")[lang] == "" and R.twin_note(["m", "rad"], "twin_zero")[lang]

@@ -190,7 +190,11 @@ def article(page: Path) -> str:
 
 
 def unescaped_text(html_text: str) -> str:
+    """The text a reader reads: tags dropped, entities read, and a formula that is one of the
+    model's one-letter symbols (a word that spells it is written as the symbol: ``x`` → $x$,
+    mdof.plain.markdown's ``symbols``) read as that letter, as MathJax shows it."""
     import html
+    html_text = re.sub(r'<span class="arithmatex">\\\(([A-Za-z])\\\)</span>', r"\1", html_text)
     return " ".join(html.unescape(re.sub(r"<[^>]+>", " ", html_text)).split())
 
 
@@ -256,3 +260,34 @@ def test_the_hostile_page_in_chromium_fires_nothing(hostile_site):
                 assert not any(injected.values()), (rel, injected)
         finally:
             browser.close()
+
+
+# -- symbols of the model written as math (issue 19 §2) -------------------------------------------
+
+
+def test_a_description_writes_the_models_symbols_as_math():
+    """sistema_1's description writes x1, x2, x3, m, k as the formulas do ($x_1$, $m$, $2k$), and
+    nothing else becomes a formula: Spanish "a" and "y" stay words, a "2 m" length keeps its unit."""
+    from mdof.model import load_model
+    from mdof.report.narration import symbol_spellings
+
+    model = load_model(ROOT / "derivations" / "systems" / "sistema_1.yaml")
+    es = plain.markdown(model.description["es"], symbols=symbol_spellings(model, "es"))
+    for formula in ("$x_1$", "$x_2$", "$x_3$", "$m$", "$2k$"):
+        assert formula in es, es
+    assert "x1" not in es and " y " in es and " a dos paredes" in es, es
+    spelled = symbol_spellings(load_model(ROOT / "derivations" / "systems" / "example_7_2.yaml"), "es")
+    assert "a" not in spelled and "k1" in spelled and "θ" in spelled
+    text = plain.markdown("a 2 m de la masa m1, y m1(t)", symbols={"m": "m", "m1": "m_1", "y": "y"})
+    assert text == "a 2 m de la masa $m_1$, $y$ $m_1(t)$", text
+
+
+def test_symbols_never_let_a_models_words_become_markup():
+    """With symbols, the words around a symbol are escaped as without them: a hostile description
+    gets the model's own LaTeX for x and nothing of its own."""
+    symbols = {"x": "x", "x1": "x_{1}"}
+    for word in (SCRIPT, LINK, IMG, "$x1$ **x** `x1` # x", "\\(x\\) @eq:x x1{: onclick=alert(1)}"):
+        text = plain.markdown(word, symbols=symbols)
+        without = re.sub(r"\$(x|x_\{1\})\$", "", text)
+        assert "$" not in without and "<" not in without and "[" not in without, text
+        assert not re.search(r"(?<!\\)[*`]", without), text

@@ -26,13 +26,16 @@ import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import Formatter
-from matplotlib.transforms import offset_copy
 
 from .. import i18n
 from ..model import Model
 from .frame import RATIO, ROTATION, TRANSLATION, coordinate_units
 from .layout import narrow, new_figure, page_width
 from .style import FONT, INK, SMALL, words
+
+#: How a computed result is written on pages and in figures: four significant figures, trailing
+#: zeros kept (15,60 beside 29,85, never 15,6), as :func:`mdof.i18n.number` writes it.
+RESULT = i18n.RESULT
 from .tex import mathtext
 
 #: The units a coordinate may have, in the order their axes take (left axis first).
@@ -212,9 +215,11 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
     """Mode shapes as groups of bars (one group per coordinate, one bar per mode).
 
     ``ω`` holds the n natural frequencies (rad/s) and ``Φ`` the mode shapes as columns
-    (n × n); with ``normalize`` each mode is scaled so that its largest component is +1,
-    which the legend's title says. The legend gives each mode's frequency. Translations are
-    read on the left axis (m), rotations on the right one (rad), at the same scale.
+    (n × n); with ``normalize`` each mode is scaled so that its largest component is +1
+    (numbers in SI compared as they are), which the y axis says: a bar then reads as the motion
+    of its coordinate, in its unit, when the mode's largest one moves one unit of its own (in m
+    or rad). The legend, under the bars, gives each mode's frequency. Translations are read on
+    the left axis (m), rotations on the right one (rad), at the same scale.
     """
     words("mode", lang)
     ω = np.asarray(ω, dtype=float).ravel()
@@ -223,8 +228,10 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
     if len(ω) != nm:
         raise ValueError(f"{len(ω)} frequencies for {nm} mode shapes")
     labels, units = _coordinates(coordinate_labels, n, units)
-    below = narrow()  # on a phone the legend goes under the bars, not beside them
-    ax = _axes(ax, (3.2 if len(set(units)) > 1 else 2.6, 3.27), right=0.0 if below else 3.0)
+    mixed = len(set(units)) > 1
+    # The legend under the bars (a row of modes, or as many as fit), never beside them: beside,
+    # it took 45 % of the figure's width; the plot area takes that room instead.
+    ax = _axes(ax, ((3.2 if mixed else 2.6) if narrow() else (4.6 if mixed else 4.2), 3.5))
     axes = _split(ax, units)
     width = 0.8 / nm
     x = np.arange(n)
@@ -240,49 +247,51 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
             idx = [i for i in range(n) if units[i] == u]
             a.bar(x[idx] + (j - (nm - 1) / 2) * width, φ[idx], width * 0.92, color=f"C{j}", zorder=3)
         handles.append(Patch(color=f"C{j}", label=f"{words('mode', lang)} {j + 1}: "
-                                                  f"$\\omega_{{{j + 1}}} = {i18n.number(ω[j], lang, '.4g', math=True)}$ rad/s"))
+                                                  f"$\\omega_{{{j + 1}}} = {i18n.number(ω[j], lang, RESULT, math=True)}$ rad/s"))
     values = np.array(shown)
     lo, hi = min(0.0, float(values.min())), max(0.0, float(values.max()))
     pad = 0.08 * (hi - lo or 1.0)
     for a in axes.values():
-        a.set_ylim(lo - pad, hi + pad)  # one scale for both axes: the bars compare
+        a.set_ylim(lo - pad, hi + pad)  # one scale for both axes: 1 m on the left is level with 1 rad on the right
     ax.axhline(0, color=INK, lw=0.8, zorder=2)
     ax.set_xticks(x)
-    mixed = len(axes) > 1
     # Each coordinate with its unit, under the axis label "coordinate (unit)".
     ax.set_xticklabels([f"{lab} ({unit_text(u, lang)})" for lab, u in zip(labels, units)], fontsize=FONT)
     ax.set_xlabel(words("coordinate", lang))
-    head = words("modal", lang) if normalize else words("amplitude", lang)
+    # How the vector is scaled, on the axis: "mode shape (largest = 1)", and with two kinds of
+    # coordinate which one the axis reads (m on the left, rad on the right).
+    head = words("modal_scaled", lang) if normalize else words("amplitude", lang)
     for u, a in axes.items():
         what = f"{head}, {quantity(u, lang)}" if mixed else head
         a.set_ylabel(f"{what} ({unit_text(u, lang)})")
     ax.grid(axis="y", alpha=0.3, zorder=0)
-    top = list(axes.values())[-1]
-    # Right of the axes, past the right axis' label when there is one (an offset in points).
-    shift = offset_copy(ax.transAxes, fig=ax.figure, x=62 if mixed else 6, y=0, units="points")
-    place = (dict(loc="upper center", bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6) if below else
-             dict(loc="upper left", bbox_to_anchor=(1.0, 1.0), bbox_transform=shift))
-    top.legend(handles=handles, fontsize=SMALL, **place, frameon=False,
-               title=words("mode_scaling", lang) if normalize else None, title_fontsize=SMALL,
-               alignment="left")
+    legend_below(ax, list(axes.values())[-1], handles, fontsize=SMALL)
     return localize_ticks(ax, lang)
 
 
+#: How each computation of a response is drawn, in order: when they check one another (the
+#: same solution computed twice), the second as markers on the first's line.
 _STYLES = [dict(ls="-", lw=1.8), dict(ls="none", marker="o", ms=4.5, mfc="none", mew=1.1),
            dict(ls=":", lw=1.6), dict(ls="none", marker="x", ms=5)]
+#: When they are different models (nonlinear and linear), each one a whole line: markers every
+#: few samples would leave the second model's curve to guess where it parts from the first.
+_LINES = [dict(ls="-", lw=1.8), dict(ls="--", lw=1.5), dict(ls=":", lw=1.6), dict(ls="-.", lw=1.4)]
 
 
 def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
-                  lang: str = "es", units: Sequence[str] | None = None):
+                  lang: str = "es", units: Sequence[str] | None = None, models: bool = False):
     """Several computations of the same time response, overlaid.
 
     ``responses`` maps the name of each computation (e.g. "superposición modal",
     "solve_ivp") to an array n × len(t). Colours tell the coordinates apart, line styles
     the computations (the first solid, the second as markers, …), so that their
     agreement is visible; the largest difference from the first is written in the legend.
+    With ``models`` they are different models (nonlinear and linear), each drawn as a whole
+    line (solid, dashed, …), so that where they part is seen all along.
     Translations are read on the left axis (m), rotations on the right one (rad), their
     zeros level.
     """
+    styles = _LINES if models else _STYLES
     words("time", lang)
     t = np.asarray(t, dtype=float).ravel()
     if not responses:
@@ -294,15 +303,22 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
     ax = _axes(ax, (5.5 if len(set(units)) > 1 else 6.1, 2.66))
     axes = _split(ax, units)
     every = max(1, len(t) // 40)
+    # One coordinate, different models: a colour per model as well as a line style (the dashed
+    # linear model in the colour of the solid nonlinear one hid behind it where they agree).
+    by_model = models and n == 1
+
+    def colour(i: int, k: int) -> str:
+        return f"C{k}" if by_model else f"C{i}"
+
     ranges: dict[str, tuple[float, float]] = {}
     for k, (name, X) in enumerate(data.items()):
         if X.shape != (n, len(t)):
             raise ValueError(f"response {name!r}: shape {X.shape}, expected {(n, len(t))}")
-        style = dict(_STYLES[k % len(_STYLES)])
+        style = dict(styles[k % len(styles)])
         if "marker" in style:
             style["markevery"] = (k * every // 3, every)
         for i in range(n):
-            axes[units[i]].plot(t, X[i], color=f"C{i}", zorder=3 + k, **style)
+            axes[units[i]].plot(t, X[i], color=colour(i, k), zorder=3 + k, **style)
             lo, hi = ranges.get(units[i], (0.0, 0.0))
             ranges[units[i]] = (min(lo, float(np.nanmin(X[i]))), max(hi, float(np.nanmax(X[i]))))
     if len(axes) > 1:
@@ -312,7 +328,7 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
     methods = []
     ref = data[first_key]
     for k, (name, X) in enumerate(data.items()):
-        style = {kk: v for kk, v in _STYLES[k % len(_STYLES)].items()}
+        style = dict(styles[k % len(styles)])
         text = name
         if k > 0:
             diff = float(np.max(np.abs(X - ref)))
@@ -321,7 +337,7 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
         # like what is drawn (a grey line that is nowhere in the plot read as a missing curve).
         if narrow() and "$" not in text:  # on a phone a long entry takes two lines or more
             text = textwrap.fill(text, 34)
-        methods.append(Line2D([], [], color="C0" if n == 1 else "#555555", label=text, **style))
+        methods.append(Line2D([], [], color=colour(0, k) if n == 1 else "#555555", label=text, **style))
     ax.axhline(0, color=INK, lw=0.6, zorder=1)
     ax.set_xlabel(words("time", lang))
     for u, a in axes.items():

@@ -470,13 +470,24 @@ def _rod_stations(model: Model, name: str) -> list[tuple[sp.Expr, str | None]]:
     return out
 
 
+def centre_names(model: Model, shapes) -> dict[str, str]:
+    """The name of each rigid bar's mass centre in a sketch of the whole system: G when there is
+    one bar, as its free-body diagram names it; G₁, G₂, … in the order of the bodies when there
+    are more (example 7.3's bars AB and BC were both labelled G)."""
+    bars = [b.name for b in model.bodies if b.kind == "rigid" and isinstance(shapes[b.name], Bar)]
+    if len(bars) == 1:
+        return {bars[0]: "G"}
+    return {name: f"G_{{{k + 1}}}" for k, name in enumerate(bars)}
+
+
 def _centre(sc: Scene, b) -> None:
-    """A rigid bar's mass centre: a dot named G, as the free-body diagrams name it."""
+    """A rigid bar's mass centre: a dot named G (G₁, G₂, … with several bars: :func:`centre_names`)."""
     s = sc.shapes[b.name]
     if b.kind != "rigid" or not isinstance(s, Bar):
         return
     dot(sc.cv, s.center, 0.045 * sc.u)
-    sc.cv.label("$G$", s.center, prefer=[sc.dim_side[b.name], -sc.dim_side[b.name]], fontsize=FONT - 1)
+    name = centre_names(sc.model, sc.shapes)[b.name]
+    sc.cv.label(f"${name}$", s.center, prefer=[sc.dim_side[b.name], -sc.dim_side[b.name]], fontsize=FONT - 1)
 
 
 def _bar_stations(sc: Scene, name: str) -> list[tuple[float, sp.Expr, str]]:

@@ -59,6 +59,12 @@ def check(code: str) -> str:
     return code
 
 
+#: How a computed result (a frequency, a mode's component, an amplitude) is written on the pages
+#: and in the figures: four significant figures with their trailing zeros, so that a table or a
+#: caption writes every result to one precision (15,60 beside 29,85, not 15,6 beside 29,85).
+RESULT = "#.4g"
+
+
 @lru_cache(maxsize=None)
 def number(x: float, lang: str, spec: str = ".4g", math: bool = False) -> str:
     """``x`` as ``lang`` writes it: ``format(x, spec)`` with the language's decimal mark
@@ -74,9 +80,16 @@ def number(x: float, lang: str, spec: str = ".4g", math: bool = False) -> str:
     ('4,5·10⁻¹²', '4.5 \\\\cdot 10^{-12}', '−0,5878')
     >>> number(3.2, "es", ".1e")  # no power of ten when it is 10⁰
     '3,2'
+
+    With :data:`RESULT` (``#``: trailing zeros kept) every result has four significant figures,
+    and a whole number no stray point:
+
+    >>> number(15.6, "es", RESULT), number(29.85, "es", RESULT), number(1234.5, "en", RESULT), number(1, "en", RESULT)
+    ('15,60', '29,85', '1234', '1.000')
     """
     text = format(float(x), spec)
     mantissa, _, exponent = text.partition("e")
+    mantissa = mantissa.rstrip(".")  # '1234.': the alternate form (#) keeps a whole number's point
     mark = str(language(lang).get("decimal", "."))
     if mark != ".":
         mantissa = mantissa.replace(".", "{,}" if (math and mark == ",") else mark)

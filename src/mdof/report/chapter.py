@@ -138,7 +138,8 @@ def forced_section(d, analysis, ω) -> None:
                                                          force=F0).figure,
                caption={lang: words(caption[lang][0], lang, **caption[lang][1], unit=unit,
                                     coordinate=labels[forcing.coordinate], low=R.num(lo, lang, "g"),
-                                    high=R.num(hi, lang, "g"))
+                                    high=R.num(hi, lang, "g"),
+                                    axes=R.twin_note(units, "twin_matched", left="m", right="rad")[lang])
                         for lang in LANGUAGES})
     elif isinstance(forcing, Base):
         base_section(d, analysis, ω)
@@ -153,12 +154,16 @@ def forced_section(d, analysis, ω) -> None:
             out[forcing.coordinate] = float(f(t))
             return out
 
-        q = integrate_forced_response(Mn, Cn, Kn, vector, np.asarray(analysis.initial, float), np.zeros(n), time)
+        q0 = np.asarray(analysis.initial, float)
+        q = integrate_forced_response(Mn, Cn, Kn, vector, q0, np.zeros(n), time)
+        units = draw.coordinate_units(d.model)
         figure("respuesta_forzada",
                lambda lang: draw.plot_response(time, {words("legend_forced", lang): q}, labels, lang=lang,
-                                                   units=draw.coordinate_units(d.model)).figure,
+                                                   units=units).figure,
                caption={lang: words("signal_caption", lang, force=sp.latex(forcing.force),
-                                    coordinate=labels[forcing.coordinate]) for lang in LANGUAGES})
+                                    coordinate=labels[forcing.coordinate],
+                                    initial=R.initial_state(labels, units, q0, lang),
+                                    axes=R.twin_note(units, "twin_zero")[lang]) for lang in LANGUAGES})
 
 
 def base_section(d, analysis, ω) -> None:
@@ -185,8 +190,8 @@ def base_section(d, analysis, ω) -> None:
         for i in range(len(labels)):
             j = int(np.argmax(T[i]))
             out.append(words("base_peak", lang, coordinate=labels[i],
-                             amplitude=R.num(T[i, j] * base.amplitude, lang, ".3g", math=True), unit=units[i],
-                             frequency=R.num(w[j], lang, ".4g")))
+                             amplitude=R.num(T[i, j] * base.amplitude, lang, math=True), unit=units[i],
+                             frequency=R.num(w[j], lang)))
         return "; ".join(out)
 
     figure("transmisibilidad",
@@ -194,6 +199,8 @@ def base_section(d, analysis, ω) -> None:
            caption={lang: words("base_caption" + ("_damped" if np.any(d.linear.numeric(values)[1] != 0) else ""),
                                 lang, point=plain.markdown(base.point), input=f"${u.latex}(t)$",
                                 rate=f"${dot}(t)$", amplitude=R.num(base.amplitude, lang, "g", math=True),
-                                omega1=R.num(ω1, lang, ".4g"), low=R.num(lo, lang, "g"), high=R.num(hi, lang, "g"),
-                                peaks=peaks(lang))
+                                omega1=R.num(ω1, lang), low=R.num(lo, lang, "g"), high=R.num(hi, lang, "g"),
+                                peaks=peaks(lang),
+                                axes=R.twin_note(units, "twin_matched", left=f"({draw.words('dimensionless', lang)})",
+                                                 right="rad/m")[lang])
                     for lang in LANGUAGES})

@@ -221,9 +221,19 @@ def energy(d, symbol, terms, name: str | None = None) -> str:
     return numbered(broken(pieces, lhs=symbol, budget=BUDGET - TAG), name)
 
 
-def num(x, lang: str, spec: str = ".4g", math: bool = False) -> str:
-    """A number as each language writes it: a decimal comma in Spanish (``{,}`` inside math)."""
+def num(x, lang: str, spec: str = i18n.RESULT, math: bool = False) -> str:
+    """A number as each language writes it: a decimal comma in Spanish (``{,}`` inside math); a
+    computed result by default, to the one precision of every result (:data:`mdof.i18n.RESULT`:
+    four significant figures, 15,60 beside 29,85). A value the model file gives is written as
+    given (``spec="g"``)."""
     return i18n.number(x, lang, spec, math)
+
+
+def shape(Φ):
+    """Mode shapes as a table and a caption write them: a component that is zero but for rounding
+    (below 10⁻¹² of the mode's largest) written 0, not 1,110·10⁻¹⁶."""
+    Φ = np.array(Φ, dtype=float)
+    return np.where(np.abs(Φ) < 1e-12 * np.abs(Φ).max(axis=0, keepdims=True), 0.0, Φ)
 
 
 def coord(d, i) -> str:
@@ -276,18 +286,33 @@ def parameter_units(d) -> dict[str, str]:
     return {p.name: writing.role(p.symbol, groups)[1] or "—" for p in m.parameters}
 
 
+def symbol_spellings(m, lang: str) -> dict[str, str]:
+    """How the model's words may spell its symbols (``x1``, ``k1``, ``θ1``), each mapped to the
+    LaTeX the model declares, for :func:`mdof.plain.markdown`'s ``symbols``: the description
+    writes x₁, m₁, k₁ as the formulas do, and the words of ``lang`` that are one letter ("a",
+    "y") stay words."""
+    from mdof.report.search_split import tex_text
+
+    symbols = {s.name: (s.latex, tex_text(s.latex)) for s in [*m.parameters, *m.coordinates, *m.inputs]}
+    return plain.symbol_spellings(symbols, set(str(i18n.language(lang).get("one_letter_words", "")).split()))
+
+
 def model_section(d):
     m = d.model
     units = parameter_units(d)
-    # The model file's words as text, never markup (mdof.plain), here and wherever they are shown.
-    say(**{lang: plain.markdown(m.description.get(lang, ""), paragraphs=True) for lang in LANGUAGES})
+    # The model file's words as text, never markup (mdof.plain), here and wherever they are
+    # shown; only a word that spells one of its symbols is written as the model's own LaTeX.
+    say(**{lang: plain.markdown(m.description.get(lang, ""), paragraphs=True, symbols=symbol_spellings(m, lang))
+           for lang in LANGUAGES})
     figure("esquema", lambda lang: draw.plot_schematic(m, lang=lang).figure,
            caption={lang: words("schematic_caption", lang, title=plain.markdown(m.title[lang].split(':')[0]))
                     for lang in LANGUAGES})
 
     def tables(lang):
-        rows = [[f"${p.latex}$", plain.markdown(p.text.get(lang, "")), units[p.name]] for p in m.parameters]
-        crow = [[f"${c.latex}$", plain.markdown(c.text.get(lang, ""))] for c in m.coordinates]
+        spelled = symbol_spellings(m, lang)
+        rows = [[f"${p.latex}$", plain.markdown(p.text.get(lang, ""), symbols=spelled), units[p.name]]
+                for p in m.parameters]
+        crow = [[f"${c.latex}$", plain.markdown(c.text.get(lang, ""), symbols=spelled)] for c in m.coordinates]
         return (words("parameters_heading", lang, figure=figure_ref("esquema")) + "\n\n"
                 + table(rows, [words("head_symbol", lang), words("head_meaning", lang), words("head_unit", lang)],
                         align="llc")
@@ -647,6 +672,49 @@ def check_free_response(system: str, names, time, modal, integrated, q0, *, damp
     return err
 
 
+#: How a page writes a coordinate's unit after a value, in math: 0,05 rad, 0,01 m.
+UNIT_TEX = {"m": r"\,\mathrm{m}", "rad": r"\,\mathrm{rad}", "1": ""}
+
+
+def initial_state(labels, units, q0, lang: str) -> str:
+    r"""The initial displacements as a caption gives them, each with its unit (in math):
+    ``x_1(0) = 0{,}01\,\mathrm{m},\ \theta(0) = 0\,\mathrm{rad}`` (a zero too: which coordinates
+    are lengths and which angles is read here, not guessed)."""
+    def one(i):
+        return f"{labels[i].strip('$')}(0) = {num(float(q0[i]), lang, 'g', math=True)}{UNIT_TEX.get(units[i], '')}"
+    return ",\\ ".join(one(i) for i in range(len(q0)))
+
+
+def twin_note(units, key: str, **values) -> dict[str, str]:
+    """Per language, the words that give the reason for two y axes' ranges (``twin_zero``: a
+    time response, each axis its own scale with the zeros level; ``twin_matched``: one scale on
+    both), or nothing when every coordinate is read on one axis."""
+    mixed = len(set(units)) > 1
+    return {lang: words(key, lang, **values) if mixed else "" for lang in LANGUAGES}
+
+
+def mode_reading(Φ, labels, units, lang: str, mode: int = 0) -> str:
+    r"""What a mode's components mean, read off one mode (the first): only the ratios between the
+    coordinates count, written as one of them, ``x_1 = 0{,}8229\,\theta``, against the mode's
+    largest component (scaled to 1); with translations and rotations, the other one is the
+    largest of the other kind (its ratio in m per rad, or rad per m) and the sentence says how
+    the largest component is chosen and that both axes have one scale."""
+    φ = np.asarray(shape(Φ), float)[:, mode]
+    ref = int(np.argmax(np.abs(φ)))
+    φ = φ / φ[ref]
+    others = [i for i in range(len(φ)) if i != ref]
+    if not others:
+        return ""
+    mixed = len(set(units)) > 1
+    pool = [i for i in others if units[i] != units[ref]] if mixed else others
+    other = max(pool, key=lambda i: (abs(φ[i]), -i))
+    values = dict(mode=mode + 1, other=labels[other].strip("$"), reference=labels[ref].strip("$"),
+                  ratio=num(φ[other], lang, math=True))
+    if mixed:
+        return words("mode_reading_mixed", lang, **values, other_unit=units[other], reference_unit=units[ref])
+    return words("mode_reading", lang, **values)
+
+
 def _damped_cells(modes, r: int, lang: str) -> list[str]:
     """The ζ and ω_d cells of mode ``r`` of the modes table."""
     ζ = modes.ζ[r]
@@ -673,6 +741,7 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     say(**{lang: words("values_intro", lang) + "\n\n"
            + table(rows[lang], [words("head_parameter", lang), words("head_value", lang)]) for lang in LANGUAGES})
     ω, Φ = lin.modes(values)
+    Φ = shape(Φ)
     Mn, Cn, Kn = lin.numeric(values)
     damped = bool(np.any(Cn != 0))
     sym = lin.symbolic_frequencies()
@@ -721,7 +790,7 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     say(**{lang: words(intro, lang, figure=figure_ref("modos")) + "\n\n" + table(body[lang], head[lang]) for lang in LANGUAGES})
     units = draw.coordinate_units(d.model)  # m or rad, from the model: never guessed from a label
     figure("modos", lambda lang: draw.plot_modes(ω, Φ, labels, lang=lang, units=units).figure,
-           caption={lang: words(shapes, lang) for lang in LANGUAGES})
+           caption={lang: words(shapes, lang, reading=mode_reading(Φ, labels, units, lang)) for lang in LANGUAGES})
     time = np.linspace(0, duration, 801)
     q0 = np.asarray(q0, float)
     v0 = np.zeros_like(q0)
@@ -731,14 +800,15 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
         modal = modal_free_response(Mn, Kn, q0, v0, time)
     ivp = integrate_free_response(Mn, Cn, Kn, q0, v0, time)
     err = check_free_response(m.name, [c.name for c in m.coordinates], time, modal, ivp, q0, damped=damped)
-    ic = {lang: ",\\ ".join(f"{labels[i].strip('$')}(0) = {num(q0[i], lang, 'g', math=True)}" for i in range(len(q0)))
-          for lang in LANGUAGES}
+    ic = {lang: initial_state(labels, units, q0, lang) for lang in LANGUAGES}
+    axes = twin_note(units, "twin_zero")
     legend, caption = ("legend_modal_damped", "free_response_caption_damped") if damped else \
         ("legend_modal", "free_response_caption")
     figure("respuesta_libre",
            lambda lang: draw.plot_response(time, {words(legend, lang): modal, words("legend_numeric", lang): ivp},
                                            labels, lang=lang, units=units).figure,
-           caption={lang: words(caption, lang, initial=ic[lang], difference=num(err, lang, ".1e")) for lang in LANGUAGES})
+           caption={lang: words(caption, lang, initial=ic[lang], difference=num(err, lang, ".1e"), axes=axes[lang])
+                    for lang in LANGUAGES})
     force = np.zeros(len(ω))
     force[force_on] = 1.0
     # From below the lowest mode that is not a rigid-body motion (ω = 0 makes K − ω²M singular).
@@ -751,7 +821,9 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
            lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω, units=units,
                                                      force_unit=unit).figure,
            caption={lang: words("frequency_response_caption_damped" if damped else "frequency_response_caption", lang,
-                                note=note[lang]) for lang in LANGUAGES})
+                                note=note[lang],
+                                axes=twin_note(units, "twin_matched", left=f"m/{unit}", right=f"rad/{unit}")[lang])
+                    for lang in LANGUAGES})
     return ω, Φ
 
 

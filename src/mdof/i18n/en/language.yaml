@@ -3,3 +3,5 @@ order: 2
 site_name: Modeling of n-degree-of-freedom systems
 site_description: Equations of motion of lumped systems by free-body diagrams and by Lagrange's equations
 decimal: "."   # the decimal mark of every number the report writes
+# Words of one letter: a description's "a" or "y" is a word, never written as the symbol a or y
+one_letter_words: "a A I"

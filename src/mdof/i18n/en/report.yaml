@@ -81,12 +81,19 @@ head_parameter: 'parameter'
 characteristic_equation: 'Characteristic equation $\det(\mathbf{{K}} - \omega^2 \mathbf{{M}}) = 0$:'
 head_mode: 'mode'
 modes_intro: 'Natural frequencies and mode shapes (largest entry = 1), drawn in Figure {figure}:'
-modes_caption: 'Mode shapes.'
+# a mode's components, read (narration.mode_reading): one ratio of mode 1; with m and rad, the scale of both axes
+mode_reading: 'A mode fixes only the ratios between its coordinates: in mode {mode}, ${other} = {ratio}\,{reference}$.'
+mode_reading_mixed: 'A mode fixes only the ratios between its coordinates, each in its own unit: in mode {mode}, ${other} = {ratio}\,{reference}$ ({other_unit} of ${other}$ per {reference_unit} of ${reference}$). The largest component is chosen by comparing the numbers in m and in rad as they are, and both axes have one scale: a bar of 1 m on the left is as tall as one of 1 rad on the right.'
+# a time response on two axes: why their ranges
+twin_zero: ' Rotations on the right axis, each axis scaled to fill it with its curves, both zeros level.'
+# a frequency response on two axes: why their ranges
+twin_matched: ' Both axes have one scale: 1 {left} on the left is level with 1 {right} on the right.'
+modes_caption: 'Mode shapes, each scaled so that its largest component is 1. {reading}'
 legend_modal: 'modal superposition'
 legend_numeric: 'numerical integration'
-free_response_caption: 'Free vibration from ${initial}$ and zero velocities: modal superposition (line) and numerical integration (markers); largest difference {difference}.'
+free_response_caption: 'Free vibration from ${initial}$ and zero velocities: modal superposition (line) and numerical integration (markers); largest difference {difference}.{axes}'
 forced_note: 'Harmonic force added for this figure: $F_0 \cos \omega t$ with $F_0 = 1$ {unit} on {coordinate}.'
-frequency_response_caption: 'Frequency response (steady-state amplitudes, no damping). {note}'
+frequency_response_caption: 'Frequency response (steady-state amplitudes, no damping). {note}{axes}'
 # with dampers (C ≠ 0): the damped equations, from the state-space form
 head_damping_ratio: '$\zeta$'
 head_damped_frequency: '$\omega_d$ (rad/s)'
@@ -97,10 +104,10 @@ state_space_intro: 'With damping, $\zeta$ and $\omega_d$ come from the eigenvalu
 damping_note: 'Each mode has two eigenvalues, $\lambda = -\zeta\omega \pm i\,\omega\sqrt{{1-\zeta^2}}$. In free vibration a mode with $\zeta < 1$ oscillates at its damped natural frequency $\omega_d = \omega\sqrt{{1-\zeta^2}}$ while its amplitude decays as $e^{{-\zeta\omega t}}$; with $\zeta > 1$ (overdamped: two real eigenvalues) or $\zeta = 1$ (critically damped) it returns to equilibrium without oscillating.'
 nonproportional_note: 'The damping is not proportional: with the undamped modes, $\boldsymbol{{\Phi}}^T\mathbf{{C}}\boldsymbol{{\Phi}}$ is not diagonal (equivalently, $\mathbf{{C}}\mathbf{{M}}^{{-1}}\mathbf{{K}} \ne \mathbf{{K}}\mathbf{{M}}^{{-1}}\mathbf{{C}}$), so the damping couples them: the damped modes are complex, $\zeta$ cannot be read from $\boldsymbol{{\Phi}}^T\mathbf{{C}}\boldsymbol{{\Phi}}$, and the $\omega = |\lambda|$ of each differs somewhat from the undamped frequency in the table.'
 proportional_note: 'The damping is proportional: with the undamped modes normalised to the mass ($\boldsymbol{{\Phi}}^T\mathbf{{M}}\boldsymbol{{\Phi}} = \mathbf{{I}}$), $\boldsymbol{{\Phi}}^T\mathbf{{C}}\boldsymbol{{\Phi}}$ is diagonal, as with $\mathbf{{C}} = \alpha\mathbf{{M}} + \beta\mathbf{{K}}$. The damped modes are then those of the table, each modal coordinate vibrates on its own, and $\zeta_i = (\boldsymbol{{\Phi}}^T\mathbf{{C}}\boldsymbol{{\Phi}})_{{ii}}/(2\omega_i)$ is the one the eigenvalues give.'
-modes_caption_damped: 'Mode shapes of the undamped system.'
+modes_caption_damped: 'Mode shapes of the undamped system, each scaled so that its largest component is 1. {reading}'
 legend_modal_damped: 'complex modes'
-free_response_caption_damped: 'Damped free vibration from ${initial}$ and zero velocities: superposition of the complex modes of the state-space form (line) and numerical integration (markers); largest difference {difference}.'
-frequency_response_caption_damped: 'Frequency response (steady-state amplitudes, with the damping $\mathbf{{C}}$). {note}'
+free_response_caption_damped: 'Damped free vibration from ${initial}$ and zero velocities: superposition of the complex modes of the state-space form (line) and numerical integration (markers); largest difference {difference}.{axes}'
+frequency_response_caption_damped: 'Frequency response (steady-state amplitudes, with the damping $\mathbf{{C}}$). {note}{axes}'
 
 # -- printed versus derived
 status_equal: 'matches'

@@ -81,12 +81,19 @@ head_parameter: 'parámetro'
 characteristic_equation: 'Ecuación característica $\det(\mathbf{{K}} - \omega^2 \mathbf{{M}}) = 0$:'
 head_mode: 'modo'
 modes_intro: 'Frecuencias naturales y formas modales (componente mayor = 1), dibujadas en la figura {figure}:'
-modes_caption: 'Formas modales.'
+# a mode's components, read (narration.mode_reading): one ratio of mode 1; with m and rad, the scale of both axes
+mode_reading: 'Un modo fija solo las proporciones entre sus coordenadas: en el modo {mode}, ${other} = {ratio}\,{reference}$.'
+mode_reading_mixed: 'Un modo fija solo las proporciones entre sus coordenadas, cada una en su unidad: en el modo {mode}, ${other} = {ratio}\,{reference}$ ({other_unit} de ${other}$ por {reference_unit} de ${reference}$). La mayor componente se elige comparando tal cual los números en m y en rad, y los dos ejes tienen la misma escala: una barra de 1 m a la izquierda mide lo mismo que una de 1 rad a la derecha.'
+# a time response on two axes: why their ranges
+twin_zero: ' Giros en el eje de la derecha, cada eje con la escala que llena su curva y los dos ceros a la misma altura.'
+# a frequency response on two axes: why their ranges
+twin_matched: ' Los dos ejes tienen la misma escala: 1 {left} a la izquierda a la altura de 1 {right} a la derecha.'
+modes_caption: 'Formas modales, cada una escalada para que su mayor componente valga 1. {reading}'
 legend_modal: 'superposición modal'
 legend_numeric: 'integración numérica'
-free_response_caption: 'Vibración libre desde ${initial}$ y velocidades nulas: superposición modal (línea) y integración numérica (marcas); diferencia máxima {difference}.'
+free_response_caption: 'Vibración libre desde ${initial}$ y velocidades nulas: superposición modal (línea) e integración numérica (marcas); diferencia máxima {difference}.{axes}'
 forced_note: 'Fuerza armónica añadida para esta figura: $F_0 \cos \omega t$ con $F_0 = 1$ {unit} sobre {coordinate}.'
-frequency_response_caption: 'Respuesta en frecuencia (amplitudes estacionarias, sin amortiguamiento). {note}'
+frequency_response_caption: 'Respuesta en frecuencia (amplitudes estacionarias, sin amortiguamiento). {note}{axes}'
 # with dampers (C ≠ 0): the damped equations, from the state-space form
 head_damping_ratio: '$\zeta$'
 head_damped_frequency: '$\omega_d$ (rad/s)'
@@ -97,10 +104,10 @@ state_space_intro: 'Con amortiguamiento, $\zeta$ y $\omega_d$ salen de los valor
 damping_note: 'Cada modo tiene dos valores propios, $\lambda = -\zeta\omega \pm i\,\omega\sqrt{{1-\zeta^2}}$. En la vibración libre, un modo con $\zeta < 1$ oscila con su frecuencia natural amortiguada $\omega_d = \omega\sqrt{{1-\zeta^2}}$ mientras su amplitud decae como $e^{{-\zeta\omega t}}$; con $\zeta > 1$ (sobreamortiguado: dos valores propios reales) o $\zeta = 1$ (amortiguamiento crítico) vuelve al equilibrio sin oscilar.'
 nonproportional_note: 'El amortiguamiento no es proporcional: con los modos sin amortiguamiento, $\boldsymbol{{\Phi}}^T\mathbf{{C}}\boldsymbol{{\Phi}}$ no es diagonal (o, lo que es lo mismo, $\mathbf{{C}}\mathbf{{M}}^{{-1}}\mathbf{{K}} \ne \mathbf{{K}}\mathbf{{M}}^{{-1}}\mathbf{{C}}$), así que el amortiguamiento los acopla: los modos amortiguados son complejos, $\zeta$ no se lee de $\boldsymbol{{\Phi}}^T\mathbf{{C}}\boldsymbol{{\Phi}}$, y el $\omega = |\lambda|$ de cada uno difiere algo de la frecuencia sin amortiguamiento de la tabla.'
 proportional_note: 'El amortiguamiento es proporcional: con los modos sin amortiguamiento normalizados respecto de la masa ($\boldsymbol{{\Phi}}^T\mathbf{{M}}\boldsymbol{{\Phi}} = \mathbf{{I}}$), $\boldsymbol{{\Phi}}^T\mathbf{{C}}\boldsymbol{{\Phi}}$ es diagonal, como con $\mathbf{{C}} = \alpha\mathbf{{M}} + \beta\mathbf{{K}}$. Los modos amortiguados son entonces los de la tabla, cada coordenada modal vibra por su cuenta, y $\zeta_i = (\boldsymbol{{\Phi}}^T\mathbf{{C}}\boldsymbol{{\Phi}})_{{ii}}/(2\omega_i)$ es el mismo que dan los autovalores.'
-modes_caption_damped: 'Formas modales del sistema sin amortiguamiento.'
+modes_caption_damped: 'Formas modales del sistema sin amortiguamiento, cada una escalada para que su mayor componente valga 1. {reading}'
 legend_modal_damped: 'modos complejos'
-free_response_caption_damped: 'Vibración libre amortiguada desde ${initial}$ y velocidades nulas: superposición de los modos complejos de la forma de estado (línea) e integración numérica (marcas); diferencia máxima {difference}.'
-frequency_response_caption_damped: 'Respuesta en frecuencia (amplitudes estacionarias, con el amortiguamiento $\mathbf{{C}}$). {note}'
+free_response_caption_damped: 'Vibración libre amortiguada desde ${initial}$ y velocidades nulas: superposición de los modos complejos de la forma de estado (línea) e integración numérica (marcas); diferencia máxima {difference}.{axes}'
+frequency_response_caption_damped: 'Respuesta en frecuencia (amplitudes estacionarias, con el amortiguamiento $\mathbf{{C}}$). {note}{axes}'
 
 # -- printed versus derived
 status_equal: 'coincide'
