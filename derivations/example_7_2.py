@@ -203,8 +203,8 @@ def draw_bump(lang):
     return fig
 
 
-err_es, peak_es = number(err, "es", ".1e"), number(100 * seat_peak, "es", ".1f")
-err_en, peak_en = number(err, "en", ".1e"), number(100 * seat_peak, "en", ".1f")
+err_es, peak_es = number(err, "es", ".1e"), number(100 * seat_peak, "es", RESULT)
+err_en, peak_en = number(err, "en", ".1e"), number(100 * seat_peak, "en", RESULT)
 figure("baden", draw_bump,
        caption={"es": f"Respuesta al badén a 10 m/s: carrocería ($x_1$ en m, $\\theta$ en rad) y asiento ($x_2$ en m); "
                       f"arriba, el perfil bajo cada rueda. Dos métodos de integración numérica, uno explícito (línea) y uno "

@@ -563,7 +563,10 @@ def test_example_7_3s_sketch_names_the_free_end_C_and_each_bars_G():
     model = load_model(SYSTEMS / "example_7_3.yaml")
     fig = draw.plot_schematic(model, lang="es").figure
     texts = _texts(fig)
-    assert "$C$" in texts and texts.count("$G$") == sum(1 for b in model.bodies if b.kind == "rigid") == 2
+    # each bar's centre named apart: G₁ and G₂ (issue 19 §6; both were "G")
+    centres = [t for t in texts if t.startswith("$G")]
+    assert "$C$" in texts and sorted(centres) == ["$G_{1}$", "$G_{2}$"]
+    assert len(centres) == sum(1 for b in model.bodies if b.kind == "rigid") == 2
     fig.canvas.draw()
     assert _label_gap(fig, fig.axes[0], "$C$") < 23.0
 

@@ -78,7 +78,7 @@ def test_translations_and_rotations_never_share_an_axis(path):
         ylabels = [ax.get_ylabel() for ax in fig.axes if ax.axison and ax.yaxis.get_visible()]
         assert len(ylabels) == len(set(units))
         for u in set(units):
-            # the unit an axis ends with (a mode shape's "(largest = 1)" is no unit)
+            # the unit an axis ends with
             assert sum(bool(re.search(rf"\({u}(/[^()]*)?\)\s*$", y)) for y in ylabels) == 1, (path.stem, ylabels)
 
 
@@ -92,8 +92,8 @@ def test_the_units_come_from_the_model():
     ax = draw.plot_response(np.linspace(0, 1, 5), {"a": np.ones((1, 5))}, [r"$\theta_1/\theta_0$"], lang="en")
     assert ax.get_ylabel() == r"$\theta_1/\theta_0$ (dimensionless)"  # one coordinate names its axis
     ax = draw.plot_modes([1.0, 2.0], np.eye(2), ["x", r"\varphi"], lang="es")
-    assert [a.get_ylabel() for a in ax.figure.axes] == ["forma modal (mayor = 1), desplazamiento (m)",
-                                                        "forma modal (mayor = 1), giro (rad)"]
+    assert [a.get_ylabel() for a in ax.figure.axes] == ["desplazamiento modal, mayor = 1 (m)",
+                                                        "giro modal, mayor = 1 (rad)"]
     with pytest.raises(ValueError, match="unknown unit"):
         draw.plot_modes([1.0], np.eye(1), ["x"], units=["kg"])
 
@@ -122,7 +122,7 @@ def test_the_scaling_of_the_mode_shapes_is_said_on_the_plot():
     was the legend's title, beside the bars, where the legend took 45 % of the width)."""
     for lang in i18n.LANGUAGES:
         ax = draw.plot_modes([1.0, 2.0], np.array([[2.0, 1.0], [1.0, -4.0]]), ["x_1", "x_2"], lang=lang)
-        assert "= 1)" in ax.get_ylabel(), ax.get_ylabel()
+        assert ax.get_ylabel().endswith(" = 1 (m)"), ax.get_ylabel()
         heights = sorted(round(p.get_height(), 9) for p in ax.patches)
         assert heights == [-0.25, 0.5, 1.0, 1.0]
 
@@ -294,3 +294,15 @@ def test_captions_give_units_precision_and_the_reading_of_the_modes():
         assert "1 m" in text and "1 rad" in text
         assert R.mode_reading(Φ, ["$x_2$", "$x_1$"], ["m", "m"], lang).count("$") == 2
         assert R.twin_note(["m", "m"], "twin_zero")[lang] == "" and R.twin_note(["m", "rad"], "twin_zero")[lang]
+        # an uncoupled mode has no ratio to read (it said y = 0,000 θ)
+        alone = R.mode_reading(np.eye(2), ["$y$", "$\\theta$"], ["m", "rad"], lang)
+        assert "$y$" in alone and "0" not in alone, alone
+
+
+def test_a_bob_on_a_link_turns_in_radians():
+    """A pendulum whose bob is a particle (no body angle) has its angle in rad, read from the
+    sine and cosine of the bob's position: the hanging block's θ(0) was written 0,1 m."""
+    fixtures = ROOT / "tests" / "fixtures" / "systems"
+    assert coordinate_units(load_model(fixtures / "hanging_block_pendulum.yaml")) == ["m", "rad"]
+    assert coordinate_units(load_model(fixtures / "simple_pendulum.yaml")) == ["rad"]
+    assert coordinate_units(load_model(fixtures / "vehicle_on_moving_base.yaml")) == ["m", "m"]

@@ -88,8 +88,11 @@ ROTATION, TRANSLATION, RATIO = "rad", "m", "1"
 
 def coordinate_units(model: Model) -> list[str]:
     """The SI unit of each coordinate, in model order: ``"rad"`` when some body's angle
-    depends on it (a rotation), ``"m"`` otherwise (a translation)."""
+    depends on it or it is the argument of a sine or cosine of a body's position (a bob on a
+    link, whose body has no angle: ``L sin θ``), a rotation; ``"m"`` otherwise (a translation)."""
     rot: set = set()
     for b in model.bodies:
         rot |= sp.sympify(b.angle).free_symbols
+        for f in sp.Matrix(b.position).atoms(sp.sin, sp.cos, sp.tan):
+            rot |= f.args[0].free_symbols
     return [ROTATION if c.q in rot else TRANSLATION for c in model.coordinates]

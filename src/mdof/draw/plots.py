@@ -14,7 +14,13 @@ m, otherwise) or as labels, with ``units`` (``"m"``, ``"rad"`` or ``"1"`` for a 
 without it, units read from the labels (a Greek angle letter — θ, φ, ψ, α, β, γ — is a
 rotation, a ratio ``a/b`` is dimensionless, anything else a translation). A plot that mixes
 translations and rotations draws them on two y axes, translations on the left (m) and
-rotations on the right (rad), never on one unlabelled axis.
+rotations on the right (rad), never on one unlabelled axis; their ranges have a reason the
+caption gives: one scale on both (mode shapes, frequency responses: 1 m level with 1 rad) or,
+for a time response, each its own with the zeros level.
+
+A legend covers no data: a band plot's goes where its box, measured in display coordinates,
+holds no drawn point and no segment of a line (:func:`place_legend`, :func:`covers`), or under
+the x label when no place inside is clear; the modes' and a time response's go under it.
 """
 from __future__ import annotations
 
@@ -41,6 +47,8 @@ from .tex import mathtext
 #: The units a coordinate may have, in the order their axes take (left axis first).
 UNITS = (TRANSLATION, ROTATION, RATIO)
 _QUANTITY = {TRANSLATION: "displacement", ROTATION: "rotation", RATIO: "normalised"}
+#: A scaled mode's axis when translations and rotations share the plot: what it reads.
+_MODAL = {TRANSLATION: "modal_displacement", ROTATION: "modal_rotation"}
 _ANGLES = ("\\theta", "\\vartheta", "\\phi", "\\varphi", "\\psi", "\\alpha", "\\beta", "\\gamma",
            "θ", "φ", "ψ", "α", "β", "γ")
 
@@ -258,11 +266,14 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
     # Each coordinate with its unit, under the axis label "coordinate (unit)".
     ax.set_xticklabels([f"{lab} ({unit_text(u, lang)})" for lab, u in zip(labels, units)], fontsize=FONT)
     ax.set_xlabel(words("coordinate", lang))
-    # How the vector is scaled, on the axis: "mode shape (largest = 1)", and with two kinds of
-    # coordinate which one the axis reads (m on the left, rad on the right).
+    # How the vector is scaled, on the axis ("mode shape, largest = 1"), and with two kinds of
+    # coordinate which one the axis reads ("modal rotation, largest = 1 (rad)" on the right).
     head = words("modal_scaled", lang) if normalize else words("amplitude", lang)
     for u, a in axes.items():
-        what = f"{head}, {quantity(u, lang)}" if mixed else head
+        if mixed and normalize and u in _MODAL:
+            what = words(_MODAL[u], lang)
+        else:
+            what = f"{head}, {quantity(u, lang)}" if mixed else head
         a.set_ylabel(f"{what} ({unit_text(u, lang)})")
     ax.grid(axis="y", alpha=0.3, zorder=0)
     legend_below(ax, list(axes.values())[-1], handles, fontsize=SMALL)

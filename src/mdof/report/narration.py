@@ -706,8 +706,12 @@ def mode_reading(Φ, labels, units, lang: str, mode: int = 0) -> str:
     if not others:
         return ""
     mixed = len(set(units)) > 1
-    pool = [i for i in others if units[i] != units[ref]] if mixed else others
-    other = max(pool, key=lambda i: (abs(φ[i]), -i))
+    moving = [i for i in others if φ[i] != 0]
+    if not moving:  # a mode of one coordinate alone (uncoupled): no ratio to read
+        return words("mode_alone", lang, mode=mode + 1, coordinate=labels[ref])
+    pool = [i for i in moving if units[i] != units[ref]] if mixed else moving
+    other = max(pool or moving, key=lambda i: (abs(φ[i]), -i))
+    mixed = mixed and units[other] != units[ref]
     values = dict(mode=mode + 1, other=labels[other].strip("$"), reference=labels[ref].strip("$"),
                   ratio=num(φ[other], lang, math=True))
     if mixed:

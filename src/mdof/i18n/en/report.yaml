@@ -83,6 +83,7 @@ head_mode: 'mode'
 modes_intro: 'Natural frequencies and mode shapes (largest entry = 1), drawn in Figure {figure}:'
 # a mode's components, read (narration.mode_reading): one ratio of mode 1; with m and rad, the scale of both axes
 mode_reading: 'A mode fixes only the ratios between its coordinates: in mode {mode}, ${other} = {ratio}\,{reference}$.'
+mode_alone: 'In mode {mode} only {coordinate} moves: the other coordinates stay still.'
 mode_reading_mixed: 'A mode fixes only the ratios between its coordinates, each in its own unit: in mode {mode}, ${other} = {ratio}\,{reference}$ ({other_unit} of ${other}$ per {reference_unit} of ${reference}$). The largest component is chosen by comparing the numbers in m and in rad as they are, and both axes have one scale: a bar of 1 m on the left is as tall as one of 1 rad on the right.'
 # a time response on two axes: why their ranges
 twin_zero: ' Rotations on the right axis, each axis scaled to fill it with its curves, both zeros level.'

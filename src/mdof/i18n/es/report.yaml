@@ -83,6 +83,7 @@ head_mode: 'modo'
 modes_intro: 'Frecuencias naturales y formas modales (componente mayor = 1), dibujadas en la figura {figure}:'
 # a mode's components, read (narration.mode_reading): one ratio of mode 1; with m and rad, the scale of both axes
 mode_reading: 'Un modo fija solo las proporciones entre sus coordenadas: en el modo {mode}, ${other} = {ratio}\,{reference}$.'
+mode_alone: 'En el modo {mode} solo se mueve {coordinate}: las demás coordenadas quedan quietas.'
 mode_reading_mixed: 'Un modo fija solo las proporciones entre sus coordenadas, cada una en su unidad: en el modo {mode}, ${other} = {ratio}\,{reference}$ ({other_unit} de ${other}$ por {reference_unit} de ${reference}$). La mayor componente se elige comparando tal cual los números en m y en rad, y los dos ejes tienen la misma escala: una barra de 1 m a la izquierda mide lo mismo que una de 1 rad a la derecha.'
 # a time response on two axes: why their ranges
 twin_zero: ' Giros en el eje de la derecha, cada eje con la escala que llena su curva y los dos ceros a la misma altura.'
