@@ -563,7 +563,10 @@ def test_example_7_3s_sketch_names_the_free_end_C_and_each_bars_G():
     model = load_model(SYSTEMS / "example_7_3.yaml")
     fig = draw.plot_schematic(model, lang="es").figure
     texts = _texts(fig)
-    assert "$C$" in texts and texts.count("$G$") == sum(1 for b in model.bodies if b.kind == "rigid") == 2
+    # each bar's centre named apart: G₁ and G₂ (issue 19 §6; both were "G")
+    centres = [t for t in texts if t.startswith("$G")]
+    assert "$C$" in texts and sorted(centres) == ["$G_{1}$", "$G_{2}$"]
+    assert len(centres) == sum(1 for b in model.bodies if b.kind == "rigid") == 2
     fig.canvas.draw()
     assert _label_gap(fig, fig.axes[0], "$C$") < 23.0
 
@@ -573,3 +576,12 @@ def test_example_7_2s_text_defines_the_points_A_B_C_of_its_free_body_diagram():
     for heading in ("## Diagramas de cuerpo libre", "## Free-body diagrams"):
         cell = source[source.index(heading):].split("# %%")[0]
         assert all(f"${p}$" in cell for p in ("A", "B", "C", "G", "a", "b", "c")), heading
+
+
+def test_two_bars_of_a_cart_with_a_double_pendulum_have_their_own_centres(systems):
+    """Example 7.3's schematic names its two bars' mass centres G₁ and G₂ (both were "G"), in the
+    order of the bodies, as the page's text does; a system with one bar keeps "G"."""
+    cart = load_model(SYSTEMS / "example_7_3.yaml")
+    texts = _texts(draw.plot_schematic(cart, lang="es").figure)
+    assert texts.count("$G_{1}$") == 1 and texts.count("$G_{2}$") == 1 and "$G$" not in texts, texts
+    assert "$G$" in _texts(draw.plot_schematic(systems["sistema_2"][0], lang="es").figure)

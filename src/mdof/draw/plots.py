@@ -14,7 +14,13 @@ m, otherwise) or as labels, with ``units`` (``"m"``, ``"rad"`` or ``"1"`` for a 
 without it, units read from the labels (a Greek angle letter — θ, φ, ψ, α, β, γ — is a
 rotation, a ratio ``a/b`` is dimensionless, anything else a translation). A plot that mixes
 translations and rotations draws them on two y axes, translations on the left (m) and
-rotations on the right (rad), never on one unlabelled axis.
+rotations on the right (rad), never on one unlabelled axis; their ranges have a reason the
+caption gives: one scale on both (mode shapes, frequency responses: 1 m level with 1 rad) or,
+for a time response, each its own with the zeros level.
+
+A legend covers no data: a band plot's goes where its box, measured in display coordinates,
+holds no drawn point and no segment of a line (:func:`place_legend`, :func:`covers`), or under
+the x label when no place inside is clear; the modes' and a time response's go under it.
 """
 from __future__ import annotations
 
@@ -26,18 +32,23 @@ import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import Formatter
-from matplotlib.transforms import offset_copy
 
 from .. import i18n
 from ..model import Model
 from .frame import RATIO, ROTATION, TRANSLATION, coordinate_units
 from .layout import narrow, new_figure, page_width
 from .style import FONT, INK, SMALL, words
+
+#: How a computed result is written on pages and in figures: four significant figures, trailing
+#: zeros kept (15,60 beside 29,85, never 15,6), as :func:`mdof.i18n.number` writes it.
+RESULT = i18n.RESULT
 from .tex import mathtext
 
 #: The units a coordinate may have, in the order their axes take (left axis first).
 UNITS = (TRANSLATION, ROTATION, RATIO)
 _QUANTITY = {TRANSLATION: "displacement", ROTATION: "rotation", RATIO: "normalised"}
+#: A scaled mode's axis when translations and rotations share the plot: what it reads.
+_MODAL = {TRANSLATION: "modal_displacement", ROTATION: "modal_rotation"}
 _ANGLES = ("\\theta", "\\vartheta", "\\phi", "\\varphi", "\\psi", "\\alpha", "\\beta", "\\gamma",
            "θ", "φ", "ψ", "α", "β", "γ")
 
@@ -212,9 +223,11 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
     """Mode shapes as groups of bars (one group per coordinate, one bar per mode).
 
     ``ω`` holds the n natural frequencies (rad/s) and ``Φ`` the mode shapes as columns
-    (n × n); with ``normalize`` each mode is scaled so that its largest component is +1,
-    which the legend's title says. The legend gives each mode's frequency. Translations are
-    read on the left axis (m), rotations on the right one (rad), at the same scale.
+    (n × n); with ``normalize`` each mode is scaled so that its largest component is +1
+    (numbers in SI compared as they are), which the y axis says: a bar then reads as the motion
+    of its coordinate, in its unit, when the mode's largest one moves one unit of its own (in m
+    or rad). The legend, under the bars, gives each mode's frequency. Translations are read on
+    the left axis (m), rotations on the right one (rad), at the same scale.
     """
     words("mode", lang)
     ω = np.asarray(ω, dtype=float).ravel()
@@ -223,8 +236,10 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
     if len(ω) != nm:
         raise ValueError(f"{len(ω)} frequencies for {nm} mode shapes")
     labels, units = _coordinates(coordinate_labels, n, units)
-    below = narrow()  # on a phone the legend goes under the bars, not beside them
-    ax = _axes(ax, (3.2 if len(set(units)) > 1 else 2.6, 3.27), right=0.0 if below else 3.0)
+    mixed = len(set(units)) > 1
+    # The legend under the bars (a row of modes, or as many as fit), never beside them: beside,
+    # it took 45 % of the figure's width; the plot area takes that room instead.
+    ax = _axes(ax, ((3.2 if mixed else 2.6) if narrow() else (4.6 if mixed else 4.2), 3.5))
     axes = _split(ax, units)
     width = 0.8 / nm
     x = np.arange(n)
@@ -240,49 +255,54 @@ def plot_modes(ω, Φ, coordinate_labels, ax=None, lang: str = "es", normalize: 
             idx = [i for i in range(n) if units[i] == u]
             a.bar(x[idx] + (j - (nm - 1) / 2) * width, φ[idx], width * 0.92, color=f"C{j}", zorder=3)
         handles.append(Patch(color=f"C{j}", label=f"{words('mode', lang)} {j + 1}: "
-                                                  f"$\\omega_{{{j + 1}}} = {i18n.number(ω[j], lang, '.4g', math=True)}$ rad/s"))
+                                                  f"$\\omega_{{{j + 1}}} = {i18n.number(ω[j], lang, RESULT, math=True)}$ rad/s"))
     values = np.array(shown)
     lo, hi = min(0.0, float(values.min())), max(0.0, float(values.max()))
     pad = 0.08 * (hi - lo or 1.0)
     for a in axes.values():
-        a.set_ylim(lo - pad, hi + pad)  # one scale for both axes: the bars compare
+        a.set_ylim(lo - pad, hi + pad)  # one scale for both axes: 1 m on the left is level with 1 rad on the right
     ax.axhline(0, color=INK, lw=0.8, zorder=2)
     ax.set_xticks(x)
-    mixed = len(axes) > 1
     # Each coordinate with its unit, under the axis label "coordinate (unit)".
     ax.set_xticklabels([f"{lab} ({unit_text(u, lang)})" for lab, u in zip(labels, units)], fontsize=FONT)
     ax.set_xlabel(words("coordinate", lang))
-    head = words("modal", lang) if normalize else words("amplitude", lang)
+    # How the vector is scaled, on the axis ("mode shape, largest = 1"), and with two kinds of
+    # coordinate which one the axis reads ("modal rotation, largest = 1 (rad)" on the right).
+    head = words("modal_scaled", lang) if normalize else words("amplitude", lang)
     for u, a in axes.items():
-        what = f"{head}, {quantity(u, lang)}" if mixed else head
+        if mixed and normalize and u in _MODAL:
+            what = words(_MODAL[u], lang)
+        else:
+            what = f"{head}, {quantity(u, lang)}" if mixed else head
         a.set_ylabel(f"{what} ({unit_text(u, lang)})")
     ax.grid(axis="y", alpha=0.3, zorder=0)
-    top = list(axes.values())[-1]
-    # Right of the axes, past the right axis' label when there is one (an offset in points).
-    shift = offset_copy(ax.transAxes, fig=ax.figure, x=62 if mixed else 6, y=0, units="points")
-    place = (dict(loc="upper center", bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6) if below else
-             dict(loc="upper left", bbox_to_anchor=(1.0, 1.0), bbox_transform=shift))
-    top.legend(handles=handles, fontsize=SMALL, **place, frameon=False,
-               title=words("mode_scaling", lang) if normalize else None, title_fontsize=SMALL,
-               alignment="left")
+    legend_below(ax, list(axes.values())[-1], handles, fontsize=SMALL)
     return localize_ticks(ax, lang)
 
 
+#: How each computation of a response is drawn, in order: when they check one another (the
+#: same solution computed twice), the second as markers on the first's line.
 _STYLES = [dict(ls="-", lw=1.8), dict(ls="none", marker="o", ms=4.5, mfc="none", mew=1.1),
            dict(ls=":", lw=1.6), dict(ls="none", marker="x", ms=5)]
+#: When they are different models (nonlinear and linear), each one a whole line: markers every
+#: few samples would leave the second model's curve to guess where it parts from the first.
+_LINES = [dict(ls="-", lw=1.8), dict(ls="--", lw=1.5), dict(ls=":", lw=1.6), dict(ls="-.", lw=1.4)]
 
 
 def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
-                  lang: str = "es", units: Sequence[str] | None = None):
+                  lang: str = "es", units: Sequence[str] | None = None, models: bool = False):
     """Several computations of the same time response, overlaid.
 
     ``responses`` maps the name of each computation (e.g. "superposición modal",
     "solve_ivp") to an array n × len(t). Colours tell the coordinates apart, line styles
     the computations (the first solid, the second as markers, …), so that their
     agreement is visible; the largest difference from the first is written in the legend.
+    With ``models`` they are different models (nonlinear and linear), each drawn as a whole
+    line (solid, dashed, …), so that where they part is seen all along.
     Translations are read on the left axis (m), rotations on the right one (rad), their
     zeros level.
     """
+    styles = _LINES if models else _STYLES
     words("time", lang)
     t = np.asarray(t, dtype=float).ravel()
     if not responses:
@@ -294,15 +314,22 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
     ax = _axes(ax, (5.5 if len(set(units)) > 1 else 6.1, 2.66))
     axes = _split(ax, units)
     every = max(1, len(t) // 40)
+    # One coordinate, different models: a colour per model as well as a line style (the dashed
+    # linear model in the colour of the solid nonlinear one hid behind it where they agree).
+    by_model = models and n == 1
+
+    def colour(i: int, k: int) -> str:
+        return f"C{k}" if by_model else f"C{i}"
+
     ranges: dict[str, tuple[float, float]] = {}
     for k, (name, X) in enumerate(data.items()):
         if X.shape != (n, len(t)):
             raise ValueError(f"response {name!r}: shape {X.shape}, expected {(n, len(t))}")
-        style = dict(_STYLES[k % len(_STYLES)])
+        style = dict(styles[k % len(styles)])
         if "marker" in style:
             style["markevery"] = (k * every // 3, every)
         for i in range(n):
-            axes[units[i]].plot(t, X[i], color=f"C{i}", zorder=3 + k, **style)
+            axes[units[i]].plot(t, X[i], color=colour(i, k), zorder=3 + k, **style)
             lo, hi = ranges.get(units[i], (0.0, 0.0))
             ranges[units[i]] = (min(lo, float(np.nanmin(X[i]))), max(hi, float(np.nanmax(X[i]))))
     if len(axes) > 1:
@@ -312,7 +339,7 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
     methods = []
     ref = data[first_key]
     for k, (name, X) in enumerate(data.items()):
-        style = {kk: v for kk, v in _STYLES[k % len(_STYLES)].items()}
+        style = dict(styles[k % len(styles)])
         text = name
         if k > 0:
             diff = float(np.max(np.abs(X - ref)))
@@ -321,7 +348,7 @@ def plot_response(t, responses: Mapping[str, Any], coordinate_labels, ax=None,
         # like what is drawn (a grey line that is nowhere in the plot read as a missing curve).
         if narrow() and "$" not in text:  # on a phone a long entry takes two lines or more
             text = textwrap.fill(text, 34)
-        methods.append(Line2D([], [], color="C0" if n == 1 else "#555555", label=text, **style))
+        methods.append(Line2D([], [], color=colour(0, k) if n == 1 else "#555555", label=text, **style))
     ax.axhline(0, color=INK, lw=0.6, zorder=1)
     ax.set_xlabel(words("time", lang))
     for u, a in axes.items():
@@ -359,27 +386,42 @@ def plot_frequency_response(ω, amplitudes, coordinate_labels, ax=None, lang: st
     Translations on the left axis, rotations on the right one.
     """
     words("frequency", lang)
-    ω = np.asarray(ω, dtype=float).ravel()
-    A = np.abs(np.atleast_2d(np.asarray(amplitudes)))
-    n = A.shape[0]
-    if A.shape[1] != len(ω):
-        raise ValueError(f"amplitudes have {A.shape[1]} columns for {len(ω)} frequencies")
+
+    def per(u):
+        if force is not None:
+            return unit_text(u, lang)
+        return f"1/{force_unit}" if u == RATIO else f"{u}/{force_unit}"
+
+    what = words("receptance" if force is None else "steady_amplitude", lang)
+    return _band_plot(ω, amplitudes, coordinate_labels, ax, lang, natural, units, per,
+                      words("frequency", lang), what, "amplitudes", "frequencies")
+
+
+def _band_plot(band, values, coordinate_labels, ax, lang: str, natural, units, per, xlabel: str,
+               what: str, of: str, over: str, unity: bool = False):
+    """The one body of the frequency response and the transmissibility: |values| (n × len(band))
+    of each coordinate on a log scale, in the unit ``per(u)`` of its axis, with ``unity`` the
+    dotted line 1 (amplification above, isolation below) on the first axis that is not a
+    rotation's, the natural frequencies, the axis words and the legend (:func:`_finish_band`)."""
+    band = np.asarray(band, dtype=float).ravel()
+    Y = np.abs(np.atleast_2d(np.asarray(values)))
+    n = Y.shape[0]
+    if Y.shape[1] != len(band):
+        raise ValueError(f"{of} have {Y.shape[1]} columns for {len(band)} {over}")
     labels, units = _coordinates(coordinate_labels, n, units)
     ax = _axes(ax, (5.7 if len(set(units)) > 1 else 6.3, 3.28))
     axes = _split(ax, units)
-    if force is None:
-        per = {u: (f"1/{force_unit}" if u == RATIO else f"{u}/{force_unit}") for u in axes}
-    else:
-        per = {u: unit_text(u, lang) for u in axes}
-    what = words("receptance" if force is None else "steady_amplitude", lang)
+    unit = {u: per(u) for u in axes}
     handles = []
     for i in range(n):
-        a = axes[units[i]]
-        line, = a.semilogy(ω, np.where(A[i] > 0, A[i], np.nan), color=f"C{i}", lw=1.6,
-                           label=f"{labels[i]} ({per[units[i]]})", zorder=3)
+        line, = axes[units[i]].semilogy(band, np.where(Y[i] > 0, Y[i], np.nan), color=f"C{i}", lw=1.6,
+                                        label=f"{labels[i]} ({unit[units[i]]})", zorder=3)
         handles.append(line)
-    _natural_lines(ax, natural, ω, handles, lang)
-    return _finish_band(ax, axes, handles, ω, words("frequency", lang), what, per, lang)
+    if unity and any(u != ROTATION for u in units):
+        first = axes[next(u for u in UNITS if u in axes and u != ROTATION)]
+        handles.append(first.axhline(1.0, color=INK, ls=":", lw=1.0, zorder=2, label="$|X/Y| = 1$"))
+    _natural_lines(ax, natural, band, handles, lang)
+    return _finish_band(ax, axes, handles, band, xlabel, what, unit, lang)
 
 
 def _natural_lines(ax, natural, band, handles: list, lang: str) -> None:
@@ -402,17 +444,110 @@ def _natural_lines(ax, natural, band, handles: list, lang: str) -> None:
 
 def _finish_band(ax, axes: dict, handles: list, band, xlabel: str, what: str, per: dict, lang: str):
     """The axis words (``what`` and each axis' unit ``per[u]``, with the quantity when
-    translations and rotations share the plot), the band as the x range, the grid and the legend
-    of a log-scale curve over a band of frequencies."""
+    translations and rotations share the plot), the band as the x range, matched ranges on two
+    y axes, the grid and the legend of a log-scale curve over a band of frequencies: the one
+    finish of the frequency response and the transmissibility."""
     ax.set_xlabel(xlabel)
     mixed = len(axes) > 1
     for u, a in axes.items():
         a.set_ylabel(f"{f'{what}, {quantity(u, lang)}' if mixed else what} ({per[u]})")
     ax.set_xlim(band[0], band[-1])
+    if mixed:  # one scale on both axes, as the caption says: 1 m/N on the left is level with 1 rad/N
+        lows, highs = zip(*(a.get_ylim() for a in axes.values()))
+        for a in axes.values():
+            a.set_ylim(min(lows), max(highs))
     ax.grid(alpha=0.3, which="both")
-    list(axes.values())[-1].legend(handles=handles, fontsize=SMALL, loc="lower left", frameon=True,
-                                   framealpha=0.85)
+    place_legend(ax, list(axes.values())[-1], handles, fontsize=SMALL, frameon=True, framealpha=0.85)
     return localize_ticks(ax, lang)
+
+
+#: Where a legend may go inside a plot area, in the order tried (the corners first).
+INSIDE = ("upper right", "lower right", "lower left", "upper left", "center right", "center left",
+          "upper center", "lower center")
+
+
+def drawn_points(ax) -> list[tuple[np.ndarray, bool]]:
+    """What the lines of ``ax`` and its twins draw, in display coordinates: for each line its
+    points and whether they are joined (a line) or not (markers only)."""
+    out = []
+    for a in {ax, *ax.get_shared_x_axes().get_siblings(ax)}:
+        a.get_xlim(), a.get_ylim()  # the limits as drawn (autoscaling is lazy)
+        for line in a.get_lines():
+            if not line.get_visible():
+                continue
+            xy = line.get_transform().transform(np.asarray(line.get_xydata(), float))
+            out.append((xy, line.get_linestyle() not in ("None", "none", "", " ")))
+    return out
+
+
+def covers(box, points: Sequence[tuple[np.ndarray, bool]], pad: float = 2.0) -> bool:
+    """Whether the display box ``box`` (grown by ``pad`` px) holds a point of ``points``
+    (:func:`drawn_points`) or is crossed by a segment joining two of a line's points (a peak
+    drawn between two samples, a dashed vertical line through the whole plot)."""
+    x0, y0, x1, y1 = box.x0 - pad, box.y0 - pad, box.x1 + pad, box.y1 + pad
+    for xy, joined in points:
+        xy = xy[np.all(np.isfinite(xy), axis=1)] if not joined else xy
+        inside = (xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0) & (xy[:, 1] <= y1)
+        if np.any(inside):
+            return True
+        if not joined or len(xy) < 2:
+            continue
+        p, q = xy[:-1], xy[1:]
+        ok = np.all(np.isfinite(p), axis=1) & np.all(np.isfinite(q), axis=1)
+        p, q = p[ok], q[ok]
+        # Liang–Barsky: the part of each segment p + t (q − p), 0 ≤ t ≤ 1, inside the box.
+        d = q - p
+        t0, t1 = np.zeros(len(p)), np.ones(len(p))
+        hit = np.ones(len(p), bool)
+        for k, (lo, hi) in enumerate(((x0, x1), (y0, y1))):
+            for den, num in ((-d[:, k], p[:, k] - lo), (d[:, k], hi - p[:, k])):
+                flat = den == 0
+                hit &= ~(flat & (num < 0))
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    r = np.where(flat, 0.0, num / np.where(flat, 1.0, den))
+                t0 = np.where(~flat & (den < 0), np.maximum(t0, r), t0)
+                t1 = np.where(~flat & (den > 0), np.minimum(t1, r), t1)
+        if np.any(hit & (t0 <= t1)):
+            return True
+    return False
+
+
+def place_legend(ax, top, handles: list, **style):
+    """The legend of ``handles`` on ``top`` (the last of ``ax``'s y axes, drawn over the others)
+    where it covers no drawn point, no segment of a line and no annotation: the first place of
+    :data:`INSIDE` that is clear, measured in display coordinates; when none is, under the x
+    axis' label, in as many columns as the plot area's width holds. The figure's size and the
+    axes' limits are final when this is called, so what is measured is what is saved."""
+    from .layout import renderer
+
+    r = renderer(ax.figure)
+    points = drawn_points(ax)
+    notes = [t.get_window_extent(r) for a in {ax, *ax.get_shared_x_axes().get_siblings(ax)} for t in a.texts]
+    for loc in INSIDE:
+        legend = top.legend(handles=handles, loc=loc, **style)
+        box = legend.get_window_extent(r)
+        if not covers(box, points) and not any(box.overlaps(n) for n in notes):
+            return legend
+    return legend_below(ax, top, handles, **{**style, "frameon": False})
+
+
+def legend_below(ax, top, handles: list, columns: int | None = None, **style):
+    """The legend under ``ax``'s x label (at a distance in font sizes, not in axes fractions, so
+    that a short axes does not bring it onto its label), in ``columns`` columns, or in as many as
+    the plot area's width holds (all the entries in one row when they fit)."""
+    from .layout import renderer
+
+    style.setdefault("frameon", False)
+    place = dict(loc="upper center", bbox_to_anchor=(0.5, 0.0), borderaxespad=3.6)
+    if columns is not None:
+        return top.legend(handles=handles, ncol=columns, **place, **style)
+    r = renderer(ax.figure)
+    width = ax.get_window_extent(r).width
+    for n in range(len(handles), 0, -1):
+        legend = top.legend(handles=handles, ncol=n, **place, **style)
+        if n == 1 or legend.get_window_extent(r).width <= width:
+            return legend
+    return legend
 
 
 def plot_transmissibility(r, ratios, coordinate_labels, ax=None, lang: str = "es", natural=None,
@@ -424,26 +559,10 @@ def plot_transmissibility(r, ratios, coordinate_labels, ax=None, lang: str = "es
     adds a dashed line at each inside the band; the dotted line |X/Y| = 1 divides amplification
     from isolation."""
     words("frequency_ratio", lang)
-    r = np.asarray(r, dtype=float).ravel()
-    T = np.abs(np.atleast_2d(np.asarray(ratios)))
-    n = T.shape[0]
-    if T.shape[1] != len(r):
-        raise ValueError(f"ratios have {T.shape[1]} columns for {len(r)} frequency ratios")
-    labels, units = _coordinates(coordinate_labels, n, units)
-    ax = _axes(ax, (5.7 if len(set(units)) > 1 else 6.3, 3.28))
-    axes = _split(ax, units)
-    per = {u: (words("dimensionless", lang) if u != ROTATION else "rad/m") for u in axes}
-    handles = []
-    for i in range(n):
-        line, = axes[units[i]].semilogy(r, np.where(T[i] > 0, T[i], np.nan), color=f"C{i}", lw=1.6,
-                                        label=f"{labels[i]} ({per[units[i]]})", zorder=3)
-        handles.append(line)
-    if any(u != ROTATION for u in units):
-        first = axes[next(u for u in UNITS if u in axes and u != ROTATION)]
-        handles.append(first.axhline(1.0, color=INK, ls=":", lw=1.0, zorder=2, label="$|X/Y| = 1$"))
-    _natural_lines(ax, natural, r, handles, lang)
-    return _finish_band(ax, axes, handles, r, words("frequency_ratio", lang), words("transmissibility", lang),
-                        per, lang)
+    return _band_plot(r, ratios, coordinate_labels, ax, lang, natural, units,
+                      lambda u: words("dimensionless", lang) if u != ROTATION else "rad/m",
+                      words("frequency_ratio", lang), words("transmissibility", lang), "ratios",
+                      "frequency ratios", unity=True)
 
 
 def plot_linearity_error(amplitudes, errors, threshold: float = 0.05, ax=None, lang: str = "es",
