@@ -143,51 +143,36 @@ class TrigRing:
 
 
 def det(rows, work: Work):
-    """The determinant of a square matrix of polynomials (lists of rows), by Bareiss' fraction-free
-    elimination, the pivot the shortest nonzero entry of its column."""
-    A = [list(r) for r in rows]
-    n = len(A)
-    if n == 0:
+    """The determinant of a square matrix of polynomials (lists of rows): :class:`Elimination`'s
+    last pivot, zero when the matrix is singular."""
+    if not rows:
         return 1
-    ring_one = next((x for r in A for x in r if x != 0), None)
-    if ring_one is None:
+    if all(x == 0 for r in rows for x in r):
         return 0
-    sign, prev = 1, ring_one.ring.one
-    for k in range(n - 1):
-        candidates = [i for i in range(k, n) if A[i][k] != 0]
-        if not candidates:
-            return ring_one.ring.zero
-        p = min(candidates, key=lambda i: (len(A[i][k]), i))
-        if p != k:
-            A[k], A[p] = A[p], A[k]
-            sign = -sign
-        pivot = A[k][k]
-        for i in range(k + 1, n):
-            for j in range(k + 1, n):
-                num = work.mul(A[i][j], pivot) - work.mul(A[i][k], A[k][j])
-                work.charge(len(num) * len(prev))
-                A[i][j] = num.exquo(prev) if prev != 1 else num
-            A[i][k] = ring_one.ring.zero
-        prev = pivot
-    return A[n - 1][n - 1] if sign > 0 else -A[n - 1][n - 1]
+    return Elimination(rows, work).det
 
 
 class Elimination:
-    """Bareiss' fraction-free elimination of the n rows of a matrix ``[M | f]`` (n × (n + 1)),
-    kept so that any further row can be reduced against it: :meth:`residue` of a row is
-    ± det([[M, f], [row]]), zero exactly when the row lies in their row space (M invertible).
-    :attr:`det` is det(M). Raises ``ZeroDivisionError`` when M is singular."""
+    """Bareiss' fraction-free elimination of the n rows of a matrix ``[M | f]`` (n × m, m ≥ n;
+    the pivots in the first n columns, each the shortest nonzero entry of its column), kept so
+    that any further row can be reduced against it: :meth:`residue` of a row is
+    ± det([[M, f], [row]]) when m = n + 1, zero exactly when the row lies in their row space (M
+    invertible). :attr:`det` is det(M), zero when M is singular (:attr:`singular`; then
+    :meth:`residue` raises ``ZeroDivisionError``). The determinant of a square matrix (:func:`det`)
+    is the same elimination with no column beside M."""
 
     def __init__(self, rows, work: Work):
         A = [list(r) for r in rows]
         n = len(A)
         self.work, self.steps = work, []
-        one = next(x for r in A for x in r if x != 0).ring.one
-        prev, sign = one, 1
+        ring = next(x for r in A for x in r if x != 0).ring
+        prev, sign = ring.one, 1
+        self.singular = False
         for k in range(n):
             candidates = [i for i in range(k, n) if A[i][k] != 0]
             if not candidates:
-                raise ZeroDivisionError("singular")
+                self.singular, self.det = True, ring.zero
+                return
             p = min(candidates, key=lambda i: (len(A[i][k]), i))
             if p != k:
                 A[k], A[p] = A[p], A[k]
@@ -200,6 +185,8 @@ class Elimination:
         self.det = prev if sign > 0 else -prev
 
     def _update(self, row, pivot_row, k: int, prev) -> None:
+        """One step of Bareiss on ``row``: row_j ← (row_j · pivot − row_k · pivot_row_j) / prev,
+        exact."""
         pivot, work = pivot_row[k], self.work
         for j in range(k + 1, len(row)):
             num = work.mul(row[j], pivot) - work.mul(row[k], pivot_row[j])
@@ -210,6 +197,8 @@ class Elimination:
         row[k] = pivot.ring.zero
 
     def residue(self, row):
+        if self.singular:
+            raise ZeroDivisionError("singular")
         r = list(row)
         for k, (U, prev) in enumerate(self.steps):
             self._update(r, U, k, prev)
