@@ -419,9 +419,18 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
     run = Preview(tmp)
     runs: dict[str, list[dict[str, float]]] = {name: [] for name in edits}
     texts = dict(originals)
+    # The preview says its kernels are ready once for each build that took some (it starts new
+    # ones then): the first build, and every rebuild that ran a source. A rebuild that ran none (a
+    # page of docs/) starts none and says nothing, so the bench waits only for the announcements
+    # it is owed (waiting for one after the docs edit hung until wait_for's timeout).
+    owed = [1]
+
+    def announced() -> int:
+        return sum(1 for line in run.log if line.startswith("serve: ") and " ready (started" in line)
 
     def write(path: str, text: str | None) -> dict[str, float]:
         c0 = _tree_cpu(run.proc.pid)
+        seen = len(run.log)
         w0 = time.perf_counter()
         if text is None:
             os.remove(path)
@@ -429,10 +438,17 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
             with open(path, "w", encoding="utf-8") as f:
                 f.write(text)
         w1 = run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
+        if any(line.startswith("report: ") and line.rstrip().endswith(": running ...") for line in run.log[seen:]):
+            owed[0] += 1
         return {"wall": w1 - w0, "cpu": _tree_cpu(run.proc.pid) - c0}
 
+    def measured(name: str, result: dict[str, float]) -> None:  # as it goes: a long run shows where it is
+        runs[name].append(result)
+        print(f"bench: preview {name}: {result['wall']:.1f} s [{result['cpu']:.1f}]", file=sys.stderr, flush=True)
+
     def ready() -> None:
-        run.wait_for("serve: ", containing=" ready (started")  # the preview waits for an edit
+        while announced() < owed[0]:  # the preview waits for an edit with its kernels ready
+            run.wait_for("serve: ", containing=" ready (started")
         time.sleep(0.5)
 
     try:
@@ -443,7 +459,7 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
                 new = os.path.join(tmp, "derivations", "systems", f"{NEW_STEM}.yaml")
                 for _ in range(repeats):
                     ready()
-                    runs[name].append(write(new, template(NEW_STEM)))
+                    measured(name, write(new, template(NEW_STEM)))
                     ready()
                     write(new, None)
                 continue
@@ -453,7 +469,7 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
                 ready()
                 a, b = (old, changed) if i % 2 == 0 else (changed, old)
                 texts[path] = texts[path].replace(a, b)
-                runs[name].append(write(path, texts[path]))
+                measured(name, write(path, texts[path]))
             if repeats % 2:  # back to the original text before the next edit
                 ready()
                 texts[path] = texts[path].replace(changed, old)
@@ -508,13 +524,46 @@ def report_table() -> None:
           f"{same['wall'] - bare['wall']:.2f} s beyond the bare interpreter (goal ≤ 0.5)")
     print(f"{'one source edited (sistema_1.py, make report)':<50}{cell(edit):>16}  {edit['wall'] / fl['wall']:>8.2f} × floor")
     print(f"{'':<50}ran: {', '.join(os.path.basename(k) for k in edit['ran']) or 'nothing'}")
-    print("preview refresh (make serve: warm kernels; from the write of a file to site/ swapped)")
-    for name, what in PREVIEW_ROWS.items():
-        print(f"{'  ' + what:<50}{cell(live[name]):>16}  {live[name]['wall'] / fl['wall']:>8.2f} × floor (goal ≤ 2)")
+    preview_rows(live, fl)
     if clean["ran"]:
         print()
         print("clean build, each source's own wall seconds (two at a time): "
               + ", ".join(f"{os.path.basename(k)} {v:.1f}" for k, v in sorted(clean["ran"].items(), key=lambda kv: -kv[1])))
+
+
+def _cell(r: dict[str, float]) -> str:
+    return f"{r['wall']:.1f} [{r['cpu']:.1f}]"
+
+
+def preview_rows(live: dict[str, dict[str, float]], fl: dict[str, float]) -> None:
+    """The rows of the live preview's refresh, each beside the floor ``fl`` of the same run."""
+    print("preview refresh (make serve: warm kernels; from the write of a file to site/ swapped)")
+    for name, what in PREVIEW_ROWS.items():
+        if name in live:
+            print(f"{'  ' + what:<50}{_cell(live[name]):>16}  {live[name]['wall'] / fl['wall']:>8.2f} × floor (goal ≤ 2)")
+
+
+def preview_table(repeats: int = 2) -> None:
+    """``--preview-only``: the floor and the preview's rows alone (the least of ``repeats``
+    writes of each edit), on a copy built once first (as ``make serve`` after ``make report``)."""
+    import shutil
+    import tempfile
+
+    print()
+    print("Preview: wall seconds (CPU seconds of the preview's processes, kernels included, in "
+          f"brackets), least of {repeats}; ratios in the same run.")
+    print()
+    with tempfile.TemporaryDirectory(prefix="mdof-bench-") as tmp:
+        shutil.copytree(os.path.join(ROOT, "derivations"), os.path.join(tmp, "derivations"),
+                        ignore=shutil.ignore_patterns("figures", "__pycache__"))
+        shutil.copytree(os.path.join(ROOT, "docs"), os.path.join(tmp, "docs"))
+        fl = min((floor() for _ in range(2)), key=lambda r: r["wall"])
+        first = build(tmp)
+        live = preview(tmp, [*PREVIEW_EDITS, "new"], repeats)
+        fl = min([fl, floor()], key=lambda r: r["wall"])  # the floor on both sides of the preview
+    print(f"{'floor: empty kernel + imports':<50}{_cell(fl):>16}")
+    print(f"{'clean build of the copy, before the preview':<50}{_cell(first):>16}")
+    preview_rows(live, fl)
 
 
 def figures_table() -> None:
@@ -537,12 +586,19 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--report-only", action="store_true", help="skip the engine table")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures table")
     parser.add_argument("--no-carts", action="store_true", help="skip the table of the systems on a cart")
+    parser.add_argument("--preview-only", action="store_true",
+                        help="only the live preview's rows (make serve, each edit beside the floor)")
+    parser.add_argument("--repeats", type=int, default=2, metavar="N",
+                        help="writes of each edit of the preview, the least taken (default: 2)")
     parser.add_argument("--write-models", metavar="DIR", help="write the model files of the systems on a cart "
                         "to DIR and stop")
     args = parser.parse_args(argv)
     report, engine, figures, carts = not args.no_report, not args.report_only, not args.no_figures, not args.no_carts
     if args.write_models:
         write_models(args.write_models)
+        return 0
+    if args.preview_only:
+        preview_table(max(1, args.repeats))
         return 0
     if not engine:
         report_table()
