@@ -197,3 +197,51 @@ def test_every_preview_edit_finds_its_text():
         assert text.count(old) == 1 and new not in text, name
     assert set(bench.PREVIEW_ROWS) == {*bench.PREVIEW_EDITS, "new"}
     assert not (ROOT / "derivations" / "systems" / f"{bench.NEW_STEM}.yaml").exists()
+
+
+def test_bench_preview_waits_only_for_the_kernels_it_is_owed(tmp_path, monkeypatch):
+    """make bench's preview rows, on a stand-in for ``make serve`` that answers as serve does: a
+    rebuild that ran a source is followed by "kernels ready", a rebuild of a page of docs/ (no
+    source) by nothing. The bench used to wait for that line before every write, and so for
+    ever after the docs edit; every row is now measured."""
+    bench = _bench()
+    import os
+    import shutil
+
+    shutil.copytree(ROOT / "derivations" / "systems", tmp_path / "derivations" / "systems")
+    (tmp_path / "docs").mkdir()
+    shutil.copy(ROOT / "docs" / "index.es.md", tmp_path / "docs" / "index.es.md")
+
+    def snapshot():
+        return {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
+
+    class Serve:  # the lines make serve prints, in the order it prints them
+        def __init__(self, tmp):
+            self.proc = type("P", (), {"pid": os.getpid()})()
+            self.log, self.pending, self.seen = [], ["serve: http://127.0.0.1:1/\n", "serve: 3 kernels ready (started, imports done)\n"], snapshot()
+
+        def wait_for(self, *starts, containing="", timeout=600):
+            while True:
+                if not self.pending:
+                    now = snapshot()
+                    changed = [p for p in set(now) | set(self.seen) if now.get(p) != self.seen.get(p)]
+                    self.seen = now
+                    if not changed:  # nothing more will come: serve's silence, the real wait's timeout
+                        raise SystemExit("bench: make serve stopped or did not answer")
+                    ran = any("docs" not in p.relative_to(tmp_path).parts for p in changed)
+                    self.pending = (["report: derivations/sistema_1.py: running ...\n"] if ran else []) + \
+                        ["serve: site rebuilt 0.1 s after the edit; open pages reload\n"] + \
+                        (["serve: 3 kernels ready (started, imports done)\n"] if ran else [])
+                line = self.pending.pop(0)
+                self.log.append(line)
+                if line.startswith(starts) and containing in line:
+                    return bench.time.perf_counter()
+
+        def stop(self):
+            pass
+
+    monkeypatch.setattr(bench, "Preview", Serve)
+    monkeypatch.setattr(bench.time, "sleep", lambda seconds: None)
+    live = bench.preview(str(tmp_path), [*bench.PREVIEW_EDITS, "new"], repeats=2)
+    assert sorted(live) == sorted([*bench.PREVIEW_EDITS, "new"]) == sorted(bench.PREVIEW_ROWS)
+    assert (tmp_path / "docs" / "index.es.md").read_bytes() == (ROOT / "docs" / "index.es.md").read_bytes()

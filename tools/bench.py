@@ -413,7 +413,9 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
             continue
         rel, old, _ = PREVIEW_EDITS[name]
         path = os.path.join(tmp, rel)
-        originals.setdefault(path, open(path, encoding="utf-8").read())
+        if path not in originals:
+            with open(path, encoding="utf-8") as f:
+                originals[path] = f.read()
         if old not in originals[path]:
             raise SystemExit(f"bench: {old!r} is not in {rel}; update tools/bench.py")
     run = Preview(tmp)
