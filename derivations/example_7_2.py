@@ -32,6 +32,7 @@ from mdof import draw
 from mdof.linear import integrate_forced_response, quadratic_part, rows
 from mdof.i18n import LANGUAGES, number
 from mdof.report.literate import figure, md, say, table
+from mdof.report.numbering import figure_ref
 
 d = mdof.derive("systems/example_7_2.yaml")
 R.model_section(d)
@@ -157,9 +158,10 @@ word = {"es": {"bounce": "rebote", "pitch": "cabeceo", "seat": "asiento"},
 rows_ = {lang: [[str(r + 1), word[lang][names[r]], number(ω[r], lang, ".4g"), number(ω[r] / 2 / np.pi, lang, ".4g"),
                  *(number(Φ[i, r], lang, ".4g") for i in range(3))] for r in range(3)] for lang in LANGUAGES}
 say(es="Modos naturales (cada uno lleva el nombre de la coordenada que concentra la mayor parte de su "
-       "energía cinética):\n\n" +
+       f"energía cinética), dibujados en la figura {figure_ref('modos')}:\n\n" +
        table(rows_["es"], ["modo", "tipo", "ω (rad/s)", "f (Hz)", "$x_1$", "$\\theta$", "$x_2$"]),
-    en="Natural modes (each named after the coordinate that holds most of its kinetic energy):\n\n" +
+    en="Natural modes (each named after the coordinate that holds most of its kinetic energy), drawn in "
+       f"figure {figure_ref('modos')}:\n\n" +
        table(rows_["en"], ["mode", "kind", "ω (rad/s)", "f (Hz)", "$x_1$", "$\\theta$", "$x_2$"]))
 assert sorted(names) == ["bounce", "pitch", "seat"], names
 
@@ -204,6 +206,12 @@ def draw_bump(lang):
 
 err_es, peak_es = number(err, "es", ".1e"), number(100 * seat_peak, "es", ".1f")
 err_en, peak_en = number(err, "en", ".1e"), number(100 * seat_peak, "en", ".1f")
+say(es=f"La figura {figure_ref('baden')} muestra la respuesta al badén desde el reposo, calculada por dos "
+       f"métodos de integración numérica que coinciden: el desplazamiento del asiento llega a {peak_es} cm y, "
+       f"sin amortiguamiento en el modelo, la oscilación no decae.",
+    en=f"Figure {figure_ref('baden')} shows the response to the bump from rest, computed by two numerical "
+       f"integration methods that agree: the seat's displacement reaches {peak_en} cm and, with no damping in "
+       f"the model, the oscillation does not decay.")
 figure("baden", draw_bump,
        caption={"es": f"Respuesta al badén a 10 m/s: carrocería ($x_1$ en m, $\\theta$ en rad) y asiento ($x_2$ en m); "
                       f"arriba, el perfil bajo cada rueda. Dos métodos de integración numérica, uno explícito (línea) y uno "

@@ -29,6 +29,7 @@ from mdof import draw
 from mdof.linear import integrate_free_response, rows
 from mdof.i18n import number
 from mdof.report.literate import figure, md, say
+from mdof.report.numbering import figure_ref
 from mdof.simulate import first_crossing, integrate_nonlinear
 
 d = mdof.derive("systems/example_7_3.yaml")
@@ -200,6 +201,10 @@ def pct(e, lang):
     return text
 
 
+say(es=f"La figura {figure_ref('no_lineal')} compara las dos respuestas, no lineal y lineal, del giro de la "
+       "barra AB para una amplitud inicial pequeña, 5°, y una grande, 45°.",
+    en=f"Figure {figure_ref('no_lineal')} compares both responses, nonlinear and linear, of bar AB's rotation "
+       "for a small initial amplitude, 5°, and a large one, 45°.")
 figure("no_lineal", draw_cases,
        caption={"es": f"Giro de la barra AB, normalizado por la amplitud inicial, durante dos periodos del modo "
                       f"más lento. Con 5° las respuestas no lineal y lineal {closeness(e_small, 'es')} (diferencia "
@@ -225,6 +230,6 @@ figure("error_lineal", lambda lang: draw.plot_linearity_error(amplitudes, errors
                       f"from {crossing_en}° on. The error comes mostly from the phase drift of the fast modes, "
                       f"which go through several oscillations in two periods of the slow one."})
 say(es=f"Con estos valores, el modelo lineal se equivoca en más de un 5 % cuando la barra AB parte de más "
-       f"de **{crossing_es}°**.",
+       f"de **{crossing_es}°** (figura {figure_ref('error_lineal')}).",
     en=f"With these values, the linear model is off by more than 5 % once bar AB starts beyond "
-       f"**{crossing_en}°**.")
+       f"**{crossing_en}°** (figure {figure_ref('error_lineal')}).")

@@ -159,16 +159,18 @@ def build_report(args: argparse.Namespace) -> None:
                 raise BuildError(f"{rel(path)}: page {name!r} is also produced by {origin[name]}")
             origin[name] = rel(path)
             generated[name] = texts
+    # The navigation first: its chapters number the equations and figures of the whole report.
+    navs = systems.navigation(found, set(site.page_files(staged)) | set(generated))
+    config = site.load_config(config_path, staged, tmp, args.strict, navs=navs, engine=engine)
+    numbers = site.document_numbers(generated, config, origin)
     by_stem = {path.stem: (path, entry) for path, entry in entries.items()}
     for system in found:
         path, entry = by_stem[system.stem]
-        downloads.stage(staged, system, path, entry, generated)
+        downloads.stage(staged, system, path, entry, generated, numbers)
     drawn = {p.relative_to(cache.figures(entry)).as_posix()
              for entry in entries.values() for p in cache.figures(entry).rglob("*") if p.is_file()}
-    site.write_generated(staged, generated, origin, drawn)
+    site.write_generated(staged, generated, origin, drawn, numbers)
     site.check_languages(staged, docs)
-    navs = systems.navigation(found, set(site.page_files(staged)))
-    config = site.load_config(config_path, staged, tmp, args.strict, navs=navs, engine=engine)
     site.write_print_pages(staged, config)
     site.update_figures(figures_dir, list(entries.values()), staged)
 

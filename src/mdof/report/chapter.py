@@ -133,6 +133,8 @@ def forced_section(d, analysis, ω) -> None:
             law = R.latex(forcing.law, **{**opts, "symbol_names": {**opts["symbol_names"], W: r"\omega"},
                                           "coordinates": opts["coordinates"] + [W]})
             caption = {lang: ("harmonic_law_caption" + damped, {"law": law}) for lang in LANGUAGES}
+        say(**{lang: words("harmonic_intro", lang, figure=R.figure_ref("respuesta_armonica"),
+                           coordinate=labels[forcing.coordinate]) for lang in LANGUAGES})
         figure("respuesta_armonica",
                lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω, units=units,
                                                          force=F0).figure,
@@ -154,6 +156,7 @@ def forced_section(d, analysis, ω) -> None:
             return out
 
         q = integrate_forced_response(Mn, Cn, Kn, vector, np.asarray(analysis.initial, float), np.zeros(n), time)
+        say(**{lang: words("signal_intro", lang, figure=R.figure_ref("respuesta_forzada")) for lang in LANGUAGES})
         figure("respuesta_forzada",
                lambda lang: draw.plot_response(time, {words("legend_forced", lang): q}, labels, lang=lang,
                                                    units=draw.coordinate_units(d.model)).figure,
@@ -189,6 +192,7 @@ def base_section(d, analysis, ω) -> None:
                              frequency=R.num(w[j], lang, ".4g")))
         return "; ".join(out)
 
+    say(**{lang: words("base_intro", lang, figure=R.figure_ref("transmisibilidad")) for lang in LANGUAGES})
     figure("transmisibilidad",
            lambda lang: draw.plot_transmissibility(r, T, labels, lang=lang, natural=ω / ω1, units=units).figure,
            caption={lang: words("base_caption" + ("_damped" if np.any(d.linear.numeric(values)[1] != 0) else ""),

@@ -44,6 +44,19 @@ def box(stem: str, page: str, lang: str) -> str:
     return f'!!! abstract downloads "{words("downloads_title", lang)}"\n    {words("downloads_intro", lang)}\n\n{items}\n'
 
 
+def numbered_notebook(path: Path, numbers: dict[str, dict[str, dict]] | None = None) -> str:
+    """The stored notebook ``path`` (its labels kept: :func:`mdof.report.execute.portable_notebook`)
+    with the numbers of the site's pages (:func:`mdof.report.numbering.resolve_notebook`)."""
+    import nbformat
+
+    from mdof.report import numbering
+
+    nb = nbformat.reads(path.read_text(encoding="utf-8"), as_version=4)
+    found = {(page, lang): by_page[page] for lang, by_page in (numbers or {}).items() for page in by_page}
+    numbering.resolve_notebook(nb.cells, found)
+    return nbformat.writes(nb) + "\n"
+
+
 def write_bundle(target: Path, stem: str, members: dict[str, Path]) -> None:
     with zipfile.ZipFile(target, "w", compression=zipfile.ZIP_DEFLATED) as bundle:
         for name, path in members.items():
@@ -53,14 +66,17 @@ def write_bundle(target: Path, stem: str, members: dict[str, Path]) -> None:
             bundle.writestr(info, path.read_bytes())
 
 
-def stage(staged: Path, system: System, source: Path, entry: Path, pages: dict[str, dict[str, str]]) -> None:
-    """Stage ``system``'s downloads and add their box to each of its pages in ``pages``."""
+def stage(staged: Path, system: System, source: Path, entry: Path, pages: dict[str, dict[str, str]],
+          numbers: dict[str, dict[str, dict]] | None = None) -> None:
+    """Stage ``system``'s downloads and add their box to each of its pages in ``pages``; the
+    notebook's equations and figures get the numbers of the pages (``numbers``, the document's:
+    :func:`mdof.report.site.document_numbers`; each page's alone when not given)."""
     folder = staged / FOLDER / system.stem
     folder.mkdir(parents=True, exist_ok=True)
     names = files(system.stem)
     shutil.copyfile(system.model, folder / names["model"])
     shutil.copyfile(source, folder / names["source"])
-    shutil.copyfile(cache.notebook(entry), folder / names["notebook"])
+    (folder / names["notebook"]).write_text(numbered_notebook(cache.notebook(entry), numbers), encoding="utf-8")
     members = {
         names["notebook"]: folder / names["notebook"],
         names["source"]: folder / names["source"],

@@ -26,7 +26,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from mdof.report import cache, numbering
+from mdof.report import cache
 from mdof.report.messages import BuildError, say
 from mdof.report.sources import ENV_FIGURES, ENV_STEM, ENV_SVG_STORE, Source, convert
 
@@ -389,7 +389,8 @@ def portable_notebook(notebook: Any) -> str:
             for output in cell.get("outputs", []):
                 if "execution_count" in output:
                     output["execution_count"] = cell.execution_count
-    numbering.resolve_notebook(nb.cells)  # the numbers of the pages, not the labels
+    # Its labels are kept: the numbers are the document's, which the builder gives when it
+    # stages the download (mdof.report.downloads.numbered_notebook).
     nb.metadata.pop("jupytext", None)
     nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python", "name": "python3"}
     nb.nbformat, nb.nbformat_minor = 4, 5

@@ -735,6 +735,7 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
           for lang in LANGUAGES}
     legend, caption = ("legend_modal_damped", "free_response_caption_damped") if damped else \
         ("legend_modal", "free_response_caption")
+    say(**{lang: words("free_response_intro", lang, figure=figure_ref("respuesta_libre")) for lang in LANGUAGES})
     figure("respuesta_libre",
            lambda lang: draw.plot_response(time, {words(legend, lang): modal, words("legend_numeric", lang): ivp},
                                            labels, lang=lang, units=units).figure,
@@ -747,6 +748,8 @@ def results_section(d, values: dict, q0, *, force_on: int = 0, duration: float =
     amp = frequency_response(Mn, Cn, Kn, force, w)   # with C: the damped steady state
     unit = force_unit(units, force_on)
     note = forced_note or {lang: words("forced_note", lang, coordinate=labels[force_on], unit=unit) for lang in LANGUAGES}
+    say(**{lang: words("frequency_response_intro", lang, figure=figure_ref("respuesta_frecuencia"),
+                       coordinate=labels[force_on]) for lang in LANGUAGES})
     figure("respuesta_frecuencia",
            lambda lang: draw.plot_frequency_response(w, amp, labels, lang=lang, natural=ω, units=units,
                                                      force_unit=unit).figure,

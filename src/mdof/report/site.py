@@ -68,21 +68,47 @@ def stage_docs(docs: Path, assets: Path, staged: Path) -> dict[str, str]:
     return {name: "docs" for name in page_files(staged)}
 
 
+def document_numbers(generated: dict[str, dict[str, str]], config: Any, origin: dict[str, str] | None = None
+                     ) -> dict[str, dict[str, dict]]:
+    """``{lang: {page: numbers}}``: the equation and figure labels of the pages the sources
+    produced (``{page: {lang: text}}``), numbered by chapter through the document, in the order
+    and with the chapters of the loaded configuration's navigation (:func:`nav_pages`,
+    :func:`mdof.report.systems.chapters`; :func:`mdof.report.numbering.document`)."""
+    from mdof.report.systems import chapters
+
+    order, labels = nav_pages(config), chapters(config["nav"])
+    out = {}
+    for lang in LANGUAGES:
+        texts = {name: pages[lang] for name, pages in generated.items()}
+        try:
+            out[lang] = numbering.document(order, labels, texts)
+        except numbering.LabelError as exc:
+            raise BuildError(f"{(origin or {}).get(exc.page, 'the sources')}: page {exc.page!r} ({lang}): {exc}") from None
+    return out
+
+
 def write_generated(staged: Path, generated: dict[str, dict[str, str]], origin: dict[str, str],
-                    figures: set[str]) -> None:
+                    figures: set[str], numbers: dict[str, dict[str, dict]] | None = None) -> None:
     """Write the pages the sources produced (``{page: {lang: text}}``) into ``staged``.
 
     ``origin`` names the source of each page (for messages); ``figures`` are the figures the
-    sources drew (``<stem>/<name>.<lang>.svg``): a page showing another one is an error. Equation
-    and figure labels get their numbers here, page by page (:mod:`mdof.report.numbering`).
+    sources drew (``<stem>/<name>.<lang>.svg``): a page showing another one is an error, and so
+    is a figure no sentence of its page cites (:func:`mdof.report.numbering.uncited`). Equation
+    and figure labels get their numbers here: the document's (``numbers``,
+    :func:`document_numbers`), or each page's alone when not given.
     """
     for name, texts in generated.items():
         for lang in LANGUAGES:
             for target in figure_targets(texts[lang]):
                 if target not in figures:
                     raise BuildError(f"{origin[name]}: page {name!r} ({lang}) shows the figure {target}, which no source drew")
+            missing = numbering.uncited(texts[lang])
+            if missing:
+                raise BuildError(f"{origin[name]}: page {name!r} ({lang}): no sentence cites the figure {missing[0]!r} "
+                                 f"(write @fig:{missing[0]} where the text speaks of it)")
             try:
-                text = numbering.resolve(texts[lang], lang)
+                found = numbers[lang].get(name) if numbers is not None else None
+                text = numbering.resolve(texts[lang], lang, found)
             except numbering.LabelError as exc:
                 raise BuildError(f"{origin[name]}: page {name!r} ({lang}): {exc}") from None
             out = staged / f"{name}.{lang}.md"

@@ -333,6 +333,45 @@ def navigation(systems: list[System], pages: set[str]) -> dict[str, list]:
     return navs
 
 
+#: The first part of the page names of the annex (the chapter's examples, how the report was
+#: made and its checks): a top-level entry of the navigation whose pages are there is lettered
+#: (A, B …), every other one numbered (1, 2 …), each in the order of the navigation.
+APPENDICES = ("examples", "about")
+_LETTERS = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+
+
+def chapters(nav: list | None) -> dict[str, str]:
+    """``{page: chapter label}`` of a navigation (the loaded configuration's ``nav``, the same
+    pages in every language): each top-level entry is a chapter, numbered in order ("1", "2" …)
+    or, in the annex (:data:`APPENDICES`), lettered ("A", "B" …); a page is in the chapter of the
+    entry it is listed under. The numbers the report writes in its titles (2.b.1, A.1) and the
+    numbers of its equations and figures (2.3, A.5: :func:`mdof.report.numbering.document`)
+    are these."""
+    out: dict[str, str] = {}
+    numbered = lettered = 0
+
+    def pages(value) -> list[str]:
+        if isinstance(value, dict):
+            return [p for v in value.values() for p in pages(v)]
+        if isinstance(value, list):
+            return [p for v in value for p in pages(v)]
+        return [value[:-3]] if isinstance(value, str) and value.endswith(".md") else []
+
+    for item in nav or []:
+        listed = pages(item)
+        if not listed:
+            continue
+        if all(p.split("/")[0] in APPENDICES for p in listed):
+            label = _LETTERS[lettered % len(_LETTERS)] * (1 + lettered // len(_LETTERS))
+            lettered += 1
+        else:
+            numbered += 1
+            label = str(numbered)
+        for page in listed:
+            out.setdefault(page, label)
+    return out
+
+
 def fixed_translations() -> dict[str, dict[str, str]]:
     """``{lang: {default-language title: title}}`` of the fixed titles, for an explicit ``nav:``."""
     keys = [k for k in i18n.catalogue("chapter", i18n.DEFAULT) if k.startswith("nav_")]

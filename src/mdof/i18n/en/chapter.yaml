@@ -41,6 +41,9 @@ base_caption_damped: 'Transmissibility of the base motion, with the damping $\ma
 base_peak: '{coordinate}, ${amplitude}$ {unit} at $\omega = {frequency}$ rad/s'
 signal_caption: "Response to the force $F(t) = {force}$ on {coordinate}, from the analysis' initial state (numerical integration)."
 legend_forced: 'forced'
+harmonic_intro: 'The harmonic force of the analysis acts on {coordinate}: Figure {figure} gives the steady-state amplitude of each coordinate at every frequency of the requested band.'
+signal_intro: 'Figure {figure} shows the response to the force $F(t)$ of the analysis, obtained by integrating the linear equations numerically.'
+base_intro: 'With the base moving, Figure {figure} gives the transmissibility of each coordinate: how much of the amplitude of the ground reaches it at each frequency.'
 
 # -- downloads
 downloads_title: 'Files of this system'

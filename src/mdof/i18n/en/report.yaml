@@ -87,6 +87,8 @@ legend_numeric: 'numerical integration'
 free_response_caption: 'Free vibration from ${initial}$ and zero velocities: modal superposition (line) and numerical integration (markers); largest difference {difference}.'
 forced_note: 'Harmonic force added for this figure: $F_0 \cos \omega t$ with $F_0 = 1$ {unit} on {coordinate}.'
 frequency_response_caption: 'Frequency response (steady-state amplitudes, no damping). {note}'
+free_response_intro: 'Figure {figure} shows the free vibration from the initial state of the analysis, computed along two independent paths: the superposition of the modes and the numerical integration of the equations of motion; the two curves coincide.'
+frequency_response_intro: 'Figure {figure} gives, for each coordinate, the amplitude of the steady-state response to a harmonic force on {coordinate} as a function of the forcing frequency; its peaks lie near the natural frequencies of the table.'
 # with dampers (C ≠ 0): the damped equations, from the state-space form
 head_damping_ratio: '$\zeta$'
 head_damped_frequency: '$\omega_d$ (rad/s)'

@@ -41,6 +41,9 @@ base_caption_damped: 'Transmisibilidad del movimiento de la base, con el amortig
 base_peak: '{coordinate}, ${amplitude}$ {unit} a $\omega = {frequency}$ rad/s'
 signal_caption: 'Respuesta a la fuerza $F(t) = {force}$ sobre {coordinate}, desde el estado inicial del análisis (integración numérica).'
 legend_forced: 'forzada'
+harmonic_intro: 'La fuerza armónica del análisis actúa sobre {coordinate}: la figura {figure} da la amplitud de la respuesta estacionaria de cada coordenada en cada frecuencia de la banda pedida.'
+signal_intro: 'La figura {figure} muestra la respuesta a la fuerza $F(t)$ del análisis, obtenida por integración numérica de las ecuaciones lineales.'
+base_intro: 'Con la base en movimiento, la figura {figure} da la transmisibilidad de cada coordenada: qué parte de la amplitud del suelo le llega en cada frecuencia.'
 
 # -- downloads
 downloads_title: 'Archivos de este sistema'

@@ -87,6 +87,8 @@ legend_numeric: 'integración numérica'
 free_response_caption: 'Vibración libre desde ${initial}$ y velocidades nulas: superposición modal (línea) y integración numérica (marcas); diferencia máxima {difference}.'
 forced_note: 'Fuerza armónica añadida para esta figura: $F_0 \cos \omega t$ con $F_0 = 1$ {unit} sobre {coordinate}.'
 frequency_response_caption: 'Respuesta en frecuencia (amplitudes estacionarias, sin amortiguamiento). {note}'
+free_response_intro: 'La figura {figure} muestra la vibración libre desde el estado inicial del análisis, calculada por dos caminos independientes: la superposición de los modos y la integración numérica de las ecuaciones de movimiento; las dos curvas coinciden.'
+frequency_response_intro: 'La figura {figure} da, para cada coordenada, la amplitud de la respuesta estacionaria a una fuerza armónica sobre {coordinate} en función de la frecuencia de excitación; sus picos están junto a las frecuencias naturales de la tabla.'
 # with dampers (C ≠ 0): the damped equations, from the state-space form
 head_damping_ratio: '$\zeta$'
 head_damped_frequency: '$\omega_d$ (rad/s)'
