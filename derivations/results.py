@@ -11,14 +11,14 @@
 #
 # Matrices de masa y de rigidez de cada sistema (ruta de Lagrange, linealizadas alrededor del
 # equilibrio). El detalle de cada sistema, con valores numéricos, frecuencias naturales, modos
-# y respuestas, está en su página:
+# y respuestas, está en su sección:
 
 # %% [markdown] tags=["en"]
 # # 5. Results
 #
 # Mass and stiffness matrices of every system (Lagrange route, linearised about equilibrium).
-# Each system's details, with numeric values, natural frequencies, modes and responses, are on
-# its page:
+# Each system's details, with numeric values, natural frequencies, modes and responses, are in
+# its own section:
 
 # %%
 import sympy as sp

@@ -61,6 +61,51 @@ def test_one_pdf_per_language_with_the_whole_report(pdfs, page_texts):
     assert f"{counts[0]} / {counts[0]}" in page_texts[0][-1]
 
 
+def _squash(text: str) -> str:
+    return "".join(text.split()).casefold()
+
+
+def print_parts(real_build, lang):
+    """``[(id, title)]`` of the parts of the print page, in order (its pages' titles, with the ids
+    the table of contents and the references point to)."""
+    import re
+
+    text = (real_build / "build" / "docs" / f"print.{lang}.md").read_text(encoding="utf-8")
+    return re.findall(r"(?m)^#+ (.+?) \{#(p-[^}]+)\}$", text)
+
+
+#: The outline the table of contents shows, in order (a subsequence of its entries): the
+#: assignment's points 1 a–c, 2 a–b, 3 a–b, the systems under them, the annex.
+OUTLINE = {
+    "es": ["1. Introducción", "a. ¿Qué es un sistema", "b. Características del método", "c. Características del procedimiento",
+           "2. Método del diagrama", "a. Descripción del procedimiento", "b. Empleo del método", "2.b.1 Sistema 1",
+           "2.b.2 Sistema 2", "3. Método de las ecuaciones", "a. Descripción del procedimiento", "b. Empleo del método",
+           "3.b.1 Sistema 1", "3.b.2 Sistema 2", "4. Comparación", "5. Resultados", "5.1 Sistema 1", "5.2 Sistema 2",
+           "Anexo A. Ejemplos del capítulo", "A.1 Ejemplos 7.1", "A.2 Ejemplos 7.2", "A.3 Ejemplos 7.3"],
+    "en": ["1. Introduction", "a. What is a system", "b. Features of the force-balance", "c. Features of Lagrange",
+           "2. Free-body diagram", "a. Description of the procedure", "b. Use of the method", "2.b.1 System 1",
+           "2.b.2 System 2", "3. Lagrange", "a. Description of the procedure", "b. Use of the method",
+           "3.b.1 System 1", "3.b.2 System 2", "4. Comparison", "5. Results", "5.1 System 1", "5.2 System 2",
+           "Appendix A. Chapter examples", "A.1 Examples 7.1", "A.2 Examples 7.2", "A.3 Examples 7.3"],
+}
+
+
+def toc_lines(pages) -> list[tuple[str, int]]:
+    """The entries of the table of contents, ``(title, page)``: the lines ending in a number on
+    the sheets after the cover and before the first entry's page."""
+    import re
+
+    entries = []
+    for number, page in enumerate(pages[1:], 2):
+        if entries and number >= entries[0][1]:
+            break
+        for line in page.splitlines():
+            found = re.match(r"^(.*\S)\s+(\d+)$", line.strip())
+            if found and not re.fullmatch(r"\d+( / \d+)?", line.strip()):
+                entries.append((found.group(1), int(found.group(2))))
+    return entries
+
+
 def test_the_pdf_has_a_cover_and_a_table_of_contents_with_page_numbers(page_texts):
     import re
 
@@ -78,6 +123,89 @@ def test_the_pdf_has_a_cover_and_a_table_of_contents_with_page_numbers(page_text
         number = int(re.findall(r"(\d+)\s*$", line)[0])
         assert part in pages[number - 1] and part not in "".join(pages[2:number - 1])   # the number is right
         assert re.search(re.escape(contents) + r".*\d+", toc)
+
+
+@pytest.mark.parametrize("lang", ["es", "en"])
+def test_the_table_of_contents_is_the_reports_outline_each_entry_with_its_page(page_texts, lang):
+    """1 a–c, 2 a–b (the systems under b), 3 a–b, 4, 5, the annex with its examples: each entry in
+    order, with the sheet its heading is on (the heading's words are on that sheet, the pages
+    never go back)."""
+    from mdof.i18n import LANGUAGES
+
+    pages = page_texts[LANGUAGES.index(lang)]
+    entries = toc_lines(pages)
+    at = 0
+    last = 0
+    for wanted in OUTLINE[lang]:
+        at = next((i for i in range(at, len(entries)) if _squash(entries[i][0]).startswith(_squash(wanted))), None)
+        assert at is not None, (wanted, entries)
+        title, number = entries[at]
+        assert number >= last, (title, number, last)
+        assert _squash(title)[:30] in _squash(pages[number - 1]), (title, number)
+        last = number
+        at += 1
+
+
+@pytest.mark.parametrize("lang", ["es", "en"])
+def test_each_sheet_names_its_section_in_the_running_header(real_build, pdfs, page_texts, lang):
+    """The first line of every sheet after the cover is its section's title (then its page number):
+    the title of the part of the report the sheet is in, from the sheet the part starts on to
+    the one before the next; the table of contents is headed "Índice"/"Contents"."""
+    from mdof import i18n
+    from mdof.i18n import LANGUAGES
+
+    make_pdf = load("make_pdf")
+    index = LANGUAGES.index(lang)
+    pages, pdf = page_texts[index], pdfs[index]
+    starts = make_pdf.destinations(pdf)
+    parts = print_parts(real_build, lang)
+    assert len(parts) >= 15
+    firsts = [starts[anchor] for _, anchor in parts]
+    assert firsts == sorted(firsts) and firsts[0] > 2, firsts
+    assert _squash(pages[1]).startswith(_squash(i18n.word("chapter", "print_contents", lang)))
+    assert not pages[0].strip().startswith(parts[0][0])  # no header on the cover
+    named = 0
+    for (title, _), first, following in zip(parts, firsts, firsts[1:] + [len(pages) + 1]):
+        for number in range(first, max(first + 1, following)):
+            assert _squash(pages[number - 1]).startswith(_squash(title)[:25]), (number, title, pages[number - 1][:80])
+            named += 1
+    assert named == len(pages) - firsts[0] + 1  # every sheet from the first part on
+
+
+@pytest.mark.parametrize("lang", ["es", "en"])
+def test_on_paper_a_link_is_a_reference_to_a_section_and_its_page(real_build, pdfs, page_texts, lang):
+    """"sistema 1 (sección 2.b.1, p. 10)": the page is the one the section starts on; "esta página"
+    and "la página del método" are not printed, nor a placeholder page."""
+    import re
+
+    from mdof import i18n
+    from mdof.i18n import LANGUAGES
+
+    index = LANGUAGES.index(lang)
+    text = "\n".join(page_texts[index])
+    starts = load("make_pdf").destinations(pdfs[index])
+    by_number = {}
+    for title, anchor in print_parts(real_build, lang):
+        number = re.match(r"((?:[0-9]+|[A-Z])(?:\.[0-9a-z]+)*)\.?\s", title)
+        if number:
+            by_number[number.group(1)] = starts[anchor]
+    word = i18n.word("chapter", "print_section_ref", lang).format(number="")
+    found = re.findall(re.escape(word) + r"((?:[0-9]+|[A-Z])(?:\.[0-9a-z]+)*)(?:,)?\s*\(?p\.\s*(\d+)", " ".join(text.split()))
+    assert len(found) >= 8, found
+    for number, page in found:
+        assert by_number[number] == int(page), (number, page)
+    assert not re.search(r"(?i)esta página|this page|página del método|p\. 00\b", text)
+
+
+def test_each_figure_number_names_one_figure_of_the_whole_pdf(page_texts):
+    """A caption's "Figura 2.3." once in the whole document (it printed seven "Figura 1"), and
+    every figure of the print page has one."""
+    import re
+
+    for pages in page_texts:
+        text = "\n".join(pages)
+        captions = re.findall(r"(?m)^(?:Figura|Figure) ((?:[0-9]+|[A-Z]+)\.\d+)\. ", text)
+        assert len(captions) >= 20 and len(captions) == len(set(captions)), captions
 
 
 def type_sizes(pdf, first: int = 2) -> dict[float, int]:
@@ -119,3 +247,71 @@ def test_the_pdf_is_titled_as_the_report(pdfs):
         title = PdfReader(pdf).metadata.title
         assert title == language(lang)["site_name"], (pdf.name, title)
         assert not title.startswith("Print")
+
+
+# --------------------------------------------------------------------------- the print page's outline
+
+NAV = [{"Introducción": "index.md"},
+       {"Método del diagrama de cuerpo libre": [{"Procedimiento": "fbd/index.md"}, {"Sistema 1": "fbd/sistema_1.md"}]},
+       {"Comparación de los métodos": "comparison.md"},
+       {"Ejemplos del capítulo": [{"Ejemplos 7.1 y 7.4": "examples/example_7_1.md"}]},
+       {"Cómo se hizo este informe": "about.md"}]
+
+
+def test_the_print_outline_is_the_navigations_with_the_annex_under_its_own_heading():
+    from mdof.report.site import print_outline
+    from mdof.report.systems import chapters
+
+    assert print_outline(NAV, chapters(NAV), "es") == [
+        ("page", "index", 0), ("page", "fbd/index", 0), ("page", "fbd/sistema_1", 1), ("page", "comparison", 0),
+        ("heading", "Anexo A. Ejemplos del capítulo", 0), ("page", "examples/example_7_1", 1), ("page", "about", 0)]
+    assert ("heading", "Appendix A. Ejemplos del capítulo", 0) in print_outline(NAV, chapters(NAV), "en")
+
+
+def staged_report(tmp_path):
+    pages = {
+        "index": "# 1. Introducción\n\n## a. Qué\n\n| 1 a–c | [esta página](index.md) |\n\n"
+                 "Procedimiento en el capítulo del [método](fbd/index.md#a-descripcion); [cómo](about.md).",
+        "fbd/index": "# 2. Método\n\n## b. Empleo\n\nAplicación: [Sistema 1](sistema_1.md), [fuera](https://example.org).",
+        "fbd/sistema_1": "# 2.b.1 Sistema 1\n\n## Diagramas\n\n![Esquema](../figures/sistema_1/esquema.es.svg)",
+        "comparison": "# 4. Comparación\n\nVer [sistema 1](fbd/sistema_1.md).",
+        "examples/example_7_1": "# A.1 Ejemplos 7.1 y 7.4\n\nVolver a la [introducción](../index.md).",
+        "about": "# Cómo se hizo este informe\n\nTexto.",
+    }
+    for name, text in pages.items():
+        path = tmp_path / f"{name}.es.md"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+    return tmp_path
+
+
+def test_on_paper_a_link_to_a_page_is_a_reference_to_its_section_and_page(tmp_path):
+    import re
+
+    from mdof.report.site import print_outline, print_page
+    from mdof.report.systems import chapters
+
+    text = print_page(staged_report(tmp_path), print_outline(NAV, chapters(NAV), "es"), "es", "Informe")
+
+    def reference(target, sep=", "):
+        return f'<span class="print-ref-page" data-target="p-{target}" data-sep="{sep}"></span>)</span>'
+
+    # a link to another page: its text, the section's number, the page make pdf writes
+    assert ('[Sistema 1](#p-fbd-sistema_1)<span class="print-ref"> (sección 2.b.1' + reference("fbd-sistema_1")) in text
+    assert '[método](#p-fbd-index)<span class="print-ref"> (sección 2' + reference("fbd-index") in text  # the page, not its anchor
+    assert '[introducción](#p-index)<span class="print-ref"> (sección 1' + reference("index") in text
+    # "esta página" on paper: the section it is
+    assert '| 1 a–c | [sección 1](#p-index)<span class="print-ref print-ref-bare"> (' + reference("index", "") in text
+    # a page without a number is named by its page alone; a link out of the report stays a link
+    assert '[cómo](#p-about)<span class="print-ref print-ref-bare"> (' + reference("about", "") in text
+    assert "[fuera](https://example.org)" in text
+    assert "![Esquema](figures/sistema_1/esquema.es.svg)" in text
+    # the outline's depth: a section's pages one level under its index, the annex under its heading
+    headings = re.findall(r"(?m)^(#+) (.+?)(?: \{#(p-[^}]+)\})?$", text)
+    assert [(len(h), title, anchor) for h, title, anchor in headings] == [
+        (1, "Informe", ""), (2, "1. Introducción", "p-index"), (3, "a. Qué", ""), (2, "2. Método", "p-fbd-index"),
+        (3, "b. Empleo", ""), (3, "2.b.1 Sistema 1", "p-fbd-sistema_1"), (4, "Diagramas", ""),
+        (2, "4. Comparación", "p-comparison"), (2, "Anexo A. Ejemplos del capítulo", ""),
+        (3, "A.1 Ejemplos 7.1 y 7.4", "p-examples-example_7_1"), (2, "Cómo se hizo este informe", "p-about")]
+    # the annex's heading is on the sheet of its first page, not alone on one
+    assert re.search(r'<div class="print-page" markdown>\s*## Anexo A\. Ejemplos del capítulo\s*### A\.1', text)

@@ -1,7 +1,8 @@
 """make pdf: print the whole report, one PDF per language, with headless Chromium.
 
 Serves site/ on 127.0.0.1 (a free port), opens print.html of each language, waits for MathJax to
-typeset every formula, and prints it (A4, page numbers in the footer) to report-es.pdf and
+typeset every formula, and prints it (A4, a table of contents and references with page numbers,
+running headers naming the section, page numbers) to report-es.pdf and
 report-en.pdf (one per language of mdof.i18n). Needs Debian's chromium (apt-get install chromium); Playwright drives it.
 
     .venv/bin/python tools/make_pdf.py [--site site] [--out .]
@@ -18,37 +19,58 @@ import threading
 import time
 from pathlib import Path
 
+from mdof import i18n
 from mdof.i18n import DEFAULT, LANGUAGES  # the languages, declared once
 
 ROOT = Path(__file__).resolve().parents[1]
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
          "--disable-component-update", "--disable-sync"]
-FOOTER = ('<div style="font-size:8px;width:100%;text-align:center;color:#555">'
-          '<span class="pageNumber"></span> / <span class="totalPages"></span></div>')
-
-
-#: A running header: the report's title (the document's, set from the cover by TITLE) at the
-#: left, the page number at the right, over a hairline.
-HEADER = ('<div style="font-size:8px;width:100%;margin:0 14mm;padding-bottom:1mm;color:#555;'
-          'border-bottom:0.5px solid #999;display:flex;justify-content:space-between">'
-          '<span class="title"></span><span class="pageNumber"></span></div>')
-
-
-PDF_OPTIONS = dict(format="A4", print_background=True, display_header_footer=True,
-                   header_template=HEADER, footer_template=FOOTER,
+#: The running headers and the page numbers are the print page's own (@page margin boxes of
+#: report.css; each part's header names its section: SECTIONS): Chromium's header template knows
+#: the document's title, not the section a sheet is in.
+PDF_OPTIONS = dict(format="A4", print_background=True, display_header_footer=False,
                    margin={"top": "16mm", "bottom": "16mm", "left": "14mm", "right": "14mm"})
 
+#: Each part of the print page (the table of contents, each page of the report) printed on its own
+#: named page (CSS ``page:``) whose running header is the part's title: the section a sheet is in.
+#: The title is written into a CSS string with every character but letters, digits and spaces
+#: escaped (a model file's words in a title stay words).
+SECTIONS = r"""() => {
+  const escape = (s) => Array.from(s).map(c => /[A-Za-z0-9 ]/.test(c) ? c : '\\' + c.codePointAt(0).toString(16) + ' ').join('');
+  const words = (el) => {
+    if (!el) return '';
+    const copy = el.cloneNode(true);
+    copy.querySelectorAll('.headerlink, svg').forEach(x => x.remove());  // a formula: its MathML's words
+    return copy.textContent.replace(/\s+/g, ' ').trim();
+  };
+  const parts = [[document.querySelector('.print-toc'), '.print-toc-title'],
+                 ...[...document.querySelectorAll('.print-page')].map(p => [p, '[id^="p-"]'])];
+  const rules = [], names = [];
+  parts.forEach(([part, heading], i) => {
+    if (!part) return;
+    const title = words(part.querySelector(heading));
+    part.style.page = 'part-' + i;
+    rules.push('@page part-' + i + ' { @top-left { content: "' + escape(title) + '"; } }');
+    names.push(title);
+  });
+  const style = document.createElement('style');
+  style.textContent = rules.join('\n');
+  document.head.appendChild(style);
+  return names;
+}"""
+
 #: The entries of the print page's table of contents that get a page number (the parts of the
-#: report: the second level, under the document's title), each given a placeholder number.
+#: report and their sections, the outline's first two levels: what the table shows), each given
+#: a placeholder number; returns the id each entry points to.
 TOC_ENTRIES = """() => {
-  const links = [...document.querySelectorAll('.print-toc .toc > ul > li > ul > li > a')];
+  const links = [...document.querySelectorAll('.print-toc .toc a')].filter(a => a.getClientRects().length);
   for (const a of links) {
     const n = document.createElement('span');
     n.className = 'toc-page';
     n.textContent = '00';
     a.after(n);
   }
-  return links.map(a => a.textContent.trim());
+  return links.map(a => decodeURIComponent(a.getAttribute('href').replace(/^#/, '')));
 }"""
 #: The document's title, which Chromium writes as the PDF's title: the report's (the cover's
 #: heading), not the page's ("Print - …").
@@ -64,26 +86,35 @@ TOC_NUMBERS = """(numbers) => {
   const spans = [...document.querySelectorAll('.print-toc .toc-page')];
   spans.forEach((s, i) => { s.textContent = numbers[i] ? String(numbers[i]) : ''; });
 }"""
+#: A link to another page of the report became a reference to its section (mdof.report.site.
+#: print_page): its page, "p. 12", written here; the targets returned in order. The first pass
+#: writes "p. 00" (the room of the number), the second the numbers.
+REFERENCES = """([word, numbers]) => {
+  const spans = [...document.querySelectorAll('.print-ref-page')];
+  spans.forEach((s, i) => {
+    const n = numbers ? numbers[i] : '00';
+    s.textContent = n ? s.dataset.sep + word.replace('{page}', String(n)) : '';
+  });
+  return spans.map(s => s.dataset.target);
+}"""
 
 
-def _squash(text: str) -> str:
-    return "".join(text.split()).casefold()
-
-
-def toc_pages(pdf: Path, titles: list[str]) -> list[int | None]:
-    """The page (1-based) where each title first appears, in order, after the table of contents."""
+def destinations(pdf: Path) -> dict[str, int]:
+    """``{id: page}`` (1-based) of every heading of the print page: Chromium writes a named
+    destination in the PDF for each target of a link of the page (the table of contents, the
+    references), on the sheet where the heading landed."""
     from pypdf import PdfReader
 
-    texts = [_squash(page.extract_text() or "") for page in PdfReader(pdf).pages]
-    start = 2  # the cover and the table of contents come first
-    numbers: list[int | None] = []
-    for title in titles:
-        key = _squash(title)[:40]
-        found = next((i for i in range(start, len(texts)) if key in texts[i]), None)
-        numbers.append(found + 1 if found is not None else None)
-        if found is not None:
-            start = found
-    return numbers
+    reader = PdfReader(pdf)
+    return {str(name).lstrip("/"): reader.get_destination_page_number(dest) + 1
+            for name, dest in reader.named_destinations.items()}
+
+
+def toc_pages(pdf: Path, targets: list[str]) -> list[int | None]:
+    """The page (1-based) each of ``targets`` (ids of the print page) is on, ``None`` when the
+    PDF has no destination for it."""
+    found = destinations(pdf)
+    return [found.get(target) for target in targets]
 
 
 def chromium() -> str:
@@ -127,13 +158,17 @@ def print_pdfs(site: Path, out: Path) -> list[Path]:
                 page.evaluate("MathJax.startup.promise")  # MathJax 4: settles once every formula is typeset
                 page.evaluate(TITLE)
                 page.emulate_media(media="print")
+                page.evaluate(SECTIONS)
                 target = out / f"report-{lang}.pdf"
-                # Two passes: the first finds the sheet each part starts on, the second prints the
-                # table of contents with those page numbers (same layout: the numbers take the
-                # placeholder's room).
-                titles = page.evaluate(TOC_ENTRIES)
+                # Two passes: the first finds the sheet each part and section starts on, the second
+                # prints the table of contents and the references with those page numbers (same
+                # layout: the numbers take the placeholders' room).
+                entries = page.evaluate(TOC_ENTRIES)
+                word = i18n.word("chapter", "print_page_ref", lang)
+                references = page.evaluate(REFERENCES, [word, None])
                 page.pdf(path=str(target), **PDF_OPTIONS)
-                page.evaluate(TOC_NUMBERS, toc_pages(target, titles))
+                page.evaluate(TOC_NUMBERS, toc_pages(target, entries))
+                page.evaluate(REFERENCES, [word, toc_pages(target, references)])
                 page.pdf(path=str(target), **PDF_OPTIONS)
                 page.close()
                 print(f"pdf: {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target} "

@@ -175,15 +175,81 @@ def site_names(config: Any) -> dict[str, str]:
 
 def write_print_pages(staged: Path, config: Any) -> None:
     """The whole report on one page per language, for `make pdf` (not in the navigation)."""
-    order = nav_pages(config)
-    if order:
+    from mdof.report.systems import chapters
+
+    if nav_pages(config):
         titles = site_names(config)
+        labels = chapters(config["nav"])
         report = (config["extra"] or {}).get("report") or {}  # the cover: mkdocs.yml, extra.report
         where = Path(config["config_file_path"]).name if config.get("config_file_path") else "mkdocs.yml"
         for lang in LANGUAGES:
             cover = cover_lines(report, lang, where)
+            outline = print_outline(language_nav(config, lang), labels, lang)
             (staged / f"{PRINT_PAGE}.{lang}.md").write_text(
-                print_page(staged, order, lang, titles.get(lang, ""), cover), encoding="utf-8")
+                print_page(staged, outline, lang, titles.get(lang, ""), cover), encoding="utf-8")
+
+
+def language_nav(config: Any, lang: str) -> list:
+    """The navigation of ``lang``: the i18n plugin's for that language, else the site's with its
+    titles translated (``nav_translations``: an explicit ``nav:``)."""
+    plugin = config["plugins"].get("i18n")
+    for language in (plugin.config.languages if plugin is not None else []):
+        if language.locale == lang and language.nav:
+            return language.nav
+        if language.locale == lang and language.nav_translations:
+            words = dict(language.nav_translations)
+
+            def translate(items):
+                return [{words.get(k, k): translate(v) if isinstance(v, list) else v for k, v in item.items()}
+                        if isinstance(item, dict) else item for item in items]
+            return translate(config["nav"] or [])
+    return config["nav"] or []
+
+
+def print_outline(nav: list, labels: dict[str, str], lang: str) -> list[tuple[str, str, int]]:
+    """The parts of the print page in the navigation's order, each ``(kind, value, depth)``: a
+    ``"page"`` (its name) or a ``"heading"`` (its Markdown) at a depth of the outline. A section
+    whose first page is its index (``fbd/index``) is that page, its other pages one level down
+    (2.b.1 under 2); a section without one (the chapter's examples) gets a heading of its own,
+    with its chapter's number or letter (``labels``: :func:`mdof.report.systems.chapters`), over
+    its pages."""
+    from mdof import i18n, plain
+
+    out: list[tuple[str, str, int]] = []
+
+    def walk(items, depth: int) -> None:
+        for item in items:
+            title, value = next(iter(item.items())) if isinstance(item, dict) else (None, item)
+            if isinstance(value, list):
+                first = value[0] if value else None
+                first = next(iter(first.values())) if isinstance(first, dict) else first
+                if isinstance(first, str) and first.endswith("/index.md"):
+                    out.append(("page", first[:-3], depth))
+                    walk(value[1:], depth + 1)
+                    continue
+                pages = nav_pages({"nav": value})
+                label = labels.get(pages[0]) if pages else None
+                if title:
+                    key = "print_appendix" if label and not label.isdigit() else "print_chapter" if label else None
+                    words = plain.markdown(str(title))
+                    out.append(("heading", i18n.word("chapter", key, lang).format(label=label, title=words)
+                                if key else words, depth))
+                walk(value, depth + 1)
+            elif isinstance(value, str) and value.endswith(".md"):
+                out.append(("page", value[:-3], depth))
+
+    walk(nav or [], 0)
+    return out
+
+
+#: A title the report numbers by hand: "2.b.1 Sistema 1 …", "1. Introducción", "A.1 Ejemplos …"
+#: (a dot at least: "A mass …" is no number).
+_TITLE_NUMBER = re.compile(r"^((?:[0-9]+|[A-Z])(?:\.[0-9a-z]+)+|[0-9]+(?=\.)|[A-Z](?=\.))\.?\s")
+
+
+def anchor(page: str) -> str:
+    """The id of a page's title on the print page (what a link to the page points to there)."""
+    return "p-" + re.sub(r"[^A-Za-z0-9_-]", "-", page)
 
 
 #: The cover's fields (``extra.report`` of ``mkdocs.yml``), in the order they are printed.
@@ -230,18 +296,39 @@ def cover_lines(report: dict, lang: str, where: str = "mkdocs.yml") -> dict[str,
     return lines
 
 
-def print_page(staged: Path, pages: list[str], lang: str, title: str, cover: dict | None = None) -> str:
+def print_page(staged: Path, outline: list, lang: str, title: str, cover: dict | None = None) -> str:
     """The whole report in one Markdown page, in the order of the navigation, for printing.
 
-    Each page starts on a new sheet; images are re-pointed from the page's folder to the root,
-    and links between pages become plain text (their targets are in the same document).
+    ``outline`` (:func:`print_outline`; or page names, all at the first level) gives the pages
+    and the headings of the sections without a page, with their depth: a page's headings move
+    down by its depth plus one, so that the document's title is the only level-1 heading and the
+    table of contents is the navigation's outline (1 a–c, 2 a–b, 2.b.1 …, the annex). Each page
+    starts on a new sheet; images are re-pointed from the page's folder to the root. A link to
+    another page becomes a reference to its section on paper: its text, then the section's
+    number and its page (``sección 2.b.1, p. 12``: the page number is written by ``make pdf``
+    into the ``print-ref-page`` span, from where the PDF puts the section's title); a link to a
+    page outside the report, or to an anchor alone, becomes its text.
     """
+    from mdof import i18n
+
+    outline = [(("page", item, 0) if isinstance(item, str) else item) for item in outline]
+    names = [value for kind, value, _ in outline if kind == "page" and (staged / f"{value}.{lang}.md").is_file()]
+    numbers = {}
+    for name in names:
+        heading = re.search(r"(?m)^# (.+)$", (staged / f"{name}.{lang}.md").read_text(encoding="utf-8"))
+        number = _TITLE_NUMBER.match(heading.group(1)) if heading else None
+        numbers[name] = number.group(1) if number else None
+    section = i18n.word("chapter", "print_section_ref", lang)
     lines = "".join(f'<p class="cover-{key}">{html.escape(value)}</p>\n' for key, value in (cover or {}).items() if value)
+    contents = html.escape(i18n.word("chapter", "print_contents", lang))
     parts = ["---\nsearch:\n  exclude: true\n---\n", f'<div class="cover" markdown>\n\n# {title}\n\n{lines}\n</div>\n',
-             '<div class="print-toc" markdown>\n\n[TOC]\n\n</div>\n']
-    for name in pages:
-        path = staged / f"{name}.{lang}.md"
-        if not path.is_file():
+             f'<div class="print-toc" markdown>\n\n<p class="print-toc-title">{contents}</p>\n\n[TOC]\n\n</div>\n']
+    pending = []  # a section's heading, printed on the sheet of its first page
+    for kind, name, depth in outline:
+        if kind == "heading":
+            pending.append(f'{"#" * min(6, depth + 2)} {name}\n\n')
+            continue
+        if name not in names:
             continue
         folder = Path(name).parent
 
@@ -253,12 +340,28 @@ def print_page(staged: Path, pages: list[str], lang: str, title: str, cover: dic
                 return f"![{text}]({os.path.normpath(folder / target).replace(os.sep, '/')})"
             if "://" in target or target.startswith("mailto:"):
                 return match.group(0)
-            return text  # a link to another page or an anchor: the reader has it in hand
+            path = target.split("#")[0]
+            page = os.path.normpath(folder / path).replace(os.sep, "/")[:-3] if path.endswith(".md") else None
+            if page not in numbers:
+                return text  # an anchor of the page, or a file: the reader has the text
+            if page == name and numbers[page]:
+                # "this page", on paper: the section it is, and its page
+                return (f'[{section.format(number=numbers[page])}](#{anchor(page)})<span class="print-ref print-ref-bare"> ('
+                        f'<span class="print-ref-page" data-target="{anchor(page)}" data-sep=""></span>)</span>')
+            if numbers[page]:
+                return (f'[{text}](#{anchor(page)})<span class="print-ref"> ({section.format(number=numbers[page])}'
+                        f'<span class="print-ref-page" data-target="{anchor(page)}" data-sep=", "></span>)</span>')
+            # No number to name it by: only its page, once make pdf knows it.
+            return (f'[{text}](#{anchor(page)})<span class="print-ref print-ref-bare"> ('
+                    f'<span class="print-ref-page" data-target="{anchor(page)}" data-sep=""></span>)</span>')
 
-        body = _LINK.sub(repoint, path.read_text(encoding="utf-8"))
-        # One level down, so that the document's title is the only level-1 heading.
-        body = re.sub(r"^(#{1,5}) ", r"#\1 ", body, flags=re.M)
-        parts.append(f'<div class="print-page" markdown>\n\n{body}\n\n</div>\n')
+        body = _LINK.sub(repoint, (staged / f"{name}.{lang}.md").read_text(encoding="utf-8"))
+        # The title gets the id the references point to.
+        body = re.sub(r"(?m)^# (.+?)[ \t]*$", lambda m: f"# {m.group(1)} {{#{anchor(name)}}}", body, count=1)
+        # Down by the depth in the outline: the document's title is the only level-1 heading.
+        body = re.sub(r"^(#{1,6}) ", lambda m: "#" * min(6, len(m.group(1)) + depth + 1) + " ", body, flags=re.M)
+        parts.append(f'<div class="print-page" markdown>\n\n{"".join(pending)}{body}\n\n</div>\n')
+        pending = []
     return "\n".join(parts)
 
 

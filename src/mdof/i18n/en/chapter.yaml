@@ -16,7 +16,7 @@ nav_checks: 'The agreement checks, system by system'
 
 # -- a generated chapter
 fbd_title: '{title} — free-body diagrams'
-fbd_intro: 'Every equation on this page is derived from the model of the system described below; none was typed by hand.'
+fbd_intro: 'Every equation that follows is derived from the model of the system described below; none was typed by hand.'
 lagrange_title: "{title} — Lagrange's equations"
 lagrange_intro: 'The same model ([description and sketch]({fbd})), now by energies.'
 fbd_heading: '## Free-body diagrams'
@@ -57,3 +57,10 @@ download_bundle: 'all three together, ready to run'
 cover_professor: 'Professor: {name}'
 cover_date: '{day} {month} {year}'
 cover_months: 'January February March April May June July August September October November December'
+
+# -- the print page (src/mdof/report/site.py) and the PDF (tools/make_pdf.py)
+print_contents: 'Contents'
+print_chapter: '{label}. {title}'
+print_appendix: 'Appendix {label}. {title}'
+print_section_ref: 'section {number}'
+print_page_ref: 'p. {page}'

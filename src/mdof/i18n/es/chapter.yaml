@@ -16,7 +16,7 @@ nav_checks: 'Las comprobaciones de la concordancia, sistema por sistema'
 
 # -- a generated chapter
 fbd_title: '{title} — diagrama de cuerpo libre'
-fbd_intro: 'Cada ecuación de esta página se obtiene del modelo del sistema descrito a continuación; ninguna se escribió a mano.'
+fbd_intro: 'Cada ecuación que sigue se obtiene del modelo del sistema descrito a continuación; ninguna se escribió a mano.'
 lagrange_title: '{title} — ecuaciones de Lagrange'
 lagrange_intro: 'El mismo modelo ([descripción y esquema]({fbd})), ahora por energías.'
 fbd_heading: '## Diagramas de cuerpo libre'
@@ -57,3 +57,10 @@ download_bundle: 'los tres juntos, listos para ejecutar'
 cover_professor: 'Profesor: {name}'
 cover_date: '{day} de {month} de {year}'
 cover_months: 'enero febrero marzo abril mayo junio julio agosto septiembre octubre noviembre diciembre'
+
+# -- the print page (src/mdof/report/site.py) and the PDF (tools/make_pdf.py)
+print_contents: 'Índice'
+print_chapter: '{label}. {title}'
+print_appendix: 'Anexo {label}. {title}'
+print_section_ref: 'sección {number}'
+print_page_ref: 'p. {page}'
