@@ -16,7 +16,7 @@ nav_checks: 'Las comprobaciones de la concordancia, sistema por sistema'
 
 # -- a generated chapter
 fbd_title: '{title} — diagrama de cuerpo libre'
-fbd_intro: 'Cada ecuación de esta página se obtiene del modelo del sistema descrito a continuación; ninguna se escribió a mano.'
+fbd_intro: 'Cada ecuación que sigue se obtiene del modelo del sistema descrito a continuación; ninguna se escribió a mano.'
 lagrange_title: '{title} — ecuaciones de Lagrange'
 lagrange_intro: 'El mismo modelo ([descripción y esquema]({fbd})), ahora por energías.'
 fbd_heading: '## Diagramas de cuerpo libre'
@@ -41,6 +41,9 @@ base_caption_damped: 'Transmisibilidad del movimiento de la base, con el amortig
 base_peak: '{coordinate}, ${amplitude}$ {unit} a $\omega = {frequency}$ rad/s'
 signal_caption: 'Respuesta a la fuerza $F(t) = {force}$ sobre {coordinate}, desde ${initial}$ y velocidades nulas (integración numérica).{axes}'
 legend_forced: 'forzada'
+harmonic_intro: 'La fuerza armónica del análisis actúa sobre {coordinate}: la figura {figure} da la amplitud de la respuesta estacionaria de cada coordenada en cada frecuencia de la banda pedida.'
+signal_intro: 'La figura {figure} muestra la respuesta a la fuerza $F(t)$ del análisis, obtenida por integración numérica de las ecuaciones lineales.'
+base_intro: 'Con la base en movimiento, la figura {figure} da la transmisibilidad de cada coordenada: qué parte de la amplitud del suelo le llega en cada frecuencia.'
 
 # -- downloads
 downloads_title: 'Archivos de este sistema'
@@ -54,3 +57,10 @@ download_bundle: 'los tres juntos, listos para ejecutar'
 cover_professor: 'Profesor: {name}'
 cover_date: '{day} de {month} de {year}'
 cover_months: 'enero febrero marzo abril mayo junio julio agosto septiembre octubre noviembre diciembre'
+
+# -- the print page (src/mdof/report/site.py) and the PDF (tools/make_pdf.py)
+print_contents: 'Índice'
+print_chapter: '{label}. {title}'
+print_appendix: 'Anexo {label}. {title}'
+print_section_ref: 'sección {number}'
+print_page_ref: 'p. {page}'
