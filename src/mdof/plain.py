@@ -98,7 +98,7 @@ def symbol_spellings(symbols: Mapping[str, tuple[str, str]], one_letter_words=()
     ``symbols`` maps a symbol's name in the file to (its LaTeX, the LaTeX as Unicode text, e.g.
     ``θ₁``). A spelling is taken only where it cannot be a word: with a digit (``x1``, ``θ1``,
     ``k₁``), or a single letter that is not a word of the language (``one_letter_words``: Spanish
-    "a", "y", English "a", "I"); ``theta`` or ``me`` stay words.
+    "a", "y", English "a"); ``theta`` or ``me`` stay words.
 
     >>> sorted(symbol_spellings({"theta1": ("\\theta_1", "θ₁"), "a": ("a", "a"), "k": ("k", "k")}, {"a"}).items())
     [('k', 'k'), ('theta1', '\\theta_1'), ('θ1', '\\theta_1'), ('θ₁', '\\theta_1')]

@@ -92,6 +92,34 @@ def screen_lines(tex: str) -> list[str] | None:
     return lines
 
 
+def _matrix_sides(line: str) -> list[str]:
+    """A numbered matrix equation in two lines, its left side and ``= …`` with the number: MathJax
+    breaks a line between matrices but not inside one, so on a phone the widest matrix (example
+    7.2's K, 3 × 3 with sums in its cells) stayed wider than the column and the number, set to the
+    right of the widest line, ended off the screen. Any other line is returned as it is.
+
+    >>> _matrix_sides(r"\\left[\\begin{matrix}m\\end{matrix}\\right] \\ddot x = F \\tag{2.3}")
+    ['\\\\left[\\\\begin{matrix}m\\\\end{matrix}\\\\right] \\\\ddot x', '= F \\\\tag{2.3}']
+    """
+    if r"\begin{matrix}" not in line or r"\tag{" not in line:
+        return [line]
+    depth, cut = 0, None
+    for i, ch in enumerate(line):
+        if line.startswith(r"\begin{", i):
+            depth += 1
+        elif line.startswith(r"\end{", i):
+            depth -= 1
+        elif ch == "{":
+            depth += 1
+        elif ch == "}":
+            depth -= 1
+        elif ch == "=" and depth == 0 and line[i - 1] != "\\":
+            cut = i
+    if cut is None:
+        return [line]
+    return [line[:cut].strip(), line[cut:].strip()]
+
+
 def screen_form(tex: str) -> str:
     """The body of a display formula as one body for the screen: its :func:`screen_lines` set one
     under the other (``\\\\``); any other body is returned as it is."""
@@ -113,7 +141,7 @@ def screen_page(text: str) -> str:
         lines = screen_lines(m.group(1))
         if lines is None:
             return m.group(0)
-        return "\n\n".join(f"$$ {line} $$" for line in lines)
+        return "\n\n".join(f"$$ {line} $$" for whole in lines for line in _matrix_sides(whole))
 
     text = _BLOCK.sub(blocks, text)
     return _DISPLAY.sub(lambda m: "$$" + screen_form(m.group(1)) + "$$", text)
