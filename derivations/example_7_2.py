@@ -31,7 +31,7 @@ from mdof.report import narration as R
 from mdof import draw
 from mdof.linear import integrate_forced_response, quadratic_part, rows
 from mdof.i18n import LANGUAGES, RESULT, number
-from mdof.report.literate import figure, md, say, table
+from mdof.report.literate import figure, say, table
 from mdof.report.numbering import figure_ref
 
 d = mdof.derive("systems/example_7_2.yaml")

@@ -21,14 +21,13 @@
 
 # %%
 import numpy as np
-import sympy as sp
 
 import mdof
 from mdof.report import narration as R
 from mdof import draw
 from mdof.linear import integrate_free_response, rows
 from mdof.i18n import RESULT, number
-from mdof.report.literate import figure, md, say
+from mdof.report.literate import figure, say
 from mdof.report.numbering import figure_ref
 from mdof.simulate import first_crossing, integrate_nonlinear
 

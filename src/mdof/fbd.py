@@ -43,7 +43,7 @@ import sympy as sp
 
 from .forces import Force
 from .kinematics import expand
-from .model import Model, ModelError, cross, derivative
+from .model import ModelError, cross, derivative
 from .numeric import numeric_points
 from .routes import Route
 from .zero import sin_cos, trigsimp

@@ -476,7 +476,7 @@ class _Reader:
             if given is None:
                 continue
             if not isinstance(given, dict):
-                self.fail(f"expected a mapping of names to numbers", "drawing", section)
+                self.fail("expected a mapping of names to numbers", "drawing", section)
             read = {}
             for name, value in given.items():
                 entry = f"drawing.{section}"

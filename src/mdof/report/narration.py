@@ -27,7 +27,7 @@ from mdof.linear import rows as linear_rows
 from mdof.report.checks import require
 from mdof.report.lines import BUDGET, broken, signed, width
 from mdof.report.literate import figure, md, say
-from mdof.report.markup import eq, latex, table
+from mdof.report.markup import latex, table
 from mdof.statics import deflection_latex, plus_deflection
 from mdof.zero import is_zero
 from mdof.report.numbering import figure_ref, label, ref, refs
@@ -813,8 +813,6 @@ _CHECKS = {
 
 def check_label(check: str, lang: str) -> str:
     """The engine's name of an agreement check in a student's words (``words('check_*')``)."""
-    import re
-
     for phrase, key in _CHECKS.items():  # the engine names its checks in English
         if check.startswith(phrase):
             rest = check[len(phrase):].strip()

@@ -24,7 +24,6 @@ import html
 import os
 import re
 import shutil
-import sys
 from pathlib import Path
 from typing import Any
 
