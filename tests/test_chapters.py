@@ -171,16 +171,23 @@ def test_the_unbalanced_machine_and_the_vehicle_results_pages_draw_their_forcing
             assert any(figures[stem] in src for src in re.findall(r'src="([^"]+)"', page)), (stem, lang)
 
 
+def pages_saying(site: Path, rel: str, said: dict[str, tuple[str, ...]]):
+    """Yield ``(lang, root, article)`` for the page ``rel`` of each language, after asserting
+    that it holds that language's words of ``said``."""
+    for lang, root in (("es", site), ("en", site / "en")):
+        page = article(root / rel)
+        for words in said[lang]:
+            assert words in page, (lang, words)
+        yield lang, root, page
+
+
 def test_a_gear_pair_lagrange_page_gives_the_equivalent_shaft(project):
     """The gear pair's generated chapter says, in both languages, what its one-coordinate M and K
     are: the equivalent inertia and stiffness referred to shaft 1, J_eq = J₁ + J₂ (r₁/r₂)²; its
     free-body page has the mesh force F_P among the reactions."""
     _, _, site, _ = project
     said = {"es": ("Eje equivalente", "relación de transmisión"), "en": ("Equivalent shaft", "gear ratio")}
-    for lang, root in (("es", site), ("en", site / "en")):
-        page = article(root / "lagrange" / "gear_pair.html")
-        for words in said[lang]:
-            assert words in page, (lang, words)
+    for lang, root, page in pages_saying(site, "lagrange/gear_pair.html", said):
         # the site's screen form (mdof.report.screen) sets each row of the aligned block alone
         assert r"J_{eq} = M_{11} = J_1 + J_2 \left(\frac{r_1}{r_2}\right)^{2}" in page, lang
         assert "F_{P}" in article(root / "fbd" / "gear_pair.html"), lang
@@ -192,10 +199,7 @@ def test_the_preloaded_chapters_state_the_static_balance(project):
     balance k a δ_st = m g L/2; both results pages give the modes from the analysis: values."""
     _, _, site, _ = project
     said = {"es": ("Equilibrio estático", "cancela los pesos"), "en": ("Static equilibrium", "cancels the weights")}
-    for lang, root in (("es", site), ("en", site / "en")):
-        page = article(root / "fbd" / "hanging_block_pendulum.html")
-        for words in said[lang]:
-            assert words in page, (lang, words)
+    for lang, root, page in pages_saying(site, "fbd/hanging_block_pendulum.html", said):
         assert r"k \delta_{\mathrm{st}} = g \left(m_1 + m_2\right)" in page, lang
         assert r"k \left(\delta_{\mathrm{st}} - y\right)" in page, lang
         bar = article(root / "fbd" / "bar_held_by_a_spring.html")

@@ -182,6 +182,16 @@ def test_a_bar_whose_spring_leans_gets_the_preloads_stiffness():
     assert f0 == sp.zeros(1, 1) and same(K, d.linear.K)
 
 
+def refused(path, read, words: str) -> str:
+    """The message of the ModelError ``read(path)`` raises; ``mdof derive`` refuses the same file
+    with exit 2 and one line holding ``words``."""
+    with pytest.raises(ModelError) as err:
+        read(path)
+    r = run_cli("derive", path)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and words in r.stderr
+    return str(err.value)
+
+
 def test_a_preload_given_off_by_a_factor_two_fails_the_equilibrium_check(tmp_path):
     """The hanging block's spring written with preload: 2 (m1 + m2) g: q = 0 is no longer an
     equilibrium, said in one line naming the coordinate and the preload given; exit 2."""
@@ -190,13 +200,9 @@ def test_a_preload_given_off_by_a_factor_two_fails_the_equilibrium_check(tmp_pat
     assert "preload: 2*(m1 + m2)*g" in text
     path = tmp_path / "wrong.yaml"
     path.write_text(text, encoding="utf-8")
-    with pytest.raises(ModelError) as err:
-        mdof.derive(path)
-    message = str(err.value)
+    message = refused(path, mdof.derive, "preloads given")
     assert message.startswith(f"{path}: coordinates.y: q = 0 is not an equilibrium"), message
     assert "the preloads given, k: g*(2*m1 + 2*m2), do not balance the weights" in message
-    r = run_cli("derive", path)
-    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "preloads given" in r.stderr
     # The right one, written, derives to the same equations as the one found.
     path.write_text(text.replace("2*(m1 + m2)*g", "(m1 + m2)*g"), encoding="utf-8")
     d = mdof.derive(path)
@@ -222,13 +228,9 @@ def test_a_bob_between_two_springs_is_statically_indeterminate_and_refused_namin
     written, P₂ = 0 follows and K_xx = m g/l."""
     path = tmp_path / "two.yaml"
     path.write_text(TWO, encoding="utf-8")
-    with pytest.raises(ModelError) as err:
-        mdof.load_model(path)
-    message = str(err.value)
+    message = refused(path, mdof.load_model, "statically indeterminate")
     assert message.startswith(f"{path}: springs.k1: field 'preload': statically indeterminate"), message
     assert "k1, k2" in message and "\n" not in message
-    r = run_cli("derive", path)
-    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "statically indeterminate" in r.stderr
     d = mdof.derive(model_from_text(TWO.replace("stiffness: k1}", "stiffness: k1, preload: m*g}"), "two.yaml"))
     m, k1, k2, l, g = (S(n) for n in ("m", "k1", "k2", "l", "g"))
     assert d.agreement.holds
