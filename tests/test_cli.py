@@ -133,6 +133,22 @@ def test_bad_input_in_a_real_process_is_one_line_on_stderr(tmp_path):
                                              "in '2*kk' (declare it under parameters, coordinates or inputs)"]
 
 
+def test_a_reader_that_stops_reading_is_not_an_internal_error():
+    """``mdof derive FILE | head``: the pipe is closed before mdof writes (its read end is shut
+    before the process starts, so every write fails, no race). Exit 141, a shell's status for
+    a program ended by SIGPIPE, and nothing on stderr: not "internal error (BrokenPipeError)"."""
+    import os
+
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        r = subprocess.run([sys.executable, "-m", "mdof", "derive", str(SYSTEMS / "sistema_1.yaml")],
+                           stdout=write, stderr=subprocess.PIPE, text=True, timeout=300)
+    finally:
+        os.close(write)
+    assert (r.returncode, r.stderr) == (141, "")
+
+
 SUPPORT = SYSTEMS.parent.parent / "tests" / "fixtures" / "systems" / "support_motion.yaml"
 
 

@@ -3,13 +3,15 @@ mdof schema`` (the JSON Schema of a model file, :func:`mdof.reader.schema`) and 
 new NAME`` (:mod:`mdof.new`).
 
 Exit status: 0 when the two methods agree, 1 when they do not, 2 on bad input, 3 on an internal
-error (a bug: exit 1 says only that the methods disagree).
+error (a bug: exit 1 says only that the methods disagree), 141 when the reader of the output
+stops reading (``| head``).
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import sys
 
 import numpy as np
@@ -46,7 +48,8 @@ The JSON object has the keys:
       proportional_damping is true when Phi^T C Phi is diagonal (C = a M + b K, for instance)
 
 exit status: 0 the methods agree, 1 they do not, 2 bad input (the message names the
-file, the entry and the field), 3 an internal error of mdof (one line; please report it).
+file, the entry and the field), 3 an internal error of mdof (one line; please report it), 141 the reader of the
+output stopped reading (| head).
 
 example:
   python -m mdof derive derivations/systems/sistema_1.yaml --json --params m=1,k=100
@@ -211,6 +214,17 @@ def _derive(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        # The reader stopped reading (`mdof derive FILE | head`): not an error of mdof. What is
+        # left unflushed goes nowhere, so that Python's exit flush does not raise again, and
+        # the status is a shell's for a program ended by SIGPIPE (128 + 13).
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+
+
+def _main(argv: list[str] | None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m mdof",
         description="Derive the equations of motion of a planar lumped system by free-body diagrams "
@@ -239,6 +253,8 @@ def main(argv: list[str] | None = None) -> int:
             exc.file = args.file
         print(f"mdof: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader closed the pipe: main says nothing
+        raise
     except Exception as exc:  # noqa: BLE001 - a bug of the engine: not exit 1, which says "disagree"
         text = " ".join(str(exc).split())[:200]
         print(f"mdof: {getattr(args, 'file', '')}: internal error ({type(exc).__name__}: {text}); "
