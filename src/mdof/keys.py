@@ -155,6 +155,18 @@ def _cut(text: str) -> str:
     return text if len(text) <= _LONG else text[:_LONG] + "…"
 
 
+def quoted(text: str) -> str:
+    """A text of the file quoted for a message, cut when long (a message stays one readable
+    line; the reader quotes the values it refuses the same way).
+
+    >>> quoted("2*kk")
+    "'2*kk'"
+    >>> quoted("x" * 70)
+    "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx'… (70 characters)"
+    """
+    return repr(text) if len(text) <= _LONG else repr(text[:_LONG]) + f"… ({len(text)} characters)"
+
+
 def unknown(word: str, given: Any, known: list[str] | set[str], what: str = "", listing: str = "") -> str:
     """The message for a key or a name nobody declared, with the closest known one (else the
     known ones, after ``listing``, or what ``what`` takes).
@@ -167,7 +179,7 @@ def unknown(word: str, given: Any, known: list[str] | set[str], what: str = "", 
     "unknown parameter 'q' (the parameters are k, m)"
     """
     text = str(given)
-    shown = repr(text) if len(text) <= _LONG else repr(text[:_LONG]) + f"… ({len(text)} characters)"
+    shown = quoted(text)
     close = difflib.get_close_matches(text, [str(k) for k in known], n=1) if len(text) <= _LONG else []
     if close:
         return f"unknown {word} {shown} (did you mean {close[0]!r}?)"

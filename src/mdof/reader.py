@@ -35,7 +35,7 @@ from .errors import ModelError
 from .i18n import LANGUAGES
 from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
 from .joints import Pin, Surface, entry_keys as _joint_keys, joint_class, latex_name, REGISTRY as JOINTS
-from .keys import EXPRESSION, NAME, NULL, NUMBER, PAIR, TEXT, Case, Entry, Names, Variants, unknown
+from .keys import EXPRESSION, NAME, NULL, NUMBER, PAIR, TEXT, Case, Entry, Names, Variants, quoted, unknown
 from .kinematics import t
 from .latex import problem as latex_problem
 from .model import Body, Coordinate, Input, Model, Parameter, Point
@@ -205,11 +205,6 @@ def model_from_dict(data: Any, source: str = "<model>", default_name: str = "mod
     return _Reader(data, source).read(default_name)
 
 
-def _short(text: str, limit: int = 60) -> str:
-    """A text quoted for a message, cut when long (a message stays one readable line)."""
-    return repr(text) if len(text) <= limit else repr(text[:limit]) + f"… ({len(text)} characters)"
-
-
 class _Reader:
     """Turns the raw mapping into a :class:`Model`, one entry at a time. The model is built
     first (empty) and filled in, so that every question about positions goes to its own
@@ -251,17 +246,17 @@ class _Reader:
             # A whitelist reader: nothing of the text is run, and the work is bounded.
             out = parse(value, self.names)
         except UnknownName as exc:
-            self.fail(f"unknown symbol '{exc.name}' in {_short(value)} (declare it under parameters, "
+            self.fail(f"unknown symbol '{exc.name}' in {quoted(value)} (declare it under parameters, "
                       "coordinates or inputs)", entry, field)
         except ExpressionError as exc:
-            self.fail(f"{exc} in {_short(value)}", entry, field)
+            self.fail(f"{exc} in {quoted(value)}", entry, field)
         if not isinstance(out, sp.Expr):
             self.fail(f"{value!r} is not a scalar expression", entry, field)
         if out.is_real is False or (out.has(sp.I) and out.is_real is not True):
             # Every quantity of a planar model is real: sqrt(-1) in a position, a direction or a
             # magnitude would pass as an imaginary spring axis or force ("the methods agree").
             # (I·F(t) is not known to be complex, F(t) may vanish: an i left in it is enough.)
-            self.fail(f"{_short(value)} is not real (it is {_short(sp.sstr(out))})", entry, field)
+            self.fail(f"{quoted(value)} is not real (it is {quoted(sp.sstr(out))})", entry, field)
         return out
 
     def vector(self, value: Any, entry: str, field: str) -> sp.Matrix:
