@@ -44,8 +44,8 @@ R.model_section(d)
 #
 # Los pasadores entre cuerpos dan reacciones iguales y opuestas en cada lado. Como ningún
 # pasador de las barras está fijo, los momentos se toman respecto del centro de masa de cada
-# barra: $G_1$, en el punto medio de AB, y $G_2$, en el de BC (figura @fig:esquema). En el
-# diagrama de cada barra, y en sus balances, ese centro se llama simplemente $G$.
+# barra: $G_1$, en el punto medio de AB, y $G_2$, en el de BC (figura @fig:esquema). Con esos
+# nombres aparecen también en la cinemática, en el diagrama de cada barra y en sus balances.
 
 # %% [markdown] tags=["en"]
 # !!! note "Assumptions"
@@ -57,8 +57,8 @@ R.model_section(d)
 #
 # Pins between bodies give equal and opposite reactions on each side. Since no pin of the bars is
 # fixed, moments are taken about each bar's mass centre: $G_1$, at the middle of AB, and $G_2$,
-# at the middle of BC (figure @fig:esquema). On each bar's diagram, and in its balances, that
-# centre is simply called $G$.
+# at the middle of BC (figure @fig:esquema). They keep those names in the kinematics, on each
+# bar's diagram and in its balances.
 
 # %%
 R.fbd_section(d)

@@ -158,7 +158,7 @@ def test_example_7_3s_second_bar_moves_with_the_cart_and_both_angles():
     x, θ1, θ2 = m.q
     L = next(p.symbol for p in m.parameters if p.name == "L")
     rows = R.kinematics_rows(d, m.body("bar2"))
-    assert rows[0] == rf"x_G &= {R.tex(d, x + L * sp.sin(θ1) + L * sp.sin(θ2) / 2)}", rows
+    assert rows[0] == rf"x_{{G_{{2}}}} &= {R.tex(d, x + L * sp.sin(θ1) + L * sp.sin(θ2) / 2)}", rows  # its own centre, G₂ as the sketch names it
     assert rf"x_{{B}} &= {R.tex(d, x + L * sp.sin(θ1))}, \qquad y_{{B}} = {R.tex(d, -L * sp.cos(θ1))}" in rows
     assert R.force_points(d, m.body("bar1")) == ["A", "B"]
     assert "W" not in R.force_points(d, m.body("cart"))  # the wall's end of the spring is fixed

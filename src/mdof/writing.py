@@ -3,7 +3,7 @@ order of the terms of a sum and of the factors of a product, the LaTeX printer t
 so (:class:`Printer`, with the settings a model gives it, :func:`settings`), the groups the
 parameters fall in (:func:`parameter_groups`: masses, inertias, damping, stiffness, gravity,
 lengths, each with its unit), and a spring's or damper's term as coefficient times elongation
-(:func:`element_term`). The pages (:mod:`mdof.report.narration`, :func:`latex`) and the figures
+(:func:`element_term`), and the name of each body's mass centre (:func:`centre_names`). The pages (:mod:`mdof.report.narration`, :func:`latex`) and the figures
 (:func:`mdof.draw.tex.tex`) print through it, so that a force reads the same in a figure and in
 its table.
 
@@ -116,6 +116,17 @@ def writing_order(model) -> list[sp.Symbol]:
 
 
 # -- the printer ------------------------------------------------------------------------------
+
+def centre_names(model) -> dict[str, str]:
+    """The name each body's mass centre is written with, the same in the sketch, the free-body
+    diagrams, the kinematics and the balances: G, and with two or more rigid bodies G₁, G₂, …
+    for those, numbered in the order of the bodies (example 7.3's bars AB and BC: ``G_{1}``,
+    ``G_{2}``), as a student names the centres of a chain of bars. A particle keeps G: its
+    diagram marks no centre, and its balances, under its own heading, use only its a_G."""
+    rigid = [b.name for b in model.bodies if b.kind == "rigid"]
+    numbered = {name: f"G_{{{k + 1}}}" for k, name in enumerate(rigid)} if len(rigid) > 1 else {}
+    return {b.name: numbered.get(b.name, "G") for b in model.bodies}
+
 
 def settings(model, inputs: list | None = None, **more) -> dict:
     """The printer's settings for ``model``: its names (:attr:`mdof.Model.symbol_names`), its

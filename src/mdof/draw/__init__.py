@@ -82,7 +82,7 @@ from __future__ import annotations
 
 from .frame import coordinate_units
 from .layout import narrow_page, one_layout, page_width, paused_collector
-from .free_body import free_body_caption, plot_free_bodies, plot_free_body
+from .free_body import free_body_caption, free_body_groups, plot_free_bodies, plot_free_body
 from .plots import plot_frequency_response, plot_linearity_error, plot_modes, plot_response, plot_transmissibility
 from .schematic import plot_schematic
 from .style import words
@@ -90,4 +90,4 @@ from .svg import SVG_HASHSALT, save_svg
 
 __all__ = ["plot_schematic", "plot_free_body", "plot_free_bodies", "plot_modes", "plot_response",
            "plot_frequency_response", "plot_linearity_error", "plot_transmissibility", "save_svg", "words", "SVG_HASHSALT",
-           "coordinate_units", "free_body_caption", "one_layout", "paused_collector", "page_width", "narrow_page"]
+           "coordinate_units", "free_body_caption", "free_body_groups", "one_layout", "paused_collector", "page_width", "narrow_page"]

@@ -16,12 +16,12 @@ import sympy as sp
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from .. import plain
+from .. import plain, writing
 from ..model import Model
 from .canvas import Canvas, dot, pin
 from .frame import Frame, displaced
 from .geometry import densify, perp, rot, unit
-from .layout import finish, narrow, new_axes, new_figure
+from .layout import finish, narrow, new_axes, new_figure, page_width
 from .shapes import Bar, Block, Disk, Shape, shape_of
 from .sketches import JOINTS, Sketch
 from .style import COLOURS, FONT, INK, LEGEND_KEYS, SMALL, words
@@ -118,15 +118,42 @@ def plot_free_body(fbd, body: str, ax=None, lang: str = "es", effective: bool = 
     return ax
 
 
-def plot_free_bodies(fbd, lang: str = "es", effective: bool = True) -> Figure:
-    """Every body's free-body diagram side by side (one axes per body, in model order)."""
+def plot_free_bodies(fbd, lang: str = "es", effective: bool = True, bodies=None) -> Figure:
+    """Every body's free-body diagram side by side (one axes per body, in model order), or
+    those of ``bodies`` (names) alone: one body's figure, for a page that shows each body's
+    diagram under its own heading (:func:`free_body_groups`).
+
+    A long effective force, m (ẍ + L θ̈₁ cos θ₁ + …), is set on two lines on a narrow page, and
+    on a wide one too when on one line it makes the figure wider than the page
+    (:func:`~mdof.draw.layout.page_width`): shown at the page's width, its words would then
+    read under 7 pt on paper (example 7.3's bar BC, 10.3 in on one line)."""
+    names = [b.name for b in fbd.model.bodies if bodies is None or b.name in bodies]
+    fig = _free_bodies(fbd, names, lang, effective, split=narrow())
+    if not narrow() and fig.get_size_inches()[0] > page_width() + 1e-9:
+        fig = _free_bodies(fbd, names, lang, effective, split=True)
+    return fig
+
+
+def free_body_groups(fbd, effective: bool = True) -> list[list[str]]:
+    """The bodies drawn together, one figure per group: all of them in one figure, or one
+    figure per body when two or more rigid bodies carry their effective forces (a chain of
+    rigid bodies, example 7.3's cart and two bars). Each such body with its effective copy
+    after "=" takes a row of its own, 5 to 9 inches wide; two such rows and the others make a
+    figure taller than a sheet, so that the print page shrinks it and its words read under
+    7 pt, and on a screen the reader scrolls between a diagram and the balances read from
+    it. One rigid body and particles (sistema 2, example 7.2) keep one figure: it fits a sheet."""
+    names = [b.name for b in fbd.model.bodies]
+    rigid = [b for b in fbd.model.bodies if b.kind == "rigid"] if effective else []
+    return [[n] for n in names] if len(rigid) > 1 else [names]
+
+
+def _free_bodies(fbd, names, lang, effective, split) -> Figure:
     words("wall", lang)
     fig = new_figure()
-    names = [b.name for b in fbd.model.bodies]
     canvases = []
     for name in names:
         ax = fig.add_axes([0, 0, 1, 1])
-        canvases.append(_draw_free_body(fbd, name, ax, lang, effective, True))
+        canvases.append(_draw_free_body(fbd, name, ax, lang, effective, True, split=split))
     handles = _legend_handles(fbd, names, effective, lang)
     # On a narrow page (mdof.draw.layout.narrow_page) the bodies go in rows and the legend in two columns.
     ncol = min(2, len(handles)) if narrow() else len(handles)
@@ -220,7 +247,8 @@ def _label_arrow(cv: Canvas, arrow: _Arrow, text: str, colour) -> None:
 # ----------------------------------------------------------------------------------------
 
 
-def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool, own: bool = False) -> Canvas:
+def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool, own: bool = False,
+                    split: bool | None = None) -> Canvas:
     model, frame, s, ref, ell = _fbd_frame(fbd, body)
     b = model.body(body)
     cv = Canvas(ax, ref / 25, own)
@@ -238,7 +266,7 @@ def _draw_free_body(fbd, body: str, ax, lang: str, effective: bool, own: bool = 
     _points(cv, fbd, model, frame, s, b, side, along, ell)
     _forces(cv, fbd, model, frame, s, ell, placed)
     if effective and b.kind == "rigid":
-        _effective(cv, fbd, model, s, b, side, ell, lang)
+        _effective(cv, fbd, model, s, b, side, ell, lang, narrow() if split is None else split)
     return cv
 
 
@@ -269,7 +297,7 @@ def _points(cv, fbd, model, frame, s, b, side, along, ell) -> None:
     G = s.center
     if b.kind == "rigid":
         dot(cv, G, 0.05 * ell)
-        cv.label("$G$", G, prefer=[side], fontsize=FONT - 1)
+        cv.label(f"${writing.centre_names(model)[b.name]}$", G, prefer=[side], fontsize=FONT - 1)
     elif isinstance(s, Block):
         cv.label(mathtext(tex(b.mass, model)), G + np.array([0, 0.25 * s.h]), fixed=True,
                  fontsize=FONT, ha="center", va="center", color="#444444")
@@ -363,9 +391,10 @@ def _forces(cv, fbd, model, frame, s, ell, placed) -> None:
         _label_arrow(cv, arrow, label, colour)
 
 
-def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
+def _effective(cv, fbd, model, s, b, side, ell, lang, split: bool) -> None:
     """The effective forces m a_G and I_G α, on a faint copy of the body beside it, after "=";
-    on a narrow page (:func:`mdof.draw.layout.narrow`), under it, after an "=" on its left."""
+    on a narrow page (:func:`mdof.draw.layout.narrow`), under it, after an "=" on its left.
+    With ``split`` a long m a_G is set on two lines (:func:`_two_lines`)."""
     G = s.center
     tol = 0.09 * ell
     x0, x1, y0, y1 = cv.bounds
@@ -379,7 +408,7 @@ def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
     s2.draw(cv, _THICK, alpha=0.55)
     G2 = G + shift
     dot(cv, G2, 0.05 * ell)
-    cv.label("$G$", G2, prefer=[side], fontsize=FONT - 1)
+    cv.label(f"${writing.centre_names(model)[b.name]}$", G2, prefer=[side], fontsize=FONT - 1)
     equals = np.array([s2.extent()[0] - 1.1 * ell, G2[1]]) if below else np.array([x1 + gap / 2, G[1]])
     cv.label("$=$", equals, fixed=True, fontsize=FONT + 9, ha="center", va="center")
     colour = COLOURS["effective"]
@@ -394,7 +423,7 @@ def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
         cv.arrow(arrow.tail, arrow.head, color=colour, gid=f"effective:{bal.axis}")
         eff_placed.append(densify(np.array([arrow.tail, arrow.head]), tol / 2))
         text = tex(mag, model)
-        _label_arrow(cv, arrow, _two_lines(text) if below else text, colour)
+        _label_arrow(cv, arrow, _two_lines(text) if split else text, colour)
     Iα = sp.expand(b.inertia * model.dt(model.dt(b.angle)))
     if Iα != 0:
         ccw = not negative(Iα)
@@ -410,15 +439,24 @@ def _effective(cv, fbd, model, s, b, side, ell, lang) -> None:
         cv.label(text, at, prefer=[(0, -1)], fontsize=FONT - 1, color="#555555", style="italic")
 
 
-def free_body_caption(fbd, lang: str = "es", effective: bool = True) -> str:
+def free_body_caption(fbd, lang: str = "es", effective: bool = True, bodies=None) -> str:
     """A caption for :func:`plot_free_bodies` that names only what the diagrams hold: the
     reactions when there are some, the effective forces when a rigid body has them (with
-    the names of those bodies)."""
-    text = words("fbd_caption", lang)
-    if any(f.kind == "reaction" for forces in fbd.forces.values() for f in forces):
+    the names of those bodies). With ``bodies`` (one name: :func:`free_body_groups`), the
+    caption of that body's figure, which names it."""
+    chosen = [b for b in fbd.model.bodies if bodies is None or b.name in bodies]
+    one = bodies is not None and len(chosen) == 1
+    if one:  # the body's name opens the caption (Markdown)
+        named = chosen[0].text.get(lang) or chosen[0].name
+        text = words("fbd_caption_body", lang).format(body=plain.markdown(named[:1].upper() + named[1:]))
+    else:
+        text = words("fbd_caption", lang)
+    if any(f.kind == "reaction" for b in chosen for f in fbd.forces[b.name]):
         text += f" ({words('fbd_caption_reactions', lang)})"
-    rigid = [b for b in fbd.model.bodies if b.kind == "rigid"] if effective else []
-    if rigid:
+    rigid = [b for b in chosen if b.kind == "rigid"] if effective else []
+    if rigid and one:
+        text += " " + words("fbd_caption_effective_body", lang)
+    elif rigid:
         names = [plain.markdown(b.text.get(lang) or b.name) for b in rigid]  # the caption is Markdown
         joined = names[0] if len(names) == 1 else f"{', '.join(names[:-1])} {words('and', lang)} {names[-1]}"
         key = "fbd_caption_effective_one" if len(rigid) == 1 else "fbd_caption_effective_many"

@@ -18,6 +18,7 @@ import numpy as np
 import sympy as sp
 from matplotlib.patches import Circle
 
+from .. import writing
 from ..model import Model
 from .canvas import Canvas, dot, hatch
 from .frame import Frame
@@ -471,13 +472,12 @@ def _rod_stations(model: Model, name: str) -> list[tuple[sp.Expr, str | None]]:
 
 
 def centre_names(model: Model, shapes) -> dict[str, str]:
-    """The name of each rigid bar's mass centre in a sketch of the whole system: G when there is
-    one bar, as its free-body diagram names it; G₁, G₂, … in the order of the bodies when there
-    are more (example 7.3's bars AB and BC were both labelled G)."""
-    bars = [b.name for b in model.bodies if b.kind == "rigid" and isinstance(shapes[b.name], Bar)]
-    if len(bars) == 1:
-        return {bars[0]: "G"}
-    return {name: f"G_{{{k + 1}}}" for k, name in enumerate(bars)}
+    """The name of each rigid bar's mass centre in a sketch of the whole system, as its
+    free-body diagram and the page name it (:func:`mdof.writing.centre_names`): G when there is
+    one rigid body; G₁, G₂, … in the order of the bodies when there are more (example 7.3's
+    bars AB and BC were both labelled G)."""
+    names = writing.centre_names(model)
+    return {b.name: names[b.name] for b in model.bodies if b.kind == "rigid" and isinstance(shapes[b.name], Bar)}
 
 
 def _centre(sc: Scene, b) -> None:

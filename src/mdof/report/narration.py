@@ -382,14 +382,27 @@ def _direction(f, lang, flip: bool = False, model=None) -> str:
                       f"({x:.2f}, {y:.2f})")
 
 
+def centre(d, body: str) -> str:
+    """The name of a body's mass centre as the sketch and the diagrams write it
+    (:func:`mdof.writing.centre_names`): ``G``, or ``G_{1}``, ``G_{2}`` for the bars of a chain."""
+    return writing.centre_names(d.model)[body]
+
+
+def _sub(name: str) -> str:
+    """A name as a subscript: ``G`` bare (``M_G``), ``G_{1}`` in braces (``M_{G_{1}}``)."""
+    return name if len(name) == 1 else f"{{{name}}}"
+
+
 def balance_head(d, bal) -> str:
-    """The label of a balance, with the body's own mass: ``\\sum F_x = 2 m\\,a_{Gx}:`` on a
-    body of mass 2m; a moment about the centre of mass ``\\sum M_G = I_G\\,\\alpha:`` (the
-    inertia about G, whatever the model names it), about a pivot O ``I_O``."""
+    """The label of a balance, with the body's own mass and centre: ``\\sum F_x = 2 m\\,a_{Gx}:``
+    on a body of mass 2m; a moment about the centre of mass ``\\sum M_G = I_G\\,\\alpha:`` (the
+    inertia about G, whatever the model names it), about a pivot O ``I_O``. In a chain of rigid
+    bodies each names its own centre, ``a_{G_{1}x}``, ``\\sum M_{G_{2}} = I_{G_{2}}\\,\\alpha``."""
+    G = centre(d, bal.body)
     if bal.axis in "xy":
-        return rf"\sum F_{bal.axis} = {tex(d, d.model.body(bal.body).mass)}\,a_{{G{bal.axis}}}:"
+        return rf"\sum F_{bal.axis} = {tex(d, d.model.body(bal.body).mass)}\,a_{{{G}{bal.axis}}}:"
     if bal.about == "G":
-        return r"\sum M_G = I_G\,\alpha:"
+        return rf"\sum M_{_sub(G)} = I_{_sub(G)}\,\alpha:"
     return rf"\sum M_{{{bal.about}}} = I_{{{bal.about}}}\,\alpha:"
 
 
@@ -502,9 +515,11 @@ def kinematics_rows(d, body) -> list[str]:
             rows.append(row)
 
     r, v, a = _point_motion(d, body.position)
-    pair(("x_G", "y_G"), [_position(d, c, x) for c, x in zip(r, ("x_{G0}", "y_{G0}"))])
-    pair((r"\dot{x}_G", r"\dot{y}_G"), [_component(d, c) for c in v], v)
-    pair((r"a_{Gx} = \ddot{x}_G", r"a_{Gy} = \ddot{y}_G"), [_component(d, c) for c in a], a)
+    G = centre(d, body.name)
+    g = _sub(G)
+    pair((f"x_{g}", f"y_{g}"), [_position(d, c, x) for c, x in zip(r, (f"x_{{{G}0}}", f"y_{{{G}0}}"))])
+    pair((rf"\dot{{x}}_{g}", rf"\dot{{y}}_{g}"), [_component(d, c) for c in v], v)
+    pair((rf"a_{{{G}x}} = \ddot{{x}}_{g}", rf"a_{{{G}y}} = \ddot{{y}}_{g}"), [_component(d, c) for c in a], a)
     ω = sp.expand(m.dt(body.angle))
     if body.kind == "rigid" and ω != 0:
         rows.append(rf"\omega &= {_component(d, ω)}, \qquad \alpha = {_component(d, m.dt(ω))}")
@@ -545,7 +560,7 @@ def kinematics_step(d) -> None:
     for b in m.bodies:
         points = force_points(d, b)
         say(**{lang: words("kinematics_body" + ("_points" if points else ""), lang,
-                           body=f"**{plain.markdown(upper_first(name(d, b.name, lang)))}**",
+                           body=f"**{plain.markdown(upper_first(name(d, b.name, lang)))}**", centre=centre(d, b.name),
                            points=_named_points(points, lang))
                for lang in LANGUAGES})
         md("$$ \\begin{aligned} " + r" \\ ".join(shown[b.name]) + " \\end{aligned} $$")
@@ -557,9 +572,15 @@ def fbd_section(d):
     arms_said = False
     kinematics_step(d)
     statics_step(d)
-    # The caption names only what the diagrams hold (reactions, effective forces), as drawn.
-    figure("dcl", lambda lang: draw.plot_free_bodies(fbd, lang=lang),
-           caption={lang: draw.free_body_caption(fbd, lang) for lang in LANGUAGES})
+    # One figure of every body, or one per body under its heading (a chain of rigid bodies:
+    # draw.free_body_groups). A body's figure is named by its place in the model ("dcl-2"),
+    # never by a word of the model file. The caption names only what the diagrams hold.
+    groups = draw.free_body_groups(fbd)
+    apart = len(groups) > 1
+    drawn_in = {n: (f"dcl-{k + 1}" if apart else "dcl") for k, group in enumerate(groups) for n in group}
+    if not apart:
+        figure("dcl", lambda lang: draw.plot_free_bodies(fbd, lang=lang),
+               caption={lang: draw.free_body_caption(fbd, lang) for lang in LANGUAGES})
     for b in m.bodies:
         forces = fbd.forces[b.name]
         # As the figure draws it: the sense the force acts in, its size positive (a printed
@@ -570,7 +591,12 @@ def fbd_section(d):
                 for lang in LANGUAGES}
         # The reading convention once, at the first body; the next ones name the figure only.
         intro = "forces_intro" if b is m.bodies[0] else "forces_intro_again"
-        say(**{lang: f"### {plain.markdown(upper_first(name(d, b.name, lang)))}\n\n" + words(intro, lang, figure=figure_ref("dcl")) + "\n\n"
+        heading = {lang: f"### {plain.markdown(upper_first(name(d, b.name, lang)))}\n\n" for lang in LANGUAGES}
+        if apart:  # the body's own diagram under its heading, before the forces read from it
+            say(**heading)
+            figure(drawn_in[b.name], lambda lang, names=[b.name]: draw.plot_free_bodies(fbd, lang=lang, bodies=names),
+                   caption={lang: draw.free_body_caption(fbd, lang, bodies=[b.name]) for lang in LANGUAGES})
+        say(**{lang: ("" if apart else heading[lang]) + words(intro, lang, figure=figure_ref(drawn_in[b.name])) + "\n\n"
                + table(rows[lang], [words(k, lang) for k in ("head_force", "head_magnitude", "head_sense")], align="llc")
                for lang in LANGUAGES})
         for j, bal in enumerate(fbd.balances):
@@ -594,10 +620,10 @@ def fbd_section(d):
             if bal.axis == "M" and not arms_said and any(bal.arm(f) for f, _ in bal.terms):
                 # force × arm, said once at the first moment balance that has an arm
                 arms_said = True
-                say_words("moments_as_arms", centre=bal.about)
+                say_words("moments_as_arms", centre=centre(d, b.name) if bal.about == "G" else bal.about)
         pivot = fbd.pivot(b.name)
         if pivot:
-            say_words("pivot_note", pivot=pivot)
+            say_words("pivot_note", pivot=pivot, centre=centre(d, b.name))
     say(**{lang: f"### {words('reactions_heading', lang)}\n\n{words('reactions_intro', lang)}" for lang in LANGUAGES})
     rows = {lang: [] for lang in LANGUAGES}
     for step in fbd.steps:
@@ -797,8 +823,8 @@ def pivot_inertia(d):
             continue
         io = sp.factor(b.inertia + b.mass * d2)
         dist = sp.sqrt(d2)
-        say_words("pivot_inertia_intro", pivot=pivot)
-        md(numbered(f"I_{{{pivot}}} = I_G + m\\,d^2 = {tex(d, b.inertia)} + {tex(d, b.mass)}\\left({tex(d, dist)}\\right)^2"
+        say_words("pivot_inertia_intro", pivot=pivot, centre=centre(d, b.name))
+        md(numbered(f"I_{{{pivot}}} = I_{_sub(centre(d, b.name))} + m\\,d^2 = {tex(d, b.inertia)} + {tex(d, b.mass)}\\left({tex(d, dist)}\\right)^2"
                     f" = {tex(d, io)}", f"I-{pivot}"))
         say_words("pivot_energy", pivot=pivot, equation=ref(f"I-{pivot}"))
 
@@ -846,7 +872,7 @@ def _balance_words(d, bal, lang: str) -> str:
     if bal.axis in "xy":
         return words("balance_forces", lang, axis=bal.axis)
     if bal.about == "G":
-        return words("balance_moments_G", lang)
+        return words("balance_moments_G", lang, centre=centre(d, bal.body))
     return words("balance_moments_about", lang, point=bal.about)
 
 

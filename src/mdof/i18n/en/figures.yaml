@@ -37,5 +37,7 @@ fbd_caption: "Free-body diagrams at an arbitrary instant: external forces"
 fbd_caption_reactions: "reactions in red"
 fbd_caption_effective_one: "and the effective forces of the rigid body ({bodies})"
 fbd_caption_effective_many: "and the effective forces of the rigid bodies ({bodies})"
+fbd_caption_body: "{body}: free-body diagram at an arbitrary instant, with the external forces"
+fbd_caption_effective_body: "and the effective ones"
 # Words of the drawn joint kinds (rolling, link, cable).
 rough: "rough surface (rolls without slipping)"

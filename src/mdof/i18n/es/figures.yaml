@@ -37,5 +37,7 @@ fbd_caption: "Diagramas de cuerpo libre en un instante arbitrario: fuerzas exter
 fbd_caption_reactions: "las reacciones en rojo"
 fbd_caption_effective_one: "y fuerzas efectivas del cuerpo rígido ({bodies})"
 fbd_caption_effective_many: "y fuerzas efectivas de los cuerpos rígidos ({bodies})"
+fbd_caption_body: "{body}: diagrama de cuerpo libre en un instante arbitrario, con las fuerzas externas"
+fbd_caption_effective_body: "y las efectivas"
 # Words of the drawn joint kinds (rolling, link, cable).
 rough: "superficie rugosa (rueda sin deslizar)"
