@@ -585,3 +585,18 @@ def test_two_bars_of_a_cart_with_a_double_pendulum_have_their_own_centres(system
     texts = _texts(draw.plot_schematic(cart, lang="es").figure)
     assert texts.count("$G_{1}$") == 1 and texts.count("$G_{2}$") == 1 and "$G$" not in texts, texts
     assert "$G$" in _texts(draw.plot_schematic(systems["sistema_2"][0], lang="es").figure)
+
+
+def test_example_7_3s_bar_BC_sets_its_long_effective_force_on_two_lines_to_fit_the_page():
+    """Bar BC's m(ẍ + L θ̈₁ cos θ₁ + …) on one line made its figure 10.3 in wide, wider than a
+    wide page (9 in: its words under 7 pt on A4); on two lines it fits. Bar AB's, whose figure
+    fits on one line, stays on one line."""
+    from mdof.draw.layout import page_width
+
+    fbd = FreeBodyMethod(load_model(SYSTEMS / "example_7_3.yaml"))
+    for body, lines in (("bar2", 2), ("bar1", 1)):
+        fig = draw.plot_free_bodies(fbd, lang="es", bodies=[body])
+        assert fig.get_size_inches()[0] <= page_width(), (body, fig.get_size_inches())
+        x = next(t.get_text() for t in fig.axes[0].texts
+                 if "\\ddot{x}" in t.get_text() and t.get_text().startswith("$m"))
+        assert x.count("\n") + 1 == lines, (body, x)

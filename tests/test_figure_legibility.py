@@ -139,28 +139,11 @@ def test_every_figure_word_is_legible_on_screen(browser, server, width):
                        + "; ".join(f"{f['page']} {f['figure']} {f['px']:.1f} px {f['word']!r}" for f in small[:6]))
 
 
-#: Figures known to miss the paper goal, each with the size it must at least keep (so it cannot
-#: get worse unnoticed) and why. Example 7.3's free-body diagrams are three rows of 14.5 in
-#: (a cart, two bars with their effective forces): the print page caps a figure at 235 mm so that
-#: its caption stays on its sheet, which sets them at 6.5 pt. Open in issue 19: a shorter
-#: arrangement of a chain of rigid bodies. A listed figure that reaches the goal fails this test,
-#: so that it is taken off the list.
-SHORT_ON_PAPER = {"figures/example_7_3/dcl.svg": 6.4}
-
-
 @pytest.mark.parametrize("lang", LANGUAGES)
 def test_every_figure_word_is_legible_on_paper(browser, server, lang):
     found = measure_print(browser, server, lang, shots=8)
     assert len(found) > 20, found
     pt = [dict(f, pt=0.75 * f["px"]) for f in found]
-    def listed(f):   # a language's site holds its figures under its folder (en/figures/…)
-        return next((k for k in SHORT_ON_PAPER if f["figure"].endswith(k)), None)
-
-    known = {listed(f): f["pt"] for f in pt if listed(f)}
-    assert set(known) == set(SHORT_ON_PAPER), known   # each listed figure is on the print page
-    for figure, size in known.items():
-        assert SHORT_ON_PAPER[figure] <= size < PAPER_PT, (figure, size)
-    pt = [f for f in pt if not listed(f)]
     small = sorted((f for f in pt if f["pt"] < PAPER_PT), key=lambda f: f["pt"])
     assert not small, (f"{len(small)} of {len(pt)} figures on paper have words under {PAPER_PT} pt, the "
                        f"smallest {small[0]['pt']:.1f} pt: "

@@ -241,3 +241,72 @@ def test_example_7_2s_transcribed_matrix_prints_minus_k3_c(capsys, monkeypatch):
     for text in page.values():
         assert r"c \left(- k_3\right)" not in text
         assert r"& - k_3 c\\" in text, text
+
+
+def test_example_7_3s_free_body_page_has_one_figure_per_body_under_its_heading(capsys, monkeypatch):
+    """A cart and two bars, each bar with its effective forces: one free-body figure per body
+    (dcl-1, dcl-2, dcl-3, named by the body's place in the model), each right under its body's
+    heading and cited by the sentence before that body's force table, in both languages; each
+    figure draws its body alone. Sistema 2 (one rod and two blocks) keeps its one figure."""
+    from mdof.report import literate
+
+    d = _derive("example_7_3")
+    drawn = {}
+
+    def figure(name, draw, caption):
+        drawn[name] = (draw, caption)
+        print(f"<!-- es+en -->\nFIGURE:{name}\n")
+
+    monkeypatch.setenv(literate.ENV_STEM, "student_pages")
+    monkeypatch.setattr(R, "figure", figure)
+    R.fbd_section(d)
+    out = capsys.readouterr().out
+    page = {lang: "".join(part.split("-->", 1)[1] for part in out.split("<!-- ")[1:]
+                          if part.startswith((lang, "es+en"))) for lang in ("es", "en")}
+    bodies = d.model.bodies
+    assert list(drawn) == [f"dcl-{k + 1}" for k in range(len(bodies))] == [f"dcl-{k + 1}" for k in range(3)]
+    for lang, text in page.items():
+        headings = [text.index(f"### {R.upper_first(R.name(d, b.name, lang))}\n") for b in bodies]
+        assert headings == sorted(headings), lang
+        ends = headings[1:] + [text.index("\n### ", headings[-1] + 1)]  # the reactions' heading
+        for k, (start, end) in enumerate(zip(headings, ends)):
+            section = text[start:end]
+            name = f"dcl-{k + 1}"
+            # the heading, then the figure, then the sentence citing it and the body's table
+            assert section.split("\n\n")[1].strip() == f"FIGURE:{name}", (lang, section[:300])
+            assert section.index(f"FIGURE:{name}") < section.index(f"@fig:{name}") < section.index("| :--"), lang
+            assert text.count(f"@fig:{name}") == 1 and "@fig:dcl)" not in text and "@fig:dcl " not in text
+            caption = drawn[name][1][lang]
+            assert R.name(d, bodies[k].name, lang).lower() in caption.lower(), caption
+    cart = drawn["dcl-1"][0]("es")
+    assert len(cart.axes) == 1 and cart.axes[0].get_title() == R.name(d, "cart", "es")
+    d2 = _derive("sistema_2")
+    drawn.clear()
+    R.fbd_section(d2)
+    assert list(drawn) == ["dcl"] and capsys.readouterr().out.count("@fig:dcl") == 2 * len(d2.model.bodies)
+
+
+def test_example_7_3s_balances_name_each_bars_own_centre():
+    """Bar AB's balances read a_{G₁} and ΣM_{G₁} = I_{G₁} α, bar BC's G₂, as the sketch names the
+    bars' centres, and so do their kinematics and the free-body diagrams; the cart, a particle,
+    keeps a_G; sistema 2 (one rigid rod) keeps G."""
+    from mdof import draw
+
+    d = _derive("example_7_3")
+    heads = {(b.body, b.axis): R.balance_head(d, b) for b in d.fbd.balances}
+    assert heads[("bar1", "x")] == r"\sum F_x = m\,a_{G_{1}x}:" and heads[("bar2", "y")] == r"\sum F_y = m\,a_{G_{2}y}:"
+    assert heads[("bar1", "M")] == r"\sum M_{G_{1}} = I_{G_{1}}\,\alpha:"
+    assert heads[("bar2", "M")] == r"\sum M_{G_{2}} = I_{G_{2}}\,\alpha:"
+    assert heads[("cart", "x")] == r"\sum F_x = m\,a_{Gx}:"
+    sketch = draw.plot_schematic(d.model, lang="es").figure
+    named = sorted(t.get_text() for t in sketch.axes[0].texts if t.get_text().startswith("$G"))
+    assert named == ["$G_{1}$", "$G_{2}$"]
+    for body, G in (("bar1", "G_{1}"), ("bar2", "G_{2}")):
+        rows = R.kinematics_rows(d, d.model.body(body))
+        assert rows[0].startswith(f"x_{{{G}}} &=") and any(r.startswith(rf"a_{{{G}x}} = \ddot{{x}}_{{{G}}}") for r in rows)
+    fig = draw.plot_free_bodies(d.fbd, lang="es", bodies=["bar1"])
+    texts = [t.get_text() for t in fig.axes[0].texts]
+    assert texts.count("$G_{1}$") == 2 and "$G$" not in texts  # on the body and on its effective copy
+    d2 = _derive("sistema_2")
+    assert any(R.balance_head(d2, b).endswith(r"a_{Gx}:") for b in d2.fbd.balances)
+    assert R.kinematics_rows(d2, d2.model.body("rod"))[0].startswith("x_G &=")
