@@ -408,7 +408,6 @@ def _effective(cv, fbd, model, s, b, side, ell, lang, split: bool) -> None:
     s2.draw(cv, _THICK, alpha=0.55)
     G2 = G + shift
     dot(cv, G2, 0.05 * ell)
-    cv.label(f"${writing.centre_names(model)[b.name]}$", G2, prefer=[side], fontsize=FONT - 1)
     equals = np.array([s2.extent()[0] - 1.1 * ell, G2[1]]) if below else np.array([x1 + gap / 2, G[1]])
     cv.label("$=$", equals, fixed=True, fontsize=FONT + 9, ha="center", va="center")
     colour = COLOURS["effective"]
@@ -431,6 +430,9 @@ def _effective(cv, fbd, model, s, b, side, ell, lang, split: bool) -> None:
         a0, a1 = (-2.4, 1.4) if ccw else (1.4, -2.4)
         _, pts = cv.arc(G2, 0.35 * ell, a0, a1, color=colour, gid="effective:M")
         cv.label(mathtext(tex(Iα, model)), pts[-1], prefer=[unit(pts[-1] - G2)], color=colour)
+    # The centre's name after the effective forces' sizes, which have fewer places to go: a
+    # numbered centre (G₂) is wider than G and took the place of I α beside it.
+    cv.label(f"${writing.centre_names(model)[b.name]}$", G2, prefer=[side, -side], fontsize=FONT - 1)
     bottom = min(y0, s2.extent()[2]) - 0.15 * ell
     under = ((words("external", lang), np.array([(x0 + x1) / 2, y0 - 0.15 * ell])),
              (words("effective", lang), np.array([G2[0], s2.extent()[2] - 0.15 * ell]))) if below else \
