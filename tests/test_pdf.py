@@ -249,6 +249,194 @@ def test_the_pdf_is_titled_as_the_report(pdfs):
         assert not title.startswith("Print")
 
 
+
+def _times(a, b):
+    """The matrix ``a`` then ``b`` (PDF's row-vector convention: a point ``p`` goes to ``p·a·b``)."""
+    return [a[0] * b[0] + a[1] * b[2], a[0] * b[1] + a[1] * b[3],
+            a[2] * b[0] + a[3] * b[2], a[2] * b[1] + a[3] * b[3],
+            a[4] * b[0] + a[5] * b[2] + b[4], a[4] * b[1] + a[5] * b[3] + b[5]]
+
+
+def page_marks(page, reader) -> list[tuple[float, float, str]]:
+    """``[(top, bottom, kind)]``, in points from the sheet's foot, of everything drawn on ``page``
+    that is not white: each piece of text (``"text"``: from its baseline a font's ascent up and
+    its descent down), each filled or stroked path and each image or form (``"drawing"``: a
+    figure is printed as a form, a formula and a table's rules as paths). The white rectangles
+    Chromium fills under the page are no content."""
+    from pypdf.generic import ContentStream
+
+    marks = []
+    ctm, stack, path = [1, 0, 0, 1, 0, 0], [], []
+    fill = stroke = (0.0,)
+    tm = line = [1, 0, 0, 1, 0, 0]
+    size = leading = 0.0
+    xobjects = (page.get("/Resources") or {}).get("/XObject") or {}
+
+    def ys(matrix, points):
+        return [matrix[1] * x + matrix[3] * y + matrix[5] for x, y in points]
+
+    def white(colour):
+        return len(colour) in (1, 3) and min(colour) >= 0.97
+
+    def numbers(args):
+        return tuple(float(a) for a in args) if all(isinstance(a, (int, float)) for a in args) else None
+
+    for args, op in ContentStream(page.get_contents(), reader).operations:
+        if op == b"q":
+            stack.append((ctm, fill, stroke))
+        elif op == b"Q":
+            ctm, fill, stroke = stack.pop()
+        elif op == b"cm":
+            ctm = _times([float(a) for a in args], ctm)
+        elif op in (b"rg", b"g", b"sc", b"scn"):
+            fill = numbers(args) or fill
+        elif op in (b"RG", b"G", b"SC", b"SCN"):
+            stroke = numbers(args) or stroke
+        elif op in (b"m", b"l", b"c", b"v", b"y"):
+            values = [float(a) for a in args]
+            path += list(zip(values[0::2], values[1::2]))
+        elif op == b"re":
+            x, y, w, h = (float(a) for a in args)
+            path += [(x, y), (x + w, y + h)]
+        elif op in (b"f", b"F", b"f*", b"B", b"B*", b"b", b"b*", b"S", b"s", b"n"):
+            fills, strokes = op not in (b"S", b"s", b"n"), op not in (b"f", b"F", b"f*", b"n")
+            if path and ((fills and not white(fill)) or (strokes and not white(stroke))):
+                y = ys(ctm, path)
+                marks.append((max(y), min(y), "drawing"))
+            path = []
+        elif op == b"BT":
+            tm = line = [1, 0, 0, 1, 0, 0]
+        elif op == b"Tf":
+            size = float(args[1])
+        elif op == b"TL":
+            leading = float(args[0])
+        elif op == b"Tm":
+            tm = line = [float(a) for a in args]
+        elif op in (b"Td", b"TD", b"T*"):
+            dx, dy = (float(args[0]), float(args[1])) if args else (0.0, -leading)
+            tm = line = _times([1, 0, 0, 1, dx, dy], line)
+        elif op in (b"Tj", b"TJ", b"'", b'"') and not white(fill):
+            y = ys(_times(tm, ctm), [(0, -0.25 * size), (0, 0.8 * size)])
+            marks.append((max(y), min(y), "text"))
+        elif op == b"Do":
+            xobject = xobjects[args[0]].get_object()
+            if xobject.get("/Subtype") == "/Form":
+                x0, y0, x1, y1 = (float(a) for a in xobject["/BBox"])
+                matrix = _times([float(a) for a in xobject.get("/Matrix", [1, 0, 0, 1, 0, 0])], ctm)
+                y = ys(matrix, [(x0, y0), (x1, y1), (x0, y1), (x1, y0)])
+            else:
+                y = ys(ctm, [(0, 0), (1, 1), (0, 1), (1, 0)])
+            marks.append((max(y), min(y), "drawing"))
+    return marks
+
+
+def page_bands(marks, gap: float = 1.0) -> list[list]:
+    """The marks of a sheet as horizontal bands, from the top: ``[top, bottom, kinds]``, marks
+    that overlap or come within ``gap`` points of each other in one band (a line of text with its
+    inline formulas, a row of a formula, a figure)."""
+    bands = []
+    for top, bottom, kind in sorted(marks, key=lambda m: -m[0]):
+        if bands and top >= bands[-1][1] - gap:
+            bands[-1][1] = min(bands[-1][1], bottom)
+            bands[-1][2].add(kind)
+        else:
+            bands.append([top, bottom, {kind}])
+    return bands
+
+
+def sheets(pdf):
+    """``(body_top, body_bottom, [bands of each sheet's body], [[(baseline, words)] of each sheet])``:
+    the body is what lies between the running header and the foot line (the same place on
+    every sheet: the bands that are highest and lowest on every sheet but the cover), its top
+    and bottom the highest and lowest any sheet's body reaches (a full sheet's)."""
+    from pypdf import PdfReader
+
+    reader = PdfReader(pdf)
+    every = [page_bands(page_marks(page, reader)) for page in reader.pages]
+    header = min(round(bands[0][0]) for bands in every[1:])
+    foot = max(round(bands[-1][1]) for bands in every[1:])
+    bodies = [[b for b in bands if round(b[0]) < header and round(b[1]) > foot] for bands in every]
+    top = max(b[0] for bands in bodies for b in bands)
+    bottom = min(b[1] for bands in bodies for b in bands)
+    words = []
+    for page in reader.pages:
+        found = []
+        page.extract_text(visitor_text=lambda text, cm, tm, font, size: found.append(
+            (tm[4] * cm[1] + tm[5] * cm[3] + cm[5], text)) if text.strip() else None)
+        words.append(found)
+    return top, bottom, bodies, words
+
+
+def leading_item(bands, words, top, height):
+    """``(height, what)`` of the item that cannot break the sheet starts with, after at most a
+    heading and a sentence (text lines reaching less than 15 % of the sheet down: what may be kept
+    with it): a figure with its caption (the drawing down to a caption, "Figura 3.2. …", and the
+    caption's lines), or else a formula block (drawing rows within a line's gap of each other);
+    ``(0, what)`` when it starts with text that may break between its lines, or a table (between
+    its rows)."""
+    import re
+
+    def said(band):
+        return " ".join(w for y, w in words if band[1] - 1 <= y <= band[0] + 1).strip()
+
+    def drawing(band):  # a figure's or a display formula's band; a line of text with an inline formula is text
+        return band[2] == {"drawing"} and band[0] - band[1] > 14
+
+    at = 0
+    while at < len(bands) and not drawing(bands[at]):
+        if top - bands[at][1] > 0.15 * height:
+            return 0.0, f"text or a table ({said(bands[0])[:60]!r})"
+        at += 1
+    if at == len(bands):
+        return 0.0, "nothing"
+    first = at
+    while at < len(bands) and bands[at][2] == {"drawing"}:
+        at += 1
+    caption = said(bands[at]) if at < len(bands) else ""
+    if re.match(r"(Figura|Figure) [0-9A-Z]+\.\d+\.", caption):
+        end = at
+        while end + 1 < len(bands) and bands[end][1] - bands[end + 1][0] < 8:
+            end += 1
+        return bands[first][0] - bands[end][1], f"figure {caption.split()[1].rstrip('.')} and its caption"
+    end = first
+    while end + 1 < len(bands) and bands[end + 1][2] == {"drawing"} and bands[end][1] - bands[end + 1][0] < 8:
+        end += 1
+    return bands[first][0] - bands[end][1], f"a formula block ({said(bands[first])[:40]!r})"
+
+
+@pytest.mark.parametrize("lang", ["es", "en"])
+def test_every_sheet_is_at_least_half_full_or_says_why_not(real_build, pdfs, lang):
+    """Every sheet's body reaches at least half-way down, unless it has a reason: it is the cover
+    or the table of contents, or the last sheet, or the last of a part of the report (the next
+    part starts a new sheet), or the next sheet starts with an item that cannot break (a figure
+    with its caption, a formula block, after at most a heading and a sentence kept with it) taller
+    than the room left on this one. A sheet short for any other reason (a small figure dragged to
+    the next sheet by the heading and sentence kept with it, a table that would not break between
+    its rows) is named with how full it is and what follows it."""
+    from mdof.i18n import LANGUAGES
+
+    index = LANGUAGES.index(lang)
+    pdf = pdfs[index]
+    starts = load("make_pdf").destinations(pdf)
+    firsts = {starts[anchor] for _, anchor in print_parts(real_build, lang)}
+    top, bottom, bodies, words = sheets(pdf)
+    height = top - bottom
+    short = []
+    for number, bands in enumerate(bodies, 1):
+        if number < min(firsts) or number == len(bodies) or number + 1 in firsts:
+            continue
+        reaches = min((b[1] for b in bands), default=top)
+        full = (top - reaches) / height
+        if full >= 0.5:
+            continue
+        item, what = leading_item(bodies[number], words[number], top, height)
+        if item and item + 0.05 * height > reaches - bottom:  # the item's margins: 5 % of the sheet
+            continue
+        short.append(f"{pdf.name} p. {number}: {full:.0%} full, {reaches - bottom:.0f} pt left; "
+                     f"p. {number + 1} starts with {what} ({item:.0f} pt)")
+    assert not short, "\n".join(short)
+
+
 # --------------------------------------------------------------------------- the print page's outline
 
 NAV = [{"Introducción": "index.md"},
