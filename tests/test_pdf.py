@@ -345,10 +345,10 @@ def page_bands(marks, gap: float = 1.0) -> list[list]:
 
 
 def sheets(pdf):
-    """``(body_top, body_bottom, [bands of each sheet's body], [[(baseline, words)] of each sheet])``:
-    the body is what lies between the running header and the foot line (the same place on
-    every sheet: the bands that are highest and lowest on every sheet but the cover), its top
-    and bottom the highest and lowest any sheet's body reaches (a full sheet's)."""
+    """``(body_top, body_bottom, [bands of each sheet's body], reader)``: the body is what lies
+    between the running header and the foot line (the same place on every sheet: the bands that
+    are highest and lowest on every sheet but the cover), its top and bottom the highest and
+    lowest any sheet's body reaches (a full sheet's)."""
     from pypdf import PdfReader
 
     reader = PdfReader(pdf)
@@ -358,13 +358,15 @@ def sheets(pdf):
     bodies = [[b for b in bands if round(b[0]) < header and round(b[1]) > foot] for bands in every]
     top = max(b[0] for bands in bodies for b in bands)
     bottom = min(b[1] for bands in bodies for b in bands)
-    words = []
-    for page in reader.pages:
-        found = []
-        page.extract_text(visitor_text=lambda text, cm, tm, font, size: found.append(
-            (tm[4] * cm[1] + tm[5] * cm[3] + cm[5], text)) if text.strip() else None)
-        words.append(found)
-    return top, bottom, bodies, words
+    return top, bottom, bodies, reader
+
+
+def baselines(page) -> list[tuple[float, str]]:
+    """``[(baseline, words)]`` of the text of a sheet, in points from its foot."""
+    found = []
+    page.extract_text(visitor_text=lambda text, cm, tm, font, size: found.append(
+        (tm[4] * cm[1] + tm[5] * cm[3] + cm[5], text)) if text.strip() else None)
+    return found
 
 
 def leading_item(bands, words, top, height):
@@ -419,7 +421,7 @@ def test_every_sheet_is_at_least_half_full_or_says_why_not(real_build, pdfs, lan
     pdf = pdfs[index]
     starts = load("make_pdf").destinations(pdf)
     firsts = {starts[anchor] for _, anchor in print_parts(real_build, lang)}
-    top, bottom, bodies, words = sheets(pdf)
+    top, bottom, bodies, reader = sheets(pdf)
     height = top - bottom
     short = []
     for number, bands in enumerate(bodies, 1):
@@ -429,7 +431,7 @@ def test_every_sheet_is_at_least_half_full_or_says_why_not(real_build, pdfs, lan
         full = (top - reaches) / height
         if full >= 0.5:
             continue
-        item, what = leading_item(bodies[number], words[number], top, height)
+        item, what = leading_item(bodies[number], baselines(reader.pages[number]), top, height)
         if item and item + 0.05 * height > reaches - bottom:  # the item's margins: 5 % of the sheet
             continue
         short.append(f"{pdf.name} p. {number}: {full:.0%} full, {reaches - bottom:.0f} pt left; "
