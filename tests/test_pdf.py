@@ -238,6 +238,33 @@ def test_the_body_text_is_set_at_10_to_11_pt(pdfs):
         assert 10.0 <= body <= 11.0, (pdf.name, body, sorted(sizes.items(), key=lambda kv: -kv[1])[:6])
 
 
+def text_left_edge(pdf, first: int = 2) -> float:
+    """Where the leftmost piece of text starts, in mm from the sheet's left edge, on the pages
+    from ``first`` (the running header and the page numbers are in the margin boxes above and
+    below the column, inside its sides)."""
+    from pypdf import PdfReader
+
+    left = [float("inf")]
+
+    def visit(text, cm, tm, font, size):
+        if text.strip():
+            left[0] = min(left[0], tm[4] * cm[0] + tm[5] * cm[2] + cm[4])
+    for page in PdfReader(pdf).pages[first:]:
+        page.extract_text(visitor_text=visit)
+    return left[0] / 72 * 25.4
+
+
+def test_the_text_column_is_the_sheet_between_make_pdfs_margins(pdfs):
+    """The column starts at make pdf's left margin (14 mm): the paper rules and the figures'
+    paper test measure in the 182 mm between its margins. Material's stylesheet sets 25 mm on
+    every side and Chromium takes the CSS margins over the ones it is given; report.css states
+    make pdf's, and this fails if they stop being the ones used (the column was 160 mm)."""
+    margin = float(load("make_pdf").PDF_OPTIONS["margin"]["left"].removesuffix("mm"))
+    for pdf in pdfs:
+        left = text_left_edge(pdf)
+        assert abs(left - margin) < 1.5, (pdf.name, f"the text starts {left:.1f} mm from the edge, not {margin} mm")
+
+
 def test_the_pdf_is_titled_as_the_report(pdfs):
     from pypdf import PdfReader
 
