@@ -53,12 +53,18 @@ def test_a_warm_kernel_runs_one_source_and_shares_nothing_with_the_next(tmp_path
     source(first, "a", "import sys\nfrom mdof.report.literate import md\n"
                        "md('warm' if 'sympy' in sys.modules else 'cold')\nleak = 42")
     run(first, tmp_path / "cache", pool)
-    pool.refill()
     second = tmp_path / "second"
     source(second, "b", "import sys\nfrom mdof.report.literate import md\n"
                         "md('warm' if 'sympy' in sys.modules else 'cold')\n"
                         "md('leaked' if 'leak' in globals() or 'sympy' in globals() else 'clean')")
+    # The kernel made ready ahead is for the second folder: one refilled for the first would be
+    # stopped unused when the second build prepares the pool (another key).
+    key = (str(second), cache.dependencies_digest(second, ROOT))
+    pool.prepare(*key)
+    pool.refill()
+    assert [pool._call(_result(t)).key for t in list(pool.ready)] == [key]
     entries = run(second, tmp_path / "cache", pool)
+    assert pool.ready == []  # the second source took it
     text = page(entries[second / "b.py"])
     assert "warm" in text  # the imports were done before the source arrived
     assert "clean" in text  # and neither the other source's variables nor the warm-up's names
