@@ -103,6 +103,44 @@ def real_build(tmp_path_factory):
     return tmp
 
 
+# --------------------------------------------------------------------------- the run as a timeline
+
+
+def pytest_addoption(parser):
+    parser.addoption("--timeline", metavar="FILE", default=None,
+                     help="write one JSON line per test phase (worker, test, phase, start, end: wall "
+                          "clock seconds) to FILE, each pytest-xdist worker to FILE.<worker>: which "
+                          "tests wait for the shared build, whether a worker idles at the end")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    """With ``--timeline``: the phases of each test, timed (what ``--durations`` sums, placed)."""
+    path = item.config.getoption("--timeline")
+    if not path:
+        yield
+        return
+    import json
+
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "main")
+    phases = item.stash.setdefault(_PHASES, [])
+    yield
+    with open(f"{path}.{worker}", "a", encoding="utf-8") as out:
+        for phase, start, end in phases:
+            out.write(json.dumps({"worker": worker, "test": item.nodeid, "phase": phase,
+                                  "start": round(start, 3), "end": round(end, 3)}) + "\n")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    if item.config.getoption("--timeline"):
+        item.stash.setdefault(_PHASES, []).append((call.when, call.start, call.stop))
+    yield
+
+
+_PHASES = pytest.StashKey[list]()
+
+
 def broken_diagram(model, mistake):
     """The free-body route of ``model`` with one deliberate mistake in its diagrams, as a student
     could make it: ``mistake(forces)`` edits the copy of ``{body: [Force, …]}`` it is given (or
