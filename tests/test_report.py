@@ -128,12 +128,25 @@ def test_sistema_1_with_a_new_initial_condition_renders_only_its_free_response(r
     """The kept SVGs (mdof.draw.save_svg's store): after an edit of sistema_1.yaml's initial
     condition, its schematic, free-body diagrams, modes and frequency response are copied from
     the store (their keys, taken in another process, are found) and only the free response is
-    rendered again; the copies are the bytes of the clean build."""
+    rendered again; the copies are the bytes of the clean build.
+
+    The project is sistema_1 alone (its source and model file, a home page and the page its
+    agreement section links to): what is asserted is sistema_1's figures, and the sources that
+    list every system (comparison, results) would run again after the edit, in two kernels of
+    their own, to draw none of them."""
     import shutil
 
     from test_site import tree
 
     shutil.copytree(DERIVATIONS, tmp_path / "derivations", ignore=shutil.ignore_patterns("__pycache__"))
+    for path in [*(tmp_path / "derivations").glob("*.py"), *(tmp_path / "derivations" / "systems").glob("*.yaml")]:
+        if path.stem != "sistema_1":
+            path.unlink()
+    docs = tmp_path / "docs"  # the project's docs/ link to the comparison and the results
+    (docs / "about").mkdir(parents=True)
+    for name, es, en in [("index", "Informe", "Report"), ("about/checks", "Comprobaciones", "Checks")]:
+        (docs / f"{name}.es.md").write_text(f"# {es}\n", encoding="utf-8")  # checks: the agreement's link
+        (docs / f"{name}.en.md").write_text(f"# {en}\n", encoding="utf-8")
     shutil.copytree(real_build / "build", tmp_path / "build")
     shutil.copytree(real_build / "figures", tmp_path / "figures")
     store = tmp_path / "build" / "cache" / "_svg"
@@ -144,7 +157,7 @@ def test_sistema_1_with_a_new_initial_condition_renders_only_its_free_response(r
     text = model.read_text(encoding="utf-8")
     assert "initial: {x1: 0.01}" in text
     model.write_text(text.replace("initial: {x1: 0.01}", "initial: {x1: 0.02}"), encoding="utf-8")
-    result = run_builder(tmp_path, tmp_path / "derivations", "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
+    result = run_builder(tmp_path, tmp_path / "derivations", "--config", str(ROOT / "mkdocs.yml"), docs=docs)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "sistema_1.py: ran in" in result.stdout + result.stderr
     after = {p.name for p in store.glob("sistema_1-*.svg")}
