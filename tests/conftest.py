@@ -103,6 +103,25 @@ def real_build(tmp_path_factory):
     return tmp
 
 
+
+@pytest.fixture(scope="session")
+def browser(tmp_path_factory):
+    """Debian's Chromium (tests/test_browser.py), launched once per pytest-xdist worker for every
+    browser test of the run, not once per module: a session fixture of a test module would be
+    one per module that imports it. Skips without Chromium (fails in CI)."""
+    from test_browser import launched, need_chromium
+
+    need_chromium()
+    yield from launched(run_folder(tmp_path_factory))
+
+
+@pytest.fixture(scope="session")
+def server(real_build):
+    """The real site served on 127.0.0.1, once per worker: ``(base, site)``."""
+    from test_browser import served
+
+    yield from served(real_build)
+
 def broken_diagram(model, mistake):
     """The free-body route of ``model`` with one deliberate mistake in its diagrams, as a student
     could make it: ``mistake(forces)`` edits the copy of ``{body: [Force, …]}`` it is given (or

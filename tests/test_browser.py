@@ -6,6 +6,12 @@ in the other language, and no request leaving the local server. The navigation r
 page; search finds a Spanish and an English term. Two screenshots per language are kept in
 build/test-artifacts/. Without Chromium these tests skip, except in CI (CI=true), where a missing
 browser is a failure: .ci/run installs it.
+
+One Chromium serves every browser test of a worker (the ``browser`` fixture of
+tests/conftest.py), and each page is loaded and typeset once per language and width for all of
+them (the census, tests/census.py): the tests here, in test_legibility and in
+test_figure_legibility assert on what it saw. A test that acts on a page (searching, opening it
+from disk) opens its own.
 """
 from __future__ import annotations
 
@@ -17,6 +23,7 @@ import pytest
 
 from mdof.i18n import LANGUAGES
 
+from census import seen
 from conftest import ROOT
 
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
@@ -52,10 +59,14 @@ PAGE_TIMEOUT = 120_000
 
 
 class _Browser:
-    """The browser, whose pages wait up to :data:`PAGE_TIMEOUT` for a navigation or an action."""
+    """The browser, whose pages wait up to :data:`PAGE_TIMEOUT` for a navigation or an action,
+    with what it has seen of the site (tests/census.py): ``folder`` is the run's folder, where
+    the census is shared by the pytest-xdist workers, and ``census`` what this worker has read."""
 
-    def __init__(self, browser):
+    def __init__(self, browser, folder: Path):
         self._browser = browser
+        self.folder = folder
+        self.census: dict = {}
 
     def new_page(self, **options):
         page = self._browser.new_page(**options)
@@ -63,22 +74,32 @@ class _Browser:
         page.set_default_navigation_timeout(PAGE_TIMEOUT)
         return page
 
+    def new_context(self, **options):
+        context = self._browser.new_context(**options)
+        context.set_default_timeout(PAGE_TIMEOUT)
+        context.set_default_navigation_timeout(PAGE_TIMEOUT)
+        return context
+
     def __getattr__(self, name):
         return getattr(self._browser, name)
 
 
-@pytest.fixture(scope="module")
-def browser():
+def launched(folder: Path):
+    """Chromium, launched once for the whole run by each pytest-xdist worker (the ``browser``
+    fixture of tests/conftest.py): every browser test of every module shares it."""
     need_chromium()
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
-        yield _Browser(b)
-        b.close()
+        try:
+            yield _Browser(b, folder)
+        finally:
+            b.close()
 
 
-@pytest.fixture(scope="module")
-def server(real_build):
+def served(real_build: Path):
+    """The real site served on 127.0.0.1 (the ``server`` fixture of tests/conftest.py, once per
+    worker); yields ``(base, site)``."""
     import importlib.util
     spec = importlib.util.spec_from_file_location("make_pdf", ROOT / "tools" / "make_pdf.py")
     make_pdf = importlib.util.module_from_spec(spec)
@@ -119,40 +140,38 @@ SWITCHER = """() => [...document.querySelectorAll('a[hreflang]')].map(a => [a.ge
 
 @pytest.mark.parametrize("lang", LANGUAGES)
 def test_every_page_in_the_browser(browser, server, lang):
-    base, site = server
+    """Every page of ``lang`` at 1280 px, as the census saw it (loaded, every formula typeset)."""
+    _, site = server
+    census = seen(browser, server, [(lang, 1280)])[(lang, 1280)]
+    base = census["base"]  # the server of the worker that saw it
     other = "en" if lang == "es" else "es"
-    shots = 0
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
     pages = pages_of(site, lang)
     assert len(pages) >= 14
-    for rel in pages:
-        page, errors, requests = visit(browser, base + rel)
-        try:
-            assert not errors, (rel, errors)
-            math = page.evaluate(MATH_STATE)
-            assert math["typeset"] == math["blocks"] and math["errors"] == 0 and not math["raw"], (rel, math)
-            images = page.evaluate(IMAGES)
-            assert all(ok for _, ok in images), (rel, [s for s, ok in images if not ok])
-            links = dict(page.evaluate(SWITCHER))
-            same = rel[3:] if lang == "en" else rel
-            expected = base + (same if other == "es" else "en/" + same)
-            assert links.get(other) == expected, (rel, links)
-            outside = [u for u in requests if not u.startswith((base, "data:", "blob:", "about:"))]
-            assert not outside, (rel, outside)
-            if same in ("index.html", "fbd/sistema_2.html"):  # the home page and a derivation
-                page.screenshot(path=str(ARTIFACTS / f"{lang}-{shots + 1}-{rel.replace('/', '_')}.png"), full_page=False)
-                shots += 1
-        finally:
-            page.close()
-    assert shots == 2
+    assert [r["page"] for r in census["pages"]] == pages
+    shots = []
+    for record in census["pages"]:
+        rel, errors, requests, math = record["page"], record["errors"], record["requests"], record["math"]
+        assert not errors, (rel, errors)
+        assert math["typeset"] == math["blocks"] and math["errors"] == 0 and not math["raw"], (rel, math)
+        images = record["images"]
+        assert all(ok for _, ok in images), (rel, [s for s, ok in images if not ok])
+        links = dict(record["switcher"])
+        same = rel[3:] if lang == "en" else rel
+        expected = base + (same if other == "es" else "en/" + same)
+        assert links.get(other) == expected, (rel, links)
+        outside = [u for u in requests if not u.startswith((base, "data:", "blob:", "about:"))]
+        assert not outside, (rel, outside)
+        shots += record["shots"]
+    assert len(shots) == 2 and all(Path(s).is_file() for s in shots), shots  # the home page and a derivation
 
 
 @pytest.mark.parametrize("lang", LANGUAGES)
 def test_navigation_reaches_every_page(browser, server, lang):
-    base, site = server
-    page, _, _ = visit(browser, base + ("index.html" if lang == "es" else "en/index.html"))
-    hrefs = page.evaluate("() => [...document.querySelectorAll('nav.md-nav--primary a.md-nav__link[href]')].map(a => a.href)")
-    page.close()
+    _, site = server
+    census = seen(browser, server, [(lang, 1280)])[(lang, 1280)]
+    base = census["base"]
+    home = "index.html" if lang == "es" else "en/index.html"
+    hrefs = next(r["nav"] for r in census["pages"] if r["page"] == home)
     reached = {h.split("#")[0][len(base):] for h in hrefs if h.startswith(base)}
     printable = {"print.html", "en/print.html"}  # the whole report on one page, for make pdf: not in the nav
     assert set(pages_of(site, lang)) - printable <= reached
@@ -207,28 +226,21 @@ def test_display_formulas_fit_a_phone(browser, server):
     """At 390 px, at most 5 % of the display formulas of the site (both languages) are wider than
     the text column (MathJax 4 breaks them at the column: with 3.2.2 236 of 428 were), every
     equation number is on screen and no page scrolls sideways."""
-    base, site = server
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    _, site = server
     blocks, wide, numbers, hidden, scrolling = 0, {}, 0, {}, []
     pages = [rel for lang in LANGUAGES for rel in pages_of(site, lang) if not rel.endswith("print.html")]
+    census = seen(browser, server, [(lang, 390) for lang in LANGUAGES])
+    phone = {r["page"]: r["phone"] for c in census.values() for r in c["pages"] if "phone" in r}
+    assert sorted(phone) == sorted(pages), sorted(set(pages) ^ set(phone))
     for rel in pages:
-        page = browser.new_page(viewport={"width": 390, "height": 844})
-        try:
-            page.goto(base + rel, wait_until="load")
-            page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise")
-            page.evaluate("MathJax.startup.promise")
-            seen = page.evaluate(PHONE_FORMULAS)
-            if rel in ("lagrange/sistema_2.html", "en/examples/example_7_3.html"):
-                page.screenshot(path=str(ARTIFACTS / f"phone-{rel.replace('/', '_')}.png"), full_page=True)
-        finally:
-            page.close()
-        blocks += seen["blocks"]
-        numbers += seen["numbers"]
-        if seen["wide"]:
-            wide[rel] = seen["wide"]
-        if seen["hidden"]:
-            hidden[rel] = seen["hidden"]
-        if seen["scrolls"]:
+        m = phone[rel]
+        blocks += m["blocks"]
+        numbers += m["numbers"]
+        if m["wide"]:
+            wide[rel] = m["wide"]
+        if m["hidden"]:
+            hidden[rel] = m["hidden"]
+        if m["scrolls"]:
             scrolling.append(rel)
     too_wide = sum(len(v) for v in wide.values())
     assert blocks >= 300 and numbers >= 200, (blocks, numbers)  # the report's formulas were measured

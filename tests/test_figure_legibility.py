@@ -8,7 +8,8 @@ image's width on the page over its viewBox width. The smallest word of each figu
 measured in the browser, on every page of both languages, at the three widths (screen media) and
 on the print page laid out at A4's text width (182 mm = 688 CSS px, print media; a CSS px on
 paper is 0.75 pt). Screenshots of a page with free-body diagrams and plots at each width, and of
-the print page, are kept in build/test-artifacts/figures/ to look at.
+the print page, are kept in build/test-artifacts/figures/ to look at. The pages are seen
+once for every browser test, in the census (tests/census.py): these tests read it.
 """
 from __future__ import annotations
 
@@ -21,14 +22,12 @@ import pytest
 
 from mdof.i18n import LANGUAGES
 
-from test_browser import ARTIFACTS, browser, pages_of, server  # noqa: F401  (fixtures)
+from census import PRINT_SHOTS, WIDTHS, seen
+from test_browser import pages_of
 
-WIDTHS = (390, 768, 1280)
 #: The goal of issue 19: the smallest word of a figure, as rendered.
 SCREEN_PX = 9.0
 PAPER_PT = 7.0
-#: A4's text width between make_pdf's margins (210 − 2 × 14 mm), in CSS px (96 per inch).
-PRINT_WIDTH = round((210 - 28) / 25.4 * 96)
 
 _VIEWBOX = re.compile(r'<svg[^>]*\bviewBox="([-0-9.e ]+)"')
 _TEXT = re.compile(r'<!-- (.*?) -->\s*<g (?:style="[^"]*" )?transform="[^"]*?scale\(([0-9.e-]+) -[0-9.e-]+\)"', re.S)
@@ -53,10 +52,11 @@ def _file(site: Path, base: str, url: str) -> Path:
     return site / unquote(urlparse(url).path)[len(urlparse(base).path):]
 
 
-def smallest_words(page, site: Path, base: str, rel: str) -> list[dict]:
-    """Each figure shown on the page (SVG images with words): its file, the px of its smallest word."""
+def smallest_words(placed: list[dict], site: Path, base: str, rel: str) -> list[dict]:
+    """Each figure shown on the page (SVG images with words, as :data:`PLACED` found them): its
+    file, the px of its smallest word."""
     out = []
-    for img in page.evaluate(PLACED):
+    for img in placed:
         if not img["shown"] or not img["src"].endswith(".svg"):
             continue
         path = _file(site, base, img["src"])
@@ -70,68 +70,37 @@ def smallest_words(page, site: Path, base: str, rel: str) -> list[dict]:
 
 
 def measure_screens(browser, server, widths=WIDTHS, langs=LANGUAGES) -> dict[int, list[dict]]:
-    """Every figure placement of every page of ``langs`` at each width: its smallest word (px)."""
-    base, site = server
+    """Every figure placement of every page of ``langs`` at each width: its smallest word (px).
+    The pages are the census's (tests/census.py), which also keeps the screenshots of a page with
+    free-body diagrams and plots at each width."""
+    _, site = server
+    census = seen(browser, server, [(lang, width) for width in widths for lang in langs])
     found = {}
     for width in widths:
-        page = browser.new_page(viewport={"width": width, "height": 900})
         found[width] = []
-        try:
-            for lang in langs:
-                for rel in pages_of(site, lang):
-                    if rel.endswith("print.html"):
-                        continue
-                    page.goto(base + rel, wait_until="load")
-                    found[width] += smallest_words(page, site, base, rel)
-        finally:
-            page.close()
+        for lang in langs:
+            unit = census[(lang, width)]
+            assert [r["page"] for r in unit["pages"]] == pages_of(site, lang)
+            for record in unit["pages"]:
+                if not record["page"].endswith("print.html"):
+                    found[width] += smallest_words(record["placed"], site, unit["base"], record["page"])
     return found
 
 
 def measure_print(browser, server, lang: str, shots: int = 0) -> list[dict]:
-    """Every figure of the print page of ``lang`` laid out at A4's text width (print media); the
-    first ``shots`` figures kept as screenshots."""
-    base, site = server
-    page = browser.new_page(viewport={"width": PRINT_WIDTH, "height": 1000})
-    try:
-        page.emulate_media(media="print")
-        rel = "print.html" if lang == "es" else f"{lang}/print.html"
-        page.goto(base + rel, wait_until="load")
-        found = smallest_words(page, site, base, rel)
-        if shots:
-            (ARTIFACTS / "figures").mkdir(parents=True, exist_ok=True)
-            for k, handle in enumerate(page.query_selector_all("article figure")[:shots]):
-                handle.screenshot(path=str(ARTIFACTS / "figures" / f"{lang}-print-{k + 1}.png"))
-        return found
-    finally:
-        page.close()
-
-
-def _screenshots(browser, server, lang: str, width: int) -> None:
-    base, _ = server
-    folder = ARTIFACTS / "figures"
-    folder.mkdir(parents=True, exist_ok=True)
-    page = browser.new_page(viewport={"width": width, "height": 900})
-    try:
-        prefix = "" if lang == "es" else f"{lang}/"
-        for rel in ("fbd/sistema_2.html", "results/sistema_2.html", "examples/example_7_3.html"):
-            if not (server[1] / (prefix + rel)).is_file():
-                continue
-            page.goto(base + prefix + rel, wait_until="load")
-            page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
-            page.evaluate("MathJax.startup.promise")
-            for k, handle in enumerate(page.query_selector_all("article figure")[:4]):
-                handle.scroll_into_view_if_needed()
-                handle.screenshot(path=str(folder / f"{lang}-{width}-{rel.replace('/', '_')}-{k + 1}.png"))
-    finally:
-        page.close()
+    """Every figure of the print page of ``lang`` laid out at A4's text width (print media), as
+    the census saw it (once its formulas were typeset, as make pdf prints it); the census keeps
+    its first ``census.PRINT_SHOTS`` figures as screenshots."""
+    _, site = server
+    assert shots <= PRINT_SHOTS, (shots, PRINT_SHOTS)
+    unit = seen(browser, server, [(lang, "print")])[(lang, "print")]
+    [record] = unit["pages"]
+    return smallest_words(record["placed"], site, unit["base"], record["page"])
 
 
 @pytest.mark.parametrize("width", WIDTHS)
 def test_every_figure_word_is_legible_on_screen(browser, server, width):
     found = measure_screens(browser, server, widths=(width,))[width]
-    for lang in LANGUAGES:
-        _screenshots(browser, server, lang, width)
     assert len(found) > 20, found  # every system page has its figures
     small = sorted((f for f in found if f["px"] < SCREEN_PX), key=lambda f: f["px"])
     assert not small, (f"{len(small)} of {len(found)} figure placements at {width} px have words under "

@@ -4,7 +4,8 @@ At 390, 768 and 1280 px, on every page of both languages, every display formula 
 non-zero box and glyphs about the size of the body text (MathJax draws 1 em as 1000 SVG units,
 so the rendered em is height × 1000 / viewBox height), and nothing makes the page itself
 scroll sideways (a wide formula scrolls inside its own box). A screenshot of the assignment's
-first Lagrange page at each width is kept in build/test-artifacts/ to look at.
+first Lagrange page at each width is kept in build/test-artifacts/ to look at. The pages are
+seen once for every browser test, in the census (tests/census.py): these tests read it.
 """
 from __future__ import annotations
 
@@ -12,9 +13,8 @@ import pytest
 
 from mdof.i18n import LANGUAGES
 
-from test_browser import ARTIFACTS, browser, pages_of, server  # noqa: F401  (fixtures)
-
-WIDTHS = (390, 768, 1280)
+from census import WIDTHS, seen
+from test_browser import pages_of
 
 MEASURE = """() => {
   const body = parseFloat(getComputedStyle(document.querySelector('article p') || document.body).fontSize);
@@ -36,55 +36,37 @@ MEASURE = """() => {
 }"""
 
 
-@pytest.fixture(scope="module")
-def measured(browser, server):
-    """``measure(lang, width)``: :data:`MEASURE` on every page of ``lang`` at ``width`` px, as
-    ``[(page, measures), …]``, each page loaded and typeset once for the module (a test that asks
-    again reads what was measured: the 1280 px pages serve the legibility test and the test of
-    the text column). The first Lagrange page is kept as a screenshot at each width."""
-    base, site = server
-    done: dict[tuple[str, int], list[tuple[str, dict]]] = {}
-
-    def measure(lang: str, width: int) -> list[tuple[str, dict]]:
-        if (lang, width) not in done:
-            page = browser.new_page(viewport={"width": width, "height": 900})
-            out = []
-            try:
-                for rel in pages_of(site, lang):
-                    page.goto(base + rel, wait_until="load")
-                    page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=20000)
-                    page.evaluate("MathJax.startup.promise")
-                    out.append((rel, page.evaluate(MEASURE)))
-                    if rel.endswith("lagrange/sistema_1.html"):
-                        ARTIFACTS.mkdir(parents=True, exist_ok=True)
-                        page.screenshot(path=str(ARTIFACTS / f"legible-{lang}-{width}.png"), full_page=False)
-            finally:
-                page.close()
-            done[(lang, width)] = out
-        return done[(lang, width)]
-
-    return measure
+def measured(browser, server, lang: str, width) -> list[tuple[str, dict]]:
+    """:data:`MEASURE` on every page of ``lang`` at ``width`` px (or on its print page, at A4's
+    text width in print media: ``width="print"``), as ``[(page, measures), …]``, each page loaded
+    and typeset once for the run (the census)."""
+    _, site = server
+    census = seen(browser, server, [(lang, width)])[(lang, width)]
+    if width != "print":  # every page of the language was measured
+        assert [r["page"] for r in census["pages"]] == pages_of(site, lang)
+    return [(r["page"], r["measure"]) for r in census["pages"]]
 
 
 @pytest.mark.parametrize("width", WIDTHS)
 @pytest.mark.parametrize("lang", LANGUAGES)
-def test_every_display_formula_is_legible(measured, lang, width):
-    bad, seen = [], 0
-    for rel, m in measured(lang, width):
+def test_every_display_formula_is_legible(browser, server, lang, width):
+    bad, counted = [], 0
+    for rel, m in measured(browser, server, lang, width):
         assert m["overflow"] <= 1, (rel, width, "the page scrolls sideways by", m["overflow"])
         for f in m["formulas"]:
-            seen += 1
+            counted += 1
             if f.get("missing") or f["width"] < 4 or f["height"] < 4 or f["em"] < 0.85 * m["body"]:
                 bad.append((rel, f))
-    assert seen > 100
-    assert not bad, f"{len(bad)} of {seen} display formulas illegible at {width} px: {bad[:5]}"
+    assert counted > 100
+    assert not bad, f"{len(bad)} of {counted} display formulas illegible at {width} px: {bad[:5]}"
 
 
-def test_no_formula_is_wider_than_the_text_column_at_1280(measured):
+def test_no_formula_is_wider_than_the_text_column_at_1280(browser, server):
     """Long formulas are broken into lines (mdof.report.lines.broken): none scrolls on a laptop."""
     wide = []
+    seen(browser, server, [(lang, 1280) for lang in LANGUAGES])  # both, the unseen one first
     for lang in LANGUAGES:
-        for rel, m in measured(lang, 1280):
+        for rel, m in measured(browser, server, lang, 1280):
             if rel.endswith("print.html"):
                 continue
             wide += [(rel, f["tex"], round(f["width"]), round(f["column"]))
@@ -95,18 +77,7 @@ def test_no_formula_is_wider_than_the_text_column_at_1280(measured):
 @pytest.mark.parametrize("lang", LANGUAGES)
 def test_on_paper_formulas_fit_the_sheet_at_text_size(browser, server, lang):
     """The print page at A4's text width (182 mm, print media): every formula fits, none shrunk."""
-    base, _ = server
-    page = browser.new_page(viewport={"width": 688, "height": 1000})
-    try:
-        page.emulate_media(media="print")
-        page.goto(base + ("print.html" if lang == "es" else "en/print.html"), wait_until="load")
-        page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30000)
-        page.evaluate("MathJax.startup.promise")
-        m = page.evaluate(MEASURE)
-        ARTIFACTS.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(ARTIFACTS / f"print-{lang}-a4.png"))
-    finally:
-        page.close()
+    [(_, m)] = measured(browser, server, lang, "print")
     assert len(m["formulas"]) > 100
     small = [f for f in m["formulas"] if f.get("missing") or f["em"] < 0.85 * m["body"]]
     wide = [f for f in m["formulas"] if f.get("width", 0) > f["column"] + 1]

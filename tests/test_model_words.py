@@ -216,23 +216,22 @@ def test_each_word_is_shown_as_written(hostile_site, lang):
     assert plain.label(title.split(":")[0]) in nav
 
 
-def test_the_hostile_page_in_chromium_fires_nothing(hostile_site):
-    from test_browser import CHROMIUM, FLAGS, need_chromium
-    need_chromium()
+def test_the_hostile_page_in_chromium_fires_nothing(browser, hostile_site):
+    """Each page that shows the hostile words, in the run's Chromium (one browser context for
+    them all, so MathJax is fetched once, as a reader's browser caches it; a page each)."""
     import importlib.util
 
-    from playwright.sync_api import sync_playwright
     spec = importlib.util.spec_from_file_location("make_pdf", ROOT / "tools" / "make_pdf.py")
     make_pdf = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(make_pdf)
     _, site, _, _ = hostile_site
     pages = ["fbd/words.html", "lagrange/words.html", "results/words.html", "results/index.html", "comparison.html",
              "print.html", "en/fbd/words.html", "en/print.html"]
-    with make_pdf.serve(site) as base, sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+    with make_pdf.serve(site) as base:
+        context = browser.new_context()
         try:
             for rel in pages:
-                page = browser.new_page()
+                page = context.new_page()
                 dialogs, errors = [], []
                 page.on("dialog", lambda d: (dialogs.append(d.message), d.dismiss()))
                 page.on("pageerror", lambda e: errors.append(str(e)))
@@ -259,7 +258,7 @@ def test_the_hostile_page_in_chromium_fires_nothing(hostile_site):
                 assert not dialogs and not errors, (rel, dialogs, errors)
                 assert not any(injected.values()), (rel, injected)
         finally:
-            browser.close()
+            context.close()
 
 
 # -- symbols of the model written as math (issue 19 §2) -------------------------------------------

@@ -23,7 +23,7 @@ from mdof.i18n import DEFAULT, LANGUAGES
 from mdof.report.search_split import plain, split, tex_text
 
 from conftest import ROOT
-from test_browser import ARTIFACTS, browser, server  # noqa: F401  (fixtures: Chromium, the local server)
+from test_browser import ARTIFACTS
 
 SHIM = "assets/javascripts/iframe-worker/shim.js"
 RAW_TEX = re.compile(r"\\[A-Za-z(\[]|\$\$")
