@@ -70,12 +70,15 @@ def seen(browser, server, units) -> dict[tuple[str, object], dict]:
         waiting = [unit for unit in units if unit not in out]
         if not waiting:
             return {unit: out[unit] for unit in units}
-        if not any(_unit(browser, server, other, blocking=False) is not None
+        if not any(_unit(browser, server, other, blocking=False, stolen=True) is not None
                    for other in UNITS if other not in browser.census and other not in waiting):
             out[waiting[0]] = _unit(browser, server, waiting[0], blocking=True)
 
 
-def _unit(browser, server, unit, blocking: bool):
+def _unit(browser, server, unit, blocking: bool, stolen: bool = False):
+    """The census of ``unit``, seen now or read; None when another worker holds it (not
+    ``blocking``). A unit ``stolen`` (seen while waiting for another) that fails fails no test
+    of this one: its failure is written for the tests that read it."""
     memo = browser.census
     if unit in memo:
         return memo[unit]
@@ -92,6 +95,8 @@ def _unit(browser, server, unit, blocking: bool):
             return None
         try:
             if failed.exists():
+                if stolen:
+                    return None
                 pytest.fail(failed.read_text(encoding="utf-8"), pytrace=False)
             if not done.exists():
                 try:
@@ -99,6 +104,8 @@ def _unit(browser, server, unit, blocking: bool):
                 except Exception as exc:
                     failed.write_text(f"the census of {lang} at {width} failed: {type(exc).__name__}: {exc}",
                                       encoding="utf-8")
+                    if stolen:
+                        return None
                     raise
                 partial = done.with_suffix(f".{os.getpid()}.part")
                 partial.write_text(json.dumps(record), encoding="utf-8")
