@@ -19,10 +19,9 @@ def load(name):
 
 
 @pytest.fixture(scope="module")
-def pdfs(real_build, tmp_path_factory):
-    need_chromium()
+def pdfs(real_build, browser, tmp_path_factory):
     out = tmp_path_factory.mktemp("pdf")
-    return load("make_pdf").print_pdfs(real_build / "site", out)
+    return load("make_pdf").print_pdfs(real_build / "site", out, browser=browser)  # the run's Chromium
 
 
 @pytest.fixture(scope="module")

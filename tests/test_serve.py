@@ -401,27 +401,20 @@ def test_a_client_that_sends_nothing_loses_its_connection_and_others_are_answere
         'serve: 127.0.0.1 "GET /index.html HTTP/1.1": timed out (a connection is closed after 0.5 s)']
 
 
-def test_an_open_page_reloads_when_the_build_changes_in_chromium(preview):
-    from test_browser import CHROMIUM, FLAGS, need_chromium
-
-    need_chromium()
-    from playwright.sync_api import sync_playwright
-
+def test_an_open_page_reloads_when_the_build_changes_in_chromium(preview, browser):
     port, state = preview
     answers = []
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
-        try:
-            page = browser.new_page()
-            page.on("response", lambda r: answers.append((r.status, r.url)))
-            page.goto(f"http://127.0.0.1:{port}/fbd/sistema_1.html", wait_until="load")
-            page.wait_for_function("() => performance.getEntriesByName(location.origin + '/__livereload').length > 0",
-                                   timeout=20000)  # the script asks, and has the build's number
-            page.evaluate("window.before = true")
-            state.version += 1  # what main() does after a good rebuild
-            page.wait_for_function("() => window.before === undefined", timeout=20000)  # a fresh page
-            assert page.inner_text("p") == "Sistema 1"
-        finally:
-            browser.close()
+    page = browser.new_page()  # the run's Chromium (tests/conftest.py)
+    try:
+        page.on("response", lambda r: answers.append((r.status, r.url)))
+        page.goto(f"http://127.0.0.1:{port}/fbd/sistema_1.html", wait_until="load")
+        page.wait_for_function("() => performance.getEntriesByName(location.origin + '/__livereload').length > 0",
+                               timeout=20000)  # the script asks, and has the build's number
+        page.evaluate("window.before = true")
+        state.version += 1  # what main() does after a good rebuild
+        page.wait_for_function("() => window.before === undefined", timeout=20000)  # a fresh page
+        assert page.inner_text("p") == "Sistema 1"
+    finally:
+        page.close()
     assert answers and all(status == 200 for status, _ in answers), answers
     assert sum(url.endswith("/fbd/sistema_1.html") for _, url in answers) >= 2

@@ -141,40 +141,51 @@ def serve(site: Path):
         httpd.server_close()
 
 
-def print_pdfs(site: Path, out: Path) -> list[Path]:
-    from playwright.sync_api import sync_playwright
-
-    written = []
+def print_pdfs(site: Path, out: Path, browser=None) -> list[Path]:
+    """Print the print page of each language of ``site`` to ``out``/report-LANG.pdf. ``browser``:
+    a Playwright browser already running in this process (the tests' one: Playwright's sync API
+    cannot start a second one inside the first's event loop); without it one is launched."""
     with serve(site) as base:
+        if browser is not None:
+            return _print(browser, base, out)
+        from playwright.sync_api import sync_playwright
+
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=chromium(), args=FLAGS)
-            for lang in LANGUAGES:
-                started = time.monotonic()
-                page = browser.new_page()
-                # The print page holds the whole report: on a busy machine it loads in tens of seconds.
-                page.set_default_navigation_timeout(180_000)
-                page.goto(base + ("print.html" if lang == DEFAULT else f"{lang}/print.html"), wait_until="load")
-                page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=60000)
-                page.evaluate("MathJax.startup.promise")  # MathJax 4: settles once every formula is typeset
-                page.evaluate(TITLE)
-                page.emulate_media(media="print")
-                page.evaluate(SECTIONS)
-                target = out / f"report-{lang}.pdf"
-                # Two passes: the first finds the sheet each part and section starts on, the second
-                # prints the table of contents and the references with those page numbers (same
-                # layout: the numbers take the placeholders' room).
-                entries = page.evaluate(TOC_ENTRIES)
-                word = i18n.word("chapter", "print_page_ref", lang)
-                references = page.evaluate(REFERENCES, [word, None])
-                page.pdf(path=str(target), **PDF_OPTIONS)
-                page.evaluate(TOC_NUMBERS, toc_pages(target, entries))
-                page.evaluate(REFERENCES, [word, toc_pages(target, references)])
-                page.pdf(path=str(target), **PDF_OPTIONS)
-                page.close()
-                print(f"pdf: {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target} "
-                      f"({time.monotonic() - started:.1f} s)", flush=True)
-                written.append(target)
-            browser.close()
+            launched = p.chromium.launch(executable_path=chromium(), args=FLAGS)
+            try:
+                return _print(launched, base, out)
+            finally:
+                launched.close()
+
+
+def _print(browser, base: str, out: Path) -> list[Path]:
+    written = []
+    for lang in LANGUAGES:
+        started = time.monotonic()
+        page = browser.new_page()
+        # The print page holds the whole report: on a busy machine it loads in tens of seconds.
+        page.set_default_navigation_timeout(180_000)
+        page.goto(base + ("print.html" if lang == DEFAULT else f"{lang}/print.html"), wait_until="load")
+        page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=60000)
+        page.evaluate("MathJax.startup.promise")  # MathJax 4: settles once every formula is typeset
+        page.evaluate(TITLE)
+        page.emulate_media(media="print")
+        page.evaluate(SECTIONS)
+        target = out / f"report-{lang}.pdf"
+        # Two passes: the first finds the sheet each part and section starts on, the second
+        # prints the table of contents and the references with those page numbers (same
+        # layout: the numbers take the placeholders' room).
+        entries = page.evaluate(TOC_ENTRIES)
+        word = i18n.word("chapter", "print_page_ref", lang)
+        references = page.evaluate(REFERENCES, [word, None])
+        page.pdf(path=str(target), **PDF_OPTIONS)
+        page.evaluate(TOC_NUMBERS, toc_pages(target, entries))
+        page.evaluate(REFERENCES, [word, toc_pages(target, references)])
+        page.pdf(path=str(target), **PDF_OPTIONS)
+        page.close()
+        print(f"pdf: {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target} "
+              f"({time.monotonic() - started:.1f} s)", flush=True)
+        written.append(target)
     return written
 
 
