@@ -15,6 +15,7 @@ from disk) opens its own.
 """
 from __future__ import annotations
 
+import json
 import os
 import shutil
 from pathlib import Path
@@ -249,6 +250,19 @@ def test_display_formulas_fit_a_phone(browser, server):
     assert not scrolling, f"pages that scroll sideways at 390 px: {scrolling}"
 
 
+#: Text with the letters of Spanish (and English) words, as a formula may hold them.
+ACCENTED_TEX = [r"\text{péndulo, ñandú, Ángel, ¿qué?}", r"\textit{fricción}", r"\textbf{güira}"]
+ACCENTED = """async () => {
+  let errors = 0, typeset = 0;
+  for (const tex of %s) {
+    const node = await MathJax.tex2svgPromise(tex, {display: false});
+    errors += node.querySelectorAll('mjx-merror, [data-mjx-error]').length;
+    typeset += node.querySelector('svg') ? 1 : 0;
+  }
+  return {errors, typeset};
+}""" % json.dumps(ACCENTED_TEX)
+
+
 def test_the_site_typesets_from_disk_without_network(browser, real_build):
     """Opened from disk (file://) with every request that leaves the site refused, a page's
     formulas are all typeset (MathJax's startup promise settles: the speech worker that would
@@ -276,9 +290,13 @@ def test_the_site_typesets_from_disk_without_network(browser, real_build):
             page.evaluate("MathJax.startup.promise")
             math = page.evaluate(MATH_STATE)
             version = page.evaluate("MathJax.version")
+            # Words a model file may set in a formula (a unit, a label): Spanish letters in
+            # upright, italic and bold text need the font's dynamic files, loaded from the site.
+            words = page.evaluate(ACCENTED)
         finally:
             page.close()
         assert version.startswith("4."), version
+        assert words == {"errors": 0, "typeset": len(ACCENTED_TEX)}, (rel, words)
         assert math["blocks"] > 10 and math["typeset"] == math["blocks"] and math["errors"] == 0, (rel, math)
         # Material's own fetch of sitemap.xml (for its language switcher) is one the browser
         # refuses from file:// whatever the site does: not an error of the formulas.
