@@ -1,12 +1,12 @@
 """make pdf: the whole report printed by headless Chromium, one PDF per language."""
 from __future__ import annotations
 
+import functools
 import importlib.util
 
 import pytest
 
 from conftest import ROOT
-from test_browser import need_chromium
 
 from mdof.report.site import cover_lines
 
@@ -207,50 +207,39 @@ def test_each_figure_number_names_one_figure_of_the_whole_pdf(page_texts):
         assert len(captions) >= 20 and len(captions) == len(set(captions)), captions
 
 
-def type_sizes(pdf, first: int = 2) -> dict[float, int]:
-    """``{size in pt: characters}`` of the text on the pages from ``first`` (0-based: after the
-    cover and the table of contents), each size the font's size times the text and the
-    transformation matrices' vertical scale, rounded to 0.1 pt."""
+@functools.lru_cache(maxsize=None)
+def text_measures(pdf, first: int = 2) -> tuple[dict[float, int], float]:
+    """Of the text on the pages from ``first`` (0-based: after the cover and the table of
+    contents), read once per PDF for the tests that use it (pypdf takes tenths of a second a
+    page): ``{size in pt: characters}``, each size the font's size times the text and the
+    transformation matrices' vertical scale, rounded to 0.1 pt; and where the leftmost piece of
+    text starts, in mm from the sheet's left edge (the running header and the page numbers are
+    in the margin boxes above and below the column, inside its sides)."""
     from pypdf import PdfReader
 
     sizes: dict[float, int] = {}
+    left = [float("inf")]
 
     def visit(text, cm, tm, font, size):
         if not text.strip():
             return
-        a, b, c, d = (tm[0] * cm[0] + tm[1] * cm[2], tm[0] * cm[1] + tm[1] * cm[3],
-                      tm[2] * cm[0] + tm[3] * cm[2], tm[2] * cm[1] + tm[3] * cm[3])
+        c, d = tm[2] * cm[0] + tm[3] * cm[2], tm[2] * cm[1] + tm[3] * cm[3]  # the vertical scale
         pt = round(size * (c * c + d * d) ** 0.5, 1)
         sizes[pt] = sizes.get(pt, 0) + len(text.strip())
+        left[0] = min(left[0], tm[4] * cm[0] + tm[5] * cm[2] + cm[4])
 
     for page in PdfReader(pdf).pages[first:]:
         page.extract_text(visitor_text=visit)
-    return sizes
+    return sizes, left[0] / 72 * 25.4
 
 
 def test_the_body_text_is_set_at_10_to_11_pt(pdfs):
     """The size most of the text is set in (the body: paragraphs and lists) is a book's, 10–11 pt
     (it was about 8.6 pt: Material's print size, shrunk to the A4 sheet)."""
     for pdf in pdfs:
-        sizes = type_sizes(pdf)
+        sizes = text_measures(pdf)[0]
         body = max(sizes, key=sizes.get)
         assert 10.0 <= body <= 11.0, (pdf.name, body, sorted(sizes.items(), key=lambda kv: -kv[1])[:6])
-
-
-def text_left_edge(pdf, first: int = 2) -> float:
-    """Where the leftmost piece of text starts, in mm from the sheet's left edge, on the pages
-    from ``first`` (the running header and the page numbers are in the margin boxes above and
-    below the column, inside its sides)."""
-    from pypdf import PdfReader
-
-    left = [float("inf")]
-
-    def visit(text, cm, tm, font, size):
-        if text.strip():
-            left[0] = min(left[0], tm[4] * cm[0] + tm[5] * cm[2] + cm[4])
-    for page in PdfReader(pdf).pages[first:]:
-        page.extract_text(visitor_text=visit)
-    return left[0] / 72 * 25.4
 
 
 def test_the_text_column_is_the_sheet_between_make_pdfs_margins(pdfs):
@@ -260,7 +249,7 @@ def test_the_text_column_is_the_sheet_between_make_pdfs_margins(pdfs):
     make pdf's, and this fails if they stop being the ones used (the column was 160 mm)."""
     margin = float(load("make_pdf").PDF_OPTIONS["margin"]["left"].removesuffix("mm"))
     for pdf in pdfs:
-        left = text_left_edge(pdf)
+        left = text_measures(pdf)[1]
         assert abs(left - margin) < 1.5, (pdf.name, f"the text starts {left:.1f} mm from the edge, not {margin} mm")
 
 
