@@ -129,10 +129,10 @@ def _smallest_and_width(path: Path) -> tuple[float, float]:
 
 @pytest.mark.parametrize("stem", ["sistema_2", "example_7_3"])
 def test_free_bodies_of_a_chain_stack_for_a_phone(tmp_path, stem):
-    """sistema_2 (a rod and two blocks) and example_7_3 (a cart and two bars, whose effective
-    forces are the longest labels): drawn for a narrow page, every body and its effective forces
-    fit 4.9 in (their labels at least 10 pt), where side by side they take 8.8 to 10 in; the same
-    bytes when drawn again."""
+    """sistema_2 (a rod and two blocks, one figure) and example_7_3 (a cart and two bars, one
+    figure per body, whose effective forces are the longest labels), each figure as the page
+    draws it (draw.free_body_groups): one wider than a phone's page, drawn for a narrow page,
+    fits 4.9 in with its labels at least 10 pt, the same bytes when drawn again."""
     from mdof import draw
     from mdof.fbd import FreeBodyMethod
     from mdof.model import load_model
@@ -140,15 +140,23 @@ def test_free_bodies_of_a_chain_stack_for_a_phone(tmp_path, stem):
     from mdof.draw.style import SMALL
 
     fbd = FreeBodyMethod(load_model(f"derivations/systems/{stem}.yaml"))
-    wide = draw.save_svg(draw.plot_free_bodies(fbd, lang="es"), tmp_path / "wide.svg", svg_id="f")
-    saved = []
-    for k in range(2):
-        with draw.narrow_page():
-            saved.append(draw.save_svg(draw.plot_free_bodies(fbd, lang="es"), tmp_path / f"n{k}.svg", svg_id="f"))
-    small, inches = _smallest_and_width(saved[0])
-    assert small >= SMALL and inches <= NARROW + 0.2, (small, inches)
-    assert _smallest_and_width(wide)[1] > NARROW + 1
-    assert saved[0].read_bytes() == saved[1].read_bytes()
+    groups = draw.free_body_groups(fbd)
+    assert (len(groups) > 1) == (stem == "example_7_3"), groups
+    stacked = []
+    for g, names in enumerate(groups):
+        wide = draw.save_svg(draw.plot_free_bodies(fbd, lang="es", bodies=names), tmp_path / f"w{g}.svg", svg_id="f")
+        if _smallest_and_width(wide)[1] <= NARROW + 0.2:  # it fits a phone as it is: no narrow arrangement
+            continue
+        saved = []
+        for k in range(2):
+            with draw.narrow_page():
+                saved.append(draw.save_svg(draw.plot_free_bodies(fbd, lang="es", bodies=names),
+                                           tmp_path / f"n{g}-{k}.svg", svg_id="f"))
+        small, inches = _smallest_and_width(saved[0])
+        assert small >= SMALL and inches <= NARROW + 0.2, (names, small, inches)
+        assert saved[0].read_bytes() == saved[1].read_bytes(), names
+        stacked.append(names)
+    assert stacked, "no free-body figure of the page is wider than a phone's: the test tests nothing"
 
 
 def test_a_plot_of_modes_puts_its_legend_under_the_bars_for_a_phone(tmp_path):
