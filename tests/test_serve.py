@@ -418,3 +418,73 @@ def test_an_open_page_reloads_when_the_build_changes_in_chromium(preview, browse
         page.close()
     assert answers and all(status == 200 for status, _ in answers), answers
     assert sum(url.endswith("/fbd/sistema_1.html") for _, url in answers) >= 2
+
+
+# --- the pages the site engine converted, reused by the build server's next build ---------------
+
+RENDER_PROBE = r"""
+import inspect, json, logging, shutil, sys
+from pathlib import Path
+from mdof.report import engine as engines, site
+
+engine = engines.named(sys.argv[1])
+tmp = Path(sys.argv[2])
+Page = engine.module("structure.pages").Page
+code = inspect.getsource(Page.render)
+relies = {"render": "render" in vars(Page),
+          **{name: f"self.{name} =" in code for name in
+             ("content", "toc", "_title_from_render", "present_anchor_ids", "links_to_anchors")}}
+docs, config = tmp / "docs", tmp / "mkdocs.yml"
+docs.mkdir()
+(docs / "index.md").write_text("# Home\n\nSee [the second](second.md#twice) and [a third](third.md).\n")
+(docs / "second.md").write_text("# Second\n\n## Twice\n\n## Twice\n\nBack [home](index.md#home).\n")
+config.write_text("site_name: probe\ntheme: material\nuse_directory_urls: false\nmarkdown_extensions:\n  - toc:\n      permalink: true\n"
+                  "validation:\n  links:\n    not_found: warn\n    anchors: warn\n")
+converted = []
+real = Page.render
+def counted(self, config, files):
+    converted.append(self.file.src_uri)
+    return real(self, config, files)
+Page.render = counted
+
+def built(name):
+    converted.clear()
+    out = tmp / name
+    with engine.log() as warnings:
+        site.run_engine(site.load_config(config, docs, out, False, engine=engine), engine)
+    pages = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*.html"))}
+    return {"converted": sorted(converted), "warned": len(warnings), "pages": pages}
+
+first, again = built("first"), built("again")
+(docs / "second.md").write_text("# Second\n\n## Twice, edited\n\n## Twice\n\nBack [home](index.md#home).\n")
+edited = built("edited")
+engines.RenderedPages.kept = {}
+cold = built("cold")
+print(json.dumps({"relies": relies, "installed_after": Page.render is counted,
+                  "first": first["converted"], "again": again["converted"], "edited": edited["converted"],
+                  "warned": [first["warned"], again["warned"], edited["warned"]],
+                  "same_again": first["pages"] == again["pages"], "same_cold": edited["pages"] == cold["pages"],
+                  "changed": edited["pages"] != first["pages"]}))
+"""
+
+
+@pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
+def test_the_build_server_converts_again_only_the_pages_whose_markdown_changed(name, tmp_path):
+    """The engine's build reuses a page converted by an earlier build of the process when its
+    Markdown, its place and every file's place are the same (mdof.report.engine.rendered_once):
+    the same bytes, the edited page converted again and giving a cold build's bytes, and a
+    page whose conversion warned (a link to a missing page) converted, and warning, every time."""
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-c", RENDER_PROBE, name, str(tmp_path)], capture_output=True, text=True,
+                            cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    assert all(seen["relies"].values()), seen["relies"]  # what the patch reads of the pinned engine's Page
+    assert seen["installed_after"]  # put back after each build: the counter installed by the probe is there
+    assert seen["first"] == ["index.md", "second.md"]
+    assert seen["again"] == ["index.md"]  # it links to a missing page: it warned, so it is not kept
+    assert seen["edited"] == ["index.md", "second.md"]
+    assert seen["warned"] == [1, 1, 1]
+    assert seen["same_again"] and seen["changed"] and seen["same_cold"]

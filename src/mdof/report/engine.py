@@ -20,8 +20,10 @@ its configuration (:meth:`Engine.load_config`), the YAML reader of its configura
 what the hooks take from it (:meth:`Engine.plugins`).
 
 A build of the engine installs, for its span only, what makes it faster without changing a
-byte (:func:`theme_listed_once`: the theme's files listed once per process); its test checks
-that the pinned engine still has what the patch relies on.
+byte (:func:`theme_listed_once`: the theme's files listed once per process; :func:`rendered_once`:
+a page whose Markdown and surroundings did not change since the last build of the process is not
+converted again, which the live preview's long-lived builder gains from); their tests check that
+the pinned engine still has what the patches rely on.
 """
 
 from __future__ import annotations
@@ -138,7 +140,7 @@ class Engine:
         """The engine's build of a loaded configuration, in this process (every language: the
         i18n plugin builds the others from within it), with :func:`theme_listed_once`."""
         build = self.module("commands.build").build
-        with theme_listed_once(config.theme):
+        with theme_listed_once(config.theme), rendered_once(self.module("structure.pages").Page, self.loggers):
             build(config)
 
 
@@ -192,6 +194,112 @@ def theme_listed_once(theme: Any) -> Iterator[bool]:
         yield True
     finally:
         del theme.get_env
+
+
+class RenderedPages:
+    """The pages the engine converted from Markdown in this process, kept for the next build.
+
+    A page's conversion (``Page.render``: Markdown and its extensions, then the engine's own
+    treeprocessors, which resolve the links to other files and collect the anchors) is about
+    half of a build of this site; in the live preview an edit changes a few pages, and the
+    others are converted again from the same text. The conversion is a function of the page's
+    Markdown (as the plugins and hooks left it), its file's place (``src_uri``, ``dest_uri``,
+    ``url``), every file of the build and its place (the links' targets), and the configuration's
+    Markdown extensions, their settings, ``use_directory_urls`` and ``validation``; its result
+    is the page's ``content``, ``toc``, title and anchors (and the links to other pages' anchors,
+    checked after every page was converted). A conversion that logged anything (a warning about
+    a link, which strict mode turns into a failure) is not kept: it runs, and says it, again.
+    Only the pages of the last build are kept (:func:`rendered_once`)."""
+
+    kept: dict[str, dict[str, Any]] = {}
+
+
+def _files_signature(files: Any) -> str:
+    import hashlib
+
+    digest = hashlib.sha256()
+    for f in sorted(files, key=lambda f: f.src_uri):
+        digest.update(f"{f.src_uri}\0{f.dest_uri}\0{f.url}\0{f.inclusion}\n".encode())
+    return digest.hexdigest()
+
+
+@contextlib.contextmanager
+def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bool]:
+    """A block within which ``page_class.render`` (the engine's ``Page``) reuses the conversion
+    of a page that :class:`RenderedPages` holds under the same key, and keeps the new ones
+    (``render`` is put back after the block); yields whether it was installed (not twice). The
+    pages not converted or reused in the block are dropped from the store. ``loggers`` are the
+    engine's (:attr:`Engine.loggers`): its build stops their records from reaching the root, so
+    a conversion is listened to on each of them as well."""
+    import copy
+    import hashlib
+
+    if "render" not in vars(page_class) or getattr(page_class.render, "_rendered_once", False):
+        yield False
+        return
+    render = page_class.render
+    # The logger whose level decides whether render collects the links to anchors.
+    pages = getattr(sys.modules.get(page_class.__module__), "log", None) or logging.getLogger(page_class.__module__)
+    listened = {id(lg): lg for lg in [logging.getLogger(), *(logging.getLogger(n) for n in loggers)]}
+    chain = pages
+    while chain is not None:
+        listened[id(chain)] = chain
+        chain = chain.parent
+    signatures: dict[int, tuple[Any, str]] = {}  # id(files) -> (files, signature): one per language's build
+    used: dict[str, dict[str, Any]] = {}
+
+    def key(page: Any, config: Any, files: Any) -> str:
+        held = signatures.get(id(files))
+        if held is None or held[0] is not files:
+            held = signatures[id(files)] = (files, _files_signature(files))
+        settings = repr((config["markdown_extensions"], config["mdx_configs"], config["use_directory_urls"],
+                         config["validation"], pages.getEffectiveLevel() > logging.DEBUG))
+        head = f"{page.file.src_uri}\0{page.file.dest_uri}\0{page.file.url}\0{held[1]}\0{settings}\0"
+        return hashlib.sha256(head.encode() + page.markdown.encode()).hexdigest()
+
+    def render_once(self: Any, config: Any, files: Any) -> None:
+        if self.markdown is None:
+            return render(self, config, files)
+        name = key(self, config, files)
+        kept = RenderedPages.kept.get(name)
+        if kept is not None:
+            self.content = kept["content"]
+            self.toc = copy.deepcopy(kept["toc"])
+            self._title_from_render = kept["title"]
+            self.present_anchor_ids = set(kept["anchors"])
+            if kept["links"] is not None:
+                self.links_to_anchors = {files.get_file_from_path(src): dict(links)
+                                         for src, links in kept["links"].items()}
+            used[name] = kept
+            return None
+        said: list[logging.LogRecord] = []
+
+        class Heard(logging.Handler):
+            def emit(self, record: logging.LogRecord) -> None:
+                said.append(record)
+
+        heard = Heard(logging.DEBUG)
+        for logger in listened.values():
+            logger.addHandler(heard)
+        try:
+            render(self, config, files)
+        finally:
+            for logger in listened.values():
+                logger.removeHandler(heard)
+        links = getattr(self, "links_to_anchors", None)
+        if not said and (links is None or all(f is not None and files.get_file_from_path(f.src_uri) is f for f in links)):
+            used[name] = {"content": self.content, "toc": copy.deepcopy(self.toc), "title": self._title_from_render,
+                          "anchors": frozenset(self.present_anchor_ids or ()),
+                          "links": None if links is None else {f.src_uri: dict(v) for f, v in links.items()}}
+        return None
+
+    render_once._rendered_once = True
+    page_class.render = render_once
+    try:
+        yield True
+    finally:
+        page_class.render = render
+        RenderedPages.kept = used
 
 
 #: The engines, by the name the switch takes.
