@@ -144,12 +144,25 @@ def build_report(args: argparse.Namespace) -> None:
             say(f"done in {time.monotonic() - started:.1f} s")
             return
 
-    # 1. stage docs/
-    origin = site.stage_docs(docs, args.root / "docs" / "assets", staged)
-
+    # 1. stage docs/ (in the live preview, while the sources run: a copy waits on the disk, a
+    #    source on its kernel)
     # 2. the systems: a chapter generated for each model file without a source of its own;
     #    run (or reuse) every literate source
-    entries = run_sources(sources_dir, build / "cache", args, generated_sources, plan, common)
+    assets = args.root / "docs" / "assets"
+    if pool is None:
+        origin = site.stage_docs(docs, assets, staged)
+        entries = run_sources(sources_dir, build / "cache", args, generated_sources, plan, common)
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(1, thread_name_prefix="mdof-stage") as stager:
+            staging = stager.submit(site.stage_docs, docs, assets, staged)
+            try:
+                entries = run_sources(sources_dir, build / "cache", args, generated_sources, plan, common)
+            except BaseException:
+                staging.exception()  # waited for: the sources' error is the one said
+                raise
+            origin = staging.result()
 
     # 3. generated pages, downloads, the print pages and figures into build/docs (and figures/)
     generated: dict[str, dict[str, str]] = {}
@@ -201,7 +214,9 @@ def build_report(args: argparse.Namespace) -> None:
     try:
         site.run_engine(config, engine)
         stamp_path.unlink(missing_ok=True)
-        site.swap(tmp, site_dir)
+        # The previous site, in the live preview, is removed after the reload (a tenth of a
+        # second per thousand files): the edit's wait ends with the swap.
+        site.swap(tmp, site_dir, site.discard_later if pool is not None else None)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     cache.write_stamp(stamp_path, site_inputs, site_dir)

@@ -472,8 +472,11 @@ def run_engine(cfg: Any, engine: Any = None) -> None:
             raise BuildError(f"{engine.name} build failed: {type(exc).__name__}: {exc}") from None
 
 
-def swap(new: Path, target: Path) -> None:
-    """Put the folder ``new`` in place of ``target``: one atomic exchange where the OS allows it."""
+def swap(new: Path, target: Path, discard: Any = None) -> None:
+    """Put the folder ``new`` in place of ``target``: one atomic exchange where the OS allows it.
+    The previous ``target`` is removed by ``discard(path)`` (default: at once, ``shutil.rmtree``;
+    the live preview's builder removes it in the background, :func:`discard_later`)."""
+    discard = discard or shutil.rmtree
     if not target.exists():
         new.rename(target)
         return
@@ -485,14 +488,32 @@ def swap(new: Path, target: Path) -> None:
         AT_FDCWD, RENAME_EXCHANGE = -100, 2
         if renameat2(AT_FDCWD, os.fsencode(new), AT_FDCWD, os.fsencode(target), RENAME_EXCHANGE) != 0:
             raise OSError(ctypes.get_errno(), "renameat2")
-        shutil.rmtree(new)  # now holds the previous site
+        discard(new)  # now holds the previous site
         return
     except (OSError, AttributeError):
         pass
     old = new.with_name(f"{new.name}.old")
     target.rename(old)
     new.rename(target)
-    shutil.rmtree(old, ignore_errors=True)
+    discard(old)
+
+
+def discard_later(path: Path) -> Any:
+    """Remove the folder ``path`` in a thread of its own (returned): renamed first, beside it,
+    under a name of its own, so that a build starting meanwhile finds its own names free. The
+    thread is not a daemon, so a process that ends waits for it (nothing is left behind)."""
+    import itertools
+    import threading
+
+    for n in itertools.count():
+        gone = path.with_name(f"{path.name}.gone-{n}")
+        if not gone.exists():
+            break
+    path.rename(gone)
+    thread = threading.Thread(target=shutil.rmtree, args=(gone,), kwargs={"ignore_errors": True},
+                              name="mdof-discard", daemon=False)
+    thread.start()
+    return thread
 
 
 @contextlib.contextmanager
