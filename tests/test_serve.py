@@ -446,14 +446,25 @@ def counted(self, config, files):
     converted.append(self.file.src_uri)
     return real(self, config, files)
 Page.render = counted
+Index = engines._search_index()
+indexed = []
+real_add = Index.add_entry_from_context
+def counted_add(self, page):
+    indexed.append(page.file.src_uri)
+    return real_add(self, page)
+Index.add_entry_from_context = counted_add
+# the entries a page adds are those appended to the index's list while it is indexed
+relies["index"] = "self.entries = []" in inspect.getsource(Index.__init__) and "self.entries.append(" in inspect.getsource(Index)
 
 def built(name):
     converted.clear()
+    indexed.clear()
     out = tmp / name
     with engine.log() as warnings:
         site.run_engine(site.load_config(config, docs, out, False, engine=engine), engine)
-    pages = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*.html"))}
-    return {"converted": sorted(converted), "warned": len(warnings), "pages": pages}
+    pages = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*"))
+             if p.suffix == ".html" or p.name == "search_index.json"}
+    return {"converted": sorted(converted), "indexed": sorted(indexed), "warned": len(warnings), "pages": pages}
 
 first, again = built("first"), built("again")
 (docs / "second.md").write_text("# Second\n\n## Twice, edited\n\n## Twice\n\nBack [home](index.md#home).\n")
@@ -462,6 +473,8 @@ engines.RenderedPages.kept = {}
 cold = built("cold")
 print(json.dumps({"relies": relies, "installed_after": Page.render is counted,
                   "first": first["converted"], "again": again["converted"], "edited": edited["converted"],
+                  "indexed": [first["indexed"], again["indexed"], edited["indexed"]],
+                  "index": "search/search_index.json" in cold["pages"],
                   "warned": [first["warned"], again["warned"], edited["warned"]],
                   "same_again": first["pages"] == again["pages"], "same_cold": edited["pages"] == cold["pages"],
                   "changed": edited["pages"] != first["pages"]}))
@@ -471,9 +484,10 @@ print(json.dumps({"relies": relies, "installed_after": Page.render is counted,
 @pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
 def test_the_build_server_converts_again_only_the_pages_whose_markdown_changed(name, tmp_path):
     """The engine's build reuses a page converted by an earlier build of the process when its
-    Markdown, its place and every file's place are the same (mdof.report.engine.rendered_once):
-    the same bytes, the edited page converted again and giving a cold build's bytes, and a
-    page whose conversion warned (a link to a missing page) converted, and warning, every time."""
+    Markdown, its place and every file's place are the same (mdof.report.engine.rendered_once),
+    and its search entries when its HTML is the same (indexed_once): the same bytes, the edited
+    page converted and indexed again and giving a cold build's bytes, and a page whose
+    conversion warned (a link to a missing page) converted, and warning, every time."""
     import subprocess
     import sys
 
@@ -487,4 +501,8 @@ def test_the_build_server_converts_again_only_the_pages_whose_markdown_changed(n
     assert seen["again"] == ["index.md"]  # it links to a missing page: it warned, so it is not kept
     assert seen["edited"] == ["index.md", "second.md"]
     assert seen["warned"] == [1, 1, 1]
+    # the search index (Material's, indexed_once): a page parsed again only when it changed
+    # (the unchanged pages' entries reused) and the same index as a cold build's
+    # (the page converted again for its warning gave the same HTML: not parsed again)
+    assert seen["index"] and seen["indexed"] == [["index.md", "second.md"], [], ["second.md"]]
     assert seen["same_again"] and seen["changed"] and seen["same_cold"]

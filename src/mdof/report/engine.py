@@ -22,8 +22,9 @@ what the hooks take from it (:meth:`Engine.plugins`).
 A build of the engine installs, for its span only, what makes it faster without changing a
 byte (:func:`theme_listed_once`: the theme's files listed once per process; :func:`rendered_once`:
 a page whose Markdown and surroundings did not change since the last build of the process is not
-converted again, which the live preview's long-lived builder gains from); their tests check that
-the pinned engine still has what the patches rely on.
+converted again, nor, :func:`indexed_once`, parsed again for the search index, which the live
+preview's long-lived builder gains from); their tests check that the pinned engine and theme
+still have what the patches rely on.
 """
 
 from __future__ import annotations
@@ -140,7 +141,8 @@ class Engine:
         """The engine's build of a loaded configuration, in this process (every language: the
         i18n plugin builds the others from within it), with :func:`theme_listed_once`."""
         build = self.module("commands.build").build
-        with theme_listed_once(config.theme), rendered_once(self.module("structure.pages").Page, self.loggers):
+        with theme_listed_once(config.theme), rendered_once(self.module("structure.pages").Page, self.loggers), \
+                indexed_once(_search_index()):
             build(config)
 
 
@@ -300,6 +302,68 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
     finally:
         page_class.render = render
         RenderedPages.kept = used
+
+
+def _search_index() -> Any:
+    """The theme's search index (Material's ``SearchIndex``), or ``None`` when it is not there."""
+    try:
+        return importlib.import_module("material.plugins.search.plugin").SearchIndex
+    except (ImportError, AttributeError):
+        return None
+
+
+class IndexedPages:
+    """The search entries of the pages indexed in this process, kept for the next build.
+
+    The theme's search (Material's ``SearchIndex.add_entry_from_context``) parses each page's
+    HTML into its sections, a sixth of a build of this site; its entries are a function of the
+    page's ``content``, ``url``, ``title``, ``meta`` and table of contents, and of the index's
+    settings. Only the pages of the last build are kept (:func:`indexed_once`)."""
+
+    kept: dict[str, list[dict[str, Any]]] = {}
+
+
+def _toc_outline(items: Any) -> list:
+    return [(item.title, item.id, item.url, item.level, _toc_outline(item.children)) for item in items or []]
+
+
+@contextlib.contextmanager
+def indexed_once(index_class: Any) -> Iterator[bool]:
+    """A block within which ``index_class.add_entry_from_context`` (the theme's search index)
+    adds the entries it made for a page under the same key (:class:`IndexedPages`) without
+    parsing the page again, and keeps the new ones (put back after the block); yields whether
+    it was installed (not for ``None``, nor twice)."""
+    import copy
+    import hashlib
+
+    if index_class is None or "add_entry_from_context" not in vars(index_class) \
+            or getattr(index_class.add_entry_from_context, "_indexed_once", False):
+        yield False
+        return
+    add = index_class.add_entry_from_context
+    used: dict[str, list[dict[str, Any]]] = {}
+
+    def add_once(self: Any, page: Any) -> None:
+        settings = repr(sorted(self.config.items(), key=lambda kv: kv[0]))
+        head = repr((page.url, page.title, sorted(page.meta.items(), key=lambda kv: kv[0]), _toc_outline(page.toc),
+                     settings))
+        name = hashlib.sha256(head.encode() + b"\0" + (page.content or "").encode()).hexdigest()
+        kept = IndexedPages.kept.get(name)
+        if kept is None:
+            before = len(self.entries)
+            add(self, page)
+            kept = copy.deepcopy(self.entries[before:])
+        else:
+            self.entries.extend(copy.deepcopy(kept))
+        used[name] = kept
+
+    add_once._indexed_once = True
+    index_class.add_entry_from_context = add_once
+    try:
+        yield True
+    finally:
+        index_class.add_entry_from_context = add
+        IndexedPages.kept = used
 
 
 #: The engines, by the name the switch takes.
