@@ -506,3 +506,22 @@ def test_the_build_server_converts_again_only_the_pages_whose_markdown_changed(n
     # (the page converted again for its warning gave the same HTML: not parsed again)
     assert seen["index"] and seen["indexed"] == [["index.md", "second.md"], [], ["second.md"]]
     assert seen["same_again"] and seen["changed"] and seen["same_cold"]
+
+
+def test_the_previous_site_is_swapped_out_at_once_and_removed_in_the_background(tmp_path):
+    """The preview's swap (site.swap with site.discard_later): the new site is in place and the
+    temporary folder's name free when the swap returns; the previous site is gone once the
+    thread that removes it ends, nothing left beside them."""
+    import threading
+
+    from mdof.report import site
+
+    old, new = tmp_path / "site", tmp_path / ".site.tmp-1"
+    for folder, text in [(old, "old"), (new, "new")]:
+        (folder / "fbd").mkdir(parents=True)
+        (folder / "fbd" / "sistema_1.html").write_text(text)
+    site.swap(new, old, site.discard_later)
+    assert (old / "fbd" / "sistema_1.html").read_text() == "new" and not new.exists()
+    for thread in [t for t in threading.enumerate() if t.name == "mdof-discard"]:
+        thread.join(timeout=60)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["site"]
