@@ -7,8 +7,11 @@
   kernels ready (:class:`mdof.report.execute.KernelPool`: started, set up, the imports of
   sympy, numpy, scipy, matplotlib and mdof done), so that an edited source runs at once in a
   kernel of its own, which is then stopped and replaced in the background. The cache reruns only
-  the sources whose inputs changed and skips mkdocs when nothing on the site changed; the build
-  is the one ``make report`` runs (:func:`mdof.report.build.run`), so its bytes are the same;
+  the sources whose inputs changed and skips mkdocs when nothing on the site changed; the site
+  engine converts and indexes again only the pages whose text changed since its last build in
+  this process (:func:`mdof.report.engine.rendered_once`, :func:`~mdof.report.engine.indexed_once`);
+  ``docs/`` is staged while the sources run, and the previous ``site/`` removed after the swap;
+  the build is the one ``make report`` runs (:func:`mdof.report.build.run`), so its bytes are the same;
 * when anything under ``src/mdof/`` changed, the build server (and with it every kernel, which
   imported the old engine, and the builder's own modules) is replaced by a fresh one before
   the build: an edited engine is always the one used;
