@@ -525,3 +525,18 @@ def test_the_previous_site_is_swapped_out_at_once_and_removed_in_the_background(
     for thread in [t for t in threading.enumerate() if t.name == "mdof-discard"]:
         thread.join(timeout=60)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["site"]
+
+
+def test_a_page_is_converted_at_every_build_when_an_extension_reads_other_files(tmp_path):
+    """rendered_once reuses a conversion only when every Markdown extension is a function of the
+    page's text (engine.PURE_EXTENSIONS): the real configuration's are; with pymdownx.snippets,
+    whose included file can change under the same text, no page is reused."""
+    import shutil
+
+    from mdof.report.engine import ENGINES, _pure
+
+    shutil.copy(ROOT / "mkdocs.yml", tmp_path / "mkdocs.yml")
+    (tmp_path / "build" / "docs").mkdir(parents=True)  # the configuration's docs_dir
+    config = ENGINES["mkdocs"].load_config(str(tmp_path / "mkdocs.yml"))
+    assert _pure(config), config["markdown_extensions"]
+    assert not _pure({"markdown_extensions": [*config["markdown_extensions"], "pymdownx.snippets"]})

@@ -225,6 +225,22 @@ def _files_signature(files: Any) -> str:
     return digest.hexdigest()
 
 
+#: The Markdown extensions whose output is a function of the page's text and the files' places
+#: alone. One that reads something else (``pymdownx.snippets`` includes other files, whose edit
+#: leaves the page's text as it was) makes every page be converted at every build.
+PURE_EXTENSIONS = frozenset({
+    # Python-Markdown's own (the engine adds toc, tables and fenced_code to every configuration)
+    "abbr", "admonition", "attr_list", "codehilite", "def_list", "fenced_code", "footnotes", "md_in_html",
+    "meta", "nl2br", "sane_lists", "smarty", "tables", "toc", "wikilinks",
+    "pymdownx.arithmatex", "pymdownx.details", "pymdownx.highlight", "pymdownx.inlinehilite",
+    "pymdownx.superfences", "pymdownx.tabbed"})
+
+
+def _pure(config: Any) -> bool:
+    """Whether every Markdown extension of ``config`` is one of :data:`PURE_EXTENSIONS`."""
+    return all(isinstance(e, str) and e in PURE_EXTENSIONS for e in config["markdown_extensions"])
+
+
 @contextlib.contextmanager
 def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bool]:
     """A block within which ``page_class.render`` (the engine's ``Page``) reuses the conversion
@@ -260,7 +276,7 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
         return hashlib.sha256(head.encode() + page.markdown.encode()).hexdigest()
 
     def render_once(self: Any, config: Any, files: Any) -> None:
-        if self.markdown is None:
+        if self.markdown is None or not _pure(config):
             return render(self, config, files)
         name = key(self, config, files)
         kept = RenderedPages.kept.get(name)
