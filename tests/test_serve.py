@@ -418,3 +418,125 @@ def test_an_open_page_reloads_when_the_build_changes_in_chromium(preview, browse
         page.close()
     assert answers and all(status == 200 for status, _ in answers), answers
     assert sum(url.endswith("/fbd/sistema_1.html") for _, url in answers) >= 2
+
+
+# --- the pages the site engine converted, reused by the build server's next build ---------------
+
+RENDER_PROBE = r"""
+import inspect, json, logging, shutil, sys
+from pathlib import Path
+from mdof.report import engine as engines, site
+
+engine = engines.named(sys.argv[1])
+tmp = Path(sys.argv[2])
+Page = engine.module("structure.pages").Page
+code = inspect.getsource(Page.render)
+relies = {"render": "render" in vars(Page),
+          **{name: f"self.{name} =" in code for name in
+             ("content", "toc", "_title_from_render", "present_anchor_ids", "links_to_anchors")}}
+docs, config = tmp / "docs", tmp / "mkdocs.yml"
+docs.mkdir()
+(docs / "index.md").write_text("# Home\n\nSee [the second](second.md#twice) and [a third](third.md).\n")
+(docs / "second.md").write_text("# Second\n\n## Twice\n\n## Twice\n\nBack [home](index.md#home).\n")
+config.write_text("site_name: probe\ntheme: material\nuse_directory_urls: false\nmarkdown_extensions:\n  - toc:\n      permalink: true\n"
+                  "validation:\n  links:\n    not_found: warn\n    anchors: warn\n")
+converted = []
+real = Page.render
+def counted(self, config, files):
+    converted.append(self.file.src_uri)
+    return real(self, config, files)
+Page.render = counted
+Index = engines._search_index()
+indexed = []
+real_add = Index.add_entry_from_context
+def counted_add(self, page):
+    indexed.append(page.file.src_uri)
+    return real_add(self, page)
+Index.add_entry_from_context = counted_add
+# the entries a page adds are those appended to the index's list while it is indexed
+relies["index"] = "self.entries = []" in inspect.getsource(Index.__init__) and "self.entries.append(" in inspect.getsource(Index)
+
+def built(name):
+    converted.clear()
+    indexed.clear()
+    out = tmp / name
+    with engine.log() as warnings:
+        site.run_engine(site.load_config(config, docs, out, False, engine=engine), engine)
+    pages = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*"))
+             if p.suffix == ".html" or p.name == "search_index.json"}
+    return {"converted": sorted(converted), "indexed": sorted(indexed), "warned": len(warnings), "pages": pages}
+
+first, again = built("first"), built("again")
+(docs / "second.md").write_text("# Second\n\n## Twice, edited\n\n## Twice\n\nBack [home](index.md#home).\n")
+edited = built("edited")
+engines.RenderedPages.kept = {}
+cold = built("cold")
+print(json.dumps({"relies": relies, "installed_after": Page.render is counted,
+                  "first": first["converted"], "again": again["converted"], "edited": edited["converted"],
+                  "indexed": [first["indexed"], again["indexed"], edited["indexed"]],
+                  "index": "search/search_index.json" in cold["pages"],
+                  "warned": [first["warned"], again["warned"], edited["warned"]],
+                  "same_again": first["pages"] == again["pages"], "same_cold": edited["pages"] == cold["pages"],
+                  "changed": edited["pages"] != first["pages"]}))
+"""
+
+
+@pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
+def test_the_build_server_converts_again_only_the_pages_whose_markdown_changed(name, tmp_path):
+    """The engine's build reuses a page converted by an earlier build of the process when its
+    Markdown, its place and every file's place are the same (mdof.report.engine.rendered_once),
+    and its search entries when its HTML is the same (indexed_once): the same bytes, the edited
+    page converted and indexed again and giving a cold build's bytes, and a page whose
+    conversion warned (a link to a missing page) converted, and warning, every time."""
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-c", RENDER_PROBE, name, str(tmp_path)], capture_output=True, text=True,
+                            cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    assert all(seen["relies"].values()), seen["relies"]  # what the patch reads of the pinned engine's Page
+    assert seen["installed_after"]  # put back after each build: the counter installed by the probe is there
+    assert seen["first"] == ["index.md", "second.md"]
+    assert seen["again"] == ["index.md"]  # it links to a missing page: it warned, so it is not kept
+    assert seen["edited"] == ["index.md", "second.md"]
+    assert seen["warned"] == [1, 1, 1]
+    # the search index (Material's, indexed_once): a page parsed again only when it changed
+    # (the unchanged pages' entries reused) and the same index as a cold build's
+    # (the page converted again for its warning gave the same HTML: not parsed again)
+    assert seen["index"] and seen["indexed"] == [["index.md", "second.md"], [], ["second.md"]]
+    assert seen["same_again"] and seen["changed"] and seen["same_cold"]
+
+
+def test_the_previous_site_is_swapped_out_at_once_and_removed_in_the_background(tmp_path):
+    """The preview's swap (site.swap with site.discard_later): the new site is in place and the
+    temporary folder's name free when the swap returns; the previous site is gone once the
+    thread that removes it ends, nothing left beside them."""
+    import threading
+
+    from mdof.report import site
+
+    old, new = tmp_path / "site", tmp_path / ".site.tmp-1"
+    for folder, text in [(old, "old"), (new, "new")]:
+        (folder / "fbd").mkdir(parents=True)
+        (folder / "fbd" / "sistema_1.html").write_text(text)
+    site.swap(new, old, site.discard_later)
+    assert (old / "fbd" / "sistema_1.html").read_text() == "new" and not new.exists()
+    for thread in [t for t in threading.enumerate() if t.name == "mdof-discard"]:
+        thread.join(timeout=60)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["site"]
+
+
+def test_a_page_is_converted_at_every_build_when_an_extension_reads_other_files(tmp_path):
+    """rendered_once reuses a conversion only when every Markdown extension is a function of the
+    page's text (engine.PURE_EXTENSIONS): the real configuration's are; with pymdownx.snippets,
+    whose included file can change under the same text, no page is reused."""
+    import shutil
+
+    from mdof.report.engine import ENGINES, _pure
+
+    shutil.copy(ROOT / "mkdocs.yml", tmp_path / "mkdocs.yml")
+    (tmp_path / "build" / "docs").mkdir(parents=True)  # the configuration's docs_dir
+    config = ENGINES["mkdocs"].load_config(str(tmp_path / "mkdocs.yml"))
+    assert _pure(config), config["markdown_extensions"]
+    assert not _pure({"markdown_extensions": [*config["markdown_extensions"], "pymdownx.snippets"]})
