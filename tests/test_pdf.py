@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import functools
 import importlib.util
+import typing
 
 import pytest
 
@@ -26,11 +27,58 @@ def pdfs(real_build, browser, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def page_texts(pdfs):
-    """The text of every page of each PDF, extracted once for the module (pypdf reads a page in
-    tenths of a second: the two tests read the same pages)."""
+    """The text of every page of each PDF (from the one reading of each: ``reading``)."""
+    return [[sheet.text for sheet in reading(p)] for p in pdfs]
+
+
+class Sheet(typing.NamedTuple):
+    """One page of a PDF as the tests read it: its ``text`` (pypdf's), its ``pieces`` of text
+    ``[(text, size in pt, left, baseline)]`` (the font's size times the text and the
+    transformation matrices' vertical scale, rounded to 0.1 pt; where it starts and its baseline,
+    in points from the sheet's left edge and foot; pieces of only spaces left out) and its
+    ``marks`` (``page_marks``)."""
+
+    text: str
+    pieces: list[tuple[str, float, float, float]]
+    marks: list[tuple[float, float, str]]
+
+
+@functools.lru_cache(maxsize=None)
+def reading(pdf) -> list[Sheet]:
+    """Every page of ``pdf`` read once for all the tests of the run, in one pass over its content
+    stream: pypdf's text extraction parses the stream (the MathJax formulas make it large, a
+    million operators in 80 pages: the parse is most of the tenth of a second of CPU a page
+    takes), and its visitors see each piece of text and each operator on the way;
+    ``page_marks`` reads the same operators. The text, the type sizes and the marks were three
+    passes, 30 s of CPU for each PDF."""
     from pypdf import PdfReader
 
-    return [[page.extract_text() or "" for page in PdfReader(p).pages] for p in pdfs]
+    sheets = []
+    for page in PdfReader(pdf).pages:
+        pieces = []
+        step, marks = page_marks(page)
+        forms = [0]  # how deep in forms the operator is: the extraction reads their operators too
+
+        def before(op, args, cm, tm):
+            if not forms[0]:
+                step(op, args)
+            if op == b"Do":
+                forms[0] += 1
+
+        def after(op, args, cm, tm):
+            if op == b"Do":
+                forms[0] -= 1
+
+        def visit(text, cm, tm, font, size):
+            if not text.strip():
+                return
+            c, d = tm[2] * cm[0] + tm[3] * cm[2], tm[2] * cm[1] + tm[3] * cm[3]  # the vertical scale
+            pieces.append((text, round(size * (c * c + d * d) ** 0.5, 1), tm[4] * cm[0] + tm[5] * cm[2] + cm[4],
+                           tm[4] * cm[1] + tm[5] * cm[3] + cm[5]))
+
+        text = page.extract_text(visitor_operand_before=before, visitor_operand_after=after, visitor_text=visit)
+        sheets.append(Sheet(text or "", pieces, marks))
+    return sheets
 
 
 def report_config() -> dict:
@@ -207,30 +255,18 @@ def test_each_figure_number_names_one_figure_of_the_whole_pdf(page_texts):
         assert len(captions) >= 20 and len(captions) == len(set(captions)), captions
 
 
-@functools.lru_cache(maxsize=None)
 def text_measures(pdf, first: int = 2) -> tuple[dict[float, int], float]:
     """Of the text on the pages from ``first`` (0-based: after the cover and the table of
-    contents), read once per PDF for the tests that use it (pypdf takes tenths of a second a
-    page): ``{size in pt: characters}``, each size the font's size times the text and the
-    transformation matrices' vertical scale, rounded to 0.1 pt; and where the leftmost piece of
-    text starts, in mm from the sheet's left edge (the running header and the page numbers are
-    in the margin boxes above and below the column, inside its sides)."""
-    from pypdf import PdfReader
-
+    contents): ``{size in pt: characters}`` (each piece's size, ``Sheet``), and where the leftmost
+    piece of text starts, in mm from the sheet's left edge (the running header and the page
+    numbers are in the margin boxes above and below the column, inside its sides)."""
     sizes: dict[float, int] = {}
-    left = [float("inf")]
-
-    def visit(text, cm, tm, font, size):
-        if not text.strip():
-            return
-        c, d = tm[2] * cm[0] + tm[3] * cm[2], tm[2] * cm[1] + tm[3] * cm[3]  # the vertical scale
-        pt = round(size * (c * c + d * d) ** 0.5, 1)
-        sizes[pt] = sizes.get(pt, 0) + len(text.strip())
-        left[0] = min(left[0], tm[4] * cm[0] + tm[5] * cm[2] + cm[4])
-
-    for page in PdfReader(pdf).pages[first:]:
-        page.extract_text(visitor_text=visit)
-    return sizes, left[0] / 72 * 25.4
+    left = float("inf")
+    for sheet in reading(pdf)[first:]:
+        for text, pt, x, _ in sheet.pieces:
+            sizes[pt] = sizes.get(pt, 0) + len(text.strip())
+            left = min(left, x)
+    return sizes, left / 72 * 25.4
 
 
 def test_the_body_text_is_set_at_10_to_11_pt(pdfs):
@@ -272,14 +308,14 @@ def _times(a, b):
             a[4] * b[0] + a[5] * b[2] + b[4], a[4] * b[1] + a[5] * b[3] + b[5]]
 
 
-def page_marks(page, reader) -> list[tuple[float, float, str]]:
-    """``[(top, bottom, kind)]``, in points from the sheet's foot, of everything drawn on ``page``
-    that is not white: each piece of text (``"text"``: from its baseline a font's ascent up and
-    its descent down), each filled or stroked path and each image or form (``"drawing"``: a
-    figure is printed as a form, a formula and a table's rules as paths). The white rectangles
-    Chromium fills under the page are no content."""
-    from pypdf.generic import ContentStream
-
+def page_marks(page):
+    """``(step, marks)``: ``step(op, args)`` reads the next operator of ``page``'s content stream
+    (``reading`` hands them over in order, those of the page and not those inside a form), and
+    ``marks`` fills with ``[(top, bottom, kind)]``, in points from the sheet's foot, of
+    everything drawn on ``page`` that is not white: each piece of text (``"text"``: from its
+    baseline a font's ascent up and its descent down), each filled or stroked path and each image
+    or form (``"drawing"``: a figure is printed as a form, a formula and a table's rules as
+    paths). The white rectangles Chromium fills under the page are no content."""
     marks = []
     ctm, stack, path = [1, 0, 0, 1, 0, 0], [], []
     fill = stroke = (0.0,)
@@ -296,8 +332,12 @@ def page_marks(page, reader) -> list[tuple[float, float, str]]:
     def numbers(args):
         return tuple(float(a) for a in args) if all(isinstance(a, (int, float)) for a in args) else None
 
-    for args, op in ContentStream(page.get_contents(), reader).operations:
-        if op == b"q":
+    def step(op, args):
+        nonlocal ctm, path, fill, stroke, tm, line, size, leading
+        if op in (b"m", b"l", b"c", b"v", b"y"):  # first: a formula's outlines are most of the operators
+            values = [float(a) for a in args]
+            path += zip(values[0::2], values[1::2])
+        elif op == b"q":
             stack.append((ctm, fill, stroke))
         elif op == b"Q":
             ctm, fill, stroke = stack.pop()
@@ -307,9 +347,6 @@ def page_marks(page, reader) -> list[tuple[float, float, str]]:
             fill = numbers(args) or fill
         elif op in (b"RG", b"G", b"SC", b"SCN"):
             stroke = numbers(args) or stroke
-        elif op in (b"m", b"l", b"c", b"v", b"y"):
-            values = [float(a) for a in args]
-            path += list(zip(values[0::2], values[1::2]))
         elif op == b"re":
             x, y, w, h = (float(a) for a in args)
             path += [(x, y), (x + w, y + h)]
@@ -342,7 +379,8 @@ def page_marks(page, reader) -> list[tuple[float, float, str]]:
             else:
                 y = ys(ctm, [(0, 0), (1, 1), (0, 1), (1, 0)])
             marks.append((max(y), min(y), "drawing"))
-    return marks
+
+    return step, marks
 
 
 def page_bands(marks, gap: float = 1.0) -> list[list]:
@@ -360,28 +398,23 @@ def page_bands(marks, gap: float = 1.0) -> list[list]:
 
 
 def sheets(pdf):
-    """``(body_top, body_bottom, [bands of each sheet's body], reader)``: the body is what lies
+    """``(body_top, body_bottom, [bands of each sheet's body], [Sheet])``: the body is what lies
     between the running header and the foot line (the same place on every sheet: the bands that
     are highest and lowest on every sheet but the cover), its top and bottom the highest and
     lowest any sheet's body reaches (a full sheet's)."""
-    from pypdf import PdfReader
-
-    reader = PdfReader(pdf)
-    every = [page_bands(page_marks(page, reader)) for page in reader.pages]
+    read = reading(pdf)
+    every = [page_bands(sheet.marks) for sheet in read]
     header = min(round(bands[0][0]) for bands in every[1:])
     foot = max(round(bands[-1][1]) for bands in every[1:])
     bodies = [[b for b in bands if round(b[0]) < header and round(b[1]) > foot] for bands in every]
     top = max(b[0] for bands in bodies for b in bands)
     bottom = min(b[1] for bands in bodies for b in bands)
-    return top, bottom, bodies, reader
+    return top, bottom, bodies, read
 
 
-def baselines(page) -> list[tuple[float, str]]:
+def baselines(sheet) -> list[tuple[float, str]]:
     """``[(baseline, words)]`` of the text of a sheet, in points from its foot."""
-    found = []
-    page.extract_text(visitor_text=lambda text, cm, tm, font, size: found.append(
-        (tm[4] * cm[1] + tm[5] * cm[3] + cm[5], text)) if text.strip() else None)
-    return found
+    return [(y, text) for text, _, _, y in sheet.pieces]
 
 
 def leading_item(bands, words, top, height):
@@ -436,7 +469,7 @@ def test_every_sheet_is_at_least_half_full_or_says_why_not(real_build, pdfs, lan
     pdf = pdfs[index]
     starts = load("make_pdf").destinations(pdf)
     firsts = {starts[anchor] for _, anchor in print_parts(real_build, lang)}
-    top, bottom, bodies, reader = sheets(pdf)
+    top, bottom, bodies, read = sheets(pdf)
     height = top - bottom
     short = []
     for number, bands in enumerate(bodies, 1):
@@ -446,7 +479,7 @@ def test_every_sheet_is_at_least_half_full_or_says_why_not(real_build, pdfs, lan
         full = (top - reaches) / height
         if full >= 0.5:
             continue
-        item, what = leading_item(bodies[number], baselines(reader.pages[number]), top, height)
+        item, what = leading_item(bodies[number], baselines(read[number]), top, height)
         if item and item + 0.05 * height > reaches - bottom:  # the item's margins: 5 % of the sheet
             continue
         short.append(f"{pdf.name} p. {number}: {full:.0%} full, {reaches - bottom:.0f} pt left; "
