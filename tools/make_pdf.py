@@ -159,34 +159,45 @@ def print_pdfs(site: Path, out: Path, browser=None) -> list[Path]:
 
 
 def _print(browser, base: str, out: Path) -> list[Path]:
-    written = []
-    for lang in LANGUAGES:
-        started = time.monotonic()
-        page = browser.new_page()
-        # The print page holds the whole report: on a busy machine it loads in tens of seconds.
-        page.set_default_navigation_timeout(180_000)
-        page.goto(base + ("print.html" if lang == DEFAULT else f"{lang}/print.html"), wait_until="load")
-        page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=60000)
-        page.evaluate("MathJax.startup.promise")  # MathJax 4: settles once every formula is typeset
-        page.evaluate(TITLE)
-        page.emulate_media(media="print")
-        page.evaluate(SECTIONS)
-        target = out / f"report-{lang}.pdf"
-        # Two passes: the first finds the sheet each part and section starts on, the second
-        # prints the table of contents and the references with those page numbers (same
-        # layout: the numbers take the placeholders' room).
-        entries = page.evaluate(TOC_ENTRIES)
-        word = i18n.word("chapter", "print_page_ref", lang)
-        references = page.evaluate(REFERENCES, [word, None])
-        page.pdf(path=str(target), **PDF_OPTIONS)
-        page.evaluate(TOC_NUMBERS, toc_pages(target, entries))
-        page.evaluate(REFERENCES, [word, toc_pages(target, references)])
-        page.pdf(path=str(target), **PDF_OPTIONS)
-        page.close()
-        print(f"pdf: {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target} "
-              f"({time.monotonic() - started:.1f} s)", flush=True)
-        written.append(target)
-    return written
+    # Every language's print page is opened first: each loads and typesets in a renderer of its
+    # own while the one before is printed (the load and MathJax are half of a language's time,
+    # the two prints the rest).
+    started = time.monotonic()
+    pages = []
+    try:
+        for lang in LANGUAGES:
+            page = browser.new_page()
+            pages.append(page)
+            page.goto(base + ("print.html" if lang == DEFAULT else f"{lang}/print.html"), wait_until="commit",
+                      timeout=180_000)
+        return [_print_page(page, lang, out, started) for page, lang in zip(pages, LANGUAGES)]
+    finally:
+        for page in pages:
+            page.close()
+
+
+def _print_page(page, lang: str, out: Path, started: float) -> Path:
+    # The print page holds the whole report: on a busy machine it loads in tens of seconds.
+    page.wait_for_load_state("load", timeout=180_000)
+    page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=60000)
+    page.evaluate("MathJax.startup.promise")  # MathJax 4: settles once every formula is typeset
+    page.evaluate(TITLE)
+    page.emulate_media(media="print")
+    page.evaluate(SECTIONS)
+    target = out / f"report-{lang}.pdf"
+    # Two passes: the first finds the sheet each part and section starts on, the second
+    # prints the table of contents and the references with those page numbers (same
+    # layout: the numbers take the placeholders' room).
+    entries = page.evaluate(TOC_ENTRIES)
+    word = i18n.word("chapter", "print_page_ref", lang)
+    references = page.evaluate(REFERENCES, [word, None])
+    page.pdf(path=str(target), **PDF_OPTIONS)
+    page.evaluate(TOC_NUMBERS, toc_pages(target, entries))
+    page.evaluate(REFERENCES, [word, toc_pages(target, references)])
+    page.pdf(path=str(target), **PDF_OPTIONS)
+    print(f"pdf: {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target} "
+          f"({time.monotonic() - started:.1f} s)", flush=True)
+    return target
 
 
 def main(argv: list[str] | None = None) -> int:
