@@ -144,7 +144,6 @@ def test_every_page_in_the_browser(browser, server, lang):
     """Every page of ``lang`` at 1280 px, as the census saw it (loaded, every formula typeset)."""
     _, site = server
     census = seen(browser, server, [(lang, 1280)])[(lang, 1280)]
-    base = census["base"]  # the server of the worker that saw it
     other = "en" if lang == "es" else "es"
     pages = pages_of(site, lang)
     assert len(pages) >= 14
@@ -152,6 +151,7 @@ def test_every_page_in_the_browser(browser, server, lang):
     shots = []
     for record in census["pages"]:
         rel, errors, requests, math = record["page"], record["errors"], record["requests"], record["math"]
+        base = record["base"]  # the server of the worker that saw it
         assert not errors, (rel, errors)
         assert math["typeset"] == math["blocks"] and math["errors"] == 0 and not math["raw"], (rel, math)
         images = record["images"]

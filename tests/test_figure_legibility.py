@@ -83,7 +83,7 @@ def measure_screens(browser, server, widths=WIDTHS, langs=LANGUAGES) -> dict[int
             assert [r["page"] for r in unit["pages"]] == pages_of(site, lang)
             for record in unit["pages"]:
                 if not record["page"].endswith("print.html"):
-                    found[width] += smallest_words(record["placed"], site, unit["base"], record["page"])
+                    found[width] += smallest_words(record["placed"], site, record["base"], record["page"])
     return found
 
 
