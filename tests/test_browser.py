@@ -9,8 +9,9 @@ browser is a failure: .ci/run installs it.
 
 One Chromium serves every browser test of a worker (the ``browser`` fixture of
 tests/conftest.py), and each page is loaded and typeset once per language and width for all of
-them (the census, tests/census.py): the tests here, in test_legibility and in
-test_figure_legibility assert on what it saw. A test that acts on a page (searching, opening it
+them (the census, tests/census.py; the print page, whose formulas do not depend on the width,
+once on screen and read at each width, and once in print media): the tests here, in
+test_legibility and in test_figure_legibility assert on what it saw. A test that acts on a page (searching, opening it
 from disk) opens its own.
 """
 from __future__ import annotations
@@ -62,7 +63,8 @@ PAGE_TIMEOUT = 120_000
 class _Browser:
     """The browser, whose pages wait up to :data:`PAGE_TIMEOUT` for a navigation or an action,
     with what it has seen of the site (tests/census.py): ``folder`` is the run's folder, where
-    the census is shared by the pytest-xdist workers, and ``census`` what this worker has read."""
+    the census is shared by the pytest-xdist workers, and ``census`` the visits this worker has
+    read."""
 
     def __init__(self, browser, folder: Path):
         self._browser = browser
