@@ -5,6 +5,9 @@ has what the patch relies on, or when the patch's effect is no longer seen.
 * the figures' shared cache of parsed mathtext (matplotlib's ``MathTextParser._parse_cached``,
   :func:`mdof.draw.svg.share_mathtext`), installed by a figure saved into the build's store and
   by the live preview's replay of the labels;
+* the figures' shared cache of laid-out text (matplotlib's ``Text._get_layout``,
+  :func:`mdof.draw.text_layout.shared_text_layout`), installed by the figures of a build for
+  the span of each ``figure(...)``;
 * the theme's files listed once per process (the site engine's ``Theme.get_env`` and
   ``Files.add_files_from_theme``, :func:`mdof.report.engine.theme_listed_once`), installed by
   the engine's build.
@@ -83,6 +86,92 @@ def test_a_figure_of_a_build_installs_the_shared_cache(tmp_path, monkeypatch):
         assert (tmp_path / "store" / "mathtext" / "patches.json").is_file()
     finally:
         svg.unshare_mathtext()
+
+
+#: The names matplotlib's ``Text._get_layout`` reads, which the shared layout's key covers (see
+#: mdof.draw.text_layout): a name read that is not here may be something the key misses.
+LAYOUT_READS = ["Bbox", "_find_fonts_by_props", "_fontproperties", "_get_font_height_metrics",
+                "_get_multialignment", "_get_text_metrics_with_cache", "_get_wrapped_text", "_ha_for_angle",
+                "_horizontalalignment", "_linespacing", "_preprocess_math", "_rotate_point", "_va_for_angle",
+                "_verticalalignment", "append", "dpi", "fontManager", "from_bounds", "functools", "get_figure",
+                "get_font", "get_rotation", "get_rotation_mode", "get_sfnt_table", "get_size_in_points",
+                "get_usetex", "hasattr", "itertools", "len", "list", "max", "min", "partial", "split",
+                "starmap", "zip"]
+
+
+def test_the_shared_text_layout_relies_on_what_matplotlib_has(tmp_path):
+    from matplotlib import rc_context
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.backends.backend_mixed import MixedModeRenderer
+    from matplotlib.backends.backend_svg import RendererSVG
+    from matplotlib.figure import Figure
+    from matplotlib.text import Text
+
+    from mdof.draw import svg, text_layout
+
+    original = vars(Text)["_get_layout"]
+    # what the patch relies on: the layout of a text is relative to its anchor (the extent adds the
+    # position after it), reads only what the key covers, and an SVG renderer measures text by
+    # its outlines at 72 dpi whatever the figure's dpi (so the kind alone keys it), through a
+    # mixed renderer that hands every measurement on to the renderer it holds
+    assert list(inspect.signature(original).parameters) == ["self", "renderer"]
+    assert sorted(original.__code__.co_names) == LAYOUT_READS
+    assert {"_get_layout", "get_unitless_position", "translated"} <= set(Text.get_window_extent.__code__.co_names)
+    assert RendererSVG.get_text_width_height_descent.__code__.co_names == ("_text2path", "get_text_width_height_descent")
+    assert MixedModeRenderer.__getattr__.__code__.co_names == ("getattr", "_renderer")
+    assert all(getattr(Text, name) for name in text_layout.READS)
+    plain = svg.save_svg(labelled_figure(), tmp_path / "plain.svg", svg_id="f").read_bytes()
+
+    def extents():  # one text, and the same words and look elsewhere, under two sets of fonts
+        fig = Figure()
+        r = FigureCanvasAgg(fig).get_renderer()
+        seen = [fig.text(0.2, y, r"pared $k_{1}$", fontsize=11).get_window_extent(r).bounds for y in (0.2, 0.6)]
+        with rc_context({"font.sans-serif": ["DejaVu Serif"]}):
+            seen.append(fig.text(0.2, 0.4, r"pared $k_{1}$", fontsize=11).get_window_extent(r).bounds)
+        return seen
+
+    before = extents()
+    with text_layout.shared_text_layout() as installed:
+        assert installed and vars(Text)["_get_layout"] is not original
+        with text_layout.shared_text_layout() as again:
+            assert not again  # a block within: the outer one's cache
+        inside = extents()
+        laid_out, reused = text_layout.layout_counts()
+        assert (laid_out, reused) == (2, 1)  # the second text reused the first one's layout, not the serif one
+        shared = svg.save_svg(labelled_figure(), tmp_path / "shared.svg", svg_id="f").read_bytes()
+        assert text_layout.layout_counts()[1] > reused  # the tight box's layouts, reused by the drawing
+    assert vars(Text)["_get_layout"] is original and text_layout.layout_counts() is None  # removed after
+    assert inside == before and before[2] != before[0]  # the same extents, and the fonts' change seen
+    assert shared == plain  # the same bytes with it and without it
+
+
+def test_a_figure_of_a_build_lays_its_text_out_once(tmp_path, monkeypatch):
+    from matplotlib.text import Text
+
+    from mdof.draw import svg
+    from mdof.report import literate
+
+    original = vars(Text)["_get_layout"]
+    seen = []
+
+    def drawn(lang):
+        seen.append(vars(Text)["_get_layout"] is original)
+        return labelled_figure()
+
+    monkeypatch.setenv(literate.ENV_FIGURES, str(tmp_path / "figures"))
+    monkeypatch.setenv(literate.ENV_STEM, "patches")
+    try:
+        literate.figure("outside", drawn, caption="x")
+        monkeypatch.setenv(literate.ENV_SVG_STORE, str(tmp_path / "store"))
+        literate.figure("inside", drawn, caption="x")
+    finally:
+        svg.unshare_mathtext()
+    assert seen == [True, True, False, False]  # not outside a build; in a build, for each language
+    assert vars(Text)["_get_layout"] is original  # and only for the span of the figure
+    for lang in ("es", "en"):  # the same bytes either way (the ids are the figure's name's)
+        outside = (tmp_path / "figures" / "patches" / f"outside.{lang}.svg").read_text()
+        inside = (tmp_path / "figures" / "patches" / f"inside.{lang}.svg").read_text()
+        assert inside == outside.replace("patches-outside-", "patches-inside-")
 
 
 THEME_PROBE = """

@@ -109,26 +109,39 @@ def figure(
             return save_svg(fig, folder / f"{name}{variant}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}{variant.replace('.', '-')}",
                             store=store, context=context)
 
-    wide = {lang: save(lang, "", layouts) for lang in LANGUAGES}
-    # One decision for every language (the pages of both say the same): a figure wider than a
-    # phone's page in any language gets its narrow arrangement in each.
-    narrow = _wider_than_a_phone(wide.values())
-    for lang in LANGUAGES:
-        if narrow:
-            save(lang, ".narrow", narrow_layouts)
-        _emit(
-            f'<figure markdown="span">\n'
-            f'{_images(name, stem, lang, _alt(captions[lang]), width, narrow)}\n'
-            # The figure's number comes from the builder, page by page (mdof.report.numbering).
-            f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
-            f"</figure>",
-            lang,
-        )
+    # Within a build, a text laid out once (a label, a tick's number) is not laid out again for
+    # the other saves of the figure (mdof.draw.text_layout: the same bytes).
+    with _shared_text_layout(bool(kept)):
+        wide = {lang: save(lang, "", layouts) for lang in LANGUAGES}
+        # One decision for every language (the pages of both say the same): a figure wider than a
+        # phone's page in any language gets its narrow arrangement in each.
+        narrow = _wider_than_a_phone(wide.values())
+        for lang in LANGUAGES:
+            if narrow:
+                save(lang, ".narrow", narrow_layouts)
+            _emit(
+                f'<figure markdown="span">\n'
+                f'{_images(name, stem, lang, _alt(captions[lang]), width, narrow)}\n'
+                # The figure's number comes from the builder, page by page (mdof.report.numbering).
+                f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
+                f"</figure>",
+                lang,
+            )
     if kept:  # the labels parsed so far, for the live preview's next kernels
         from mdof.draw.svg import recorded_mathtext
         from mdof.report.cache import write_whole
 
         write_whole(mathtext_record(kept, stem), recorded_mathtext().encode())
+
+
+def _shared_text_layout(build: bool):
+    """The build's cache of laid-out text (:func:`mdof.draw.text_layout.shared_text_layout`), or
+    nothing outside a build."""
+    if not build:
+        return contextlib.nullcontext()
+    from mdof.draw.text_layout import shared_text_layout
+
+    return shared_text_layout()
 
 
 def _wider_than_a_phone(svgs) -> bool:
