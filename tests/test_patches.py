@@ -159,7 +159,7 @@ def test_a_figure_of_a_build_lays_its_text_out_once(tmp_path, monkeypatch):
         return labelled_figure()
 
     monkeypatch.setenv(literate.ENV_FIGURES, str(tmp_path / "figures"))
-    monkeypatch.setenv(literate.ENV_STEM, "patches")
+    monkeypatch.setenv(literate.ENV_STEM, "patches-layout")
     try:
         literate.figure("outside", drawn, caption="x")
         monkeypatch.setenv(literate.ENV_SVG_STORE, str(tmp_path / "store"))
@@ -169,9 +169,9 @@ def test_a_figure_of_a_build_lays_its_text_out_once(tmp_path, monkeypatch):
     assert seen == [True, True, False, False]  # not outside a build; in a build, for each language
     assert vars(Text)["_get_layout"] is original  # and only for the span of the figure
     for lang in ("es", "en"):  # the same bytes either way (the ids are the figure's name's)
-        outside = (tmp_path / "figures" / "patches" / f"outside.{lang}.svg").read_text()
-        inside = (tmp_path / "figures" / "patches" / f"inside.{lang}.svg").read_text()
-        assert inside == outside.replace("patches-outside-", "patches-inside-")
+        outside = (tmp_path / "figures" / "patches-layout" / f"outside.{lang}.svg").read_text()
+        inside = (tmp_path / "figures" / "patches-layout" / f"inside.{lang}.svg").read_text()
+        assert inside == outside.replace("patches-layout-outside-", "patches-layout-inside-")
 
 
 THEME_PROBE = """
