@@ -189,25 +189,33 @@ def figure_key(fig, svg_id: str, context: str = "") -> str | None:
     >>> figure_key(drawn(1), "a") == figure_key(drawn(2), "a")
     False
     """
+    import copyreg
     import hashlib
     import io
     import pickle
 
     from matplotlib.transforms import TransformNode
 
-    class Canonical(pickle.Pickler):
-        def reducer_override(self, obj):
-            if isinstance(obj, TransformNode):
-                # A transform's state keys its parents by id(): memory addresses, different in
-                # every process. Their order (that of construction) is what stays.
-                state = obj.__getstate__()
-                state["_parents"] = list(state.get("_parents", {}).values())
-                return object.__new__, (type(obj),), state
-            return NotImplemented
+    def canonical(obj):
+        # A transform's state keys its parents by id(): memory addresses, different in every
+        # process. Their order (that of construction) is what stays.
+        state = obj.__getstate__()
+        state["_parents"] = list(state.get("_parents", {}).values())
+        return object.__new__, (type(obj),), state
 
+    # By type, in the pickler's own table (looked up in C): a hook asked about every object of
+    # a figure (some 2 500) took a fifth of the key's time; the stream is the same.
+    kinds, found = [TransformNode], {TransformNode}
+    for kind in kinds:
+        for sub in kind.__subclasses__():
+            if sub not in found:
+                found.add(sub)
+                kinds.append(sub)
     buffer = io.BytesIO()
+    pickler = pickle.Pickler(buffer, protocol=5)
+    pickler.dispatch_table = {**copyreg.dispatch_table, **{kind: canonical for kind in kinds}}
     try:
-        Canonical(buffer, protocol=5).dump(fig)
+        pickler.dump(fig)
     except Exception:  # noqa: BLE001 - anything unpicklable: no key, the figure is saved
         return None
     digest = hashlib.sha256(f"mdof-svg {KEY_VERSION}\n{matplotlib.__version__}\n{svg_id}\n{context}\n"
