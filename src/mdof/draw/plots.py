@@ -523,8 +523,11 @@ def place_legend(ax, top, handles: list, **style):
     r = renderer(ax.figure)
     points = drawn_points(ax)
     notes = [t.get_window_extent(r) for a in {ax, *ax.get_shared_x_axes().get_siblings(ax)} for t in a.texts]
+    # One legend, moved from place to place: its box is the same wherever it goes (a legend
+    # made anew at each place measured every entry again; the one kept is the same, to the byte).
+    legend = top.legend(handles=handles, loc=INSIDE[0], **style)
     for loc in INSIDE:
-        legend = top.legend(handles=handles, loc=loc, **style)
+        legend.set_loc(loc)
         box = legend.get_window_extent(r)
         if not covers(box, points) and not any(box.overlaps(n) for n in notes):
             return legend
