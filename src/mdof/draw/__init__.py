@@ -51,7 +51,9 @@ One module per concern:
 * :mod:`~mdof.draw.sketches` — how each kind of joint, element and load is drawn (one
   registered function per kind: the engine holds no drawing);
 * :mod:`~mdof.draw.schematic`, :mod:`~mdof.draw.free_body`, :mod:`~mdof.draw.plots`,
-  :mod:`~mdof.draw.svg` — the figures themselves and their saving.
+  :mod:`~mdof.draw.svg` — the figures themselves and their saving;
+* :mod:`~mdof.draw.text_layout` — one cache of laid-out text for the saves of a figure in a
+  build (a scoped patch of matplotlib, the same bytes).
 
 Drawing hints come from the model file's ``drawing:`` section::
 
