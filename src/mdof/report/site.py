@@ -21,6 +21,7 @@ import contextlib
 import hashlib
 import json
 import html
+import functools
 import os
 import re
 import shutil
@@ -476,7 +477,8 @@ def swap(new: Path, target: Path, discard: Any = None) -> None:
     """Put the folder ``new`` in place of ``target``: one atomic exchange where the OS allows it.
     The previous ``target`` is removed by ``discard(path)`` (default: at once, ``shutil.rmtree``;
     the live preview's builder removes it in the background, :func:`discard_later`)."""
-    discard = discard or shutil.rmtree
+    if discard is None:  # the new site is in place: a file of the old one that resists is no failure
+        discard = functools.partial(shutil.rmtree, ignore_errors=True)
     if not target.exists():
         new.rename(target)
         return
