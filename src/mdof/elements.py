@@ -39,11 +39,13 @@ law (:data:`REGISTRY`); its keys say its path.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Any, ClassVar
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
+from . import polynomial
 from .forces import Force
 from .keys import EXPRESSION, NAME_PAIR, PAIR, TEXT, Case, Entry, Variants
 from .kinematics import expand
@@ -277,7 +279,12 @@ class LinearSpring(Law):
 
     def potential(self, element, model):
         δ = element.deformation(model)
-        return expand(element.preload * δ + element.coefficient * δ ** 2 / 2)
+        P, k, d = (polynomial.poly(x) for x in (element.preload, element.coefficient, δ))
+        if P is None or k is None or d is None:
+            return expand(element.preload * δ + element.coefficient * δ ** 2 / 2)
+        # Multiplied out as polynomials: the same expression, no intermediate sums built.
+        V = polynomial.mul(P, d)
+        return polynomial.expr(polynomial.add_to(V, polynomial.mul(k, polynomial.mul(d, d)), Fraction(1, 2)))
 
 
 class ViscousDamper(Law):

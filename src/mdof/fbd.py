@@ -42,7 +42,7 @@ from functools import cached_property
 import sympy as sp
 
 from .forces import Force
-from .kinematics import expand
+from .kinematics import expand, expanded_derivative
 from .model import ModelError, cross, derivative
 from .numeric import numeric_points
 from .routes import Route
@@ -101,7 +101,7 @@ class EquationOfMotion:
 
 
 def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
-    return expand(derivative(expr, s))
+    return expanded_derivative(expr, s)
 
 
 class FreeBodyMethod(Route):

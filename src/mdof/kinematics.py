@@ -20,6 +20,8 @@ from __future__ import annotations
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
+from . import polynomial
+
 t = sp.Symbol("t", real=True)
 
 
@@ -109,52 +111,42 @@ def expand(e):
     """``sympy.expand(e)``, faster on polynomials: a sum of products of numbers, symbols, positive
     integer powers and sines, cosines or inputs of plain symbols (most of a derivation's
     expressions). One already expanded is given back at once (none of expand's hints has anything
-    to do); another such polynomial is multiplied out term by term. An expanded polynomial has one
-    form in sympy (a sum of distinct monomials), so both give what ``sympy.expand`` gives;
-    anything else goes to ``sympy.expand``."""
+    to do); another such polynomial is multiplied out by :mod:`mdof.polynomial`, which builds the
+    one form an expanded polynomial has in sympy (a sum of distinct monomials), so both give what
+    ``sympy.expand`` gives; anything else goes to ``sympy.expand``."""
     if isinstance(e, sp.Basic):
         if _expanded(e):
             return e
-        terms = _monomials(e)
-        if terms is not None:
-            out = sp.Add(*terms)
-            if _expanded(out):
-                return out
+        p = polynomial.poly(e)
+        if p is not None:
+            return polynomial.expr(p)
     return sp.expand(e)
 
 
-def _monomials(e: sp.Basic) -> list | None:
-    """The monomials of a polynomial multiplied out (not yet summed), or None for anything else."""
-    if e.is_Add:
-        out = []
-        for a in e.args:
-            terms = _monomials(a)
-            if terms is None:
-                return None
-            out.extend(terms)
-        return out
-    if e.is_Mul:
-        out = [sp.S.One]
-        for a in e.args:
-            terms = _monomials(a)
-            if terms is None:
-                return None
-            out = [x * y for x in out for y in terms]
-        return out
-    if e.is_Pow:
-        n = e.exp
-        if not (n.is_Integer and 0 < n <= 8):
-            return None
-        base = _monomials(e.base)
-        if base is None:
-            return None
-        if len(base) == 1:
-            return [e] if _expanded_factor(e) else None
-        out = [sp.S.One]
-        for _ in range(int(n)):
-            out = list(sp.Add.make_args(sp.Add(*[x * y for x in out for y in base])))
-        return out
-    return [e] if _expanded_factor(e) else None
+def expanded_derivative(e: sp.Expr, s: sp.Symbol) -> sp.Expr:
+    """``expand(derivative(e, s))``, a polynomial e differentiated term by term in
+    :mod:`mdof.polynomial` (the same expression: an expanded polynomial has one form)."""
+    if s not in e.free_symbols:
+        return sp.S.Zero
+    p = polynomial.poly(e)
+    if p is not None:
+        d = polynomial.derivative(p, s)
+        if d is not None:
+            return polynomial.expr(d)
+    return expand(derivative(e, s))
+
+
+def expanded_sum_derivative(terms: list[sp.Expr], s: sp.Symbol) -> sp.Expr:
+    """``expand(Σ derivative(term, s))``: the polynomial terms' derivatives added as
+    polynomials, one sympy expression built at the end."""
+    total: dict = {}
+    for e in terms:
+        p = polynomial.poly(e)
+        d = None if p is None else polynomial.derivative(p, s)
+        if d is None:
+            return expand(sp.Add(*[derivative(x, s) for x in terms]))
+        polynomial.add_to(total, d)
+    return polynomial.expr(total)
 
 
 def _expanded(e: sp.Basic) -> bool:
@@ -182,6 +174,18 @@ def _plain_function(e: sp.Basic) -> bool:
     return (type(e) in _TRIG or isinstance(e, AppliedUndef)) and all(a.is_Symbol for a in e.args)
 
 
+def expanded_combination(pairs: list[tuple[int, sp.Expr]]) -> sp.Expr:
+    """``expand(Σ c·e)`` over (whole number c, expression e): polynomials added as such, one
+    sympy expression built at the end."""
+    total: dict = {}
+    for c, e in pairs:
+        p = polynomial.poly(e)
+        if p is None:
+            return expand(sp.Add(*[c * e for c, e in pairs]))
+        polynomial.add_to(total, p, c)
+    return polynomial.expr(total)
+
+
 def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.Matrix, sp.Matrix]:
     """Rows linear in the accelerations, ``row_i = Σ_j M_ij q̈_j − f_i``, as (M, f)."""
     n = len(qdd)
@@ -190,8 +194,17 @@ def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.M
     column = {s: j for j, s in enumerate(qdd)}
     for i, row in enumerate(rows):
         # Only the accelerations the row holds (a chain's row holds two or three of n).
-        for j in sorted(column[s] for s in row.free_symbols if s in column):
-            M[i, j] = expand(derivative(row, qdd[j]))
+        held = sorted(column[s] for s in row.free_symbols if s in column)
+        p = polynomial.poly(row)
+        if p is not None and all(g.is_Symbol or not (g.free_symbols & zero.keys()) for m in p for g, _ in m):
+            # A polynomial whose accelerations are factors of its monomials: each M_ij its
+            # derivative, f_i minus the monomials free of them (row.xreplace(q̈ = 0)).
+            for j in held:
+                M[i, j] = polynomial.expr(polynomial.derivative(p, qdd[j]))
+            f[i] = polynomial.expr({m: -c for m, c in p.items() if not any(g in zero for g, _ in m)})
+            continue
+        for j in held:
+            M[i, j] = expanded_derivative(row, qdd[j])
         f[i] = expand(-row.xreplace(zero))
     return M, f
 
@@ -247,6 +260,34 @@ class Kinematics:
         rates = self._rates()
         for _, s, rate in sorted(rates[s] for s in free if s in rates):
             out += derivative(expr, s) * rate
+        return out
+
+    def dt_expanded(self, expr):
+        """``expand(dt(expr))``: for a polynomial of q and q̇ without t, the chain rule taken in
+        :mod:`mdof.polynomial` (the same expression, built once)."""
+        if isinstance(expr, sp.MatrixBase):
+            return expr.applyfunc(self.dt_expanded)
+        expr = sp.sympify(expr)
+        p = self.dt_poly(expr)
+        return expand(self.dt(expr)) if p is None else polynomial.expr(p)
+
+    def dt_poly(self, expr: sp.Expr, p: dict | None = None) -> dict | None:
+        """d/dt of a polynomial of q and q̇ without t, as a polynomial (:mod:`mdof.polynomial`;
+        ``p`` its polynomial when known); None for anything else."""
+        free = expr.free_symbols
+        if t in free:
+            return None
+        if p is None:
+            p = polynomial.poly(expr)
+            if p is None:
+                return None
+        rates = self._rates()
+        out: dict = {}
+        for _, s, rate in sorted(rates[s] for s in free if s in rates):
+            d = polynomial.derivative(p, s)
+            if d is None:
+                return None
+            polynomial.add_to(out, polynomial.mul(d, polynomial.monomial(rate)))
         return out
 
     def _rates(self) -> dict:

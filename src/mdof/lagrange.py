@@ -27,12 +27,14 @@ Example::
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 from functools import cached_property
 
 import sympy as sp
 
-from .kinematics import expand
-from .model import Model, derivative
+from . import polynomial
+from .kinematics import expand, expanded_combination, expanded_sum_derivative
+from .model import Model
 from .routes import Route
 from .zero import trigsimp
 
@@ -51,7 +53,7 @@ class LagrangeTerms:
     @property
     def lhs(self) -> sp.Expr:
         """d/dt ∂L/∂q̇ − ∂L/∂q + ∂D/∂q̇ − Q, zero on every motion."""
-        return expand(self.ddt_dL_dqd - self.dL_dq + self.dD_dqd - self.Q)
+        return expanded_combination([(1, self.ddt_dL_dqd), (-1, self.dL_dq), (1, self.dD_dqd), (-1, self.Q)])
 
 
 class _Sum:
@@ -67,7 +69,7 @@ class _Sum:
 
     def diff(self, s: sp.Symbol) -> sp.Expr:
         """∂/∂s of the sum, expanded: the derivatives of the terms that hold s, in their order."""
-        return expand(sp.Add(*[derivative(self.terms[k], s) for k in self.holding.get(s, ())]))
+        return expanded_sum_derivative([self.terms[k] for k in self.holding.get(s, ())], s)
 
 
 class LagrangeMethod(Route):
@@ -86,12 +88,33 @@ class LagrangeMethod(Route):
         m = self.model
         out = []
         for b in m.bodies:
-            v = m.dt(b.position)
-            T = sp.Rational(1, 2) * b.mass * (v[0] ** 2 + v[1] ** 2)
-            if b.kind == "rigid":
-                T += sp.Rational(1, 2) * b.inertia * m.dt(b.angle) ** 2
+            T = self._kinetic_poly(b)
+            if T is not None:
+                T = polynomial.expr(T)
+            else:
+                v = m.dt(b.position)
+                T = sp.Rational(1, 2) * b.mass * (v[0] ** 2 + v[1] ** 2)
+                if b.kind == "rigid":
+                    T += sp.Rational(1, 2) * b.inertia * m.dt(b.angle) ** 2
             out.append((b.name, expand(trigsimp(expand(T)))))
         return out
+
+    def _kinetic_poly(self, b) -> dict | None:
+        """A body's T = m v²/2 (+ I ω²/2) multiplied out as a polynomial (:mod:`mdof.polynomial`):
+        the same expression as ``expand(T)``, without the sums and products built on the way;
+        None when a factor is not a polynomial."""
+        m = self.model
+        pieces = [(b.mass, m.dt_poly(b.position[0]), m.dt_poly(b.position[1]))]
+        if b.kind == "rigid":
+            pieces.append((b.inertia, m.dt_poly(sp.sympify(b.angle))))
+        T: dict = {}
+        for coefficient, *rates in pieces:
+            c = polynomial.poly(coefficient)
+            if c is None or any(v is None for v in rates):
+                return None
+            for v in rates:
+                polynomial.add_to(T, polynomial.mul(c, polynomial.mul(v, v)), Fraction(1, 2))
+        return T
 
     @cached_property
     def potential_terms(self) -> list[tuple[str, sp.Expr]]:
@@ -147,8 +170,8 @@ class LagrangeMethod(Route):
         out = []
         for i, c in enumerate(m.coordinates):
             dL_dqd = T.diff(c.qd)
-            ddt = expand(m.dt(dL_dqd))
-            dL_dq = expand(T.diff(c.q) - V.diff(c.q))
+            ddt = m.dt_expanded(dL_dqd)
+            dL_dq = expanded_combination([(1, T.diff(c.q)), (-1, V.diff(c.q))])
             dD = D.diff(c.qd)
             parts = self.generalized_force(i)
             Q = sp.Add(*[e for _, e in parts])
