@@ -36,13 +36,15 @@ Example::
 from __future__ import annotations
 
 import heapq
+from fractions import Fraction
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import sympy as sp
 
 from .forces import Force
-from .kinematics import expand, expanded_derivative
+from . import polynomial
+from .kinematics import expand, expanded_derivative, expanded_product
 from .model import ModelError, cross, derivative
 from .numeric import numeric_points
 from .routes import Route
@@ -81,7 +83,16 @@ class Balance:
     @property
     def residual(self) -> sp.Expr:
         """effective − external, zero on every motion."""
-        return self.effective - self.external
+        # Expanded polynomials (as a chain's are) added as such: the same sum, built once.
+        total = polynomial.poly(self.effective)
+        for _, c in self.terms:
+            p = None if total is None else polynomial.poly(c)
+            if p is None:
+                return self.effective - self.external
+            polynomial.add_to(total, p, -1)
+        if not all(polynomial.is_expanded(x) for x in [self.effective, *(c for _, c in self.terms)]):
+            return self.effective - self.external
+        return polynomial.expr(total)
 
 
 @dataclass
@@ -98,6 +109,16 @@ class EquationOfMotion:
     balance: int
     lhs: sp.Expr
     substituted: list[sp.Symbol] = field(default_factory=list)
+
+
+def _substituted(row: sp.Expr, R: sp.Symbol, value: sp.Expr) -> sp.Expr:
+    """``expand(row.xreplace({R: value}))``; for polynomials, in :mod:`mdof.polynomial`."""
+    p, v = polynomial.poly(row), polynomial.poly(value)
+    if p is not None and v is not None:
+        out = polynomial.substitute(p, R, v)
+        if out is not None:
+            return polynomial.expr(out)
+    return expand(row.xreplace({R: value}))
 
 
 def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
@@ -146,11 +167,11 @@ class FreeBodyMethod(Route):
         out: list[Balance] = []
         for b in m.bodies:
             forces = self.forces[b.name]
-            a = m.dt(m.dt(b.position))
             for i, axis in enumerate("xy"):
-                terms = [(f, expand(f.vector[i])) for f in forces if f.direction is not None]
+                # f.vector[i] is magnitude · direction[i]: one product, not a 2 × 1 matrix's.
+                terms = [(f, expanded_product(f.magnitude, f.direction[i])) for f in forces if f.direction is not None]
                 terms = [(f, c) for f, c in terms if c != 0]
-                out.append(Balance(b.name, axis, None, terms, expand(b.mass * a[i])))
+                out.append(Balance(b.name, axis, None, terms, self._effective(b, i)))
             if b.kind == "rigid":
                 α = m.dt(m.dt(b.angle))
                 pivot = self.pivot(b.name)
@@ -175,6 +196,18 @@ class FreeBodyMethod(Route):
                 f"the joints do not match the bodies' freedom (each body needs one reaction per "
                 f"direction its kinematics forbid)", file=m.source, entry="joints")
         return out
+
+    def _effective(self, b, i: int) -> sp.Expr:
+        """m a_i, expanded: for a polynomial position, its second derivative taken in
+        :mod:`mdof.polynomial` (the same expression as ``expand(m * dt(dt(r_i)))``)."""
+        m = self.model
+        r = b.position[i]
+        v = m.dt_poly(r)
+        a = None if v is None else m.dt_poly(polynomial.expr(v), v)
+        mass = None if a is None else polynomial.poly(b.mass)
+        if mass is not None:
+            return polynomial.expr(polynomial.mul(mass, a))
+        return expand(b.mass * m.dt(m.dt(r)))
 
     # -- elimination of the reactions --------------------------------------------------------------
     @cached_property
@@ -228,17 +261,24 @@ class FreeBodyMethod(Route):
                     "balances (a joint is redundant, or a body has no equation that holds it)",
                     file=m.source, entry="joints")
             _, R, i, coef = best
-            value = -(rows[i].xreplace({R: 0})) / coef
-            # A lever-arm pivot (cos θ …) leaves a fraction worth simplifying; ±1 needs none.
-            # (trigsimp writes cos θ/sin θ as 1/tan θ: back to sines and cosines, which the
-            # agreement's exact test and the pages read)
-            value = expand(value if coef.is_number else sin_cos(trigsimp(value)))
+            p = polynomial.poly(rows[i]) if coef.is_Rational else None
+            if p is not None and polynomial.free_in_factors(p, R):
+                # A polynomial row solved with a rational coefficient: its monomials without R
+                # over −coef, as expand(−row(R = 0)/coef) gives them.
+                value = polynomial.expr({mono: Fraction(c) / -polynomial.number(coef) for mono, c in p.items()
+                                         if not any(g == R for g, _ in mono)})
+            else:
+                value = -(rows[i].xreplace({R: 0})) / coef
+                # A lever-arm pivot (cos θ …) leaves a fraction worth simplifying; ±1 needs none.
+                # (trigsimp writes cos θ/sin θ as 1/tan θ: back to sines and cosines, which the
+                # agreement's exact test and the pages read)
+                value = expand(value if coef.is_number else sin_cos(trigsimp(value)))
             used.add(i)
             steps.append(EliminationStep(R, i, value))
             for k in sorted(holders[R]):
                 if k in used:
                     continue
-                rows[k] = expand(rows[k].xreplace({R: value}))
+                rows[k] = _substituted(rows[k], R, value)
                 for S in holds[k]:
                     holders[S].discard(k)
                 holds[k] = rows[k].free_symbols & place.keys()

@@ -174,6 +174,15 @@ def _plain_function(e: sp.Basic) -> bool:
     return (type(e) in _TRIG or isinstance(e, AppliedUndef)) and all(a.is_Symbol for a in e.args)
 
 
+def expanded_product(a: sp.Expr, b: sp.Expr) -> sp.Expr:
+    """``expand(a * b)``, polynomials multiplied as such."""
+    p = polynomial.poly(a)
+    q = None if p is None else polynomial.poly(b)
+    if q is None:
+        return expand(a * b)
+    return polynomial.expr(polynomial.mul(p, q))
+
+
 def expanded_combination(pairs: list[tuple[int, sp.Expr]]) -> sp.Expr:
     """``expand(Σ c·e)`` over (whole number c, expression e): polynomials added as such, one
     sympy expression built at the end."""

@@ -197,3 +197,57 @@ def expr(p: dict) -> sp.Expr:
     if constant is not None:
         terms.insert(0, constant)
     return terms[0] if len(terms) == 1 else sp.Add._from_args(terms, True)
+
+
+def substitute(p: dict, s: sp.Symbol, value: dict) -> dict | None:
+    """p with the symbol s replaced by the polynomial ``value``, multiplied out; None when s is
+    inside a factor (a sine of s: no polynomial here)."""
+    out: dict = {}
+    powers: dict[int, dict] = {0: {_ONE: 1}}
+    for m, c in p.items():
+        n = 0
+        for g, k in m:
+            if g == s:
+                n = k
+            elif not g.is_Symbol and s in g.free_symbols:
+                return None
+        if not n:
+            add_to(out, {m: c})
+            continue
+        if n not in powers:
+            below = max(j for j in powers if j < n)
+            x = powers[below]
+            for _ in range(n - below):
+                x = mul(x, value)
+            powers[n] = x
+        rest = frozenset(x for x in m if x[0] != s)
+        add_to(out, mul({rest: c}, powers[n]))
+    return out
+
+
+def number(r: sp.Rational):
+    """A sympy rational as a Python ``int`` or ``Fraction``."""
+    return _number(r)
+
+
+def free_in_factors(p: dict, s: sp.Symbol) -> bool:
+    """s is no argument of a factor of p (only a factor itself): setting it to a value acts
+    monomial by monomial."""
+    return not any(not g.is_Symbol and s in g.free_symbols for m in p for g, _ in m)
+
+
+def _monomial_form(e: sp.Basic) -> bool:
+    if e.is_Mul:
+        return all(a.is_Rational or _power_form(a) for a in e.args)
+    return e.is_Rational or _power_form(e)
+
+
+def _power_form(e: sp.Basic) -> bool:
+    if e.is_Pow:
+        return e.exp.is_Integer and e.exp > 0 and _factor(e.base)
+    return _factor(e)
+
+
+def is_expanded(e: sp.Basic) -> bool:
+    """e is written as an expanded polynomial already (a sum of monomials)."""
+    return all(_monomial_form(a) for a in e.args) if e.is_Add else _monomial_form(e)
