@@ -112,8 +112,20 @@ class Line(Path):
         ra, rb = model.position(self.a), model.position(self.b)
         # Entry by entry (2 × 1 sympy matrices cost more than their arithmetic).
         zero = model._rest()
-        d = [(rb[k] - rb[k].xreplace(zero)) - (ra[k] - ra[k].xreplace(zero)) for k in (0, 1)]
-        value = expand(u[0] * d[0] + u[1] * d[1])
+        ends = [rb[0], rb[1], ra[0], ra[1]]
+        ends += [e.xreplace(zero) for e in ends]
+        # Polynomials (most positions) multiplied out as such: the same expression, built once.
+        polys = [polynomial.poly(e) for e in [u[0], u[1], *ends]]
+        if all(p is not None for p in polys):
+            (u0, u1, b0, b1, a0, a1, b00, b10, a00, a10) = polys
+            value: dict = {}
+            for uk, parts in ((u0, (b0, b00, a0, a00)), (u1, (b1, b10, a1, a10))):
+                for part, sign in zip(parts, (1, -1, -1, 1)):
+                    polynomial.add_to(value, polynomial.mul(uk, part), sign)
+            value = polynomial.expr(value)
+        else:
+            d = [(rb[k] - rb[k].xreplace(zero)) - (ra[k] - ra[k].xreplace(zero)) for k in (0, 1)]
+            value = expand(u[0] * d[0] + u[1] * d[1])
         if any(a.has(sp.sin, sp.cos) for a in u):
             value = model._constant_trigsimp(value)
         return value

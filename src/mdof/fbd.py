@@ -339,7 +339,7 @@ class FreeBodyMethod(Route):
         if balance.axis == "M":
             return int(c.q in sp.sympify(body.angle).free_symbols)
         component = body.position[0 if balance.axis == "x" else 1]
-        rate = sp.diff(component, c.q)
+        rate = expanded_derivative(component, c.q)   # only whether it is a constant ≠ 0 counts
         return int(rate != 0 and not rate.free_symbols & self._coordinate_set)
 
     @cached_property

@@ -48,6 +48,10 @@ def _factor(e: sp.Basic) -> bool:
 
 def poly(e: sp.Basic) -> dict | None:
     """{monomial: coefficient} of a polynomial expression, multiplied out; None for anything else."""
+    if not isinstance(e, sp.Basic):
+        if isinstance(e, int) and not isinstance(e, bool):
+            return {_ONE: e} if e else {}
+        return None
     if e.is_Rational:
         return {_ONE: _number(e)} if e else {}
     if e.is_Add:
