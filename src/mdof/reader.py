@@ -218,6 +218,9 @@ class _Reader:
         self.names: dict[str, Any] = dict(_FUNCTIONS)
         self.names["t"] = t
         self.coord_syms: list[sp.Symbol] = []
+        self._read: dict[str, sp.Expr] = {}          # text → expression (:meth:`expr`)
+        self._units: dict[tuple, sp.Matrix] = {}     # (x, y) → unit vector (:meth:`unit`)
+        self._positive: set = set()                  # (expression, coordinates) found positive
 
     def _coordinate_set(self) -> frozenset:
         """The coordinates' symbols as a set, built once (not once per entry of a long model)."""
@@ -242,6 +245,11 @@ class _Reader:
             value = repr(float(value)) if isinstance(value, float) else str(value)
         if not isinstance(value, str):
             self.fail(f"expected an expression, got {type(value).__name__}", entry, field)
+        # A text read once is read again as the same expression (names are only ever added,
+        # never rebound): a model repeats "m", "k", "0" in every entry.
+        known = self._read.get(value)
+        if known is not None:
+            return known
         try:
             # A whitelist reader: nothing of the text is run, and the work is bounded.
             out = parse(value, self.names)
@@ -257,6 +265,7 @@ class _Reader:
             # magnitude would pass as an imaginary spring axis or force ("the methods agree").
             # (I·F(t) is not known to be complex, F(t) may vanish: an i left in it is enough.)
             self.fail(f"{quoted(value)} is not real (it is {quoted(sp.sstr(out))})", entry, field)
+        self._read[value] = out
         return out
 
     def vector(self, value: Any, entry: str, field: str) -> sp.Matrix:
@@ -265,6 +274,17 @@ class _Reader:
         return sp.Matrix([self.expr(v, entry, field) for v in value])
 
     def unit(self, value: Any, entry: str, field: str) -> sp.Matrix:
+        key = (tuple((type(x), x) for x in value), self._coordinate_set()) \
+            if isinstance(value, list) and all(isinstance(x, (str, int, float)) for x in value) else None
+        known = self._units.get(key) if key is not None else None
+        if known is not None:
+            return known.copy()   # the same direction read again (each block's [1, 0])
+        out = self._unit(value, entry, field)
+        if key is not None:
+            self._units[key] = out.copy()
+        return out
+
+    def _unit(self, value: Any, entry: str, field: str) -> sp.Matrix:
         v = self.vector(value, entry, field)
         n = sp.sqrt(sp.simplify(v[0] ** 2 + v[1] ** 2))
         if n == 0:
@@ -279,10 +299,14 @@ class _Reader:
 
     def positive(self, value: Any, entry: str, field: str, what: str) -> sp.Expr:
         e = self.expr(value, entry, field)
+        key = (e, self._coordinate_set())
+        if key in self._positive:
+            return e
         if e.free_symbols & (self._coordinate_set() | {t}):
             self.fail(f"the {what} must be a constant, not depend on coordinates or time", entry, field)
         if e.is_positive is False or e.is_zero or (e.is_number and not e > 0):
             self.fail(f"the {what} must be positive, got {value!r}", entry, field)
+        self._positive.add(key)
         return e
 
     def mapping(self, key: str, required: bool = True) -> dict:
@@ -498,11 +522,13 @@ class _Reader:
         if "axis" in raw:
             return self.unit(raw["axis"], entry, "axis")
         m = self.model
-        d = (m.at_rest(m.position(b)) - m.at_rest(m.position(a))).applyfunc(sp.simplify)
-        if d == sp.zeros(2, 1):
+        # Entry by entry (2 × 1 sympy matrices cost more than their arithmetic).
+        rb, ra = m.position(b), m.position(a)
+        d = [sp.simplify(m.at_rest(rb[k]) - m.at_rest(ra[k])) for k in (0, 1)]
+        if d[0] == 0 and d[1] == 0:
             self.fail("the two ends coincide at equilibrium: give the line of action as 'axis'", entry, "between")
         n = sp.sqrt(sp.simplify(d[0] ** 2 + d[1] ** 2))
-        return (d / n).applyfunc(sp.simplify)
+        return sp.Matrix([sp.simplify(x / n) for x in d])
 
     def read_point(self, name: str, raw: Any) -> Point:
         entry = f"points.{name}"
@@ -594,7 +620,8 @@ class _Reader:
             axis = self.unit(blk.get("axis", [1, 0]), entry, "block.axis")
             shape = {"type": "block", "width": self.size(blk.get("width", 1), entry, "block.width"),
                      "height": self.size(blk.get("height", 0.8), entry, "block.height")}
-            body = Body(name, "particle", m, sp.S.Zero, at + axis * q, sp.S.Zero, shape, text)
+            position = sp.Matrix([at[0] + axis[0] * q, at[1] + axis[1] * q])   # at + axis q
+            body = Body(name, "particle", m, sp.S.Zero, position, sp.S.Zero, shape, text)
             jname = self.identifier(str(blk.get("surface", f"N_{name}")), entry, "block.surface")
             normal = sp.Matrix([-axis[1], axis[0]])
             return self.add_body(body, Surface.build(jname, name, name, normal,

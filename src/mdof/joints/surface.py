@@ -46,7 +46,8 @@ class Surface(Joint):
     def check(self, model):
         if self.at != self.body and model.owner(self.at) != self.body:
             self.fail(model, f"point '{self.at}' is not on body '{self.body}'", "at")
-        v = model.dt(model.position(self.at))
-        slip = sp.simplify((self.normal.T * v)[0])
+        r = model.position(self.at)
+        # n · dr/dt entry by entry (a 2 × 1 matrix product costs more than its arithmetic).
+        slip = sp.simplify(self.normal[0] * model.dt(r[0]) + self.normal[1] * model.dt(r[1]))
         if slip != 0:
             self.fail(model, f"'{self.body}' moves across the surface (normal velocity {slip})", "normal")
