@@ -49,7 +49,7 @@ from sympy.core.function import AppliedUndef
 
 from .kinematics import expand
 from .model import Model
-from .numeric import Evaluator, evaluate, matrix_rank, numeric_points
+from .numeric import Evaluator, evaluate, matrix_rank, numeric_points, solve
 from .printed import PrintedMatch, match_printed
 from .routes import EquationsOfMotion
 from .trigring import Elimination, NotRational, OutOfBudget, TrigRing, Work, det as _det
@@ -133,7 +133,7 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
                 checks.append((f"point {k + 1}", False, msg))
                 return Agreement(False, None, checks, msg)
         with np.errstate(all="ignore"):
-            qa, qb = np.linalg.solve(A, a[:, 0]), np.linalg.solve(B, b[:, 0])
+            qa, qb = solve(A, a[:, 0]), solve(B, b[:, 0])
         if not (np.all(np.isfinite(qa)) and np.all(np.isfinite(qb))):
             checks.append((f"accelerations at numeric point {k + 1}", True,
                            "not compared: the accelerations are not finite in floating point (the exact checks decide)"))

@@ -50,6 +50,7 @@ import numpy as np
 import scipy.linalg
 import sympy as sp
 
+from . import polynomial
 from .kinematics import expand
 from .model import Model, ModelError, derivative
 from .routes import EquationsOfMotion
@@ -267,7 +268,27 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
                              f"keeps {sp.sstr(static)} there ({why})",
                              file=model.source, entry=f"coordinates.{model.coordinates[i].name}")
         # Only the coordinates and rates the equation holds (a chain's holds three of n).
-        for kind, j in sorted(place[s] for s in free if s in place):
+        held = sorted(place[s] for s in free if s in place)
+        p = polynomial.poly(fi)
+        if p is not None:
+            # A polynomial: each derivative taken and valued at rest factor by factor
+            # (:mod:`mdof.polynomial`), the same entries as expand(−∂f/∂s at rest).
+            def at_rest(g):
+                v = g.xreplace(rest)   # a coordinate gives the int 0 of ``rest``
+                return v.xreplace(inputs) if isinstance(v, sp.Basic) else v
+            entries = []
+            for kind, j in held:
+                d = polynomial.derivative(p, q[j] if kind == 0 else qd[j])
+                d = None if d is None else polynomial.at(d, at_rest)
+                if d is None:
+                    break
+                entries.append(polynomial.expr(polynomial.scaled(d, -1)))
+            if len(entries) == len(held):
+                for (kind, j), e in zip(held, entries):
+                    (K if kind == 0 else C)[i, j] = e
+                F[i] = expand(fi.xreplace(rest))
+                continue
+        for kind, j in held:
             X, s = (K, q[j]) if kind == 0 else (C, qd[j])
             X[i, j] = expand(-derivative(fi, s).xreplace(rest).xreplace(inputs))
         F[i] = expand(fi.xreplace(rest))

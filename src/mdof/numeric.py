@@ -128,7 +128,11 @@ def matrix_rank(A: np.ndarray) -> int:
     blocks = _blocks(A)
     if len(blocks) <= 1:
         return int(np.linalg.matrix_rank(A))
-    σ = np.concatenate([np.linalg.svd(A[np.ix_(b, b)], compute_uv=False) for b in blocks])
+    # A block of one entry has that entry's size as its singular value (an SVD call each would
+    # cost more than all the rest on a chain's diagonal).
+    single = [b[0] for b in blocks if len(b) == 1]
+    σ = np.concatenate([np.abs(A[single, single])] +
+                       [np.linalg.svd(A[np.ix_(b, b)], compute_uv=False) for b in blocks if len(b) > 1])
     tol = σ.max() * n * np.finfo(σ.dtype).eps
     return int(np.count_nonzero(σ > tol))
 
@@ -157,3 +161,16 @@ def _blocks(A: np.ndarray) -> list[list[int]]:
 def evaluate(expr: sp.Expr, point: dict) -> float:
     """A float from an expression and a full substitution (derivatives replaced first)."""
     return Evaluator(point)(expr)
+
+
+def solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``numpy.linalg.solve(A, b)`` of a square A, block by block when A (permuted) is block
+    diagonal, as :func:`matrix_rank` (an LU of the whole n × n costs O(n³)); with one block it is
+    numpy's call itself."""
+    blocks = _blocks(A)
+    if len(blocks) <= 1:
+        return np.linalg.solve(A, b)
+    x = np.empty(A.shape[0], dtype=np.result_type(A, b, float))
+    for block in blocks:
+        x[block] = np.linalg.solve(A[np.ix_(block, block)], b[block])
+    return x

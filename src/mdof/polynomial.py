@@ -255,3 +255,22 @@ def _power_form(e: sp.Basic) -> bool:
 def is_expanded(e: sp.Basic) -> bool:
     """e is written as an expanded polynomial already (a sum of monomials)."""
     return all(_monomial_form(a) for a in e.args) if e.is_Add else _monomial_form(e)
+
+
+def at(p: dict, value) -> dict | None:
+    """p with each factor g replaced by ``value(g)`` (an expression: a number, the factor
+    itself, another polynomial), multiplied out; None when a value is not a polynomial."""
+    values: dict = {}
+    out: dict = {}
+    for m, c in p.items():
+        term = {_ONE: c}
+        for g, n in m:
+            v = values.get(g)
+            if v is None:
+                v = values[g] = poly(value(g))
+                if v is None:
+                    return None
+            for _ in range(n):
+                term = mul(term, v)
+        add_to(out, term)
+    return out
