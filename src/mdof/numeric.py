@@ -171,6 +171,12 @@ def solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
     if len(blocks) <= 1:
         return np.linalg.solve(A, b)
     x = np.empty(A.shape[0], dtype=np.result_type(A, b, float))
+    single = [block[0] for block in blocks if len(block) == 1]
+    if single:   # a block of one entry: its one division
+        if not np.all(A[single, single]):
+            raise np.linalg.LinAlgError("Singular matrix")
+        x[single] = b[single] / A[single, single]
     for block in blocks:
-        x[block] = np.linalg.solve(A[np.ix_(block, block)], b[block])
+        if len(block) > 1:
+            x[block] = np.linalg.solve(A[np.ix_(block, block)], b[block])
     return x

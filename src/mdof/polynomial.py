@@ -57,6 +57,15 @@ def poly(e: sp.Basic) -> dict | None:
     if e.is_Add:
         out: dict = {}
         for a in e.args:
+            term = _monomial(a)
+            if term is not None:   # most terms of a sum: one monomial, read at once
+                m, c = term
+                v = out.get(m, 0) + c
+                if v:
+                    out[m] = v
+                else:
+                    out.pop(m, None)
+                continue
             p = poly(a)
             if p is None:
                 return None
@@ -99,6 +108,36 @@ def poly(e: sp.Basic) -> dict | None:
         return out
     if _factor(e):
         return {frozenset(((e, 1),)): 1}
+    return None
+
+
+def _monomial(e: sp.Basic) -> tuple | None:
+    """(monomial, coefficient) of a product of a number and factors (powers of factors), or
+    None for anything else (a sum inside it, …)."""
+    if e.is_Mul:
+        coeff, powers = 1, {}
+        for a in e.args:
+            if a.is_Rational:
+                coeff *= _number(a)
+            elif a.is_Pow:
+                n = a.exp
+                if not (n.is_Integer and n > 0 and _factor(a.base)):
+                    return None
+                powers[a.base] = powers.get(a.base, 0) + int(n)
+            elif _factor(a):
+                powers[a] = powers.get(a, 0) + 1
+            else:
+                return None
+        return frozenset(powers.items()), coeff
+    if e.is_Pow:
+        n = e.exp
+        if n.is_Integer and n > 0 and _factor(e.base):
+            return frozenset(((e.base, int(n)),)), 1
+        return None
+    if e.is_Rational:
+        return _ONE, _number(e)
+    if _factor(e):
+        return frozenset(((e, 1),)), 1
     return None
 
 
