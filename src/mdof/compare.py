@@ -49,7 +49,7 @@ from sympy.core.function import AppliedUndef
 
 from .kinematics import expand
 from .model import Model
-from .numeric import Evaluator, evaluate, matrix_rank, numeric_points, solve
+from .numeric import Evaluator, evaluate, matrix_rank, numeric_points, pattern_blocks, solve
 from .printed import PrintedMatch, match_printed
 from .routes import EquationsOfMotion
 from .trigring import Elimination, NotRational, OutOfBudget, TrigRing, Work, det as _det
@@ -118,6 +118,8 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
     checks: list[tuple[str, bool, str]] = []
     # 1. Accelerations at random points.
     compared = 0
+    # The blocks of each mass matrix, found once from its pattern (the same at every point).
+    blocks = {"free-body": pattern_blocks(Mf), "Lagrange": pattern_blocks(Ml)}
     for k, p in enumerate(numeric_points(model, points)):
         at = Evaluator(p)
         A, a, B, b = (at.matrix(X) for X in (Mf, ff, Ml, fl))
@@ -128,12 +130,12 @@ def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exa
                            "not compared: a value is not finite in floating point (the exact checks decide)"))
             continue
         for name, X in (("free-body", A), ("Lagrange", B)):
-            if matrix_rank(X) < n:
+            if matrix_rank(X, blocks[name]) < n:
                 msg = f"the {name} mass matrix is singular at a numeric point"
                 checks.append((f"point {k + 1}", False, msg))
                 return Agreement(False, None, checks, msg)
         with np.errstate(all="ignore"):
-            qa, qb = solve(A, a[:, 0]), solve(B, b[:, 0])
+            qa, qb = solve(A, a[:, 0], blocks["free-body"]), solve(B, b[:, 0], blocks["Lagrange"])
         if not (np.all(np.isfinite(qa)) and np.all(np.isfinite(qb))):
             checks.append((f"accelerations at numeric point {k + 1}", True,
                            "not compared: the accelerations are not finite in floating point (the exact checks decide)"))

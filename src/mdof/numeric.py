@@ -119,13 +119,14 @@ class Evaluator:
         return out
 
 
-def matrix_rank(A: np.ndarray) -> int:
+def matrix_rank(A: np.ndarray, blocks: list[list[int]] | None = None) -> int:
     """``numpy.linalg.matrix_rank(A)`` of a square matrix, block by block when A (permuted)
     is block diagonal — the mass matrix of a chain is diagonal, and an SVD of the whole n × n
     costs O(n³). The singular values of A are those of its blocks, and the threshold is numpy's,
-    max σ · n · ε over all of them; with one block it is numpy's call itself."""
+    max σ · n · ε over all of them; with one block it is numpy's call itself. ``blocks``
+    (:func:`pattern_blocks` of the sympy matrix A was evaluated from) when known."""
     n = A.shape[0]
-    blocks = _blocks(A)
+    blocks = _blocks(A) if blocks is None else blocks
     if len(blocks) <= 1:
         return int(np.linalg.matrix_rank(A))
     # A block of one entry has that entry's size as its singular value (an SVD call each would
@@ -139,7 +140,17 @@ def matrix_rank(A: np.ndarray) -> int:
 
 def _blocks(A: np.ndarray) -> list[list[int]]:
     """The index sets of the connected parts of A's non-zero pattern (rows and columns joined)."""
-    n = A.shape[0]
+    return _components(A.shape[0], zip(*np.nonzero(A)))
+
+
+def pattern_blocks(M: sp.Matrix) -> list[list[int]]:
+    """The blocks of a square sympy matrix's pattern of non-zero entries: every float matrix
+    :meth:`Evaluator.matrix` makes of it is block diagonal in them (its zeros are M's zeros and
+    maybe more), so :func:`matrix_rank` and :func:`solve` may take them for each point."""
+    return _components(M.shape[0], M.todok().keys())
+
+
+def _components(n: int, entries) -> list[list[int]]:
     parent = list(range(n))
 
     def root(i: int) -> int:
@@ -148,7 +159,7 @@ def _blocks(A: np.ndarray) -> list[list[int]]:
             i = parent[i]
         return i
 
-    for i, j in zip(*np.nonzero(A)):
+    for i, j in entries:
         a, b = root(int(i)), root(int(j))
         if a != b:
             parent[max(a, b)] = min(a, b)
@@ -163,11 +174,11 @@ def evaluate(expr: sp.Expr, point: dict) -> float:
     return Evaluator(point)(expr)
 
 
-def solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+def solve(A: np.ndarray, b: np.ndarray, blocks: list[list[int]] | None = None) -> np.ndarray:
     """``numpy.linalg.solve(A, b)`` of a square A, block by block when A (permuted) is block
     diagonal, as :func:`matrix_rank` (an LU of the whole n × n costs O(n³)); with one block it is
-    numpy's call itself."""
-    blocks = _blocks(A)
+    numpy's call itself; ``blocks`` (:func:`pattern_blocks`) when known."""
+    blocks = _blocks(A) if blocks is None else blocks
     if len(blocks) <= 1:
         return np.linalg.solve(A, b)
     x = np.empty(A.shape[0], dtype=np.result_type(A, b, float))
