@@ -39,7 +39,6 @@ law (:data:`REGISTRY`); its keys say its path.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
 from typing import Any, ClassVar
 
 import sympy as sp
@@ -296,7 +295,7 @@ class LinearSpring(Law):
             return expand(element.preload * δ + element.coefficient * δ ** 2 / 2)
         # Multiplied out as polynomials: the same expression, no intermediate sums built.
         V = polynomial.mul(P, d)
-        return polynomial.expr(polynomial.add_to(V, polynomial.mul(k, polynomial.mul(d, d)), Fraction(1, 2)))
+        return polynomial.expr(polynomial.add_to(V, polynomial.mul(k, polynomial.mul(d, d)), polynomial.Q(1, 2)))
 
 
 class ViscousDamper(Law):

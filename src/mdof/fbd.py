@@ -36,14 +36,13 @@ Example::
 from __future__ import annotations
 
 import heapq
-from fractions import Fraction
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import sympy as sp
 
-from .forces import Force
 from . import polynomial
+from .forces import Force
 from .kinematics import expand, expanded_derivative, expanded_product
 from .model import ModelError, cross, derivative
 from .numeric import numeric_points
@@ -265,7 +264,7 @@ class FreeBodyMethod(Route):
             if p is not None and polynomial.free_in_factors(p, R):
                 # A polynomial row solved with a rational coefficient: its monomials without R
                 # over −coef, as expand(−row(R = 0)/coef) gives them.
-                value = polynomial.expr({mono: Fraction(c) / -polynomial.number(coef) for mono, c in p.items()
+                value = polynomial.expr({mono: polynomial.Q(c) / -polynomial.number(coef) for mono, c in p.items()
                                          if not any(g == R for g, _ in mono)})
             else:
                 value = -(rows[i].xreplace({R: 0})) / coef

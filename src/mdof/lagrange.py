@@ -27,7 +27,6 @@ Example::
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
 from functools import cached_property
 
 import sympy as sp
@@ -113,7 +112,7 @@ class LagrangeMethod(Route):
             if c is None or any(v is None for v in rates):
                 return None
             for v in rates:
-                polynomial.add_to(T, polynomial.mul(c, polynomial.mul(v, v)), Fraction(1, 2))
+                polynomial.add_to(T, polynomial.mul(c, polynomial.mul(v, v)), polynomial.Q(1, 2))
         return T
 
     @cached_property

@@ -4,7 +4,7 @@ Most expressions of a derivation are polynomials: sums of products of rational n
 symbols and sines, cosines or inputs of plain symbols, each to a positive whole power. sympy
 multiplies them out one ``Mul``/``Add`` at a time, each built, flattened, sorted and cached;
 here they are a mapping {monomial: coefficient} (a monomial is a frozenset of (factor, power)
-pairs, a coefficient a Python ``int`` or ``Fraction``), multiplied, added and differentiated
+pairs, a coefficient a Python ``int`` or an exact rational :data:`Q`), multiplied, added and differentiated
 with dictionaries, and turned back into one sympy expression at the end (:func:`expr`).
 
 An expanded polynomial has one form in sympy (a sum of distinct monomials, each a product of
@@ -26,11 +26,14 @@ polynomial here: :func:`poly` gives None and the caller takes sympy's own path.
 """
 from __future__ import annotations
 
-from fractions import Fraction
-
 import sympy as sp
 from sympy.core.basic import _args_sortkey
 from sympy.core.function import AppliedUndef
+from sympy.external.gmpy import MPQ
+
+#: The exact rationals of the coefficients (sympy's own: gmpy's mpq when installed; a light
+#: pure-Python class otherwise, about twice as fast as ``fractions.Fraction``).
+Q = MPQ
 
 #: Largest power of a sum multiplied out (beyond it, sympy's own expand decides).
 MAX_POWER = 8
@@ -152,13 +155,13 @@ def scaled(p: dict, c) -> dict:
 
 
 def _number(r: sp.Rational):
-    return int(r.p) if r.q == 1 else Fraction(int(r.p), int(r.q))
+    return int(r.p) if r.q == 1 else Q(int(r.p), int(r.q))
 
 
 def add_to(out: dict, p: dict, scale=1) -> dict:
     """``out += scale * p`` in place (terms that cancel are dropped)."""
     for m, c in p.items():
-        v = out.get(m, 0) + scale * c
+        v = out.get(m, 0) + (c if scale == 1 else scale * c)
         if v:
             out[m] = v
         else:
@@ -222,7 +225,7 @@ def expr(p: dict) -> sp.Expr:
     for m, c in p.items():
         if not c:
             continue
-        coeff = sp.Integer(c) if isinstance(c, int) else sp.Rational(c.numerator, c.denominator)
+        coeff = sp.Integer(c) if isinstance(c, int) else sp.Rational(int(c.numerator), int(c.denominator))
         if not m:
             constant = coeff
             continue
@@ -269,7 +272,7 @@ def substitute(p: dict, s: sp.Symbol, value: dict) -> dict | None:
 
 
 def number(r: sp.Rational):
-    """A sympy rational as a Python ``int`` or ``Fraction``."""
+    """A sympy rational as a Python ``int`` or a :data:`Q`."""
     return _number(r)
 
 
