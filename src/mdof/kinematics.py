@@ -227,6 +227,20 @@ class Kinematics:
         self._rates_cache = None
         self._rest_cache = None
 
+    #: The tables :meth:`index` forgets: caches of what the rest of the state gives, some keyed
+    #: by ``id()`` (addresses, meaningless in another process).
+    _CACHES = ("_positions", "_deformations", "_rates_cache", "_rest_cache")
+
+    def __getstate__(self) -> dict:
+        """The state without the caches: a pickle is the same bytes in every process (the key of
+        a figure, :mod:`mdof.report.figure_inputs`), and an unpickled model never looks up a
+        table keyed by the addresses of another process's objects."""
+        return {k: v for k, v in self.__dict__.items() if k not in self._CACHES}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._positions, self._deformations, self._rates_cache, self._rest_cache = {}, {}, None, None
+
     def index_body(self, body) -> None:
         """:meth:`index` after one body was appended: the index gains it, the caches are
         forgotten."""

@@ -8,6 +8,7 @@ A literate source imports :func:`figure` from :mod:`mdof.report.literate`, which
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import re
 import sys
@@ -85,6 +86,8 @@ def figure(
     # Within a build, figures whose state was saved before are copied (mdof.draw.svg); the key
     # also holds the digest of the engine and the requirements the builder passes.
     from mdof.report.cache import ENV_DERIVED_KEY, Store
+    from mdof.report.checks import require
+    from mdof.report.figure_inputs import ENV_FIGURE_INPUTS, ENV_FIGURE_INPUTS_LOG, inputs_key
 
     kept, context = os.environ.get(ENV_SVG_STORE), os.environ.get(ENV_DERIVED_KEY, "")
     store = Store(Path(kept), ".svg") if kept else None
@@ -94,6 +97,15 @@ def figure(
         share_mathtext()
     layouts: dict = {}  # what the first language measured, for the others (mdof.draw.one_layout)
     narrow_layouts: dict = {}
+    # Within a build, a figure whose inputs were drawn before is not drawn: every file of the
+    # call (each language, its narrow arrangement, the decision to have one) comes from the
+    # store under the key of what draw() runs and reads (mdof.report.figure_inputs). One unit:
+    # the languages share what the first one measured (one_layout), so a part is never reused.
+    mode = os.environ.get(ENV_FIGURE_INPUTS, "on")
+    key = inputs_key(draw, name, stem, context) if kept and mode != "off" else None
+    calls = Store(Path(kept) / "calls", ".json") if key is not None else None
+    stored = _stored(calls.find(f"{stem}-{name}", key), name) if key is not None else None
+    checking = stored is not None and mode == "check"
 
     def save(lang: str, variant: str, layouts: dict) -> Path:
         # No full garbage collections of the kernel's heap while drawing (mdof.draw.paused_collector).
@@ -105,33 +117,67 @@ def figure(
                     f"figure {name!r}: draw({lang!r}) returned {type(fig).__name__}, "
                     "expected a matplotlib Figure"
                 )
-            # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg).
+            # One reproducible way to save: fixed hash salt and ids, no date (mdof.draw.save_svg);
+            # the check renders it whole, never from the store of saved states.
             return save_svg(fig, folder / f"{name}{variant}.{lang}.svg", svg_id=f"{stem}-{name}-{lang}{variant.replace('.', '-')}",
-                            store=store, context=context)
+                            store=None if checking else store, context=context)
 
-    # Within a build, a text laid out once (a label, a tick's number) is not laid out again for
-    # the other saves of the figure (mdof.draw.text_layout: the same bytes).
-    with _shared_text_layout(bool(kept)):
-        wide = {lang: save(lang, "", layouts) for lang in LANGUAGES}
-        # One decision for every language (the pages of both say the same): a figure wider than a
-        # phone's page in any language gets its narrow arrangement in each.
-        narrow = _wider_than_a_phone(wide.values())
-        for lang in LANGUAGES:
-            if narrow:
-                save(lang, ".narrow", narrow_layouts)
-            _emit(
-                f'<figure markdown="span">\n'
-                f'{_images(name, stem, lang, _alt(captions[lang]), width, narrow)}\n'
-                # The figure's number comes from the builder, page by page (mdof.report.numbering).
-                f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
-                f"</figure>",
-                lang,
-            )
+    if stored is not None and not checking:
+        narrow = stored["narrow"]
+        for file, text in stored["files"].items():
+            (folder / file).write_bytes(text.encode())
+    else:
+        # Within a build, a text laid out once (a label, a tick's number) is not laid out again for
+        # the other saves of the figure (mdof.draw.text_layout: the same bytes).
+        with _shared_text_layout(bool(kept)):
+            wide = {lang: save(lang, "", layouts) for lang in LANGUAGES}
+            # One decision for every language (the pages of both say the same): a figure wider than a
+            # phone's page in any language gets its narrow arrangement in each.
+            narrow = _wider_than_a_phone(wide.values())
+            drawn = [*wide.values(), *(save(lang, ".narrow", narrow_layouts) for lang in LANGUAGES if narrow)]
+        made = {"narrow": narrow, "files": {p.name: p.read_bytes().decode() for p in drawn}}
+        if checking:
+            require(made == stored, system=stem, check="figure inputs",
+                    detail=f"figure {name!r} drawn differs from the one stored under the key of its inputs: "
+                           f"its draw reads something the key does not see (mdof.report.figure_inputs)")
+        elif key is not None:
+            calls.keep(f"{stem}-{name}", key, json.dumps(made, ensure_ascii=False).encode())
+    for lang in LANGUAGES:
+        _emit(
+            f'<figure markdown="span">\n'
+            f'{_images(name, stem, lang, _alt(captions[lang]), width, narrow)}\n'
+            # The figure's number comes from the builder, page by page (mdof.report.numbering).
+            f'<figcaption markdown="span">@@fig:{name} {_clean(captions[lang])}</figcaption>\n'
+            f"</figure>",
+            lang,
+        )
+    if os.environ.get(ENV_FIGURE_INPUTS_LOG):  # what each figure call did, for measuring
+        with open(os.environ[ENV_FIGURE_INPUTS_LOG], "a", encoding="utf-8") as log:
+            outcome = "nokey" if key is None else "checked" if checking else "hit" if stored is not None else "drawn"
+            log.write(f"{stem} {name} {outcome}\n")
     if kept:  # the labels parsed so far, for the live preview's next kernels
         from mdof.draw.svg import recorded_mathtext
         from mdof.report.cache import write_whole
 
         write_whole(mathtext_record(kept, stem), recorded_mathtext().encode())
+
+
+def _stored(path: Path | None, name: str) -> dict | None:
+    """The files of a figure call kept in the store (:func:`figure`), or ``None`` if there are
+    none or they are not whole."""
+    if path is None:
+        return None
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+        files = stored["files"]
+        ok = isinstance(stored["narrow"], bool) and isinstance(files, dict) and files and all(
+            isinstance(k, str) and _FILE.fullmatch(k) and k.startswith(f"{name}.") and isinstance(v, str) for k, v in files.items())
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    return stored if ok else None
+
+
+_FILE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*(\.narrow)?\.[a-z]+\.svg")
 
 
 def _shared_text_layout(build: bool):
