@@ -141,6 +141,8 @@ class _Keyer(pickle.Pickler):
         if isinstance(obj, type):
             if (obj.__module__ == "builtins" or _trusted_module(obj.__module__)) and _named(obj):
                 return NotImplemented  # by reference, as pickle does
+            if type(obj) in self.dispatch_table and _trusted_module(type(obj).__module__):
+                return NotImplemented  # a class made at run time, by its trusted maker's reducer (sympy's Function("F"))
             raise Unkeyable(f"class {obj.__qualname__} of {obj.__module__}")
         if isinstance(obj, (types.BuiltinFunctionType, types.WrapperDescriptorType, types.MethodDescriptorType)):
             owner = getattr(obj, "__self__", None)
