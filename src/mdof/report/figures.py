@@ -1,5 +1,7 @@
 """The figures of a page: each one drawn once per language, saved as reproducible SVG into the
-build's folder (or copied from the store of figures saved before, :mod:`mdof.draw.svg`), and
+build's folder (or copied from the store of figures saved before, :mod:`mdof.draw.svg`; or, when
+what draws it and what it reads are those of a call drawn before, not drawn at all:
+:mod:`mdof.report.figure_inputs`), and
 shown with its caption through the output protocol (:func:`mdof.report.literate` ``_emit``);
 and where a source's run records the mathtext its figures parsed, for the live preview.
 
