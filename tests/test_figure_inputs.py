@@ -176,3 +176,41 @@ def test_sistema_1_schematic_has_the_same_key_in_another_process():
                              capture_output=True, text=True, check=True)
         keys.add(out.stdout.strip())
     assert len(keys) == 1 and keys != {"None"}
+
+
+def test_no_figure_reads_a_models_title_or_description():
+    """The key leaves out a model's words that only the pages show (PAGE_WORDS): sound while no
+    code a figure can run reads them, by attribute or by name (``getattr(m, "title")``),
+    nor a model's fields wholesale (``asdict``, ``fields``). The engine's code outside the
+    pages (mdof.report) and the command line (mdof.cli) is read here, every function of it."""
+    import types
+
+    from mdof.report.figure_inputs import PAGE_WORDS
+
+    def codes(code):
+        yield code
+        for const in code.co_consts:
+            if isinstance(const, types.CodeType):
+                yield from codes(const)
+
+    wholesale = {"asdict", "astuple", "fields"}
+    readers = []
+    package = ROOT / "src" / "mdof"
+    for path in sorted(package.rglob("*.py")):
+        if path.relative_to(package).parts[0] in ("report", "cli.py"):
+            continue
+        for code in codes(compile(path.read_text(encoding="utf-8"), str(path), "exec")):
+            if set(PAGE_WORDS) & set(code.co_names) or set(PAGE_WORDS) & set(c for c in code.co_consts if isinstance(c, str)) \
+                    or wholesale & set(code.co_names):
+                readers.append(f"{path.relative_to(package)}:{code.co_qualname}")
+    # where a model is made: its class, the reading of its file, its declared keys, a new file
+    makers = ["keys.py:<module>", "keys.py:Entry.object_schema", "keys.py:json_schema", "model.py:Model",
+              "new.py:<module>", "new.py:<dictcomp>", "reader.py:_Reader.read"]
+    assert [r for r in readers if r not in makers] == [], \
+        "these read a model's words: drop them from figure_inputs.PAGE_WORDS, or the reading from there"
+
+
+def test_sistema_1_schematic_is_copied_after_an_edit_of_its_title(tmp_path, build):
+    title = ('es: "Sistema 1: cadena de tres masas"', 'es: "Sistema 1: cadena de tres bloques"')
+    assert build("esquema", schematic(model(tmp_path))) == "drawn"
+    assert build("esquema", schematic(model(tmp_path, *title))) == "hit"

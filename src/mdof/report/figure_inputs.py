@@ -84,6 +84,19 @@ WORLD = frozenset({"random", "open", "loadtxt", "genfromtxt", "fromfile", "load"
                    "read_bytes", "environ", "getenv", "now", "today", "urandom"})
 
 
+#: The fields of a model that only the pages show (its title and description, in every
+#: language): no code outside ``mdof.report`` and ``mdof.cli`` reads them (a test reads the
+#: engine's bytecode for it), so a figure's key leaves them out and an edit of a title draws none.
+PAGE_WORDS = ("title", "description")
+
+
+def _model_without_page_words(model):
+    import copyreg
+
+    state = model.__getstate__()
+    return copyreg.__newobj__, (type(model),), {k: v for k, v in state.items() if k not in PAGE_WORDS}
+
+
 def _canonical_transform(obj):
     # As mdof.draw.svg.figure_key: a transform's state keys its parents by id(), memory
     # addresses that differ in every process; their order (that of construction) is what stays.
@@ -124,7 +137,10 @@ class _Keyer(pickle.Pickler):
                 if sub not in found:
                     found.add(sub)
                     kinds.append(sub)
-        self.dispatch_table = {**copyreg.dispatch_table, **{kind: _canonical_transform for kind in kinds}}
+        from mdof.model import Model
+
+        self.dispatch_table = {**copyreg.dispatch_table, **{kind: _canonical_transform for kind in kinds},
+                               Model: _model_without_page_words}
         self._functions: dict[int, int] = {}  # id -> its place among the functions being keyed
 
     def reducer_override(self, obj):
