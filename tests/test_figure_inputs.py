@@ -131,6 +131,7 @@ def test_what_the_key_cannot_see_gives_no_key():
     assert inputs_key(lambda lang: random.random(), "f", "s") is None
     assert inputs_key(lambda lang: os.environ["X"], "f", "s") is None
     assert inputs_key(lambda lang: open("data"), "f", "s") is None
+    assert inputs_key(lambda lang: globals()["SCALE"], "f", "s") is None
     lock = __import__("threading").Lock()
     assert inputs_key(lambda lang: lock, "f", "s") is None
 

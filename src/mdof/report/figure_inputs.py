@@ -79,9 +79,11 @@ def _trusted_module(module: str | None) -> bool:
 
 
 #: Names that read the outside world (a file, the environment, the clock, chance) through a
-#: trusted module (``np.loadtxt``, ``os.environ``): a function whose code names one is not keyed.
+#: trusted module (``np.loadtxt``, ``os.environ``), or a scope by a name the code does not spell
+#: (``globals()["x"]``, ``eval``): a function whose code names one is not keyed.
 WORLD = frozenset({"random", "open", "loadtxt", "genfromtxt", "fromfile", "load", "imread", "read_text",
-                   "read_bytes", "environ", "getenv", "now", "today", "urandom"})
+                   "read_bytes", "environ", "getenv", "now", "today", "urandom",
+                   "globals", "locals", "vars", "eval", "exec", "__import__", "import_module"})
 
 
 #: The fields of a model that only the pages show (its title and description, in every
@@ -164,7 +166,7 @@ class _Keyer(pickle.Pickler):
             owner = getattr(obj, "__self__", None)
             if owner is None or isinstance(owner, types.ModuleType):
                 module = getattr(obj, "__module__", None) or getattr(owner, "__name__", None)
-                if getattr(builtins, obj.__name__, None) is obj and obj.__name__ not in WORLD | {"input", "exec", "eval", "__import__"}:
+                if getattr(builtins, obj.__name__, None) is obj and obj.__name__ not in WORLD | {"input"}:
                     return NotImplemented
                 if module != "builtins" and _trusted_module(module):
                     return NotImplemented
