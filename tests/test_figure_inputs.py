@@ -215,3 +215,28 @@ def test_sistema_1_schematic_is_copied_after_an_edit_of_its_title(tmp_path, buil
     title = ('es: "Sistema 1: cadena de tres masas"', 'es: "Sistema 1: cadena de tres bloques"')
     assert build("esquema", schematic(model(tmp_path))) == "drawn"
     assert build("esquema", schematic(model(tmp_path, *title))) == "hit"
+
+
+def test_a_copied_figure_keeps_its_labels_in_the_record_for_the_next_kernels(build, tmp_path):
+    import json
+
+    from matplotlib.figure import Figure
+
+    from mdof.draw import svg
+
+    def drawn(lang):
+        fig = Figure(figsize=(2, 1.5))
+        fig.add_subplot().set_xlabel(r"$\ddot{x}_{7}$ (m/s²)")
+        return fig
+
+    record = tmp_path / "store" / "mathtext" / "sistema_1.json"
+
+    def labels():
+        return {call[1] for call in json.loads(record.read_text(encoding="utf-8"))}
+
+    assert build("labelled", drawn) == "drawn"
+    assert r"$\ddot{x}_{7}$ (m/s²)" in labels()
+    svg.unshare_mathtext()  # a new kernel: nothing parsed yet
+    assert build("labelled", drawn) == "hit"
+    assert svg._parsed == {}  # nothing drawn, nothing parsed
+    assert r"$\ddot{x}_{7}$ (m/s²)" in labels()  # and yet in the record, as when it was drawn

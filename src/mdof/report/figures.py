@@ -128,7 +128,10 @@ def figure(
         narrow = stored["narrow"]
         for file, text in stored["files"].items():
             (folder / file).write_bytes(text.encode())
+        # the labels its draw parsed, in this source's record as if drawn (the next kernels parse them ahead)
+        _copied_mathtext.setdefault(stem, []).extend(stored.get("mathtext", []))
     else:
+        parsed_before = len(json.loads(_recorded_mathtext())) if key is not None else 0
         # Within a build, a text laid out once (a label, a tick's number) is not laid out again for
         # the other saves of the figure (mdof.draw.text_layout: the same bytes).
         with _shared_text_layout(bool(kept)):
@@ -139,10 +142,11 @@ def figure(
             drawn = [*wide.values(), *(save(lang, ".narrow", narrow_layouts) for lang in LANGUAGES if narrow)]
         made = {"narrow": narrow, "files": {p.name: p.read_bytes().decode() for p in drawn}}
         if checking:
-            require(made == stored, system=stem, check="figure inputs",
+            require(made == {k: stored[k] for k in made}, system=stem, check="figure inputs",
                     detail=f"figure {name!r} drawn differs from the one stored under the key of its inputs: "
                            f"its draw reads something the key does not see (mdof.report.figure_inputs)")
         elif key is not None:
+            made["mathtext"] = json.loads(_recorded_mathtext())[parsed_before:]  # what this call parsed first
             calls.keep(f"{stem}-{name}", key, json.dumps(made, ensure_ascii=False).encode())
     for lang in LANGUAGES:
         _emit(
@@ -157,11 +161,30 @@ def figure(
         with open(os.environ[ENV_FIGURE_INPUTS_LOG], "a", encoding="utf-8") as log:
             outcome = "nokey" if key is None else "checked" if checking else "hit" if stored is not None else "drawn"
             log.write(f"{stem} {name} {outcome}\n")
-    if kept:  # the labels parsed so far, for the live preview's next kernels
-        from mdof.draw.svg import recorded_mathtext
+    if kept:  # the labels parsed so far (and those of the figures copied), for the live preview's next kernels
         from mdof.report.cache import write_whole
 
-        write_whole(mathtext_record(kept, stem), recorded_mathtext().encode())
+        record = _recorded_mathtext()
+        if _copied_mathtext.get(stem):
+            entries = json.loads(record)
+            seen = {json.dumps(e) for e in entries}
+            for entry in _copied_mathtext[stem]:
+                if json.dumps(entry) not in seen:
+                    seen.add(json.dumps(entry))
+                    entries.append(entry)
+            record = json.dumps(entries, ensure_ascii=False)
+        write_whole(mathtext_record(kept, stem), record.encode())
+
+
+#: The mathtext the figures this process copied from the store had parsed when they were drawn,
+#: by source (stem).
+_copied_mathtext: dict[str, list] = {}
+
+
+def _recorded_mathtext() -> str:
+    from mdof.draw.svg import recorded_mathtext
+
+    return recorded_mathtext()
 
 
 def _stored(path: Path | None, name: str) -> dict | None:
@@ -172,7 +195,8 @@ def _stored(path: Path | None, name: str) -> dict | None:
     try:
         stored = json.loads(path.read_text(encoding="utf-8"))
         files = stored["files"]
-        ok = isinstance(stored["narrow"], bool) and isinstance(files, dict) and files and all(
+        ok = isinstance(stored["narrow"], bool) and isinstance(stored.get("mathtext", []), list) and \
+            isinstance(files, dict) and files and all(
             isinstance(k, str) and _FILE.fullmatch(k) and k.startswith(f"{name}.") and isinstance(v, str) for k, v in files.items())
     except (OSError, ValueError, KeyError, TypeError):
         return None
