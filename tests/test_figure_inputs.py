@@ -240,3 +240,11 @@ def test_a_copied_figure_keeps_its_labels_in_the_record_for_the_next_kernels(bui
     assert build("labelled", drawn) == "hit"
     assert svg._parsed == {}  # nothing drawn, nothing parsed
     assert r"$\ddot{x}_{7}$ (m/s²)" in labels()  # and yet in the record, as when it was drawn
+
+
+def test_a_mode_of_the_figure_inputs_that_is_none_is_refused_in_one_line(build, monkeypatch):
+    from matplotlib.figure import Figure
+
+    monkeypatch.setenv(ENV_FIGURE_INPUTS, "chek")
+    with pytest.raises(ValueError, match=r"^MDOF_FIGURE_INPUTS=chek: use on, off or check$"):
+        build("any", lambda lang: Figure())

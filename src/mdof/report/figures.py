@@ -103,7 +103,9 @@ def figure(
     # call (each language, its narrow arrangement, the decision to have one) comes from the
     # store under the key of what draw() runs and reads (mdof.report.figure_inputs). One unit:
     # the languages share what the first one measured (one_layout), so a part is never reused.
-    mode = os.environ.get(ENV_FIGURE_INPUTS, "on")
+    mode = os.environ.get(ENV_FIGURE_INPUTS) or "on"
+    if mode not in ("on", "off", "check"):
+        raise ValueError(f"{ENV_FIGURE_INPUTS}={mode}: use on, off or check")
     key = inputs_key(draw, name, stem, context) if kept and mode != "off" else None
     calls = Store(Path(kept) / "calls", ".json") if key is not None else None
     stored = _stored(calls.find(f"{stem}-{name}", key), name) if key is not None else None
