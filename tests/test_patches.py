@@ -8,6 +8,9 @@ has what the patch relies on, or when the patch's effect is no longer seen.
 * the figures' shared cache of laid-out text (matplotlib's ``Text._get_layout``,
   :func:`mdof.draw.text_layout.shared_text_layout`), installed by the figures of a build for
   the span of each ``figure(...)``;
+* the ticks of a save placed once per axis (matplotlib's ``Axis._update_ticks``,
+  :func:`mdof.draw.svg._ticks_once`), installed by :func:`mdof.draw.svg.save_svg` for the span
+  of its ``savefig``;
 * the theme's files listed once per process (the site engine's ``Theme.get_env`` and
   ``Files.add_files_from_theme``, :func:`mdof.report.engine.theme_listed_once`), installed by
   the engine's build.
@@ -172,6 +175,70 @@ def test_a_figure_of_a_build_lays_its_text_out_once(tmp_path, monkeypatch):
         outside = (tmp_path / "figures" / "patches-layout" / f"outside.{lang}.svg").read_text()
         inside = (tmp_path / "figures" / "patches-layout" / f"inside.{lang}.svg").read_text()
         assert inside == outside.replace("patches-layout-outside-", "patches-layout-inside-")
+
+
+def plotted_figure(log: bool = False):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(3, 2))
+    ax = fig.add_axes([0.2, 0.2, 0.6, 0.6])
+    ax.plot([0.5, 1, 2, 4], [3e-3, 1, 40, 2e3] if log else [0, 1, 0.5, 2])
+    if log:
+        ax.set_yscale("log")
+    ax.twinx().plot([0.5, 4], [0, 1], color="C1")
+    ax.set_xlabel("t (s)")
+    return fig
+
+
+@pytest.mark.parametrize("log", [False, True], ids=["linear", "log"])
+def test_the_ticks_of_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch, log):
+    import contextlib
+
+    from matplotlib.axis import Axis
+
+    from mdof.draw import svg
+
+    original = vars(Axis)["_update_ticks"]
+    # what the patch relies on: the ticks are computed from what the key holds (the names
+    # _update_ticks reads; the locators and formatters read the view interval, the room for
+    # ticks and the smallest positive datum), and a save asks for them several times per axis
+    assert list(inspect.signature(original).parameters) == ["self"]
+    assert sorted(original.__code__.co_names) == sorted(svg.TICK_READS)
+    calls = []
+
+    def counted(self):
+        calls.append(self)
+        return original(self)
+
+    Axis._update_ticks = counted
+    try:
+        with monkeypatch.context() as m:  # a save as matplotlib makes it, every request computed
+            m.setattr(svg, "_ticks_once", contextlib.nullcontext)
+            plain = svg.save_svg(plotted_figure(log), tmp_path / "plain.svg", svg_id="f").read_bytes()
+        asked = len(calls)
+        calls.clear()
+        with svg._ticks_once():
+            fig = plotted_figure(log)
+            axis = fig.axes[0].yaxis
+            def locs():
+                return [tick.get_loc() for tick in axis._update_ticks()]
+
+            first = locs()
+            assert locs() == first and len(calls) == 1  # the same state: computed once
+            fig.axes[0].set_ylim(*(v * 10 for v in fig.axes[0].get_ylim()))
+            assert locs() != first and len(calls) == 2  # another view: computed again
+    finally:
+        Axis._update_ticks = original
+    calls.clear()
+    Axis._update_ticks = counted
+    try:
+        # within save_svg the patch wraps the counter: the calls that reach matplotlib's own
+        once = svg.save_svg(plotted_figure(log), tmp_path / "once.svg", svg_id="f").read_bytes()
+        assert vars(Axis)["_update_ticks"] is counted  # removed after the save
+    finally:
+        Axis._update_ticks = original
+    assert len(calls) < asked / 2  # each axis' ticks computed once, not at every request
+    assert once == plain  # the same bytes
 
 
 THEME_PROBE = """

@@ -166,6 +166,61 @@ def _layout_only_first_draw(fig):
         fig.__dict__.pop("draw", None)
 
 
+#: The names matplotlib's ``Axis._update_ticks`` reads: what :func:`_ticks_once` keys its result
+#: by covers them (``tests/test_patches.py`` fails when a pinned matplotlib reads others).
+TICK_READS = ('AssertionError', 'NullLocator', '_interval_contains_close', '_major_tick_kw',
+              '_minor_tick_kw', '_tick_group_visible', 'append', 'axes', 'format_ticks', 'formatter',
+              'get_loc', 'get_major_locator', 'get_major_ticks', 'get_majorticklocs', 'get_minor_locator',
+              'get_minor_ticks', 'get_minorticklocs', 'get_transform', 'get_view_interval', 'hasattr',
+              'isinstance', 'label1', 'label2', 'len', 'major', 'minor', 'mpl', 'mtransforms', 'name',
+              'rcParams', 'set_text', 'transform', 'update_position', 'zip')
+
+
+def _tick_state(axis) -> tuple:
+    """What the ticks of ``axis`` are computed from, within one save: the view interval and the
+    smallest positive datum (the locators' and formatters' inputs), the room for ticks (an
+    ``auto`` locator's count), the locators, formatters and scale in use, and the dpi."""
+    return (tuple(float(v) for v in axis.get_view_interval()), float(axis.get_minpos()), axis.get_tick_space(),
+            id(axis.major.locator), id(axis.major.formatter), id(axis.minor.locator), id(axis.minor.formatter),
+            id(axis._scale), axis.get_figure(root=True).dpi)
+
+
+@contextlib.contextmanager
+def _ticks_once():
+    """Within (one ``savefig``), an axis' ticks are placed and labelled once while what they are
+    computed from is unchanged (:func:`_tick_state`).
+
+    matplotlib's ``Axis._update_ticks`` runs the locators and the formatters, makes any missing
+    tick and moves and labels every one, each time anything asks for the ticks: the tight box
+    asks for each axis' ticks, its spines' and its twin's (to place the axis label), the
+    drawing asks again, five or six times per axis and save. Its result depends only on the
+    state the key holds, and it leaves the ticks as it found them when called again with that
+    state (it sets the same places and words), so the list of the last call is returned while
+    the key is the same: the same ticks, the same bytes. Only the last state of each axis is
+    kept, so a hit always finds the ticks in the state it computed. A patch of matplotlib's
+    private ``Axis._update_ticks`` for the span of the block (a save), never installed otherwise.
+    """
+    from matplotlib.axis import Axis
+
+    original = vars(Axis)["_update_ticks"]
+    last: dict[int, tuple] = {}
+
+    def _update_ticks(self):
+        state = _tick_state(self)
+        seen = last.get(id(self))
+        if seen is not None and seen[0] is self and seen[1] == state:
+            return list(seen[2])
+        ticks = original(self)
+        last[id(self)] = (self, state, list(ticks))
+        return ticks
+
+    Axis._update_ticks = _update_ticks
+    try:
+        yield
+    finally:
+        Axis._update_ticks = original
+
+
 #: Version of :func:`figure_key`'s recipe: raise it when what a key covers changes.
 KEY_VERSION = 1
 
@@ -259,7 +314,7 @@ def save_svg(fig, path, svg_id: str | None = None, store=None, context: str = ""
         if saved is not None:
             path.write_bytes(saved.read_bytes())
             return path
-        with matplotlib.rc_context(rc), _layout_only_first_draw(fig):
+        with matplotlib.rc_context(rc), _layout_only_first_draw(fig), _ticks_once():
             fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
         if key is not None:
             store.keep(svg_id, key, path.read_bytes())
