@@ -221,6 +221,64 @@ def _ticks_once():
         Axis._update_ticks = original
 
 
+#: How many laid-out strings :func:`_glyphs_once` keeps (the oldest half is dropped beyond it).
+GLYPH_CACHE = 4096
+
+#: The laid-out strings of the saves so far: (font, scale, dpi, text, features, language) ->
+#: the glyphs' ids and places, and each glyph's outline (see :func:`_glyphs_once`).
+_glyph_layouts: dict[tuple, tuple] = {}
+
+
+@contextlib.contextmanager
+def _glyphs_once():
+    """Within (one ``savefig``), a string of plain text written as paths is laid out from the
+    font once per process, not at every save that writes it.
+
+    The SVG renderer writes a text as its glyphs' outlines (``svg.fonttype: path``): matplotlib's
+    ``TextToPath.get_glyphs_with_font`` lays the string out with the font (``ft2font``'s shaping)
+    and loads each glyph's outline, for every tick label, axis label and legend entry of every
+    save, though the result depends only on the font (a file at a fixed size: the class' scale
+    and dpi, unhinted), the string, its features and its language. The layout is kept by those;
+    a later save writes the same glyphs, at the same places, with the same outlines, and the
+    renderer's map of the glyphs it already defined is filled as matplotlib's would be (the new
+    ones, in the order first met): the same bytes. A patch of matplotlib's private-by-use
+    ``TextToPath.get_glyphs_with_font`` for the span of the block (a save), never installed
+    otherwise; mathtext and TeX take other paths.
+    """
+    from collections import OrderedDict
+
+    from matplotlib.textpath import TextToPath
+
+    original = vars(TextToPath)["get_glyphs_with_font"]
+
+    def get_glyphs_with_font(self, font, s, glyph_map=None, return_new_glyphs_only=False, *,
+                             features=None, language=None):
+        key = (font, self.FONT_SCALE, self.DPI, s, features, language)
+        laid = _glyph_layouts.get(key)
+        if laid is None:
+            glyphs, outlines, rects = original(self, font, s, glyph_map=OrderedDict(),
+                                               return_new_glyphs_only=True, features=features,
+                                               language=language)
+            laid = _glyph_layouts[key] = (tuple(glyphs), dict(outlines), rects)
+            if len(_glyph_layouts) > GLYPH_CACHE:
+                for old in list(_glyph_layouts)[:GLYPH_CACHE // 2]:
+                    del _glyph_layouts[old]
+        glyphs, outlines, rects = laid
+        if glyph_map is None:
+            glyph_map = OrderedDict()
+        new = OrderedDict() if return_new_glyphs_only else glyph_map
+        for glyph, _x, _y, _size in glyphs:
+            if glyph not in glyph_map:
+                new[glyph] = outlines[glyph]
+        return list(glyphs), new, list(rects)
+
+    TextToPath.get_glyphs_with_font = get_glyphs_with_font
+    try:
+        yield
+    finally:
+        TextToPath.get_glyphs_with_font = original
+
+
 #: Version of :func:`figure_key`'s recipe: raise it when what a key covers changes.
 KEY_VERSION = 1
 
@@ -314,7 +372,7 @@ def save_svg(fig, path, svg_id: str | None = None, store=None, context: str = ""
         if saved is not None:
             path.write_bytes(saved.read_bytes())
             return path
-        with matplotlib.rc_context(rc), _layout_only_first_draw(fig), _ticks_once():
+        with matplotlib.rc_context(rc), _layout_only_first_draw(fig), _ticks_once(), _glyphs_once():
             fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
         if key is not None:
             store.keep(svg_id, key, path.read_bytes())
