@@ -11,6 +11,9 @@ has what the patch relies on, or when the patch's effect is no longer seen.
 * the ticks of a save placed once per axis (matplotlib's ``Axis._update_ticks``,
   :func:`mdof.draw.svg._ticks_once`), installed by :func:`mdof.draw.svg.save_svg` for the span
   of its ``savefig``;
+* the plain text of the saves laid out from its font once per process (matplotlib's
+  ``TextToPath.get_glyphs_with_font``, :func:`mdof.draw.svg._glyphs_once`), installed by
+  :func:`mdof.draw.svg.save_svg` for the span of its ``savefig``;
 * the theme's files listed once per process (the site engine's ``Theme.get_env`` and
   ``Files.add_files_from_theme``, :func:`mdof.report.engine.theme_listed_once`), installed by
   the engine's build.
@@ -238,6 +241,47 @@ def test_the_ticks_of_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch, 
     finally:
         Axis._update_ticks = original
     assert len(calls) < asked / 2  # each axis' ticks computed once, not at every request
+    assert once == plain  # the same bytes
+
+
+def test_the_glyphs_of_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch):
+    import contextlib
+
+    from matplotlib import _text_helpers
+    from matplotlib.textpath import TextToPath
+
+    from mdof.draw import svg
+
+    original = vars(TextToPath)["get_glyphs_with_font"]
+    # what the patch relies on: the layout reads only the font, the string, its features and its
+    # language (with the font's size set by the caller from the class' scale and dpi), unhinted,
+    # and the outlines are the font's glyphs'
+    assert list(inspect.signature(original).parameters) == [
+        "self", "font", "s", "glyph_map", "return_new_glyphs_only", "features", "language"]
+    assert sorted(original.__code__.co_names) == ["OrderedDict", "_get_glyph_repr", "_text_helpers", "append",
+                                                  "ft_object", "get_path", "glyph_index", "layout", "len",
+                                                  "list", "x", "y", "zip"]
+    assert sorted(_text_helpers.layout.__code__.co_names) == ["LoadFlags", "NO_HINTING", "_layout", "ft_object",
+                                                             "glyph_index", "load_glyph"]
+    assert {"FONT_SCALE", "DPI", "set_size"} <= set(TextToPath._get_font.__code__.co_names)
+    with monkeypatch.context() as m:  # saves as matplotlib makes them
+        m.setattr(svg, "_glyphs_once", contextlib.nullcontext)
+        plain = [svg.save_svg(plotted_figure(log), tmp_path / f"plain{log}.svg", svg_id="f").read_bytes()
+                 for log in (False, True)]
+    svg._glyph_layouts.clear()
+    laid = []
+    real = _text_helpers.layout
+
+    def counted(s, font, **kwargs):
+        laid.append(s)
+        return real(s, font, **kwargs)
+
+    monkeypatch.setattr(_text_helpers, "layout", counted)
+    once = [svg.save_svg(plotted_figure(log), tmp_path / f"once{log}.svg", svg_id="f").read_bytes()
+            for log in (False, True)]
+    assert vars(TextToPath)["get_glyphs_with_font"] is original  # removed after each save
+    assert "t (s)" in laid and laid.count("t (s)") == 1  # laid out by the first save, reused by the second
+    assert len(laid) == len(set(laid))  # no string laid out twice
     assert once == plain  # the same bytes
 
 
