@@ -13,6 +13,12 @@ installed by the build (the first figure a source saves into the builder's store
 preview's replay of the labels, :func:`replay_mathtext`), never by importing this module, and
 removed by :func:`unshare_mathtext` (or scoped by :func:`shared_mathtext`). The bytes are the
 same with it and without it.
+
+A save itself does less of matplotlib's work twice, each by a patch installed for the span of
+its ``savefig`` only and pinned by ``tests/test_patches.py``: the first of the two draws of a
+tight box only lays out (:func:`_layout_only_first_draw`), an axis' ticks are placed once while
+what they come from is unchanged (:func:`_ticks_once`), and a string of plain text is laid out
+from its font once per process (:func:`_glyphs_once`). The bytes are the same.
 """
 from __future__ import annotations
 
