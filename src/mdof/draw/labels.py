@@ -73,32 +73,24 @@ def _best_spot(lab: Label, obst, placed: list[Bbox], axbox, renderer, pt: float)
     lab.artist.xyann = (0.0, 0.0)
     bb0 = lab.artist.get_window_extent(renderer)
     w, h = bb0.width, bb0.height
-    pad = 1.5 * pt
-    shift_x = {"left": 0.0, "center": w / 2, "right": w}
-    shift_y = {"bottom": 0.0, "center": h / 2, "top": h}
-    r_all = np.array(DISTANCES)
     best = None
     dirs = lab.prefer + COMPASS
     for i, u in enumerate(dirs):
-        ha = "left" if u[0] > 0.35 else "right" if u[0] < -0.35 else "center"
-        va = "bottom" if u[1] > 0.35 else "top" if u[1] < -0.35 else "center"
-        # The boxes of this direction at every distance at once (the same sums, term by term, as
-        # Bbox.from_bounds(x0, y0, w, h).padded(pad) makes for each): the obstacles' points in each.
-        x0s = bb0.x0 + r_all * u[0] * pt - shift_x[ha]
-        y0s = bb0.y0 + r_all * u[1] * pt - shift_y[va]
-        bx0, by0, bx1, by1 = x0s + -pad, y0s + -pad, (x0s + w) + pad, (y0s + h) + pad
-        counts = np.zeros(len(DISTANCES), dtype=np.int64)
-        for P, rad in obst:
-            inside = ((P[None, :, 0] > (bx0 - rad)[:, None]) & (P[None, :, 0] < (bx1 + rad)[:, None])
-                      & (P[None, :, 1] > (by0 - rad)[:, None]) & (P[None, :, 1] < (by1 + rad)[:, None]))
-            counts += inside.sum(axis=1)
         for j, r in enumerate(DISTANCES):
-            x0, y0 = x0s[j], y0s[j]
-            box = Bbox([[bx0[j], by0[j]], [bx1[j], by1[j]]])
-            hits = int(counts[j])
+            ha = "left" if u[0] > 0.35 else "right" if u[0] < -0.35 else "center"
+            va = "bottom" if u[1] > 0.35 else "top" if u[1] < -0.35 else "center"
+            x0 = bb0.x0 + r * u[0] * pt - {"left": 0.0, "center": w / 2, "right": w}[ha]
+            y0 = bb0.y0 + r * u[1] * pt - {"bottom": 0.0, "center": h / 2, "top": h}[va]
+            bb = Bbox.from_bounds(x0, y0, w, h)
+            box = bb.padded(1.5 * pt)
+            hits = 0
+            for P, rad in obst:
+                inside = ((P[:, 0] > box.x0 - rad) & (P[:, 0] < box.x1 + rad)
+                          & (P[:, 1] > box.y0 - rad) & (P[:, 1] < box.y1 + rad))
+                hits += int(inside.sum())
             over = sum(overlap(box, b) for b in placed) / max(box.width * box.height, 1.0)
-            inside_axes = (axbox.x0 <= x0 and x0 + w <= axbox.x1
-                           and axbox.y0 <= y0 and y0 + h <= axbox.y1)
+            inside_axes = (axbox.x0 <= bb.x0 and bb.x1 <= axbox.x1
+                           and axbox.y0 <= bb.y0 and bb.y1 <= axbox.y1)
             score = 50.0 * over + hits + (0.0 if inside_axes else 0.01) + 0.02 * i + 0.05 * j
             if best is None or score < best[0]:
                 best = (score, ha, va, (r * u[0], r * u[1]))
