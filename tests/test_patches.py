@@ -244,6 +244,29 @@ def test_the_ticks_of_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch, 
     assert once == plain  # the same bytes
 
 
+def test_a_formatter_shared_by_two_axes_is_run_again_for_each(tmp_path, monkeypatch):
+    import contextlib
+
+    from matplotlib.figure import Figure
+    from matplotlib.ticker import ScalarFormatter
+
+    from mdof.draw import svg
+
+    def shared():  # one formatter on two axes of far-apart ranges: each has its own offset
+        fig = Figure(figsize=(4, 2))
+        one = ScalarFormatter()
+        for k, (lo, hi) in enumerate([(1e6 + 1, 1e6 + 5), (0, 2e-5)]):
+            ax = fig.add_axes([0.15 + 0.45 * k, 0.2, 0.3, 0.7])
+            ax.plot([0, 1], [lo, hi])
+            ax.yaxis.set_major_formatter(one)
+        return fig
+
+    with monkeypatch.context() as m:
+        m.setattr(svg, "_ticks_once", contextlib.nullcontext)
+        plain = svg.save_svg(shared(), tmp_path / "plain.svg", svg_id="f").read_bytes()
+    assert svg.save_svg(shared(), tmp_path / "once.svg", svg_id="f").read_bytes() == plain
+
+
 def test_the_glyphs_of_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch):
     import contextlib
 

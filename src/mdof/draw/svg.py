@@ -205,19 +205,28 @@ def _ticks_once():
     the key is the same: the same ticks, the same bytes. Only the last state of each axis is
     kept, so a hit always finds the ticks in the state it computed. A patch of matplotlib's
     private ``Axis._update_ticks`` for the span of the block (a save), never installed otherwise.
+    A formatter that another axis ran since (one shared by two axes) is run again.
     """
     from matplotlib.axis import Axis
 
     original = vars(Axis)["_update_ticks"]
     last: dict[int, tuple] = {}
+    # The axis whose ticks each formatter wrote last: a formatter keeps what it computed (the
+    # offset, the order of magnitude), so one shared by two axes must be run again for the other.
+    wrote: dict[int, Axis] = {}
 
     def _update_ticks(self):
-        state = _tick_state(self)
+        try:
+            state = _tick_state(self)
+        except Exception:  # noqa: BLE001 - an axis of another kind: matplotlib's own, every time
+            return original(self)
         seen = last.get(id(self))
-        if seen is not None and seen[0] is self and seen[1] == state:
+        if (seen is not None and seen[0] is self and seen[1] == state
+                and wrote.get(id(self.major.formatter)) is self and wrote.get(id(self.minor.formatter)) is self):
             return list(seen[2])
         ticks = original(self)
         last[id(self)] = (self, state, list(ticks))
+        wrote[id(self.major.formatter)] = wrote[id(self.minor.formatter)] = self
         return ticks
 
     Axis._update_ticks = _update_ticks
