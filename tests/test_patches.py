@@ -8,6 +8,12 @@ has what the patch relies on, or when the patch's effect is no longer seen.
 * the figures' shared cache of laid-out text (matplotlib's ``Text._get_layout``,
   :func:`mdof.draw.text_layout.shared_text_layout`), installed by the figures of a build for
   the span of each ``figure(...)``;
+* the ticks of a save placed once per axis (matplotlib's ``Axis._update_ticks``,
+  :func:`mdof.draw.svg._ticks_once`), installed by :func:`mdof.draw.svg.save_svg` for the span
+  of its ``savefig``;
+* the plain text of the saves laid out from its font once per process (matplotlib's
+  ``TextToPath.get_glyphs_with_font``, :func:`mdof.draw.svg._glyphs_once`), installed by
+  :func:`mdof.draw.svg.save_svg` for the span of its ``savefig``;
 * the theme's files listed once per process (the site engine's ``Theme.get_env`` and
   ``Files.add_files_from_theme``, :func:`mdof.report.engine.theme_listed_once`), installed by
   the engine's build.
@@ -172,6 +178,134 @@ def test_a_figure_of_a_build_lays_its_text_out_once(tmp_path, monkeypatch):
         outside = (tmp_path / "figures" / "patches-layout" / f"outside.{lang}.svg").read_text()
         inside = (tmp_path / "figures" / "patches-layout" / f"inside.{lang}.svg").read_text()
         assert inside == outside.replace("patches-layout-outside-", "patches-layout-inside-")
+
+
+def plotted_figure(log: bool = False):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(3, 2))
+    ax = fig.add_axes([0.2, 0.2, 0.6, 0.6])
+    ax.plot([0.5, 1, 2, 4], [3e-3, 1, 40, 2e3] if log else [0, 1, 0.5, 2])
+    if log:
+        ax.set_yscale("log")
+    ax.twinx().plot([0.5, 4], [0, 1], color="C1")
+    ax.set_xlabel("t (s)")
+    return fig
+
+
+@pytest.mark.parametrize("log", [False, True], ids=["linear", "log"])
+def test_the_ticks_of_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch, log):
+    import contextlib
+
+    from matplotlib.axis import Axis
+
+    from mdof.draw import svg
+
+    original = vars(Axis)["_update_ticks"]
+    # what the patch relies on: the ticks are computed from what the key holds (the names
+    # _update_ticks reads; the locators and formatters read the view interval, the room for
+    # ticks and the smallest positive datum), and a save asks for them several times per axis
+    assert list(inspect.signature(original).parameters) == ["self"]
+    assert sorted(original.__code__.co_names) == sorted(svg.TICK_READS)
+    calls = []
+
+    def counted(self):
+        calls.append(self)
+        return original(self)
+
+    Axis._update_ticks = counted
+    try:
+        with monkeypatch.context() as m:  # a save as matplotlib makes it, every request computed
+            m.setattr(svg, "_ticks_once", contextlib.nullcontext)
+            plain = svg.save_svg(plotted_figure(log), tmp_path / "plain.svg", svg_id="f").read_bytes()
+        asked = len(calls)
+        calls.clear()
+        with svg._ticks_once():
+            fig = plotted_figure(log)
+            axis = fig.axes[0].yaxis
+            def locs():
+                return [tick.get_loc() for tick in axis._update_ticks()]
+
+            first = locs()
+            assert locs() == first and len(calls) == 1  # the same state: computed once
+            fig.axes[0].set_ylim(*(v * 10 for v in fig.axes[0].get_ylim()))
+            assert locs() != first and len(calls) == 2  # another view: computed again
+    finally:
+        Axis._update_ticks = original
+    calls.clear()
+    Axis._update_ticks = counted
+    try:
+        # within save_svg the patch wraps the counter: the calls that reach matplotlib's own
+        once = svg.save_svg(plotted_figure(log), tmp_path / "once.svg", svg_id="f").read_bytes()
+        assert vars(Axis)["_update_ticks"] is counted  # removed after the save
+    finally:
+        Axis._update_ticks = original
+    assert len(calls) < asked / 2  # each axis' ticks computed once, not at every request
+    assert once == plain  # the same bytes
+
+
+def test_a_formatter_shared_by_two_axes_is_run_again_for_each(tmp_path, monkeypatch):
+    import contextlib
+
+    from matplotlib.figure import Figure
+    from matplotlib.ticker import ScalarFormatter
+
+    from mdof.draw import svg
+
+    def shared():  # one formatter on two axes of far-apart ranges: each has its own offset
+        fig = Figure(figsize=(4, 2))
+        one = ScalarFormatter()
+        for k, (lo, hi) in enumerate([(1e6 + 1, 1e6 + 5), (0, 2e-5)]):
+            ax = fig.add_axes([0.15 + 0.45 * k, 0.2, 0.3, 0.7])
+            ax.plot([0, 1], [lo, hi])
+            ax.yaxis.set_major_formatter(one)
+        return fig
+
+    with monkeypatch.context() as m:
+        m.setattr(svg, "_ticks_once", contextlib.nullcontext)
+        plain = svg.save_svg(shared(), tmp_path / "plain.svg", svg_id="f").read_bytes()
+    assert svg.save_svg(shared(), tmp_path / "once.svg", svg_id="f").read_bytes() == plain
+
+
+def test_the_glyphs_of_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch):
+    import contextlib
+
+    from matplotlib import _text_helpers
+    from matplotlib.textpath import TextToPath
+
+    from mdof.draw import svg
+
+    original = vars(TextToPath)["get_glyphs_with_font"]
+    # what the patch relies on: the layout reads only the font, the string, its features and its
+    # language (with the font's size set by the caller from the class' scale and dpi), unhinted,
+    # and the outlines are the font's glyphs'
+    assert list(inspect.signature(original).parameters) == [
+        "self", "font", "s", "glyph_map", "return_new_glyphs_only", "features", "language"]
+    assert sorted(original.__code__.co_names) == ["OrderedDict", "_get_glyph_repr", "_text_helpers", "append",
+                                                  "ft_object", "get_path", "glyph_index", "layout", "len",
+                                                  "list", "x", "y", "zip"]
+    assert sorted(_text_helpers.layout.__code__.co_names) == ["LoadFlags", "NO_HINTING", "_layout", "ft_object",
+                                                             "glyph_index", "load_glyph"]
+    assert {"FONT_SCALE", "DPI", "set_size"} <= set(TextToPath._get_font.__code__.co_names)
+    with monkeypatch.context() as m:  # saves as matplotlib makes them
+        m.setattr(svg, "_glyphs_once", contextlib.nullcontext)
+        plain = [svg.save_svg(plotted_figure(log), tmp_path / f"plain{log}.svg", svg_id="f").read_bytes()
+                 for log in (False, True)]
+    svg._glyph_layouts.clear()
+    laid = []
+    real = _text_helpers.layout
+
+    def counted(s, font, **kwargs):
+        laid.append(s)
+        return real(s, font, **kwargs)
+
+    monkeypatch.setattr(_text_helpers, "layout", counted)
+    once = [svg.save_svg(plotted_figure(log), tmp_path / f"once{log}.svg", svg_id="f").read_bytes()
+            for log in (False, True)]
+    assert vars(TextToPath)["get_glyphs_with_font"] is original  # removed after each save
+    assert "t (s)" in laid and laid.count("t (s)") == 1  # laid out by the first save, reused by the second
+    assert len(laid) == len(set(laid))  # no string laid out twice
+    assert once == plain  # the same bytes
 
 
 THEME_PROBE = """

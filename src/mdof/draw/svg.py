@@ -13,6 +13,12 @@ installed by the build (the first figure a source saves into the builder's store
 preview's replay of the labels, :func:`replay_mathtext`), never by importing this module, and
 removed by :func:`unshare_mathtext` (or scoped by :func:`shared_mathtext`). The bytes are the
 same with it and without it.
+
+A save itself does less of matplotlib's work twice, each by a patch installed for the span of
+its ``savefig`` only and pinned by ``tests/test_patches.py``: the first of the two draws of a
+tight box only lays out (:func:`_layout_only_first_draw`), an axis' ticks are placed once while
+what they come from is unchanged (:func:`_ticks_once`), and a string of plain text is laid out
+from its font once per process (:func:`_glyphs_once`). The bytes are the same.
 """
 from __future__ import annotations
 
@@ -166,6 +172,128 @@ def _layout_only_first_draw(fig):
         fig.__dict__.pop("draw", None)
 
 
+#: The names matplotlib's ``Axis._update_ticks`` reads: what :func:`_ticks_once` keys its result
+#: by covers them (``tests/test_patches.py`` fails when a pinned matplotlib reads others).
+TICK_READS = ('AssertionError', 'NullLocator', '_interval_contains_close', '_major_tick_kw',
+              '_minor_tick_kw', '_tick_group_visible', 'append', 'axes', 'format_ticks', 'formatter',
+              'get_loc', 'get_major_locator', 'get_major_ticks', 'get_majorticklocs', 'get_minor_locator',
+              'get_minor_ticks', 'get_minorticklocs', 'get_transform', 'get_view_interval', 'hasattr',
+              'isinstance', 'label1', 'label2', 'len', 'major', 'minor', 'mpl', 'mtransforms', 'name',
+              'rcParams', 'set_text', 'transform', 'update_position', 'zip')
+
+
+def _tick_state(axis) -> tuple:
+    """What the ticks of ``axis`` are computed from, within one save: the view interval and the
+    smallest positive datum (the locators' and formatters' inputs), the room for ticks (an
+    ``auto`` locator's count), the locators, formatters and scale in use, and the dpi."""
+    return (tuple(float(v) for v in axis.get_view_interval()), float(axis.get_minpos()), axis.get_tick_space(),
+            id(axis.major.locator), id(axis.major.formatter), id(axis.minor.locator), id(axis.minor.formatter),
+            id(axis._scale), axis.get_figure(root=True).dpi)
+
+
+@contextlib.contextmanager
+def _ticks_once():
+    """Within (one ``savefig``), an axis' ticks are placed and labelled once while what they are
+    computed from is unchanged (:func:`_tick_state`).
+
+    matplotlib's ``Axis._update_ticks`` runs the locators and the formatters, makes any missing
+    tick and moves and labels every one, each time anything asks for the ticks: the tight box
+    asks for each axis' ticks, its spines' and its twin's (to place the axis label), the
+    drawing asks again, five or six times per axis and save. Its result depends only on the
+    state the key holds, and it leaves the ticks as it found them when called again with that
+    state (it sets the same places and words), so the list of the last call is returned while
+    the key is the same: the same ticks, the same bytes. Only the last state of each axis is
+    kept, so a hit always finds the ticks in the state it computed. A patch of matplotlib's
+    private ``Axis._update_ticks`` for the span of the block (a save), never installed otherwise.
+    A formatter that another axis ran since (one shared by two axes) is run again.
+    """
+    from matplotlib.axis import Axis
+
+    original = vars(Axis)["_update_ticks"]
+    last: dict[int, tuple] = {}
+    # The axis whose ticks each formatter wrote last: a formatter keeps what it computed (the
+    # offset, the order of magnitude), so one shared by two axes must be run again for the other.
+    wrote: dict[int, Axis] = {}
+
+    def _update_ticks(self):
+        try:
+            state = _tick_state(self)
+        except Exception:  # noqa: BLE001 - an axis of another kind: matplotlib's own, every time
+            return original(self)
+        seen = last.get(id(self))
+        if (seen is not None and seen[0] is self and seen[1] == state
+                and wrote.get(id(self.major.formatter)) is self and wrote.get(id(self.minor.formatter)) is self):
+            return list(seen[2])
+        ticks = original(self)
+        last[id(self)] = (self, state, list(ticks))
+        wrote[id(self.major.formatter)] = wrote[id(self.minor.formatter)] = self
+        return ticks
+
+    Axis._update_ticks = _update_ticks
+    try:
+        yield
+    finally:
+        Axis._update_ticks = original
+
+
+#: How many laid-out strings :func:`_glyphs_once` keeps (the oldest half is dropped beyond it).
+GLYPH_CACHE = 4096
+
+#: The laid-out strings of the saves so far: (font, scale, dpi, text, features, language) ->
+#: the glyphs' ids and places, and each glyph's outline (see :func:`_glyphs_once`).
+_glyph_layouts: dict[tuple, tuple] = {}
+
+
+@contextlib.contextmanager
+def _glyphs_once():
+    """Within (one ``savefig``), a string of plain text written as paths is laid out from the
+    font once per process, not at every save that writes it.
+
+    The SVG renderer writes a text as its glyphs' outlines (``svg.fonttype: path``): matplotlib's
+    ``TextToPath.get_glyphs_with_font`` lays the string out with the font (``ft2font``'s shaping)
+    and loads each glyph's outline, for every tick label, axis label and legend entry of every
+    save, though the result depends only on the font (a file at a fixed size: the class' scale
+    and dpi, unhinted), the string, its features and its language. The layout is kept by those;
+    a later save writes the same glyphs, at the same places, with the same outlines, and the
+    renderer's map of the glyphs it already defined is filled as matplotlib's would be (the new
+    ones, in the order first met): the same bytes. A patch of matplotlib's private-by-use
+    ``TextToPath.get_glyphs_with_font`` for the span of the block (a save), never installed
+    otherwise; mathtext and TeX take other paths.
+    """
+    from collections import OrderedDict
+
+    from matplotlib.textpath import TextToPath
+
+    original = vars(TextToPath)["get_glyphs_with_font"]
+
+    def get_glyphs_with_font(self, font, s, glyph_map=None, return_new_glyphs_only=False, *,
+                             features=None, language=None):
+        key = (font, self.FONT_SCALE, self.DPI, s, features, language)
+        laid = _glyph_layouts.get(key)
+        if laid is None:
+            glyphs, outlines, rects = original(self, font, s, glyph_map=OrderedDict(),
+                                               return_new_glyphs_only=True, features=features,
+                                               language=language)
+            laid = _glyph_layouts[key] = (tuple(glyphs), dict(outlines), rects)
+            if len(_glyph_layouts) > GLYPH_CACHE:
+                for old in list(_glyph_layouts)[:GLYPH_CACHE // 2]:
+                    del _glyph_layouts[old]
+        glyphs, outlines, rects = laid
+        if glyph_map is None:
+            glyph_map = OrderedDict()
+        new = OrderedDict() if return_new_glyphs_only else glyph_map
+        for glyph, _x, _y, _size in glyphs:
+            if glyph not in glyph_map:
+                new[glyph] = outlines[glyph]
+        return list(glyphs), new, list(rects)
+
+    TextToPath.get_glyphs_with_font = get_glyphs_with_font
+    try:
+        yield
+    finally:
+        TextToPath.get_glyphs_with_font = original
+
+
 #: Version of :func:`figure_key`'s recipe: raise it when what a key covers changes.
 KEY_VERSION = 1
 
@@ -259,7 +387,7 @@ def save_svg(fig, path, svg_id: str | None = None, store=None, context: str = ""
         if saved is not None:
             path.write_bytes(saved.read_bytes())
             return path
-        with matplotlib.rc_context(rc), _layout_only_first_draw(fig):
+        with matplotlib.rc_context(rc), _layout_only_first_draw(fig), _ticks_once(), _glyphs_once():
             fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
         if key is not None:
             store.keep(svg_id, key, path.read_bytes())
