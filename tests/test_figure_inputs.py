@@ -134,6 +134,11 @@ def test_what_the_key_cannot_see_gives_no_key():
     assert inputs_key(lambda lang: globals()["SCALE"], "f", "s") is None
     lock = __import__("threading").Lock()
     assert inputs_key(lambda lang: lock, "f", "s") is None
+    # a source's draw that writes a model's title or description (left out of a model's key)
+    m = {"k": 1.0}
+    assert inputs_key(lambda lang: m.title[lang], "f", "s") is None
+    assert inputs_key(lambda lang: getattr(m, "description"), "f", "s") is None
+    assert inputs_key(lambda lang: m, "f", "s") is not None
 
 
 def test_the_check_mode_fails_a_figure_whose_draw_reads_what_its_key_does_not_see(build, monkeypatch):

@@ -185,6 +185,11 @@ class _Keyer(pickle.Pickler):
         names = _names(f.__code__)
         if names & WORLD:
             raise Unkeyable(f"{f.__qualname__} names {', '.join(sorted(names & WORLD))}")
+        # The key leaves a model's page words out (PAGE_WORDS): a draw whose own code reads
+        # them, by attribute or by a string (getattr(m, "title")), must not be keyed without them.
+        spelled = names | {c for c in _strings(f.__code__)}
+        if spelled & set(PAGE_WORDS):
+            raise Unkeyable(f"{f.__qualname__} reads {', '.join(sorted(spelled & set(PAGE_WORDS)))}")
         scope = f.__globals__
         missing = object()
         read = {}
@@ -216,6 +221,15 @@ def _names(code: types.CodeType) -> set[str]:
         if isinstance(const, types.CodeType):
             names |= _names(const)
     return names
+
+
+def _strings(code: types.CodeType) -> set[str]:
+    """The string constants of a code and of the code nested in it."""
+    out = {c for c in code.co_consts if isinstance(c, str)}
+    for const in code.co_consts:
+        if isinstance(const, types.CodeType):
+            out |= _strings(const)
+    return out
 
 
 def _code(code: types.CodeType) -> tuple:
