@@ -10,6 +10,12 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 SYSTEMS = ROOT / "derivations" / "systems"
 
+# Every build the tests start checks each figure it would copy by the key of its inputs: the
+# figure is drawn anyway and the build fails if the bytes differ (mdof.report.figure_inputs),
+# so a key that misses something a draw reads fails the suite where a build would have shipped
+# a stale figure. A test about the copies themselves asks for "on" (run_builder's env).
+os.environ.setdefault("MDOF_FIGURE_INPUTS", "check")
+
 
 def discover_systems(folder: Path = SYSTEMS) -> list[str]:
     """The stems of every model file (``*.yaml``) in ``folder``, sorted: what "every shipped

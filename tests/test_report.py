@@ -125,10 +125,11 @@ def test_two_clean_builds_give_the_same_bytes(request, tmp_path):
 
 
 def test_sistema_1_with_a_new_initial_condition_renders_only_its_free_response(real_build, tmp_path):
-    """The kept SVGs (mdof.draw.save_svg's store): after an edit of sistema_1.yaml's initial
+    """The kept figures (mdof.report.figure_inputs): after an edit of sistema_1.yaml's initial
     condition, its schematic, free-body diagrams, modes and frequency response are copied from
-    the store (their keys, taken in another process, are found) and only the free response is
-    rendered again; the copies are the bytes of the clean build.
+    the store without being drawn (the keys of their inputs, taken in another process, are
+    found) and only the free response is drawn and rendered again; the copies are the bytes of
+    the clean build.
 
     The project is sistema_1 alone (its source and model file, a home page and the page its
     agreement section links to): what is asserted is sistema_1's figures, and the sources that
@@ -157,9 +158,15 @@ def test_sistema_1_with_a_new_initial_condition_renders_only_its_free_response(r
     text = model.read_text(encoding="utf-8")
     assert "initial: {x1: 0.01}" in text
     model.write_text(text.replace("initial: {x1: 0.01}", "initial: {x1: 0.02}"), encoding="utf-8")
-    result = run_builder(tmp_path, tmp_path / "derivations", "--config", str(ROOT / "mkdocs.yml"), docs=docs)
+    log = tmp_path / "figure-calls.log"
+    result = run_builder(tmp_path, tmp_path / "derivations", "--config", str(ROOT / "mkdocs.yml"), docs=docs,
+                         env={"MDOF_FIGURE_INPUTS": "on", "MDOF_FIGURE_INPUTS_LOG": str(log)})
     assert result.returncode == 0, result.stdout + result.stderr
     assert "sistema_1.py: ran in" in result.stdout + result.stderr
+    # keyed by their inputs in the real build's kernel, found in this one: not even drawn
+    calls = dict(line.split()[1:] for line in log.read_text(encoding="utf-8").splitlines() if line.startswith("sistema_1 "))
+    assert calls == {"esquema": "hit", "dcl": "hit", "modos": "hit", "respuesta_frecuencia": "hit",
+                     "respuesta_libre": "drawn"}, calls
     after = {p.name for p in store.glob("sistema_1-*.svg")}
     assert {n.rsplit("-", 1)[0] for n in before - after} == {"sistema_1-respuesta_libre-es", "sistema_1-respuesta_libre-en",
                                                            "sistema_1-respuesta_libre-es-narrow",

@@ -29,7 +29,10 @@ BUILDER = ROOT / "tools" / "build_report.py"
 MATHJAX = "assets/javascripts/mathjax/tex-svg.js"
 
 
-def run_builder(tmp: Path, sources: Path, *extra: str, docs: Path = FIXTURES / "docs", site: str = "site"):
+def run_builder(tmp: Path, sources: Path, *extra: str, docs: Path = FIXTURES / "docs", site: str = "site",
+                env: dict[str, str] | None = None):
+    """The builder on ``sources`` into ``tmp`` (site, build, figures); ``env``: variables added
+    to this process' environment for it."""
     command = [
         sys.executable, str(BUILDER),
         "--sources", str(sources),
@@ -40,7 +43,8 @@ def run_builder(tmp: Path, sources: Path, *extra: str, docs: Path = FIXTURES / "
         "--figures", str(tmp / "figures"),
         *extra,
     ]  # fmt: skip
-    return subprocess.run(command, capture_output=True, text=True, cwd=ROOT, timeout=600)
+    return subprocess.run(command, capture_output=True, text=True, cwd=ROOT, timeout=600,
+                          env={**os.environ, **env} if env else None)
 
 
 def tree(root: Path) -> dict[str, bytes]:
