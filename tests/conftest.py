@@ -1,5 +1,6 @@
 import contextlib
 import fcntl
+import functools
 import inspect
 import os
 import re
@@ -158,6 +159,56 @@ def server(real_build):
     from test_browser import served
 
     yield from served(real_build)
+
+# --------------------------------------------------------------------------- made once, read by many
+
+
+@pytest.fixture(autouse=True)
+def _parsed_mathtext_shared():
+    """Every test's figures share one cache of parsed mathtext, as the figures of a build do
+    (:func:`mdof.draw.svg.share_mathtext`, which the build's first figure installs): a label that
+    many tests draw (every shipped system's, in both languages) is parsed once per process, not
+    again by each new figure's renderer, and parsing was most of what drawing a figure cost the
+    tests. The bytes are the same with it and without it (``tests/test_patches.py``, whose tests
+    remove it to see matplotlib's own; the next test has it again)."""
+    from mdof.draw.svg import share_mathtext
+
+    share_mathtext()
+
+
+def _key(path) -> str:
+    return str(Path(path).resolve())
+
+
+@functools.cache
+def _route(key: str):
+    from mdof.fbd import FreeBodyMethod
+    from mdof.model import load_model
+
+    return FreeBodyMethod(load_model(key))
+
+
+def free_body_route(path):
+    """The free-body route of the model file ``path`` (its model is ``.model``), made once per
+    process for every test that only reads it or draws from it."""
+    return _route(_key(path))
+
+
+@functools.cache
+def drawn(fbd, what: str, lang: str = "es", bodies: tuple[str, ...] | None = None):
+    """The figure ``what`` (``"schematic"`` or ``"free bodies"``, of ``bodies`` or all) of the
+    route ``fbd`` in ``lang``, drawn once per process for the tests that only read it (its
+    artists, their gids and texts, their extents): the tests of one figure's forces, words,
+    overlaps and labels look at one drawing. A test that changes a figure, or compares two
+    drawings of one, draws its own."""
+    from mdof import draw
+
+    if what == "schematic":
+        return draw.plot_schematic(fbd.model, lang=lang).figure
+    if what == "free bodies":
+        return draw.plot_free_bodies(fbd, lang=lang, bodies=list(bodies) if bodies else None)
+    raise ValueError(f"no figure {what!r}")
+
 
 def broken_diagram(model, mistake):
     """The free-body route of ``model`` with one deliberate mistake in its diagrams, as a student

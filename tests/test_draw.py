@@ -13,6 +13,7 @@ import pytest
 import sympy as sp
 from matplotlib.figure import Figure
 
+from conftest import drawn, free_body_route
 from mdof import draw, i18n
 from mdof.draw import paths, sketches
 from mdof.draw.frame import Frame, displaced
@@ -44,10 +45,12 @@ PENDULUM = {
 
 @pytest.fixture(scope="module")
 def systems():
+    """(model, free-body route) of the two assigned systems (made once per process,
+    tests/conftest.py) and of the cart with a double pendulum."""
     out = {}
     for name in ("sistema_1", "sistema_2"):
-        model = load_model(SYSTEMS / f"{name}.yaml")
-        out[name] = (model, FreeBodyMethod(model))
+        fbd = free_body_route(SYSTEMS / f"{name}.yaml")
+        out[name] = (fbd.model, fbd)
     model = model_from_dict(PENDULUM)
     out["pendulo"] = (model, FreeBodyMethod(model))
     return out
@@ -91,7 +94,7 @@ def _overlapping_texts(fig) -> list[tuple[str, str]]:
 @pytest.mark.parametrize("name", ["sistema_1", "sistema_2", "pendulo"])
 def test_every_force_of_the_equations_is_drawn_and_no_other(systems, name):
     model, fbd = systems[name]
-    fig = draw.plot_free_bodies(fbd, lang="es")
+    fig = drawn(fbd, "free bodies", "es")
     assert len(fig.axes) == len(model.bodies)
     for ax, body in zip(fig.axes, model.bodies):
         expected = Counter(f"force:{f.source}" for f in fbd.forces[body.name])
@@ -143,7 +146,7 @@ def test_sistema_1s_arrows_point_the_way_the_forces_act_with_positive_labels(sys
     force the arrow's direction (+1 along the force record's direction, -1 against) times the
     label's size is the force's component along that direction, its magnitude in the equations."""
     model, fbd = systems["sistema_1"]
-    fig = draw.plot_free_bodies(fbd, lang="en")
+    fig = drawn(fbd, "free bodies", "en")
     labels = [t.get_text() for ax in fig.axes for t in ax.texts if t.get_text().startswith("$")]
     assert labels and [t for t in labels if t.lstrip("$").lstrip().startswith(("-", "−"))] == []
     frame = Frame(model, displaced(model))
@@ -168,8 +171,8 @@ def test_every_element_force_points_the_way_it_acts_with_its_size_positive():
     minus, and its arrow is the tension direction unless the elongation printed as one negative
     term, which turns it (the force acts the other way, k x_3 <-)."""
     for path in sorted(SYSTEMS.glob("*.yaml")):
-        model = load_model(path)
-        fbd = FreeBodyMethod(model)
+        fbd = free_body_route(path)
+        model = fbd.model
         for b in model.bodies:
             ax = draw.plot_free_body(fbd, b.name, effective=False)
             arrows = {a.get_gid(): a.mdof_ends for a in ax.patches if hasattr(a, "mdof_ends")}
@@ -187,7 +190,7 @@ def test_every_element_force_points_the_way_it_acts_with_its_size_positive():
 
 def test_a_legend_names_only_what_the_diagram_holds(systems):
     model, fbd = systems["sistema_1"]
-    fig = draw.plot_free_bodies(fbd, lang="en")
+    fig = drawn(fbd, "free bodies", "en")
     entries = [t.get_text() for t in fig.legends[0].get_texts()]
     assert entries == ["weight", "springs", "reactions"]  # no dampers, no effective forces
     dampers = dict(PENDULUM, dampers={"c1": {"between": ["W", "cart"], "coefficient": "k"}})
@@ -204,8 +207,7 @@ def test_spanish_diagrams_hold_no_english_names():
     'cart' in a Spanish figure): the words of a body are its es/en texts."""
     for name, english in (("example_7_2", ("front", "rear", "mount", "seat", "wheel")),
                           ("example_7_3", ("cart", "bar"))):
-        model = load_model(SYSTEMS / f"{name}.yaml")
-        texts = set(_texts(draw.plot_free_bodies(FreeBodyMethod(model), lang="es")))
+        texts = set(_texts(drawn(free_body_route(SYSTEMS / f"{name}.yaml"), "free bodies", "es")))
         for word in english:
             assert not any(re.search(rf"\b{word}\b", t) for t in texts), (name, word)
 
@@ -220,8 +222,8 @@ def test_rigid_body_shows_its_effective_forces(systems):
 
 
 def test_schematic_draws_every_element_and_coordinate(systems):
-    for name, (model, _) in systems.items():
-        ax = draw.plot_schematic(model)
+    for name, (model, fbd) in systems.items():
+        ax = drawn(fbd, "schematic").axes[0]
         elements = {e.name for e in model.elements}
         assert {g.split(":", 1)[1] for g in _gids(ax, "element:")} == elements, name
         assert {g.split(":", 1)[1] for g in _gids(ax, "coordinate:")} == {c.name for c in model.coordinates}
@@ -229,16 +231,16 @@ def test_schematic_draws_every_element_and_coordinate(systems):
 
 
 def test_dimensions_of_the_rod_come_from_its_points(systems):
-    model, _ = systems["sistema_2"]
-    texts = [t.get_text() for t in draw.plot_schematic(model).texts]
+    _, fbd = systems["sistema_2"]
+    texts = [t.get_text() for t in drawn(fbd, "schematic").axes[0].texts]
     assert "$2 L/3$" in texts and "$L/3$" in texts
 
 
 @pytest.mark.parametrize("name", ["sistema_1", "sistema_2", "pendulo"])
 def test_labels_do_not_overlap(systems, name):
-    model, fbd = systems[name]
-    assert _overlapping_texts(draw.plot_schematic(model).figure) == []
-    assert _overlapping_texts(draw.plot_free_bodies(fbd)) == []
+    _, fbd = systems[name]
+    assert _overlapping_texts(drawn(fbd, "schematic")) == []
+    assert _overlapping_texts(drawn(fbd, "free bodies")) == []
 
 
 def test_svg_is_reproducible(systems, tmp_path):
@@ -246,7 +248,7 @@ def test_svg_is_reproducible(systems, tmp_path):
     a = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "a.svg", svg_id="s2")
     b = draw.save_svg(draw.plot_schematic(model, lang="en").figure, tmp_path / "b.svg", svg_id="s2")
     assert a.read_bytes() == b.read_bytes()
-    fig = draw.plot_free_bodies(fbd)
+    fig = drawn(fbd, "free bodies")
     draw.save_svg(fig, tmp_path / "c.svg", svg_id="f")
     draw.save_svg(fig, tmp_path / "d.svg", svg_id="f")
     assert (tmp_path / "c.svg").read_bytes() == (tmp_path / "d.svg").read_bytes()
@@ -261,8 +263,8 @@ def test_a_force_of_a_diagram_lists_its_terms_as_its_table_does(name):
     from mdof import writing
     from mdof.draw import tex as T
 
-    model = load_model(SYSTEMS / f"{name}.yaml")
-    fbd = FreeBodyMethod(model)
+    fbd = free_body_route(SYSTEMS / f"{name}.yaml")
+    model = fbd.model
     table, inputs = T.names(model)
     back = {s: e for e, s in inputs.items()}
     pages = writing.settings(model)
@@ -336,8 +338,8 @@ def test_each_plot_returns_the_axes_it_drew_on(systems):
 
 def test_words_follow_the_language(systems):
     model, fbd = systems["sistema_2"]
-    for make in (lambda lang: draw.plot_schematic(model, lang=lang).figure,
-                 lambda lang: draw.plot_free_bodies(fbd, lang=lang),
+    for make in (lambda lang: drawn(fbd, "schematic", lang),
+                 lambda lang: drawn(fbd, "free bodies", lang),
                  lambda lang: draw.plot_modes([1.0, 2.0, 3.0], np.eye(3), ["x_1", "x_2", r"\theta"],
                                               lang=lang).figure):
         es, en = set(_texts(make("es"))), set(_texts(make("en")))
@@ -345,8 +347,8 @@ def test_words_follow_the_language(systems):
         words_es = {_words(w) for w in es} - {""}
         words_en = {_words(w) for w in en} - {""}
         assert words_es and words_en and not (words_es & words_en)
-    assert "pared" in _texts(draw.plot_schematic(systems["sistema_1"][0], lang="es").figure)
-    assert "wall" in _texts(draw.plot_schematic(systems["sistema_1"][0], lang="en").figure)
+    assert "pared" in _texts(drawn(systems["sistema_1"][1], "schematic", "es"))
+    assert "wall" in _texts(drawn(systems["sistema_1"][1], "schematic", "en"))
     with pytest.raises(ValueError):
         draw.plot_schematic(model, lang="fr")
 
@@ -512,8 +514,8 @@ def test_a_factor_and_a_function_are_set_apart_by_a_thin_space_as_a_typesetter_d
     assert r"\," not in tex(sp.sin(θ), model)  # nothing to set apart
     spaced = 0
     for path in sorted(SYSTEMS.glob("*.yaml")):
-        model = load_model(path)
-        figs = [draw.plot_schematic(model, lang="en").figure, draw.plot_free_bodies(FreeBodyMethod(model), lang="en")]
+        fbd = free_body_route(path)
+        figs = [drawn(fbd, "schematic", "en"), drawn(fbd, "free bodies", "en")]
         for text in (t for fig in figs for t in _texts(fig)):
             assert not _FACTOR_THEN_FUNCTION.search(text), (path.stem, text)
             spaced += bool(re.search(r"\\,\\(?:sin|cos)", text))
@@ -531,11 +533,12 @@ def _label_gap(fig, ax, text) -> float:
 def test_example_7_2s_sketch_shows_G_and_the_distances_a_b_c_to_A_B_C():
     """Its table is headed "parameters of the sketch": the sketch holds them. a, b and c are each
     measured from G, and A, B, C are named at the points they measure to."""
-    model = load_model(SYSTEMS / "example_7_2.yaml")
+    fbd = free_body_route(SYSTEMS / "example_7_2.yaml")
+    model = fbd.model
     for lang in i18n.LANGUAGES:
-        texts = set(_texts(draw.plot_schematic(model, lang=lang).figure))
+        texts = set(_texts(drawn(fbd, "schematic", lang)))
         assert {"$G$", "$a$", "$b$", "$c$", "$A$", "$B$", "$C$"} <= texts, lang
-    fig = draw.plot_schematic(model, lang="en").figure
+    fig = drawn(fbd, "schematic", "en")
     fig.canvas.draw()
     ax = fig.axes[0]
     for name in ("A", "B", "C", "G"):  # within the label engine's rings round its point (22 pt at most)
@@ -552,16 +555,16 @@ def test_example_7_2s_sketch_shows_G_and_the_distances_a_b_c_to_A_B_C():
 def test_example_7_2s_free_body_point_C_is_named_beside_it():
     """C (the seat spring's point, near G and crossed by the guide's reaction) is named as close
     to its point as A and B are to theirs."""
-    model = load_model(SYSTEMS / "example_7_2.yaml")
-    fig = draw.plot_free_bodies(FreeBodyMethod(model), lang="en")
+    fig = drawn(free_body_route(SYSTEMS / "example_7_2.yaml"), "free bodies", "en")
     fig.canvas.draw()
     ax = fig.axes[0]
     assert _label_gap(fig, ax, "$C$") <= max(_label_gap(fig, ax, "$A$"), _label_gap(fig, ax, "$B$")) + 1.0
 
 
 def test_example_7_3s_sketch_names_the_free_end_C_and_each_bars_G():
-    model = load_model(SYSTEMS / "example_7_3.yaml")
-    fig = draw.plot_schematic(model, lang="es").figure
+    fbd = free_body_route(SYSTEMS / "example_7_3.yaml")
+    model = fbd.model
+    fig = drawn(fbd, "schematic", "es")
     texts = _texts(fig)
     # each bar's centre named apart: G₁ and G₂ (issue 19 §6; both were "G")
     centres = [t for t in texts if t.startswith("$G")]
@@ -581,10 +584,9 @@ def test_example_7_2s_text_defines_the_points_A_B_C_of_its_free_body_diagram():
 def test_two_bars_of_a_cart_with_a_double_pendulum_have_their_own_centres(systems):
     """Example 7.3's schematic names its two bars' mass centres G₁ and G₂ (both were "G"), in the
     order of the bodies, as the page's text does; a system with one bar keeps "G"."""
-    cart = load_model(SYSTEMS / "example_7_3.yaml")
-    texts = _texts(draw.plot_schematic(cart, lang="es").figure)
+    texts = _texts(drawn(free_body_route(SYSTEMS / "example_7_3.yaml"), "schematic", "es"))
     assert texts.count("$G_{1}$") == 1 and texts.count("$G_{2}$") == 1 and "$G$" not in texts, texts
-    assert "$G$" in _texts(draw.plot_schematic(systems["sistema_2"][0], lang="es").figure)
+    assert "$G$" in _texts(drawn(systems["sistema_2"][1], "schematic", "es"))
 
 
 def test_example_7_3s_bar_BC_sets_its_long_effective_force_on_two_lines_to_fit_the_page():
@@ -593,9 +595,9 @@ def test_example_7_3s_bar_BC_sets_its_long_effective_force_on_two_lines_to_fit_t
     fits on one line, stays on one line."""
     from mdof.draw.layout import page_width
 
-    fbd = FreeBodyMethod(load_model(SYSTEMS / "example_7_3.yaml"))
+    fbd = free_body_route(SYSTEMS / "example_7_3.yaml")
     for body, lines in (("bar2", 2), ("bar1", 1)):
-        fig = draw.plot_free_bodies(fbd, lang="es", bodies=[body])
+        fig = drawn(fbd, "free bodies", "es", (body,))
         assert fig.get_size_inches()[0] <= page_width(), (body, fig.get_size_inches())
         x = next(t.get_text() for t in fig.axes[0].texts
                  if "\\ddot{x}" in t.get_text() and t.get_text().startswith("$m"))

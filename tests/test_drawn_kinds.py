@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import drawn, free_body_route
 from mdof import draw, i18n, joints
 from mdof.draw.frame import Frame
 from mdof.draw.shapes import Bob, Disk, shape_of
 from mdof.draw.sketches import JOINTS
-from mdof.fbd import FreeBodyMethod
 from mdof.joints.pin import Pin
 from mdof.model import load_model
 
@@ -27,10 +27,11 @@ FIXTURES = sorted((ROOT / "tests" / "fixtures" / "systems").glob("*.yaml"))
 
 @pytest.fixture(scope="module")
 def systems():
+    """Each fixture's model and free-body route (made once per process, tests/conftest.py)."""
     out = {}
     for path in FIXTURES:
-        model = load_model(path)
-        out[path.stem] = (model, FreeBodyMethod(model))
+        fbd = free_body_route(path)
+        out[path.stem] = (fbd.model, fbd)
     return out
 
 
@@ -46,12 +47,12 @@ def _arrows(ax) -> dict:
 @pytest.mark.parametrize("name", [p.stem for p in FIXTURES])
 def test_schematic_and_free_bodies_draw_every_body_and_force(systems, name, lang, tmp_path):
     model, fbd = systems[name]
-    ax = draw.plot_schematic(model, lang=lang)
+    ax = drawn(fbd, "schematic", lang).axes[0]  # the figures the overlap test below reads too
     assert set(_gids(ax, "body:")) == {f"body:{b.name}" for b in model.bodies}
     assert set(_gids(ax, "coordinate:")) == {f"coordinate:{c.name}" for c in model.coordinates}
     assert {g.split(":", 1)[1] for g in _gids(ax, "element:")} == {e.name for e in model.elements}
     draw.save_svg(ax.figure, tmp_path / "s.svg")
-    fig = draw.plot_free_bodies(fbd, lang=lang)
+    fig = drawn(fbd, "free bodies", lang)
     assert len(fig.axes) == len(model.bodies)
     for ax, body in zip(fig.axes, model.bodies):
         expected = Counter(f"force:{f.source}" for f in fbd.forces[body.name])
@@ -70,8 +71,8 @@ def test_the_new_joint_kinds_are_drawn_by_their_registered_sketch(systems):
                      "cable": ("joints", False, True, False), "gear": ("joints", False, False, True)}
     for name, kind in (("simple_pendulum", "link"), ("double_pendulum", "link"), ("block_pendulum", "link"),
                        ("pulley_cable", "cable")):
-        model, _ = systems[name]
-        ax = draw.plot_schematic(model)
+        model, fbd = systems[name]
+        ax = drawn(fbd, "schematic").axes[0]
         assert set(_gids(ax, "joint:")) == {f"joint:{j.name}" for j in model.joints if j.kind == kind}, name
 
 
@@ -144,7 +145,7 @@ def test_a_link_swings_its_end_about_its_anchor(systems):
 def test_labels_of_the_new_kinds_do_not_overlap(systems, name):
     from test_draw import _overlapping_texts
 
-    model, fbd = systems[name]
+    _, fbd = systems[name]
     for lang in i18n.LANGUAGES:
-        assert _overlapping_texts(draw.plot_schematic(model, lang=lang).figure) == []
-        assert _overlapping_texts(draw.plot_free_bodies(fbd, lang=lang)) == []
+        assert _overlapping_texts(drawn(fbd, "schematic", lang)) == []
+        assert _overlapping_texts(drawn(fbd, "free bodies", lang)) == []
