@@ -195,6 +195,20 @@ def free_body_route(path):
 
 
 @functools.cache
+def _derivation(key: str):
+    import mdof
+
+    return mdof.derive(key)
+
+
+def derived(path):
+    """``mdof.derive(path)``, derived once per process for every test that only reads the
+    derivation (its equations, agreement, linear system; the pages narrated from it). A test
+    that changes a derivation, or one of its routes, derives its own."""
+    return _derivation(_key(path))
+
+
+@functools.cache
 def drawn(fbd, what: str, lang: str = "es", bodies: tuple[str, ...] | None = None):
     """The figure ``what`` (``"schematic"`` or ``"free bodies"``, of ``bodies`` or all) of the
     route ``fbd`` in ``lang``, drawn once per process for the tests that only read it (its

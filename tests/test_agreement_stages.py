@@ -154,7 +154,8 @@ def bobs():
     """The double pendulum of bobs and the exact stage alone on its correct pair (a few seconds:
     once for the module, not once per mistake)."""
     model = load_model(Path(__file__).parent / "fixtures" / "systems" / "double_pendulum.yaml")
-    return model, compare(FreeBodyMethod(model), LagrangeMethod(model), points=0)
+    lag = LagrangeMethod(model)
+    return model, lag, compare(FreeBodyMethod(model), lag, points=0)
 
 
 @pytest.mark.parametrize("mistake", [drop("bob2", "g"), flip("bob1", "T2")], ids=["bob 2 weightless",
@@ -163,9 +164,9 @@ def test_double_pendulum_of_bobs_fails_the_exact_stage_alone(bobs, mistake):
     """The bobs' free-body route solves each link's tension from a row with a cos θ coefficient,
     so its equations carry cos θ in denominators: the determinant test then works on the
     numerator. A correct pair passes it; a weightless bob or a link pushing the wrong way fails."""
-    model, good = bobs
+    model, lag, good = bobs
     assert good.holds and not good.identity
-    bad = compare(BrokenDiagram(model, mistake), LagrangeMethod(model), points=0)
+    bad = compare(BrokenDiagram(model, mistake), lag, points=0)
     assert not bad.holds and "disagree" in bad.message
 
 

@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 
 from mdof import cli
-from conftest import SYSTEMS, run_cli
+from conftest import SYSTEMS, derived, run_cli
 
 GOOD = (SYSTEMS / "sistema_1.yaml").read_text()
 
@@ -239,9 +239,7 @@ def test_every_shipped_json_reads_back_as_the_engines_equations(derivations):
 
 @pytest.mark.parametrize("path", FIXTURES, ids=[p.stem for p in FIXTURES])
 def test_every_fixture_json_reads_back_as_the_engines_equations(path):
-    import mdof
-
-    d = mdof.derive(path)
+    d = derived(path)  # once per process (tests/conftest.py): other modules read it too
     data = json.loads(json.dumps(cli.derivation_json(d)))
     _same(_read_back(data), _engine(d))
 

@@ -13,7 +13,7 @@ from mdof.compare import MethodsDisagree, agree
 from mdof.fbd import Force
 from mdof.model import load_model
 
-from conftest import SYSTEMS, broken_diagram
+from conftest import SYSTEMS, broken_diagram, derived
 from mechanics_route import lagranges_method
 
 m, k, L, g = sp.symbols("m k L g", positive=True)
@@ -266,7 +266,7 @@ def test_double_pendulum_with_a_relative_angle_agrees_with_sympy_mechanics():
     free-body route solves the tensions with cos(q1 + q2) in their coefficients; the exact test
     must prove the agreement (it exited 1, "methods disagree", when a tan(q1 + q2) was left),
     and the Lagrange route is sympy.physics.mechanics' own."""
-    d = mdof.derive(SYSTEMS.parent.parent / "tests" / "fixtures" / "systems" / "double_pendulum_relative.yaml")
+    d = derived(SYSTEMS.parent.parent / "tests" / "fixtures" / "systems" / "double_pendulum_relative.yaml")
     assert d.agreement.holds, d.agreement.message
     assert all(ok for _, ok, _ in d.agreement.checks)
     assert not any(e.has(sp.tan) for e in list(d.fbd.forcing) + list(d.fbd.mass_matrix))

@@ -91,27 +91,33 @@ def bobs_on_cart(bench):
     return mdof.model_from_dict(bench.pendulum_on_cart(2, hanging=True))
 
 
+@pytest.fixture(scope="module")
+def bobs_routes(bobs_on_cart):
+    """Its free-body and Lagrange routes, derived once for the tests that compare them."""
+    return FreeBodyMethod(bobs_on_cart), LagrangeMethod(bobs_on_cart)
+
+
 @pytest.mark.parametrize("mistake", [drop("bob2", "g"), flip("bob1", "T2"), drop("cart", "F")],
                          ids=["bob 2 weightless", "link 2 pushing bob 1", "the cart's force missing"])
-def test_bobs_hanging_from_a_cart_broken_fail_each_stage_alone(bobs_on_cart, mistake):
+def test_bobs_hanging_from_a_cart_broken_fail_each_stage_alone(bobs_on_cart, bobs_routes, mistake):
     """A weightless bob, a link pushing the wrong way or the force on the cart forgotten: the
     numeric stage alone and the exact stage alone (no numeric point) each say they disagree."""
-    lag = LagrangeMethod(bobs_on_cart)
+    _, lag = bobs_routes
     for kwargs in ({"exact": False}, {"points": 0}):
         bad = compare(broken_diagram(bobs_on_cart, mistake), lag, **kwargs)
         assert not bad.holds and "disagree" in bad.message, (kwargs, bad.message)
         assert bad.checks[-1][1] is False
 
 
-def test_bobs_hanging_from_a_cart_agree_exactly(bobs_on_cart):
-    good = compare(FreeBodyMethod(bobs_on_cart), LagrangeMethod(bobs_on_cart), points=0)
+def test_bobs_hanging_from_a_cart_agree_exactly(bobs_routes):
+    good = compare(*bobs_routes, points=0)
     assert good.holds and good.proved and not good.identity
 
 
-def test_exact_stage_past_its_budget_says_what_it_proved(bobs_on_cart):
+def test_exact_stage_past_its_budget_says_what_it_proved(bobs_on_cart, bobs_routes):
     """A budget too small for the determinant test: the numeric points still agree (holds), the
     last check fails and names the rows it could not decide; the same budget, the same words."""
-    fbd, lag = FreeBodyMethod(bobs_on_cart), LagrangeMethod(bobs_on_cart)
+    fbd, lag = bobs_routes
     first = compare(fbd, lag, budget=1)
     assert first.holds and not first.proved and first.relation is None
     name, ok, detail = first.checks[-1]

@@ -3,13 +3,12 @@ the balance labels with the body's own mass. Formulas are language-free: the sam
 to both languages' pages (``md``)."""
 from __future__ import annotations
 
-import mdof
 from mdof.report import narration as R
-from conftest import SYSTEMS
+from conftest import SYSTEMS, derived
 
 
 def _derive(name):
-    return mdof.derive(SYSTEMS / f"{name}.yaml")
+    return derived(SYSTEMS / f"{name}.yaml")  # made once per process: the tests only read it
 
 
 def test_example_7_2s_body_equation_collects_its_springs():
@@ -187,7 +186,7 @@ def test_each_moment_is_its_force_times_the_arm_the_engine_gives():
         fixtures / f"{n}.yaml" for n in ("bar_held_by_a_spring", "gear_pair", "pinned_bar_torsional_spring",
                                          "pulley_cable", "rolling_disk", "two_disks_on_a_shaft")]
     for path in bodies_that_turn:
-        d = mdof.derive(path)
+        d = derived(path)
         for bal in d.fbd.balances:
             for f, c in bal.terms:
                 arm = bal.arm(f)
