@@ -33,7 +33,7 @@ PYCACHE = env -u PYTHONDONTWRITEBYTECODE PYTHONPYCACHEPREFIX="$(CURDIR)/build/py
 test: $(STAMP) ## Run every test (engine, CLI, literate sources, site, browser) on TEST_JOBS=2 processes (TEST_ARGS=-x ...)
 	$(PYCACHE) $(PY) -m pytest $(XDIST) $(TEST_ARGS)
 
-test-fast: $(STAMP) ## The edit-test loop: every test not marked slow (engine, CLI, reading, security, doctests), about 2 minutes
+test-fast: $(STAMP) ## The edit-test loop: every test not marked slow (engine, CLI, reading, security, doctests), about 70 s
 	$(PYCACHE) $(PY) -m pytest -m "not slow" $(XDIST) $(TEST_ARGS)
 
 bench: $(STAMP) ## Time the engine (n-mass chains vs sympy.physics.mechanics) and the report build (BENCH_ARGS=--no-report ...)
