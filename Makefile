@@ -4,6 +4,13 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+# Python's byte-compiled files go to build/pycache, not beside the sources and not nowhere: with
+# PYTHONDONTWRITEBYTECODE set, every process (each test worker, kernel, builder) compiled the
+# engine and rewrote the tests' asserts again. Set for every target, pip's install included, so
+# the dependencies' files are compiled there once, at install (the venv holds none); after make
+# clean the first run compiles them again. The kernels and the processes the tests start inherit it.
+export PYTHONPYCACHEPREFIX := $(CURDIR)/build/pycache
+unexport PYTHONDONTWRITEBYTECODE
 
 .DEFAULT_GOAL := help
 
@@ -24,17 +31,12 @@ venv: $(STAMP) ## Create the virtual environment with the pinned dependencies
 # handed out first (tests/conftest.py). TEST_JOBS=0 runs them in this process.
 TEST_JOBS ?= 2
 XDIST = $(if $(filter-out 0,$(TEST_JOBS)),-n $(TEST_JOBS) --dist loadgroup --no-loadscope-reorder)
-# The tests' byte-compiled modules (and pytest's rewritten test modules) go to build/pycache, not
-# beside the sources and not nowhere: with PYTHONDONTWRITEBYTECODE set, each run compiled every
-# module and rewrote every test module's asserts again, in each process. The kernels and the
-# processes the tests start inherit it. make clean removes it.
-PYCACHE = env -u PYTHONDONTWRITEBYTECODE PYTHONPYCACHEPREFIX="$(CURDIR)/build/pycache"
 
 test: $(STAMP) ## Run every test (engine, CLI, literate sources, site, browser) on TEST_JOBS=2 processes (TEST_ARGS=-x ...)
-	$(PYCACHE) $(PY) -m pytest $(XDIST) $(TEST_ARGS)
+	$(PY) -m pytest $(XDIST) $(TEST_ARGS)
 
 test-fast: $(STAMP) ## The edit-test loop: every test not marked slow (engine, CLI, reading, security, doctests), about 70 s
-	$(PYCACHE) $(PY) -m pytest -m "not slow" $(XDIST) $(TEST_ARGS)
+	$(PY) -m pytest -m "not slow" $(XDIST) $(TEST_ARGS)
 
 bench: $(STAMP) ## Time the engine (n-mass chains vs sympy.physics.mechanics) and the report build (BENCH_ARGS=--no-report ...)
 	$(PY) tools/bench.py $(BENCH_ARGS)
