@@ -294,6 +294,31 @@ def _glyphs_once():
         TextToPath.get_glyphs_with_font = original
 
 
+def _canonical_transform(obj):
+    # A transform's state keys its parents by id(): memory addresses, different in every
+    # process. Their order (that of construction) is what stays.
+    state = obj.__getstate__()
+    state["_parents"] = list(state.get("_parents", {}).values())
+    return object.__new__, (type(obj),), state
+
+
+def canonical_transforms() -> dict:
+    """Entries of a pickler's ``dispatch_table`` that write every kind of matplotlib transform by
+    its canonical state (:func:`_canonical_transform`), so that the same figure pickles to the same
+    bytes in every process (:func:`figure_key`, :mod:`mdof.report.figure_inputs`). By type, in
+    the pickler's own table (looked up in C): a hook asked about every object of a figure (some
+    2 500) took a fifth of the key's time; the stream is the same."""
+    from matplotlib.transforms import TransformNode
+
+    kinds, found = [TransformNode], {TransformNode}
+    for kind in kinds:
+        for sub in kind.__subclasses__():
+            if sub not in found:
+                found.add(sub)
+                kinds.append(sub)
+    return {kind: _canonical_transform for kind in kinds}
+
+
 #: Version of :func:`figure_key`'s recipe: raise it when what a key covers changes.
 KEY_VERSION = 1
 
@@ -322,26 +347,9 @@ def figure_key(fig, svg_id: str, context: str = "") -> str | None:
     import io
     import pickle
 
-    from matplotlib.transforms import TransformNode
-
-    def canonical(obj):
-        # A transform's state keys its parents by id(): memory addresses, different in every
-        # process. Their order (that of construction) is what stays.
-        state = obj.__getstate__()
-        state["_parents"] = list(state.get("_parents", {}).values())
-        return object.__new__, (type(obj),), state
-
-    # By type, in the pickler's own table (looked up in C): a hook asked about every object of
-    # a figure (some 2 500) took a fifth of the key's time; the stream is the same.
-    kinds, found = [TransformNode], {TransformNode}
-    for kind in kinds:
-        for sub in kind.__subclasses__():
-            if sub not in found:
-                found.add(sub)
-                kinds.append(sub)
     buffer = io.BytesIO()
     pickler = pickle.Pickler(buffer, protocol=5)
-    pickler.dispatch_table = {**copyreg.dispatch_table, **{kind: canonical for kind in kinds}}
+    pickler.dispatch_table = {**copyreg.dispatch_table, **canonical_transforms()}
     try:
         pickler.dump(fig)
     except Exception:  # noqa: BLE001 - anything unpicklable: no key, the figure is saved

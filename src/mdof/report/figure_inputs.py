@@ -10,9 +10,9 @@ builder passes (the digest of the engine and the pinned requirements), the versi
 of the trusted libraries, matplotlib's rcParams in force and the fonts it can choose from.
 Captions are not in the SVGs and not in the key.
 
-A value is keyed by pickling it (protocol 5, transforms by :func:`mdof.draw.svg.figure_key`'s
-canonical state). A function, wherever it sits in a value, is keyed by its code and what it
-reads, never by its name, unless it belongs to a trusted module: ``mdof`` (its code is in the
+A value is keyed by pickling it (protocol 5; transforms by their canonical state,
+:func:`mdof.draw.svg.canonical_transforms`). A function, wherever it sits in a value, is keyed
+by its code and what it reads, never by its name, unless it belongs to a trusted module: ``mdof`` (its code is in the
 engine digest), the pinned libraries in :data:`TRUSTED` and the standard library, named by
 module and qualified name. A class is named the same way only if it is a trusted module's; a
 class (or an instance of one) defined in a source, a module that is not trusted, a module that
@@ -99,14 +99,6 @@ def _model_without_page_words(model):
     return copyreg.__newobj__, (type(model),), {k: v for k, v in state.items() if k not in PAGE_WORDS}
 
 
-def _canonical_transform(obj):
-    # As mdof.draw.svg.figure_key: a transform's state keys its parents by id(), memory
-    # addresses that differ in every process; their order (that of construction) is what stays.
-    state = obj.__getstate__()
-    state["_parents"] = list(state.get("_parents", {}).values())
-    return object.__new__, (type(obj),), state
-
-
 def _named(obj) -> bool:
     """Whether ``obj`` is what its module's attribute of its qualified name holds (a function
     defined inside another, or a lambda, is not: it must be keyed by its code)."""
@@ -131,18 +123,10 @@ class _Keyer(pickle.Pickler):
         self.fast = True
         import copyreg
 
-        from matplotlib.transforms import TransformNode
-
-        kinds, found = [TransformNode], {TransformNode}
-        for kind in kinds:
-            for sub in kind.__subclasses__():
-                if sub not in found:
-                    found.add(sub)
-                    kinds.append(sub)
+        from mdof.draw.svg import canonical_transforms
         from mdof.model import Model
 
-        self.dispatch_table = {**copyreg.dispatch_table, **{kind: _canonical_transform for kind in kinds},
-                               Model: _model_without_page_words}
+        self.dispatch_table = {**copyreg.dispatch_table, **canonical_transforms(), Model: _model_without_page_words}
         self._functions: dict[int, int] = {}  # id -> its place among the functions being keyed
 
     def reducer_override(self, obj):
