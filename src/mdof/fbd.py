@@ -83,14 +83,15 @@ class Balance:
     def residual(self) -> sp.Expr:
         """effective − external, zero on every motion."""
         # Expanded polynomials (as a chain's are) added as such: the same sum, built once.
+        parts = [self.effective, *(c for _, c in self.terms)]
+        if not all(polynomial.is_expanded(x) for x in parts):
+            return self.effective - self.external
         total = polynomial.poly(self.effective)
-        for _, c in self.terms:
+        for c in parts[1:]:
             p = None if total is None else polynomial.poly(c)
             if p is None:
                 return self.effective - self.external
             polynomial.add_to(total, p, -1)
-        if not all(polynomial.is_expanded(x) for x in [self.effective, *(c for _, c in self.terms)]):
-            return self.effective - self.external
         return polynomial.expr(total)
 
 

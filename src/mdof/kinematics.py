@@ -18,7 +18,6 @@ at equilibrium (:meth:`~Kinematics.at_rest`).
 from __future__ import annotations
 
 import sympy as sp
-from sympy.core.function import AppliedUndef
 
 from . import polynomial
 
@@ -115,7 +114,7 @@ def expand(e):
     one form an expanded polynomial has in sympy (a sum of distinct monomials), so both give what
     ``sympy.expand`` gives; anything else goes to ``sympy.expand``."""
     if isinstance(e, sp.Basic):
-        if _expanded(e):
+        if polynomial.is_expanded(e):
             return e
         p = polynomial.poly(e)
         if p is not None:
@@ -147,31 +146,6 @@ def expanded_sum_derivative(terms: list[sp.Expr], s: sp.Symbol) -> sp.Expr:
             return expand(sp.Add(*[derivative(x, s) for x in terms]))
         polynomial.add_to(total, d)
     return polynomial.expr(total)
-
-
-def _expanded(e: sp.Basic) -> bool:
-    if e.is_Add:
-        return all(_expanded_term(a) for a in e.args)
-    return _expanded_term(e)
-
-
-def _expanded_term(e: sp.Basic) -> bool:
-    if e.is_Mul:
-        return all(_expanded_factor(a) for a in e.args)
-    return _expanded_factor(e)
-
-
-def _expanded_factor(e: sp.Basic) -> bool:
-    if e.is_Atom:
-        return not e.is_Float   # floats: sympy's own order of rounding
-    if e.is_Pow:
-        x = e.exp
-        return x.is_Integer and x > 0 and (e.base.is_Symbol or _plain_function(e.base))
-    return _plain_function(e)
-
-
-def _plain_function(e: sp.Basic) -> bool:
-    return (type(e) in _TRIG or isinstance(e, AppliedUndef)) and all(a.is_Symbol for a in e.args)
 
 
 def expanded_product(a: sp.Expr, b: sp.Expr) -> sp.Expr:

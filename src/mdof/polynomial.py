@@ -46,6 +46,10 @@ def _factor(e: sp.Basic) -> bool:
     """A factor of a monomial: a symbol, or a sine, cosine or input of plain symbols."""
     if e.is_Symbol:
         return e.is_commutative is True
+    return _function_of_symbols(e)
+
+
+def _function_of_symbols(e: sp.Basic) -> bool:
     return (type(e) in _TRIG or isinstance(e, AppliedUndef)) and all(a.is_Symbol for a in e.args)
 
 
@@ -56,7 +60,7 @@ def poly(e: sp.Basic) -> dict | None:
             return {_ONE: e} if e else {}
         return None
     if e.is_Rational:
-        return {_ONE: _number(e)} if e else {}
+        return {_ONE: number(e)} if e else {}
     if e.is_Add:
         out: dict = {}
         for a in e.args:
@@ -79,7 +83,7 @@ def poly(e: sp.Basic) -> dict | None:
         coeff, powers, sums = 1, {}, []
         for a in e.args:
             if a.is_Rational:
-                coeff *= _number(a)
+                coeff *= number(a)
             elif _factor(a):
                 powers[a] = powers.get(a, 0) + 1
             elif a.is_Pow and a.exp.is_Integer and a.exp > 0 and _factor(a.base):
@@ -121,7 +125,7 @@ def _monomial(e: sp.Basic) -> tuple | None:
         coeff, powers = 1, {}
         for a in e.args:
             if a.is_Rational:
-                coeff *= _number(a)
+                coeff *= number(a)
             elif a.is_Pow:
                 n = a.exp
                 if not (n.is_Integer and n > 0 and _factor(a.base)):
@@ -138,7 +142,7 @@ def _monomial(e: sp.Basic) -> tuple | None:
             return frozenset(((e.base, int(n)),)), 1
         return None
     if e.is_Rational:
-        return _ONE, _number(e)
+        return _ONE, number(e)
     if _factor(e):
         return frozenset(((e, 1),)), 1
     return None
@@ -154,7 +158,8 @@ def scaled(p: dict, c) -> dict:
     return {m: c * v for m, v in p.items()} if c else {}
 
 
-def _number(r: sp.Rational):
+def number(r: sp.Rational):
+    """A sympy rational as a Python ``int`` or a :data:`Q`."""
     return int(r.p) if r.q == 1 else Q(int(r.p), int(r.q))
 
 
@@ -271,32 +276,30 @@ def substitute(p: dict, s: sp.Symbol, value: dict) -> dict | None:
     return out
 
 
-def number(r: sp.Rational):
-    """A sympy rational as a Python ``int`` or a :data:`Q`."""
-    return _number(r)
-
-
 def free_in_factors(p: dict, s: sp.Symbol) -> bool:
     """s is no argument of a factor of p (only a factor itself): setting it to a value acts
     monomial by monomial."""
     return not any(not g.is_Symbol and s in g.free_symbols for m in p for g, _ in m)
 
 
-def _monomial_form(e: sp.Basic) -> bool:
-    if e.is_Mul:
-        return all(a.is_Rational or _power_form(a) for a in e.args)
-    return e.is_Rational or _power_form(e)
-
-
-def _power_form(e: sp.Basic) -> bool:
-    if e.is_Pow:
-        return e.exp.is_Integer and e.exp > 0 and _factor(e.base)
-    return _factor(e)
-
-
 def is_expanded(e: sp.Basic) -> bool:
-    """e is written as an expanded polynomial already (a sum of monomials)."""
-    return all(_monomial_form(a) for a in e.args) if e.is_Add else _monomial_form(e)
+    """e is written as an expanded sum already, which ``sympy.expand`` gives back as it is: a sum
+    of products of atoms (no float: sympy's own order of rounding) and positive whole powers of
+    symbols or of sines, cosines and inputs of symbols."""
+    return all(_expanded_term(a) for a in e.args) if e.is_Add else _expanded_term(e)
+
+
+def _expanded_term(e: sp.Basic) -> bool:
+    return all(_expanded_factor(a) for a in e.args) if e.is_Mul else _expanded_factor(e)
+
+
+def _expanded_factor(e: sp.Basic) -> bool:
+    if e.is_Atom:
+        return not e.is_Float
+    if e.is_Pow:
+        x = e.exp
+        return x.is_Integer and x > 0 and (e.base.is_Symbol or _function_of_symbols(e.base))
+    return _function_of_symbols(e)
 
 
 def at(p: dict, value) -> dict | None:
