@@ -255,7 +255,7 @@ def inputs_key(draw, name: str, stem: str, context: str = "") -> str | None:
     buffer = io.BytesIO()
     try:
         _Keyer(buffer).dump(draw)
-    except (Unkeyable, Exception):  # noqa: BLE001 - anything unpicklable: no key, the figure is drawn
+    except Exception:  # noqa: BLE001 - Unkeyable, or anything unpicklable: no key, the figure is drawn
         return None
     versions = " ".join(f"{top}={_version(top)}" for top in TRUSTED if top in sys.modules)
     digest = hashlib.sha256(f"mdof-figure-inputs {KEY_VERSION}\n{sys.version}\n{versions}\n{stem}\n{name}\n"
