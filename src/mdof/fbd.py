@@ -44,7 +44,7 @@ import sympy as sp
 from . import polynomial
 from .forces import Force
 from .kinematics import expand, expanded_derivative, expanded_product
-from .model import ModelError, cross, derivative
+from .model import ModelError, cross
 from .numeric import numeric_points
 from .routes import Route
 from .zero import sin_cos, trigsimp
