@@ -192,6 +192,14 @@ def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.M
     return M, f
 
 
+def column(*entries) -> sp.Matrix:
+    """``sympy.Matrix(list(entries))``: the same column (the same entries, the same inner
+    representation), without the constructor's reading of its many forms of input, which costs
+    more than a 2 × 1 matrix's arithmetic on a long chain."""
+    return sp.Matrix._new(len(entries), 1, [e if isinstance(e, sp.Basic) else sp.sympify(e) for e in entries],
+                          copy=False)
+
+
 def rotation(φ: sp.Expr) -> sp.Matrix:
     """Counter-clockwise rotation matrix of angle φ (2 × 2)."""
     return sp.Matrix([[sp.cos(φ), -sp.sin(φ)], [sp.sin(φ), sp.cos(φ)]])

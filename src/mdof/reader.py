@@ -36,7 +36,7 @@ from .i18n import LANGUAGES
 from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
 from .joints import Pin, Surface, entry_keys as _joint_keys, joint_class, latex_name, REGISTRY as JOINTS
 from .keys import EXPRESSION, NAME, NULL, NUMBER, PAIR, TEXT, Case, Entry, Names, Variants, quoted, unknown
-from .kinematics import t
+from .kinematics import column, t
 from .latex import problem as latex_problem
 from .model import Body, Coordinate, Input, Model, Parameter, Point
 
@@ -205,6 +205,11 @@ def model_from_dict(data: Any, source: str = "<model>", default_name: str = "mod
     return _Reader(data, source).read(default_name)
 
 
+def _simplified(e: sp.Expr) -> sp.Expr:
+    """``sympy.simplify(e)``; a rational number is given back at once (it is its simplest form)."""
+    return e if e.is_Rational else sp.simplify(e)
+
+
 class _Reader:
     """Turns the raw mapping into a :class:`Model`, one entry at a time. The model is built
     first (empty) and filled in, so that every question about positions goes to its own
@@ -271,7 +276,7 @@ class _Reader:
     def vector(self, value: Any, entry: str, field: str) -> sp.Matrix:
         if not (isinstance(value, list) and len(value) == 2):
             self.fail(f"expected a pair [x, y], got {value!r}", entry, field)
-        return sp.Matrix([self.expr(v, entry, field) for v in value])
+        return column(*(self.expr(v, entry, field) for v in value))
 
     def unit(self, value: Any, entry: str, field: str) -> sp.Matrix:
         key = (tuple((type(x), x) for x in value), self._coordinate_set()) \
@@ -524,11 +529,13 @@ class _Reader:
         m = self.model
         # Entry by entry (2 × 1 sympy matrices cost more than their arithmetic).
         rb, ra = m.position(b), m.position(a)
-        d = [sp.simplify(m.at_rest(rb[k]) - m.at_rest(ra[k])) for k in (0, 1)]
+        # (A rational number is simplified already: a chain's ends two units apart need no
+        # simplify, which costs more than the rest of the reading.)
+        d = [_simplified(m.at_rest(rb[k]) - m.at_rest(ra[k])) for k in (0, 1)]
         if d[0] == 0 and d[1] == 0:
             self.fail("the two ends coincide at equilibrium: give the line of action as 'axis'", entry, "between")
-        n = sp.sqrt(sp.simplify(d[0] ** 2 + d[1] ** 2))
-        return sp.Matrix([sp.simplify(x / n) for x in d])
+        n = sp.sqrt(_simplified(d[0] ** 2 + d[1] ** 2))
+        return column(*(_simplified(x / n) for x in d))
 
     def read_point(self, name: str, raw: Any) -> Point:
         entry = f"points.{name}"
@@ -620,10 +627,12 @@ class _Reader:
             axis = self.unit(blk.get("axis", [1, 0]), entry, "block.axis")
             shape = {"type": "block", "width": self.size(blk.get("width", 1), entry, "block.width"),
                      "height": self.size(blk.get("height", 0.8), entry, "block.height")}
-            position = sp.Matrix([at[0] + axis[0] * q, at[1] + axis[1] * q])   # at + axis q
+            # at + axis q, entry by entry; a zero component of the axis adds nothing (0 · q would
+            # ask sympy whether q is finite, the costliest step of reading a long chain's block).
+            position = column(*(a + u * q if u != 0 else a for a, u in zip(at, axis)))
             body = Body(name, "particle", m, sp.S.Zero, position, sp.S.Zero, shape, text)
             jname = self.identifier(str(blk.get("surface", f"N_{name}")), entry, "block.surface")
-            normal = sp.Matrix([-axis[1], axis[0]])
+            normal = column(-axis[1], axis[0])
             return self.add_body(body, Surface.build(jname, name, name, normal,
                                                      self.latex(blk, entry, latex_name(jname), "surface_latex", "block.surface_latex")))
         if "rod" in raw:

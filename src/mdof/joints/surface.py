@@ -48,6 +48,7 @@ class Surface(Joint):
             self.fail(model, f"point '{self.at}' is not on body '{self.body}'", "at")
         r = model.position(self.at)
         # n · dr/dt entry by entry (a 2 × 1 matrix product costs more than its arithmetic).
-        slip = sp.simplify(self.normal[0] * model.dt(r[0]) + self.normal[1] * model.dt(r[1]))
+        # (a zero component of the normal adds nothing: 0 · ṙ would ask sympy whether ṙ is finite)
+        slip = sp.simplify(sp.Add(*[u * model.dt(x) for u, x in zip(self.normal, r) if u != 0]))
         if slip != 0:
             self.fail(model, f"'{self.body}' moves across the surface (normal velocity {slip})", "normal")
