@@ -347,7 +347,7 @@ class Element:
                 reader.fail("a preload is a static force: an expression of the parameters only "
                             f"(it holds {', '.join(sorted(map(str, extra))) or 'a function of time'})",
                             entry, "preload")
-        return cls(name, law, path, k, reader.latex(raw, entry, sp.latex(k)), preload, given)
+        return cls(name, law, path, k, reader.latex(raw, entry, reader.tex(k)), preload, given)
 
     def turning(self, model) -> bool:
         """Its preload turns with its line (the second-order elongation is kept)."""

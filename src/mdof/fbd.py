@@ -125,6 +125,16 @@ def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
     return expanded_derivative(expr, s)
 
 
+def _linear_coefficients(expr: sp.Expr, symbols: list[sp.Symbol]) -> dict[sp.Symbol, sp.Expr]:
+    """{s: _linear_coefficient(expr, s)} for each s, a polynomial read once for all of them."""
+    p = polynomial.poly(expr)
+    out = {}
+    for s in symbols:
+        d = None if p is None or s not in expr.free_symbols else polynomial.derivative(p, s)
+        out[s] = polynomial.expr(d) if d is not None else _linear_coefficient(expr, s)
+    return out
+
+
 class FreeBodyMethod(Route):
     """Newton–Euler on free-body diagrams of every body of a :class:`Model`.
 
@@ -318,19 +328,23 @@ class FreeBodyMethod(Route):
         near_rest = {**point, **{s: 0 for s in m.q + m.qd}}
         at_point, at_rest = _Signs(point), _Signs(near_rest)
         place = {s: j for j, s in enumerate(qdd)}
-        weights = []
+        weights, coefficients = [], []
         for eq in left:
-            # Only the accelerations the equation holds (a chain's equation holds three of n).
-            w = {j: (self._owns(eq.balance, m.coordinates[j]), abs(at_point(_linear_coefficient(eq.lhs, qdd[j]))))
-                 for j in sorted(place[s] for s in eq.lhs.free_symbols if s in place)}
+            # Only the accelerations the equation holds (a chain's equation holds three of n),
+            # their coefficients taken once (they orient the equation below).
+            held = sorted(place[s] for s in eq.lhs.free_symbols if s in place)
+            c = _linear_coefficients(eq.lhs, [qdd[j] for j in held])
+            w = {j: (self._owns(eq.balance, m.coordinates[j]), abs(at_point(c[qdd[j]]))) for j in held}
             weights.append(w)
+            coefficients.append(c)
         order = _assignment(weights, len(qdd))
         out = []
         for j in range(len(qdd)):
             eq = left[order[j]]
-            c = _linear_coefficient(eq.lhs, qdd[j])
+            c = coefficients[order[j]].get(qdd[j], sp.S.Zero)
             sign = -1 if (at_rest(c) or at_point(c)) < 0 else 1
-            out.append(EquationOfMotion(eq.balance, expand(sign * eq.lhs), eq.substituted))
+            out.append(EquationOfMotion(eq.balance, expand(eq.lhs) if sign == 1 else expanded_product(-1, eq.lhs),
+                                        eq.substituted))
         return out
 
     def _owns(self, index: int, c) -> int:

@@ -334,6 +334,10 @@ class Kinematics:
         return dict(self._rest())
 
     def _rest(self) -> dict:
+        return self._rest_state()[1]
+
+    def _rest_state(self) -> tuple:
+        """(stamp, the substitution of the equilibrium, the values at rest found so far)."""
         # Built once per set of coordinates and inputs (every element and body asks for it).
         coords, inputs = self.coordinates, self.inputs
         key = _stamp(coords, inputs)
@@ -343,16 +347,21 @@ class Kinematics:
             for i in inputs:
                 zero.update({sp.Derivative(i.expr, (t, n)): 0 for n in (3, 2, 1)})
                 zero[i.expr] = 0
-            cache = self._rest_cache = (key, zero)
-        return cache[1]
+            cache = self._rest_cache = (key, zero, {})
+        return cache
 
     def at_rest(self, expr):
         """The value at the equilibrium: q = 0 and every input (and its rates) at zero."""
-        zero = self._rest()
-        # xreplace rebuilds (and so evaluates: sin(0) → 0) and is far faster than subs.
+        _, zero, values = self._rest_state()
+        # xreplace rebuilds (and so evaluates: sin(0) → 0) and is far faster than subs; an
+        # expression asked again (a body's position, from each spring at it) is looked up.
         if isinstance(expr, sp.MatrixBase):
-            return expr.applyfunc(lambda e: e.xreplace(zero))
-        return sp.sympify(expr).xreplace(zero)
+            return expr.applyfunc(self.at_rest)
+        e = sp.sympify(expr)
+        value = values.get(e)
+        if value is None:
+            value = values[e] = e.xreplace(zero)
+        return value
 
     def _constant_trigsimp(self, value: sp.Expr) -> sp.Expr:
         """A sum whose coefficients hold sines and cosines of constants (an axis at a symbolic

@@ -26,7 +26,7 @@ Example::
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import sympy as sp
@@ -48,10 +48,14 @@ class LagrangeTerms:
     dD_dqd: sp.Expr        # ∂D/∂q̇
     Q: sp.Expr             # generalized force
     Q_parts: list[tuple[str, sp.Expr]]
+    #: The lhs as :meth:`LagrangeMethod.terms` added it, when it did (the pieces' polynomials).
+    known_lhs: sp.Expr | None = field(default=None, repr=False, compare=False)
 
     @property
     def lhs(self) -> sp.Expr:
         """d/dt ∂L/∂q̇ − ∂L/∂q + ∂D/∂q̇ − Q, zero on every motion."""
+        if self.known_lhs is not None:
+            return self.known_lhs
         return expanded_combination([(1, self.ddt_dL_dqd), (-1, self.dL_dq), (1, self.dD_dqd), (-1, self.Q)])
 
 
@@ -62,6 +66,7 @@ class _Sum:
     def __init__(self, terms: list[sp.Expr]):
         self.terms = terms
         self.holding: dict[sp.Symbol, list[int]] = {}
+        self._polys: dict[int, dict | None] = {}
         for k, e in enumerate(terms):
             for s in e.free_symbols:
                 self.holding.setdefault(s, []).append(k)
@@ -69,6 +74,20 @@ class _Sum:
     def diff(self, s: sp.Symbol) -> sp.Expr:
         """∂/∂s of the sum, expanded: the derivatives of the terms that hold s, in their order."""
         return expanded_sum_derivative([self.terms[k] for k in self.holding.get(s, ())], s)
+
+    def diff_poly(self, s: sp.Symbol) -> dict | None:
+        """:meth:`diff` as a polynomial (:mod:`mdof.polynomial`), each term read once; None when
+        a term or its derivative is not one."""
+        total: dict = {}
+        for k in self.holding.get(s, ()):
+            p = self._polys.get(k)
+            if p is None:
+                p = self._polys[k] = polynomial.poly(self.terms[k])
+            d = None if p is None else polynomial.derivative(p, s)
+            if d is None:
+                return None
+            polynomial.add_to(total, d)
+        return total
 
 
 class LagrangeMethod(Route):
@@ -168,13 +187,28 @@ class LagrangeMethod(Route):
         D = _Sum([e for _, e in self.dissipation_terms])
         out = []
         for i, c in enumerate(m.coordinates):
-            dL_dqd = T.diff(c.qd)
-            ddt = m.dt_expanded(dL_dqd)
-            dL_dq = expanded_combination([(1, T.diff(c.q)), (-1, V.diff(c.q))])
-            dD = D.diff(c.qd)
+            # Polynomials (a chain's every term) kept as such from one piece to the next: the
+            # same expressions as expanding each piece in turn, each read once.
+            p_qd = T.diff_poly(c.qd)
+            dL_dqd = T.diff(c.qd) if p_qd is None else polynomial.expr(p_qd)
+            p_ddt = None if p_qd is None else m.dt_poly(dL_dqd, p_qd)
+            ddt = m.dt_expanded(dL_dqd) if p_ddt is None else polynomial.expr(p_ddt)
+            p_Tq, p_Vq = T.diff_poly(c.q), V.diff_poly(c.q)
+            p_dq = None if p_Tq is None or p_Vq is None else polynomial.add_to(p_Tq, p_Vq, -1)
+            dL_dq = expanded_combination([(1, T.diff(c.q)), (-1, V.diff(c.q))]) if p_dq is None else polynomial.expr(p_dq)
+            p_dD = D.diff_poly(c.qd)
+            dD = D.diff(c.qd) if p_dD is None else polynomial.expr(p_dD)
             parts = self.generalized_force(i)
             Q = sp.Add(*[e for _, e in parts])
-            out.append(LagrangeTerms(c.name, dL_dqd, ddt, dL_dq, dD, Q, parts))
+            lhs = None
+            if not any(x is None for x in (p_ddt, p_dq, p_dD)):
+                p_Q = polynomial.poly(Q)
+                if p_Q is not None:
+                    lhs = p_ddt
+                    for x, sign in ((p_dq, -1), (p_dD, 1), (p_Q, -1)):
+                        polynomial.add_to(lhs, x, sign)
+                    lhs = polynomial.expr(lhs)
+            out.append(LagrangeTerms(c.name, dL_dqd, ddt, dL_dq, dD, Q, parts, lhs))
         return out
 
     @property

@@ -226,6 +226,7 @@ class _Reader:
         self._read: dict[str, sp.Expr] = {}          # text → expression (:meth:`expr`)
         self._units: dict[tuple, sp.Matrix] = {}     # (x, y) → unit vector (:meth:`unit`)
         self._positive: set = set()                  # (expression, coordinates) found positive
+        self._tex: dict[sp.Expr, str] = {}           # expression → its TeX (:meth:`tex`)
 
     def _coordinate_set(self) -> frozenset:
         """The coordinates' symbols as a set, built once (not once per entry of a long model)."""
@@ -397,6 +398,13 @@ class _Reader:
         if why is not None:
             self.fail(why, entry, field or key)
         return value
+
+    def tex(self, e: sp.Expr) -> str:
+        """``sympy.latex(e)``, written once per expression (a chain's springs all have stiffness k)."""
+        known = self._tex.get(e)
+        if known is None:
+            known = self._tex[e] = sp.latex(e)
+        return known
 
     def point_ref(self, value: Any, entry: str, fld: str) -> str:
         """A point name (or a body name, for its mass centre) that the model knows."""
