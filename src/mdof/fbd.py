@@ -121,6 +121,18 @@ def _substituted(row: sp.Expr, R: sp.Symbol, value: sp.Expr) -> sp.Expr:
     return expand(row.xreplace({R: value}))
 
 
+def _component(magnitude: sp.Expr, d: sp.Expr, known: dict) -> sp.Expr:
+    """``expanded_product(magnitude, d)``, the magnitude's polynomial read once (``known``, by
+    id: the forces of one element share their magnitude)."""
+    hit = known.get(id(magnitude))
+    if hit is None or hit[0] is not magnitude:
+        hit = known[id(magnitude)] = (magnitude, polynomial.poly(magnitude))
+    p, q = hit[1], polynomial.poly(d)
+    if p is None or q is None:
+        return expanded_product(magnitude, d)
+    return polynomial.expr(polynomial.mul(p, q))
+
+
 def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
     return expanded_derivative(expr, s)
 
@@ -175,11 +187,14 @@ class FreeBodyMethod(Route):
     def balances(self) -> list[Balance]:
         m = self.model
         out: list[Balance] = []
+        magnitudes: dict[int, tuple] = {}   # id → (magnitude, its polynomial): a spring's two ends share it
         for b in m.bodies:
             forces = self.forces[b.name]
             for i, axis in enumerate("xy"):
-                # f.vector[i] is magnitude · direction[i]: one product, not a 2 × 1 matrix's.
-                terms = [(f, expanded_product(f.magnitude, f.direction[i])) for f in forces if f.direction is not None]
+                # f.vector[i] is magnitude · direction[i]: one product, not a 2 × 1 matrix's. A
+                # zero component gives no term (its product, 0, would be left out below).
+                terms = [(f, _component(f.magnitude, f.direction[i], magnitudes)) for f in forces
+                         if f.direction is not None and f.direction[i] != 0]
                 terms = [(f, c) for f, c in terms if c != 0]
                 out.append(Balance(b.name, axis, None, terms, self._effective(b, i)))
             if b.kind == "rigid":
