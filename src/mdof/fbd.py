@@ -52,6 +52,12 @@ from .zero import sin_cos, trigsimp
 __all__ = ["Balance", "EliminationStep", "EquationOfMotion", "Force", "FreeBodyMethod"]
 
 
+#: A moment whose expanded product has more terms than this is taken as magnitude × arm (the
+#: arm tidied) rather than tidied whole: trigsimp's cost grows steeply with the terms of a sum,
+#: and a course's moments have a handful (the most among the project's systems: 4).
+TRIGSIMP_TERMS = 24
+
+
 @dataclass
 class Balance:
     """One balance equation of one body: ``external`` = ``effective``.
@@ -73,7 +79,12 @@ class Balance:
         that its contribution is ``magnitude · arm``; ``None`` for a force balance or a couple."""
         if self.axis != "M" or self.centre is None or force.direction is None:
             return None
-        return expand(trigsimp(expand(cross(force.position - self.centre, force.direction))))
+        return self.arm_of(force, self.centre)
+
+    @staticmethod
+    def arm_of(force: Force, centre: sp.Matrix) -> sp.Expr:
+        """(r − centre) × direction, expanded and tidied (:meth:`arm`)."""
+        return expand(trigsimp(expand(cross(force.position - centre, force.direction))))
 
     @property
     def external(self) -> sp.Expr:
@@ -209,7 +220,16 @@ class FreeBodyMethod(Route):
                 terms = []
                 for f in forces:
                     c = f.magnitude if f.direction is None else cross(f.position - centre, f.vector)
-                    c = expand(trigsimp(expand(c)))
+                    c = expand(c)
+                    if f.direction is not None and len(sp.Add.make_args(c)) > TRIGSIMP_TERMS:
+                        # The moment of a large force (a preloaded spring whose line turns: its
+                        # size holds the second-order elongation, over powers of its length) as
+                        # magnitude × arm, the arm's identities (the geometry's) tidied: the same
+                        # value, in single angles, where trigsimp on the whole product would run
+                        # for seconds and write sin 4θ.
+                        c = expand(f.magnitude * Balance.arm_of(f, centre))
+                    else:
+                        c = expand(trigsimp(c))
                     if c != 0:
                         terms.append((f, c))
                 out.append(Balance(b.name, "M", pivot or "G", terms, expand(inertia * α), centre))
