@@ -54,7 +54,7 @@ __all__ = ["Balance", "EliminationStep", "EquationOfMotion", "Force", "FreeBodyM
 
 #: A moment whose expanded product has more terms than this is taken as magnitude × arm (the
 #: arm tidied) rather than tidied whole: trigsimp's cost grows steeply with the terms of a sum,
-#: and a course's moments have a handful (the most among the project's systems: 4).
+#: and a course's moments have a handful (the most among the project's systems: 3).
 TRIGSIMP_TERMS = 24
 
 
