@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sp
+from sympy.matrices.utilities import dotprodsimp as _dotprodsimp
 from sympy.core.function import AppliedUndef
 
 from .kinematics import expand
@@ -296,7 +297,11 @@ def _row_space_sympy(model: Model, fbd, lag, checks, T0) -> Agreement:
     n = Mf.shape[0]
     A = Ml.row_join(fl)
     for i in range(n):
-        det = A.col_join(Mf.row(i).row_join(ff.row(i))).det(method="berkowitz")
+        # Without sympy's simplification of each product on the way (dotprodsimp, a cancel of
+        # every entry: most of the stage's time with a square root in the rows): the zero test
+        # below is exact on the plain products.
+        with _dotprodsimp(False):
+            det = A.col_join(Mf.row(i).row_join(ff.row(i))).det(method="berkowitz")
         if not _vanishes(det):
             msg = "the methods disagree: " + _describe_row(model, i, _row(fbd, i), _row(lag, i))
             checks.append((f"row {i + 1} of the free-body equations is a combination of the Lagrange rows", False, msg))
