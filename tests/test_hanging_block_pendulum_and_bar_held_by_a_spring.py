@@ -182,6 +182,26 @@ def test_a_bar_whose_spring_leans_gets_the_preloads_stiffness():
     assert f0 == sp.zeros(1, 1) and same(K, d.linear.K)
 
 
+def test_the_leaning_bars_spring_moment_is_its_force_times_its_arm():
+    """The leaning bar's spring force holds its second-order elongation over powers of ℓ₀ (its
+    moment about the pin has 66 terms expanded): the moment is the force's magnitude times its
+    arm, the arm tidied, in the arm's angles θ and 2θ (trigsimp of the whole product wrote sin 3θ,
+    sin 4θ and took seconds), and it is the moment (r_T − r_O) × F at every point tried."""
+    from mdof.fbd import FreeBodyMethod
+    from mdof.model import cross
+
+    fbd = FreeBodyMethod(model_from_text(LEANING, "leaning.yaml"))
+    moment = next(b for b in fbd.balances if b.axis == "M")
+    f, c = next((f, c) for f, c in moment.terms if f.kind == "spring")
+    assert len(sp.Add.make_args(c)) > 24
+    assert c == sp.expand(f.magnitude * moment.arm(f))
+    assert {a.args[0] for a in c.atoms(sp.sin, sp.cos)} <= {Q("theta"), 2 * Q("theta")}
+    raw = cross(f.position - moment.centre, f.vector)
+    for θ in (0.3, -1.1, 2.0):
+        point = {Q("theta"): θ, S("m"): 1.3, S("L"): 0.7, S("k"): 2.1, S("g"): 9.8, S("h"): 0.4}
+        assert abs(float((c - raw).xreplace(point))) < 1e-9 * (1 + abs(float(raw.xreplace(point))))
+
+
 def refused(path, read, words: str) -> str:
     """The message of the ModelError ``read(path)`` raises; ``mdof derive`` refuses the same file
     with exit 2 and one line holding ``words``."""

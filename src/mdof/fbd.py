@@ -225,8 +225,8 @@ class FreeBodyMethod(Route):
                         # The moment of a large force (a preloaded spring whose line turns: its
                         # size holds the second-order elongation, over powers of its length) as
                         # magnitude × arm, the arm's identities (the geometry's) tidied: the same
-                        # value, in single angles, where trigsimp on the whole product would run
-                        # for seconds and write sin 4θ.
+                        # value, in the arm's angles (θ, 2θ), where trigsimp on the whole product
+                        # would run for seconds and write sin 3θ, sin 4θ.
                         c = expand(f.magnitude * Balance.arm_of(f, centre))
                     else:
                         c = expand(trigsimp(c))
