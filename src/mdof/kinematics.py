@@ -18,6 +18,8 @@ at equilibrium (:meth:`~Kinematics.at_rest`).
 from __future__ import annotations
 
 import sympy as sp
+from sympy.polys.domains import EXRAW, QQ, ZZ
+from sympy.polys.matrices import DomainMatrix
 
 from . import polynomial
 
@@ -172,7 +174,7 @@ def expanded_combination(pairs: list[tuple[int, sp.Expr]]) -> sp.Expr:
 def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.Matrix, sp.Matrix]:
     """Rows linear in the accelerations, ``row_i = Σ_j M_ij q̈_j − f_i``, as (M, f)."""
     n = len(qdd)
-    M, f = sp.zeros(len(rows), n), sp.zeros(len(rows), 1)
+    M, f = {}, {}   # the entries, the matrices built at the end (:func:`filled`)
     zero = {s: 0 for s in qdd}
     column = {s: j for j, s in enumerate(qdd)}
     for i, row in enumerate(rows):
@@ -184,12 +186,12 @@ def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.M
             # derivative, f_i minus the monomials free of them (row.xreplace(q̈ = 0)).
             for j in held:
                 M[i, j] = polynomial.expr(polynomial.derivative(p, qdd[j]))
-            f[i] = polynomial.expr({m: -c for m, c in p.items() if not any(g in zero for g, _ in m)})
+            f[i, 0] = polynomial.expr({m: -c for m, c in p.items() if not any(g in zero for g, _ in m)})
             continue
         for j in held:
             M[i, j] = expanded_derivative(row, qdd[j])
-        f[i] = expand(-row.xreplace(zero))
-    return M, f
+        f[i, 0] = expand(-row.xreplace(zero))
+    return filled(len(rows), n, M), filled(len(rows), 1, f)
 
 
 def column(*entries) -> sp.Matrix:
@@ -198,6 +200,23 @@ def column(*entries) -> sp.Matrix:
     more than a 2 × 1 matrix's arithmetic on a long chain."""
     return sp.Matrix._new(len(entries), 1, [e if isinstance(e, sp.Basic) else sp.sympify(e) for e in entries],
                           copy=False)
+
+
+def filled(rows: int, cols: int, entries: dict) -> sp.Matrix:
+    """``sympy.zeros(rows, cols)`` with ``M[i, j] = e`` for each (i, j): e of ``entries``, built
+    at once: the same matrix, in the domain setting the entries one by one leaves it in (ZZ while
+    every entry is a whole number, QQ while a rational, else EXRAW), without a conversion of the
+    whole sparse matrix at each entry set (a chain's M, f and K: thousands of entries)."""
+    dod: dict = {}
+    domain = ZZ
+    for (i, j), e in entries.items():
+        e = sp.sympify(e)
+        if domain is not EXRAW and not e.is_Integer:
+            domain = QQ if e.is_Rational else EXRAW
+        if e != 0:
+            dod.setdefault(i, {})[j] = e
+    rep = DomainMatrix(dod, (rows, cols), EXRAW)
+    return sp.Matrix._fromrep(rep if domain is EXRAW else rep.convert_to(domain))
 
 
 def rotation(φ: sp.Expr) -> sp.Matrix:

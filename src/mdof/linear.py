@@ -51,7 +51,7 @@ import scipy.linalg
 import sympy as sp
 
 from . import polynomial
-from .kinematics import expand
+from .kinematics import expand, filled
 from .model import Model, ModelError, derivative
 from .routes import EquationsOfMotion
 from .simulate import integrate_forced_response, integrate_free_response
@@ -246,9 +246,7 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
     rest = {s: 0 for s in q + qd}
     inputs = {k: v for k, v in model.rest().items() if k not in rest}  # inputs and their rates
     n = len(q)
-    K = sp.zeros(n, n)
-    C = sp.zeros(n, n)
-    F = sp.zeros(n, 1)
+    K, C, F = {}, {}, {}   # the entries, the matrices built at the end (kinematics.filled)
     place = {s: (0, j) for j, s in enumerate(q)}
     place.update({s: (1, j) for j, s in enumerate(qd)})
     for i in range(n):
@@ -286,14 +284,14 @@ def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
             if len(entries) == len(held):
                 for (kind, j), e in zip(held, entries):
                     (K if kind == 0 else C)[i, j] = e
-                F[i] = expand(fi.xreplace(rest))
+                F[i, 0] = expand(fi.xreplace(rest))
                 continue
         for kind, j in held:
             X, s = (K, q[j]) if kind == 0 else (C, qd[j])
             X[i, j] = expand(-derivative(fi, s).xreplace(rest).xreplace(inputs))
-        F[i] = expand(fi.xreplace(rest))
+        F[i, 0] = expand(fi.xreplace(rest))
     _check_mass(model, M0)
-    return LinearSystem(model, M0, C, K, F)
+    return LinearSystem(model, M0, filled(n, n, C), filled(n, n, K), filled(n, 1, F))
 
 
 def _check_mass(model: Model, M: sp.Matrix) -> None:
