@@ -52,6 +52,12 @@ from .zero import sin_cos, trigsimp
 __all__ = ["Balance", "EliminationStep", "EquationOfMotion", "Force", "FreeBodyMethod"]
 
 
+#: A moment whose expanded product has more terms than this is taken as magnitude × arm (the
+#: arm tidied) rather than tidied whole: trigsimp's cost grows steeply with the terms of a sum,
+#: and a course's moments have a handful (the most among the project's systems: 3).
+TRIGSIMP_TERMS = 24
+
+
 @dataclass
 class Balance:
     """One balance equation of one body: ``external`` = ``effective``.
@@ -73,7 +79,12 @@ class Balance:
         that its contribution is ``magnitude · arm``; ``None`` for a force balance or a couple."""
         if self.axis != "M" or self.centre is None or force.direction is None:
             return None
-        return expand(trigsimp(expand(cross(force.position - self.centre, force.direction))))
+        return self.arm_of(force, self.centre)
+
+    @staticmethod
+    def arm_of(force: Force, centre: sp.Matrix) -> sp.Expr:
+        """(r − centre) × direction, expanded and tidied (:meth:`arm`)."""
+        return expand(trigsimp(expand(cross(force.position - centre, force.direction))))
 
     @property
     def external(self) -> sp.Expr:
@@ -121,8 +132,30 @@ def _substituted(row: sp.Expr, R: sp.Symbol, value: sp.Expr) -> sp.Expr:
     return expand(row.xreplace({R: value}))
 
 
+def _component(magnitude: sp.Expr, d: sp.Expr, known: dict) -> sp.Expr:
+    """``expanded_product(magnitude, d)``, the magnitude's polynomial read once (``known``, by
+    id: the forces of one element share their magnitude)."""
+    hit = known.get(id(magnitude))
+    if hit is None or hit[0] is not magnitude:
+        hit = known[id(magnitude)] = (magnitude, polynomial.poly(magnitude))
+    p, q = hit[1], polynomial.poly(d)
+    if p is None or q is None:
+        return expanded_product(magnitude, d)
+    return polynomial.expr(polynomial.mul(p, q))
+
+
 def _linear_coefficient(expr: sp.Expr, s: sp.Symbol) -> sp.Expr:
     return expanded_derivative(expr, s)
+
+
+def _linear_coefficients(expr: sp.Expr, symbols: list[sp.Symbol]) -> dict[sp.Symbol, sp.Expr]:
+    """{s: _linear_coefficient(expr, s)} for each s, a polynomial read once for all of them."""
+    p = polynomial.poly(expr)
+    out = {}
+    for s in symbols:
+        d = None if p is None or s not in expr.free_symbols else polynomial.derivative(p, s)
+        out[s] = polynomial.expr(d) if d is not None else _linear_coefficient(expr, s)
+    return out
 
 
 class FreeBodyMethod(Route):
@@ -165,11 +198,14 @@ class FreeBodyMethod(Route):
     def balances(self) -> list[Balance]:
         m = self.model
         out: list[Balance] = []
+        magnitudes: dict[int, tuple] = {}   # id → (magnitude, its polynomial): a spring's two ends share it
         for b in m.bodies:
             forces = self.forces[b.name]
             for i, axis in enumerate("xy"):
-                # f.vector[i] is magnitude · direction[i]: one product, not a 2 × 1 matrix's.
-                terms = [(f, expanded_product(f.magnitude, f.direction[i])) for f in forces if f.direction is not None]
+                # f.vector[i] is magnitude · direction[i]: one product, not a 2 × 1 matrix's. A
+                # zero component gives no term (its product, 0, would be left out below).
+                terms = [(f, _component(f.magnitude, f.direction[i], magnitudes)) for f in forces
+                         if f.direction is not None and f.direction[i] != 0]
                 terms = [(f, c) for f, c in terms if c != 0]
                 out.append(Balance(b.name, axis, None, terms, self._effective(b, i)))
             if b.kind == "rigid":
@@ -184,7 +220,16 @@ class FreeBodyMethod(Route):
                 terms = []
                 for f in forces:
                     c = f.magnitude if f.direction is None else cross(f.position - centre, f.vector)
-                    c = expand(trigsimp(expand(c)))
+                    c = expand(c)
+                    if f.direction is not None and len(sp.Add.make_args(c)) > TRIGSIMP_TERMS:
+                        # The moment of a large force (a preloaded spring whose line turns: its
+                        # size holds the second-order elongation, over powers of its length) as
+                        # magnitude × arm, the arm's identities (the geometry's) tidied: the same
+                        # value, in the arm's angles (θ, 2θ), where trigsimp on the whole product
+                        # would run for seconds and write sin 3θ, sin 4θ.
+                        c = expand(f.magnitude * Balance.arm_of(f, centre))
+                    else:
+                        c = expand(trigsimp(c))
                     if c != 0:
                         terms.append((f, c))
                 out.append(Balance(b.name, "M", pivot or "G", terms, expand(inertia * α), centre))
@@ -318,19 +363,23 @@ class FreeBodyMethod(Route):
         near_rest = {**point, **{s: 0 for s in m.q + m.qd}}
         at_point, at_rest = _Signs(point), _Signs(near_rest)
         place = {s: j for j, s in enumerate(qdd)}
-        weights = []
+        weights, coefficients = [], []
         for eq in left:
-            # Only the accelerations the equation holds (a chain's equation holds three of n).
-            w = {j: (self._owns(eq.balance, m.coordinates[j]), abs(at_point(_linear_coefficient(eq.lhs, qdd[j]))))
-                 for j in sorted(place[s] for s in eq.lhs.free_symbols if s in place)}
+            # Only the accelerations the equation holds (a chain's equation holds three of n),
+            # their coefficients taken once (they orient the equation below).
+            held = sorted(place[s] for s in eq.lhs.free_symbols if s in place)
+            c = _linear_coefficients(eq.lhs, [qdd[j] for j in held])
+            w = {j: (self._owns(eq.balance, m.coordinates[j]), abs(at_point(c[qdd[j]]))) for j in held}
             weights.append(w)
+            coefficients.append(c)
         order = _assignment(weights, len(qdd))
         out = []
         for j in range(len(qdd)):
             eq = left[order[j]]
-            c = _linear_coefficient(eq.lhs, qdd[j])
+            c = coefficients[order[j]].get(qdd[j], sp.S.Zero)
             sign = -1 if (at_rest(c) or at_point(c)) < 0 else 1
-            out.append(EquationOfMotion(eq.balance, expand(sign * eq.lhs), eq.substituted))
+            out.append(EquationOfMotion(eq.balance, expand(eq.lhs) if sign == 1 else expanded_product(-1, eq.lhs),
+                                        eq.substituted))
         return out
 
     def _owns(self, index: int, c) -> int:

@@ -18,6 +18,8 @@ at equilibrium (:meth:`~Kinematics.at_rest`).
 from __future__ import annotations
 
 import sympy as sp
+from sympy.polys.domains import EXRAW, QQ, ZZ
+from sympy.polys.matrices import DomainMatrix
 
 from . import polynomial
 
@@ -172,7 +174,7 @@ def expanded_combination(pairs: list[tuple[int, sp.Expr]]) -> sp.Expr:
 def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.Matrix, sp.Matrix]:
     """Rows linear in the accelerations, ``row_i = Σ_j M_ij q̈_j − f_i``, as (M, f)."""
     n = len(qdd)
-    M, f = sp.zeros(len(rows), n), sp.zeros(len(rows), 1)
+    M, f = {}, {}   # the entries, the matrices built at the end (:func:`filled`)
     zero = {s: 0 for s in qdd}
     column = {s: j for j, s in enumerate(qdd)}
     for i, row in enumerate(rows):
@@ -184,12 +186,37 @@ def split_accelerations(rows: list[sp.Expr], qdd: list[sp.Symbol]) -> tuple[sp.M
             # derivative, f_i minus the monomials free of them (row.xreplace(q̈ = 0)).
             for j in held:
                 M[i, j] = polynomial.expr(polynomial.derivative(p, qdd[j]))
-            f[i] = polynomial.expr({m: -c for m, c in p.items() if not any(g in zero for g, _ in m)})
+            f[i, 0] = polynomial.expr({m: -c for m, c in p.items() if not any(g in zero for g, _ in m)})
             continue
         for j in held:
             M[i, j] = expanded_derivative(row, qdd[j])
-        f[i] = expand(-row.xreplace(zero))
-    return M, f
+        f[i, 0] = expand(-row.xreplace(zero))
+    return filled(len(rows), n, M), filled(len(rows), 1, f)
+
+
+def column(*entries) -> sp.Matrix:
+    """``sympy.Matrix(list(entries))``: the same column (the same entries, the same inner
+    representation), without the constructor's reading of its many forms of input, which costs
+    more than a 2 × 1 matrix's arithmetic on a long chain."""
+    return sp.Matrix._new(len(entries), 1, [e if isinstance(e, sp.Basic) else sp.sympify(e) for e in entries],
+                          copy=False)
+
+
+def filled(rows: int, cols: int, entries: dict) -> sp.Matrix:
+    """``sympy.zeros(rows, cols)`` with ``M[i, j] = e`` for each (i, j): e of ``entries``, built
+    at once: the same matrix, in the domain setting the entries one by one leaves it in (ZZ while
+    every entry is a whole number, QQ while a rational, else EXRAW), without a conversion of the
+    whole sparse matrix at each entry set (a chain's M, f and K: thousands of entries)."""
+    dod: dict = {}
+    domain = ZZ
+    for (i, j), e in entries.items():
+        e = sp.sympify(e)
+        if domain is not EXRAW and not e.is_Integer:
+            domain = QQ if e.is_Rational else EXRAW
+        if e != 0:
+            dod.setdefault(i, {})[j] = e
+    rep = DomainMatrix(dod, (rows, cols), EXRAW)
+    return sp.Matrix._fromrep(rep if domain is EXRAW else rep.convert_to(domain))
 
 
 def rotation(φ: sp.Expr) -> sp.Matrix:
@@ -326,6 +353,10 @@ class Kinematics:
         return dict(self._rest())
 
     def _rest(self) -> dict:
+        return self._rest_state()[1]
+
+    def _rest_state(self) -> tuple:
+        """(stamp, the substitution of the equilibrium, the values at rest found so far)."""
         # Built once per set of coordinates and inputs (every element and body asks for it).
         coords, inputs = self.coordinates, self.inputs
         key = _stamp(coords, inputs)
@@ -335,16 +366,21 @@ class Kinematics:
             for i in inputs:
                 zero.update({sp.Derivative(i.expr, (t, n)): 0 for n in (3, 2, 1)})
                 zero[i.expr] = 0
-            cache = self._rest_cache = (key, zero)
-        return cache[1]
+            cache = self._rest_cache = (key, zero, {})
+        return cache
 
     def at_rest(self, expr):
         """The value at the equilibrium: q = 0 and every input (and its rates) at zero."""
-        zero = self._rest()
-        # xreplace rebuilds (and so evaluates: sin(0) → 0) and is far faster than subs.
+        _, zero, values = self._rest_state()
+        # xreplace rebuilds (and so evaluates: sin(0) → 0) and is far faster than subs; an
+        # expression asked again (a body's position, from each spring at it) is looked up.
         if isinstance(expr, sp.MatrixBase):
-            return expr.applyfunc(lambda e: e.xreplace(zero))
-        return sp.sympify(expr).xreplace(zero)
+            return expr.applyfunc(self.at_rest)
+        e = sp.sympify(expr)
+        value = values.get(e)
+        if value is None:
+            value = values[e] = e.xreplace(zero)
+        return value
 
     def _constant_trigsimp(self, value: sp.Expr) -> sp.Expr:
         """A sum whose coefficients hold sines and cosines of constants (an axis at a symbolic
