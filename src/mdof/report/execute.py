@@ -95,6 +95,10 @@ del _os
 
 STARTUP_TIMEOUT = 120
 
+#: ``MDOF_ZYGOTE=0`` in the builder's environment: every kernel is launched from nothing, as
+#: before the zygote (:mod:`mdof.report.zygote`); the same results, only slower.
+ENV_ZYGOTE = "MDOF_ZYGOTE"
+
 
 def kernel_env() -> dict[str, str]:
     """The environment every kernel is launched with (the same for a warm and a bare one)."""
@@ -155,16 +159,23 @@ async def _quiet_execute(kc: Any, code: str, timeout: float) -> str | None:
     return "".join(problems) or None
 
 
-async def start_kernel(key: tuple[str, str], warm: bool, prime: list[str] | tuple[str, ...] = ()) -> Kernel:
+async def start_kernel(key: tuple[str, str], warm: bool, prime: list[str] | tuple[str, ...] = (),
+                       zygote: Any = None) -> Kernel:
     """Start a kernel of this environment in ``key[0]`` (the sources folder), set it up
     (:data:`KERNEL_SETUP`) and, with ``warm``, run :data:`WARM_UP`, then :data:`PRIME` with the
-    records ``prime``."""
+    records ``prime``. With a ``zygote`` (:class:`mdof.report.zygote.Zygote`, which has made the
+    imports of :data:`WARM_UP`) and ``warm``, the kernel is a fork of it (or launched as without
+    one, when it cannot give one)."""
     from jupyter_client.manager import AsyncKernelManager
 
     tmp = tempfile.mkdtemp(prefix="mdof-kernel-")
     log = open(Path(tmp) / "kernel.log", "w")  # noqa: SIM115 - closed by Kernel.stop
     # IPC sockets in a private folder: no TCP port, no warning about unencrypted TCP.
     km = AsyncKernelManager(kernel_name="python3", transport="ipc", ip=os.path.join(tmp, "k"))
+    if zygote is not None and warm:  # a bare kernel (warm=False) is never one that made the imports
+        from mdof.report import zygote as zygotes
+
+        zygotes.provide(km, zygote)
     try:
         await km.start_kernel(env=kernel_env(), cwd=key[0], stderr=log,
                               extra_arguments=["--HistoryManager.hist_file=:memory:"])
@@ -203,7 +214,7 @@ async def start_kernel(key: tuple[str, str], warm: bool, prime: list[str] | tupl
         raise
     if again is not None:
         await kernel.stop()
-        return await start_kernel(key, warm=again)
+        return await start_kernel(key, warm=again, zygote=zygote)
     return kernel
 
 
@@ -218,9 +229,13 @@ class KernelPool:
     engine, the requirements, the builder) it was started for: when they change, the ready
     kernels, which imported the old engine, are stopped. With ``warm=0`` (a build from the
     command line) every source starts its own kernel; the same code runs it either way.
+
+    With ``zygote`` (unless the environment says ``MDOF_ZYGOTE=0``), the kernels are forks of a
+    :class:`mdof.report.zygote.Zygote` of the pool's folder and dependencies, started with the
+    first kernel that needs it and stopped with the pool or when they change.
     """
 
-    def __init__(self, warm: int = 0):
+    def __init__(self, warm: int = 0, zygote: bool = True):
         import asyncio
         import threading
 
@@ -230,6 +245,9 @@ class KernelPool:
         self.stopping: set[Any] = set()  # asyncio tasks, each stopping a kernel that ran its source
         self.prime: list[str] = []  # mathtext records the next kernels parse ahead (PRIME)
         self.announcing: Any = None  # the task that says when the ready kernels are warm
+        self.use_zygote = zygote and os.environ.get(ENV_ZYGOTE, "1") != "0"
+        self.zygote: Any = None  # the Zygote of self.key, once a kernel asked for it
+        self.stopping_zygotes: list[Any] = []  # of an environment since changed: stopped with the pool
         self.loop = asyncio.new_event_loop()
         self.thread = threading.Thread(target=self.loop.run_forever, name="mdof-kernels", daemon=True)
         self.thread.start()
@@ -253,13 +271,37 @@ class KernelPool:
         if key != self.key:
             stale, self.ready, self.key = self.ready, [], key
             await self._discard(stale)
+            await self._stop_zygote()
+
+    def _zygote(self, key: tuple[str, str]) -> Any:
+        """The zygote of ``key``'s kernels (started now if there is none), or ``None``."""
+        if not self.use_zygote or key != self.key:
+            return None
+        env = kernel_env()
+        if self.zygote is not None and self.zygote.env != {k: v for k, v in env.items() if k != "PYTHONEXECUTABLE"}:
+            zygote, self.zygote = self.zygote, None  # this process' environment changed: another one
+            self.stopping_zygotes.append(zygote)
+        if self.zygote is None:
+            from mdof.report.zygote import Zygote
+
+            self.zygote = Zygote(key[0], env, WARM_UP)
+        return self.zygote
+
+    async def _stop_zygote(self) -> None:
+        import asyncio
+
+        zygotes = [*self.stopping_zygotes, *([self.zygote] if self.zygote is not None else [])]
+        self.zygote, self.stopping_zygotes = None, []
+        for zygote in zygotes:  # it kills the kernels it forked that are still running
+            await asyncio.get_running_loop().run_in_executor(None, zygote.stop)
 
     async def _refill(self) -> None:
         import asyncio
 
         started = []
         while self.key is not None and len(self.ready) + len(started) < self.size:
-            started.append(asyncio.ensure_future(start_kernel(self.key, warm=True, prime=list(self.prime))))
+            started.append(asyncio.ensure_future(start_kernel(self.key, warm=True, prime=list(self.prime),
+                                                              zygote=self._zygote(self.key))))
         self.ready.extend(started)
         if started:
             tasks = list(self.ready)
@@ -284,7 +326,7 @@ class KernelPool:
             if kernel.key == key:
                 return kernel
             await kernel.stop()
-        return await start_kernel(key, warm=True)
+        return await start_kernel(key, warm=True, zygote=self._zygote(key))
 
     def retire(self, kernel: Kernel) -> None:
         """Stop ``kernel`` (it ran its source) in the background: its source's result does not
@@ -332,6 +374,7 @@ class KernelPool:
         try:
             self._call(self._prepare(("", "")))
             self._call(self._stopped())
+            self._call(self._stop_zygote())
         finally:
             self.loop.call_soon_threadsafe(self.loop.stop)
             self.thread.join(timeout=10)
