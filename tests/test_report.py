@@ -111,9 +111,12 @@ def test_nonlinear_example_has_its_figures(report):
             assert resolve(page, src, report).is_file()
 
 
-def test_two_clean_builds_give_the_same_bytes(request, tmp_path):
+def test_two_clean_builds_give_the_same_bytes_with_and_without_the_zygote(request, tmp_path):
+    """The second build launches every kernel from nothing (``MDOF_ZYGOTE=0``); the shared one
+    forks them from a zygote (mdof.report.zygote): every page, figure and notebook the same."""
     from test_site import tree
-    again = run_builder(tmp_path, DERIVATIONS, "--config", str(ROOT / "mkdocs.yml"), "--force", docs=ROOT / "docs")
+    again = run_builder(tmp_path, DERIVATIONS, "--config", str(ROOT / "mkdocs.yml"), "--force", docs=ROOT / "docs",
+                        env={"MDOF_ZYGOTE": "0"})
     assert again.returncode == 0, again.stdout + again.stderr
     # The shared build only now: under pytest-xdist it is built meanwhile by another process.
     real_build = request.getfixturevalue("real_build")
