@@ -206,3 +206,19 @@ def test_a_forked_kernel_is_interrupted_and_killed_as_a_launched_one(tmp_path):
         pool._call(left.stop())
     finally:
         pool.close()
+
+
+def test_a_source_that_kills_its_kernel_says_the_same_from_a_fork_and_from_a_launched_kernel(tmp_path):
+    sources = tmp_path / "src"
+    source(sources, "dies", "import os, sys\nprint('last words', file=sys.__stderr__, flush=True)\nos._exit(3)")
+    messages = []
+    for name, use in [("forked", True), ("launched", False)]:
+        pool = execute.KernelPool(zygote=use)
+        try:
+            with pytest.raises(BuildError) as exc:
+                run(sources, tmp_path / name, pool)
+        finally:
+            pool.close()
+        messages.append(str(exc.value))
+    assert messages[0] == messages[1]
+    assert "killed the kernel" in messages[0] and "last words" in messages[0]

@@ -531,7 +531,8 @@ def run_all(jobs: list[dict[str, Any]], workers: int, pool: KernelPool | None = 
     times = _read_times(times_path)
     jobs = longest_first(jobs, times)
     own = pool is None
-    pool = pool or KernelPool()
+    # A zygote costs what one launched kernel costs: for a build of one source, none.
+    pool = pool or KernelPool(zygote=len(jobs) > 1)
     try:
         for job, result in zip(jobs, pool.run(jobs, workers)):
             if result["ok"]:
