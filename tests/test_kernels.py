@@ -6,7 +6,6 @@ that cannot start gives launched kernels instead. No timing here (``make bench``
 
 from __future__ import annotations
 
-import asyncio
 import os
 import shutil
 import signal
@@ -140,35 +139,44 @@ def test_a_zygote_whose_warm_up_fails_is_not_used(tmp_path):
     folder.mkdir()
     noisy = zygote.Zygote(str(folder), execute.kernel_env(), "import warnings\nwarnings.warn('from the warm-up')")
     written = zygote.Zygote(str(folder), execute.kernel_env(), "import sys\nprint('to stderr', file=sys.stderr)")
+    pool = execute.KernelPool()  # its event loop: a zygote is waited for on one
     try:
         for z, said in [(noisy, "from the warm-up"), (written, "to stderr")]:
-            assert asyncio.run(z.ready()) is False
+            assert pool._call(z.ready()) is False
             assert said in z.failure
     finally:
         noisy.stop()
         written.stop()
+        pool.close()
 
 
 def _kernel(pool, key):
     return pool._call(execute.start_kernel(key, warm=True, zygote=pool._zygote(key)))
 
 
-def test_a_forked_kernel_is_interrupted_and_killed_as_a_launched_one(tmp_path):
+@pytest.mark.parametrize("forked", [True, False], ids=["forked", "launched"])
+def test_a_forked_kernel_is_interrupted_and_killed_as_a_launched_one(tmp_path, forked):
+    import subprocess
+
     folder = tmp_path / "src"
     folder.mkdir()
-    pool = execute.KernelPool()
+    pool = execute.KernelPool(zygote=forked)
     key = (str(folder), cache.dependencies_digest(folder, ROOT))
     pool.prepare(*key)
     try:
         kernel = _kernel(pool, key)
         pid = kernel.km.provisioner.pid
-        assert isinstance(kernel.km.provisioner.process, zygote.ForkedKernel)
+        assert isinstance(kernel.km.provisioner.process, zygote.ForkedKernel if forked else subprocess.Popen)
         assert os.getpgid(pid) == pid  # a session (and group) of its own: signals reach its group
 
         async def interrupted():
             kc = kernel.kc
-            msg_id = kc.execute("import time\ntime.sleep(60)")
-            await asyncio.sleep(1)
+            msg_id = kc.execute("import time\nprint('sleeping', flush=True)\ntime.sleep(60)",
+                                stop_on_error=False)  # the next request is not aborted
+            while True:  # interrupted once it sleeps, not before
+                msg = await kc.get_iopub_msg(timeout=30)
+                if msg["msg_type"] == "stream" and "sleeping" in msg["content"]["text"]:
+                    break
             await kernel.km.interrupt_kernel()
             while True:
                 reply = await kc.get_shell_msg(timeout=30)
@@ -195,6 +203,8 @@ def test_a_forked_kernel_is_interrupted_and_killed_as_a_launched_one(tmp_path):
         assert other.km.provisioner.process.returncode == -signal.SIGKILL
         pool._call(other.stop())
         assert gone(other_pid)
+        if not forked:
+            return
 
         # a kernel still running when its zygote stops (its build is gone) is killed with it
         left = _kernel(pool, key)
