@@ -574,3 +574,5 @@ def provide(km: Any, zygote: Zygote) -> None:
 
 if __name__ == "__main__":
     serve(sys.argv[2], sys.argv[3])
+    sys.stderr.flush()
+    os._exit(0)  # its children reaped: no second of tearing down what the imports built
