@@ -7,7 +7,9 @@ of their own, so they run in parallel), each source in a kernel that runs nothin
 stopped afterwards. A kernel is set up (:data:`KERNEL_SETUP`: this environment, warnings as
 errors) and does the imports every source makes (:data:`WARM_UP`) before the source is known;
 the live preview (:mod:`mdof.report.serve`) keeps such kernels ready, so that an edit does not
-wait for a kernel to start and import sympy, numpy, scipy and matplotlib. The source's stem, its
+wait for a kernel to start and import sympy, numpy, scipy and matplotlib. A kernel is a fork of
+the pool's zygote (:mod:`mdof.report.zygote`), which made those imports once: milliseconds, not
+the 1.8 s of CPU a kernel launched from nothing spends on them. The source's stem, its
 figures folder and the store of derivations reach the kernel through environment variables
 (the contract of :mod:`mdof.report.literate`, and :func:`mdof.report.cache.derived`) set just
 before its first cell. Any output on stderr fails the cell; a failure names the source, the
