@@ -232,3 +232,33 @@ def test_a_source_that_kills_its_kernel_says_the_same_from_a_fork_and_from_a_lau
         messages.append(str(exc.value))
     assert messages[0] == messages[1]
     assert "killed the kernel" in messages[0] and "last words" in messages[0]
+
+
+def test_a_zygote_killed_during_a_build_leaves_launched_kernels_and_no_orphan(tmp_path):
+    folder = tmp_path / "src"
+    folder.mkdir()
+    pool = execute.KernelPool()
+    key = (str(folder), cache.dependencies_digest(folder, ROOT))
+    pool.prepare(*key)
+    try:
+        forked = _kernel(pool, key)
+        forked_pid = forked.km.provisioner.pid
+        pool.zygote.process.kill()  # as if it crashed
+        pool.zygote.process.wait()
+        # its kernel dies with it (ipykernel's parent poller): its manager sees it dead
+        assert gone(forked_pid)
+        deadline = time.monotonic() + 10
+        while pool._call(forked.km.is_alive()) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not pool._call(forked.km.is_alive())
+        pool._call(forked.stop())
+        launched = _kernel(pool, key)  # the zygote cannot fork: launched as without one
+        assert not isinstance(launched.km.provisioner.process, zygote.ForkedKernel)
+        assert pool.zygote.failure
+        reply = pool._call(launched.kc.execute_interactive("1 + 1", timeout=30))
+        assert reply["content"]["status"] == "ok"
+        launched_pid = launched.km.provisioner.pid
+        pool._call(launched.stop())
+        assert gone(launched_pid)
+    finally:
+        pool.close()
