@@ -273,6 +273,7 @@ class KernelPool:
         if key != self.key:
             stale, self.ready, self.key = self.ready, [], key
             await self._discard(stale)
+            await self._stopped()  # the kernels it forked are stopped by their managers first
             await self._stop_zygote()
 
     def _zygote(self, key: tuple[str, str]) -> Any:

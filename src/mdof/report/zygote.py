@@ -559,6 +559,13 @@ def _provisioner_class() -> Any:
                         return self.connection_info
                 return await super().launch_kernel(cmd, **kwargs)
 
+            async def send_signal(self, signum: int) -> None:
+                # LocalProvisioner signals the group first; a forked kernel's status is read
+                # first: until it is known, the zygote has not reaped it and its pid is its own.
+                if isinstance(self.process, ForkedKernel) and self.process.poll() is not None:
+                    return
+                await super().send_signal(signum)
+
         _PROVISIONER = ZygoteProvisioner
     return _PROVISIONER
 
