@@ -83,11 +83,17 @@ def models():
 
 
 def broken_pair(models, case):
+    """The broken free-body route of ``case``, its system's Lagrange route and the coordinate
+    whose equation is wrong, derived once for the module (``models``): the tests of each stage
+    only compare them."""
     stem, make, where = BROKEN[case]
     if stem not in models:
-        models[stem] = load_model(SYSTEMS / f"{stem}.yaml")
-    model = models[stem]
-    return make(model), LagrangeMethod(model), where
+        model = load_model(SYSTEMS / f"{stem}.yaml")
+        models[stem] = model, LagrangeMethod(model)
+    model, lag = models[stem]
+    if case not in models:
+        models[case] = make(model)
+    return models[case], lag, where
 
 
 @pytest.mark.parametrize("stage", sorted(STAGES))

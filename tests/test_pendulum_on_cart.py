@@ -103,8 +103,9 @@ def test_bobs_hanging_from_a_cart_broken_fail_each_stage_alone(bobs_on_cart, bob
     """A weightless bob, a link pushing the wrong way or the force on the cart forgotten: the
     numeric stage alone and the exact stage alone (no numeric point) each say they disagree."""
     _, lag = bobs_routes
+    broken = broken_diagram(bobs_on_cart, mistake)   # derived once, read by both stages
     for kwargs in ({"exact": False}, {"points": 0}):
-        bad = compare(broken_diagram(bobs_on_cart, mistake), lag, **kwargs)
+        bad = compare(broken, lag, **kwargs)
         assert not bad.holds and "disagree" in bad.message, (kwargs, bad.message)
         assert bad.checks[-1][1] is False
 
