@@ -31,7 +31,9 @@ def _random(rng: random.Random, depth: int) -> sp.Expr:
 
 
 def _same(a: sp.Expr, b: sp.Expr) -> bool:
-    return a == b and sp.srepr(a) == sp.srepr(b) and hash(a) == hash(b)
+    """Equal, structure for structure. One object is that at once (sympy's cache hands the same
+    expression back); printing both trees is what this comparison costs."""
+    return a is b or (a == b and sp.srepr(a) == sp.srepr(b) and hash(a) == hash(b))
 
 
 def test_random_polynomials_expand_and_differentiate_as_sympy_does():
@@ -44,11 +46,13 @@ def test_random_polynomials_expand_and_differentiate_as_sympy_does():
             assert _same(expand(e), sp.expand(e)), e
             continue
         tried += 1
-        assert _same(polynomial.expr(p), sp.expand(e)), e
-        assert _same(expand(e), sp.expand(e)), e
+        want = sp.expand(e)   # each of sympy's answers made once, for both of the engine's paths
+        assert _same(polynomial.expr(p), want), e
+        assert _same(expand(e), want), e
         for s in (x, y, m):
-            assert _same(polynomial.expr(polynomial.derivative(p, s)), sp.expand(sp.diff(e, s))), (e, s)
-            assert _same(expanded_derivative(e, s), sp.expand(sp.diff(e, s))), (e, s)
+            want = sp.expand(sp.diff(e, s))
+            assert _same(polynomial.expr(polynomial.derivative(p, s)), want), (e, s)
+            assert _same(expanded_derivative(e, s), want), (e, s)
         value = x + 2 * m
         sub = polynomial.substitute(p, y, polynomial.poly(value))
         if sub is None:   # y inside a factor (sin y): no polynomial substitution
