@@ -18,27 +18,33 @@ SYSTEMS = ROOT / "derivations" / "systems"
 os.environ.setdefault("MDOF_FIGURE_INPUTS", "check")
 
 
-def discover_systems(folder: Path = SYSTEMS) -> list[str]:
+def discover_systems(folder: Path = SYSTEMS, reserved: dict[str, str] | None = None) -> list[str]:
     """The stems of every model file (``*.yaml``) in ``folder``, sorted: what "every shipped
     system" means for the tests, so that a new file in derivations/systems/ is tested without
     editing a list. It is the report's discovery (a ``.yml`` file or a stem that cannot name a
-    page is a :class:`~mdof.report.messages.BuildError`, not skipped)."""
+    page is a :class:`~mdof.report.messages.BuildError`, not skipped). ``reserved``: the names
+    of :func:`mdof.report.systems.reserved_names` for the folder's sources, if already read."""
     from mdof.report.systems import find_models, reserved_names
 
-    return [p.stem for p in find_models(folder, reserved_names(Path(folder).parent, ROOT / "docs"))]
+    if reserved is None:
+        reserved = reserved_names(Path(folder).parent, ROOT / "docs")
+    return [p.stem for p in find_models(folder, reserved)]
 
 
-def _shipped() -> list[str]:
+def _shipped() -> tuple[list[str], dict[str, str]]:
     from mdof.report.messages import BuildError
+    from mdof.report.systems import reserved_names
 
     try:
-        return discover_systems()
+        reserved = reserved_names(SYSTEMS.parent, ROOT / "docs")
+        return discover_systems(reserved=reserved), reserved
     except BuildError as exc:  # one line at collection, as make report says it
         raise pytest.UsageError(f"derivations/systems: {exc}") from None
 
 
-#: The shipped systems, as found on disk when the tests are collected.
-SYSTEM_STEMS = _shipped()
+#: The shipped systems, as found on disk when the tests are collected, and the names the report
+#: keeps for itself (every literate source of derivations/ read: once per process, for both).
+SYSTEM_STEMS, SHIPPED_RESERVED = _shipped()
 
 
 @pytest.fixture(params=SYSTEM_STEMS)

@@ -71,7 +71,7 @@ def test_exit_1_when_the_methods_disagree(monkeypatch, capsys):
 
 
 def test_help_explains_it():
-    out = run("derive", "--help").stdout
+    out = run_cli("derive", "--help").stdout
     assert "exit status" in out and "--params" in out and "mass_matrix" in out
 
 

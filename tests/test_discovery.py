@@ -10,7 +10,7 @@ import mdof
 from mdof.report import systems
 from mdof.report.messages import BuildError
 
-from conftest import ROOT, SYSTEM_STEMS, SYSTEMS, discover_systems
+from conftest import ROOT, SHIPPED_RESERVED, SYSTEM_STEMS, SYSTEMS, discover_systems
 from test_site import run_builder
 
 ONE_BLOCK = """\
@@ -79,7 +79,7 @@ def test_a_stem_that_cannot_name_a_page_is_named_with_what_to_rename_it(tmp_path
     assert new[:-5] in discover_systems(folder)
 
 
-RESERVED = systems.reserved_names(ROOT / "derivations", ROOT / "docs")
+RESERVED = SHIPPED_RESERVED  # systems.reserved_names(ROOT / "derivations", ROOT / "docs"), read at collection
 
 
 def test_the_names_the_report_uses_come_from_the_builder_the_docs_and_the_sources():

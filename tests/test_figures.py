@@ -192,14 +192,14 @@ def legend_overlaps(fig) -> list[str]:
 def results():
     """The numbers the results pages draw, for the assigned systems (their analysis: values) and
     the vehicle on a moving base (a transmissibility)."""
-    import mdof
+    from conftest import derived
     from mdof.analysis import band, load_analysis
     from mdof.linear import frequency_response, modal_free_response
 
     out = {}
     for path in [ROOT / "derivations" / "systems" / f"{s}.yaml" for s in ("sistema_1", "sistema_2")] + \
             [ROOT / "tests" / "fixtures" / "systems" / "vehicle_on_moving_base.yaml"]:
-        d = mdof.derive(path)
+        d = derived(path)  # once per process (tests/conftest.py): read only
         a = load_analysis(path, d.model)
         values = dict(a.values)
         ω, Φ = d.linear.modes(values)
