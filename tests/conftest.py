@@ -220,6 +220,17 @@ def derived(path):
     return _derivation(_key(path))
 
 
+@pytest.fixture
+def cli_derives_shared(monkeypatch):
+    """The command line's ``derive`` made :func:`derived` for one test: a test of what ``mdof
+    derive`` prints and exits with for a shipped or fixture model reads the process's
+    derivation of that file, not a second one (its arguments, JSON, words and exit status run
+    as ever). A test of a file it writes, or of a broken route, derives through the CLI."""
+    from mdof import cli
+
+    monkeypatch.setattr(cli, "derive", derived)
+
+
 @functools.cache
 def drawn(fbd, what: str, lang: str = "es", bodies: tuple[str, ...] | None = None):
     """The figure ``what`` (``"schematic"`` or ``"free bodies"``, of ``bodies`` or all) of the

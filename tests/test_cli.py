@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import sympy as sp
@@ -20,8 +21,9 @@ def run(*args, cwd=None):
                           cwd=cwd, timeout=300)
 
 
-def test_json_of_every_system(system, derivations, capsys):
+def test_json_of_every_system(system, derivations, monkeypatch, capsys):
     stem = system
+    monkeypatch.setattr(cli, "derive", lambda file: derivations[Path(file).stem])  # the run's, read only
     assert cli.main(["derive", str(SYSTEMS / f"{stem}.yaml"), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     for key in ("system", "coordinates", "mass_matrix", "damping_matrix", "stiffness_matrix",
@@ -36,7 +38,7 @@ def test_json_of_every_system(system, derivations, capsys):
 
 
 
-def test_json_reads_back_with_plain_names(capsys):
+def test_json_reads_back_with_plain_names(cli_derives_shared, capsys):
     cli.main(["derive", str(SYSTEMS / "example_7_2.yaml"), "--json"])
     data = json.loads(capsys.readouterr().out)
     F = [sp.sympify(e) for e in data["force_vector"]]
@@ -46,7 +48,7 @@ def test_json_reads_back_with_plain_names(capsys):
     assert K[0][0] == sp.Symbol("k1") + sp.Symbol("k2") + sp.Symbol("k3")
 
 
-def test_params_give_ascending_natural_frequencies(capsys):
+def test_params_give_ascending_natural_frequencies(cli_derives_shared, capsys):
     assert cli.main(["derive", str(SYSTEMS / "sistema_2.yaml"), "--json", "--params", "m=2,k=500,L=1.2,g=9.81"]) == 0
     ω = json.loads(capsys.readouterr().out)["natural_frequencies"]
     assert len(ω) == 3 and ω == sorted(ω) and ω[0] > 0

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import mdof
 from mdof.model import ModelError, model_from_text, t
 from mdof.numeric import evaluate, numeric_points
+from conftest import derived as shared_derivation
 from mechanics_route import lagranges_method
 
 FIXTURES = Path(__file__).parent / "fixtures" / "systems"
@@ -22,7 +22,8 @@ STEMS = ["support_motion", "rolling_disk", "simple_pendulum", "block_pendulum", 
 
 @pytest.fixture(scope="module")
 def derived():
-    return {stem: mdof.derive(FIXTURES / f"{stem}.yaml") for stem in STEMS}
+    """Each model's derivation, the process's (tests/conftest.py): the tests only read them."""
+    return {stem: shared_derivation(FIXTURES / f"{stem}.yaml") for stem in STEMS}
 
 
 def S(name):
@@ -52,7 +53,7 @@ def test_both_routes_and_mechanics_agree(derived, stem):
 
 
 @pytest.mark.parametrize("stem", STEMS)
-def test_cli_says_the_methods_agree(stem):
+def test_cli_says_the_methods_agree(derived, cli_derives_shared, stem):
     from mdof import cli
     assert cli.main(["derive", str(FIXTURES / f"{stem}.yaml"), "--json"]) == 0
 
