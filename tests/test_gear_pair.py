@@ -23,6 +23,7 @@ import mdof
 from mdof import cli, draw, i18n
 from mdof.model import ModelError, model_from_text, t
 from mdof.numeric import evaluate, numeric_points
+from conftest import derived
 from mechanics_route import lagranges_method
 
 FIXTURE = Path(__file__).parent / "fixtures" / "systems" / "gear_pair.yaml"
@@ -46,7 +47,7 @@ J_EQ, K_EQ = J1 + J2 * ρ ** 2, k1 + k2 * ρ ** 2  # the hand derivation above
 
 @pytest.fixture(scope="module")
 def d():
-    return mdof.derive(FIXTURE)
+    return derived(FIXTURE)  # the process's (tests/conftest.py): read only
 
 
 def same(a, b) -> bool:

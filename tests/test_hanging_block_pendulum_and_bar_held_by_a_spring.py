@@ -18,7 +18,7 @@ import pytest
 import sympy as sp
 
 import mdof
-from conftest import run_cli
+from conftest import derived, run_cli
 from mdof.influence import stiffness_influence
 from mdof.model import ModelError, model_from_text
 from mechanics_route import lagranges_method
@@ -52,12 +52,12 @@ def same(A, B) -> bool:
 
 @pytest.fixture(scope="module")
 def hanging():
-    return mdof.derive(HANGING)
+    return derived(HANGING)
 
 
 @pytest.fixture(scope="module")
 def bar():
-    return mdof.derive(BAR)
+    return derived(BAR)
 
 
 def test_the_block_hung_from_a_spring_carrying_a_pendulum_by_hand(hanging):
@@ -115,7 +115,7 @@ def test_the_horizontal_bar_held_by_a_spring_by_hand(bar):
     hand = (m * L ** 2 / 3 * θdd - (m * g * L / (2 * a) - k * a * sp.sin(θ)) * a * sp.cos(θ)
             + m * g * L / 2 * sp.cos(θ))
     assert sp.simplify(row.residual - hand) == 0
-    ω = mdof.derive(BAR).linear.natural_frequencies({"m": 3, "L": 1.2, "a": 0.9, "k": 2000, "g": 9.81})
+    ω = derived(BAR).linear.natural_frequencies({"m": 3, "L": 1.2, "a": 0.9, "k": 2000, "g": 9.81})
     assert np.isclose(ω[0], np.sqrt(3 * 2000 * 0.9 ** 2 / (3 * 1.2 ** 2)), rtol=1e-12)
 
 
@@ -206,7 +206,7 @@ def test_a_preload_given_off_by_a_factor_two_fails_the_equilibrium_check(tmp_pat
     # The right one, written, derives to the same equations as the one found.
     path.write_text(text.replace("2*(m1 + m2)*g", "(m1 + m2)*g"), encoding="utf-8")
     d = mdof.derive(path)
-    assert d.model.elements[0].given and d.linear.K == mdof.derive(HANGING).linear.K
+    assert d.model.elements[0].given and d.linear.K == derived(HANGING).linear.K
 
 
 TWO = """
@@ -322,7 +322,7 @@ def test_the_page_states_the_static_balance_and_the_deflection(hanging, bar, mon
 
 
 def test_a_system_without_weights_to_carry_states_no_static_step():
-    d = mdof.derive(FIXTURES / "block_pendulum.yaml")
+    d = derived(FIXTURES / "block_pendulum.yaml")
     assert d.model.statics is None and all(e.preload == 0 for e in d.model.elements)
 
 

@@ -16,7 +16,7 @@ import pytest
 import sympy as sp
 
 import mdof
-from conftest import run_cli
+from conftest import derived, run_cli
 from mdof import elements
 from mdof.draw.tex import element_term
 from mdof.influence import stiffness_influence
@@ -49,12 +49,12 @@ def same_rows(M, f, M2, f2, model) -> bool:
 
 @pytest.fixture(scope="module")
 def disks():
-    return mdof.derive(DISKS)
+    return derived(DISKS)
 
 
 @pytest.fixture(scope="module")
 def bar():
-    return mdof.derive(BAR)
+    return derived(BAR)
 
 
 def test_two_disks_on_a_shaft_by_hand(disks):

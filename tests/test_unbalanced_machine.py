@@ -11,17 +11,16 @@ import numpy as np
 import pytest
 import yaml
 
-from conftest import ROOT
+from conftest import ROOT, derived
 
 MACHINE = ROOT / "tests" / "fixtures" / "systems" / "unbalanced_machine.yaml"
 
 
 @pytest.fixture(scope="module")
 def machine():
-    import mdof
     from mdof.analysis import load_analysis
 
-    d = mdof.derive(MACHINE)
+    d = derived(MACHINE)
     return d, load_analysis(MACHINE, d.model)
 
 

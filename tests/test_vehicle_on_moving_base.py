@@ -11,7 +11,7 @@ import pytest
 import sympy as sp
 import yaml
 
-from conftest import ROOT
+from conftest import ROOT, derived
 
 FIXTURES = ROOT / "tests" / "fixtures" / "systems"
 VEHICLE = FIXTURES / "vehicle_on_moving_base.yaml"
@@ -55,9 +55,8 @@ def test_instrument_on_a_moving_base_is_the_classic_transmissibility(tmp_path, �
 
 def test_instrument_input_coefficients_are_k_and_c():
     """F = k u + c u̇ for the seismic block: B₀ = k, B₁ = c, B₂ = 0, read from the force vector."""
-    import mdof
 
-    d = mdof.derive(INSTRUMENT)
+    d = derived(INSTRUMENT)
     k, c = (next(p.symbol for p in d.model.parameters if p.name == n) for n in ("k", "c"))
     assert d.linear.input_coefficients("u") == (sp.Matrix([k]), sp.Matrix([c]), sp.Matrix([0]))
 
@@ -67,10 +66,9 @@ def test_vehicle_on_moving_base_transmissibility_against_the_hand_transfer_funct
     m₂ẍ₂ + c(ẋ₂ − ẋ₁) + k(x₂ − x₁) = 0, so with D = (k_t + k − ω²m₁ + iωc)(k − ω²m₂ + iωc) − (k + iωc)²,
     X₁/Y = k_t(k − ω²m₂ + iωc)/D and X₂/Y = k_t(k + iωc)/D; at low frequency the car follows
     the road (|X/Y| → 1)."""
-    import mdof
     from mdof.analysis import band, load_analysis
 
-    d = mdof.derive(VEHICLE)
+    d = derived(VEHICLE)
     analysis = load_analysis(VEHICLE, d.model)
     v = analysis.values
     m1, m2, kt, k, c = (v[n] for n in ("m1", "m2", "kt", "k", "c"))
@@ -105,11 +103,10 @@ def _vehicle_analysis(**base):
      "analysis: field 'forcing.base.speed': unknown key 'speed' (a base motion takes: amplitude, frequencies, point)"),
 ])
 def test_vehicle_base_mistakes_name_the_field(base, where):
-    import mdof
     from mdof.analysis import analysis_from_dict
     from mdof.model import ModelError
 
-    d = mdof.derive(VEHICLE)
+    d = derived(VEHICLE)
     with pytest.raises(ModelError) as info:
         analysis_from_dict(_vehicle_analysis(**base), d.model, "v.yaml")
     message = str(info.value)

@@ -11,7 +11,7 @@ import mdof
 from mdof import writing
 from mdof.draw import tex as T
 from mdof.report import literate, narration as R
-from conftest import ROOT, SYSTEMS
+from conftest import ROOT, SYSTEMS, derived
 
 FIXTURES = ROOT / "tests" / "fixtures" / "systems"
 
@@ -33,7 +33,7 @@ def test_literate_is_only_the_output_protocol():
 def test_sistema_2_prints_the_same_in_its_figure_and_on_its_page():
     """One printer: a figure's label and a page's formula of the same expression are one string
     (the figure names an input y(t) so; sistema_2 has none)."""
-    d = mdof.derive(SYSTEMS / "sistema_2.yaml")
+    d = derived(SYSTEMS / "sistema_2.yaml")
     m = d.model
     L, k, th = (m.namespace[s] for s in ("L", "k", "theta"))
     for expr in (k * (m.q[0] - 2 * L * sp.sin(th) / 3), sp.Rational(1, 3) * m.namespace["m"] * L**2 * m.qdd[1],
@@ -68,7 +68,7 @@ def test_the_writing_order_and_the_units_read_one_grouping(monkeypatch):
 
 def test_pulley_cable_and_gear_pair_balances_have_no_double_minus():
     for name in ("pulley_cable", "gear_pair"):
-        d = mdof.derive(FIXTURES / f"{name}.yaml")
+        d = derived(FIXTURES / f"{name}.yaml")
         for bal in d.fbd.balances:
             pieces = R.signed_pieces(d, [c for _, c in bal.terms], [f for f, _ in bal.terms])
             assert not any(p.startswith("- -") or p.startswith("+ -") for p in pieces), (name, pieces)
@@ -77,7 +77,7 @@ def test_pulley_cable_and_gear_pair_balances_have_no_double_minus():
 def test_a_sum_as_coefficient_is_in_parentheses_in_beam_names():
     """beam_names's spring has the coefficient β γ + E I/N³: written as a factor, in parentheses,
     on the page and in the figure."""
-    d = mdof.derive(FIXTURES / "beam_names.yaml")
+    d = derived(FIXTURES / "beam_names.yaml")
     spring = next(f for forces in d.fbd.forces.values() for f in forces
                   if f.element is not None and isinstance(f.element.coefficient, sp.Add))
     _, figure = T.element_term(spring, d.model)
