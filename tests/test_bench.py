@@ -20,6 +20,8 @@ from mdof.kinematics import _diff, derivative, expand
 from mdof.zero import sin_cos
 from mdof.numeric import matrix_rank
 
+from conftest import free_body_route
+
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = sorted((ROOT / "derivations" / "systems").glob("*.yaml")) + \
     sorted((ROOT / "tests" / "fixtures" / "systems").glob("*.yaml"))
@@ -121,7 +123,7 @@ def _reference_elimination(fbd: FreeBodyMethod):
 
 @pytest.mark.parametrize("path", MODELS, ids=lambda p: p.stem)
 def test_elimination_takes_the_same_steps(path):
-    fbd = FreeBodyMethod(mdof.load_model(path))
+    fbd = free_body_route(path)  # the process's route of the file (tests/conftest.py): read only
     steps, left = _reference_elimination(fbd)
     assert [(s.reaction, s.balance, sp.srepr(s.value)) for s in fbd.steps] == \
         [(R, i, sp.srepr(v)) for R, i, v in steps]
