@@ -58,19 +58,20 @@ def derivations(tmp_path_factory):
     """Every shipped model, derived once per test run: under pytest-xdist the first worker that
     needs them derives them (under a lock) and pickles them into the run's folder, and the other
     workers load that file (a Derivation pickles whole; example_7_3 alone takes seconds to
-    derive). The tests only read them."""
+    derive). The tests only read them, and they are the ones :func:`derived` gives."""
     import pickle
-
-    import mdof
 
     shared = run_folder(tmp_path_factory)
     store = shared / "derivations.pickle"
+    paths = {stem: SYSTEMS / f"{stem}.yaml" for stem in SYSTEM_STEMS}
     with _locked(shared / "derivations.lock"):
-        if store.is_file():
-            return pickle.loads(store.read_bytes())
-        derived = {stem: mdof.derive(SYSTEMS / f"{stem}.yaml") for stem in SYSTEM_STEMS}
-        store.write_bytes(pickle.dumps(derived, protocol=pickle.HIGHEST_PROTOCOL))
-        return derived
+        if store.is_file():   # another worker's: they are this process's derived() from now on
+            for stem, d in pickle.loads(store.read_bytes()).items():
+                _DERIVED.setdefault(_key(paths[stem]), d)
+            return {stem: derived(path) for stem, path in paths.items()}
+        out = {stem: derived(path) for stem, path in paths.items()}   # the ones derived() made already kept
+        store.write_bytes(pickle.dumps(out, protocol=pickle.HIGHEST_PROTOCOL))
+        return out
 
 
 @contextlib.contextmanager
@@ -206,18 +207,21 @@ def free_body_route(path):
     return _route(_key(path))
 
 
-@functools.cache
-def _derivation(key: str):
-    import mdof
-
-    return mdof.derive(key)
+#: The derivations of :func:`derived`, by resolved path (the shipped ones also the run's
+#: ``derivations``, whichever came first in the process).
+_DERIVED: dict = {}
 
 
 def derived(path):
     """``mdof.derive(path)``, derived once per process for every test that only reads the
     derivation (its equations, agreement, linear system; the pages narrated from it). A test
     that changes a derivation, or one of its routes, derives its own."""
-    return _derivation(_key(path))
+    key = _key(path)
+    if key not in _DERIVED:
+        import mdof
+
+        _DERIVED[key] = mdof.derive(key)
+    return _DERIVED[key]
 
 
 @pytest.fixture
