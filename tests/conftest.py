@@ -18,27 +18,33 @@ SYSTEMS = ROOT / "derivations" / "systems"
 os.environ.setdefault("MDOF_FIGURE_INPUTS", "check")
 
 
-def discover_systems(folder: Path = SYSTEMS) -> list[str]:
+def discover_systems(folder: Path = SYSTEMS, reserved: dict[str, str] | None = None) -> list[str]:
     """The stems of every model file (``*.yaml``) in ``folder``, sorted: what "every shipped
     system" means for the tests, so that a new file in derivations/systems/ is tested without
     editing a list. It is the report's discovery (a ``.yml`` file or a stem that cannot name a
-    page is a :class:`~mdof.report.messages.BuildError`, not skipped)."""
+    page is a :class:`~mdof.report.messages.BuildError`, not skipped). ``reserved``: the names
+    of :func:`mdof.report.systems.reserved_names` for the folder's sources, if already read."""
     from mdof.report.systems import find_models, reserved_names
 
-    return [p.stem for p in find_models(folder, reserved_names(Path(folder).parent, ROOT / "docs"))]
+    if reserved is None:
+        reserved = reserved_names(Path(folder).parent, ROOT / "docs")
+    return [p.stem for p in find_models(folder, reserved)]
 
 
-def _shipped() -> list[str]:
+def _shipped() -> tuple[list[str], dict[str, str]]:
     from mdof.report.messages import BuildError
+    from mdof.report.systems import reserved_names
 
     try:
-        return discover_systems()
+        reserved = reserved_names(SYSTEMS.parent, ROOT / "docs")
+        return discover_systems(reserved=reserved), reserved
     except BuildError as exc:  # one line at collection, as make report says it
         raise pytest.UsageError(f"derivations/systems: {exc}") from None
 
 
-#: The shipped systems, as found on disk when the tests are collected.
-SYSTEM_STEMS = _shipped()
+#: The shipped systems, as found on disk when the tests are collected, and the names the report
+#: keeps for itself (every literate source of derivations/ read: once per process, for both).
+SYSTEM_STEMS, SHIPPED_RESERVED = _shipped()
 
 
 @pytest.fixture(params=SYSTEM_STEMS)
@@ -52,19 +58,20 @@ def derivations(tmp_path_factory):
     """Every shipped model, derived once per test run: under pytest-xdist the first worker that
     needs them derives them (under a lock) and pickles them into the run's folder, and the other
     workers load that file (a Derivation pickles whole; example_7_3 alone takes seconds to
-    derive). The tests only read them."""
+    derive). The tests only read them, and they are the ones :func:`derived` gives."""
     import pickle
-
-    import mdof
 
     shared = run_folder(tmp_path_factory)
     store = shared / "derivations.pickle"
+    paths = {stem: SYSTEMS / f"{stem}.yaml" for stem in SYSTEM_STEMS}
     with _locked(shared / "derivations.lock"):
-        if store.is_file():
-            return pickle.loads(store.read_bytes())
-        derived = {stem: mdof.derive(SYSTEMS / f"{stem}.yaml") for stem in SYSTEM_STEMS}
-        store.write_bytes(pickle.dumps(derived, protocol=pickle.HIGHEST_PROTOCOL))
-        return derived
+        if store.is_file():   # another worker's: they are this process's derived() from now on
+            for stem, d in pickle.loads(store.read_bytes()).items():
+                _DERIVED.setdefault(_key(paths[stem]), d)
+            return {stem: derived(path) for stem, path in paths.items()}
+        out = {stem: derived(path) for stem, path in paths.items()}   # the ones derived() made already kept
+        store.write_bytes(pickle.dumps(out, protocol=pickle.HIGHEST_PROTOCOL))
+        return out
 
 
 @contextlib.contextmanager
@@ -200,18 +207,32 @@ def free_body_route(path):
     return _route(_key(path))
 
 
-@functools.cache
-def _derivation(key: str):
-    import mdof
-
-    return mdof.derive(key)
+#: The derivations of :func:`derived`, by resolved path (the shipped ones also the run's
+#: ``derivations``, whichever came first in the process).
+_DERIVED: dict = {}
 
 
 def derived(path):
     """``mdof.derive(path)``, derived once per process for every test that only reads the
     derivation (its equations, agreement, linear system; the pages narrated from it). A test
     that changes a derivation, or one of its routes, derives its own."""
-    return _derivation(_key(path))
+    key = _key(path)
+    if key not in _DERIVED:
+        import mdof
+
+        _DERIVED[key] = mdof.derive(key)
+    return _DERIVED[key]
+
+
+@pytest.fixture
+def cli_derives_shared(monkeypatch):
+    """The command line's ``derive`` made :func:`derived` for one test: a test of what ``mdof
+    derive`` prints and exits with for a shipped or fixture model reads the process's
+    derivation of that file, not a second one (its arguments, JSON, words and exit status run
+    as ever). A test of a file it writes, or of a broken route, derives through the CLI."""
+    from mdof import cli
+
+    monkeypatch.setattr(cli, "derive", derived)
 
 
 @functools.cache
