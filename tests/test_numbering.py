@@ -5,6 +5,8 @@ every figure is cited by a sentence of its page, and a page never shows a marker
 points nowhere."""
 from __future__ import annotations
 
+import json
+
 import re
 
 import pytest
@@ -254,3 +256,27 @@ def test_a_source_run_by_hand_numbers_as_it_goes():
     assert run(f"$$ a {label('a')} $$", None) == r"$$ a \tag{1} $$"
     assert run(f"see {ref('a')} and figure @fig:later", "en") == "see (1) and figure ?"
     assert run("@@fig:later caption", "en") == "**Figure 1.** caption"
+
+
+def test_a_notebook_numbered_again_gets_the_numbers_of_its_build(tmp_path):
+    """The live preview stages every download at each build; a notebook numbered before
+    (downloads._NUMBERED) is kept for the same text and numbers only."""
+    import nbformat
+
+    from mdof.report import downloads
+
+    path = tmp_path / "n.ipynb"
+
+    def numbers(n: str) -> dict:
+        return {lang: {"p": {("eq", "a"): n}} for lang in ("es", "en")}
+
+    def cell(text: str):
+        return nbformat.v4.new_markdown_cell(text, metadata={"page": "p"})
+
+    path.write_text(nbformat.writes(nbformat.v4.new_notebook(cells=[cell(r"$$ x \tag{@@eq:a} $$ (@eq:a)")])))
+    first, moved = downloads.numbered_notebook(path, numbers("2.1")), downloads.numbered_notebook(path, numbers("2.7"))
+    assert "2.1" in first and "2.7" in moved and "2.1" not in moved
+    assert downloads.numbered_notebook(path, numbers("2.1")) == first
+    path.write_text(nbformat.writes(nbformat.v4.new_notebook(cells=[cell(r"$$ y \tag{@@eq:a} $$ (@eq:a)")])))
+    edited = downloads.numbered_notebook(path, numbers("2.1"))
+    assert "".join(json.loads(edited)["cells"][0]["source"]).startswith("$$ y")

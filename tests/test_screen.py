@@ -75,3 +75,16 @@ def test_a_balance_on_a_page_is_its_head_then_its_equation_each_a_display_formul
         r"$$ - k L x_1 + m g L \theta = \frac{1}{3} m L^{2} \ddot{\theta} \tag{@@eq:bal-1} $$")
     assert paragraph.startswith("Y luego $$ x $$ $$ ") and paragraph.count(r"\\") == 1  # one body
     assert page.count(r"\tag{@@eq:bal-1}") == 2 and r"\begin{aligned}" not in page
+
+
+def test_a_page_staged_again_gets_the_screen_form_of_its_new_text(tmp_path):
+    """The live preview stages every page at each build; the screen forms kept from one build
+    (screen._screen_page_once) are those of the texts, never of the page's name."""
+    page = tmp_path / "lagrange" / "sistema_2.es.md"
+    page.parent.mkdir()
+    texts = [r"$$ \begin{aligned} & a \\ &\quad + b \end{aligned} $$", r"$$ \begin{aligned} & c \\ &\quad - d \end{aligned} $$"]
+    for text in [*texts, texts[0]]:
+        page.write_text(f"{text}\n", encoding="utf-8")
+        write_screen_forms(tmp_path, skip=set())
+        assert page.read_text(encoding="utf-8") == screen_page(f"{text}\n")
+    assert _squash(page.read_text(encoding="utf-8")) == _squash("$$ a + b $$")

@@ -47,14 +47,30 @@ def box(stem: str, page: str, lang: str) -> str:
 def numbered_notebook(path: Path, numbers: dict[str, dict[str, dict]] | None = None) -> str:
     """The stored notebook ``path`` (its labels kept: :func:`mdof.report.execute.portable_notebook`)
     with the numbers of the site's pages (:func:`mdof.report.numbering.resolve_notebook`)."""
+    import hashlib
+
     import nbformat
 
     from mdof.report import numbering
 
-    nb = nbformat.reads(path.read_text(encoding="utf-8"), as_version=4)
-    found = {(page, lang): by_page[page] for lang, by_page in (numbers or {}).items() for page in by_page}
-    numbering.resolve_notebook(nb.cells, found)
-    return nbformat.writes(nb) + "\n"
+    text = path.read_text(encoding="utf-8")
+    # The numbers are {lang: {page: {(kind, name): number}}} of strings and integers: their repr
+    # is all of them.
+    key = hashlib.sha256(text.encode()).hexdigest() + hashlib.sha256(repr(numbers).encode()).hexdigest()
+    if key not in _NUMBERED:
+        nb = nbformat.reads(text, as_version=4)
+        found = {(page, lang): by_page[page] for lang, by_page in (numbers or {}).items() for page in by_page}
+        numbering.resolve_notebook(nb.cells, found)
+        if len(_NUMBERED) >= 64:
+            _NUMBERED.clear()
+        _NUMBERED[key] = nbformat.writes(nb) + "\n"
+    return _NUMBERED[key]
+
+
+#: :func:`numbered_notebook`'s texts in this process, by the stored notebook and the numbers: the
+#: live preview stages every system's downloads at each build, and a notebook whose source did not
+#: run and whose numbers did not move is not read, numbered and written out again (the same text).
+_NUMBERED: dict[str, str] = {}
 
 
 def write_bundle(target: Path, stem: str, members: dict[str, Path]) -> None:

@@ -16,6 +16,7 @@ breaks each at the column of whatever screen reads it. The print page keeps the 
 
 from __future__ import annotations
 
+import functools
 import re
 from pathlib import Path
 
@@ -147,6 +148,11 @@ def screen_page(text: str) -> str:
     return _DISPLAY.sub(lambda m: "$$" + screen_form(m.group(1)) + "$$", text)
 
 
+#: :func:`screen_page` with its last results kept, in this process: the live preview stages every
+#: page at each build, and a page whose text did not change is given its screen form once.
+_screen_page_once = functools.lru_cache(maxsize=512)(screen_page)
+
+
 def write_screen_forms(staged: Path, skip: set[str]) -> None:
     """Give every staged page but those named in ``skip`` (the print pages: paper keeps the
     rows broken by hand) its screen form, in place."""
@@ -155,6 +161,6 @@ def write_screen_forms(staged: Path, skip: set[str]) -> None:
         if name in skip:
             continue
         text = path.read_text(encoding="utf-8")
-        shown = screen_page(text)
+        shown = _screen_page_once(text)
         if shown != text:
             path.write_text(shown, encoding="utf-8")
