@@ -7,7 +7,6 @@ that cannot start gives launched kernels instead. No timing here (``make bench``
 from __future__ import annotations
 
 import os
-import shutil
 import signal
 import time
 from pathlib import Path
@@ -15,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from test_serve import page, run, source
-from test_site import FIXTURES, ROOT
+from test_site import ROOT
 
 from mdof.report import cache, execute, zygote
 from mdof.report.messages import BuildError
@@ -96,24 +95,6 @@ def test_a_source_gives_the_same_bytes_from_a_fork_and_from_a_launched_kernel(tm
     assert [k for k in results["forked"] if results["forked"][k] != results["launched"][k]] == []
     assert any(k.endswith(".svg") for k in results["forked"])
     assert "eigenvalues: [" in page(entry) and "product: " in page(entry)
-
-
-@pytest.mark.parametrize("stem", ["bad", "noisy", "warns"])
-def test_a_failing_source_says_the_same_from_a_fork_and_from_a_launched_kernel(tmp_path, stem):
-    sources = tmp_path / "failing"
-    sources.mkdir()
-    shutil.copy(FIXTURES / "failing" / f"{stem}.py", sources)
-    messages = []
-    for name, use in [("forked", True), ("launched", False)]:
-        pool = execute.KernelPool(zygote=use)
-        try:
-            with pytest.raises(BuildError) as exc:
-                run(sources, tmp_path / name, pool)
-        finally:
-            pool.close()
-        messages.append(str(exc.value))
-    assert messages[0] == messages[1]
-    assert f"failing/{stem}.py: cell 2" in messages[0] and "Traceback" not in messages[0]
 
 
 def test_a_zygote_that_cannot_start_gives_kernels_launched_as_before(tmp_path, monkeypatch):

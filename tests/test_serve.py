@@ -132,6 +132,8 @@ async def _result(task):
 
 @pytest.mark.parametrize("stem", ["bad", "noisy", "warns"])
 def test_a_failing_source_says_the_same_in_a_warm_kernel(tmp_path, pool, stem):
+    """The cold build of one source launches its kernel from nothing (no zygote for one source);
+    the preview's warm kernel is a fork of its pool's zygote (mdof.report.zygote): one message."""
     sources = tmp_path / "failing"
     sources.mkdir()
     shutil.copy(FIXTURES / "failing" / f"{stem}.py", sources)
@@ -143,6 +145,7 @@ def test_a_failing_source_says_the_same_in_a_warm_kernel(tmp_path, pool, stem):
         with pytest.raises(BuildError) as exc:
             run(sources, cache_dir, p)
         messages.append(str(exc.value))
+    assert pool.zygote is not None and pool.zygote.failure is None  # the warm one was forked
     assert messages[0] == messages[1]
     assert f"failing/{stem}.py: cell 2" in messages[0] and "Traceback" not in messages[0]
 
