@@ -4,7 +4,6 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import sympy as sp
@@ -21,9 +20,8 @@ def run(*args, cwd=None):
                           cwd=cwd, timeout=300)
 
 
-def test_json_of_every_system(system, derivations, monkeypatch, capsys):
-    stem = system
-    monkeypatch.setattr(cli, "derive", lambda file: derivations[Path(file).stem])  # the run's, read only
+def test_json_of_every_system(system, derivations, cli_derives_shared, capsys):
+    stem = system  # (derivations: the run's, which the CLI's derive reads)
     assert cli.main(["derive", str(SYSTEMS / f"{stem}.yaml"), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     for key in ("system", "coordinates", "mass_matrix", "damping_matrix", "stiffness_matrix",
