@@ -276,3 +276,25 @@ def test_double_pendulum_with_a_relative_angle_agrees_with_sympy_mechanics():
     m, l, g = (sp.Symbol(s, positive=True) for s in ("m", "l", "g"))
     assert d.linear.M == sp.Matrix([[5 * l ** 2 * m, 2 * l ** 2 * m], [2 * l ** 2 * m, l ** 2 * m]])
     assert d.linear.K == sp.Matrix([[3 * g * l * m, g * l * m], [g * l * m, g * l * m]])
+
+
+@pytest.mark.parametrize("entries", [
+    {(0, 0): 2, (1, 2): -3},                                  # whole numbers: ZZ
+    {(0, 0): sp.Rational(1, 2), (2, 1): 4},                   # a rational: QQ
+    {(0, 1): sp.Symbol("k"), (1, 1): sp.Integer(0), (2, 2): 1},  # a symbol (and a zero set): EXRAW
+    {},                                                       # nothing set
+])
+def test_matrices_built_at_once_are_sympys_zeros_with_their_entries_set(entries):
+    """kinematics.filled and kinematics.column build sympy matrices from their inner form
+    (Matrix._fromrep, DomainMatrix, Matrix._new): the same matrix and the same inner domain as
+    sympy's own way, so that a sympy upgrade that changes that form fails here, not on a page."""
+    from mdof.kinematics import column, filled
+
+    built, own = filled(3, 3, entries), sp.zeros(3, 3)
+    for (i, j), e in entries.items():
+        own[i, j] = e
+    assert built == own and built._rep.domain == own._rep.domain and sp.srepr(built) == sp.srepr(own)
+    x = sp.Symbol("x")
+    c, m = column(x, 0, sp.Rational(1, 3)), sp.Matrix([x, 0, sp.Rational(1, 3)])
+    assert c == m and c.shape == (3, 1) and c._rep.domain == m._rep.domain and sp.srepr(c) == sp.srepr(m)
+

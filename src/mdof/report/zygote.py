@@ -547,9 +547,9 @@ def _provisioner_class() -> Any:
 
                 zygote = self.zygote
                 if zygote is not None and await zygote.ready():
-                    scrubbed = LocalProvisioner._scrub_kwargs(kwargs)
                     loop = asyncio.get_running_loop()
-                    try:
+                    try:  # (the scrub is jupyter_client's own, private: if it goes, launched as before)
+                        scrubbed = LocalProvisioner._scrub_kwargs(kwargs)
                         self.process = await loop.run_in_executor(None, zygote.fork, cmd, scrubbed)
                     except Exception as exc:  # noqa: BLE001 - launched as before, same results
                         zygote.failure = f"{type(exc).__name__}: {exc}"
