@@ -11,6 +11,9 @@ has what the patch relies on, or when the patch's effect is no longer seen.
 * the ticks of a save placed once per axis (matplotlib's ``Axis._update_ticks``,
   :func:`mdof.draw.svg._ticks_once`), installed by :func:`mdof.draw.svg.save_svg` for the span
   of its ``savefig``;
+* the ticks an axis lacks made as copies of the first one matplotlib makes (matplotlib's
+  ``Axis.get_major_ticks`` and ``get_minor_ticks``, :func:`mdof.draw.svg._ticks_cloned`),
+  installed by :func:`mdof.draw.svg.save_svg` for the span of its ``savefig``;
 * the plain text of the saves laid out from its font once per process (matplotlib's
   ``TextToPath.get_glyphs_with_font``, :func:`mdof.draw.svg._glyphs_once`), installed by
   :func:`mdof.draw.svg.save_svg` for the span of its ``savefig``;
@@ -265,6 +268,93 @@ def test_a_formatter_shared_by_two_axes_is_run_again_for_each(tmp_path, monkeypa
         m.setattr(svg, "_ticks_once", contextlib.nullcontext)
         plain = svg.save_svg(shared(), tmp_path / "plain.svg", svg_id="f").read_bytes()
     assert svg.save_svg(shared(), tmp_path / "once.svg", svg_id="f").read_bytes() == plain
+
+
+def _same_state(a, b, path="tick"):
+    """Whether two ticks (or parts of ticks) of two figures drawn alike hold the same state: the
+    same attributes, of the same kinds, with equal values (transforms compared by what they do)."""
+    import numpy as np
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+    from matplotlib.figure import FigureBase
+    from matplotlib.markers import MarkerStyle
+    from matplotlib.path import Path as MplPath
+    from matplotlib.transforms import TransformNode
+
+    if isinstance(a, (Axes, FigureBase)):  # the figure's own: each tick points to it
+        assert type(a) is type(b), path
+    elif isinstance(a, (Artist, MarkerStyle)):
+        assert type(a) is type(b) and sorted(vars(a)) == sorted(vars(b)), path
+        for name in vars(a):
+            _same_state(vars(a)[name], vars(b)[name], f"{path}.{name}")
+    elif isinstance(a, TransformNode):
+        def does(t):  # a transform's map of two points, a path's or a box's places
+            if hasattr(t, "transform"):
+                return t.transform(np.array([[0.3, 0.7], [2.0, 5.0]]))
+            if hasattr(t, "get_fully_transformed_path"):
+                return t.get_fully_transformed_path().vertices
+            return t.frozen().get_points()
+
+        assert np.array_equal(does(a), does(b), equal_nan=True), path
+    elif isinstance(a, MplPath):
+        assert np.array_equal(a.vertices, b.vertices) and a._interpolation_steps == b._interpolation_steps, path
+    elif isinstance(a, np.ndarray):
+        assert np.array_equal(a, b, equal_nan=True), path
+    elif type(a).__name__ == "CallbackRegistry":
+        assert a.callbacks == b.callbacks == {} and a._signals == b._signals, path
+    elif callable(a) and not isinstance(a, type):
+        assert getattr(a, "__qualname__", a) == getattr(b, "__qualname__", b), path
+    else:
+        assert type(a) is type(b) and (a == b or (a != a and b != b)), path
+
+
+@pytest.mark.parametrize("log", [False, True], ids=["linear", "log"])
+def test_the_ticks_copied_in_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch, log):
+    import contextlib
+
+    from matplotlib.axis import Axis
+
+    from mdof.draw import svg
+
+    # what the patch relies on: a call makes each missing tick as the one before (a new tick of
+    # the axis' parameters, the first tick's properties copied onto it), and a tick and its parts
+    # hold only kinds the copy knows (else every tick is matplotlib's, and the count says so)
+    for name, ticks, locs in (("get_major_ticks", "majorTicks", "get_majorticklocs"),
+                              ("get_minor_ticks", "minorTicks", "get_minorticklocs")):
+        code = vars(Axis)[name].__code__
+        assert list(inspect.signature(vars(Axis)[name]).parameters) == ["self", "numticks"]
+        assert sorted(code.co_names) == sorted(["len", locs, ticks, "_get_tick", "append", "_copy_tick_props"])
+    assert sorted(Axis._copy_tick_props.__code__.co_names) == sorted(
+        ["label1", "label2", "tick1line", "tick2line", "gridline", "update_from", "_loc", "_size", "_width",
+         "_base_pad", "_labelrotation", "_zorder", "_tickdir"])
+
+    def figure():
+        fig = plotted_figure(log)
+        fig.axes[0].grid(which="both")  # the minor ticks' grid lines too
+        return fig
+
+    def ticks(fig):  # a dozen of each kind of tick of the axes, as made (not yet moved)
+        return [t for axis in (fig.axes[0].xaxis, fig.axes[0].yaxis)
+                for t in (*axis.get_major_ticks(12), *axis.get_minor_ticks(12))]
+
+    made = ticks(figure())
+    counts = {"made": 0, "copied": 0}
+    with svg._ticks_cloned(counts):
+        cloned = ticks(figure())
+    assert vars(Axis)["get_minor_ticks"].__module__ == "matplotlib.axis"  # removed after the block
+    assert counts == {"made": 4, "copied": 4 * 10}  # the first missing tick of each call matplotlib's
+    assert len(cloned) == len(made)
+    for a, b in zip(made, cloned):  # each copy is the tick matplotlib would have made
+        _same_state(a, b)
+    first, other = cloned[1], cloned[2]  # each copy has its own of what is changed in place
+    assert first.label1._fontproperties is not other.label1._fontproperties
+    assert first._callbacks is not other._callbacks and first.gridline._xy is not other.gridline._xy
+
+    with monkeypatch.context() as m:  # a save as matplotlib makes it, every tick constructed
+        m.setattr(svg, "_ticks_cloned", contextlib.nullcontext)
+        plain = svg.save_svg(figure(), tmp_path / "plain.svg", svg_id="f").read_bytes()
+    copied = svg.save_svg(figure(), tmp_path / "copied.svg", svg_id="f").read_bytes()
+    assert copied == plain  # the same bytes
 
 
 def test_the_glyphs_of_a_save_rely_on_what_matplotlib_has(tmp_path, monkeypatch):

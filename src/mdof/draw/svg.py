@@ -17,13 +17,16 @@ same with it and without it.
 A save itself does less of matplotlib's work twice, each by a patch installed for the span of
 its ``savefig`` only and pinned by ``tests/test_patches.py``: the first of the two draws of a
 tight box only lays out (:func:`_layout_only_first_draw`), an axis' ticks are placed once while
-what they come from is unchanged (:func:`_ticks_once`), and a string of plain text is laid out
+what they come from is unchanged (:func:`_ticks_once`), the ticks an axis lacks are copies of
+the first one matplotlib makes (:func:`_ticks_cloned`), and a string of plain text is laid out
 from its font once per process (:func:`_glyphs_once`). The bytes are the same.
 """
 from __future__ import annotations
 
 import contextlib
+import enum
 import functools
+import types
 from pathlib import Path
 
 import matplotlib
@@ -236,6 +239,115 @@ def _ticks_once():
         Axis._update_ticks = original
 
 
+#: What a tick (and each of its lines and labels) may hold for :func:`_ticks_cloned` to copy it:
+#: kinds shared as they are (matplotlib shares or replaces them, never changes one in place), and
+#: kinds given a copy of their own. A tick holding anything else is made by matplotlib.
+TICK_SHARED = (str, int, float, bool, type(None), tuple, enum.Enum, types.FunctionType)
+
+
+def _tick_copier():
+    """The copy of each kind a tick's parts hold (see :data:`TICK_SHARED`), by type, and the kinds
+    shared by reference: the axes, figures and transforms a tick points to (every tick of an axis
+    points to the same ones)."""
+    import copy
+
+    import numpy as np
+    from matplotlib.cbook import CallbackRegistry
+    from matplotlib.figure import FigureBase
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.markers import MarkerStyle
+    from matplotlib.path import Path as MplPath
+    from matplotlib.transforms import TransformNode
+    from matplotlib.axes import Axes
+
+    def callbacks(registry):
+        if registry.callbacks:  # something listens to the tick: matplotlib's own tick
+            raise LookupError
+        return CallbackRegistry(signals=list(registry._signals))
+
+    copiers = {list: list, dict: dict, np.ndarray: np.ndarray.copy, FontProperties: FontProperties.copy,
+               MarkerStyle: copy.copy, MplPath: copy.copy, CallbackRegistry: callbacks}
+    return copiers, (*TICK_SHARED, np.generic, TransformNode, FigureBase, Axes)
+
+
+def _clone_artist(artist, copiers, shared, parts=()):
+    """A copy of ``artist`` whose state is its state (see :func:`_ticks_cloned`); ``parts`` are the
+    names of artists it holds, copied the same way. ``LookupError`` if it holds an unknown kind."""
+    clone = object.__new__(type(artist))
+    state = {}
+    for name, value in vars(artist).items():
+        if name in parts:
+            state[name] = _clone_artist(value, copiers, shared)
+        elif isinstance(value, shared):
+            state[name] = value
+        else:
+            copier = copiers.get(type(value))
+            if copier is None:
+                raise LookupError(name)
+            state[name] = copier(value)
+    clone.__dict__.update(state)
+    return clone
+
+
+#: The artists a matplotlib ``Tick`` holds, each copied by :func:`_ticks_cloned`.
+TICK_PARTS = ("tick1line", "tick2line", "gridline", "label1", "label2")
+
+
+@contextlib.contextmanager
+def _ticks_cloned(counts: dict | None = None):
+    """Within (one ``savefig``), the ticks an axis lacks are made as copies of the first one
+    matplotlib makes, not each constructed anew.
+
+    ``Axis.get_major_ticks`` and ``get_minor_ticks`` make each missing tick the same way: a new
+    ``Tick`` of the axis' tick parameters at 0 (two lines with markers, a grid line and two
+    texts, each set from the rcParams), with the properties of the axis' first tick copied onto it
+    (a deep copy of each marker); only then is it moved and labelled. Every tick one call makes is
+    therefore the same as the one before, and the log axis of a frequency response makes some 70
+    per save, half of its tight box's time. So the first is matplotlib's, and the others are
+    copies of it made before it is moved: each with its own copy of what matplotlib changes in
+    place or gives each tick its own (lists, arrays, paths, fonts, markers, its registry of
+    callbacks) and the same axes, figure and transforms. A tick holding any other kind of thing
+    is left to matplotlib; ``counts`` (``{"made": ..., "copied": ...}``) tallies both. The same
+    ticks, the same bytes. A patch of matplotlib's ``Axis.get_major_ticks`` and
+    ``get_minor_ticks`` for the span of the block (a save), never installed otherwise.
+    """
+    from matplotlib.axis import Axis
+
+    copiers, shared = _tick_copier()
+    counts = {"made": 0, "copied": 0} if counts is None else counts
+    originals = {name: vars(Axis)[name] for name in ("get_major_ticks", "get_minor_ticks")}
+
+    def patched(name, ticks, locs):
+        original = originals[name]
+
+        def get_ticks(self, numticks=None):
+            if numticks is None:
+                numticks = len(getattr(self, locs)())
+            have = getattr(self, ticks)  # the list matplotlib keeps (made with its first tick)
+            if numticks - len(have) > 1:
+                original(self, len(have) + 1)  # the first missing tick, matplotlib's
+                counts["made"] += 1
+                have = getattr(self, ticks)
+                first = have[-1]
+                try:
+                    copies = [_clone_artist(first, copiers, shared, TICK_PARTS) for _ in range(numticks - len(have))]
+                except LookupError:
+                    copies = []  # something unknown in it: matplotlib makes every tick
+                have.extend(copies)
+                counts["copied"] += len(copies)
+            return original(self, numticks)
+
+        return get_ticks
+
+    Axis.get_major_ticks = patched("get_major_ticks", "majorTicks", "get_majorticklocs")
+    Axis.get_minor_ticks = patched("get_minor_ticks", "minorTicks", "get_minorticklocs")
+    try:
+        yield counts
+    finally:
+        for name, original in originals.items():
+            setattr(Axis, name, original)
+
+
 #: How many laid-out strings :func:`_glyphs_once` keeps (the oldest half is dropped beyond it).
 GLYPH_CACHE = 4096
 
@@ -395,7 +507,8 @@ def save_svg(fig, path, svg_id: str | None = None, store=None, context: str = ""
         if saved is not None:
             path.write_bytes(saved.read_bytes())
             return path
-        with matplotlib.rc_context(rc), _layout_only_first_draw(fig), _ticks_once(), _glyphs_once():
+        with matplotlib.rc_context(rc), _layout_only_first_draw(fig), _ticks_once(), _ticks_cloned(), \
+                _glyphs_once():
             fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
         if key is not None:
             store.keep(svg_id, key, path.read_bytes())
