@@ -66,39 +66,74 @@ def place(ax, labels: Sequence[Label], obstacles: Sequence[tuple[np.ndarray, flo
 
 
 def _best_spot(lab: Label, obst, placed: list[Bbox], axbox, renderer, pt: float):
-    """(score, ha, va, offset) of the best spot for one label."""
+    """(score, ha, va, offset) of the best spot for one label: the spots are tried in order (each
+    direction at each distance), the first that covers nothing ends the search of its direction,
+    and a good enough one the whole search. The scores are computed for many spots at once
+    (:func:`_scores`): the first direction's, then the others' when the search goes on."""
     # The size of the text does not depend on where it goes: measure it once.
     lab.artist.set_ha("left")
     lab.artist.set_va("bottom")
     lab.artist.xyann = (0.0, 0.0)
     bb0 = lab.artist.get_window_extent(renderer)
-    w, h = bb0.width, bb0.height
-    best = None
     dirs = lab.prefer + COMPASS
-    for i, u in enumerate(dirs):
-        for j, r in enumerate(DISTANCES):
-            ha = "left" if u[0] > 0.35 else "right" if u[0] < -0.35 else "center"
-            va = "bottom" if u[1] > 0.35 else "top" if u[1] < -0.35 else "center"
-            x0 = bb0.x0 + r * u[0] * pt - {"left": 0.0, "center": w / 2, "right": w}[ha]
-            y0 = bb0.y0 + r * u[1] * pt - {"bottom": 0.0, "center": h / 2, "top": h}[va]
-            bb = Bbox.from_bounds(x0, y0, w, h)
-            box = bb.padded(1.5 * pt)
-            hits = 0
-            for P, rad in obst:
-                inside = ((P[:, 0] > box.x0 - rad) & (P[:, 0] < box.x1 + rad)
-                          & (P[:, 1] > box.y0 - rad) & (P[:, 1] < box.y1 + rad))
-                hits += int(inside.sum())
-            over = sum(overlap(box, b) for b in placed) / max(box.width * box.height, 1.0)
-            inside_axes = (axbox.x0 <= bb.x0 and bb.x1 <= axbox.x1
-                           and axbox.y0 <= bb.y0 and bb.y1 <= axbox.y1)
-            score = 50.0 * over + hits + (0.0 if inside_axes else 0.01) + 0.02 * i + 0.05 * j
-            if best is None or score < best[0]:
-                best = (score, ha, va, (r * u[0], r * u[1]))
-            if hits == 0 and over == 0 and inside_axes:
+    spots = [(i, j, u, r, "left" if u[0] > 0.35 else "right" if u[0] < -0.35 else "center",
+              "bottom" if u[1] > 0.35 else "top" if u[1] < -0.35 else "center")
+             for i, u in enumerate(dirs) for j, r in enumerate(DISTANCES)]
+    first = len(DISTANCES)
+    scores, clear = _scores(spots[:first], bb0, obst, placed, axbox, pt)
+    best = None
+    k = 0
+    for i in range(len(dirs)):
+        for j in range(len(DISTANCES)):
+            if k == first:
+                more = _scores(spots[first:], bb0, obst, placed, axbox, pt)
+                scores, clear = scores + more[0], clear + more[1]
+            _, _, u, r, ha, va = spots[k]
+            if best is None or scores[k] < best[0]:
+                best = (scores[k], ha, va, (r * u[0], r * u[1]))
+            k += 1
+            if clear[k - 1]:
                 break
-        if best[0] < 0.02 * len(dirs) + 0.2 and hits == 0 and over == 0 and inside_axes:
+        if best[0] < 0.02 * len(dirs) + 0.2 and clear[k - 1]:
             break
     return best
+
+
+def _scores(spots, bb0, obst, placed: list[Bbox], axbox, pt: float) -> tuple[list[float], list[bool]]:
+    """For each spot ``(i, j, direction, distance, ha, va)`` of a text whose box at its anchor is
+    ``bb0``: its score (the drawn points its padded box covers, 50 times the share of it other
+    labels cover, a hundredth if it leaves the axes, and a little for each direction and distance
+    tried before) and whether it is clear (covers nothing and stays inside). Each number is
+    computed as one spot at a time would (the same operations in the same order), so the same
+    spot wins."""
+    w, h = bb0.width, bb0.height
+    I = np.array([s[0] for s in spots], dtype=float)
+    J = np.array([s[1] for s in spots], dtype=float)
+    U = np.array([s[2] for s in spots], dtype=float)
+    R = np.array([s[3] for s in spots], dtype=float)
+    dx = np.array([{"left": 0.0, "center": w / 2, "right": w}[s[4]] for s in spots])
+    dy = np.array([{"bottom": 0.0, "center": h / 2, "top": h}[s[5]] for s in spots])
+    x0 = bb0.x0 + R * U[:, 0] * pt - dx
+    y0 = bb0.y0 + R * U[:, 1] * pt - dy
+    x1, y1 = x0 + w, y0 + h  # the text's box there (Bbox.from_bounds)
+    p = 1.5 * pt  # padded (Bbox.padded)
+    bx0, by0, bx1, by1 = x0 + -p, y0 + -p, x1 + p, y1 + p
+    hits = np.zeros(len(spots), dtype=int)
+    for P, rad in obst:
+        px, py = P[:, 0][None, :], P[:, 1][None, :]
+        inside = ((px > (bx0 - rad)[:, None]) & (px < (bx1 + rad)[:, None])
+                  & (py > (by0 - rad)[:, None]) & (py < (by1 + rad)[:, None]))
+        hits += inside.sum(axis=1)
+    covered = np.zeros(len(spots))
+    for b in placed:  # in order, as a sum of each box's overlap (labels.overlap)
+        ow = np.minimum(bx1, b.x1) - np.maximum(bx0, b.x0)
+        oh = np.minimum(by1, b.y1) - np.maximum(by0, b.y0)
+        covered = covered + np.where((ow > 0) & (oh > 0), ow * oh, 0.0)
+    over = covered / np.maximum((bx1 - bx0) * (by1 - by0), 1.0)
+    inside_axes = (axbox.x0 <= x0) & (x1 <= axbox.x1) & (axbox.y0 <= y0) & (y1 <= axbox.y1)
+    score = 50.0 * over + hits + np.where(inside_axes, 0.0, 0.01) + 0.02 * I + 0.05 * J
+    clear = (hits == 0) & (over == 0) & inside_axes
+    return [float(v) for v in score], [bool(v) for v in clear]
 
 
 def text_bounds(ax, labels: Sequence[Label], bounds: Sequence[float], renderer) -> list[float]:
