@@ -120,9 +120,11 @@ def _scores(spots, bb0, obst, placed: list[Bbox], axbox, pt: float) -> tuple[lis
     bx0, by0, bx1, by1 = x0 + -p, y0 + -p, x1 + p, y1 + p
     hits = np.zeros(len(spots), dtype=int)
     for P, rad in obst:
-        px, py = P[:, 0][None, :], P[:, 1][None, :]
-        inside = ((px > (bx0 - rad)[:, None]) & (px < (bx1 + rad)[:, None])
-                  & (py > (by0 - rad)[:, None]) & (py < (by1 + rad)[:, None]))
+        left, right, low, high = bx0 - rad, bx1 + rad, by0 - rad, by1 + rad
+        # Only the points within reach of some spot can be covered by one: those, spot by spot.
+        near = P[(P[:, 0] > left.min()) & (P[:, 0] < right.max()) & (P[:, 1] > low.min()) & (P[:, 1] < high.max())]
+        px, py = near[:, 0][None, :], near[:, 1][None, :]
+        inside = (px > left[:, None]) & (px < right[:, None]) & (py > low[:, None]) & (py < high[:, None])
         hits += inside.sum(axis=1)
     covered = np.zeros(len(spots))
     for b in placed:  # in order, as a sum of each box's overlap (labels.overlap)

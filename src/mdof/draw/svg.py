@@ -28,6 +28,7 @@ import enum
 import functools
 import types
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -245,46 +246,59 @@ def _ticks_once():
 TICK_SHARED = (str, int, float, bool, type(None), tuple, enum.Enum, types.FunctionType)
 
 
-def _tick_copier():
-    """The copy of each kind a tick's parts hold (see :data:`TICK_SHARED`), by type, and the kinds
-    shared by reference: the axes, figures and transforms a tick points to (every tick of an axis
-    points to the same ones)."""
-    import copy
+def _shallow(obj):
+    """A new object of the same class with the same attributes (what ``copy.copy`` makes of an
+    object without a copy method of its own, without the trip through ``__reduce_ex__``)."""
+    new = object.__new__(type(obj))
+    new.__dict__.update(vars(obj))
+    return new
 
+
+def _tick_copier():
+    """How each kind a tick's parts hold is copied (see :data:`TICK_SHARED`): a function of the
+    type, from the kinds copied (their own copy) and those shared by reference (besides
+    :data:`TICK_SHARED`, the axes, figures and transforms a tick points to: every tick of an axis
+    points to the same ones); ``None`` for a kind the copy does not know."""
     import numpy as np
+    from matplotlib.axes import Axes
     from matplotlib.cbook import CallbackRegistry
     from matplotlib.figure import FigureBase
     from matplotlib.font_manager import FontProperties
     from matplotlib.markers import MarkerStyle
     from matplotlib.path import Path as MplPath
     from matplotlib.transforms import TransformNode
-    from matplotlib.axes import Axes
 
     def callbacks(registry):
-        if registry.callbacks:  # something listens to the tick: matplotlib's own tick
-            raise LookupError
+        if registry.callbacks or registry._signals is None:  # something listens to the tick
+            raise LookupError("callbacks")
         return CallbackRegistry(signals=list(registry._signals))
 
     copiers = {list: list, dict: dict, np.ndarray: np.ndarray.copy, FontProperties: FontProperties.copy,
-               MarkerStyle: copy.copy, MplPath: copy.copy, CallbackRegistry: callbacks}
-    return copiers, (*TICK_SHARED, np.generic, TransformNode, FigureBase, Axes)
+               MarkerStyle: _shallow, MplPath: _shallow, CallbackRegistry: callbacks}
+    shared = (*TICK_SHARED, np.generic, TransformNode, FigureBase, Axes)
+    known: dict[type, Any] = {}
+
+    def copier(kind):
+        if kind not in known:
+            known[kind] = (lambda value: value) if issubclass(kind, shared) else copiers.get(kind)
+        return known[kind]
+
+    return copier
 
 
-def _clone_artist(artist, copiers, shared, parts=()):
+def _clone_artist(artist, copier, parts=()):
     """A copy of ``artist`` whose state is its state (see :func:`_ticks_cloned`); ``parts`` are the
     names of artists it holds, copied the same way. ``LookupError`` if it holds an unknown kind."""
     clone = object.__new__(type(artist))
     state = {}
     for name, value in vars(artist).items():
         if name in parts:
-            state[name] = _clone_artist(value, copiers, shared)
-        elif isinstance(value, shared):
-            state[name] = value
+            state[name] = _clone_artist(value, copier)
         else:
-            copier = copiers.get(type(value))
-            if copier is None:
+            copy = copier(type(value))
+            if copy is None:
                 raise LookupError(name)
-            state[name] = copier(value)
+            state[name] = copy(value)
     clone.__dict__.update(state)
     return clone
 
@@ -313,7 +327,7 @@ def _ticks_cloned(counts: dict | None = None):
     """
     from matplotlib.axis import Axis
 
-    copiers, shared = _tick_copier()
+    copier = _tick_copier()
     counts = {"made": 0, "copied": 0} if counts is None else counts
     originals = {name: vars(Axis)[name] for name in ("get_major_ticks", "get_minor_ticks")}
 
@@ -330,7 +344,7 @@ def _ticks_cloned(counts: dict | None = None):
                 have = getattr(self, ticks)
                 first = have[-1]
                 try:
-                    copies = [_clone_artist(first, copiers, shared, TICK_PARTS) for _ in range(numticks - len(have))]
+                    copies = [_clone_artist(first, copier, TICK_PARTS) for _ in range(numticks - len(have))]
                 except LookupError:
                     copies = []  # something unknown in it: matplotlib makes every tick
                 have.extend(copies)
