@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyArrowPatch
 from matplotlib.path import Path as MPath
@@ -34,6 +35,7 @@ class Canvas:
         # (aspect by "datalim"), so there they are kept.
         self._add_line = ax.add_artist if own else ax.add_line
         self._add_patch = ax.add_artist if own else ax.add_patch
+        self._add_collection = ax.add_artist if own else ax.add_collection
         self.obstacles: list[tuple[np.ndarray, float]] = []  # sample points, radius (points)
         self.labels: list[Label] = []
         self.bounds = [math.inf, -math.inf, math.inf, -math.inf]
@@ -135,11 +137,18 @@ def hatch(cv: Canvas, a, b, into, depth: float, color=INK):
     into = unit(into)
     cv.line([a, b], color=color, lw=1.8, zorder=2)
     n = max(2, int(L / (0.8 * depth)))
+    strokes = []
     for s in np.linspace(0, L, n + 1)[:-1] + 0.4 * depth:
         if s > L:
             break
         q = a + s * tang
-        cv.line([q, q + depth * into - 0.8 * depth * tang], color=color, lw=0.9, zorder=2)
+        strokes.append(np.array([q, q + depth * into - 0.8 * depth * tang]))
+        cv.mark(strokes[-1])
+    # The strokes as one collection: one artist to make and measure, not one line per stroke (a
+    # schematic's ground is some 80 strokes), written as the lines were (a path each, in order,
+    # squared ends as a line's).
+    cv._add_collection(LineCollection(strokes, colors=color, linewidths=0.9, zorder=2, capstyle="projecting",
+                                       joinstyle="round"))
 
 
 def pin(cv: Canvas, p, r: float):
