@@ -92,11 +92,11 @@ class Canvas:
         return lab
 
     # -- placing -----------------------------------------------------------------------------
-    def place(self, renderer) -> None:
-        _labels.place(self.ax, self.labels, self.obstacles, renderer)
+    def place(self, renderer) -> list:
+        return _labels.place(self.ax, self.labels, self.obstacles, renderer)
 
-    def text_bounds(self, renderer) -> list[float]:
-        return _labels.text_bounds(self.ax, self.labels, self.bounds, renderer)
+    def text_bounds(self, renderer, boxes=None) -> list[float]:
+        return _labels.text_bounds(self.ax, self.labels, self.bounds, renderer, boxes)
 
 
 def spring(cv: Canvas, p0, p1, amp: float, coils: int = 5, color=INK, gid=None):

@@ -37,9 +37,10 @@ def overlap(a: Bbox, b: Bbox) -> float:
     return w * h if (w > 0 and h > 0) else 0.0
 
 
-def place(ax, labels: Sequence[Label], obstacles: Sequence[tuple[np.ndarray, float]], renderer) -> None:
+def place(ax, labels: Sequence[Label], obstacles: Sequence[tuple[np.ndarray, float]], renderer) -> list[Bbox]:
     """Put every label of ``ax`` where it hides least: ``obstacles`` are the drawn geometry
-    as sample points (data units) with the radius (points) each stands for."""
+    as sample points (data units) with the radius (points) each stands for. Returns the box
+    (display units) each label takes where it was put, in the order of ``labels``."""
     T = ax.transData
     pt = ax.figure.dpi / 72.0
     groups: dict[float, list] = {}
@@ -48,6 +49,7 @@ def place(ax, labels: Sequence[Label], obstacles: Sequence[tuple[np.ndarray, flo
     obst = [(T.transform(np.vstack(v)), rad * pt) for rad, v in groups.items()]
     axbox = ax.get_window_extent(renderer)
     placed: list[Bbox] = []
+    taken: dict[int, Bbox] = {}
     for lab in sorted(labels, key=lambda lab: not lab.fixed):
         if lab.artist is None:
             lab.artist = ax.annotate(lab.text, xy=tuple(lab.anchor), xytext=(0, 0),
@@ -57,12 +59,15 @@ def place(ax, labels: Sequence[Label], obstacles: Sequence[tuple[np.ndarray, flo
             lab.artist.set_ha(lab.kw.get("ha", "center"))
             lab.artist.set_va(lab.kw.get("va", "center"))
             placed.append(lab.artist.get_window_extent(renderer))
+            taken[id(lab)] = placed[-1]
             continue
         _, ha, va, off = _best_spot(lab, obst, placed, axbox, renderer, pt)
         lab.artist.set_ha(ha)
         lab.artist.set_va(va)
         lab.artist.xyann = off
         placed.append(lab.artist.get_window_extent(renderer))
+        taken[id(lab)] = placed[-1]
+    return [taken[id(lab)] for lab in labels]
 
 
 def _best_spot(lab: Label, obst, placed: list[Bbox], axbox, renderer, pt: float):
@@ -138,12 +143,14 @@ def _scores(spots, bb0, obst, placed: list[Bbox], axbox, pt: float) -> tuple[lis
     return [float(v) for v in score], [bool(v) for v in clear]
 
 
-def text_bounds(ax, labels: Sequence[Label], bounds: Sequence[float], renderer) -> list[float]:
-    """``bounds`` (x0, x1, y0, y1, data units) grown to hold every placed label."""
+def text_bounds(ax, labels: Sequence[Label], bounds: Sequence[float], renderer,
+                boxes: Sequence[Bbox] | None = None) -> list[float]:
+    """``bounds`` (x0, x1, y0, y1, data units) grown to hold every placed label; ``boxes`` are
+    the boxes :func:`place` returned, if nothing moved since (else each label is measured)."""
     inv = ax.transData.inverted()
     b = list(bounds)
-    for lab in labels:
-        bb = lab.artist.get_window_extent(renderer)
+    for k, lab in enumerate(labels):
+        bb = boxes[k] if boxes is not None else lab.artist.get_window_extent(renderer)
         (x0, y0), (x1, y1) = inv.transform([[bb.x0, bb.y0], [bb.x1, bb.y1]])
         b = [min(b[0], x0), max(b[1], x1), min(b[2], y0), max(b[3], y1)]
     return b

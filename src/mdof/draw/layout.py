@@ -171,8 +171,7 @@ def _place(c: Canvas, r, record: dict | None, replay: list | None):
     :meth:`Canvas.text_bounds`), recording what was measured, or replaying a record: the same
     annotations with the same alignment and offset, the same bounds."""
     if replay is None:
-        c.place(r)
-        tb = c.text_bounds(r)
+        tb = c.text_bounds(r, c.place(r))  # the boxes the labels took, not measured again
         if record is not None:
             record["places"].append(([(lab.artist.get_ha(), lab.artist.get_va(), lab.artist.xyann)
                                       for lab in c.labels], tb))
