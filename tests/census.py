@@ -23,6 +23,13 @@ numbered formula's glyph scale is fixed when it is typeset: typeset on screen, i
 screen's). A unit at a screen width is its language's visit at that width with the print page's
 record at that width put in its place.
 
+The print page's screen visit is also where the PDFs are printed (tests/test_pdf.py): the page
+``make pdf`` prints is the print page loaded on screen at 1280 px, and that tab, set back to
+make_pdf's window once its records are read, is printed by make_pdf's own code
+(``make_pdf._print_page``: the same two passes, the same bytes of every sheet's content as
+``print_pdfs`` gives). The report's largest page was loaded and typeset once more per language
+for the PDF alone.
+
 Under pytest-xdist a visit is seen by the first worker that asks for it, under a lock in the
 run's folder (as ``real_build`` is built), and written there as JSON for the others; a worker
 asking for several visits sees first those no one is seeing (so that two workers share the work
@@ -135,7 +142,7 @@ def _visit(browser, server, unit, blocking: bool, stolen: bool = False):
                 pytest.fail(failed.read_text(encoding="utf-8"), pytrace=False)
             if not done.exists():
                 try:
-                    record = look(browser, server, lang, width)
+                    record = look(browser, server, lang, width, folder)
                 except Exception as exc:
                     failed.write_text(f"the census of {lang} at {width} failed: {type(exc).__name__}: {exc}",
                                       encoding="utf-8")
@@ -159,12 +166,13 @@ FIXED_WIDTH = ("() => !!document.querySelector('.print-page')"
                " && MathJax.config.output.displayOverflow !== 'linebreak'")
 
 
-def look(browser, server, lang: str, width) -> dict:
+def look(browser, server, lang: str, width, folder: Path) -> dict:
     """Open every page of the visit ``(lang, width)`` (:data:`VISITS`) in one browser tab, one
     after the other, as a reader follows links (a page a tab of its own cost a renderer process
     each: twice the CPU), and collect, once every image is loaded and every formula typeset, what
     the tests read. A page is a document of its own: its scripts run afresh, and what the site
-    serves is cached as a reader's browser caches it."""
+    serves is cached as a reader's browser caches it. The print page's visit also prints the
+    language's PDF into ``folder`` (its record's ``"pdf"``: :func:`printed_pdf`)."""
     from test_browser import ARTIFACTS, pages_of
 
     base, site = server
@@ -183,6 +191,7 @@ def look(browser, server, lang: str, width) -> dict:
                 screen.set_viewport_size({"width": w, "height": HEIGHTS.get(w, 900)})
                 screen.evaluate(FRAMES)
                 screens[str(w)] = dict(record, **_read(screen, lang, w, print_page(lang)), base=base)
+            pdf = printed_pdf(screen, lang, folder)
         finally:
             screen.context.close()
         printed = _tab(browser, {"width": PRINT_WIDTH, "height": 1000}, media="print")
@@ -194,7 +203,7 @@ def look(browser, server, lang: str, width) -> dict:
                 handle.screenshot(path=str(ARTIFACTS / "figures" / f"{lang}-print-{k + 1}.png"))
         finally:
             printed.context.close()
-        return {"lang": lang, "width": width, "base": base, "pages": [record], "screens": screens}
+        return {"lang": lang, "width": width, "base": base, "pages": [record], "screens": screens, "pdf": str(pdf)}
     pages, shots = [], 0
     tab = _tab(browser, {"width": width, "height": HEIGHTS.get(width, 900)})
     try:
@@ -221,6 +230,28 @@ def look(browser, server, lang: str, width) -> dict:
     finally:
         tab.context.close()
     return {"lang": lang, "width": width, "base": base, "pages": pages}
+
+
+#: The window of the page make_pdf prints (Playwright's default for a new page).
+PDF_WINDOW = {"width": 1280, "height": 720}
+
+
+def printed_pdf(screen, lang: str, folder: Path) -> Path:
+    """``folder``/report-LANG.pdf, printed by make_pdf from ``screen``, the print page loaded
+    on screen and typeset (at :data:`PDF_WINDOW`'s width, then read at the narrower ones): the
+    tab is set back to make_pdf's window and handed to the code that prints a page make_pdf
+    loaded (it switches the tab to print media; nothing of the census is read from it after)."""
+    import importlib.util
+    import time
+
+    from test_browser import ROOT
+
+    spec = importlib.util.spec_from_file_location("make_pdf", ROOT / "tools" / "make_pdf.py")
+    make_pdf = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make_pdf)
+    screen.set_viewport_size(PDF_WINDOW)
+    screen.evaluate(FRAMES)
+    return make_pdf._print_page(screen, lang, folder, time.monotonic())
 
 
 def _tab(browser, viewport: dict, media: str | None = None):

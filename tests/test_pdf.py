@@ -4,6 +4,7 @@ from __future__ import annotations
 import functools
 import importlib.util
 import typing
+from pathlib import Path
 
 import pytest
 
@@ -20,9 +21,15 @@ def load(name):
 
 
 @pytest.fixture(scope="module")
-def pdfs(real_build, browser, tmp_path_factory):
-    out = tmp_path_factory.mktemp("pdf")
-    return load("make_pdf").print_pdfs(real_build / "site", out, browser=browser)  # the run's Chromium
+def pdfs(browser, server):
+    """report-es.pdf and report-en.pdf of the real site, printed by make_pdf's code from the
+    print page the census loads on screen at 1280 px (tests/census.py: the page ``make pdf``
+    prints, typeset once for the browser tests and the PDF), in the run's Chromium."""
+    from census import seen
+    from mdof.i18n import LANGUAGES
+
+    units = seen(browser, server, [(lang, "print") for lang in LANGUAGES])
+    return [Path(units[(lang, "print")]["pdf"]) for lang in LANGUAGES]
 
 
 @pytest.fixture(scope="module")
