@@ -228,6 +228,11 @@ def site(tmp_path):
     return root
 
 
+#: How often a test's server looks whether it is asked to stop (``serve_forever``'s poll): its
+#: default, half a second, was the wait of every test's teardown (0.5 s × 20 tests of a worker).
+STOP_POLL = 0.02
+
+
 @pytest.fixture
 def preview(site):
     """The preview's server over ``site`` on 127.0.0.1 at a free port: (port, its State)."""
@@ -236,7 +241,7 @@ def preview(site):
     state = serve.State()
     state.version = 7
     httpd = serve.Server(("127.0.0.1", 0), serve.handler(site, state))
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    threading.Thread(target=httpd.serve_forever, kwargs={"poll_interval": STOP_POLL}, daemon=True).start()
     yield httpd.server_address[1], state
     httpd.shutdown()
     httpd.server_close()
@@ -386,7 +391,7 @@ def test_a_client_that_sends_nothing_loses_its_connection_and_others_are_answere
 
     monkeypatch.setattr(serve, "CONNECTION_SECONDS", 0.5)
     httpd = serve.Server(("127.0.0.1", 0), serve.handler(site, serve.State()))
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    threading.Thread(target=httpd.serve_forever, kwargs={"poll_interval": STOP_POLL}, daemon=True).start()
     try:
         port = httpd.server_address[1]
         with socket.create_connection(("127.0.0.1", port), timeout=30) as idle, \
