@@ -135,6 +135,21 @@ def test_deeply_nested_yaml_is_refused(tmp_path):
         load_model(path)
 
 
+def test_yaml_nested_past_the_readers_depth_is_refused_in_flow_and_in_block_form(tmp_path):
+    """Past MAX_NESTING open collections, brackets or block entries (``- - - x``), the file is
+    refused with the same words as one that would exhaust the stack; one level less is read."""
+    from mdof.reader import MAX_NESTING, parse_data
+
+    for deep in ("name: " + "[" * (MAX_NESTING + 1) + "]" * (MAX_NESTING + 1),
+                 "name:\n  " + "- " * (MAX_NESTING + 1) + "x"):
+        with pytest.raises(ModelError, match="nested too deeply"):
+            parse_data(deep, "deep.yaml")
+    data = parse_data("name: " + "[" * (MAX_NESTING - 1) + "]" * (MAX_NESTING - 1), "deep.yaml")
+    for _ in range(MAX_NESTING - 1):
+        data = data["name"] if isinstance(data, dict) else data[0]
+    assert data == []
+
+
 def test_an_oversized_model_file_is_refused_before_it_is_parsed(tmp_path):
     path = tmp_path / "big.yaml"
     path.write_text("name: big\n# " + "x" * (300 * 1024) + "\n", encoding="utf-8")

@@ -42,6 +42,11 @@ from .model import Body, Coordinate, Input, Model, Parameter, Point
 
 #: Largest model file read (bytes): a description of a lumped system is a few kilobytes.
 MAX_FILE_BYTES = 256 * 1024
+#: The deepest nesting of YAML collections a model file may have (the project's files nest five
+#: deep): PyYAML's scanner keeps a possible key per open ``[`` or ``{`` and looks at every one of
+#: them at each token, so a line of 50,000 brackets cost it about a second before the composer
+#: ran out of stack; past this depth the file is refused at once, with the same words.
+MAX_NESTING = 64
 
 _latex_name = latex_name  # the name it had here before
 
@@ -151,17 +156,35 @@ class _DuplicateKey(yaml.constructor.ConstructorError):
     """A key given twice in one mapping (YAML itself would keep the last one without a word)."""
 
 
+class _TooDeep(Exception):
+    """Collections nested deeper than :data:`MAX_NESTING`."""
+
+
 class _DataLoader(yaml.SafeLoader):
     """PyYAML's safe loader without aliases: ``*name`` can repeat a node so that a short file
     expands to millions of nodes, and a model file has no use for it. A mapping that holds a
-    key twice (two ``springs:`` sections, two springs ``k1``) is refused: the last would win."""
+    key twice (two ``springs:`` sections, two springs ``k1``) is refused: the last would win.
+    Collections nested deeper than :data:`MAX_NESTING` are refused as they are read."""
+
+    _depth = 0
+
+    def fetch_flow_collection_start(self, TokenClass):
+        if self.flow_level >= MAX_NESTING:  # the scanner reads ahead of the composer
+            raise _TooDeep
+        super().fetch_flow_collection_start(TokenClass)
 
     def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
             event = self.peek_event()
             raise yaml.composer.ComposerError(
                 None, None, "YAML aliases (*name) are not allowed in a model file", event.start_mark)
-        return super().compose_node(parent, index)
+        if self._depth >= MAX_NESTING:  # block collections ("- - - x") too
+            raise _TooDeep
+        self._depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
     def construct_mapping(self, node, deep=False):
         first: dict = {}
@@ -185,7 +208,7 @@ def parse_data(text: str, source: str = "<model>") -> Any:
         raise ModelError(f"the text is longer than {MAX_FILE_BYTES} bytes", file=source)
     try:
         return yaml.load(text, Loader=_DataLoader)
-    except RecursionError:
+    except (RecursionError, _TooDeep):
         raise ModelError("the YAML is nested too deeply", file=source) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
