@@ -195,6 +195,8 @@ def _key(path) -> str:
 
 @functools.cache
 def _route(key: str):
+    if key in _DERIVED:   # the process's derivation of the file has its route, eliminated already
+        return _DERIVED[key].fbd
     from mdof.fbd import FreeBodyMethod
     from mdof.model import load_model
 
@@ -203,7 +205,8 @@ def _route(key: str):
 
 def free_body_route(path):
     """The free-body route of the model file ``path`` (its model is ``.model``), made once per
-    process for every test that only reads it or draws from it."""
+    process for every test that only reads it or draws from it: the route of :func:`derived`'s
+    derivation of the file when the process has one (the same model, the same route)."""
     return _route(_key(path))
 
 
@@ -213,15 +216,57 @@ _DERIVED: dict = {}
 
 
 def derived(path):
-    """``mdof.derive(path)``, derived once per process for every test that only reads the
-    derivation (its equations, agreement, linear system; the pages narrated from it). A test
-    that changes a derivation, or one of its routes, derives its own."""
+    """``mdof.derive(path)``, derived once per test run for every test that only reads the
+    derivation (its equations, agreement, linear system; the pages narrated from it): once per
+    process, and under pytest-xdist the first worker that needs it pickles it for the others
+    (:func:`_shared`). A test that changes a derivation, or one of its routes, derives its own."""
     key = _key(path)
     if key not in _DERIVED:
-        import mdof
-
-        _DERIVED[key] = mdof.derive(key)
+        _DERIVED[key] = _shared(key)
     return _DERIVED[key]
+
+
+#: The run's folder of derivations shared by the pytest-xdist workers (set by :func:`_run_store`).
+_STORE: list[Path] = []
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _run_store(tmp_path_factory):
+    """Under pytest-xdist, where :func:`derived` shares its derivations: the run's folder."""
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        folder = run_folder(tmp_path_factory) / "derived"
+        folder.mkdir(exist_ok=True)
+        _STORE[:] = [folder]
+    yield
+    _STORE.clear()
+
+
+def _shared(key: str):
+    """``mdof.derive(key)``, or the one another worker of the run derived and pickled (a model
+    file of the tests, as the run's ``derivations`` are: the two workers derived the fixtures
+    they both read twice, double_pendulum_relative alone 2 s). Each file under a lock of its own:
+    a worker that needs one being derived waits for it instead of deriving it too."""
+    import hashlib
+    import pickle
+
+    import mdof
+
+    if not _STORE:
+        return mdof.derive(key)
+    stem = _STORE[0] / hashlib.sha1(key.encode()).hexdigest()[:16]
+    store = stem.with_suffix(".pickle")
+    with _locked(stem.with_suffix(".lock")):
+        if store.is_file():
+            return pickle.loads(store.read_bytes())
+        d = mdof.derive(key)
+        try:
+            data = pickle.dumps(d, protocol=pickle.HIGHEST_PROTOCOL)
+        except Exception:  # noqa: BLE001 - a derivation that does not pickle stays this worker's
+            return d
+        part = stem.with_suffix(".part")
+        part.write_bytes(data)
+        part.replace(store)
+        return d
 
 
 @pytest.fixture
