@@ -280,19 +280,29 @@ def cli_derives_shared(monkeypatch):
     monkeypatch.setattr(cli, "derive", derived)
 
 
-@functools.cache
 def drawn(fbd, what: str, lang: str = "es", bodies: tuple[str, ...] | None = None):
     """The figure ``what`` (``"schematic"`` or ``"free bodies"``, of ``bodies`` or all) of the
     route ``fbd`` in ``lang``, drawn once per process for the tests that only read it (its
     artists, their gids and texts, their extents): the tests of one figure's forces, words,
     overlaps and labels look at one drawing. A test that changes a figure, or compares two
-    drawings of one, draws its own."""
+    drawings of one, draws its own. One drawing however it is asked for: ``drawn(fbd, what)``
+    and ``drawn(fbd, what, "es")`` were two keys of the cache, and two drawings; ``bodies`` are
+    the names plot_free_bodies keeps (in model order), and all of them is the figure of all."""
+    if bodies is not None:
+        names = tuple(b.name for b in fbd.model.bodies)
+        bodies = tuple(n for n in names if n in bodies)
+        bodies = None if bodies == names else bodies
+    return _drawn(fbd, what, lang, bodies)
+
+
+@functools.cache
+def _drawn(fbd, what: str, lang: str, bodies: tuple[str, ...] | None):
     from mdof import draw
 
     if what == "schematic":
         return draw.plot_schematic(fbd.model, lang=lang).figure
     if what == "free bodies":
-        return draw.plot_free_bodies(fbd, lang=lang, bodies=list(bodies) if bodies else None)
+        return draw.plot_free_bodies(fbd, lang=lang, bodies=list(bodies) if bodies is not None else None)
     raise ValueError(f"no figure {what!r}")
 
 

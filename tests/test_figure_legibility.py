@@ -133,18 +133,18 @@ def test_free_bodies_of_a_chain_stack_for_a_phone(tmp_path, stem):
     figure per body, whose effective forces are the longest labels), each figure as the page
     draws it (draw.free_body_groups): one wider than a phone's page, drawn for a narrow page,
     fits 4.9 in with its labels at least 10 pt, the same bytes when drawn again."""
+    from conftest import ROOT, drawn, free_body_route
     from mdof import draw
-    from mdof.fbd import FreeBodyMethod
-    from mdof.model import load_model
     from mdof.draw.layout import NARROW
     from mdof.draw.style import SMALL
 
-    fbd = FreeBodyMethod(load_model(f"derivations/systems/{stem}.yaml"))
+    fbd = free_body_route(ROOT / "derivations" / "systems" / f"{stem}.yaml")  # the process's: read only
     groups = draw.free_body_groups(fbd)
     assert (len(groups) > 1) == (stem == "example_7_3"), groups
     stacked = []
     for g, names in enumerate(groups):
-        wide = draw.save_svg(draw.plot_free_bodies(fbd, lang="es", bodies=names), tmp_path / f"w{g}.svg", svg_id="f")
+        # the wide figure as the process drew it for the drawing tests (tests/conftest.py)
+        wide = draw.save_svg(drawn(fbd, "free bodies", "es", tuple(names)), tmp_path / f"w{g}.svg", svg_id="f")
         if _smallest_and_width(wide)[1] <= NARROW + 0.2:  # it fits a phone as it is: no narrow arrangement
             continue
         saved = []
