@@ -1,11 +1,9 @@
-import atexit
 import contextlib
 import fcntl
 import functools
 import inspect
 import os
 import re
-import sys
 from pathlib import Path
 
 import pytest
@@ -117,25 +115,6 @@ def real_build(tmp_path_factory):
             assert result.returncode == 0, result.stdout + result.stderr
             (shared / "real.done").touch()
     return tmp
-
-
-def _exit_without_teardown():
-    """A pytest-xdist worker's last act, once its results are sent and every other exit handler
-    has run: end the process without the interpreter's teardown, which freed every object of the
-    run one by one (SymPy's caches, the derivations, the figures: 1 to 2 s of CPU per worker and
-    more of wall, the run's last seconds, with the controller waiting). Not under coverage, whose
-    data is written by an exit handler of its own."""
-    if "coverage" in sys.modules:
-        return
-    for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(Exception):
-            stream.flush()
-    os._exit(0)
-
-
-if os.environ.get("PYTEST_XDIST_WORKER"):
-    # registered before any handler of the tests' imports: exit handlers run last-registered first
-    atexit.register(_exit_without_teardown)
 
 
 # --------------------------------------------------------------------------- the run as a timeline
