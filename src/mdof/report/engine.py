@@ -34,6 +34,7 @@ import importlib
 import importlib.util
 import logging
 import os
+import re
 import sys
 from dataclasses import dataclass
 from typing import Any, Iterator
@@ -256,6 +257,7 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
         yield False
         return
     render = page_class.render
+    ConvertedParts.used = {}
     # The logger whose level decides whether render collects the links to anchors.
     pages = getattr(sys.modules.get(page_class.__module__), "log", None) or logging.getLogger(page_class.__module__)
     listened = {id(lg): lg for lg in [logging.getLogger(), *(logging.getLogger(n) for n in loggers)]}
@@ -300,7 +302,8 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
         for logger in listened.values():
             logger.addHandler(heard)
         try:
-            render(self, config, files)
+            if not by_parts(self, config, files, render, listened, pages):
+                render(self, config, files)
         finally:
             for logger in listened.values():
                 logger.removeHandler(heard)
@@ -318,6 +321,278 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
     finally:
         page_class.render = render
         RenderedPages.kept = used
+        ConvertedParts.kept, ConvertedParts.used = ConvertedParts.used, {}
+
+
+class ConvertedParts:
+    """The parts of the pages converted part by part in this process (:func:`by_parts`), kept for
+    the next build: ``{digest of the part's Markdown: [record, ...]}``, a record for each
+    neighbourhood of ids the part was converted in. Only the parts of the last build are kept."""
+
+    kept: dict[str, list[dict[str, Any]]] = {}
+    used: dict[str, list[dict[str, Any]]] = {}
+
+
+#: A part of a page converted on its own: a block ``<div class="..." markdown>`` … ``</div>`` at
+#: the start of a line, after a blank line (what :func:`mdof.report.site.print_page` joins).
+_PART_START = re.compile(r'\n\n(?=<div class="[\w -]+" markdown>\n)')
+#: The Markdown extensions whose output for a page made of closed parts is the parts' outputs
+#: joined, but for the ids the ``toc`` extension gives the headings (unique across the page) and
+#: its ``[TOC]`` marker (the page's outline): :func:`by_parts` gives each part both from the
+#: others. ``footnotes`` and ``abbr`` (collected over the page), and reference-style links
+#: (``md.references``, checked) are not of them.
+PART_EXTENSIONS = frozenset({"admonition", "attr_list", "md_in_html", "tables", "toc", "fenced_code",
+                             "pymdownx.arithmatex"})
+#: Parts smaller than this many are not worth it (a page of a few parts is converted whole).
+PARTS_AT_LEAST = 4
+_BLOCK_TAGS = re.compile(r"<(/?)(div|details|table|section|figure|blockquote|ul|ol|dl|pre|p|form|fieldset)\b", re.I)
+_IDCOUNT = re.compile(r"^(.*)_([0-9]+)$")
+
+
+def _closed(part: str) -> bool:
+    """Whether a part cannot reach into the next one: its block tags, its ``$$`` and
+    ``\\begin``/``\\end`` of maths are balanced, it has no fenced code (kept whole for safety)
+    and it ends with the closing tag of its block."""
+    if "```" in part or "~~~" in part or part.count("$$") % 2 or part.count("\\begin{") != part.count("\\end{") \
+            or part.count("\\[") != part.count("\\]") or not part.rstrip().endswith("</div>"):
+        return False
+    depth: dict[str, int] = {}
+    for match in _BLOCK_TAGS.finditer(part):
+        tag = match.group(2).lower()
+        depth[tag] = depth.get(tag, 0) + (-1 if match.group(1) else 1)
+    return all(v == 0 for v in depth.values())
+
+
+def split_parts(markdown_text: str, config: Any) -> list[str] | None:
+    """The parts of a page that :func:`by_parts` converts one by one (``"\\n\\n".join`` of
+    them is the page), or ``None`` when it is converted whole: fewer than
+    :data:`PARTS_AT_LEAST`, an extension outside :data:`PART_EXTENSIONS`, a part that is not
+    :func:`_closed`, or the ``[TOC]`` marker in more than one part."""
+    if not all(isinstance(e, str) and e in PART_EXTENSIONS for e in config["markdown_extensions"]):
+        return None
+    parts = _PART_START.split(markdown_text)
+    if len(parts) < PARTS_AT_LEAST or not all(_closed(p) for p in parts):
+        return None
+    marker = ((config["mdx_configs"] or {}).get("toc") or {}).get("marker", "[TOC]")
+    if marker and sum(marker in p for p in parts) > 1:
+        return None
+    return parts
+
+
+def _near(ids: Any, headings: Any) -> tuple:
+    """The ids of ``ids`` that the ``toc`` extension's ``unique`` could have tested for the
+    headings that got the ids ``headings``: each heading's slug ``s`` is tried, then
+    ``base_1``, ``base_2`` … (``base``: ``s`` less a ``_N`` suffix); its id is one of them."""
+    keys = set()
+    for x in headings:
+        keys.add(x)
+        m = _IDCOUNT.match(x)
+        keys.add(m.group(1) if m else x)
+    near = []
+    for y in ids:
+        if y in keys:
+            near.append(y)
+            continue
+        m = _IDCOUNT.match(y) if isinstance(y, str) else None
+        if m and m.group(1) in keys:
+            near.append(y)
+    return tuple(sorted(near, key=str))
+
+
+def _flat(tokens: list) -> list[dict]:
+    out = []
+    for token in tokens:
+        out.append({k: v for k, v in token.items() if k != "children"})
+        out.extend(_flat(token.get("children") or []))
+    return out
+
+
+def _part_extension(state: dict[str, Any]) -> Any:
+    """A Markdown extension for one part: before ``toc`` it adds, as empty elements of the
+    tree, the ids the rest of the page holds (``state["seed"]``: the ``toc`` extension tests a
+    heading's slug against every id of the document), and notes the part's own ids; right after
+    ``toc`` it takes them out again (before the engine collects the page's anchors) and notes
+    the ids the headings got, the outline and whether the part defined references. With
+    ``state["outline"]`` (the page's flat outline), the ``[TOC]`` marker of the part is that
+    outline's (``TocTreeprocessor.build_toc_div`` of the part's processor)."""
+    import copy
+
+    from markdown.extensions import Extension
+    from markdown.extensions.toc import nest_toc_tokens
+    from markdown.treeprocessors import Treeprocessor
+
+    tag = "mdof-part-seed"
+
+    class Seed(Treeprocessor):
+        def run(self, root: Any) -> None:
+            state["own"] = {el.attrib["id"] for el in root.iter() if "id" in el.attrib}
+            for value in state["seed"]:
+                root.append(root.makeelement(tag, {"id": value}))
+            outline = state.get("outline")
+            if outline is not None:
+                toc = self.md.treeprocessors["toc"]
+                build = type(toc).build_toc_div
+                toc.build_toc_div = lambda _tokens: build(toc, nest_toc_tokens(copy.deepcopy(outline)))
+
+    class Unseed(Treeprocessor):
+        def run(self, root: Any) -> None:
+            for el in [el for el in root if el.tag == tag]:
+                root.remove(el)
+            state["ids"] = {el.attrib["id"] for el in root.iter() if "id" in el.attrib}
+            state["tokens"] = _flat(getattr(self.md, "toc_tokens", []))
+            state["references"] = bool(self.md.references)
+
+    class Part(Extension):
+        def extendMarkdown(self, md: Any) -> None:
+            md.treeprocessors.register(Seed(md), "mdof_part_seed", 6)
+            md.treeprocessors.register(Unseed(md), "mdof_part_unseed", 5)  # after toc, its equal, registered before
+
+    return Part()
+
+
+def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pages: Any) -> bool:
+    """Convert ``page`` (the engine's ``Page``) part by part (:func:`split_parts`), each part
+    by the engine's own ``render``, reusing a part converted in this process from the same
+    Markdown among the same neighbouring ids (:class:`ConvertedParts`); ``False`` (nothing done)
+    when the page is converted whole.
+
+    The page's HTML is the parts' joined by a line (each part's top-level elements end in one,
+    which the whole's serialisation strips only at its ends); its outline, anchors, links to
+    anchors and title are the parts' together (the title: the first part's first heading). What
+    the parts share through the ``toc`` extension is given to each: the ids the rest of the
+    page holds (every id set by hand, and the ids the headings before it got: a heading's id is
+    unique across the page, ``_1``, ``_2`` … in the order of the page) and, to the part with the
+    ``[TOC]`` marker, the page's outline. A part is converted again until the ids it was given
+    are those the others ended with (a part taken from the store is one converted among the same
+    ids near its headings' ids: :func:`_near`); a part that defines a reference-style link (which
+    the whole would let other parts use), or a page that does not settle, is converted whole."""
+    import hashlib
+    import logging
+
+    parts = split_parts(page.markdown, config)
+    if parts is None:
+        return False
+    get_toc = importlib.import_module(f"{type(page).__module__.rsplit('.', 1)[0]}.toc").get_toc
+    digests = [hashlib.sha256(p.encode()).hexdigest() for p in parts]
+    head = repr((page.file.src_uri, page.file.dest_uri, page.file.url, _files_signature(files),
+                 config["markdown_extensions"], config["mdx_configs"], config["use_directory_urls"],
+                 config["validation"], pages.getEffectiveLevel() > logging.DEBUG))
+    names = [hashlib.sha256(f"{head}\0{d}".encode()).hexdigest() for d in digests]
+    marker = ((config["mdx_configs"] or {}).get("toc") or {}).get("marker", "[TOC]")
+    with_marker = next((i for i, p in enumerate(parts) if marker and marker in p), None)
+    known: dict[str, set] = {}  # a part's own ids (set by hand: not the toc's) by its name
+    for name in names:
+        for record in [*ConvertedParts.kept.get(name, ()), *ConvertedParts.used.get(name, ())]:
+            known[name] = record["own"]
+    done: list[dict[str, Any] | None] = [None] * len(parts)
+    markdown_text = page.markdown
+    extensions = config["markdown_extensions"]
+
+    def convert(i: int, seed: set, outline: list | None) -> dict[str, Any] | None:
+        state: dict[str, Any] = {"seed": seed, "outline": outline}
+        said: list = []
+
+        class Heard(logging.Handler):
+            def emit(self, record: logging.LogRecord) -> None:
+                said.append(record)
+
+        heard = Heard(logging.DEBUG)
+        for logger in listened.values():
+            logger.addHandler(heard)
+        vars(page).pop("links_to_anchors", None)
+        page.markdown = parts[i]
+        config["markdown_extensions"] = [*extensions, _part_extension(state)]
+        try:
+            render(page, config, files)
+        finally:
+            config["markdown_extensions"] = extensions
+            page.markdown = markdown_text
+            for logger in listened.values():
+                logger.removeHandler(heard)
+        if state.get("references") or "ids" not in state or not page.content:
+            return None
+        links = vars(page).get("links_to_anchors")
+        return {"html": page.content, "own": state["own"], "ids": state["ids"], "tokens": state["tokens"],
+                "headings": state["ids"] - state["own"], "title": page._title_from_render,
+                "anchors": set(page.present_anchor_ids or ()), "said": bool(said),
+                "links": None if links is None else {f.src_uri: dict(v) for f, v in links.items()},
+                "near": None if outline is not None else _near(seed, state["ids"] - state["own"])}
+
+    def seed_of(i: int) -> set:
+        seed: set = set()
+        for j, name in enumerate(names):
+            if j == i:
+                continue
+            record = done[j]
+            if j < i and record is not None:
+                seed |= record["ids"]
+            elif record is not None:
+                seed |= record["own"]
+            elif name in known:
+                seed |= known[name]
+        return seed
+
+    for _ in range(4):
+        settled = True
+        for i in [*(i for i in range(len(parts)) if i != with_marker), *([with_marker] if with_marker is not None else [])]:
+            seed = seed_of(i)
+            outline = None
+            if i == with_marker:
+                outline = [t for j, r in enumerate(done) if j != i and r is not None for t in r["tokens"]]
+                if done[i] is not None and done[i]["outline"] == outline and done[i]["seed"] == seed:
+                    continue
+            elif done[i] is not None and _near(seed, done[i]["headings"]) == done[i]["near"]:
+                continue
+            record = None
+            if outline is None:
+                record = next((r for r in ConvertedParts.kept.get(names[i], ())
+                               if _near(seed, r["headings"]) == r["near"]), None)
+            if record is None:
+                record = convert(i, seed, outline)
+                if record is None:
+                    return False
+            if i == with_marker and record["tokens"]:
+                return False  # the outline holds its own headings: converted whole
+            record = {**record, "seed": seed, "outline": outline}
+            if done[i] is not None and done[i]["ids"] != record["ids"]:
+                settled = False
+            done[i] = record
+            known[names[i]] = record["own"]
+        # every part among the ids the others ended with
+        if settled and all(_near(seed_of(i), r["headings"]) == r["near"] for i, r in enumerate(done)
+                           if i != with_marker) and (with_marker is None or (
+                done[with_marker]["seed"] == seed_of(with_marker) and done[with_marker]["outline"] == [
+                    t for j, r in enumerate(done) if j != with_marker for t in r["tokens"]])):
+            break
+    else:
+        return False
+    from markdown.extensions.toc import nest_toc_tokens
+
+    page.content = "\n".join(r["html"] for r in done)
+    page.toc = get_toc(nest_toc_tokens(copy_tokens([t for r in done for t in r["tokens"]])))
+    page._title_from_render = done[0]["title"]
+    page.present_anchor_ids = set().union(*(r["anchors"] for r in done))
+    if any(r["links"] is not None for r in done):
+        merged: dict[Any, dict[str, str]] = {}
+        for r in done:
+            for src, links in (r["links"] or {}).items():
+                target = merged.setdefault(files.get_file_from_path(src), {})
+                for a, u in links.items():
+                    target.setdefault(a, u)
+        page.links_to_anchors = merged
+    for i, r in enumerate(done):
+        if i != with_marker and not r["said"]:
+            kept = {k: v for k, v in r.items() if k not in ("seed", "outline")}
+            ConvertedParts.used.setdefault(names[i], [])
+            if kept not in ConvertedParts.used[names[i]]:
+                ConvertedParts.used[names[i]].append(kept)
+    return True
+
+
+def copy_tokens(tokens: list[dict]) -> list[dict]:
+    import copy
+
+    return copy.deepcopy(tokens)
 
 
 def _search_index() -> Any:
