@@ -190,6 +190,8 @@ def theme_listed_once(theme: Any) -> Iterator[bool]:
             return list(ThemeFiles.listed[key])
 
         env.list_templates = list_templates
+        if env.bytecode_cache is None:
+            env.bytecode_cache = compiled_templates(env)
         return env
 
     theme.get_env = get_env_listing_once
@@ -197,6 +199,46 @@ def theme_listed_once(theme: Any) -> Iterator[bool]:
         yield True
     finally:
         del theme.get_env
+
+
+def compiled_templates(env: Any) -> Any:
+    """A bytecode cache for ``env`` (a theme's Jinja environment) that keeps, for the process,
+    the code Jinja compiled from each template (:class:`CompiledTemplates`)."""
+    import jinja2
+
+    class Held(jinja2.BytecodeCache):
+        # What the compiled code depends on besides the template's text (which Jinja's bucket
+        # checks itself, by its checksum): the environment's syntax and compiler settings.
+        settings = repr((env.block_start_string, env.block_end_string, env.variable_start_string,
+                         env.variable_end_string, env.comment_start_string, env.comment_end_string,
+                         env.line_statement_prefix, env.line_comment_prefix, env.trim_blocks, env.lstrip_blocks,
+                         env.newline_sequence, env.keep_trailing_newline, sorted(env.extensions), env.optimized,
+                         env.autoescape, env.finalize, env.is_async, getattr(env, "newstyle_gettext", None),
+                         jinja2.__version__))
+
+        def load_bytecode(self, bucket: Any) -> None:
+            code = CompiledTemplates.held.get((self.settings, bucket.key))
+            if code is not None:
+                bucket.bytecode_from_string(code)
+
+        def dump_bytecode(self, bucket: Any) -> None:
+            CompiledTemplates.held[(self.settings, bucket.key)] = bucket.bytecode_to_string()
+
+    return Held()
+
+
+class CompiledTemplates:
+    """The theme's templates as Jinja compiled them, kept for the process.
+
+    The engine makes a Jinja environment for the theme at every build (and for every language,
+    and the theme's search makes its own), and each compiles the templates it renders again:
+    a tenth of a build of this site in the live preview. Jinja's own bytecode cache
+    (``Environment.bytecode_cache``) keeps the compiled code by template name and file and
+    checks it against the template's text; it is installed on the environments the theme's
+    ``get_env`` gives within a build (:func:`theme_listed_once`), keyed besides by the
+    environment's settings, so that a template edited, or another setting, compiles anew."""
+
+    held: dict[tuple[str, str], bytes] = {}
 
 
 class RenderedPages:
@@ -291,6 +333,9 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
                 self.links_to_anchors = {files.get_file_from_path(src): dict(links)
                                          for src, links in kept["links"].items()}
             used[name] = kept
+            for part in kept.get("parts", ()):  # the parts of a page kept whole are kept too
+                if part in ConvertedParts.kept:
+                    ConvertedParts.used[part] = ConvertedParts.kept[part]
             return None
         said: list[logging.LogRecord] = []
 
@@ -302,7 +347,8 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
         for logger in listened.values():
             logger.addHandler(heard)
         try:
-            if not by_parts(self, config, files, render, listened, pages):
+            parts = by_parts(self, config, files, render, listened, pages)
+            if parts is None:
                 render(self, config, files)
         finally:
             for logger in listened.values():
@@ -311,7 +357,8 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
         if not said and (links is None or all(f is not None and files.get_file_from_path(f.src_uri) is f for f in links)):
             used[name] = {"content": self.content, "toc": copy.deepcopy(self.toc), "title": self._title_from_render,
                           "anchors": frozenset(self.present_anchor_ids or ()),
-                          "links": None if links is None else {f.src_uri: dict(v) for f, v in links.items()}}
+                          "links": None if links is None else {f.src_uri: dict(v) for f, v in links.items()},
+                          "parts": parts or ()}
         return None
 
     render_once._rendered_once = True
@@ -450,11 +497,11 @@ def _part_extension(state: dict[str, Any]) -> Any:
     return Part()
 
 
-def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pages: Any) -> bool:
+def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pages: Any) -> list[str] | None:
     """Convert ``page`` (the engine's ``Page``) part by part (:func:`split_parts`), each part
     by the engine's own ``render``, reusing a part converted in this process from the same
-    Markdown among the same neighbouring ids (:class:`ConvertedParts`); ``False`` (nothing done)
-    when the page is converted whole.
+    Markdown among the same neighbouring ids (:class:`ConvertedParts`); the names of the parts in
+    the store, or ``None`` (nothing done) when the page is to be converted whole.
 
     The page's HTML is the parts' joined by a line (each part's top-level elements end in one,
     which the whole's serialisation strips only at its ends); its outline, anchors, links to
@@ -471,7 +518,7 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
 
     parts = split_parts(page.markdown, config)
     if parts is None:
-        return False
+        return None
     get_toc = importlib.import_module(f"{type(page).__module__.rsplit('.', 1)[0]}.toc").get_toc
     digests = [hashlib.sha256(p.encode()).hexdigest() for p in parts]
     head = repr((page.file.src_uri, page.file.dest_uri, page.file.url, _files_signature(files),
@@ -550,9 +597,9 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
             if record is None:
                 record = convert(i, seed, outline)
                 if record is None:
-                    return False
+                    return None
             if i == with_marker and record["tokens"]:
-                return False  # the outline holds its own headings: converted whole
+                return None  # the outline holds its own headings: converted whole
             record = {**record, "seed": seed, "outline": outline}
             if done[i] is not None and done[i]["ids"] != record["ids"]:
                 settled = False
@@ -565,7 +612,7 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
                     t for j, r in enumerate(done) if j != with_marker for t in r["tokens"]])):
             break
     else:
-        return False
+        return None
     from markdown.extensions.toc import nest_toc_tokens
 
     page.content = "\n".join(r["html"] for r in done)
@@ -586,7 +633,7 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
             ConvertedParts.used.setdefault(names[i], [])
             if kept not in ConvertedParts.used[names[i]]:
                 ConvertedParts.used[names[i]].append(kept)
-    return True
+    return names
 
 
 def copy_tokens(tokens: list[dict]) -> list[dict]:
