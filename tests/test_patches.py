@@ -16,7 +16,12 @@ has what the patch relies on, or when the patch's effect is no longer seen.
   :func:`mdof.draw.svg.save_svg` for the span of its ``savefig``;
 * the theme's files listed once per process (the site engine's ``Theme.get_env`` and
   ``Files.add_files_from_theme``, :func:`mdof.report.engine.theme_listed_once`), installed by
-  the engine's build.
+  the engine's build, and with them the theme's templates compiled once per process (Jinja's
+  ``BytecodeCache`` on those environments, :func:`mdof.report.engine.compiled_templates`);
+* a page made of closed parts (the print pages) converted part by part, each part kept
+  (:func:`mdof.report.engine.by_parts`: the engine's ``Page.render`` of each part, and
+  Python-Markdown's ``toc`` extension given the page's ids and outline), installed with
+  :func:`mdof.report.engine.rendered_once` by the engine's build.
 """
 
 from __future__ import annotations
@@ -356,3 +361,144 @@ def test_the_theme_listed_once_relies_on_what_the_engine_has(name, tmp_path):
     assert seen["same"] and seen["count"] > 10  # the theme's files (its scripts, styles, images), the same with the patch
     assert seen["walks_inside"] == 1  # two listings in the block, one walk of the theme
     assert seen["walks"] == 3  # and the engine's own walk before and after it
+
+
+PARTS_PROBE = r"""
+import inspect, json, sys
+from pathlib import Path
+import jinja2
+import markdown
+from markdown.extensions import toc
+from mdof.report import engine as engines, site
+
+engine = engines.named(sys.argv[1])
+tmp = Path(sys.argv[2])
+Page = engine.module("structure.pages").Page
+render_code = inspect.getsource(Page.render)
+run_code = inspect.getsource(toc.TocTreeprocessor.run)
+convert_code = inspect.getsource(markdown.Markdown.convert)
+registry = markdown.util.Registry()
+for name in ("first", "second", "third"):
+    registry.register(object(), name, 5)
+relies = {
+    # the engine's conversion: a Markdown of the configuration's extensions, one convert of the page's text
+    "render": "extensions=config['markdown_extensions']" in render_code and "md.convert(self.markdown)" in render_code
+              and "toc_tokens" in render_code,
+    # toc: every id of the tree taken first, a heading's slug made unique with _N, the outline by build_toc_div
+    "toc_ids": 'if "id" in el.attrib' in run_code and "unique(" in run_code and "self.build_toc_div(" in run_code,
+    "idcount": toc.IDCOUNT_RE.pattern == engines._IDCOUNT.pattern,
+    "nest": callable(getattr(toc, "nest_toc_tokens", None)),
+    # equal priorities run in the order registered (toc, then the part's own, then the engine's anchors)
+    "registry": [registry[i] is registry[n] for i, n in enumerate(("first", "second", "third"))] == [True] * 3,
+    # the whole's serialisation: the tree's top-level elements, stripped at its two ends
+    "strip": ".strip()" in convert_code and "stripTopLevelTags" in convert_code,
+    "bytecode": all(hasattr(jinja2.bccache.Bucket, m) for m in ("bytecode_from_string", "bytecode_to_string"))
+                and "bytecode_cache" in inspect.signature(jinja2.Environment).parameters,
+}
+docs, config = tmp / "docs", tmp / "mkdocs.yml"
+docs.mkdir()
+(docs / "index.md").write_text("# Home\n\n## Twice\n\nThe [book](book.md).\n")
+
+
+def part(title, body):
+    return f'<div class="print-page" markdown>\n\n## {title}\n\n{body}\n\n</div>\n'
+
+
+parts = ['<div class="cover" markdown>\n\n# The book\n\n<p class="cover-course">A course</p>\n</div>\n',
+         '<div class="print-toc" markdown>\n\n<p class="print-toc-title">Contents</p>\n\n[TOC]\n\n</div>\n',
+         part("Equations", "### Results\n\nSee [home](index.md#twice), $x^2$ and\n\n$$\n\\ddot x = -k x\n$$\n\n"
+                           "!!! note\n    A note.\n\n| a | b |\n|---|---|\n| 1 | 2 |"),
+         part("Equations", "### Results\n\nAn equation, labelled:\n\n$$ y = 1 $$ {#eq-one}"),
+         part("Results", "### Equations {#equations_1}\n\nA heading whose id an earlier heading's slug would take.\n\n"
+                         '<div class="inner" markdown>\n\n#### Inner\n\nIn a block of its own.\n\n</div>'),
+         part("Last", "### Summary\n\n* one\n* two")]
+config.write_text("site_name: probe\ntheme: material\nuse_directory_urls: false\nmarkdown_extensions:\n"
+                  "  - admonition\n  - attr_list\n  - md_in_html\n  - tables\n  - toc:\n      permalink: true\n"
+                  "  - pymdownx.arithmatex:\n      generic: true\n"
+                  "validation:\n  links:\n    not_found: warn\n    anchors: warn\n")
+converted = []
+real = Page.render
+def counted(self, config, files):
+    converted.append(self.markdown.count("<div class=\"print-page\" markdown>") if self.file.src_uri == "book.md" else -1)
+    return real(self, config, files)
+Page.render = counted
+compiled = []
+real_compile = jinja2.Environment.compile
+def counted_compile(self, *a, **k):
+    compiled.append(1)
+    return real_compile(self, *a, **k)
+jinja2.Environment.compile = counted_compile
+
+
+def built(name, whole=False):
+    converted.clear()
+    compiled.clear()
+    out = tmp / name
+    at_least = engines.PARTS_AT_LEAST
+    engines.PARTS_AT_LEAST = 10 ** 6 if whole else at_least
+    try:
+        with engine.log() as warnings:
+            site.run_engine(site.load_config(config, docs, out, True, engine=engine), engine)
+    finally:
+        engines.PARTS_AT_LEAST = at_least
+    pages = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*"))
+             if p.suffix == ".html" or p.name == "search_index.json"}
+    book = [c for c in converted if c != -1]
+    return {"book": book, "warned": len(warnings), "pages": pages, "compiled": len(compiled)}
+
+
+(docs / "book.md").write_text("\n".join(parts))
+whole = built("whole", whole=True)
+engines.RenderedPages.kept, engines.ConvertedParts.kept = {}, {}
+first = built("first")
+again = built("again")
+# an edit of the first "Equations" part: a heading more, so the later ones' ids move on (_2 ...)
+parts[2] = parts[2].replace("### Results", "### Results\n\n## Equations\n\n### Results", 1)
+(docs / "book.md").write_text("\n".join(parts))
+edited = built("edited")
+edited_whole = built("edited-whole", whole=True)
+engines.RenderedPages.kept, engines.ConvertedParts.kept = {}, {}
+print(json.dumps({"relies": relies, "parts": len(engines.split_parts("\n".join(parts), {"markdown_extensions": [
+                      "toc", "tables", "fenced_code", "admonition", "attr_list", "md_in_html", "pymdownx.arithmatex"],
+                      "mdx_configs": {}}) or []),
+                  "whole": whole["book"], "first": first["book"], "again": again["book"], "edited": edited["book"],
+                  "warned": [whole["warned"], first["warned"], edited["warned"]],
+                  "compiled": [whole["compiled"], first["compiled"], again["compiled"]],
+                  "same_first": first["pages"] == whole["pages"], "same_again": again["pages"] == whole["pages"],
+                  "same_edited": edited["pages"] == edited_whole["pages"], "changed": edited["pages"] != whole["pages"],
+                  "ids": [t for t in ("equations_1", "equations_2", "equations_3", "results_3")
+                          if f'id="{t}"'.encode() in edited["pages"]["book.html"]]}))
+"""
+
+
+@pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
+def test_a_page_of_parts_is_converted_part_by_part_as_the_whole_is(name, tmp_path):
+    """A page made of closed parts, as the print pages are (mdof.report.engine.by_parts): part
+    by part it gives the bytes of its conversion whole -- the headings' ids unique across the
+    page (a title repeated in two parts, an id set by hand in a later part that an earlier
+    heading's slug would take), the [TOC] outline of every part, maths, a note, a table, a block
+    inside a part, a link to another page's anchor; a build that follows converts none of its
+    parts again, an edit that moves the later headings' ids converts again the edited part and
+    those whose ids moved, and gives the whole's bytes. The theme's templates are compiled by
+    the first build and not again (compiled_templates). Each fails when the pinned engine,
+    Python-Markdown or Jinja no longer has what the patches rely on."""
+    result = subprocess.run([sys.executable, "-c", PARTS_PROBE, name, str(tmp_path)], capture_output=True, text=True,
+                            cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    assert all(seen["relies"].values()), seen["relies"]
+    assert seen["parts"] == 6
+    assert seen["whole"] == [4]  # the page converted whole once (four print-page parts in it)
+    # part by part, from an empty store: each part, and again those whose neighbouring ids were
+    # not known when they were converted (an id set by hand in a later part)
+    assert seen["first"].count(0) >= 2 and 4 <= seen["first"].count(1) <= 8
+    assert seen["same_first"] and seen["same_again"]
+    assert seen["again"] == []  # the page as it was: nothing converted
+    # the edited part, the parts after it whose headings' ids moved (the second "Equations" and
+    # its "Results", the "Results" that becomes results_3), and the outline; the cover and the
+    # last part (its heading's id stayed) are taken from the store
+    assert sorted(seen["edited"]) == [0, 1, 1, 1]
+    assert seen["same_edited"] and seen["changed"]
+    assert seen["ids"] == ["equations_1", "equations_2", "equations_3", "results_3"]
+    assert seen["warned"] == [0, 0, 0]
+    assert seen["compiled"][0] > 0 and seen["compiled"][1:] == [0, 0]

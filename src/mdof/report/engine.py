@@ -20,11 +20,13 @@ its configuration (:meth:`Engine.load_config`), the YAML reader of its configura
 what the hooks take from it (:meth:`Engine.plugins`).
 
 A build of the engine installs, for its span only, what makes it faster without changing a
-byte (:func:`theme_listed_once`: the theme's files listed once per process; :func:`rendered_once`:
-a page whose Markdown and surroundings did not change since the last build of the process is not
-converted again, nor, :func:`indexed_once`, parsed again for the search index, which the live
-preview's long-lived builder gains from); their tests check that the pinned engine and theme
-still have what the patches rely on.
+byte (:func:`theme_listed_once`: the theme's files listed, and its templates compiled
+(:func:`compiled_templates`), once per process; :func:`rendered_once`: a page whose Markdown and
+surroundings did not change since the last build of the process is not converted again, a page
+made of closed parts (the print pages) is converted part by part and only its changed parts
+again (:func:`by_parts`), nor, :func:`indexed_once`, is a page parsed again for the search index,
+which the live preview's long-lived builder gains from); their tests check that the pinned
+engine, theme, Python-Markdown and Jinja still have what the patches rely on.
 """
 
 from __future__ import annotations
@@ -417,8 +419,14 @@ def split_parts(markdown_text: str, config: Any) -> list[str] | None:
     :func:`_closed`, or the ``[TOC]`` marker in more than one part."""
     if not all(isinstance(e, str) and e in PART_EXTENSIONS for e in config["markdown_extensions"]):
         return None
-    parts = _PART_START.split(markdown_text)
-    if len(parts) < PARTS_AT_LEAST or not all(_closed(p) for p in parts):
+    parts: list[str] = []
+    held = None  # a block opened inside a part (``<div markdown>`` after a blank line) is of it
+    for piece in _PART_START.split(markdown_text):
+        held = piece if held is None else f"{held}\n\n{piece}"
+        if _closed(held):
+            parts.append(held)
+            held = None
+    if held is not None or len(parts) < PARTS_AT_LEAST:
         return None
     marker = ((config["mdx_configs"] or {}).get("toc") or {}).get("marker", "[TOC]")
     if marker and sum(marker in p for p in parts) > 1:
