@@ -571,7 +571,7 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
                 "headings": state["ids"] - state["own"], "title": page._title_from_render,
                 "anchors": set(page.present_anchor_ids or ()), "said": bool(said),
                 "links": None if links is None else {f.src_uri: dict(v) for f, v in links.items()},
-                "near": None if outline is not None else _near(seed, state["ids"] - state["own"])}
+                "near": _near(seed, state["ids"] - state["own"]), "toc": outline}
 
     def seed_of(i: int) -> set:
         seed: set = set()
@@ -587,37 +587,34 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
                 seed |= known[name]
         return seed
 
+    def outline_of(i: int) -> list | None:
+        """The page's outline without part ``i`` (the one with the marker; ``None`` for the others)."""
+        if i != with_marker:
+            return None
+        return [t for j, r in enumerate(done) if j != i and r is not None for t in r["tokens"]]
+
+    def holds(record: dict[str, Any] | None, i: int) -> bool:
+        """Whether ``record`` is part ``i`` converted among the ids (and outline) it has now."""
+        return record is not None and record["toc"] == outline_of(i) and _near(seed_of(i), record["headings"]) == record["near"]
+
+    order = [*(i for i in range(len(parts)) if i != with_marker), *([with_marker] if with_marker is not None else [])]
     for _ in range(4):
         settled = True
-        for i in [*(i for i in range(len(parts)) if i != with_marker), *([with_marker] if with_marker is not None else [])]:
-            seed = seed_of(i)
-            outline = None
-            if i == with_marker:
-                outline = [t for j, r in enumerate(done) if j != i and r is not None for t in r["tokens"]]
-                if done[i] is not None and done[i]["outline"] == outline and done[i]["seed"] == seed:
-                    continue
-            elif done[i] is not None and _near(seed, done[i]["headings"]) == done[i]["near"]:
+        for i in order:
+            if holds(done[i], i):
                 continue
-            record = None
-            if outline is None:
-                record = next((r for r in ConvertedParts.kept.get(names[i], ())
-                               if _near(seed, r["headings"]) == r["near"]), None)
+            record = next((r for r in ConvertedParts.kept.get(names[i], ()) if holds(r, i)), None)
             if record is None:
-                record = convert(i, seed, outline)
+                record = convert(i, seed_of(i), outline_of(i))
                 if record is None:
                     return None
-            if i == with_marker and record["tokens"]:
-                return None  # the outline holds its own headings: converted whole
-            record = {**record, "seed": seed, "outline": outline}
+            if i == with_marker and record["headings"]:
+                return None  # the outline would hold its own headings: converted whole
             if done[i] is not None and done[i]["ids"] != record["ids"]:
                 settled = False
             done[i] = record
             known[names[i]] = record["own"]
-        # every part among the ids the others ended with
-        if settled and all(_near(seed_of(i), r["headings"]) == r["near"] for i, r in enumerate(done)
-                           if i != with_marker) and (with_marker is None or (
-                done[with_marker]["seed"] == seed_of(with_marker) and done[with_marker]["outline"] == [
-                    t for j, r in enumerate(done) if j != with_marker for t in r["tokens"]])):
+        if settled and all(holds(r, i) for i, r in enumerate(done)):  # every part among the ids the others ended with
             break
     else:
         return None
@@ -636,11 +633,10 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
                     target.setdefault(a, u)
         page.links_to_anchors = merged
     for i, r in enumerate(done):
-        if i != with_marker and not r["said"]:
-            kept = {k: v for k, v in r.items() if k not in ("seed", "outline")}
+        if not r["said"]:
             ConvertedParts.used.setdefault(names[i], [])
-            if kept not in ConvertedParts.used[names[i]]:
-                ConvertedParts.used[names[i]].append(kept)
+            if r not in ConvertedParts.used[names[i]]:
+                ConvertedParts.used[names[i]].append(r)
     return names
 
 
