@@ -517,7 +517,8 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
     the parts share through the ``toc`` extension is given to each: the ids the rest of the
     page holds (every id set by hand, and the ids the headings before it got: a heading's id is
     unique across the page, ``_1``, ``_2`` … in the order of the page) and, to the part with the
-    ``[TOC]`` marker, the page's outline. A part is converted again until the ids it was given
+    ``[TOC]`` marker (kept by that outline: it has no headings of its own), the page's outline.
+    A part is converted again until the ids it was given
     are those the others ended with (a part taken from the store is one converted among the same
     ids near its headings' ids: :func:`_near`); a part that defines a reference-style link (which
     the whole would let other parts use), or a page that does not settle, is converted whole."""
