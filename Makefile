@@ -35,7 +35,7 @@ XDIST = $(if $(filter-out 0,$(TEST_JOBS)),-n $(TEST_JOBS) --dist loadgroup --no-
 test: $(STAMP) ## Run every test (engine, CLI, literate sources, site, browser) on TEST_JOBS=2 processes (TEST_ARGS=-x ...)
 	$(PY) -m pytest $(XDIST) $(TEST_ARGS)
 
-test-fast: $(STAMP) ## The edit-test loop: every test not marked slow (engine, CLI, reading, security, doctests), about 60 s
+test-fast: $(STAMP) ## The edit-test loop: every test not marked slow (engine, CLI, reading, security, doctests), about a minute
 	$(PY) -m pytest -m "not slow" $(XDIST) $(TEST_ARGS)
 
 bench: $(STAMP) ## Time the engine (n-mass chains vs sympy.physics.mechanics) and the report build (BENCH_ARGS=--no-report ...)
