@@ -287,6 +287,26 @@ def _pure(config: Any) -> bool:
 
 
 @contextlib.contextmanager
+def heard(loggers: dict) -> Iterator[list[logging.LogRecord]]:
+    """The records the ``loggers`` (``{id: logger}``) emit within the block, at every level: a
+    conversion that said anything (a warning, even one below the engine's level) is not kept."""
+    said: list[logging.LogRecord] = []
+
+    class Heard(logging.Handler):
+        def emit(self, record: logging.LogRecord) -> None:
+            said.append(record)
+
+    handler = Heard(logging.DEBUG)
+    for logger in loggers.values():
+        logger.addHandler(handler)
+    try:
+        yield said
+    finally:
+        for logger in loggers.values():
+            logger.removeHandler(handler)
+
+
+@contextlib.contextmanager
 def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bool]:
     """A block within which ``page_class.render`` (the engine's ``Page``) reuses the conversion
     of a page that :class:`RenderedPages` holds under the same key, and keeps the new ones
@@ -339,22 +359,10 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
                 if part in ConvertedParts.kept:
                     ConvertedParts.used[part] = ConvertedParts.kept[part]
             return None
-        said: list[logging.LogRecord] = []
-
-        class Heard(logging.Handler):
-            def emit(self, record: logging.LogRecord) -> None:
-                said.append(record)
-
-        heard = Heard(logging.DEBUG)
-        for logger in listened.values():
-            logger.addHandler(heard)
-        try:
+        with heard(listened) as said:
             parts = by_parts(self, config, files, render, listened, pages)
             if parts is None:
                 render(self, config, files)
-        finally:
-            for logger in listened.values():
-                logger.removeHandler(heard)
         links = getattr(self, "links_to_anchors", None)
         if not said and (links is None or all(f is not None and files.get_file_from_path(f.src_uri) is f for f in links)):
             used[name] = {"content": self.content, "toc": copy.deepcopy(self.toc), "title": self._title_from_render,
@@ -546,25 +554,15 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
 
     def convert(i: int, seed: set, outline: list | None) -> dict[str, Any] | None:
         state: dict[str, Any] = {"seed": seed, "outline": outline}
-        said: list = []
-
-        class Heard(logging.Handler):
-            def emit(self, record: logging.LogRecord) -> None:
-                said.append(record)
-
-        heard = Heard(logging.DEBUG)
-        for logger in listened.values():
-            logger.addHandler(heard)
         vars(page).pop("links_to_anchors", None)
         page.markdown = parts[i]
         config["markdown_extensions"] = [*extensions, _part_extension(state)]
         try:
-            render(page, config, files)
+            with heard(listened) as said:
+                render(page, config, files)
         finally:
             config["markdown_extensions"] = extensions
             page.markdown = markdown_text
-            for logger in listened.values():
-                logger.removeHandler(heard)
         if state.get("references") or "ids" not in state or not page.content:
             return None
         links = vars(page).get("links_to_anchors")
