@@ -58,6 +58,16 @@ class Canvas:
         self.mark(pts)
         return ln
 
+    def lines(self, segments, color=INK, lw=1.4, zorder=2, **kw):
+        """Many straight strokes as one artist (a ``LineCollection``: one to make and measure, not
+        a line each), written as the lines would be (a path each, in order); each is marked."""
+        segments = [np.asarray(s, dtype=float) for s in segments]
+        lc = LineCollection(segments, colors=color, linewidths=lw, zorder=zorder, **kw)
+        self._add_collection(lc)
+        for s in segments:
+            self.mark(s)
+        return lc
+
     def arrow(self, tail, head, color=INK, lw=1.6, gid=None, zorder=6, style="-|>", scale=13):
         a = FancyArrowPatch(tuple(tail), tuple(head), arrowstyle=style, mutation_scale=scale,
                             color=color, lw=lw, shrinkA=0, shrinkB=0, zorder=zorder)
@@ -142,13 +152,9 @@ def hatch(cv: Canvas, a, b, into, depth: float, color=INK):
         if s > L:
             break
         q = a + s * tang
-        strokes.append(np.array([q, q + depth * into - 0.8 * depth * tang]))
-        cv.mark(strokes[-1])
-    # The strokes as one collection: one artist to make and measure, not one line per stroke (a
-    # schematic's ground is some 80 strokes), written as the lines were (a path each, in order,
-    # squared ends as a line's).
-    cv._add_collection(LineCollection(strokes, colors=color, linewidths=0.9, zorder=2, capstyle="projecting",
-                                       joinstyle="round"))
+        strokes.append([q, q + depth * into - 0.8 * depth * tang])
+    # One collection (a schematic's ground is some 80 strokes), with a line's squared ends.
+    cv.lines(strokes, color=color, lw=0.9, zorder=2, capstyle="projecting", joinstyle="round")
 
 
 def pin(cv: Canvas, p, r: float):
