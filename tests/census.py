@@ -241,14 +241,11 @@ def printed_pdf(screen, lang: str, folder: Path) -> Path:
     on screen and typeset (at :data:`PDF_WINDOW`'s width, then read at the narrower ones): the
     tab is set back to make_pdf's window and handed to the code that prints a page make_pdf
     loaded (it switches the tab to print media; nothing of the census is read from it after)."""
-    import importlib.util
     import time
 
-    from test_browser import ROOT
+    from conftest import tool
 
-    spec = importlib.util.spec_from_file_location("make_pdf", ROOT / "tools" / "make_pdf.py")
-    make_pdf = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(make_pdf)
+    make_pdf = tool("make_pdf")
     screen.set_viewport_size(PDF_WINDOW)
     screen.evaluate(FRAMES)
     return make_pdf._print_page(screen, lang, folder, time.monotonic())

@@ -86,6 +86,17 @@ def _locked(path: Path):
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
+def tool(name: str):
+    """The script ``tools/<name>.py`` (``make_pdf``, ``bench``, ``bench_figures``) loaded as a
+    module of its own, afresh at each call: the tools are scripts, not modules of the package."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(f"mdof_tool_{name}", ROOT / "tools" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def run_folder(tmp_path_factory) -> Path:
     """The temporary folder of the whole run: under pytest-xdist each worker has a folder of its
     own (``popen-gw0``, …) in it, so what is built there is seen by every worker."""

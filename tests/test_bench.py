@@ -6,7 +6,6 @@ same rank, on every model file and on the benchmark's chain.
 """
 from __future__ import annotations
 
-import importlib.util
 import sys
 from pathlib import Path
 
@@ -20,7 +19,7 @@ from mdof.kinematics import _diff, derivative, expand
 from mdof.zero import sin_cos
 from mdof.numeric import matrix_rank
 
-from conftest import free_body_route
+from conftest import free_body_route, tool
 
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = sorted((ROOT / "derivations" / "systems").glob("*.yaml")) + \
@@ -28,10 +27,7 @@ MODELS = sorted((ROOT / "derivations" / "systems").glob("*.yaml")) + \
 
 
 def _bench():
-    spec = importlib.util.spec_from_file_location("mdof_bench", ROOT / "tools" / "bench.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return tool("bench")
 
 
 x, y, z = sp.symbols("x y z", real=True)
@@ -161,10 +157,7 @@ def test_bench_prints_its_table(capsys, monkeypatch):
 
 
 def _bench_figures():
-    spec = importlib.util.spec_from_file_location("mdof_bench_figures", ROOT / "tools" / "bench_figures.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return tool("bench_figures")
 
 
 def test_figures_baseline_is_the_commit_before_issue_12():

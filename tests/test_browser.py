@@ -26,7 +26,7 @@ import pytest
 from mdof.i18n import LANGUAGES
 
 from census import seen
-from conftest import ROOT
+from conftest import ROOT, tool
 
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
 ARTIFACTS = ROOT / "build" / "test-artifacts"
@@ -103,10 +103,7 @@ def launched(folder: Path):
 def served(real_build: Path):
     """The real site served on 127.0.0.1 (the ``server`` fixture of tests/conftest.py, once per
     worker); yields ``(base, site)``."""
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("make_pdf", ROOT / "tools" / "make_pdf.py")
-    make_pdf = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(make_pdf)
+    make_pdf = tool("make_pdf")
     site = real_build / "site"
     with make_pdf.serve(site) as base:
         yield base, site

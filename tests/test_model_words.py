@@ -20,9 +20,8 @@ from pathlib import Path
 
 import jupytext
 import pytest
-import yaml
 
-from conftest import ROOT
+from conftest import ROOT, tool
 from mdof import plain
 from mdof.i18n import LANGUAGES
 from mdof.report.systems import System, discover, generated_source
@@ -219,11 +218,7 @@ def test_each_word_is_shown_as_written(hostile_site, lang):
 def test_the_hostile_page_in_chromium_fires_nothing(browser, hostile_site):
     """Each page that shows the hostile words, in the run's Chromium (one browser context for
     them all, so MathJax is fetched once, as a reader's browser caches it; a page each)."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("make_pdf", ROOT / "tools" / "make_pdf.py")
-    make_pdf = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(make_pdf)
+    make_pdf = tool("make_pdf")
     _, site, _, _ = hostile_site
     pages = ["fbd/words.html", "lagrange/words.html", "results/words.html", "results/index.html", "comparison.html",
              "print.html", "en/fbd/words.html", "en/print.html"]

@@ -2,22 +2,15 @@
 from __future__ import annotations
 
 import functools
-import importlib.util
 import typing
 from pathlib import Path
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, tool
 
 from mdof.report.site import cover_lines
 
-
-def load(name):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "tools" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 @pytest.fixture(scope="module")
@@ -208,7 +201,7 @@ def test_each_sheet_names_its_section_in_the_running_header(real_build, pdfs, pa
     from mdof import i18n
     from mdof.i18n import LANGUAGES
 
-    make_pdf = load("make_pdf")
+    make_pdf = tool("make_pdf")
     index = LANGUAGES.index(lang)
     pages, pdf = page_texts[index], pdfs[index]
     starts = make_pdf.destinations(pdf)
@@ -237,7 +230,7 @@ def test_on_paper_a_link_is_a_reference_to_a_section_and_its_page(real_build, pd
 
     index = LANGUAGES.index(lang)
     text = "\n".join(page_texts[index])
-    starts = load("make_pdf").destinations(pdfs[index])
+    starts = tool("make_pdf").destinations(pdfs[index])
     by_number = {}
     for title, anchor in print_parts(real_build, lang):
         number = re.match(r"((?:[0-9]+|[A-Z])(?:\.[0-9a-z]+)*)\.?\s", title)
@@ -290,7 +283,7 @@ def test_the_text_column_is_the_sheet_between_make_pdfs_margins(pdfs):
     paper test measure in the 182 mm between its margins. Material's stylesheet sets 25 mm on
     every side and Chromium takes the CSS margins over the ones it is given; report.css states
     make pdf's, and this fails if they stop being the ones used (the column was 160 mm)."""
-    margin = float(load("make_pdf").PDF_OPTIONS["margin"]["left"].removesuffix("mm"))
+    margin = float(tool("make_pdf").PDF_OPTIONS["margin"]["left"].removesuffix("mm"))
     for pdf in pdfs:
         left = text_measures(pdf)[1]
         assert abs(left - margin) < 1.5, (pdf.name, f"the text starts {left:.1f} mm from the edge, not {margin} mm")
@@ -474,7 +467,7 @@ def test_every_sheet_is_at_least_half_full_or_says_why_not(real_build, pdfs, lan
 
     index = LANGUAGES.index(lang)
     pdf = pdfs[index]
-    starts = load("make_pdf").destinations(pdf)
+    starts = tool("make_pdf").destinations(pdf)
     firsts = {starts[anchor] for _, anchor in print_parts(real_build, lang)}
     top, bottom, bodies, read = sheets(pdf)
     height = top - bottom

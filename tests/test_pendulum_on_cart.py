@@ -5,7 +5,6 @@ a broken free-body diagram fails each stage, and a budget too small says what it
 No timing here: ``make bench`` times them."""
 from __future__ import annotations
 
-import importlib.util
 import sys
 from pathlib import Path
 
@@ -17,17 +16,14 @@ from mdof import FreeBodyMethod, LagrangeMethod
 from mdof.compare import compare
 
 sys.path.insert(0, str(Path(__file__).parent))
-from conftest import broken_diagram  # noqa: E402
+from conftest import broken_diagram, tool  # noqa: E402
 from test_agreement_stages import drop, flip  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _bench():
-    spec = importlib.util.spec_from_file_location("mdof_bench", ROOT / "tools" / "bench.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return tool("bench")
 
 
 @pytest.fixture(scope="module")
