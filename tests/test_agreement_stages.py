@@ -14,7 +14,6 @@ import pytest
 import sympy as sp
 import yaml
 
-import mdof
 from mdof import FreeBodyMethod, LagrangeMethod
 from mdof.compare import compare
 from mdof.model import load_model, model_from_dict, model_from_text

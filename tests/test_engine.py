@@ -207,7 +207,6 @@ def test_broken_free_body_diagram_fails(stem, mistake, where):
 def test_wrong_inertia_fails():
     model = load_model(SYSTEMS / "sistema_2.yaml")
     rod = model.body("rod")
-    wrong = copy.copy(model)
     # The student uses I_G = mL²/3 (the inertia about the end) as if it were centroidal.
     bodies = [b if b.name != "rod" else type(b)(**{**b.__dict__, "inertia": m * L ** 2 / 3}) for b in model.bodies]
     wrong_model = copy.copy(model)

@@ -1,7 +1,6 @@
 """Issue 4's pieces: influence coefficients, printed-versus-derived matching, nonlinear simulation."""
 from __future__ import annotations
 
-import sys
 
 import numpy as np
 import pytest

@@ -36,6 +36,9 @@ def test_three_mass_chain_modes_by_hand(derivations):
     ω, Φ = derivations["sistema_1"].linear.modes({"m": 1, "k": 100})
     λ = sp.Symbol("λ")
     Kk = sp.Matrix([[3, -2, 0], [-2, 3, -1], [0, -1, 2]])
+    # The hand computation starts from the derived matrices: K = k Kk and M = m I.
+    k, m = sp.symbols("k m", positive=True)
+    assert derivations["sistema_1"].linear.K == k * Kk and derivations["sistema_1"].linear.M == m * sp.eye(3)
     for j, r in enumerate(sorted(float(r) for r in sp.Poly(λ ** 3 - 8 * λ ** 2 + 16 * λ - 7).nroots())):
         # Row 3: −φ2 + (2 − λ) φ3 = 0; row 1: (3 − λ) φ1 − 2 φ2 = 0. Take φ3 = 1.
         φ3 = 1.0
@@ -43,6 +46,7 @@ def test_three_mass_chain_modes_by_hand(derivations):
         φ1 = 2 * φ2 / (3 - r)
         v = np.array([φ1, φ2, φ3])
         v = v / v[np.argmax(np.abs(v))]
+        assert np.allclose(np.array(Kk, dtype=float) @ v, r * v, atol=1e-9)  # a root and its shape
         assert ω[j] == pytest.approx((100 * r) ** 0.5, rel=1e-10)
         assert Φ[:, j] == pytest.approx(v, abs=1e-10)
     # The lowest mode moves all three blocks the same way; the highest is not all one sign.

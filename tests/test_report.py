@@ -4,7 +4,6 @@ deliberately flipped sign stops the build."""
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 import gzip
 import hashlib
 import html.parser
-import importlib.util
 import os
 import re
 import subprocess

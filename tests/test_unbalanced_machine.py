@@ -105,7 +105,7 @@ def test_a_parameter_named_w_cannot_be_the_forcing_frequency(tmp_path):
 
 def test_a_constant_amplitude_is_read_as_before(machine):
     """A number, or a text of one ("2*pi"), is the constant F₀ it was: no law."""
-    from mdof.analysis import Harmonic, analysis_from_dict
+    from mdof.analysis import analysis_from_dict
 
     d, _ = machine
     for text, value in ((5, 5.0), ("2*pi", 2 * np.pi)):
