@@ -30,8 +30,14 @@ from conftest import ROOT, tool
 
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
 ARTIFACTS = ROOT / "build" / "test-artifacts"
+#: ``--js-flags=--max-opt=1``: V8 runs the pages' scripts in its interpreter and its baseline
+#: compiler (Sparkplug) only, without its optimizing compilers (Maglev, TurboFan). A page of the
+#: census lives about a second and its code is thrown away with it: the optimizing compilers'
+#: work (a tenth of Chromium's CPU in a unit, on background threads) did not pay for itself. What
+#: a script computes is the same in every tier (the census' records of a unit are the same with
+#: and without it); only how fast it runs changes.
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"]
+         "--disable-component-update", "--disable-sync", "--js-flags=--max-opt=1"]
 
 
 def pages_of(site: Path, lang: str) -> list[str]:
