@@ -19,14 +19,59 @@ HEAVY = ("sympy", "scipy", "numpy", "matplotlib", "mkdocs", "properdocs", "mater
          "nbformat", "jupyter_client", "mdof.model", "mdof.reader")
 
 
+#: Run in a fresh interpreter: each code of argv[1:] in a child forked from it, which prints the
+#: modules of HEAVY then in ``sys.modules`` (or its error); a code marked ``PRELOAD`` is run by
+#: the interpreter itself, for the children forked after it, and prints them too.
+_FORKED = """
+import json, os, sys
+heavy = %r
+for code in sys.argv[1:]:
+    if code.startswith("PRELOAD "):
+        exec(code[len("PRELOAD "):], {"__name__": "__main__"})
+        print(json.dumps(sorted(m for m in heavy if m in sys.modules)), flush=True)
+        continue
+    pid = os.fork()
+    if pid == 0:
+        try:
+            exec(code, {"__name__": "__main__"})
+            print(json.dumps(sorted(m for m in heavy if m in sys.modules)), flush=True)
+            status = 0
+        except BaseException:
+            import traceback
+            traceback.print_exc()
+            status = 1
+        sys.stdout.flush(); sys.stderr.flush()
+        os._exit(status)
+    _, status = os.waitpid(pid, 0)
+    if status:
+        sys.exit(f"the probe failed: {code}")
+"""
+
+
 def imported_after(code: str) -> list[str]:
     """The modules of :data:`HEAVY` in ``sys.modules`` after ``code`` ran in a fresh interpreter."""
-    probe = f"{code}\nimport json, sys\nprint(json.dumps(sorted(m for m in {HEAVY!r} if m in sys.modules)))"
+    return imported_after_each([code])[0]
+
+
+def imported_after_each(codes: list[str], preload: str = "") -> list[list[str]]:
+    """The modules of :data:`HEAVY` in ``sys.modules`` after each of ``codes`` ran in a fresh
+    interpreter: one interpreter for them all, each code in a child forked from it (what a child
+    finds imported is what a fresh interpreter has; four interpreters, three of them importing
+    SymPy, were 3 s of the fast tests). The codes after the first ``None`` run in children of
+    the interpreter once it has run ``preload`` (SymPy, say), which imports none of the
+    asserted modules (checked here), so a probe that finds one imported found what its code did."""
+    first = codes.index(None) if None in codes else len(codes)
+    argv = [*codes[:first], *([f"PRELOAD {preload}", *codes[first + 1:]] if first < len(codes) else [])]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, cwd=ROOT, env=env,
-                            timeout=120)
+    result = subprocess.run([sys.executable, "-c", _FORKED % (HEAVY,), *argv], capture_output=True,
+                            text=True, cwd=ROOT, env=env, timeout=120)
     assert result.returncode == 0, result.stderr
-    return json.loads(result.stdout.splitlines()[-1])
+    found = [json.loads(line) for line in result.stdout.splitlines()[-len(argv):]]
+    if first < len(codes):
+        preloaded = found.pop(first)
+        assert not set(preloaded) & {"mdof.model", "mdof.reader", "matplotlib"}, preloaded
+    assert len(found) == len(codes) - (first < len(codes))
+    return found
 
 
 @pytest.mark.parametrize("module", ["mdof", "mdof.report.build", "mdof.i18n", "mdof.report.engine"])
@@ -36,10 +81,12 @@ def test_importing_the_builder_imports_no_engine_sympy_or_jupyter(module):
 
 def test_mdof_imports_its_parts_on_first_use():
     # the names of mdof and its submodules, as before the imports were deferred
-    assert imported_after("import mdof; mdof.derive; mdof.Derivation") == []
-    assert "sympy" in imported_after("from mdof import LinearSystem")
-    assert "mdof.model" in imported_after("import mdof; mdof.linear.linearize")
-    assert "mdof.reader" in imported_after("import mdof; mdof.load_model")
+    # the first two from a bare interpreter; the others from one with SymPy imported already
+    bare, linear, linearize, load = imported_after_each(
+        ["import mdof; mdof.derive; mdof.Derivation", "from mdof import LinearSystem", None,
+         "import mdof; mdof.linear.linearize", "import mdof; mdof.load_model"], preload="import sympy, scipy.linalg")
+    assert bare == [] and "sympy" in linear
+    assert "mdof.model" in linearize and "mdof.reader" in load
 
 
 def test_mdof_names_what_it_exports():
