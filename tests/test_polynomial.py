@@ -32,8 +32,22 @@ def _random(rng: random.Random, depth: int) -> sp.Expr:
 
 def _same(a: sp.Expr, b: sp.Expr) -> bool:
     """Equal, structure for structure. One object is that at once (sympy's cache hands the same
-    expression back); printing both trees is what this comparison costs."""
-    return a is b or (a == b and sp.srepr(a) == sp.srepr(b) and hash(a) == hash(b))
+    expression back); else equal, of one hash and one tree (:func:`_one_tree`)."""
+    return a is b or (a == b and hash(a) == hash(b) and _one_tree(a, b))
+
+
+def _one_tree(a: sp.Basic, b: sp.Basic) -> bool:
+    """Node for node the same class, the same arguments in the same order, the same atoms (a
+    symbol's name and assumptions, a number's class and value): what ``srepr`` prints is made
+    of these (it also orders the terms it prints, this does not), so two trees that pass print
+    the same, and walking them costs a fraction of printing both (a third of this module's time)."""
+    if a is b:
+        return True
+    if type(a) != type(b) or len(a.args) != len(b.args):
+        return False
+    if not a.args:
+        return a._hashable_content() == b._hashable_content()
+    return all(_one_tree(x, y) for x, y in zip(a.args, b.args))
 
 
 def test_random_polynomials_expand_and_differentiate_as_sympy_does():
