@@ -170,9 +170,13 @@ def legend_overlaps(fig) -> list[str]:
     """Every drawn thing a legend of ``fig`` covers, measured in display coordinates as drawn:
     a line's sampled points inside the legend's box, a bar whose box overlaps it."""
     from mdof.draw.layout import renderer
+    from mdof.draw.svg import _ticks_cloned, _ticks_once
 
     r = renderer(fig)
-    fig.draw_without_rendering()
+    # drawn as a save draws it: each axis' ticks placed once, the ones it lacks copies of its
+    # first (the same ticks, tests/test_patches.py; making them was most of this draw's time)
+    with _ticks_once(), _ticks_cloned():
+        fig.draw_without_rendering()
     found = []
     for leg in [a.get_legend() for a in fig.axes if a.get_legend() is not None] + list(fig.legends):
         box = leg.get_window_extent(r)
