@@ -9,6 +9,8 @@ agreement check (:mod:`mdof.compare`) and the printed-versus-derived matching
 """
 from __future__ import annotations
 
+import functools
+
 import sympy as sp
 
 
@@ -58,10 +60,20 @@ _TRIGONOMETRIC = (sp.functions.elementary.trigonometric.TrigonometricFunction,
 
 def trigsimp(e: sp.Expr) -> sp.Expr:
     """``sympy.trigsimp(e)``, skipped where e holds no trigonometric (or hyperbolic) function:
-    sympy's default method then gives e back unchanged, after a costly walk."""
+    sympy's default method then gives e back unchanged, after a costly walk. An expression
+    tidied before in this process is given its result again (:func:`_trigsimp`)."""
     e = sp.sympify(e)
     if not e.has(*_TRIGONOMETRIC):
         return e
+    return _trigsimp(e)
+
+
+@functools.lru_cache(maxsize=4096)
+def _trigsimp(e: sp.Expr) -> sp.Expr:
+    """``sympy.trigsimp(e)``, once per process for equal expressions (equal in SymPy's sense: the
+    same tree, the same symbols with the same assumptions; the result is a function of it): the
+    routes of one model derived again (a broken diagram beside its Lagrange route, a model read
+    twice, the live preview's next build) tidy the same rows, arms and energies, seconds each."""
     return sp.trigsimp(e)
 
 
