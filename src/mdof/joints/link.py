@@ -20,6 +20,7 @@ import sympy as sp
 
 from ..forces import Force
 from ..keys import NAME, Entry
+from ..zero import trigsimp
 from .base import Joint, latex_name, register
 
 
@@ -45,8 +46,8 @@ class Link(Joint):
     def direction(self, model) -> sp.Matrix:
         """e, the unit vector from ``end`` towards ``at`` (it moves with the coordinates)."""
         d = (model.position(self.at) - model.position(self.end)).applyfunc(sp.expand)
-        length = sp.sqrt(sp.trigsimp(sp.expand(d[0] ** 2 + d[1] ** 2)))
-        return (d / length).applyfunc(lambda e: sp.expand(sp.trigsimp(e)))
+        length = sp.sqrt(trigsimp(sp.expand(d[0] ** 2 + d[1] ** 2)))
+        return (d / length).applyfunc(lambda e: sp.expand(trigsimp(e)))
 
     def directions(self, model):
         return [(self.reactions[0], self.direction(model))]
@@ -62,7 +63,7 @@ class Link(Joint):
 
     def check(self, model):
         d = model.position(self.at) - model.position(self.end)
-        rate = sp.simplify(sp.trigsimp(sp.expand(model.dt(d[0] ** 2 + d[1] ** 2))))
+        rate = sp.simplify(trigsimp(sp.expand(model.dt(d[0] ** 2 + d[1] ** 2))))
         if rate != 0:
             self.fail(model, f"the kinematics change the length of the link from '{self.at}' to "
                              f"'{self.end}' (d|r|²/dt = {rate})", "at")
