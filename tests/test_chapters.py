@@ -56,11 +56,18 @@ def project(tmp_path_factory, real_build):
     damped chain, the torsional systems, the two new forcings and the gear pair of the fixtures,
     built; then built again without the first two. The build starts from the real site's cache,
     as a student's next `make report` does: the shipped chapters are cached (their results do not
-    depend on the new files), the new ones run, and so do the summaries that list every system."""
+    depend on the new files), the new ones run, and so do the summaries that list every system.
+
+    The copy is the assignment's part without the annex (the book's examples, their sources and
+    model files): the new chapters come after the assigned systems, whose pages, navigation and
+    summaries the tests read, and the examples' pages, the largest of the site, were converted
+    in both builds (and listed by both summaries) for no test. Every other shipped system is
+    cached and built as in the real project."""
     assert README_EXAMPLE, "README.md lost its example model file"
     tmp = tmp_path_factory.mktemp("chapters")
     sources = tmp / "derivations"
-    shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures"))
+    shutil.copytree(ROOT / "derivations", sources, ignore=shutil.ignore_patterns("__pycache__", "figures", "example_*"))
+    assert {p.stem for p in sources.glob("*.py")} >= {"sistema_1", "sistema_2", "comparison", "results"}
     shutil.copytree(real_build / "build" / "cache", tmp / "build" / "cache")
     (sources / "systems" / "my_system.yaml").write_text(EXAMPLE, encoding="utf-8")
     for path in [DAMPED, *TORSIONAL, *FORCINGS, GEARS, *PRELOADED]:
