@@ -548,3 +548,92 @@ def test_a_page_is_converted_at_every_build_when_an_extension_reads_other_files(
     config = ENGINES["mkdocs"].load_config(str(tmp_path / "mkdocs.yml"))
     assert _pure(config), config["markdown_extensions"]
     assert not _pure({"markdown_extensions": [*config["markdown_extensions"], "pymdownx.snippets"]})
+
+
+TEMPLATE_PROBE = r"""
+import json, sys
+from pathlib import Path
+import jinja2
+from mdof.report import engine as engines, site
+
+engine = engines.named(sys.argv[1])
+tmp = Path(sys.argv[2])
+docs, config, hooks = tmp / "docs", tmp / "mkdocs.yml", tmp / "probe_hooks.py"
+docs.mkdir()
+pages = {"index": "# Home\n\nSee [the second](second.md) and [the third](third.md).\n",
+         "second": "# Second\n\n## Twice\n\nBack [home](index.md).\n",
+         "third": "# Third\n\nA page of its own.\n", "opaque": "# Opaque\n\nIts context holds an object.\n"}
+def write(name, text):
+    for lang in ("es", "en"):
+        (docs / f"{name}.{lang}.md").write_text(text.replace("# ", f"# {lang} ", 1))
+for name, text in pages.items():
+    write(name, text)
+# a value of a page's context that the key cannot read as data: that page is rendered every time
+hooks.write_text("def on_page_context(context, page, config, nav):\n"
+                 "    if page.file.src_uri.startswith('opaque.'):\n        context['opaque'] = object()\n"
+                 "    return context\n")
+config.write_text("site_name: probe\ntheme: material\nuse_directory_urls: false\n"
+                  f"hooks:\n  - {hooks}\n"
+                  "plugins:\n  - search\n  - i18n:\n      docs_structure: suffix\n      languages:\n"
+                  "        - {locale: es, name: Español, default: true, build: true}\n"
+                  "        - {locale: en, name: English, build: true}\n")
+rendered = []
+real = jinja2.Template.render
+def counted(self, context=None, *args, **kwargs):
+    page = context.get("page") if isinstance(context, dict) else None
+    if page is not None:
+        rendered.append(page.url)
+    return real(self, context, *args, **kwargs)
+jinja2.Template.render = counted
+
+def built(name):
+    rendered.clear()
+    out = tmp / "site"  # one folder, as the preview's builder (its temporary folder is named by its process)
+    with engine.log() as warnings:
+        site.run_engine(site.load_config(config, docs, out, True, engine=engine), engine)
+    files = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*.html"))}
+    return {"rendered": sorted(rendered), "warned": len(warnings), "pages": files}
+
+def cold(name):
+    engines.RenderedTemplates.kept = {}
+    return built(name)
+
+first, again = built("first"), built("again")
+write("third", "# Third\n\nA page of its own, edited.\n")  # its text: its navigation title stays
+text = built("text")
+text_cold = cold("text-cold")
+write("second", "# Second, renamed\n\n## Twice\n\nBack [home](index.md).\n")  # a title of the navigation
+renamed = built("renamed")
+renamed_cold = cold("renamed-cold")
+print(json.dumps({"first": first["rendered"], "again": again["rendered"], "text": text["rendered"],
+                  "renamed": renamed["rendered"], "warned": [r["warned"] for r in (first, again, text, renamed)],
+                  "same_again": again["pages"] == first["pages"], "same_text": text["pages"] == text_cold["pages"],
+                  "same_renamed": renamed["pages"] == renamed_cold["pages"],
+                  "changed": [sorted(k for k in b["pages"] if b["pages"][k] != a["pages"].get(k))
+                              for a, b in ((first, text), (text, renamed))]}))
+"""
+
+
+@pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
+def test_the_build_server_renders_again_only_the_pages_whose_template_context_changed(name, tmp_path):
+    """The theme's template is rendered again for a page only when what it is rendered from
+    changed (mdof.report.engine.RenderedTemplates, with both languages of the i18n plugin): an
+    edit of a page's text renders that page alone (in its language), an edit of a title every
+    page (each page's navigation shows it), a page whose context holds a value the key cannot
+    read is rendered every time, and every build gives a cold build's bytes."""
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-c", TEMPLATE_PROBE, name, str(tmp_path)], capture_output=True,
+                            text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    every = sorted(f"{lang}{name}.html" for lang in ("", "en/") for name in ("index", "second", "third", "opaque"))
+    assert seen["first"] == every
+    assert seen["again"] == ["en/opaque.html", "opaque.html"]  # its context cannot be read: rendered again
+    assert seen["text"] == ["en/opaque.html", "en/third.html", "opaque.html", "third.html"]
+    assert seen["renamed"] == every  # the title is in every page's navigation (and the neighbours' links)
+    assert seen["same_again"] and seen["same_text"] and seen["same_renamed"]
+    assert seen["changed"][0] == ["en/third.html", "third.html"]
+    assert set(every) <= set(seen["changed"][1])  # every page (and the 404 page) shows the new title
+    assert seen["warned"] == [0, 0, 0, 0]
