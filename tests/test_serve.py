@@ -637,3 +637,73 @@ def test_the_build_server_renders_again_only_the_pages_whose_template_context_ch
     assert seen["changed"][0] == ["en/third.html", "third.html"]
     assert set(every) <= set(seen["changed"][1])  # every page (and the 404 page) shows the new title
     assert seen["warned"] == [0, 0, 0, 0]
+
+
+WARM_PROBE = r"""
+import json, sys
+from pathlib import Path
+from mdof.report import build, serve, engine as engines
+
+root, tmp, warm = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3] == "warm"
+extra = ["--sources", str(tmp / "sources"), "--docs", str(tmp / "docs"), "--config", sys.argv[4],
+         "--site", str(tmp / "site"), "--build", str(tmp / "build"), "--figures", str(tmp / "figures")]
+Page = engines.named().module("structure.pages").Page
+converted, warmed = [], []
+real = Page.render
+def counted(self, config, files):
+    converted.append(self.file.src_uri)
+    return real(self, config, files)
+Page.render = counted
+real_warm = build.warm_engine
+build.warm_engine = lambda args: warmed.append(real_warm(args) if warm else None)
+
+class Conn:  # the supervisor's side of the pipe: two builds, the page edited between them
+    def __init__(self):
+        self.asks, self.sent = ["build", "build"], []
+    def recv(self):
+        if not self.asks:
+            raise EOFError
+        if len(self.asks) == 1:
+            page = tmp / "docs" / "index.es.md"
+            page.write_text(page.read_text(encoding="utf-8").replace("Introducción", "Introducción editada"),
+                            encoding="utf-8")
+            converted.clear()
+        return self.asks.pop(0)
+    def send(self, message):
+        self.sent.append(message)
+
+conn = Conn()
+serve.build_server(conn, str(root), extra, 0, serve.engine_digest())
+print(json.dumps({"answers": conn.sent[1:], "warmed": warmed, "converted": sorted(converted)}))
+"""
+
+
+@pytest.mark.parametrize("warm", ["warm", "cold"])
+def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_changed(warm, tmp_path):
+    """make serve after make report: the build server's first build finds nothing changed and
+    runs no engine, so its stores are empty; it then builds the staged pages once, its output
+    discarded (build.warm_engine), and the first edit converts only the page it changed and the
+    print page that holds it (cold, it converts every page) and gives a cold build's bytes, site/ untouched by the warming."""
+    import subprocess
+    import sys
+
+    for name in ("sources", "docs"):
+        shutil.copytree(FIXTURES / name, tmp_path / name)
+    made = run_builder(tmp_path, tmp_path / "sources", docs=tmp_path / "docs")
+    assert made.returncode == 0, made.stderr
+    before = tree(tmp_path / "site")
+    result = subprocess.run([sys.executable, "-c", WARM_PROBE, str(ROOT), str(tmp_path), warm,
+                             str(FIXTURES / "mkdocs.yml")], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    assert seen["answers"] == [0, 0]
+    assert seen["warmed"] == ([True] if warm == "warm" else [None])  # after the first build only
+    if warm == "warm":  # the edited page and, part by part, the print page of its language
+        assert set(seen["converted"]) == {"index.es.md", "print.es.md"}
+    else:
+        assert {"index.en.md", "index.es.md", "print.en.md"} <= set(seen["converted"])
+    cold = run_builder(tmp_path / "cold", tmp_path / "sources", docs=tmp_path / "docs")
+    assert cold.returncode == 0, cold.stderr
+    after = tree(tmp_path / "site")
+    assert after == tree(tmp_path / "cold" / "site") and after != before
+    assert not [p.name for p in (tmp_path / "build").iterdir() if p.name.startswith(".site.tmp")]

@@ -110,11 +110,7 @@ def build_report(args: argparse.Namespace) -> None:
     if not config_path.is_file():
         raise BuildError(f"--config {rel(config_path)} does not exist")
     staged = build / "docs"
-    # Build next to the cache when it is on the same file system as site/ (renames stay atomic
-    # and an interrupted build leaves nothing beside site/); otherwise beside site/.
-    site_dir.parent.mkdir(parents=True, exist_ok=True)
-    same_fs = os.stat(build).st_dev == os.stat(site_dir.parent).st_dev
-    tmp = (build if same_fs else site_dir.parent) / f".{site_dir.name}.tmp-{os.getpid()}"
+    tmp = scratch_site(build, site_dir)
 
     # The systems first: a model file discovery cannot take stops the build before it writes.
     common = cache.dependencies_digest(sources_dir, args.root)
@@ -225,6 +221,50 @@ def build_report(args: argparse.Namespace) -> None:
     count = len(site.page_files(staged))
     say(f"{engine.name} took {time.monotonic() - t0:.1f} s")
     say(f"{rel(site_dir)} updated: {count} pages in each of {', '.join(LANGUAGES)}; done in {time.monotonic() - started:.1f} s")
+
+
+def scratch_site(build: Path, site_dir: Path) -> Path:
+    """The folder the site engine builds into, swapped for ``site_dir`` after the build: next to
+    the cache when it is on the same file system as ``site/`` (renames stay atomic and an
+    interrupted build leaves nothing beside ``site/``), otherwise beside ``site/``; named by the
+    process (the pages' places in it are the same at every build of a long-lived builder)."""
+    site_dir.parent.mkdir(parents=True, exist_ok=True)
+    same_fs = os.stat(build).st_dev == os.stat(site_dir.parent).st_dev
+    return (build if same_fs else site_dir.parent) / f".{site_dir.name}.tmp-{os.getpid()}"
+
+
+def warm_engine(args: argparse.Namespace) -> bool:
+    """The site engine's build of the staged ``build/docs`` as the last build left it, into the
+    scratch folder, its output discarded: for a long-lived builder (``make serve``) whose first
+    build found nothing changed, so that the pages its engine converts, indexes and renders are
+    in its stores (:mod:`mdof.report.engine`) before the first edit, which then converts and
+    renders only what the edit changed. ``site/`` and the stamps are left as they are; whether it
+    ran (not without a staged folder, nor when the build folder is busy; a failure says nothing:
+    the next build says it)."""
+    engine = engines.named(args.engine)
+    build, site_dir = args.build.resolve(), args.site.resolve()
+    staged, sources_dir = build / "docs", args.sources.resolve()
+    if not staged.is_dir() or not args.config.resolve().is_file():
+        return False
+    try:
+        with site.locked(build):
+            common = cache.dependencies_digest(sources_dir, args.root)
+            found = systems.discover(sources_dir, args.docs.resolve(), cache.ParsedSources(build / "cache" / cache.PARSED, common))
+            navs = systems.navigation(found, set(site.page_files(staged)))
+            tmp = scratch_site(build, site_dir)
+            shutil.rmtree(tmp, ignore_errors=True)
+            try:
+                import contextlib
+                import io
+
+                with contextlib.redirect_stderr(io.StringIO()):  # its warnings are the next build's to say
+                    site.run_engine(site.load_config(args.config.resolve(), staged, tmp, args.strict, navs=navs,
+                                                     engine=engine), engine)
+            finally:
+                shutil.rmtree(tmp, ignore_errors=True)
+    except BuildError:
+        return False
+    return True
 
 
 def parse_args(argv: list[str] | None = None, root: Path | None = None) -> argparse.Namespace:

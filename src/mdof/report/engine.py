@@ -145,7 +145,9 @@ class Engine:
     def build(self, config: Any) -> None:
         """The engine's build of a loaded configuration, in this process (every language: the
         i18n plugin builds the others from within it), with :func:`theme_listed_once`."""
+        global builds
         build = self.module("commands.build").build
+        builds += 1
         with theme_listed_once(config.theme), rendered_once(self.module("structure.pages").Page, self.loggers), \
                 indexed_once(_search_index()):
             build(config)
@@ -951,6 +953,8 @@ ENGINES: dict[str, Engine] = {
 }
 
 _active: Engine | None = None
+#: The engine's builds started in this process (the live preview warms a builder that has none).
+builds = 0
 
 
 def named(name: str | None = None) -> Engine:

@@ -338,6 +338,7 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))  # stop the kernels on the way out
     os.chdir(root)
     from mdof.report import build, execute
+    from mdof.report import engine as engines
 
     args = build.parse_args(extra, Path(root))
     problem = build.missing_tools(args.engine)
@@ -356,6 +357,8 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
                 return
             conn.send(build.run(args))
             pool.refill()  # the next edit finds its kernels ready
+            if engines.builds == 0:  # the first build found nothing changed: its engine's stores are empty
+                build.warm_engine(args)  # after the answer, while the first page is shown
     except (EOFError, KeyboardInterrupt, SystemExit):
         pass
     finally:
