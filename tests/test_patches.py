@@ -24,7 +24,10 @@ has what the patch relies on, or when the patch's effect is no longer seen.
 * a page made of closed parts (the print pages) converted part by part, each part kept
   (:func:`mdof.report.engine.by_parts`: the engine's ``Page.render`` of each part, and
   Python-Markdown's ``toc`` extension given the page's ids and outline), installed with
-  :func:`mdof.report.engine.rendered_once` by the engine's build.
+  :func:`mdof.report.engine.rendered_once` by the engine's build;
+* the files of each language made once per process from what the i18n plugin reads of each
+  (mkdocs-static-i18n's ``suffix.create_i18n_file``, :func:`mdof.report.engine.localized_once`),
+  installed by the engine's build.
 """
 
 from __future__ import annotations
@@ -592,3 +595,79 @@ def test_a_page_of_parts_is_converted_part_by_part_as_the_whole_is(name, tmp_pat
     assert seen["ids"] == ["equations_1", "equations_2", "equations_3", "results_3"]
     assert seen["warned"] == [0, 0, 0]
     assert seen["compiled"][0] > 0 and seen["compiled"][1:] == [0, 0]
+
+
+I18N_PROBE = r"""
+import ast, inspect, json, sys, textwrap
+from pathlib import Path
+from mdof.report import engine as engines, site
+
+engine = engines.named(sys.argv[1]).activate()
+tmp = Path(sys.argv[2])
+suffix = engines._i18n_suffix()
+real = suffix.create_i18n_file
+# what the plugin reads of the file it is given: the fields it makes the new file from, before the
+# name is the new file's
+function = ast.parse(textwrap.dedent(inspect.getsource(real))).body[0]
+given = function.args.args[0].arg
+read, rebound = set(), False
+for statement in function.body:
+    for node in ast.walk(statement):
+        if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id == given:
+            read.add(node.attr)
+    if isinstance(statement, ast.Assign) and any(isinstance(t, ast.Name) and t.id == given for t in statement.targets):
+        rebound = True
+        break
+relies = {"reads": sorted(read) == sorted(engines.FILE_READ), "rebound": rebound,
+          "arguments": [a.arg for a in function.args.args][1:] == ["current_language", "default_language",
+                                                                   "all_languages", "config"],
+          "alternates": "file.alternates = {current_language: file}" in inspect.getsource(real)}
+made = []
+def counted(*args, **kwargs):
+    made.append(args[0].src_uri)
+    return real(*args, **kwargs)
+suffix.create_i18n_file = counted
+
+docs, config = tmp / "docs", tmp / "mkdocs.yml"
+(docs / "img").mkdir(parents=True)
+for lang in ("es", "en"):
+    (docs / f"index.{lang}.md").write_text(f"# {lang}\n\n![a figure](img/figure.png)\n\n[the other](other.md)\n")
+    (docs / f"other.{lang}.md").write_text(f"# other {lang}\n")
+(docs / "img" / "figure.png").write_bytes(b"PNG figure")
+(docs / "img" / "figure.en.png").write_bytes(b"PNG figure in English")
+config.write_text("site_name: probe\ntheme: material\nuse_directory_urls: false\n"
+                  "plugins:\n  - i18n:\n      docs_structure: suffix\n      languages:\n"
+                  "        - {locale: es, name: Español, default: true, build: true}\n"
+                  "        - {locale: en, name: English, build: true}\n")
+
+def built():
+    made.clear()
+    out = tmp / "site"
+    site.run_engine(site.load_config(config, docs, out, True, engine=engine), engine)
+    return len(made), {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
+
+(first, first_site), (again, again_site) = built(), built()
+engines.LocalizedFiles.kept = {}
+cold, cold_site = built()
+print(json.dumps({"relies": relies, "made": [first, again, cold], "same": again_site == first_site == cold_site,
+                  "restored": suffix.create_i18n_file is counted, "english": again_site.get("en/img/figure.png", b"").decode()}))
+"""
+
+
+@pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
+def test_the_files_of_each_language_made_once_rely_on_what_the_i18n_plugin_has(name, tmp_path):
+    """mkdocs-static-i18n makes a file of each language for every file of the site at every
+    build (mdof.report.engine.localized_once): the pinned plugin reads of the file it is given
+    only engine.FILE_READ, before the name is the new file's, and lists the new file among its
+    own alternates; a second build of the process makes none (each made again from the fields
+    kept), and every build gives the same bytes as a build of a process that kept none, a
+    figure of its own for a language included."""
+    result = subprocess.run([sys.executable, "-c", I18N_PROBE, name, str(tmp_path)], capture_output=True, text=True,
+                            cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    assert all(seen["relies"].values()), seen["relies"]
+    first, again, cold = seen["made"]
+    assert first >= 10 and again == 0 and cold == first
+    assert seen["same"] and seen["restored"]
+    assert seen["english"] == "PNG figure in English"  # the English build's own figure

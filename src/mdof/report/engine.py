@@ -26,7 +26,8 @@ what it is rendered from did not change (:class:`RenderedTemplates`); :func:`ren
 surroundings did not change since the last build of the process is not converted again, a page
 made of closed parts (the print pages) is converted part by part and only its changed parts
 again (:func:`by_parts`), nor, :func:`indexed_once`, is a page parsed again for the search index,
-which the live preview's long-lived builder gains from); their tests check that the pinned
+nor, :func:`localized_once`, a file of each language made again by the i18n plugin, which the
+live preview's long-lived builder gains from); their tests check that the pinned
 engine, theme, Python-Markdown and Jinja still have what the patches rely on.
 """
 
@@ -149,7 +150,7 @@ class Engine:
         build = self.module("commands.build").build
         builds += 1
         with theme_listed_once(config.theme), rendered_once(self.module("structure.pages").Page, self.loggers), \
-                indexed_once(_search_index()):
+                indexed_once(_search_index()), localized_once(_i18n_suffix()):
             build(config)
 
 
@@ -944,6 +945,84 @@ def indexed_once(index_class: Any) -> Iterator[bool]:
     finally:
         index_class.add_entry_from_context = add
         IndexedPages.kept = used
+
+
+def _i18n_suffix() -> Any:
+    """mkdocs-static-i18n's module for pages named by a suffix (``page.<lang>.md``), or ``None``."""
+    try:
+        return importlib.import_module("mkdocs_static_i18n.suffix")
+    except ImportError:
+        return None
+
+
+class LocalizedFiles:
+    """The files the i18n plugin made for a language's build, kept for the process by what they
+    were made from.
+
+    mkdocs-static-i18n makes, at every build and for every language, a new file for each file of
+    the site (``suffix.create_i18n_file``: a copy of the engine's ``File`` with the language's
+    place, URL, locale and alternates), some 400 of them (MathJax's fonts among them) for each
+    language of this site, with a dozen ``pathlib`` operations each. What it makes is a function
+    of what it reads of the file it is given (:data:`FILE_READ`: it makes the new file from
+    them before anything else), the configuration's ``docs_dir``, ``site_dir`` and
+    ``use_directory_urls``, and the languages (current, default, all); a file made from the same
+    is made again from the fields it had (:func:`localized_once`), its alternates listing
+    itself, as the plugin's do. A file it made with a field that is not a plain value is not
+    kept."""
+
+    kept: dict[tuple, tuple[type, dict[str, Any], str]] = {}
+
+
+#: What ``create_i18n_file`` reads of the file it is given (the test of the patch checks it in
+#: the pinned plugin's code).
+FILE_READ = ("src_path", "dest_path", "dest_uri", "inclusion")
+
+
+def _plain_fields(fields: dict[str, Any]) -> tuple | None:
+    """A file's fields (``vars``), sorted, when they are all plain values (strings, numbers, an
+    enum), else ``None``."""
+    import enum
+
+    if not all(type(v) in _PLAIN or isinstance(v, enum.Enum) for v in fields.values()):
+        return None
+    return tuple(sorted(fields.items()))
+
+
+@contextlib.contextmanager
+def localized_once(module: Any) -> Iterator[bool]:
+    """A block within which ``module.create_i18n_file`` (mkdocs-static-i18n's ``suffix``) gives,
+    for a file and configuration it made one from in this process, a new file with the fields it
+    made then (:class:`LocalizedFiles`); put back after the block; yields whether it was
+    installed (not for ``None``, nor twice)."""
+    if module is None or getattr(getattr(module, "create_i18n_file", None), "_localized_once", False):
+        yield False
+        return
+    create = module.create_i18n_file
+
+    def create_once(file: Any, current_language: str, default_language: str, all_languages: Any, config: Any) -> Any:
+        key = (type(file), *(getattr(file, name) for name in FILE_READ), current_language, default_language,
+               tuple(all_languages), config.docs_dir, config.site_dir, config.use_directory_urls)
+        kept = LocalizedFiles.kept.get(key)
+        if kept is not None:
+            kind, fields, language = kept
+            made = kind.__new__(kind)
+            vars(made).update(fields)
+            made.alternates = {language: made}
+            return made
+        made = create(file, current_language, default_language, all_languages, config)
+        alternates = vars(made).get("alternates")
+        if type(alternates) is dict and len(alternates) == 1 and alternates.get(current_language) is made:
+            fields = {k: v for k, v in vars(made).items() if k != "alternates"}
+            if _plain_fields(fields) is not None:
+                LocalizedFiles.kept[key] = (type(made), fields, current_language)
+        return made
+
+    create_once._localized_once = True
+    module.create_i18n_file = create_once
+    try:
+        yield True
+    finally:
+        module.create_i18n_file = create
 
 
 #: The engines, by the name the switch takes.
