@@ -562,16 +562,28 @@ docs, config, hooks = tmp / "docs", tmp / "mkdocs.yml", tmp / "probe_hooks.py"
 docs.mkdir()
 pages = {"index": "# Home\n\nSee [the second](second.md) and [the third](third.md).\n",
          "second": "# Second\n\n## Twice\n\nBack [home](index.md).\n",
-         "third": "# Third\n\nA page of its own.\n", "opaque": "# Opaque\n\nIts context holds an object.\n"}
+         "third": "# Third\n\nA page of its own.\n", "opaque": "# Opaque\n\nIts context holds an object.\n",
+         "noisy": "# Noisy\n\nIts render says something.\n"}
 def write(name, text):
     for lang in ("es", "en"):
         (docs / f"{name}.{lang}.md").write_text(text.replace("# ", f"# {lang} ", 1))
 for name, text in pages.items():
     write(name, text)
-# a value of a page's context that the key cannot read as data: that page is rendered every time
-hooks.write_text("def on_page_context(context, page, config, nav):\n"
+# a value of a page's context that the key cannot read as data, and a render that says
+# something (the theme's url filter logs for one page): those pages are rendered every time
+hooks.write_text("import logging\nimport jinja2\n"
+                 "def on_page_context(context, page, config, nav):\n"
                  "    if page.file.src_uri.startswith('opaque.'):\n        context['opaque'] = object()\n"
-                 "    return context\n")
+                 "    return context\n"
+                 "def on_env(env, config, files):\n"
+                 "    url = env.filters['url']\n"
+                 "    @jinja2.pass_context\n"
+                 "    def noisy_url(context, value):\n"
+                 "        if context['page'] is not None and context['page'].file.src_uri.startswith('noisy.'):\n"
+                 "            logging.getLogger('mkdocs.plugins.probe').warning('a word from the template')\n"
+                 "        return url(context, value)\n"
+                 "    env.filters['url'] = noisy_url\n"
+                 "    return env\n")
 config.write_text("site_name: probe\ntheme: material\nuse_directory_urls: false\n"
                   f"hooks:\n  - {hooks}\n"
                   "plugins:\n  - search\n  - i18n:\n      docs_structure: suffix\n      languages:\n"
@@ -590,7 +602,7 @@ def built(name):
     rendered.clear()
     out = tmp / "site"  # one folder, as the preview's builder (its temporary folder is named by its process)
     with engine.log() as warnings:
-        site.run_engine(site.load_config(config, docs, out, True, engine=engine), engine)
+        site.run_engine(site.load_config(config, docs, out, False, engine=engine), engine)  # the warnings counted
     files = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*.html"))}
     return {"rendered": sorted(rendered), "warned": len(warnings), "pages": files}
 
@@ -620,7 +632,8 @@ def test_the_build_server_renders_again_only_the_pages_whose_template_context_ch
     changed (mdof.report.engine.RenderedTemplates, with both languages of the i18n plugin): an
     edit of a page's text renders that page alone (in its language), an edit of a title every
     page (each page's navigation shows it), a page whose context holds a value the key cannot
-    read is rendered every time, and every build gives a cold build's bytes."""
+    read, or whose render said something, is rendered every time, and every build gives a cold
+    build's bytes."""
     import subprocess
     import sys
 
@@ -628,15 +641,18 @@ def test_the_build_server_renders_again_only_the_pages_whose_template_context_ch
                             text=True, cwd=ROOT, timeout=300)
     assert result.returncode == 0, result.stderr
     seen = json.loads(result.stdout.splitlines()[-1])
-    every = sorted(f"{lang}{name}.html" for lang in ("", "en/") for name in ("index", "second", "third", "opaque"))
+    every = sorted(f"{lang}{name}.html" for lang in ("", "en/")
+                   for name in ("index", "second", "third", "opaque", "noisy"))
     assert seen["first"] == every
-    assert seen["again"] == ["en/opaque.html", "opaque.html"]  # its context cannot be read: rendered again
-    assert seen["text"] == ["en/opaque.html", "en/third.html", "opaque.html", "third.html"]
+    # its context cannot be read, its render said something: rendered again
+    assert seen["again"] == ["en/noisy.html", "en/opaque.html", "noisy.html", "opaque.html"]
+    assert seen["text"] == ["en/noisy.html", "en/opaque.html", "en/third.html", "noisy.html", "opaque.html", "third.html"]
     assert seen["renamed"] == every  # the title is in every page's navigation (and the neighbours' links)
     assert seen["same_again"] and seen["same_text"] and seen["same_renamed"]
     assert seen["changed"][0] == ["en/third.html", "third.html"]
     assert set(every) <= set(seen["changed"][1])  # every page (and the 404 page) shows the new title
-    assert seen["warned"] == [0, 0, 0, 0]
+    warned = seen["warned"]  # the noisy page's render, in each language, at every build
+    assert warned[0] > 0 and warned == [warned[0]] * 4
 
 
 WARM_PROBE = r"""

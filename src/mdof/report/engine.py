@@ -411,9 +411,16 @@ def _context_key(template: Any, env: Any, context: dict) -> str:
     return digest.hash.hexdigest()
 
 
+def _engine_loggers() -> dict:
+    """The loggers a template's render could speak through (the root's, and either engine's,
+    whose plugins' loggers are its children), for :func:`heard`."""
+    return {id(lg): lg for lg in (logging.getLogger(), logging.getLogger("mkdocs"), logging.getLogger("properdocs"))}
+
+
 def _rendered_page(template: Any, env: Any, used: dict[str, str]) -> Any:
     """``template.render`` that gives, for a page's context, the output :class:`RenderedTemplates`
-    holds under its key (:func:`_context_key`), and keeps the new ones in ``used``."""
+    holds under its key (:func:`_context_key`), and keeps the new ones in ``used`` (not one whose
+    render said anything: a warning, which strict mode turns into a failure, is said again)."""
     render = template.render
 
     def render_once(*args: Any, **kwargs: Any) -> str:
@@ -428,7 +435,10 @@ def _rendered_page(template: Any, env: Any, used: dict[str, str]) -> Any:
         if output is None:
             output = used.get(name)
         if output is None:
-            output = render(context)
+            with heard(_engine_loggers()) as said:
+                output = render(context)
+            if said:  # a render that said anything says it again at the next build
+                return output
         used[name] = output
         return output
 
