@@ -355,9 +355,10 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
             if engine_digest() != digest:
                 conn.send("restart")
                 return
-            conn.send(build.run(args))
+            status = build.run(args)
+            conn.send(status)
             pool.refill()  # the next edit finds its kernels ready
-            if engines.builds == 0:  # the first build found nothing changed: its engine's stores are empty
+            if status == 0 and engines.builds == 0:  # the first build found nothing changed: its engine's stores are empty
                 build.warm_engine(args)  # after the answer, while the first page is shown
     except (EOFError, KeyboardInterrupt, SystemExit):
         pass
