@@ -548,3 +548,178 @@ def test_a_page_is_converted_at_every_build_when_an_extension_reads_other_files(
     config = ENGINES["mkdocs"].load_config(str(tmp_path / "mkdocs.yml"))
     assert _pure(config), config["markdown_extensions"]
     assert not _pure({"markdown_extensions": [*config["markdown_extensions"], "pymdownx.snippets"]})
+
+
+TEMPLATE_PROBE = r"""
+import json, sys
+from pathlib import Path
+import jinja2
+from mdof.report import engine as engines, site
+
+engine = engines.named(sys.argv[1])
+tmp = Path(sys.argv[2])
+docs, config, hooks = tmp / "docs", tmp / "mkdocs.yml", tmp / "probe_hooks.py"
+docs.mkdir()
+pages = {"index": "# Home\n\nSee [the second](second.md) and [the third](third.md).\n",
+         "second": "# Second\n\n## Twice\n\nBack [home](index.md).\n",
+         "third": "# Third\n\nA page of its own.\n", "opaque": "# Opaque\n\nIts context holds an object.\n",
+         "noisy": "# Noisy\n\nIts render says something.\n"}
+def write(name, text):
+    for lang in ("es", "en"):
+        (docs / f"{name}.{lang}.md").write_text(text.replace("# ", f"# {lang} ", 1))
+for name, text in pages.items():
+    write(name, text)
+# a value of a page's context that the key cannot read as data, and a render that says
+# something (the theme's url filter logs for one page): those pages are rendered every time
+hooks.write_text("import logging\nimport jinja2\n"
+                 "def on_page_context(context, page, config, nav):\n"
+                 "    if page.file.src_uri.startswith('opaque.'):\n        context['opaque'] = object()\n"
+                 "    return context\n"
+                 "def on_env(env, config, files):\n"
+                 "    url = env.filters['url']\n"
+                 "    @jinja2.pass_context\n"
+                 "    def noisy_url(context, value):\n"
+                 "        if context['page'] is not None and context['page'].file.src_uri.startswith('noisy.'):\n"
+                 "            logging.getLogger('mkdocs.plugins.probe').warning('a word from the template')\n"
+                 "        return url(context, value)\n"
+                 "    env.filters['url'] = noisy_url\n"
+                 "    return env\n")
+config.write_text("site_name: probe\ntheme: material\nuse_directory_urls: false\n"
+                  f"hooks:\n  - {hooks}\n"
+                  "plugins:\n  - search\n  - i18n:\n      docs_structure: suffix\n      languages:\n"
+                  "        - {locale: es, name: Español, default: true, build: true}\n"
+                  "        - {locale: en, name: English, build: true}\n")
+rendered = []
+real = jinja2.Template.render
+def counted(self, context=None, *args, **kwargs):
+    page = context.get("page") if isinstance(context, dict) else None
+    if page is not None:
+        rendered.append(page.url)
+    return real(self, context, *args, **kwargs)
+jinja2.Template.render = counted
+
+def built(name):
+    rendered.clear()
+    out = tmp / "site"  # one folder, as the preview's builder (its temporary folder is named by its process)
+    with engine.log() as warnings:
+        site.run_engine(site.load_config(config, docs, out, False, engine=engine), engine)  # the warnings counted
+    files = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*.html"))}
+    return {"rendered": sorted(rendered), "warned": len(warnings), "pages": files}
+
+def cold(name):
+    engines.RenderedTemplates.kept = {}
+    return built(name)
+
+first, again = built("first"), built("again")
+write("third", "# Third\n\nA page of its own, edited.\n")  # its text: its navigation title stays
+text = built("text")
+text_cold = cold("text-cold")
+write("second", "# Second, renamed\n\n## Twice\n\nBack [home](index.md).\n")  # a title of the navigation
+renamed = built("renamed")
+renamed_cold = cold("renamed-cold")
+print(json.dumps({"first": first["rendered"], "again": again["rendered"], "text": text["rendered"],
+                  "renamed": renamed["rendered"], "warned": [r["warned"] for r in (first, again, text, renamed)],
+                  "same_again": again["pages"] == first["pages"], "same_text": text["pages"] == text_cold["pages"],
+                  "same_renamed": renamed["pages"] == renamed_cold["pages"],
+                  "changed": [sorted(k for k in b["pages"] if b["pages"][k] != a["pages"].get(k))
+                              for a, b in ((first, text), (text, renamed))]}))
+"""
+
+
+@pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
+def test_the_build_server_renders_again_only_the_pages_whose_template_context_changed(name, tmp_path):
+    """The theme's template is rendered again for a page only when what it is rendered from
+    changed (mdof.report.engine.RenderedTemplates, with both languages of the i18n plugin): an
+    edit of a page's text renders that page alone (in its language), an edit of a title every
+    page (each page's navigation shows it), a page whose context holds a value the key cannot
+    read, or whose render said something, is rendered every time, and every build gives a cold
+    build's bytes."""
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-c", TEMPLATE_PROBE, name, str(tmp_path)], capture_output=True,
+                            text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    every = sorted(f"{lang}{name}.html" for lang in ("", "en/")
+                   for name in ("index", "second", "third", "opaque", "noisy"))
+    assert seen["first"] == every
+    # its context cannot be read, its render said something: rendered again
+    assert seen["again"] == ["en/noisy.html", "en/opaque.html", "noisy.html", "opaque.html"]
+    assert seen["text"] == ["en/noisy.html", "en/opaque.html", "en/third.html", "noisy.html", "opaque.html", "third.html"]
+    assert seen["renamed"] == every  # the title is in every page's navigation (and the neighbours' links)
+    assert seen["same_again"] and seen["same_text"] and seen["same_renamed"]
+    assert seen["changed"][0] == ["en/third.html", "third.html"]
+    assert set(every) <= set(seen["changed"][1])  # every page (and the 404 page) shows the new title
+    warned = seen["warned"]  # the noisy page's render, in each language, at every build
+    assert warned[0] > 0 and warned == [warned[0]] * 4
+
+
+WARM_PROBE = r"""
+import json, sys
+from pathlib import Path
+from mdof.report import build, serve, engine as engines
+
+root, tmp, warm = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3] == "warm"
+extra = ["--sources", str(tmp / "sources"), "--docs", str(tmp / "docs"), "--config", sys.argv[4],
+         "--site", str(tmp / "site"), "--build", str(tmp / "build"), "--figures", str(tmp / "figures")]
+Page = engines.named().module("structure.pages").Page
+converted, warmed = [], []
+real = Page.render
+def counted(self, config, files):
+    converted.append(self.file.src_uri)
+    return real(self, config, files)
+Page.render = counted
+real_warm = build.warm_engine
+build.warm_engine = lambda args: warmed.append(real_warm(args) if warm else None)
+
+class Conn:  # the supervisor's side of the pipe: two builds, the page edited between them
+    def __init__(self):
+        self.asks, self.sent = ["build", "build"], []
+    def recv(self):
+        if not self.asks:
+            raise EOFError
+        if len(self.asks) == 1:
+            page = tmp / "docs" / "index.es.md"
+            page.write_text(page.read_text(encoding="utf-8").replace("Introducción", "Introducción editada"),
+                            encoding="utf-8")
+            converted.clear()
+        return self.asks.pop(0)
+    def send(self, message):
+        self.sent.append(message)
+
+conn = Conn()
+serve.build_server(conn, str(root), extra, 0, serve.engine_digest())
+print(json.dumps({"answers": conn.sent[1:], "warmed": warmed, "converted": sorted(converted)}))
+"""
+
+
+@pytest.mark.parametrize("warm", ["warm", "cold"])
+def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_changed(warm, tmp_path):
+    """make serve after make report: the build server's first build finds nothing changed and
+    runs no engine, so its stores are empty; it then builds the staged pages once, its output
+    discarded (build.warm_engine), and the first edit converts only the page it changed and the
+    print page that holds it (cold, it converts every page) and gives a cold build's bytes, site/ untouched by the warming."""
+    import subprocess
+    import sys
+
+    for name in ("sources", "docs"):
+        shutil.copytree(FIXTURES / name, tmp_path / name)
+    made = run_builder(tmp_path, tmp_path / "sources", docs=tmp_path / "docs")
+    assert made.returncode == 0, made.stderr
+    before = tree(tmp_path / "site")
+    result = subprocess.run([sys.executable, "-c", WARM_PROBE, str(ROOT), str(tmp_path), warm,
+                             str(FIXTURES / "mkdocs.yml")], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    assert seen["answers"] == [0, 0]
+    assert seen["warmed"] == ([True] if warm == "warm" else [None])  # after the first build only
+    if warm == "warm":  # the edited page and, part by part, the print page of its language
+        assert set(seen["converted"]) == {"index.es.md", "print.es.md"}
+    else:
+        assert {"index.en.md", "index.es.md", "print.en.md"} <= set(seen["converted"])
+    cold = run_builder(tmp_path / "cold", tmp_path / "sources", docs=tmp_path / "docs")
+    assert cold.returncode == 0, cold.stderr
+    after = tree(tmp_path / "site")
+    assert after == tree(tmp_path / "cold" / "site") and after != before
+    assert not [p.name for p in (tmp_path / "build").iterdir() if p.name.startswith(".site.tmp")]

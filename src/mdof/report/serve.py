@@ -338,6 +338,7 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))  # stop the kernels on the way out
     os.chdir(root)
     from mdof.report import build, execute
+    from mdof.report import engine as engines
 
     args = build.parse_args(extra, Path(root))
     problem = build.missing_tools(args.engine)
@@ -354,8 +355,11 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
             if engine_digest() != digest:
                 conn.send("restart")
                 return
-            conn.send(build.run(args))
+            status = build.run(args)
+            conn.send(status)
             pool.refill()  # the next edit finds its kernels ready
+            if status == 0 and engines.builds == 0:  # the first build found nothing changed: its engine's stores are empty
+                build.warm_engine(args)  # after the answer, while the first page is shown
     except (EOFError, KeyboardInterrupt, SystemExit):
         pass
     finally:
