@@ -21,8 +21,7 @@ what the hooks take from it (:meth:`Engine.plugins`).
 
 A build of the engine installs, for its span only, what makes it faster without changing a
 byte (:func:`theme_listed_once`: the theme's files listed, and its templates compiled
-(:func:`compiled_templates`), once per process, and a page's template not rendered again when
-what it is rendered from did not change (:class:`RenderedTemplates`); :func:`rendered_once`: a page whose Markdown and
+(:func:`compiled_templates`), once per process; :func:`rendered_once`: a page whose Markdown and
 surroundings did not change since the last build of the process is not converted again, a page
 made of closed parts (the print pages) is converted part by part and only its changed parts
 again (:func:`by_parts`), nor, :func:`indexed_once`, is a page parsed again for the search index,
@@ -40,7 +39,6 @@ import logging
 import os
 import re
 import sys
-import types
 from dataclasses import dataclass
 from typing import Any, Iterator
 
@@ -173,11 +171,9 @@ class ThemeFiles:
 @contextlib.contextmanager
 def theme_listed_once(theme: Any) -> Iterator[bool]:
     """A block within which ``theme.get_env()`` gives environments whose listing of the theme's
-    files is :class:`ThemeFiles`'s, whose templates' code is :class:`CompiledTemplates`' and
-    whose templates give a page's output :class:`RenderedTemplates` holds under the same key
-    (the instance's ``get_env`` is replaced, and put back after the block; the pages rendered
-    or reused in the block are kept, the others dropped); yields whether it was installed (not
-    for a theme folder outside the environment, nor twice)."""
+    files is :class:`ThemeFiles`'s (the instance's ``get_env`` is replaced, and put back after
+    the block); yields whether it was installed (not for a theme folder outside the
+    environment, nor twice)."""
     prefix = os.path.realpath(sys.prefix)
     dirs = tuple(str(d) for d in theme.dirs)
     inside = all(os.path.realpath(d).startswith(prefix + os.sep) for d in dirs)
@@ -186,7 +182,6 @@ def theme_listed_once(theme: Any) -> Iterator[bool]:
         return
     key = (dirs, tuple(sorted(theme.static_templates)))
     get_env = theme.get_env
-    rendered: dict[str, str] = {}  # the pages rendered or reused in this build (RenderedTemplates)
 
     def get_env_listing_once():
         env = get_env()
@@ -202,15 +197,6 @@ def theme_listed_once(theme: Any) -> Iterator[bool]:
         env.list_templates = list_templates
         if env.bytecode_cache is None:
             env.bytecode_cache = compiled_templates(env)
-        get_template = env.get_template
-
-        def get_template_once(name, *args, **kwargs):
-            template = get_template(name, *args, **kwargs)
-            if "render" not in vars(template):  # Jinja keeps one template per name in an environment
-                template.render = _rendered_page(template, get_template.__self__, rendered)
-            return template
-
-        env.get_template = get_template_once
         return env
 
     theme.get_env = get_env_listing_once
@@ -218,231 +204,6 @@ def theme_listed_once(theme: Any) -> Iterator[bool]:
         yield True
     finally:
         del theme.get_env
-        RenderedTemplates.kept = rendered
-
-
-class RenderedTemplates:
-    """The pages' templates as the theme rendered them in this process, kept for the next build.
-
-    The theme renders its ``main.html`` for every page of every language at every build (the
-    navigation of every page, its outline, the header and footer: a tenth of the engine's step
-    of an edit in the live preview), though an edit changes a few pages and, unless it changed a
-    title, none of the others' navigation. A template's output is a function of the template
-    (the theme's files, which do not change while a process lives: :class:`ThemeFiles`), the
-    environment's settings, globals, filters and tests, and the context it is given, as the
-    engine's plugins left it (``on_page_context``): the page (its HTML, outline, title, meta,
-    place and its neighbours'), the navigation (every page's and section's title, place, meta
-    and whether it is the current one's), the pages' files, the configuration (the theme's
-    settings, every plugin's configuration, ``extra`` as the i18n plugin set it for the page:
-    the language's alternates) and the engine's other values. :func:`_context_key` is a digest
-    of all of it; what it cannot read as data (an object of a kind it does not know) makes the
-    page be rendered. Only the pages of the last build are kept (:func:`theme_listed_once`)."""
-
-    kept: dict[str, str] = {}
-
-
-class Unproven(Exception):
-    """A value of a template's context that :func:`_context_key` does not know how to read."""
-
-
-#: The plain values of a context, read as their ``repr``.
-_PLAIN = frozenset({str, int, float, bool, type(None), bytes})
-
-
-class _Digest:
-    """The digest of one template's context (:func:`_context_key`): the values are written in
-    the order met; an object met again is written as its number (the navigation is a graph)."""
-
-    def __init__(self, current: Any) -> None:
-        import hashlib
-
-        self.hash = hashlib.sha256()
-        self.seen: dict[int, int] = {}
-        self.held: list[Any] = []  # what the numbers of seen refer to, alive until the end
-        self.current = current
-
-    def put(self, text: str) -> None:
-        self.hash.update(text.encode("utf-8", "surrogatepass"))
-        self.hash.update(b"\x00")
-
-    def value(self, x: Any) -> None:
-        kind = type(x)
-        if kind in _PLAIN:
-            self.put(f"{kind.__name__}:{x!r}" if kind is not str or len(x) < 512 else f"str#{_text_digest(x)}")
-            return
-        if id(x) in self.seen:
-            self.put(f"@{self.seen[id(x)]}")
-            return
-        self.seen[id(x)] = len(self.seen)
-        self.held.append(x)
-        what = _KINDS.get(kind) or _KINDS.setdefault(kind, _kind(kind))
-        self.put(f"{kind.__module__}.{kind.__qualname__}")
-        if what == "sequence":
-            self.put(str(len(x)))
-            for item in x:
-                self.value(item)
-        elif what == "set":
-            if not all(type(item) in _PLAIN for item in x):
-                raise Unproven(kind.__qualname__)
-            self.value(sorted(x, key=repr))
-        elif what == "mapping":
-            items = list(x.items())
-            self.put(str(len(items)))
-            for k, v in items:
-                self.value(k)
-                self.value(v)
-        elif what == "Page":
-            self.page(x)
-        elif what == "Section":
-            for field in (x.title, x.active, x.children, x.parent):
-                self.value(field)
-        elif what == "Link":
-            for field in (x.title, x.url, x.active, x.parent):
-                self.value(field)
-        elif what == "Navigation":
-            for field in (x.items, x.pages, x.homepage):
-                self.value(field)
-        elif what == "AnchorLink":
-            for field in (x.title, x.id, x.level, x.children):
-                self.value(field)
-        elif what == "TableOfContents":
-            self.value(list(x))
-        elif what == "File":
-            self.file(x)
-        elif what == "Theme":
-            for field in (x.name, x.dirs, sorted(x.static_templates), dict(x.items()), x._custom_dir):
-                self.value(field)
-        elif what == "BasePlugin":  # a plugin, by its configuration (what a theme reads of it)
-            self.value(x.config)
-        elif what == "module":  # a hook: its code does not change while a process lives
-            self.put(f"{x.__name__}:{getattr(x, '__file__', None)}")
-        elif what in ("text", "date"):
-            self.put(repr(x) if what == "date" else str(x))
-        else:
-            raise Unproven(kind.__qualname__)
-
-    def page(self, page: Any) -> None:
-        """A page: all of it for the one the template renders; another by what shows it in the
-        navigation (its title, place, meta, neighbours and whether it is the current one's)."""
-        self.put("current" if page is self.current else "other")
-        fields = [page.title, page.url, page.file, page.meta, page.active, page.is_homepage, page.parent,
-                  page.previous_page, page.next_page, page.children, page.canonical_url, page.abs_url, page.edit_url,
-                  page.update_date]
-        if page is self.current:
-            fields += [page.content, page.toc, page.markdown, page._title_from_render]
-        for field in fields:
-            self.value(field)
-
-    def file(self, f: Any) -> None:
-        for field in (f.src_uri, f.dest_uri, f.url, f.name, f.abs_src_path, f.abs_dest_path, str(f.inclusion),
-                      getattr(f, "locale", None), getattr(f, "locale_alternate_of", None)):
-            self.value(field)
-        alternates = getattr(f, "alternates", None)  # the i18n plugin's: the same page in each language
-        self.value(None if alternates is None else {lang: (a.url, a.dest_uri) for lang, a in alternates.items()})
-
-
-#: What :class:`_Digest` reads of each kind of object, by the engine's class it is (either
-#: engine's module): a mapping by its items, a page, a section … by their fields.
-_ENGINE_KINDS = {("config.base", "Config"): "mapping", ("plugins", "PluginCollection"): "mapping",
-                 ("structure.pages", "Page"): "Page", ("structure.nav", "Section"): "Section",
-                 ("structure.nav", "Link"): "Link", ("structure.nav", "Navigation"): "Navigation",
-                 ("structure.toc", "AnchorLink"): "AnchorLink", ("structure.toc", "TableOfContents"): "TableOfContents",
-                 ("structure.files", "File"): "File", ("theme", "Theme"): "Theme", ("plugins", "BasePlugin"): "BasePlugin"}
-_KINDS: dict[type, str | None] = {}
-
-
-def _kind(kind: type) -> str | None:
-    """How :class:`_Digest` reads an object of class ``kind`` (``None``: it cannot)."""
-    import datetime
-
-    if kind in (list, tuple) or issubclass(kind, tuple) and hasattr(kind, "_fields") and kind.__dictoffset__ == 0:
-        return "sequence"  # a named tuple without attributes of its own is its items (dev_addr's)
-    if kind in (set, frozenset):
-        return "set"
-    if kind is dict:
-        return "mapping"
-    if issubclass(kind, (datetime.date, datetime.time, datetime.timedelta)):
-        return "date"
-    if issubclass(kind, types.ModuleType):
-        return "module"
-    if f"{kind.__module__}.{kind.__qualname__}" in ("babel.core.Locale", "mkdocs.localization.Locale",
-                                                     "properdocs.localization.Locale"):
-        return "text"
-    for base in kind.__mro__:
-        for engine in ("mkdocs", "properdocs"):
-            if base.__module__.startswith(engine + "."):
-                what = _ENGINE_KINDS.get((base.__module__[len(engine) + 1:], base.__name__))
-                if what is not None:
-                    return what
-    return None
-
-
-_TEXTS: dict[int, tuple[str, str]] = {}
-
-
-def _text_digest(text: str) -> str:
-    """The digest of a long text (a page's HTML), once per text object of the build."""
-    import hashlib
-
-    held = _TEXTS.get(id(text))
-    if held is None or held[0] is not text:
-        held = _TEXTS[id(text)] = (text, hashlib.sha256(text.encode("utf-8", "surrogatepass")).hexdigest())
-    return held[1]
-
-
-def _context_key(template: Any, env: Any, context: dict) -> str:
-    """The digest of what ``template`` (of the theme's environment ``env``) renders from
-    ``context`` (:class:`RenderedTemplates`); :class:`Unproven` at a value it cannot read."""
-    digest = _Digest(context.get("page"))
-    digest.value([template.name, template.filename, _settings(env)])
-    for table in (template.globals, env.filters, env.tests):  # the template's globals are the environment's and its own
-        for name in sorted(table):
-            item = table[name]
-            if callable(item):  # a function's code does not change while a process lives
-                kind = getattr(item, "__func__", item)
-                digest.put(f"{name}={getattr(kind, '__module__', '')}.{getattr(kind, '__qualname__', type(kind).__qualname__)}")
-                owner = getattr(item, "__self__", None)
-                if owner is not None and not isinstance(owner, type):
-                    digest.value(type(owner).__qualname__)
-            else:
-                digest.put(name)
-                digest.value(item)
-    digest.value(dict(context))
-    return digest.hash.hexdigest()
-
-
-def _engine_loggers() -> dict:
-    """The loggers a template's render could speak through (the root's, and either engine's,
-    whose plugins' loggers are its children), for :func:`heard`."""
-    return {id(lg): lg for lg in (logging.getLogger(), logging.getLogger("mkdocs"), logging.getLogger("properdocs"))}
-
-
-def _rendered_page(template: Any, env: Any, used: dict[str, str]) -> Any:
-    """``template.render`` that gives, for a page's context, the output :class:`RenderedTemplates`
-    holds under its key (:func:`_context_key`), and keeps the new ones in ``used`` (not one whose
-    render said anything: a warning, which strict mode turns into a failure, is said again)."""
-    render = template.render
-
-    def render_once(*args: Any, **kwargs: Any) -> str:
-        context = args[0] if len(args) == 1 and not kwargs else None
-        if not isinstance(context, dict) or context.get("page") is None:
-            return render(*args, **kwargs)  # not a page's (the sitemap, the 404 page): rendered
-        try:
-            name = _context_key(template, env, context)
-        except Unproven:
-            return render(context)
-        output = RenderedTemplates.kept.get(name)
-        if output is None:
-            output = used.get(name)
-        if output is None:
-            with heard(_engine_loggers()) as said:
-                output = render(context)
-            if said:  # a render that said anything says it again at the next build
-                return output
-        used[name] = output
-        return output
-
-    return render_once
 
 
 def compiled_templates(env: Any) -> Any:
@@ -453,7 +214,12 @@ def compiled_templates(env: Any) -> Any:
     class Held(jinja2.BytecodeCache):
         # What the compiled code depends on besides the template's text (which Jinja's bucket
         # checks itself, by its checksum): the environment's syntax and compiler settings.
-        settings = _settings(env)
+        settings = repr((env.block_start_string, env.block_end_string, env.variable_start_string,
+                         env.variable_end_string, env.comment_start_string, env.comment_end_string,
+                         env.line_statement_prefix, env.line_comment_prefix, env.trim_blocks, env.lstrip_blocks,
+                         env.newline_sequence, env.keep_trailing_newline, sorted(env.extensions), env.optimized,
+                         env.autoescape, env.finalize, env.is_async, getattr(env, "newstyle_gettext", None),
+                         jinja2.__version__))
 
         def load_bytecode(self, bucket: Any) -> None:
             code = CompiledTemplates.held.get((self.settings, bucket.key))
@@ -464,19 +230,6 @@ def compiled_templates(env: Any) -> Any:
             CompiledTemplates.held[(self.settings, bucket.key)] = bucket.bytecode_to_string()
 
     return Held()
-
-
-def _settings(env: Any) -> str:
-    """The settings of a Jinja environment that its templates' code depends on: its syntax and
-    compiler's."""
-    import jinja2
-
-    return repr((env.block_start_string, env.block_end_string, env.variable_start_string,
-                 env.variable_end_string, env.comment_start_string, env.comment_end_string,
-                 env.line_statement_prefix, env.line_comment_prefix, env.trim_blocks, env.lstrip_blocks,
-                 env.newline_sequence, env.keep_trailing_newline, sorted(env.extensions), env.optimized,
-                 env.autoescape, env.finalize, env.is_async, getattr(env, "newstyle_gettext", None),
-                 jinja2.__version__))
 
 
 class CompiledTemplates:
@@ -986,6 +739,10 @@ class LocalizedFiles:
 #: What ``create_i18n_file`` reads of the file it is given (the test of the patch checks it in
 #: the pinned plugin's code).
 FILE_READ = ("src_path", "dest_path", "dest_uri", "inclusion")
+
+
+#: The types of a file's fields that are kept as they are (a value of another type is not kept).
+_PLAIN = frozenset({str, int, float, bool, type(None), bytes})
 
 
 def _plain_fields(fields: dict[str, Any]) -> tuple | None:
