@@ -30,6 +30,8 @@ fixed, figures are saved deterministically).
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import os
 import shutil
@@ -254,9 +256,6 @@ def warm_engine(args: argparse.Namespace) -> bool:
             tmp = scratch_site(build, site_dir)
             shutil.rmtree(tmp, ignore_errors=True)
             try:
-                import contextlib
-                import io
-
                 with contextlib.redirect_stderr(io.StringIO()):  # its warnings are the next build's to say
                     site.run_engine(site.load_config(args.config.resolve(), staged, tmp, args.strict, navs=navs,
                                                      engine=engine), engine)
