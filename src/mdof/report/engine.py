@@ -533,8 +533,8 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
     are those the others ended with (a part taken from the store is one converted among the same
     ids near its headings' ids: :func:`_near`); a part that defines a reference-style link (which
     the whole would let other parts use), or a page that does not settle, is converted whole."""
+    import copy
     import hashlib
-    import logging
 
     parts = split_parts(page.markdown, config)
     if parts is None:
@@ -623,7 +623,7 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
     from markdown.extensions.toc import nest_toc_tokens
 
     page.content = "\n".join(r["html"] for r in done)
-    page.toc = get_toc(nest_toc_tokens(copy_tokens([t for r in done for t in r["tokens"]])))
+    page.toc = get_toc(nest_toc_tokens(copy.deepcopy([t for r in done for t in r["tokens"]])))
     page._title_from_render = done[0]["title"]
     page.present_anchor_ids = set().union(*(r["anchors"] for r in done))
     if any(r["links"] is not None for r in done):
@@ -640,12 +640,6 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
             if r not in ConvertedParts.used[names[i]]:
                 ConvertedParts.used[names[i]].append(r)
     return names
-
-
-def copy_tokens(tokens: list[dict]) -> list[dict]:
-    import copy
-
-    return copy.deepcopy(tokens)
 
 
 def _search_index() -> Any:
@@ -745,14 +739,11 @@ FILE_READ = ("src_path", "dest_path", "dest_uri", "inclusion")
 _PLAIN = frozenset({str, int, float, bool, type(None), bytes})
 
 
-def _plain_fields(fields: dict[str, Any]) -> tuple | None:
-    """A file's fields (``vars``), sorted, when they are all plain values (strings, numbers, an
-    enum), else ``None``."""
+def _plain(fields: dict[str, Any]) -> bool:
+    """Whether a file's fields (``vars``) are all plain values (strings, numbers, an enum)."""
     import enum
 
-    if not all(type(v) in _PLAIN or isinstance(v, enum.Enum) for v in fields.values()):
-        return None
-    return tuple(sorted(fields.items()))
+    return all(type(v) in _PLAIN or isinstance(v, enum.Enum) for v in fields.values())
 
 
 @contextlib.contextmanager
@@ -780,7 +771,7 @@ def localized_once(module: Any) -> Iterator[bool]:
         alternates = vars(made).get("alternates")
         if type(alternates) is dict and len(alternates) == 1 and alternates.get(current_language) is made:
             fields = {k: v for k, v in vars(made).items() if k != "alternates"}
-            if _plain_fields(fields) is not None:
+            if _plain(fields):
                 LocalizedFiles.kept[key] = (type(made), fields, current_language)
         return made
 
