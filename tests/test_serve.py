@@ -576,8 +576,7 @@ class Conn:  # the supervisor's side of the pipe: two builds, the page edited be
             raise EOFError
         if len(self.asks) == 1:
             page = tmp / "docs" / "index.es.md"
-            page.write_text(page.read_text(encoding="utf-8").replace("Introducción", "Introducción editada"),
-                            encoding="utf-8")
+            page.write_text(page.read_text(encoding="utf-8").replace(*json.loads(sys.argv[5])), encoding="utf-8")
             converted.clear()
         return self.asks.pop(0)
     def send(self, message):
@@ -589,8 +588,34 @@ print(json.dumps({"answers": conn.sent[1:], "warmed": warmed, "converted": sorte
 """
 
 
+#: The edit of the home page the build server's second build finds (the probe makes it).
+EDIT = ("Introducción", "Introducción editada")
+
+
+@pytest.fixture(scope="module")
+def built_for_the_server(tmp_path_factory):
+    """What the build server of both parameters below starts from, and what its edit must give:
+    the fixture sources and docs built by ``make report`` in ``work/``, kept as they were in
+    ``made/`` (each test puts them back in ``work/``, at the paths of the build, whose stamps
+    name them), and one cold build of the edited docs in ``cold/``. The build and the edit are
+    the same for both parameters, and so is the cold build that their edit's bytes must equal:
+    built once, not once per parameter."""
+    base = tmp_path_factory.mktemp("server")
+    work = base / "work"
+    for name in ("sources", "docs"):
+        shutil.copytree(FIXTURES / name, work / name)
+    made = run_builder(work, work / "sources", docs=work / "docs")
+    assert made.returncode == 0, made.stderr
+    shutil.copytree(work, base / "made")
+    page = work / "docs" / "index.es.md"
+    page.write_text(page.read_text(encoding="utf-8").replace(*EDIT), encoding="utf-8")
+    cold = run_builder(base / "cold", work / "sources", docs=work / "docs")
+    assert cold.returncode == 0, cold.stderr
+    return base
+
+
 @pytest.mark.parametrize("warm", ["warm", "cold"])
-def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_changed(warm, tmp_path):
+def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_changed(warm, built_for_the_server):
     """make serve after make report: the build server's first build finds nothing changed and
     runs no engine, so its stores are empty; it then builds the staged pages once, its output
     discarded (build.warm_engine), and the first edit converts only the page it changed and the
@@ -598,13 +623,14 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
     import subprocess
     import sys
 
-    for name in ("sources", "docs"):
-        shutil.copytree(FIXTURES / name, tmp_path / name)
-    made = run_builder(tmp_path, tmp_path / "sources", docs=tmp_path / "docs")
-    assert made.returncode == 0, made.stderr
-    before = tree(tmp_path / "site")
-    result = subprocess.run([sys.executable, "-c", WARM_PROBE, str(ROOT), str(tmp_path), warm,
-                             str(FIXTURES / "mkdocs.yml")], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    base = built_for_the_server
+    work = base / "work"
+    shutil.rmtree(work)
+    shutil.copytree(base / "made", work)  # as make report left it
+    before = tree(work / "site")
+    result = subprocess.run([sys.executable, "-c", WARM_PROBE, str(ROOT), str(work), warm,
+                             str(FIXTURES / "mkdocs.yml"), json.dumps(EDIT)],
+                            capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert result.returncode == 0, result.stderr
     seen = json.loads(result.stdout.splitlines()[-1])
     assert seen["answers"] == [0, 0]
@@ -613,8 +639,6 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
         assert set(seen["converted"]) == {"index.es.md", "print.es.md"}
     else:
         assert {"index.en.md", "index.es.md", "print.en.md"} <= set(seen["converted"])
-    cold = run_builder(tmp_path / "cold", tmp_path / "sources", docs=tmp_path / "docs")
-    assert cold.returncode == 0, cold.stderr
-    after = tree(tmp_path / "site")
-    assert after == tree(tmp_path / "cold" / "site") and after != before
-    assert not [p.name for p in (tmp_path / "build").iterdir() if p.name.startswith(".site.tmp")]
+    after = tree(work / "site")
+    assert after == tree(base / "cold" / "site") and after != before
+    assert not [p.name for p in (work / "build").iterdir() if p.name.startswith(".site.tmp")]
