@@ -216,7 +216,9 @@ class FreeBodyMethod(Route):
                 else:
                     centre = m.position(pivot)
                     d = b.position - centre
-                    inertia = sp.simplify(b.inertia + b.mass * sp.trigsimp(d[0] ** 2 + d[1] ** 2))
+                    # d² tidied by the engine's trigsimp: a pinned body's is the same at each
+                    # derivation of its model (tests, the preview's builds), tidied once.
+                    inertia = sp.simplify(b.inertia + b.mass * trigsimp(d[0] ** 2 + d[1] ** 2))
                 terms = []
                 for f in forces:
                     c = f.magnitude if f.direction is None else cross(f.position - centre, f.vector)
