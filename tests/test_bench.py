@@ -141,6 +141,47 @@ def test_bench_chain_agrees_and_is_a_chain():
     assert d.linear.K == K and d.linear.M == m_ * sp.eye(n)
 
 
+def test_the_engine_steps_start_no_garbage_collection():
+    """Reading a model, each route's derivation (asked for by its mass matrix), the agreement
+    and the linearisation each run with the cyclic collector paused (:mod:`mdof.collector`): on
+    the bench's 1000-mass chain their full collections were 0.3 s of 2.4 s and freed nothing.
+    With a collection due every 50 allocations, a step not paused starts dozens; a paused one
+    none within, and at most the one its first allocation after the block starts. The
+    collector is on again after each."""
+    import gc
+
+    bench = _bench()
+    started: list[int] = []
+
+    def count(phase, info):
+        if phase == "start":
+            started.append(info["generation"])
+
+    state = {}
+    steps = [("read", lambda: state.update(model=mdof.model_from_dict(bench.chain(12)))),
+             ("routes", lambda: state.update(fbd=mdof.FreeBodyMethod(state["model"]), lag=mdof.LagrangeMethod(state["model"]))),
+             ("free-body route", lambda: state["fbd"].mass_matrix),
+             ("Lagrange route", lambda: state["lag"].mass_matrix),
+             ("agreement", lambda: mdof.agree(state["fbd"], state["lag"])),
+             ("linearisation", lambda: mdof.linearize(state["model"], state["lag"]))]
+    threshold = gc.get_threshold()
+    gc.set_threshold(50)
+    gc.callbacks.append(count)
+    counts = {}
+    try:
+        for name, step in steps:
+            before = len(started)
+            step()
+            counts[name] = len(started) - before
+            assert gc.isenabled(), name
+    finally:
+        gc.callbacks.remove(count)
+        gc.set_threshold(*threshold)
+    # Making the two route objects is no step of the engine: it allocates little, paused or not.
+    assert {name: n <= 1 for name, n in counts.items() if name != "routes"} == \
+        {name: True for name, _ in steps if name != "routes"}, counts
+
+
 def test_bench_prints_its_table(capsys, monkeypatch):
     bench = _bench()
     monkeypatch.setattr(sys, "argv", ["bench.py"])

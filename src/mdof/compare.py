@@ -48,6 +48,7 @@ import sympy as sp
 from sympy.matrices.utilities import dotprodsimp as _dotprodsimp
 from sympy.core.function import AppliedUndef
 
+from .collector import paused_collector
 from .kinematics import expand
 from .model import Model
 from .numeric import Evaluator, evaluate, matrix_rank, numeric_points, pattern_blocks, solve
@@ -108,6 +109,7 @@ def _describe_row(model: Model, i: int, fbd_row: sp.Expr, lag_row: sp.Expr) -> s
             + (" + …" if len(sp.Add.make_args(diff)) > 6 else ""))
 
 
+@paused_collector()
 def compare(fbd: EquationsOfMotion, lag: EquationsOfMotion, points: int = 3, exact: bool = True, tol: float = 1e-9,
             budget: int | None = None) -> Agreement:
     """Compare the free-body route and the Lagrange route of the same model. ``budget`` bounds

@@ -51,6 +51,7 @@ import scipy.linalg
 import sympy as sp
 
 from . import polynomial
+from .collector import paused_collector
 from .kinematics import expand, filled
 from .model import Model, ModelError, derivative
 from .routes import EquationsOfMotion
@@ -234,6 +235,7 @@ def quadratic_part(model: Model, expr: sp.Expr) -> sp.Expr:
     return sp.expand(sp.series(e, ε, 0, 3).removeO().subs(ε, 1))
 
 
+@paused_collector()
 def linearize(model: Model, route: EquationsOfMotion) -> LinearSystem:
     """Linearise a route's ``M(q) q̈ = f(q, q̇, t)`` about q = 0, q̇ = 0, inputs at zero.
 

@@ -31,6 +31,7 @@ import sympy as sp
 import yaml
 
 from . import elements as _elements, keys, loads as _loads, statics as _statics
+from .collector import paused_collector
 from .errors import ModelError
 from .i18n import LANGUAGES
 from .expression import FUNCTIONS as _FUNCTIONS, ExpressionError, UnknownName, parse
@@ -436,6 +437,7 @@ class _Reader:
         return value
 
     # -- sections --------------------------------------------------------------------------
+    @paused_collector()   # a long model's many expressions, no cycles among them
     def read(self, default_name: str) -> Model:
         d = self.data
         # Every key of every entry, the analysis's too, before anything is read: a misspelt key

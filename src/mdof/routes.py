@@ -22,6 +22,7 @@ from typing import Protocol, runtime_checkable
 
 import sympy as sp
 
+from .collector import paused_collector
 from .kinematics import split_accelerations
 from .model import Model
 
@@ -55,6 +56,7 @@ class Route:
         raise NotImplementedError
 
     @cached_property
+    @paused_collector()   # the route's whole derivation, asked for here: no cycles to find
     def _matrices(self) -> tuple[sp.Matrix, sp.Matrix]:
         return split_accelerations(self.rows, self.model.qdd)
 

@@ -82,8 +82,9 @@ Example::
 """
 from __future__ import annotations
 
+from ..collector import paused_collector
 from .frame import coordinate_units
-from .layout import narrow_page, one_layout, page_width, paused_collector
+from .layout import narrow_page, one_layout, page_width
 from .free_body import free_body_caption, free_body_groups, plot_free_bodies, plot_free_body
 from .plots import plot_frequency_response, plot_linearity_error, plot_modes, plot_response, plot_transmissibility
 from .schematic import plot_schematic

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
-import gc
 import hashlib
 from typing import Sequence
 
@@ -99,28 +98,6 @@ def one_layout(layouts: dict | None = None):
         yield
     finally:
         _LAYOUTS.reset(token)
-
-
-@contextlib.contextmanager
-def paused_collector():
-    """Within: Python's cyclic garbage collector does not run (it is put back as it was after).
-
-    Drawing and saving a figure allocates tens of thousands of small objects (artists,
-    transforms, paths), and every few hundred allocations start a collection; now and then a
-    full one, which walks every object the process holds. In a report's kernel that is the
-    whole derivation (some 170 000 SymPy and NumPy objects): a full collection there takes
-    about 0.1 s, and a page's figures started two or three of them, a sixth of their time,
-    to free almost nothing (a figure's own cycles are freed by the next young collection once
-    the block is left). Reference counting still frees what it frees; only the cycle search
-    waits. Nothing drawn depends on it: the same bytes.
-    """
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
 
 
 def _signature(canvases, fig, *args) -> str:
