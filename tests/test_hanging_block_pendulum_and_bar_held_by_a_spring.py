@@ -46,8 +46,15 @@ def mechanics_linearised(model):
     return f0, M.applyfunc(lambda e: sp.simplify(e.xreplace(rest))), K
 
 
+def vanishes(e) -> bool:
+    """``e`` is identically 0: ``cancel`` proves it for a rational function of the parameters
+    and their radicals (the linear matrices here; milliseconds, where ``simplify`` of the leaning
+    bar's K took 0.6 s), ``simplify`` for the rest. Either is exact: neither calls a non-zero 0."""
+    return sp.cancel(e) == 0 or sp.simplify(e) == 0
+
+
 def same(A, B) -> bool:
-    return (A - B).applyfunc(sp.simplify) == sp.zeros(*A.shape)
+    return all(vanishes(e) for e in A - B)
 
 
 @pytest.fixture(scope="module")
@@ -168,29 +175,35 @@ def test_a_bob_hung_from_a_preloaded_spring_is_a_pendulum():
     assert same(stiffness_influence(d.model), d.linear.K)
 
 
-def test_a_bar_whose_spring_leans_gets_the_preloads_stiffness():
+@pytest.fixture(scope="module")
+def leaning():
+    """The leaning bar, derived once for its two tests (conftest groups them on one worker): the
+    test of its moment read a free-body route of its own, a second second of CPU."""
+    return mdof.derive(model_from_text(LEANING, "leaning.yaml"))
+
+
+def test_a_bar_whose_spring_leans_gets_the_preloads_stiffness(leaning):
     """The bar of length L pinned at O, horizontal, its tip T tied to C = (0, h) above the pin:
     ℓ² = L² + h² − 2 L h sin θ, so ℓ ≈ ℓ₀ − (L h/ℓ₀) θ − (L² h²/(2 ℓ₀³)) θ². Equilibrium:
     P L h/ℓ₀ = m g L/2, P = m g ℓ₀/(2 h); K = k (L h/ℓ₀)² − P L² h²/ℓ₀³ = (L h/ℓ₀)² (k − m g/(2 h))."""
-    d = mdof.derive(model_from_text(LEANING, "leaning.yaml"))
+    d = leaning
     m, L, k, g, h = (S(n) for n in ("m", "L", "k", "g", "h"))
     ℓ0 = sp.sqrt(L ** 2 + h ** 2)
     assert d.agreement.holds
-    assert sp.simplify(d.model.elements[0].preload - m * g * ℓ0 / (2 * h)) == 0
-    assert sp.simplify(d.linear.K[0] - (L * h / ℓ0) ** 2 * (k - m * g / (2 * h))) == 0
+    assert vanishes(d.model.elements[0].preload - m * g * ℓ0 / (2 * h))
+    assert vanishes(d.linear.K[0] - (L * h / ℓ0) ** 2 * (k - m * g / (2 * h)))
     f0, M, K = mechanics_linearised(d.model)
     assert f0 == sp.zeros(1, 1) and same(K, d.linear.K)
 
 
-def test_the_leaning_bars_spring_moment_is_its_force_times_its_arm():
+def test_the_leaning_bars_spring_moment_is_its_force_times_its_arm(leaning):
     """The leaning bar's spring force holds its second-order elongation over powers of ℓ₀ (its
     moment about the pin has 66 terms expanded): the moment is the force's magnitude times its
     arm, the arm tidied, in the arm's angles θ and 2θ (trigsimp of the whole product wrote sin 3θ,
     sin 4θ and took seconds), and it is the moment (r_T − r_O) × F at every point tried."""
-    from mdof.fbd import FreeBodyMethod
     from mdof.model import cross
 
-    fbd = FreeBodyMethod(model_from_text(LEANING, "leaning.yaml"))
+    fbd = leaning.fbd
     moment = next(b for b in fbd.balances if b.axis == "M")
     f, c = next((f, c) for f, c in moment.terms if f.kind == "spring")
     assert len(sp.Add.make_args(c)) > 24
