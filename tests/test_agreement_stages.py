@@ -19,7 +19,7 @@ from mdof.compare import compare
 from mdof.model import load_model, model_from_dict, model_from_text
 from mdof.numeric import Evaluator, numeric_points
 
-from conftest import SYSTEMS, broken_diagram
+from conftest import SYSTEMS, broken_diagram, derived
 
 FIXTURES = Path(__file__).parent / "fixtures" / "systems"
 
@@ -157,10 +157,11 @@ def test_three_mass_chain_more_numeric_points_still_catch_a_flipped_spring(model
 @pytest.fixture(scope="module")
 def bobs():
     """The double pendulum of bobs and the exact stage alone on its correct pair (a few seconds:
-    once for the module, not once per mistake)."""
-    model = load_model(Path(__file__).parent / "fixtures" / "systems" / "double_pendulum.yaml")
-    lag = LagrangeMethod(model)
-    return model, lag, compare(FreeBodyMethod(model), lag, points=0)
+    once for the module, not once per mistake); the routes are those of the run's derivation of
+    the file (conftest ``derived``: the CLI's and the drawings' tests read it too), not a pair
+    of the module's own."""
+    d = derived(FIXTURES / "double_pendulum.yaml")
+    return d.model, d.lagrange, compare(d.fbd, d.lagrange, points=0)
 
 
 @pytest.mark.parametrize("mistake", [drop("bob2", "g"), flip("bob1", "T2")], ids=["bob 2 weightless",
