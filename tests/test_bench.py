@@ -191,7 +191,8 @@ def test_every_preview_edit_finds_its_text():
         text = (ROOT / rel).read_text(encoding="utf-8")
         assert text.count(old) == 1 and new not in text, name
     assert set(bench.PREVIEW_ROWS) == {*bench.PREVIEW_EDITS, "new"}
-    assert not (ROOT / "derivations" / "systems" / f"{bench.NEW_STEM}.yaml").exists()
+    for repeat in range(3):
+        assert not (ROOT / "derivations" / "systems" / f"{bench.new_stem(repeat)}.yaml").exists()
 
 
 def test_bench_preview_waits_only_for_the_kernels_it_is_owed(tmp_path, monkeypatch):
@@ -220,6 +221,7 @@ def test_bench_preview_waits_only_for_the_kernels_it_is_owed(tmp_path, monkeypat
                 if not self.pending:
                     now = snapshot()
                     changed = [p for p in set(now) | set(self.seen) if now.get(p) != self.seen.get(p)]
+                    added.extend(p.name for p in changed if p not in self.seen)
                     self.seen = now
                     if not changed:  # nothing more will come: serve's silence, the real wait's timeout
                         raise SystemExit("bench: make serve stopped or did not answer")
@@ -235,8 +237,12 @@ def test_bench_preview_waits_only_for_the_kernels_it_is_owed(tmp_path, monkeypat
         def stop(self):
             pass
 
+    added = []  # the files each write created
     monkeypatch.setattr(bench, "Preview", Serve)
     monkeypatch.setattr(bench.time, "sleep", lambda seconds: None)
     live = bench.preview(str(tmp_path), [*bench.PREVIEW_EDITS, "new"], repeats=2)
     assert sorted(live) == sorted([*bench.PREVIEW_EDITS, "new"]) == sorted(bench.PREVIEW_ROWS)
+    # each write of the "new" row is a model file never built before (one stem written twice
+    # was found in the cache the second time, and the row took that cached write)
+    assert added == [f"{bench.new_stem(0)}.yaml", f"{bench.new_stem(1)}.yaml"]
     assert (tmp_path / "docs" / "index.es.md").read_bytes() == (ROOT / "docs" / "index.es.md").read_bytes()

@@ -396,14 +396,24 @@ PREVIEW_ROWS = {
     "docs": "a page of docs/ (index.es.md)",
     "new": "a new model file, to its first pages",
 }
-#: The model file the "new" row adds: what ``mdof new`` writes, under a stem of its own.
+#: The model files the "new" row adds: what ``mdof new`` writes, under a stem of its own, one
+#: stem for each repeat (:func:`new_stem`). Written again under one stem, the second write found
+#: the chapter's result in the cache of the first (its source did not run: 4.1 s beside the
+#: first's 10.1 s on 18 December 2026), and the least of the repeats was that cached write,
+#: which no student adding a file waits for.
 NEW_STEM = "bench_new_system"
+
+
+def new_stem(repeat: int) -> str:
+    """The stem of the model file the ``repeat``-th write of the "new" row adds (from 0)."""
+    return f"{NEW_STEM}_{repeat + 1}"
 
 
 def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str, float]]:
     """The live preview's refresh: ``make serve`` running on the copy in ``tmp`` with its kernels
     ready; each of :data:`PREVIEW_EDITS` named in ``edits`` written ``repeats`` times, back and
-    forth, and (``"new"`` in ``edits``) a new model file written, then removed; wall seconds from
+    forth, and (``"new"`` in ``edits``) a new model file written, then removed (a file of another
+    stem at each repeat, :func:`new_stem`, so that each is built from nothing); wall seconds from
     the write to the line saying the new ``site/`` is in place (printed after the swap), and the
     CPU seconds of serve's processes (the build server and its kernels) meanwhile; the least of
     the repeats for each edit."""
@@ -458,10 +468,10 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
         for name in edits:
             if name == "new":
                 from mdof.new import template
-                new = os.path.join(tmp, "derivations", "systems", f"{NEW_STEM}.yaml")
-                for _ in range(repeats):
+                for i in range(repeats):  # each a file never built: the first write of a new system
+                    new = os.path.join(tmp, "derivations", "systems", f"{new_stem(i)}.yaml")
                     ready()
-                    measured(name, write(new, template(NEW_STEM)))
+                    measured(name, write(new, template(new_stem(i))))
                     ready()
                     write(new, None)
                 continue
