@@ -585,7 +585,8 @@ class Conn:  # the supervisor's side of the pipe: two builds, the page edited be
 
 conn = Conn()
 serve.build_server(conn, str(root), extra, 0, serve.engine_digest())
-print(json.dumps({"answers": conn.sent[1:], "warmed": warmed, "converted": sorted(converted)}))
+print(json.dumps({"answers": conn.sent[1:], "warmed": warmed, "converted": sorted(converted),
+                  "reader": "mdof.reader" in sys.modules}))
 """
 
 
@@ -594,7 +595,8 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
     """make serve after make report: the build server's first build finds nothing changed and
     runs no engine, so its stores are empty; it then builds the staged pages once, its output
     discarded (build.warm_engine), and the first edit converts only the page it changed and the
-    print page that holds it (cold, it converts every page) and gives a cold build's bytes, site/ untouched by the warming."""
+    print page that holds it (cold, it converts every page) and gives a cold build's bytes, site/ untouched by the warming;
+    and it has imported the model reader for the first edit of a model file."""
     import subprocess
     import sys
 
@@ -609,6 +611,9 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
     seen = json.loads(result.stdout.splitlines()[-1])
     assert seen["answers"] == [0, 0]
     assert seen["warmed"] == ([True] if warm == "warm" else [None])  # after the first build only
+    # the model reader imported after a build (systems.read_titles_ahead), though no build read
+    # a model file: the first edit of one does not wait for it
+    assert seen["reader"]
     if warm == "warm":  # the edited page and, part by part, the print page of its language
         assert set(seen["converted"]) == {"index.es.md", "print.es.md"}
     else:

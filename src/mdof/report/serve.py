@@ -337,7 +337,7 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
     the supervisor before this process started, so before it imported anything)."""
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))  # stop the kernels on the way out
     os.chdir(root)
-    from mdof.report import build, execute
+    from mdof.report import build, execute, systems
     from mdof.report import engine as engines
 
     args = build.parse_args(extra, Path(root))
@@ -360,6 +360,7 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
             pool.refill()  # the next edit finds its kernels ready
             if status == 0 and engines.builds == 0:  # the first build found nothing changed: its engine's stores are empty
                 build.warm_engine(args)  # after the answer, while the first page is shown
+            systems.read_titles_ahead()  # once imported, a no-op: for the first edit of a model file
     except (EOFError, KeyboardInterrupt, SystemExit):
         pass
     finally:

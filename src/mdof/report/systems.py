@@ -187,6 +187,18 @@ class System:
         return self.pages[0] if self.pages else None
 
 
+def read_titles_ahead() -> None:
+    """Import what :func:`titles_of` reads a model file with (the engine's model reader, and
+    with it SymPy), for a long-lived builder (``make serve``) ahead of its first edit of a model
+    file: a build that found every title in the cache of parsed sources imported none of it, and
+    the first edited model file's title then waited for these imports, 0.4 s of the builder's
+    own between the sources' run and the site engine's."""
+    import importlib
+
+    for name in ("mdof.model", "mdof.reader"):  # in titles_of's order (the model imports the reader last)
+        importlib.import_module(name)
+
+
 def titles_of(model: Path) -> dict[str, str]:
     """The model's ``title`` in each language, read from the file's raw mapping (no derivation)."""
     from mdof.model import ModelError
