@@ -89,6 +89,21 @@ def test_mdof_imports_its_parts_on_first_use():
     assert "mdof.model" in linearize and "mdof.reader" in load
 
 
+#: The engine's modules (the package's top level and its joints; mdof.__main__ runs the CLI).
+ENGINE_MODULES = sorted({f"mdof.{p.stem}" for p in (ROOT / "src" / "mdof").glob("*.py")} - {"mdof.__init__", "mdof.__main__"}
+                        | {f"mdof.joints.{p.stem}" for p in (ROOT / "src" / "mdof" / "joints").glob("*.py")} - {"mdof.joints.__init__"})
+
+
+def test_every_engine_module_imports_first():
+    """Each module of the engine imported before any other of the package, as a tool or a
+    notebook may (``from mdof.new import template``): none of them may rely on a module that
+    imports it being imported first (mdof.reader and mdof.model import each other; the reader
+    failed, half made, when it came first). One interpreter with SymPy imported, a child each."""
+    assert "mdof.reader" in ENGINE_MODULES and "mdof.joints.pin" in ENGINE_MODULES
+    found = imported_after_each([None, *(f"import {m}" for m in ENGINE_MODULES)], preload="import sympy, scipy.linalg")
+    assert len(found) == len(ENGINE_MODULES)
+
+
 def test_mdof_names_what_it_exports():
     import mdof
 

@@ -208,5 +208,15 @@ class Model(Kinematics):
         return names
 
 
-# The reader builds Models; it is imported last because it needs the classes above.
-from .reader import MAX_FILE_BYTES, load_model, model_from_dict, model_from_text  # noqa: E402
+#: The reader's names this module also gives (``from mdof.model import load_model``). The reader
+#: builds Models, so it imports this module: they are taken from it when first asked for (PEP
+#: 562), not imported here, so that either module may be imported first.
+_FROM_READER = frozenset({"MAX_FILE_BYTES", "load_model", "model_from_dict", "model_from_text"})
+
+
+def __getattr__(name: str):
+    if name in _FROM_READER:
+        from . import reader
+
+        return getattr(reader, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
