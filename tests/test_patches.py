@@ -25,6 +25,9 @@ has what the patch relies on, or when the patch's effect is no longer seen.
   (:func:`mdof.report.engine.by_parts`: the engine's ``Page.render`` of each part, and
   Python-Markdown's ``toc`` extension given the page's ids and outline), installed with
   :func:`mdof.report.engine.rendered_once` by the engine's build;
+* a page's conversion reused while what its links and images resolve to is the same (the
+  engine's ``Page.render`` given :class:`mdof.report.engine.Looked` for the build's files, read
+  only by ``get_file_from_path``), installed with :func:`mdof.report.engine.rendered_once`;
 * the files of each language made once per process from what the i18n plugin reads of each
   (mkdocs-static-i18n's ``suffix.create_i18n_file``, :func:`mdof.report.engine.localized_once`),
   installed by the engine's build.
@@ -595,6 +598,166 @@ def test_a_page_of_parts_is_converted_part_by_part_as_the_whole_is(name, tmp_pat
     assert seen["ids"] == ["equations_1", "equations_2", "equations_3", "results_3"]
     assert seen["warned"] == [0, 0, 0]
     assert seen["compiled"][0] > 0 and seen["compiled"][1:] == [0, 0]
+
+
+LOOKUPS_PROBE = r"""
+import ast, inspect, json, sys, textwrap
+from pathlib import Path
+from mdof.report import engine as engines, site
+
+engine = engines.named(sys.argv[1])
+tmp = Path(sys.argv[2])
+pages_module = engine.module("structure.pages")
+Page = pages_module.Page
+
+
+def uses(code, is_files):
+    # how the code reads the build's files (the nodes ``is_files`` says are them): for each, the
+    # node it is a part of (the call it is given to, the attribute read of it, the assignment)
+    tree = ast.parse(textwrap.dedent(code if isinstance(code, str) else inspect.getsource(code)))
+    parents = {child: node for node in ast.walk(tree) for child in ast.iter_child_nodes(node)}
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Name, ast.Attribute)) and isinstance(node.ctx, ast.Load) and is_files(node):
+            up = parents[node]
+            if isinstance(up, ast.Call) and node in up.args:
+                found.append(("given to", ast.unparse(up.func)))
+            elif isinstance(up, ast.Attribute):
+                found.append(("read", up.attr))
+            elif isinstance(up, ast.Assign):
+                found.append(("kept as", ast.unparse(up.targets[0])))
+            else:
+                found.append(("used", ast.unparse(up).strip()))
+    return sorted(set(found))
+
+
+def named(node):
+    return isinstance(node, ast.Name) and node.id == "files"
+
+
+def kept(node):
+    return isinstance(node, ast.Attribute) and node.attr == "files" and isinstance(node.value, ast.Name) \
+        and node.value.id == "self"
+
+
+relpath, anchors = pages_module._RelativePathTreeprocessor, pages_module._ExtractAnchorsTreeprocessor
+# what Looked records is all the conversion reads of the files: render gives them only to its two
+# treeprocessors; the anchors' ignores them; the links' keeps them and reads them only by
+# get_file_from_path
+relies = {
+    "render": uses(Page.render, named) == [("given to", "_ExtractAnchorsTreeprocessor"),
+                                           ("given to", "_RelativePathTreeprocessor")],
+    "anchors": uses(anchors, named) == [] and uses(anchors, kept) == [],
+    "relpath": uses(relpath, named) == [("kept as", "self.files")]
+               and uses(relpath, kept) == [("read", "get_file_from_path")],
+}
+
+
+# the check above sees a read that lists the files (what Looked could not record)
+relies["checked"] = uses("def run(self):\n    return [f.url for f in self.files]\n", kept) == [
+    ("used", "for f in self.files")]
+docs, config = tmp / "docs", tmp / "mkdocs.yml"
+(docs / "img").mkdir(parents=True)
+(docs / "index.md").write_text("# Home\n\nSee [the second](second.md#twice), [a third](third.md) and "
+                               "![a figure](img/figure.svg).\n")
+(docs / "second.md").write_text("# Second\n\n## Twice\n\nBack [home](index.md).\n")
+(docs / "other.md").write_text("# Other\n\nNo link to another file.\n")
+(docs / "img" / "figure.svg").write_text("<svg/>")
+
+
+def part(title, body):
+    return f'<div class="print-page" markdown>\n\n## {title}\n\n{body}\n\n</div>\n'
+
+
+# a page of parts (as the print pages): one part links to the third page
+(docs / "book.md").write_text("\n".join([part("One", "Plain."), part("Two", "To [a third](third.md)."),
+                                         part("Three", "To [the second](second.md#twice)."), part("Four", "Last.")]))
+# a hook that moves the second page (its url) when the file "moved" is beside the configuration
+(tmp / "hook.py").write_text(
+    "from pathlib import Path\n"
+    "def on_files(files, config):\n"
+    "    if (Path(config.config_file_path).parent / 'move-second').exists():\n"
+    "        f = files.get_file_from_path('second.md')\n"
+    "        f.dest_uri = f.url = 'moved/second.html'\n")
+config.write_text("site_name: probe\ntheme: material\nuse_directory_urls: false\nhooks:\n  - hook.py\n"
+                  "markdown_extensions:\n  - attr_list\n  - md_in_html\n  - toc:\n      permalink: true\n"
+                  "validation:\n  links:\n    not_found: ignore\n    anchors: warn\n")
+converted, listing = [], []
+real = Page.render
+def counted(self, config, files):
+    if listing:  # a version that reads the files another way (their number)
+        len(files)
+    parts = self.markdown.count('<div class="print-page" markdown>')
+    converted.append(self.file.src_uri if parts != 1 else f"{self.file.src_uri}: {self.markdown.split('## ')[1].split()[0]}")
+    return real(self, config, files)
+Page.render = counted
+
+
+def built(name, cold=False):
+    if cold:
+        engines.RenderedPages.kept, engines.ConvertedParts.kept = {}, {}
+    converted.clear()
+    out = tmp / name
+    with engine.log() as warnings:
+        site.run_engine(site.load_config(config, docs, out, True, engine=engine), engine)
+    pages = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*"))
+             if p.suffix in (".html", ".svg") or p.name == "search_index.json"}
+    return {"converted": sorted(converted), "warned": len(warnings), "pages": pages}
+
+
+steps = {"first": built("first")}
+# a new page and a new figure that no page links to (as a new model file's): nothing else converted
+(docs / "new.md").write_text("# New\n")
+(docs / "img" / "new.svg").write_text("<svg/>")
+steps["new"] = built("new")
+steps["new_cold"] = built("new-cold", cold=True)
+(docs / "third.md").write_text("# Third\n")  # the missing link's target appears
+steps["third"] = built("third")
+steps["third_cold"] = built("third-cold", cold=True)
+(tmp / "move-second").write_text("")  # a link's target moves
+steps["moved"] = built("moved")
+steps["moved_cold"] = built("moved-cold", cold=True)
+listing.append(True)
+steps["listing"] = built("listing", cold=True)
+steps["listing_again"] = built("listing-again")
+looked = engines.Looked(engine.module("structure.files").Files([]))
+looked.get_file_from_path("x.md")
+records = [looked.complete, looked.answers]
+list(looked)
+records.append(looked.complete)
+print(json.dumps({"relies": relies, **{k: v["converted"] for k, v in steps.items()},
+                  "warned": [v["warned"] for v in steps.values()],
+                  "same": {k: steps[k]["pages"] == steps[f"{k}_cold"]["pages"] for k in ("new", "third", "moved")},
+                  "records": records,
+                  "links": [b'href="third.md"' in steps[k]["pages"]["index.html"] for k in ("first", "third")]
+                           + [b'href="moved/second.html#twice"' in steps[k]["pages"]["index.html"] for k in ("third", "moved")]}))
+"""
+
+
+@pytest.mark.parametrize("name", ["mkdocs", "properdocs"])
+def test_a_conversion_is_reused_while_its_lookups_of_the_files_give_the_same_answers(name, tmp_path):
+    """A page's conversion reads the build's files only by the lookups of its links' and
+    images' targets (mdof.report.engine.Looked, with rendered_once and by_parts): the pinned
+    engine's Page.render and treeprocessors read them no other way (a version that lists them
+    fails here). A new page and figure that no page links to (a new model file's) convert only
+    the new page; a link's target that appears or moves converts again the pages and the parts
+    that link to it (and the moved page); each gives a cold build's bytes. A conversion that
+    reads the files another way is not kept: the next build converts every page again."""
+    result = subprocess.run([sys.executable, "-c", LOOKUPS_PROBE, name, str(tmp_path)], capture_output=True,
+                            text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout.splitlines()[-1])
+    assert all(seen["relies"].values()), seen["relies"]
+    every = ["book.md: Four", "book.md: One", "book.md: Three", "book.md: Two", "index.md", "other.md", "second.md"]
+    assert seen["first"] == every
+    assert seen["new"] == ["new.md"]
+    assert seen["third"] == ["book.md: Two", "index.md", "third.md"]  # the missing link now resolves
+    assert seen["moved"] == ["book.md: Three", "index.md", "second.md"]  # the second page's url moved
+    assert seen["same"] == {"new": True, "third": True, "moved": True}
+    assert seen["links"] == [True, False, False, True]  # third.md unresolved, then resolved; the moved url
+    assert seen["listing"] == seen["listing_again"] == sorted([*every, "new.md", "third.md"])
+    assert seen["records"] == [True, {"x.md": None}, False]
+    assert seen["warned"] == [0] * 9
 
 
 I18N_PROBE = r"""

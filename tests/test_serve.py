@@ -175,9 +175,13 @@ def test_stored_derivations_print_the_same_as_fresh_ones(tmp_path, monkeypatch):
 
 
 def test_the_preview_rebuilds_the_bytes_of_a_cold_build_and_restarts_for_a_new_engine(tmp_path, monkeypatch, capfd):
-    sources = tmp_path / "sources"
+    sources, docs = tmp_path / "sources", tmp_path / "docs"
     shutil.copytree(FIXTURES / "sources", sources)
-    extra = ["--sources", str(sources), "--docs", str(FIXTURES / "docs"), "--config", str(FIXTURES / "mkdocs.yml"),
+    shutil.copytree(FIXTURES / "docs", docs)
+    (docs / "about").mkdir()
+    for lang in ("es", "en"):  # what a generated chapter links to (the real site's comparison.py makes it)
+        (docs / "about" / f"checks.{lang}.md").write_text("# Checks\n", encoding="utf-8")
+    extra = ["--sources", str(sources), "--docs", str(docs), "--config", str(FIXTURES / "mkdocs.yml"),
              "--site", str(tmp_path / "preview" / "site"), "--build", str(tmp_path / "preview" / "build"),
              "--figures", str(tmp_path / "preview" / "figures")]
     digests = iter(["an engine from before the edit"])
@@ -194,13 +198,19 @@ def test_the_preview_rebuilds_the_bytes_of_a_cold_build_and_restarts_for_a_new_e
         demo.write_text(demo.read_text(encoding="utf-8").replace("La ecuación", "La ecuación editada"), encoding="utf-8")
         assert builder.build()  # in a warm kernel of the same build server
         assert "the engine changed" not in capfd.readouterr().out
+        # a new model file: its pages and figures join the site's files, which change no other
+        # page's links (those pages' conversions are reused: mdof.report.engine.Looked)
+        (sources / "systems").mkdir()
+        shutil.copy(ROOT / "tests" / "fixtures" / "systems" / "simple_pendulum.yaml", sources / "systems")
+        assert builder.build()
     finally:
         builder.stop()
     assert not builder.process.is_alive()
-    cold = run_builder(tmp_path / "cold", sources)
+    cold = run_builder(tmp_path / "cold", sources, docs=docs)
     assert cold.returncode == 0, cold.stderr
     preview = tree(tmp_path / "preview" / "site")
     assert "editada" in preview["fbd/sistema_1.html"].decode()
+    assert "fbd/simple_pendulum.html" in preview and "en/lagrange/simple_pendulum.html" in preview
     assert preview == tree(tmp_path / "cold" / "site")
 
 

@@ -254,8 +254,9 @@ class RenderedPages:
     half of a build of this site; in the live preview an edit changes a few pages, and the
     others are converted again from the same text. The conversion is a function of the page's
     Markdown (as the plugins and hooks left it), its file's place (``src_uri``, ``dest_uri``,
-    ``url``), every file of the build and its place (the links' targets), and the configuration's
-    Markdown extensions, their settings, ``use_directory_urls`` and ``validation``; its result
+    ``url``, ``inclusion``), what its links and images resolve to among the build's files (the
+    lookups it made, :class:`Looked`), and the configuration's Markdown extensions, their
+    settings, ``use_directory_urls`` and ``validation``; its result
     is the page's ``content``, ``toc``, title and anchors (and the links to other pages' anchors,
     checked after every page was converted). A conversion that logged anything (a warning about
     a link, which strict mode turns into a failure) is not kept: it runs, and says it, again.
@@ -264,18 +265,56 @@ class RenderedPages:
     kept: dict[str, dict[str, Any]] = {}
 
 
-def _files_signature(files: Any) -> str:
-    import hashlib
+class Looked:
+    """The build's ``files`` as a conversion reads them, with a record of what it read: the
+    answer (the file's place, or ``None``) to each path it looked up. The engine's conversion
+    reads ``files`` only by ``get_file_from_path`` (its links' and images' targets, and the
+    guesses it suggests for a missing one), so a conversion is reused while each of its lookups
+    gives the same answer (:func:`_still`), not only while the whole list of files is the same:
+    a new model file adds pages and figures, and the pages whose links resolve as before (all
+    but those that list the systems, whose Markdown changes too) are not converted again. Any
+    other read (a version that lists the files) makes the record incomplete, and the
+    conversion is not kept."""
 
-    digest = hashlib.sha256()
-    for f in sorted(files, key=lambda f: f.src_uri):
-        digest.update(f"{f.src_uri}\0{f.dest_uri}\0{f.url}\0{f.inclusion}\n".encode())
-    return digest.hexdigest()
+    def __init__(self, files: Any) -> None:
+        self.files, self.answers, self.complete = files, {}, True
+
+    def get_file_from_path(self, path: str) -> Any:
+        found = self.files.get_file_from_path(path)
+        self.answers[path] = _answer(found)
+        return found
+
+    def __getattr__(self, name: str) -> Any:
+        self.complete = False
+        return getattr(self.files, name)
+
+    def __iter__(self) -> Iterator[Any]:
+        self.complete = False
+        return iter(self.files)
+
+    def __len__(self) -> int:
+        self.complete = False
+        return len(self.files)
+
+    def __contains__(self, path: str) -> bool:
+        self.complete = False
+        return path in self.files
 
 
-#: The Markdown extensions whose output is a function of the page's text and the files' places
-#: alone. One that reads something else (``pymdownx.snippets`` includes other files, whose edit
-#: leaves the page's text as it was) makes every page be converted at every build.
+def _answer(found: Any) -> tuple | None:
+    """What a conversion can read of a file it looked up (its place; the engine reads ``url``
+    and ``inclusion``), or ``None`` for a path that is not among the files."""
+    return None if found is None else (found.src_uri, found.dest_uri, found.url, found.inclusion)
+
+
+def _still(answers: dict[str, tuple | None], files: Any) -> bool:
+    """Whether every lookup of ``answers`` (:attr:`Looked.answers`) gives the same answer in ``files``."""
+    return all(_answer(files.get_file_from_path(path)) == answer for path, answer in answers.items())
+
+
+#: The Markdown extensions whose output is a function of the page's text and the places of the
+#: files it links to alone. One that reads something else (``pymdownx.snippets`` includes other
+#: files, whose edit leaves the page's text as it was) makes every page be converted at every build.
 PURE_EXTENSIONS = frozenset({
     # Python-Markdown's own (the engine adds toc, tables and fenced_code to every configuration)
     "abbr", "admonition", "attr_list", "codehilite", "def_list", "fenced_code", "footnotes", "md_in_html",
@@ -332,24 +371,20 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
     while chain is not None:
         listened[id(chain)] = chain
         chain = chain.parent
-    signatures: dict[int, tuple[Any, str]] = {}  # id(files) -> (files, signature): one per language's build
     used: dict[str, dict[str, Any]] = {}
 
-    def key(page: Any, config: Any, files: Any) -> str:
-        held = signatures.get(id(files))
-        if held is None or held[0] is not files:
-            held = signatures[id(files)] = (files, _files_signature(files))
+    def key(page: Any, config: Any) -> str:
         settings = repr((config["markdown_extensions"], config["mdx_configs"], config["use_directory_urls"],
                          config["validation"], pages.getEffectiveLevel() > logging.DEBUG))
-        head = f"{page.file.src_uri}\0{page.file.dest_uri}\0{page.file.url}\0{held[1]}\0{settings}\0"
+        head = f"{page.file.src_uri}\0{page.file.dest_uri}\0{page.file.url}\0{page.file.inclusion}\0{settings}\0"
         return hashlib.sha256(head.encode() + page.markdown.encode()).hexdigest()
 
     def render_once(self: Any, config: Any, files: Any) -> None:
         if self.markdown is None or not _pure(config):
             return render(self, config, files)
-        name = key(self, config, files)
+        name = key(self, config)
         kept = RenderedPages.kept.get(name)
-        if kept is not None:
+        if kept is not None and _still(kept["looked"], files):
             self.content = kept["content"]
             self.toc = copy.deepcopy(kept["toc"])
             self._title_from_render = kept["title"]
@@ -362,16 +397,18 @@ def rendered_once(page_class: Any, loggers: tuple[str, ...] = ()) -> Iterator[bo
                 if part in ConvertedParts.kept:
                     ConvertedParts.used[part] = ConvertedParts.kept[part]
             return None
+        looked = Looked(files)
         with heard(listened) as said:
-            parts = by_parts(self, config, files, render, listened, pages)
+            parts = by_parts(self, config, looked, render, listened, pages)
             if parts is None:
-                render(self, config, files)
+                render(self, config, looked)
         links = getattr(self, "links_to_anchors", None)
-        if not said and (links is None or all(f is not None and files.get_file_from_path(f.src_uri) is f for f in links)):
+        if not said and looked.complete \
+                and (links is None or all(f is not None and files.get_file_from_path(f.src_uri) is f for f in links)):
             used[name] = {"content": self.content, "toc": copy.deepcopy(self.toc), "title": self._title_from_render,
                           "anchors": frozenset(self.present_anchor_ids or ()),
                           "links": None if links is None else {f.src_uri: dict(v) for f, v in links.items()},
-                          "parts": parts or ()}
+                          "parts": parts or (), "looked": looked.answers}
         return None
 
     render_once._rendered_once = True
@@ -541,7 +578,7 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
         return None
     get_toc = importlib.import_module(f"{type(page).__module__.rsplit('.', 1)[0]}.toc").get_toc
     digests = [hashlib.sha256(p.encode()).hexdigest() for p in parts]
-    head = repr((page.file.src_uri, page.file.dest_uri, page.file.url, _files_signature(files),
+    head = repr((page.file.src_uri, page.file.dest_uri, page.file.url, str(page.file.inclusion),
                  config["markdown_extensions"], config["mdx_configs"], config["use_directory_urls"],
                  config["validation"], pages.getEffectiveLevel() > logging.DEBUG))
     names = [hashlib.sha256(f"{head}\0{d}".encode()).hexdigest() for d in digests]
@@ -560,9 +597,10 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
         vars(page).pop("links_to_anchors", None)
         page.markdown = parts[i]
         config["markdown_extensions"] = [*extensions, _part_extension(state)]
+        looked = Looked(files)
         try:
             with heard(listened) as said:
-                render(page, config, files)
+                render(page, config, looked)
         finally:
             config["markdown_extensions"] = extensions
             page.markdown = markdown_text
@@ -573,7 +611,8 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
                 "headings": state["ids"] - state["own"], "title": page._title_from_render,
                 "anchors": set(page.present_anchor_ids or ()), "said": bool(said),
                 "links": None if links is None else {f.src_uri: dict(v) for f, v in links.items()},
-                "near": _near(seed, state["ids"] - state["own"]), "toc": outline}
+                "near": _near(seed, state["ids"] - state["own"]), "toc": outline,
+                "looked": looked.answers if looked.complete else None}
 
     def seed_of(i: int) -> set:
         seed: set = set()
@@ -597,7 +636,9 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
 
     def holds(record: dict[str, Any] | None, i: int) -> bool:
         """Whether ``record`` is part ``i`` converted among the ids (and outline) it has now."""
-        return record is not None and record["toc"] == outline_of(i) and _near(seed_of(i), record["headings"]) == record["near"]
+        # the lookups checked through the page's Looked: the page's record gets a kept part's too
+        return record is not None and record["toc"] == outline_of(i) \
+            and _near(seed_of(i), record["headings"]) == record["near"] and _still(record["looked"] or {}, files)
 
     order = [*(i for i in range(len(parts)) if i != with_marker), *([with_marker] if with_marker is not None else [])]
     for _ in range(4):
@@ -635,7 +676,7 @@ def by_parts(page: Any, config: Any, files: Any, render: Any, listened: dict, pa
                     target.setdefault(a, u)
         page.links_to_anchors = merged
     for i, r in enumerate(done):
-        if not r["said"]:
+        if not r["said"] and r["looked"] is not None:
             ConvertedParts.used.setdefault(names[i], [])
             if r not in ConvertedParts.used[names[i]]:
                 ConvertedParts.used[names[i]].append(r)
