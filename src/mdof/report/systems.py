@@ -193,10 +193,7 @@ def read_titles_ahead() -> None:
     file: a build that found every title in the cache of parsed sources imported none of it, and
     the first edited model file's title then waited for these imports, 0.4 s of the builder's
     own between the sources' run and the site engine's."""
-    import importlib
-
-    for name in ("mdof.model", "mdof.reader"):  # in titles_of's order (the model imports the reader last)
-        importlib.import_module(name)
+    import mdof.reader  # noqa: F401 - imported for its cost (it imports mdof.model and SymPy)
 
 
 def titles_of(model: Path) -> dict[str, str]:
