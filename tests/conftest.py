@@ -134,7 +134,8 @@ def real_build(tmp_path_factory):
 def pytest_addoption(parser):
     parser.addoption("--timeline", metavar="FILE", default=None,
                      help="write one JSON line per test phase (worker, test, phase, start, end: wall "
-                          "clock seconds) to FILE, each pytest-xdist worker to FILE.<worker>: which "
+                          "clock seconds; cpu: CPU seconds of the worker and of the subprocesses it "
+                          "waited for) to FILE, each pytest-xdist worker to FILE.<worker>: which "
                           "tests wait for the shared build, whether a worker idles at the end")
 
 
@@ -150,10 +151,12 @@ def pytest_runtest_protocol(item, nextitem):
     worker = os.environ.get("PYTEST_XDIST_WORKER", "main")
     phases = item.stash.setdefault(_PHASES, [])
     yield
+    cpu = item.stash.get(_CPU, {})
     with open(f"{path}.{worker}", "a", encoding="utf-8") as out:
         for phase, start, end in phases:
             out.write(json.dumps({"worker": worker, "test": item.nodeid, "phase": phase,
-                                  "start": round(start, 3), "end": round(end, 3)}) + "\n")
+                                  "start": round(start, 3), "end": round(end, 3),
+                                  "cpu": round(cpu.get(phase, 0.0), 3)}) + "\n")
 
 
 @pytest.hookimpl(hookwrapper=True)
@@ -163,7 +166,30 @@ def pytest_runtest_makereport(item, call):
     yield
 
 
+def _cpu() -> float:
+    """CPU seconds of this process and of the subprocesses it has waited for (a builder, its
+    kernels; not Chromium, whose processes Playwright's driver owns): beside a phase's wall
+    clock, what it computed rather than waited for."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
+def _timed_cpu(when: str):
+    @pytest.hookimpl(hookwrapper=True)
+    def phase(item):
+        if not item.config.getoption("--timeline"):
+            yield
+            return
+        start = _cpu()
+        yield
+        item.stash.setdefault(_CPU, {})[when] = _cpu() - start
+    return phase
+
+
+pytest_runtest_setup, pytest_runtest_call, pytest_runtest_teardown = map(_timed_cpu, ("setup", "call", "teardown"))
+
 _PHASES = pytest.StashKey[list]()
+_CPU = pytest.StashKey[dict]()
 
 
 @pytest.fixture(scope="session")
