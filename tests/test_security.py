@@ -3,6 +3,11 @@
 Each hostile class of the issue gets a case: the CLI answers exit 2 with one line naming the
 file, the entry and the field, in well under a second of reading, and nothing is evaluated (a
 payload that would create a file leaves no file behind).
+
+The bound on reading is on the CPU seconds of this process (the reader runs in it, on one
+thread), not on the wall clock: it is the reader's work that must stay small, and a wall clock
+measures the machine's load as well (under ``make test-fast`` beside other work a refusal took
+0.54 s of wall clock and failed the bound).
 """
 from __future__ import annotations
 
@@ -77,18 +82,18 @@ HOSTILE = {
 @pytest.mark.parametrize("kind", sorted(HOSTILE))
 def test_hostile_expression_is_refused_by_the_reader(kind):
     names = {"m": sp.Symbol("m", positive=True), "k": sp.Symbol("k", positive=True)}
-    start = time.perf_counter()
+    start = time.process_time()
     with pytest.raises(ExpressionError):
         parse(HOSTILE[kind], names)
-    assert time.perf_counter() - start < 0.5
+    assert time.process_time() - start < 0.5
 
 
 @pytest.mark.parametrize("kind", sorted(HOSTILE))
 def test_hostile_expression_in_a_model_names_file_entry_and_field(kind):
-    start = time.perf_counter()
+    start = time.process_time()
     with pytest.raises(ModelError) as err:
         model_from_text(model_text(HOSTILE[kind]), "hostile.yaml")
-    assert time.perf_counter() - start < 0.5
+    assert time.process_time() - start < 0.5
     e = err.value
     assert (e.file, e.entry, e.field) == ("hostile.yaml", "bodies.b", "mass")
     assert "\n" not in str(e) and len(str(e)) < 300
@@ -122,10 +127,10 @@ def test_yaml_aliases_that_expand_to_millions_of_nodes_are_refused(tmp_path):
         lines.append(f"{name}: &{name} [" + ", ".join([f"*{prev}"] * 9) + "]")  # 9**10 leaves
     path = tmp_path / "bomb.yaml"
     path.write_text("\n".join(lines) + "\nname: bomb\n", encoding="utf-8")
-    start = time.perf_counter()
+    start = time.process_time()
     with pytest.raises(ModelError, match="aliases"):
         load_model(path)
-    assert time.perf_counter() - start < 0.5
+    assert time.process_time() - start < 0.5
 
 
 def test_deeply_nested_yaml_is_refused(tmp_path):
