@@ -187,3 +187,12 @@ def test_reading_and_deriving_every_joint_kind_imports_no_matplotlib():
                             timeout=300)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_a_source_spelling_the_models_symbols_imports_no_site_engine():
+    # What the narration asks of plain text in a source's kernel (TeX as Unicode,
+    # mdof.report.tex_plain) is not the search hook's module, which imports MkDocs.
+    found = imported_after("from mdof.model import load_model\nfrom mdof.report import narration\n"
+                           "m = load_model('derivations/systems/sistema_1.yaml')\n"
+                           "assert narration.symbol_spellings(m, 'es')\n")
+    assert not {"mkdocs", "properdocs", "material"} & set(found), found

@@ -20,7 +20,8 @@ from pathlib import Path
 import pytest
 
 from mdof.i18n import DEFAULT, LANGUAGES
-from mdof.report.search_split import plain, split, tex_text
+from mdof.report.search_split import plain, split
+from mdof.report.tex_plain import tex_text
 
 from conftest import ROOT
 from test_browser import ARTIFACTS

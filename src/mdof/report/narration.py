@@ -339,7 +339,7 @@ def symbol_spellings(m, lang: str) -> dict[str, str]:
     LaTeX the model declares, for :func:`mdof.plain.markdown`'s ``symbols``: the description
     writes x₁, m₁, k₁ as the formulas do, and the words of ``lang`` that are one letter ("a",
     "y") stay words."""
-    from mdof.report.search_split import tex_text
+    from mdof.report.tex_plain import tex_text
 
     symbols = {s.name: (s.latex, tex_text(s.latex)) for s in [*m.parameters, *m.coordinates, *m.inputs]}
     return plain.symbol_spellings(symbols, set(str(i18n.language(lang).get("one_letter_words", "")).split()))
