@@ -178,7 +178,7 @@ def test_a_bob_hung_from_a_preloaded_spring_is_a_pendulum():
 @pytest.fixture(scope="module")
 def leaning():
     """The leaning bar, derived once for its two tests (conftest groups them on one worker): the
-    test of its moment read a free-body route of its own, a second second of CPU."""
+    test of its moment read a free-body route of its own, another second of CPU."""
     return mdof.derive(model_from_text(LEANING, "leaning.yaml"))
 
 
