@@ -2,6 +2,7 @@
 routes, the third route, the CLI, influence coefficients, modes) without editing a list."""
 from __future__ import annotations
 
+import re
 import shutil
 
 import pytest
@@ -124,3 +125,48 @@ def test_make_report_stops_at_discovery_with_one_line_and_leaves_the_site(tmp_pa
     assert "left as it was" in lines[1]
     assert [p.name for p in (tmp_path / "site").iterdir()] == ["index.html"]
     assert not (tmp_path / "build" / "docs").exists()  # stopped before staging anything
+
+
+def test_a_mistake_in_model_files_stops_the_build_once_per_file_before_any_kernel(tmp_path):
+    """Each model file is read before a kernel starts: a misspelt key, a bad value in its
+    ``analysis:`` and broken YAML are one line each (the file, the entry, the field), said by the
+    builder, not once by every source that reads the file after the others have run."""
+    sources = tmp_path / "derivations"
+    folder = shutil.copytree(one_block_folder(tmp_path, "one_block.yaml"), sources / "systems")
+    (folder / "misspelt.yaml").write_text(ONE_BLOCK.replace("stiffness: k", "stifness: k"))
+    (folder / "negative.yaml").write_text(ONE_BLOCK + "analysis: {values: {m: 2 kg, k: -800 N/m}, initial: {x: 0.01}}\n")
+    (folder / "broken.yaml").write_text(ONE_BLOCK.replace("k1: {between", "k1: {between:: ["))
+    (tmp_path / "site").mkdir()
+    (tmp_path / "site" / "index.html").write_text("the previous site")
+    result = run_builder(tmp_path, sources, "--config", str(ROOT / "mkdocs.yml"), docs=ROOT / "docs")
+    assert result.returncode == 1 and "Traceback" not in result.stderr, result.stderr
+    lines = result.stderr.splitlines()
+    assert len(lines) == 4 and lines[3].endswith("/site is left as it was"), result.stderr
+    at = r"report: error: \S*/derivations/systems/"
+    assert re.fullmatch(at + r"broken\.yaml: malformed YAML at line 13, column \d+: .*", lines[0]), lines
+    assert re.fullmatch(at + r"misspelt\.yaml: springs\.k1: field 'stifness': unknown key 'stifness' "
+                        r"\(did you mean 'stiffness'\?\)", lines[1]), lines
+    assert re.fullmatch(at + r"negative\.yaml: analysis\.values\.k: field 'value': .*'-800'", lines[2]), lines
+    assert "running" not in result.stdout, result.stdout  # no source was started
+    assert [p.name for p in (tmp_path / "site").iterdir()] == ["index.html"]
+    assert not (tmp_path / "build" / "docs").exists()  # stopped before staging anything
+
+
+def test_a_model_file_that_reads_is_kept_as_read_and_one_with_a_mistake_is_read_again(tmp_path, monkeypatch):
+    from mdof.model import ModelError
+    from mdof.report import cache
+
+    reads = []
+    original = systems.read_model
+    monkeypatch.setattr(systems, "read_model", lambda path: reads.append(path.name) or original(path))
+    parsed = cache.ParsedSources(tmp_path / "parsed", "common")
+    good, bad = tmp_path / "one_block.yaml", tmp_path / "misspelt.yaml"
+    good.write_text(ONE_BLOCK)
+    bad.write_text(ONE_BLOCK.replace("stiffness: k", "stifness: k"))
+    for _ in range(2):
+        assert parsed.checked(good) is True
+        with pytest.raises(ModelError, match="stifness"):
+            parsed.checked(bad)
+    assert reads == ["one_block.yaml", "misspelt.yaml", "misspelt.yaml"]
+    good.write_text(ONE_BLOCK + "\n")  # its bytes changed: read again
+    assert parsed.checked(good) is True and reads[-1] == "one_block.yaml" and len(reads) == 4

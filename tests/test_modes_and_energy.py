@@ -128,6 +128,22 @@ def test_inverted_pendulum_on_a_weak_spring_exits_2_from_the_command_line(invert
     assert len(lines) == 1 and lines[0].startswith(f"mdof: {path}: --params: ") and "unstable" in lines[0]
 
 
+def test_inverted_pendulum_on_a_weak_spring_in_its_analysis_names_the_files_values(inverted_pendulum, tmp_path):
+    """On a results page the values come from the model file's ``analysis:``, not from the
+    command line: the same refusal names ``analysis.values``, where a student changes them."""
+    from mdof.errors import ModelError
+    from mdof.report import chapter
+
+    path, d = inverted_pendulum
+    weak = tmp_path / "inverted_pendulum.yaml"
+    weak.write_text(INVERTED_PENDULUM + "analysis: {values: {m: 1 kg, L: 1 m, g: 9.81 m/s^2, k: 4 N/m}, "
+                                        "initial: {theta: 0.01}}\n")
+    with pytest.raises(ModelError) as info:
+        chapter.results_section(d, weak)
+    message = str(info.value)
+    assert message.startswith(f"{path}: analysis.values: ") and "unstable" in message and "--params" not in message
+
+
 @pytest.mark.parametrize("name, value", [("m", 0), ("m", -1), ("k", -100), ("L", -0.5)])
 def test_inverted_pendulum_zero_or_negative_parameter_is_refused_by_the_modes(inverted_pendulum, name, value):
     """A zero mass makes M singular (eigh fails), a negative one indefinite: the value is refused

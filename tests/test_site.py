@@ -270,6 +270,13 @@ def test_failing_cells_stop_the_build_and_keep_the_site(built):
     assert re.search(r"failing/bad\.py: cell 2 \(line 4: x = 1\) failed at line 6: assert False: AssertionError", errors), errors
     assert re.search(r"failing/noisy\.py: cell 2 .*wrote to stderr", errors) and "something went sideways" in errors
     assert re.search(r"failing/warns\.py: cell 2 .*UserWarning: this is only a warning", errors), errors
+    # Two sources stopped by one model's mistake: the mistake said once, then where each met it.
+    lines = errors.splitlines()
+    said = [i for i, line in enumerate(lines) if "systems/shared.yaml: bodies: the mass matrix is singular" in line]
+    assert len(said) == 1 and lines[said[0]] == "report: error: systems/shared.yaml: bodies: the mass matrix is singular", errors
+    for line, stem in zip(lines[said[0] + 1:said[0] + 3], ["singular_a", "singular_b"], strict=True):
+        assert re.fullmatch(rf"    in \S*failing/{stem}\.py: cell 2 \(line 7: from mdof\.errors import ModelError\) "
+                            r"failed at line 10: raise ModelError\(.*\)", line), errors
     assert "Traceback" not in result.stdout + result.stderr  # no traceback of the builder
     assert "left as it was" in errors
     assert tree(built.site_dir) == before_site

@@ -6,7 +6,9 @@
    neither the site engine, Jupytext nor SymPy is imported (the sources' page markers come from
    the cache, :class:`mdof.report.cache.ParsedSources`);
 1. stage ``docs/`` into ``build/docs/`` (a fresh copy each time, :mod:`mdof.report.site`);
-2. discover the systems (``<sources>/systems/*.yaml``, :mod:`mdof.report.systems`) and write a
+2. discover the systems (``<sources>/systems/*.yaml``, :mod:`mdof.report.systems`), read
+   each model file (a mistake in one stops the build here, said once, before any kernel
+   starts: :func:`mdof.report.systems.check_models`) and write a
    chapter ``build/generated/<stem>.py`` for each one without a source of its own; run every
    literate source ``<sources>/*.py`` (:mod:`mdof.report.sources`) and generated chapter in its own Jupyter
    kernel from this virtual environment, with ``cwd`` = the sources folder
@@ -141,6 +143,10 @@ def build_report(args: argparse.Namespace) -> None:
             say(f"nothing changed since the last build: {rel(site_dir)} is up to date ({engine.name} skipped)")
             say(f"done in {time.monotonic() - started:.1f} s")
             return
+
+    # Every model file read before a kernel starts: a mistake in one is said once, not by each
+    # source that reads it (only the files whose bytes changed since they last read well)
+    systems.check_models(found, parsed)
 
     # 1. stage docs/ (in the live preview, while the sources run: a copy waits on the disk, a
     #    source on its kernel)

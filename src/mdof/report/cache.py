@@ -224,8 +224,9 @@ class ParsedSources:
     whose readers read them, and the pinned Jupytext and PyYAML): the page of each cell of a
     literate source (:meth:`pages`; reading a source with Jupytext takes a tenth of a second,
     and discovery reads each one at every build) and the titles of a model file
-    (:meth:`titles`; the model reader imports SymPy). A file that cannot be read is read again
-    (and its error said) at every build."""
+    (:meth:`titles`; the model reader imports SymPy), and that a model file reads
+    (:meth:`checked`). A file that cannot be read is read again (and its error said) at every
+    build."""
 
     def __init__(self, folder: Path, common: str):
         self.store, self.common = Store(Path(folder), ".json"), common
@@ -253,6 +254,14 @@ class ParsedSources:
 
         return self._kept("pages", path, lambda p: Source(p).pages,
                           lambda v: isinstance(v, list) and all(isinstance(x, str) for x in v))
+
+    def checked(self, model: Path) -> bool:
+        """Whether the model file ``model`` reads (:func:`mdof.report.systems.read_model`): kept
+        when it does, so a build reads again only the model files whose bytes changed; a
+        :class:`~mdof.model.ModelError` as the reader raises it otherwise."""
+        from mdof.report.systems import read_model
+
+        return self._kept("checked", model, read_model, lambda v: v is True)
 
     def titles(self, model: Path) -> dict[str, str]:
         """The title of the model file ``model`` in each language (:func:`mdof.report.systems.titles_of`)."""

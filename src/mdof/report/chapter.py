@@ -23,7 +23,7 @@ import numpy as np
 from mdof import draw, plain
 from mdof.analysis import W, Base, Harmonic, Signal, band, check_duration, load_analysis
 from mdof.i18n import LANGUAGES
-from mdof.model import dot_names
+from mdof.model import ModelError, dot_names
 from mdof.report import narration as R
 from mdof.report.literate import figure, say
 from mdof.report.systems import discover, words
@@ -85,7 +85,18 @@ def _example(d) -> str:
 def results_section(d, model: str | Path, *, intro: bool = True):
     """The results page of a generated chapter (or of any source that keeps its values in the
     model file; ``intro=False`` when the source says what the page holds in its own words);
-    returns ``(ω, Φ)``, or ``None`` when the file has no ``analysis:``."""
+    returns ``(ω, Φ)``, or ``None`` when the file has no ``analysis:``. A mistake the values
+    reveal (an unstable equilibrium, a mass matrix singular for them) names the file's
+    ``analysis.values``, where they come from, not ``--params`` (the command line's)."""
+    try:
+        return _results_section(d, model, intro)
+    except ModelError as exc:
+        if exc.entry != "--params":
+            raise
+        raise ModelError(exc.message, file=exc.file, entry="analysis.values", field=exc.field) from None
+
+
+def _results_section(d, model: str | Path, intro: bool):
     analysis = load_analysis(model, d.model)
     file = Path(model).name
     if analysis is None:

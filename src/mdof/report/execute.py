@@ -388,7 +388,9 @@ class KernelPool:
 async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
     """Execute one source in a kernel of ``pool`` and convert it; store the result in the cache.
 
-    Returns ``{"ok": True, "seconds": ...}`` or ``{"ok": False, "error": message}``; never raises.
+    Returns ``{"ok": True, "seconds": ...}`` or ``{"ok": False, "error": message}`` (with
+    ``"model"``: the :class:`~mdof.model.ModelError` it stopped on and where, :func:`said_once`);
+    never raises.
     """
     started = time.monotonic()
     say(f"{job['name']}: running ...")
@@ -406,15 +408,47 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
             cache.write_pages(entry, convert(source))
             cache.notebook(entry).write_text(portable_notebook(notebook), encoding="utf-8")
     except BuildError as exc:
-        error = str(exc)
+        error, model = str(exc), getattr(exc, "model", None)
     except Exception as exc:  # noqa: BLE001 - report, do not stop the other sources
-        error = f"{job['name']}: {type(exc).__name__}: {exc}"
+        error, model = f"{job['name']}: {type(exc).__name__}: {exc}", None
     else:
         seconds = time.monotonic() - started
         say(f"{job['name']}: ran in {seconds:.1f} s")
         return {"ok": True, "seconds": seconds}
     say(f"{job['name']}: FAILED")
-    return {"ok": False, "error": error}
+    return {"ok": False, "error": error, **({"model": model} if model else {})}
+
+
+def said_once(results: list[dict[str, Any]]) -> list[str]:
+    """The messages of failed jobs, a model's mistake said once: when several sources stop on
+    the same :class:`~mdof.model.ModelError` (a model file every summary reads, found wrong only
+    as it is derived: a singular mass matrix), its message is one line, then where each source
+    stopped on it (``model`` of :func:`run_source`'s result: the message and the place).
+
+    >>> for message in said_once([
+    ...         {"error": "b.py: cell 2 failed: ModelError: m.yaml: bad", "model": ("m.yaml: bad", "b.py: cell 2")},
+    ...         {"error": "a.py: cell 1 failed: ModelError: m.yaml: bad", "model": ("m.yaml: bad", "a.py: cell 1")},
+    ...         {"error": "c.py: cell 1 failed: AssertionError"}]):
+    ...     print(message)
+    m.yaml: bad
+        in a.py: cell 1
+        in b.py: cell 2
+    c.py: cell 1 failed: AssertionError
+    """
+    places: dict[str, list[str]] = {}
+    for result in results:
+        if result.get("model"):
+            message, place = result["model"]
+            places.setdefault(message, []).append(place)
+    out, said = [], set()
+    for result in results:
+        message = (result.get("model") or (None,))[0]
+        if message is None or len(places[message]) == 1:
+            out.append(result["error"])
+        elif message not in said:
+            said.add(message)
+            out.append("\n".join([message, *(f"    in {place}" for place in sorted(places[message]))]))
+    return out
 
 
 def portable_notebook(notebook: Any) -> str:
@@ -480,7 +514,11 @@ async def execute(source: Source, job: dict[str, Any], figures: Path, kernel: Ke
             message = f"failed{at}: {value}"
             if job["traceback"] and tb:
                 message += "\n" + textwrap.indent(ANSI.sub("", "\n".join(tb)), "    ")
-            raise fail(number, message) from None
+            error = fail(number, message)
+            if exc.ename == "ModelError" and exc.evalue and not job["traceback"]:
+                # the model's mistake and where this source met it, said once for every source (said_once)
+                error.model = (exc.evalue, f"{source.name}: {source.where(number)} failed{at}")
+            raise error from None
         except CellTimeoutError:
             raise fail(number, f"did not finish within {job['timeout']} s (--timeout)") from None
         except DeadKernelError:
@@ -529,7 +567,7 @@ def run_all(jobs: list[dict[str, Any]], workers: int, pool: KernelPool | None = 
     of its own, with no kernel started ahead, when ``None``); return the error messages."""
     import json
 
-    errors: list[str] = []
+    failed: list[dict[str, Any]] = []
     times_path = _times_path(jobs)
     times = _read_times(times_path)
     jobs = longest_first(jobs, times)
@@ -541,8 +579,8 @@ def run_all(jobs: list[dict[str, Any]], workers: int, pool: KernelPool | None = 
             if result["ok"]:
                 times[job["name"]] = round(result["seconds"], 2)
             else:
-                errors.append(result["error"])
-        return errors
+                failed.append(result)
+        return said_once(failed)
     finally:
         if own:
             pool.close()

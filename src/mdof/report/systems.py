@@ -14,7 +14,9 @@ A system is a model file ``<sources>/systems/<stem>.yaml``. Its *chapter* is
 Discovery (:func:`find_models`) names what it cannot take instead of skipping it: a file with
 another YAML suffix (``.yml``), a stem that is not a system name (:data:`STEM`: it names pages
 and files) and a stem the report itself uses (:func:`reserved_names`: its sections, its folders,
-the pages of ``docs/`` and of the sources) stop the build with one line saying what to rename.
+the pages of ``docs/`` and of the sources) stop the build with one line saying what to rename. Before any source runs, every model file is
+read as its chapter will read it (:func:`check_models`): a mistake in one is one line naming the
+file, the entry and the field.
 
 The order of the systems, everywhere (navigation, comparison, results summary), is
 :func:`order_key`: the assigned systems (``sistema_*``) first, then the chapter's examples
@@ -196,6 +198,38 @@ def read_titles_ahead() -> None:
     import mdof.reader  # noqa: F401 - imported for its cost (it imports mdof.model and SymPy)
 
 
+def read_model(model: Path) -> bool:
+    """Read the model file ``model`` as its chapter will, without deriving: the model (the
+    engine's reader, :func:`mdof.reader.load_model`) and its ``analysis:`` section
+    (:func:`mdof.analysis.load_analysis`). ``True``, or the :class:`~mdof.model.ModelError` of
+    the first mistake, naming the entry and the field."""
+    from mdof.analysis import load_analysis
+    from mdof.reader import load_model
+
+    load_analysis(model, load_model(model))
+    return True
+
+
+def check_models(systems: list[System], parsed: Any = None) -> None:
+    """Read every system's model file (:func:`read_model`) before any source runs. A file
+    with a mistake stops the build with one line for it (the file, the entry, the field and
+    what is wrong), one line per such file, and no kernel started: otherwise each source that
+    reads the file (its chapter, the comparison, the results summary) would fail on it in turn,
+    each saying the same, after every other source had run. ``parsed``
+    (:class:`mdof.report.cache.ParsedSources`) keeps what passed under the file's bytes, so
+    a build reads again only the model files that changed."""
+    from mdof.model import ModelError
+
+    problems = []
+    for system in systems:
+        try:
+            parsed.checked(system.model) if parsed is not None else read_model(system.model)
+        except ModelError as exc:
+            problems.append(str(ModelError(exc.message, file=rel(system.model), entry=exc.entry, field=exc.field)))
+    if problems:
+        raise BuildError("\n".join(problems))
+
+
 def titles_of(model: Path) -> dict[str, str]:
     """The model's ``title`` in each language, read from the file's raw mapping (no derivation)."""
     from mdof.model import ModelError
@@ -203,7 +237,7 @@ def titles_of(model: Path) -> dict[str, str]:
 
     try:
         data = load_data(model)
-    except ModelError:  # the model reader reports it properly when the chapter runs
+    except ModelError:  # the builder's reading of the model files says it (check_models)
         data = None
     title = data.get("title") if isinstance(data, dict) else None
     if isinstance(title, str):
