@@ -595,7 +595,7 @@ class Conn:  # the supervisor's side of the pipe: two builds, the page edited be
 conn = Conn()
 serve.build_server(conn, str(root), extra, 0, serve.engine_digest())
 print(json.dumps({"answers": conn.sent[1:], "warmed": warmed, "converted": sorted(converted),
-                  "reader": "mdof.reader" in sys.modules}))
+                  "reader": "mdof.reader" in sys.modules and "mdof.analysis" in sys.modules}))
 """
 
 
@@ -647,7 +647,7 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
     seen = json.loads(result.stdout.splitlines()[-1])
     assert seen["answers"] == [0, 0]
     assert seen["warmed"] == ([True] if warm == "warm" else [None])  # after the first build only
-    # the model reader imported after a build (systems.read_titles_ahead), though no build read
+    # the model readers imported after a build (systems.read_titles_ahead), though no build read
     # a model file: the first edit of one does not wait for it
     assert seen["reader"]
     if warm == "warm":  # the edited page and, part by part, the print page of its language

@@ -47,9 +47,11 @@ from dataclasses import dataclass
 from typing import Mapping
 
 import numpy as np
-import scipy.linalg
 import sympy as sp
 
+# scipy.linalg is imported by the functions that compute with it: reading a model file's
+# analysis: section (mdof.analysis, which the builder does before any source runs) needs this
+# module's range of values, not SciPy's second of imports.
 from . import polynomial
 from .collector import paused_collector
 from .kinematics import expand, filled
@@ -123,6 +125,7 @@ class LinearSystem:
     def modes(self, params: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
         """Natural frequencies ω (rad/s, ascending) and mode shapes (columns, largest entry +1):
         those of M and K, undamped (a parameter that enters only C need not be given)."""
+        import scipy.linalg
         M, K = self._arrays(params, (self.M, self.K), damping=False)
         try:
             λ, Φ = scipy.linalg.eigh(K, M)
@@ -333,6 +336,7 @@ def modal_free_response(M: np.ndarray, K: np.ndarray, q0, v0, time: np.ndarray) 
     q(t) = Σ_r φ_r (a_r cos ω_r t + b_r/ω_r sin ω_r t) with mass-normalised modes φ_r,
     a = Φᵀ M q0 and b = Φᵀ M v0.
     """
+    import scipy.linalg
     λ, Φ = scipy.linalg.eigh(K, M)          # Φᵀ M Φ = I
     ω = np.sqrt(np.clip(λ, 0, None))
     a = Φ.T @ M @ np.asarray(q0, float)
@@ -412,6 +416,7 @@ _CRITICAL = 1e-6
 def damped_modes(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> DampedModes:
     """Each mode's ω, damping ratio ζ and damped natural frequency ω_d from the eigenvalues of
     the state-space form (:class:`DampedModes`), for any C (proportional or not)."""
+    import scipy.linalg
     from scipy.optimize import linear_sum_assignment
 
     M, C, K = (np.atleast_2d(np.asarray(X, float)) for X in (M, C, K))
@@ -457,6 +462,7 @@ def damped_free_response(M: np.ndarray, C: np.ndarray, K: np.ndarray, q0, v0, ti
     a rigid-body motion) have too few eigenvectors; their invariant subspace (ordered Schur
     vectors W, with A W = W T) carries them instead, as W e^{T t}.
     """
+    import scipy.linalg
     A = state_matrix(M, C, K)
     n = A.shape[0] // 2
     time = np.asarray(time, float)
@@ -507,6 +513,8 @@ def modal_damping(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> tuple[np.ndarr
     Modes of one repeated frequency are any basis of their plane: the one in which C's block is
     diagonal is taken (so that proportional damping, C M⁻¹ K = K M⁻¹ C, always shows as a
     diagonal Φᵀ C Φ)."""
+    import scipy.linalg
+
     M, C, K = (np.atleast_2d(np.asarray(X, float)) for X in (M, C, K))
     λ, Φ = scipy.linalg.eigh(K, M)
     scale = max(1.0, float(np.abs(λ).max()))

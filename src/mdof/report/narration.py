@@ -767,9 +767,9 @@ def referred_shaft(d):
     for j in m.joints:
         if j.kind != "gear":
             continue
-        for ref, other, (r_ref, r_other) in ((j.body, j.other, j.radii), (j.other, j.body, j.radii[::-1])):
-            if abs(sp.diff(m.body(ref).angle, q)) == 1:
-                return ref, other, r_ref / r_other, d.linear.M[0, 0], d.linear.K[0, 0]
+        for shaft, other, (r_shaft, r_other) in ((j.body, j.other, j.radii), (j.other, j.body, j.radii[::-1])):
+            if abs(sp.diff(m.body(shaft).angle, q)) == 1:
+                return shaft, other, r_shaft / r_other, d.linear.M[0, 0], d.linear.K[0, 0]
     return None
 
 

@@ -190,12 +190,13 @@ class System:
 
 
 def read_titles_ahead() -> None:
-    """Import what :func:`titles_of` reads a model file with (the engine's model reader, and
-    with it SymPy), for a long-lived builder (``make serve``) ahead of its first edit of a model
-    file: a build that found every title in the cache of parsed sources imported none of it, and
-    the first edited model file's title then waited for these imports, 0.4 s of the builder's
-    own between the sources' run and the site engine's."""
-    import mdof.reader  # noqa: F401 - imported for its cost (it imports mdof.model and SymPy)
+    """Import what :func:`titles_of` and :func:`read_model` read a model file with (the
+    engine's model reader, and with it SymPy; the reader of its ``analysis:``, and NumPy), for a
+    long-lived builder (``make serve``) ahead of its first edit of a model file: a build that
+    found every file in the cache of parsed sources imported none of it, and the first edited
+    model file then waited for these imports (0.4 s for the title's alone, between the sources'
+    run and the site engine's; about as much again before any source ran, for its check)."""
+    import mdof.analysis  # noqa: F401 - imported for its cost (mdof.reader, mdof.model, SymPy, NumPy)
 
 
 def read_model(model: Path) -> bool:
@@ -218,7 +219,7 @@ def check_models(systems: list[System], parsed: Any = None) -> None:
     each saying the same, after every other source had run. ``parsed``
     (:class:`mdof.report.cache.ParsedSources`) keeps what passed under the file's bytes, so
     a build reads again only the model files that changed."""
-    from mdof.model import ModelError
+    from mdof.errors import ModelError  # not mdof.model: SymPy only for a file to read
 
     problems = []
     for system in systems:
