@@ -14,9 +14,9 @@ A system is a model file ``<sources>/systems/<stem>.yaml``. Its *chapter* is
 Discovery (:func:`find_models`) names what it cannot take instead of skipping it: a file with
 another YAML suffix (``.yml``), a stem that is not a system name (:data:`STEM`: it names pages
 and files) and a stem the report itself uses (:func:`reserved_names`: its sections, its folders,
-the pages of ``docs/`` and of the sources) stop the build with one line saying what to rename. Before any source runs, every model file is
-read as its chapter will read it (:func:`check_models`): a mistake in one is one line naming the
-file, the entry and the field.
+the pages of ``docs/`` and of the sources) stop the build with one line saying what to rename.
+Before any source runs, every model file is read as its chapter will read it
+(:func:`check_models`): a mistake in one is one line naming the file, the entry and the field.
 
 The order of the systems, everywhere (navigation, comparison, results summary), is
 :func:`order_key`: the assigned systems (``sistema_*``) first, then the chapter's examples
