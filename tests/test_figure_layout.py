@@ -7,6 +7,8 @@
   is laid out anew, as a fresh figure, when one does not.
 * :func:`mdof.draw.save_svg` lays out with one draw: the bytes are those of matplotlib's own
   ``savefig(bbox_inches="tight")``, for a figure with a layout engine and one without.
+* The words of every figure are measured by one renderer per dpi (:func:`mdof.draw.layout.renderer`),
+  not by a renderer of each figure's canvas made anew at each of its sizes: the same sizes.
 * Plots of their own have a fixed layout: the plot area is the same in every language, and
   no text leaves the saved (cropped) figure or overlaps another.
 """
@@ -116,6 +118,30 @@ def test_free_bodies_with_words_that_fit_share_the_layout(tmp_path):
         assert x.get_xlim() == y.get_xlim() and x.get_ylim() == y.get_ylim()
         assert [(t.get_ha(), t.get_va(), tuple(t.xyann)) for t in x.texts] == \
             [(t.get_ha(), t.get_va(), tuple(t.xyann)) for t in y.texts]
+
+
+def test_the_words_are_measured_by_one_renderer_per_dpi_whatever_the_size(fbd, monkeypatch):
+    from matplotlib.backends import backend_agg
+
+    first = layout.renderer(layout.new_figure())
+    made = []
+    original = backend_agg.RendererAgg.__init__
+
+    def counted(self, *args, **kwargs):
+        made.append(args)
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(backend_agg.RendererAgg, "__init__", counted)
+    fig = draw.plot_free_bodies(fbd, lang=LANGUAGES[0])  # resized at every pass of its layout
+    assert layout.renderer(fig) is first and made == []  # no renderer (nor pixels) per size
+    monkeypatch.setattr(backend_agg.RendererAgg, "__init__", original)
+    for size in ((3, 2), (9, 7)):  # and its sizes are those the figure's own canvas measures
+        fig = layout.new_figure()
+        fig.set_size_inches(*size)
+        for words in (r"$\ddot{x}_{1}$ pared", "wall"):
+            text = fig.text(0.3, 0.4, words, fontsize=11)
+            assert text.get_window_extent(layout.renderer(fig)).bounds == \
+                text.get_window_extent(fig.canvas.get_renderer()).bounds
 
 
 def test_outside_one_layout_nothing_is_kept(fbd):

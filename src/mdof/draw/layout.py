@@ -13,6 +13,9 @@ too when each new word fits the box the first one took: the same spot, alignment
 its text inside that box, so it covers nothing the first did not; a word that does not fit
 makes a fresh layout, as outside the block.
 
+The words are measured by one Agg renderer per dpi (:func:`renderer`), whatever the figure
+and its size.
+
 How wide a figure may be is the page's: :func:`page_width` (inches), :data:`WIDE` unless drawn
 within :func:`narrow_page`, the arrangement a phone is shown (free bodies in rows of fewer
 bodies, plots with a narrower plot area, the modes' legend under the bars). A figure at most
@@ -24,11 +27,12 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import functools
 import hashlib
 from typing import Sequence
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg
 from matplotlib.figure import Figure
 from matplotlib.text import Text
 
@@ -168,9 +172,21 @@ def _place(c: Canvas, r, record: dict | None, replay: list | None):
 
 
 def renderer(fig):
-    if not hasattr(fig.canvas, "get_renderer"):
-        FigureCanvasAgg(fig)
-    return fig.canvas.get_renderer()
+    """The renderer the figures' words are measured with: one Agg renderer per dpi for every
+    figure of the process (:func:`_measuring`)."""
+    return _measuring(fig.dpi)
+
+
+@functools.lru_cache(maxsize=8)
+def _measuring(dpi: float) -> RendererAgg:
+    """An Agg renderer that only measures, at ``dpi``.
+
+    What a text, an annotation or a legend measures depends on the renderer's dpi alone, never
+    on its canvas' size. A figure's own canvas made a new renderer (and a pixel buffer) at each
+    size: :func:`finish` resizes the figure at every pass, so matplotlib's caches of text metrics
+    and of parsed mathtext, kept per renderer, started empty at each pass of each figure. One
+    renderer per dpi keeps them: the same sizes, measured once."""
+    return RendererAgg(1, 1, dpi)
 
 
 def _rows(canvases, bounds, scales, gap, top, bottom, legend, max_width) -> None:
