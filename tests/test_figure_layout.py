@@ -9,6 +9,9 @@
   ``savefig(bbox_inches="tight")``, for a figure with a layout engine and one without.
 * The words of every figure are measured by one renderer per dpi (:func:`mdof.draw.layout.renderer`),
   not by a renderer of each figure's canvas made anew at each of its sizes: the same sizes.
+* Outside a build too, a layout (:func:`mdof.draw.layout.finish`) and a save
+  (:func:`mdof.draw.save_svg`) lay each text out once for its span
+  (:func:`mdof.draw.text_layout.shared_text_layout`), not at each of its passes and measures.
 * Plots of their own have a fixed layout: the plot area is the same in every language, and
   no text leaves the saved (cropped) figure or overlaps another.
 """
@@ -142,6 +145,32 @@ def test_the_words_are_measured_by_one_renderer_per_dpi_whatever_the_size(fbd, m
             text = fig.text(0.3, 0.4, words, fontsize=11)
             assert text.get_window_extent(layout.renderer(fig)).bounds == \
                 text.get_window_extent(fig.canvas.get_renderer()).bounds
+
+
+def test_outside_a_build_a_layout_and_a_save_lay_each_text_out_once(fbd, tmp_path, monkeypatch):
+    from matplotlib.backends.backend_mixed import MixedModeRenderer
+    from matplotlib.text import Text
+
+    from mdof.draw import svg, text_layout
+
+    assert text_layout.layout_counts() is None  # no build's block around this test
+    original = vars(Text)["_get_layout"]
+    laid: list[tuple] = []
+
+    def counted(self, renderer):  # matplotlib's own layout, as the cache calls it on a miss
+        measuring = renderer._renderer if isinstance(renderer, MixedModeRenderer) else renderer
+        laid.append((self.get_text(), type(measuring).__name__, self.get_ha(), self.get_va(),
+                     self.get_rotation(), self.get_fontsize()))
+        return original(self, renderer)
+
+    monkeypatch.setattr(Text, "_get_layout", counted)
+    fig = draw.plot_free_bodies(fbd, lang=LANGUAGES[1])  # four passes, each measuring every label
+    drawn = len(laid)
+    assert drawn and len(set(laid)) == drawn  # each text, alignment and renderer laid out once
+    svg.save_svg(fig, tmp_path / "fbd.svg", svg_id="fbd")  # its tight box and its drawing
+    saved = laid[drawn:]
+    assert saved and len(set(saved)) == len(saved)
+    assert vars(Text)["_get_layout"] is counted and text_layout.layout_counts() is None  # removed after
 
 
 def test_outside_one_layout_nothing_is_kept(fbd):

@@ -7,7 +7,8 @@ has what the patch relies on, or when the patch's effect is no longer seen.
   by the live preview's replay of the labels;
 * the figures' shared cache of laid-out text (matplotlib's ``Text._get_layout``,
   :func:`mdof.draw.text_layout.shared_text_layout`), installed by the figures of a build for
-  the span of each ``figure(...)``;
+  the span of each ``figure(...)``, and by each layout (:func:`mdof.draw.layout.finish`) and
+  each save (:func:`mdof.draw.svg.save_svg`) for its own span;
 * the ticks of a save placed once per axis (matplotlib's ``Axis._update_ticks``,
   :func:`mdof.draw.svg._ticks_once`), installed by :func:`mdof.draw.svg.save_svg` for the span
   of its ``savefig``;
@@ -35,6 +36,7 @@ has what the patch relies on, or when the patch's effect is no longer seen.
 
 from __future__ import annotations
 
+import contextlib
 import inspect
 import json
 import subprocess
@@ -140,7 +142,9 @@ def test_the_shared_text_layout_relies_on_what_matplotlib_has(tmp_path):
     assert RendererSVG.get_text_width_height_descent.__code__.co_names == ("_text2path", "get_text_width_height_descent")
     assert MixedModeRenderer.__getattr__.__code__.co_names == ("getattr", "_renderer")
     assert all(getattr(Text, name) for name in text_layout.READS)
-    plain = svg.save_svg(labelled_figure(), tmp_path / "plain.svg", svg_id="f").read_bytes()
+    with pytest.MonkeyPatch.context() as mp:  # matplotlib's own layouts, not even for the save's span
+        mp.setattr(text_layout, "shared_text_layout", lambda: contextlib.nullcontext(False))
+        plain = svg.save_svg(labelled_figure(), tmp_path / "plain.svg", svg_id="f").read_bytes()
 
     def extents():  # one text, and the same words and look elsewhere, under two sets of fonts
         fig = Figure()

@@ -14,7 +14,8 @@ its text inside that box, so it covers nothing the first did not; a word that do
 makes a fresh layout, as outside the block.
 
 The words are measured by one Agg renderer per dpi (:func:`renderer`), whatever the figure
-and its size.
+and its size, and each is laid out once per :func:`finish` (its passes measure every label
+again: :func:`mdof.draw.text_layout.shared_text_layout`, the build's cache within a build).
 
 How wide a figure may be is the page's: :func:`page_width` (inches), :data:`WIDE` unless drawn
 within :func:`narrow_page`, the arrangement a phone is shown (free bodies in rows of fewer
@@ -37,6 +38,7 @@ from matplotlib.figure import Figure
 from matplotlib.text import Text
 
 from .canvas import Canvas
+from .text_layout import shared_text_layout
 
 
 def new_figure() -> Figure:
@@ -217,6 +219,7 @@ def _rows(canvases, bounds, scales, gap, top, bottom, legend, max_width) -> None
             x += w + gap
 
 
+@shared_text_layout()  # each label's words laid out once for every pass (the build's cache in a build)
 def finish(canvases: Sequence[Canvas], own: bool, scale, top: float = 0.1,
            bottom: float = 0.1, gap: float = 0.35, pad: float = 0.0, legend: float = 0.0,
            max_width: float = 12.0) -> None:

@@ -18,8 +18,10 @@ A save itself does less of matplotlib's work twice, each by a patch installed fo
 its ``savefig`` only and pinned by ``tests/test_patches.py``: the first of the two draws of a
 tight box only lays out (:func:`_layout_only_first_draw`), an axis' ticks are placed once while
 what they come from is unchanged (:func:`_ticks_once`), the ticks an axis lacks are copies of
-the first one matplotlib makes (:func:`_ticks_cloned`), and a string of plain text is laid out
-from its font once per process (:func:`_glyphs_once`). The bytes are the same.
+the first one matplotlib makes (:func:`_ticks_cloned`), a string of plain text is laid out
+from its font once per process (:func:`_glyphs_once`), and a text the tight box laid out is not
+laid out again by the drawing (:func:`mdof.draw.text_layout.shared_text_layout`, the build's
+cache within a build). The bytes are the same.
 """
 from __future__ import annotations
 
@@ -521,8 +523,9 @@ def save_svg(fig, path, svg_id: str | None = None, store=None, context: str = ""
         if saved is not None:
             path.write_bytes(saved.read_bytes())
             return path
+        from .text_layout import shared_text_layout
         with matplotlib.rc_context(rc), _layout_only_first_draw(fig), _ticks_once(), _ticks_cloned(), \
-                _glyphs_once():
+                _glyphs_once(), shared_text_layout():
             fig.savefig(path, format="svg", metadata={"Date": None}, bbox_inches="tight", pad_inches=0.05)
         if key is not None:
             store.keep(svg_id, key, path.read_bytes())

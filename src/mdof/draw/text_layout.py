@@ -10,9 +10,13 @@ the font, the alignment, the rotation, the line spacing, the figure's dpi and th
 (with the renderer's dpi for a raster one): :func:`shared_text_layout` keys one cache by all of
 them, so a layout reused is the one matplotlib would have computed, to the bit: the same bytes.
 
-It is a patch of matplotlib's private ``Text._get_layout``, installed only by the build (the
-figures of a page saved into the build's store, :func:`mdof.report.figures.figure`) for the span
-of a block, and ``tests/test_patches.py`` fails when a pinned matplotlib changes what it reads.
+It is a patch of matplotlib's private ``Text._get_layout``, installed for the span of a block,
+never by an import: by the build (the figures of a page saved into the build's store,
+:func:`mdof.report.figures.figure`), whose cache the languages and arrangements of a figure
+share, and outside a build by each layout (:func:`mdof.draw.layout.finish`, whose passes measured
+every label again) and each save (:func:`mdof.draw.svg.save_svg`, whose tight box and drawing
+did) for its own span; within a build's block these use the build's cache.
+``tests/test_patches.py`` fails when a pinned matplotlib changes what it reads.
 A text set in TeX, wrapped to its figure (whose lines depend on where it is), of a class that
 changes how it is laid out, or measured by another kind of renderer is laid out as before; a
 change of any rcParam of fonts, text or mathtext empties the cache.
