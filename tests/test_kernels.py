@@ -243,3 +243,32 @@ def test_a_zygote_killed_during_a_build_leaves_launched_kernels_and_no_orphan(tm
         assert gone(launched_pid)
     finally:
         pool.close()
+
+
+DRAW_SCHEMATIC = """
+import sys
+from mdof.report import execute
+if sys.argv[1] == "warm":
+    exec(execute.WARM_UP)
+import mdof
+from mdof.draw import plot_schematic, save_svg
+d = mdof.derive("derivations/systems/sistema_1.yaml")
+save_svg(plot_schematic(d.model, lang="es").figure, sys.argv[2], svg_id="sistema_1-esquema-es")
+"""
+
+
+def test_the_warm_ups_figure_leaves_the_bytes_of_a_sources_figures_as_a_bare_interpreter_draws_them(tmp_path):
+    """The warm-up saves a small figure so that matplotlib's fonts and mathtext parser are
+    ready in every kernel; what it leaves behind is caches only: sistema_1's schematic after it
+    is byte for byte the one an interpreter that never ran it draws."""
+    import subprocess
+    import sys
+
+    saved = {}
+    for how in ("warm", "bare"):
+        path = tmp_path / f"{how}.svg"
+        result = subprocess.run([sys.executable, "-c", DRAW_SCHEMATIC, how, str(path)], cwd=ROOT,
+                                capture_output=True, text=True, timeout=300)
+        assert result.returncode == 0 and not result.stderr, result.stderr
+        saved[how] = path.read_bytes()
+    assert b"<svg" in saved["bare"] and saved["warm"] == saved["bare"]

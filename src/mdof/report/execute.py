@@ -59,17 +59,27 @@ def kernel_error_line(traceback: list[str], start: int | None) -> str:
 #: What a kernel imports before its source runs, so that a kernel of the pool
 #: (:class:`KernelPool`) is *warm*: started, set up, imports done. The imports every source
 #: makes, and the ones the shared sections make on the way (``scipy.integrate`` for the
-#: responses, ``sympy.physics``, ``mdof.influence``: 0.4 s at the first call otherwise); modules
-#: only, no work, so nothing a source prints depends on them. Imported inside a function, so the
-#: source's namespace stays empty; run with ``store_history=False``, so the source's cells keep
-#: the execution counts of a bare kernel (the downloaded notebook's bytes do not depend on
-#: where the source ran).
+#: responses, ``sympy.physics``, ``mdof.influence``: 0.4 s at the first call otherwise). Then
+#: one small figure saved into memory: matplotlib's first figure of a process loads its fonts
+#: and builds its mathtext parser, 0.11 s of CPU that each kernel's first figure paid (a fork of
+#: the zygote now has them). Modules and matplotlib's own caches only, so nothing a source
+#: prints depends on them (``tests/test_kernels.py`` compares a figure drawn after it with one
+#: drawn without it). Done inside a function, so the source's namespace stays empty; run with
+#: ``store_history=False``, so the source's cells keep the execution counts of a bare kernel
+#: (the downloaded notebook's bytes do not depend on where the source ran).
 WARM_UP = """\
 def _warm():
+    import io
     import sympy, sympy.physics, numpy, scipy, scipy.linalg, scipy.integrate, matplotlib, matplotlib.figure
     import matplotlib.backends.backend_svg
     import mdof, mdof.draw, mdof.influence, mdof.simulate
     import mdof.report.literate, mdof.report.narration, mdof.report.chapter
+    figure = matplotlib.figure.Figure(figsize=(2, 2))
+    axes = figure.add_subplot()
+    axes.plot([0, 1], [0, 1], label=r"$x_1$")
+    axes.set_xlabel(r"$\\omega$ [rad/s]")
+    axes.legend()
+    figure.savefig(io.BytesIO(), format="svg")
 _warm()
 del _warm
 """
