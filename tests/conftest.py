@@ -8,6 +8,10 @@ from pathlib import Path
 
 import pytest
 
+import worker_exit
+
+worker_exit.install()  # a pytest-xdist worker leaves at once (tests/worker_exit.py)
+
 ROOT = Path(__file__).resolve().parents[1]
 SYSTEMS = ROOT / "derivations" / "systems"
 
