@@ -20,16 +20,11 @@ HEAVY = ("sympy", "scipy", "numpy", "matplotlib", "mkdocs", "properdocs", "mater
 
 
 #: Run in a fresh interpreter: each code of argv[1:] in a child forked from it, which prints the
-#: modules of HEAVY then in ``sys.modules`` (or its error); a code marked ``PRELOAD`` is run by
-#: the interpreter itself, for the children forked after it, and prints them too.
+#: modules of HEAVY then in ``sys.modules`` (or its error).
 _FORKED = """
 import json, os, sys
 heavy = %r
 for code in sys.argv[1:]:
-    if code.startswith("PRELOAD "):
-        exec(code[len("PRELOAD "):], {"__name__": "__main__"})
-        print(json.dumps(sorted(m for m in heavy if m in sys.modules)), flush=True)
-        continue
     pid = os.fork()
     if pid == 0:
         try:
@@ -53,25 +48,92 @@ def imported_after(code: str) -> list[str]:
     return imported_after_each([code])[0]
 
 
-def imported_after_each(codes: list[str], preload: str = "") -> list[list[str]]:
+def imported_after_each(codes: list[str]) -> list[list[str]]:
     """The modules of :data:`HEAVY` in ``sys.modules`` after each of ``codes`` ran in a fresh
     interpreter: one interpreter for them all, each code in a child forked from it (what a child
-    finds imported is what a fresh interpreter has; four interpreters, three of them importing
-    SymPy, were 3 s of the fast tests). The codes after the first ``None`` run in children of
-    the interpreter once it has run ``preload`` (SymPy, say), which imports none of the
-    asserted modules (checked here), so a probe that finds one imported found what its code did."""
-    first = codes.index(None) if None in codes else len(codes)
-    argv = [*codes[:first], *([f"PRELOAD {preload}", *codes[first + 1:]] if first < len(codes) else [])]
+    finds imported is what a fresh interpreter has). A probe that needs SymPy runs in the
+    module's interpreter that imported it already (:class:`SympyLoaded`)."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-    result = subprocess.run([sys.executable, "-c", _FORKED % (HEAVY,), *argv], capture_output=True,
+    result = subprocess.run([sys.executable, "-c", _FORKED % (HEAVY,), *codes], capture_output=True,
                             text=True, cwd=ROOT, env=env, timeout=120)
     assert result.returncode == 0, result.stderr
-    found = [json.loads(line) for line in result.stdout.splitlines()[-len(argv):]]
-    if first < len(codes):
-        preloaded = found.pop(first)
-        assert not set(preloaded) & {"mdof.model", "mdof.reader", "matplotlib"}, preloaded
-    assert len(found) == len(codes) - (first < len(codes))
+    found = [json.loads(line) for line in result.stdout.splitlines()[-len(codes):]]
+    assert len(found) == len(codes)
     return found
+
+
+#: One interpreter for the module's probes that need SymPy: it imports SymPy and SciPy's linalg
+#: (none of the asserted modules, checked by the fixture), then runs each code it reads (a JSON
+#: line) in a child forked from it, which prints what the code printed, then the modules of
+#: HEAVY in ``sys.modules`` (or its traceback), then a line that ends the answer.
+_SERVER = """
+import json, os, sys, traceback
+heavy = %r
+import sympy, scipy.linalg
+print(json.dumps(sorted(m for m in sys.modules if m in heavy or m.split(".")[0] == "mdof")), flush=True)
+for line in sys.stdin:
+    pid = os.fork()
+    if pid == 0:
+        status = 0
+        try:
+            exec(json.loads(line), {"__name__": "__main__"})
+            print(json.dumps(sorted(m for m in heavy if m in sys.modules)))
+        except BaseException:
+            print(json.dumps(traceback.format_exc()))
+            status = 1
+        sys.stdout.flush(); sys.stderr.flush()
+        os._exit(status)
+    _, status = os.waitpid(pid, 0)
+    print(chr(0) + str(status), flush=True)
+"""
+
+
+class SympyLoaded:
+    """The interpreter of :data:`_SERVER`: ``run(code)`` is what a fresh interpreter that had
+    imported SymPy and SciPy prints running ``code``, and the modules of HEAVY it then has (five
+    of the module's tests started an interpreter each that imported SymPy: 2.8 CPU-s)."""
+
+    def __init__(self):
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
+        self.process = subprocess.Popen([sys.executable, "-c", _SERVER % (HEAVY,)], stdin=subprocess.PIPE,
+                                        stdout=subprocess.PIPE, text=True, cwd=ROOT, env=env)
+        self.preloaded = json.loads(self.process.stdout.readline())
+
+    def run(self, code: str) -> tuple[list[str], list[str]]:
+        """The lines ``code`` printed, and the modules of HEAVY imported after it."""
+        import threading
+
+        self.process.stdin.write(json.dumps(code) + "\n")
+        self.process.stdin.flush()
+        lines = []
+        stuck = threading.Timer(300, self.process.kill)   # the timeout a subprocess.run had
+        stuck.start()
+        try:
+            for line in self.process.stdout:
+                if line.startswith("\x00"):
+                    break
+                lines.append(line.rstrip("\n"))
+            else:
+                raise AssertionError(f"the probe's interpreter ended: {code}")
+        finally:
+            stuck.cancel()
+        *printed, found = lines
+        assert line == "\x000\n", json.loads(found)   # the child's traceback
+        return printed, json.loads(found)
+
+    def close(self):
+        self.process.stdin.close()
+        self.process.wait(timeout=60)
+        self.process.stdout.close()
+
+
+@pytest.fixture(scope="module")
+def sympy_loaded():
+    probes = SympyLoaded()
+    # it imported none of the modules the probes look for, nor any of mdof's
+    assert probes.preloaded == ["numpy", "scipy", "sympy"], probes.preloaded
+    yield probes
+    probes.close()
 
 
 @pytest.mark.parametrize("module", ["mdof", "mdof.report.build", "mdof.i18n", "mdof.report.engine"])
@@ -79,12 +141,12 @@ def test_importing_the_builder_imports_no_engine_sympy_or_jupyter(module):
     assert imported_after(f"import {module}") == []
 
 
-def test_mdof_imports_its_parts_on_first_use():
+def test_mdof_imports_its_parts_on_first_use(sympy_loaded):
     # the names of mdof and its submodules, as before the imports were deferred
     # the first two from a bare interpreter; the others from one with SymPy imported already
-    bare, linear, linearize, load = imported_after_each(
-        ["import mdof; mdof.derive; mdof.Derivation", "from mdof import LinearSystem", None,
-         "import mdof; mdof.linear.linearize", "import mdof; mdof.load_model"], preload="import sympy, scipy.linalg")
+    bare, linear = imported_after_each(["import mdof; mdof.derive; mdof.Derivation", "from mdof import LinearSystem"])
+    (_, linearize), (_, load) = (sympy_loaded.run(code) for code in ("import mdof; mdof.linear.linearize",
+                                                                      "import mdof; mdof.load_model"))
     assert bare == [] and "sympy" in linear
     assert "mdof.model" in linearize and "mdof.reader" in load
 
@@ -94,14 +156,15 @@ ENGINE_MODULES = sorted({f"mdof.{p.stem}" for p in (ROOT / "src" / "mdof").glob(
                         | {f"mdof.joints.{p.stem}" for p in (ROOT / "src" / "mdof" / "joints").glob("*.py")} - {"mdof.joints.__init__"})
 
 
-def test_every_engine_module_imports_first():
+def test_every_engine_module_imports_first(sympy_loaded):
     """Each module of the engine imported before any other of the package, as a tool or a
     notebook may (``from mdof.new import template``): none of them may rely on a module that
     imports it being imported first (mdof.reader and mdof.model import each other; the reader
     failed, half made, when it came first). One interpreter with SymPy imported, a child each."""
     assert "mdof.reader" in ENGINE_MODULES and "mdof.joints.pin" in ENGINE_MODULES
-    found = imported_after_each([None, *(f"import {m}" for m in ENGINE_MODULES)], preload="import sympy, scipy.linalg")
-    assert len(found) == len(ENGINE_MODULES)
+    for m in ENGINE_MODULES:
+        printed, _ = sympy_loaded.run(f"import {m}")   # a child that fails says so: its traceback
+        assert printed == [], m
 
 
 def test_mdof_names_what_it_exports():
@@ -115,16 +178,13 @@ def test_mdof_names_what_it_exports():
         mdof.no_such_part  # noqa: B018
 
 
-def test_mdof_compare_is_the_function_even_after_its_module_was_imported():
+def test_mdof_compare_is_the_function_even_after_its_module_was_imported(sympy_loaded):
     """Importing the submodule mdof.compare binds it on the package; the exported name must stay
     the function (the suite failed when a test that imported the module ran first)."""
     code = ("import sys, types\nimport mdof.compare\nfrom mdof import compare\nimport mdof\n"
             "assert isinstance(compare, types.FunctionType), compare\nassert mdof.compare is compare\n"
             "from mdof.compare import MethodsDisagree\nprint('ok')")
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env,
-                            timeout=120)
-    assert result.returncode == 0 and result.stdout.strip() == "ok", result.stderr
+    assert sympy_loaded.run(code)[0] == ["ok"]
 
 
 def _imports_of(path: Path, package: str) -> set[str]:
@@ -176,23 +236,19 @@ def _imports_of_text(text: str, package: str) -> set[str]:
         return _imports_of(path, package)
 
 
-def test_reading_and_deriving_every_joint_kind_imports_no_matplotlib():
+def test_reading_and_deriving_every_joint_kind_imports_no_matplotlib(sympy_loaded):
     code = ("import mdof\nfrom mdof.model import load_model\nfrom mdof.fbd import FreeBodyMethod\n"
             "for name in ('rolling_disk', 'double_pendulum', 'pulley_cable', 'block_pendulum', 'gear_pair'):\n"
             "    m = load_model(f'tests/fixtures/systems/{name}.yaml')\n"
             "    FreeBodyMethod(m).equations\n"
             "import sys\nprint(sorted(k for k in sys.modules if k == 'matplotlib' or k.startswith('mdof.draw')))")
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env,
-                            timeout=300)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.strip().splitlines()[-1] == "[]"
+    assert sympy_loaded.run(code)[0][-1:] == ["[]"]
 
 
-def test_a_source_spelling_the_models_symbols_imports_no_site_engine():
+def test_a_source_spelling_the_models_symbols_imports_no_site_engine(sympy_loaded):
     # What the narration asks of plain text in a source's kernel (TeX as Unicode,
     # mdof.report.tex_plain) is not the search hook's module, which imports MkDocs.
-    found = imported_after("from mdof.model import load_model\nfrom mdof.report import narration\n"
-                           "m = load_model('derivations/systems/sistema_1.yaml')\n"
-                           "assert narration.symbol_spellings(m, 'es')\n")
+    _, found = sympy_loaded.run("from mdof.model import load_model\nfrom mdof.report import narration\n"
+                                "m = load_model('derivations/systems/sistema_1.yaml')\n"
+                                "assert narration.symbol_spellings(m, 'es')\n")
     assert not {"mkdocs", "properdocs", "material"} & set(found), found
