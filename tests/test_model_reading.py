@@ -5,6 +5,7 @@ entry and the field."""
 from __future__ import annotations
 
 import copy
+import functools
 from pathlib import Path
 
 import pytest
@@ -203,6 +204,13 @@ FIXTURES = Path(__file__).parent / "fixtures" / "systems"
 
 
 def model_data(where):
+    """The data of the model file ``where``, a copy of its one reading in this process (the
+    module's tests edit a few files fifty times)."""
+    return copy.deepcopy(_read(where))
+
+
+@functools.cache
+def _read(where):
     folder = FIXTURES if (FIXTURES / f"{where}.yaml").exists() else SYSTEMS
     return yaml.safe_load((folder / f"{where}.yaml").read_text())
 

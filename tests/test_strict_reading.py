@@ -5,6 +5,7 @@ the reader's checks, accepts every shipped model and refuses every key the reade
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import re
 
@@ -24,6 +25,13 @@ VALIDATOR = jsonschema.Draft202012Validator(schema())
 
 
 def raw(stem: str) -> dict:
+    """The data of the model file ``stem``, a copy of its one reading in this process (the
+    module's tests read ten files a hundred times: YAML read in Python, 0.7 s)."""
+    return copy.deepcopy(_read(stem))
+
+
+@functools.cache
+def _read(stem: str) -> dict:
     folder = SYSTEMS if (SYSTEMS / f"{stem}.yaml").is_file() else FIXTURES
     return load_data(folder / f"{stem}.yaml")
 
