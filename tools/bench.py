@@ -230,7 +230,12 @@ def _repeats(n: int) -> int:
 
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-FLOOR_CODE = "import sympy, numpy, scipy, matplotlib, matplotlib.pyplot, mdof, mdof.draw, mdof.report.narration"
+#: What the floor's kernel imports: what a source needs to derive, solve and draw. scipy.linalg by
+#: name: mdof imports it only when the modes are computed, and a floor without it would be 0.3 s
+#: lower than the one the preview's rows were measured against before (the kernels' warm-up,
+#: mdof.report.execute.WARM_UP, imports it too).
+FLOOR_CODE = ("import sympy, numpy, scipy, scipy.linalg, matplotlib, matplotlib.pyplot, mdof, mdof.draw, "
+              "mdof.report.narration")
 
 
 def _children_cpu() -> float:
