@@ -189,14 +189,27 @@ class System:
         return self.pages[0] if self.pages else None
 
 
-def read_titles_ahead() -> None:
+def read_titles_ahead(sources: Path | None = None) -> None:
     """Import what :func:`titles_of` and :func:`read_model` read a model file with (the
-    engine's model reader, and with it SymPy; the reader of its ``analysis:``, and NumPy), for a
-    long-lived builder (``make serve``) ahead of its first edit of a model file: a build that
-    found every file in the cache of parsed sources imported none of it, and the first edited
-    model file then waited for these imports (0.4 s for the title's alone, between the sources'
-    run and the site engine's; about as much again before any source ran, for its check)."""
+    engine's model reader, and with it SymPy; the reader of its ``analysis:``, and NumPy), and
+    read one model file of ``sources`` once, for a long-lived builder (``make serve``) ahead of
+    its first edit of a model file: a build that found every file in the cache of parsed sources
+    imported none of it, and the first edited model file then waited for these imports (0.4 s
+    for the title's alone, between the sources' run and the site engine's) and for the reader's
+    first read (its expressions' parser and SymPy's caches: 0.1-0.4 s before any source ran)."""
     import mdof.analysis  # noqa: F401 - imported for its cost (mdof.reader, mdof.model, SymPy, NumPy)
+
+    global _read_ahead
+    files = sorted((Path(sources) / "systems").glob(f"*{SUFFIX}")) if sources is not None and not _read_ahead else []
+    for model in files[:1]:
+        _read_ahead = True
+        try:
+            read_model(model)
+        except Exception:  # noqa: BLE001 - only a warm-up: the next build says what is wrong with it
+            pass
+
+
+_read_ahead = False
 
 
 def read_model(model: Path) -> bool:
