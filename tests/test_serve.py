@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import time
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -393,6 +394,29 @@ def test_pages_get_the_livereload_script_and_files_stay_as_built(server, site):
     assert status == 200 and body == b"7" and b"no-store" in head
     status, head, body = get(server, b"/figures/sistema_1/fbd.svg")
     assert status == 200 and body == b"<svg/>" and b"image/svg+xml" in head and b"no-store" in head
+
+
+def test_the_livereload_answers_when_a_build_replaces_the_pages(preview, monkeypatch):
+    """``/__livereload`` answers at once without the page's number or with an old one, and
+    with the page's own number only once another build is in place (the page reloads then,
+    not at its next poll), or after the hold (the number again)."""
+    import threading
+
+    port, state = preview
+    assert get(port, b"/__livereload")[2] == b"7" and get(port, b"/__livereload?v=6")[2] == b"7"
+    answered: list[tuple[bytes, bool]] = []
+    rebuilt = threading.Event()
+    asking = threading.Thread(target=lambda: answered.append((get(port, b"/__livereload?v=7")[2], rebuilt.is_set())))
+    asking.start()
+    time.sleep(0.3)
+    assert answered == []  # still held: no build since the page's
+    rebuilt.set()
+    state.version += 1  # what main() does after a good rebuild
+    asking.join(timeout=30)
+    assert answered == [(b"8", True)]
+    monkeypatch.setattr(serve, "HOLD_SECONDS", 0.2)
+    assert get(port, b"/__livereload?v=8")[2] == b"8"  # the hold over, the same number
+    assert get(port, b"/__livereload?v=8", b"HEAD")[0] == 200  # a HEAD is never held
 
 
 def test_a_client_that_sends_nothing_loses_its_connection_and_others_are_answered(site, monkeypatch, capfd):

@@ -17,7 +17,8 @@
   the build: an edited engine is always the one used;
 * the server (``http.server``, on 127.0.0.1) adds a small script to every HTML page it sends —
   never to the files of ``site/``, which stay the build's bytes — that asks ``/__livereload``
-  twice a second for the number of the last good build and reloads the page when it changes.
+  for the number of the last good build, which answers as soon as it differs from the page's
+  (:func:`newer_build`), and reloads the page then.
   It answers every request (:class:`Server`, :func:`site_file`): a thread per connection, each
   closed after :data:`CONNECTION_SECONDS`; 400 for a malformed request or path, 414 for an
   overlong one, 404 for a missing file, a folder without ``index.html`` (none is listed) and
@@ -43,9 +44,16 @@ import time
 import urllib.parse
 from pathlib import Path
 
-SCRIPT = b"""<script>(function(){var v=null;function poll(){fetch("/__livereload",{cache:"no-store"})
-.then(function(r){return r.text()}).then(function(t){if(v===null){v=t}else if(t!==v){location.reload()}})
-.catch(function(){}).then(function(){setTimeout(poll,500)})}poll()})();</script>"""
+#: The script added to every page: it asks ``/__livereload`` for the number of the last good build,
+#: then again with that number (``?v=``), which the server answers when the number changes (or
+#: after :data:`HOLD_SECONDS`), and reloads the page when it does; after a failed request it
+#: asks again half a second later.
+SCRIPT = b"""<script>(function(){var v=null;function poll(){fetch("/__livereload"+(v===null?"":"?v="+v),{cache:"no-store"})
+.then(function(r){return r.text()}).then(function(t){if(v===null){v=t}else if(t!==v){location.reload();return}
+setTimeout(poll,0)},function(){setTimeout(poll,500)})}poll()})();</script>"""
+#: How long ``/__livereload?v=N`` waits for a build other than N before it answers N again
+#: (well within a connection's :data:`CONNECTION_SECONDS`), and how often it looks meanwhile.
+HOLD_SECONDS, HOLD_STEP = 20.0, 0.02
 IGNORED = ("__pycache__", ".git", ".ipynb_checkpoints", ".venv")
 
 
@@ -196,6 +204,19 @@ class Server(http.server.ThreadingHTTPServer):
         super().handle_error(request, client_address)  # a bug here: its traceback
 
 
+def newer_build(state: State, target: str, head: bool = False) -> int:
+    """The number of the last good build for ``/__livereload``: at once, or, when the page
+    already has it (``?v=`` that number), once another build replaces it, or after
+    :data:`HOLD_SECONDS` (at most half a connection's time). The page then reloads as the new
+    site is swapped in, not up to half a second later, as it did when it asked twice a second."""
+    query = urllib.parse.parse_qs(urllib.parse.urlsplit(target).query)
+    seen = (query.get("v") or [""])[0]
+    end = time.monotonic() + min(HOLD_SECONDS, CONNECTION_SECONDS / 2)
+    while not head and seen == str(state.version) and time.monotonic() < end:
+        time.sleep(HOLD_STEP)
+    return state.version
+
+
 def handler(site: Path, state: State):
     class Handler(http.server.SimpleHTTPRequestHandler):
         #: an answer with a status line even to a request whose version could not be read
@@ -250,7 +271,7 @@ def handler(site: Path, state: State):
         def answer(self, head: bool) -> None:
             try:
                 if request_path(self.path) == "/__livereload":
-                    return self.send(str(state.version).encode(), "text/plain", head)
+                    return self.send(str(newer_build(state, self.path, head)).encode(), "text/plain", head)
                 path = site_file(site, self.path)
                 file = path.open("rb")
             except Refused as refused:
