@@ -173,7 +173,7 @@ def test_a_model_file_that_reads_is_kept_as_read_and_one_with_a_mistake_is_read_
 
 
 def test_a_long_lived_builder_reads_one_model_file_ahead_once(tmp_path, monkeypatch):
-    """After its build the preview reads one model file (systems.read_titles_ahead), so that the
+    """After its build the preview reads one model file (systems.read_models_ahead), so that the
     first edit of a model file does not wait for the reader's first read; once per process."""
     reads = []
     monkeypatch.setattr(systems, "read_model", lambda path: reads.append(path.name))
@@ -181,8 +181,8 @@ def test_a_long_lived_builder_reads_one_model_file_ahead_once(tmp_path, monkeypa
     folder = tmp_path / "systems"
     folder.mkdir()
     (folder / "one_block.yaml").write_text(ONE_BLOCK)
-    systems.read_titles_ahead()  # no folder: imports only
+    systems.read_models_ahead()  # no folder: imports only
     assert reads == []
-    systems.read_titles_ahead(tmp_path)
-    systems.read_titles_ahead(tmp_path)
+    systems.read_models_ahead(tmp_path)
+    systems.read_models_ahead(tmp_path)
     assert reads == ["one_block.yaml"]

@@ -671,7 +671,7 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
     seen = json.loads(result.stdout.splitlines()[-1])
     assert seen["answers"] == [0, 0]
     assert seen["warmed"] == ([True] if warm == "warm" else [None])  # after the first build only
-    # the model readers imported after a build (systems.read_titles_ahead), though no build read
+    # the model readers imported after a build (systems.read_models_ahead), though no build read
     # a model file: the first edit of one does not wait for it
     assert seen["reader"]
     if warm == "warm":  # the edited page and, part by part, the print page of its language

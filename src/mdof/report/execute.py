@@ -418,7 +418,7 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
             cache.write_pages(entry, convert(source))
             cache.notebook(entry).write_text(portable_notebook(notebook), encoding="utf-8")
     except BuildError as exc:
-        error, model = str(exc), getattr(exc, "model", None)
+        error, model = str(exc), exc.model
     except Exception as exc:  # noqa: BLE001 - report, do not stop the other sources
         error, model = f"{job['name']}: {type(exc).__name__}: {exc}", None
     else:
@@ -527,7 +527,7 @@ async def execute(source: Source, job: dict[str, Any], figures: Path, kernel: Ke
             error = fail(number, message)
             if exc.ename == "ModelError" and exc.evalue and not job["traceback"]:
                 # the model's mistake and where this source met it, said once for every source (said_once)
-                error.model = (exc.evalue, f"{source.name}: {source.where(number)} failed{at}")
+                error = BuildError(str(error), model=(exc.evalue, f"{source.name}: {source.where(number)} failed{at}"))
             raise error from None
         except CellTimeoutError:
             raise fail(number, f"did not finish within {job['timeout']} s (--timeout)") from None

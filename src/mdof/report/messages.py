@@ -8,7 +8,15 @@ from pathlib import Path
 
 
 class BuildError(Exception):
-    """A failure to report to the user as one message (no traceback of the builder)."""
+    """A failure to report to the user as one message (no traceback of the builder).
+
+    ``model``: when a source stopped on a model's mistake, that mistake's message and where the
+    source met it, so that several sources stopped by one are said once
+    (:func:`mdof.report.execute.said_once`)."""
+
+    def __init__(self, message: str, model: tuple[str, str] | None = None):
+        super().__init__(message)
+        self.model = model
 
 
 def say(message: str) -> None:

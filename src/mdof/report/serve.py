@@ -381,7 +381,7 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
             pool.refill()  # the next edit finds its kernels ready
             if status == 0 and engines.builds == 0:  # the first build found nothing changed: its engine's stores are empty
                 build.warm_engine(args)  # after the answer, while the first page is shown
-            systems.read_titles_ahead(args.sources)  # once done, a no-op: for the first edit of a model file
+            systems.read_models_ahead(args.sources)  # once done, a no-op: for the first edit of a model file
     except (EOFError, KeyboardInterrupt, SystemExit):
         pass
     finally:

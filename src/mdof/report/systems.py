@@ -189,7 +189,7 @@ class System:
         return self.pages[0] if self.pages else None
 
 
-def read_titles_ahead(sources: Path | None = None) -> None:
+def read_models_ahead(sources: Path | None = None) -> None:
     """Import what :func:`titles_of` and :func:`read_model` read a model file with (the
     engine's model reader, and with it SymPy; the reader of its ``analysis:``, and NumPy), and
     read one model file of ``sources`` once, for a long-lived builder (``make serve``) ahead of
@@ -200,11 +200,13 @@ def read_titles_ahead(sources: Path | None = None) -> None:
     import mdof.analysis  # noqa: F401 - imported for its cost (mdof.reader, mdof.model, SymPy, NumPy)
 
     global _read_ahead
-    files = sorted((Path(sources) / "systems").glob(f"*{SUFFIX}")) if sources is not None and not _read_ahead else []
-    for model in files[:1]:
+    if sources is None or _read_ahead:
+        return
+    first = min((Path(sources) / "systems").glob(f"*{SUFFIX}"), default=None)
+    if first is not None:
         _read_ahead = True
         try:
-            read_model(model)
+            read_model(first)
         except Exception:  # noqa: BLE001 - only a warm-up: the next build says what is wrong with it
             pass
 
@@ -237,7 +239,10 @@ def check_models(systems: list[System], parsed: Any = None) -> None:
     problems = []
     for system in systems:
         try:
-            parsed.checked(system.model) if parsed is not None else read_model(system.model)
+            if parsed is not None:
+                parsed.checked(system.model)
+            else:
+                read_model(system.model)
         except ModelError as exc:
             problems.append(str(ModelError(exc.message, file=rel(system.model), entry=exc.entry, field=exc.field)))
     if problems:
