@@ -681,3 +681,71 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
     after = tree(work / "site")
     assert after == tree(base / "cold" / "site") and after != before
     assert not [p.name for p in (work / "build").iterdir() if p.name.startswith(".site.tmp")]
+
+
+def test_a_save_that_ended_settles_the_quiet_spell_and_a_half_written_file_does_not(tmp_path):
+    """The watcher (watchdog's inotify, as make serve follows a folder) says of each edit whether
+    its write ended: a file written and closed, an atomic save's rename and a removal settle it;
+    a file still open for writing does not, so the builder waits the full quiet spell for it."""
+    said: list[bool | None] = []
+
+    class Heard(serve.State):
+        def touch(self, settled=False):
+            said.append(settled)
+            super().touch(settled)
+
+    folder = tmp_path / "systems"
+    folder.mkdir()
+    model = folder / "m.yaml"
+    observer = serve.watch(Heard(), [folder], [], [])
+
+    def last_after(act, ends: bool) -> bool | None:
+        """What the watcher said of the last of act()'s events (a folder's own: no say)."""
+        said.clear()
+        act()
+        deadline = time.monotonic() + 10
+        while (True not in said if ends else not said) and time.monotonic() < deadline:
+            time.sleep(0.005)
+        time.sleep(0.2)  # any later event of the act is heard too
+        told = [s for s in said if s is not None]
+        assert told, "the watcher heard nothing"
+        return told[-1]
+
+    def atomic():
+        (folder / "m.yaml.tmp").write_text("name: m2\n")
+        (folder / "m.yaml.tmp").replace(model)
+
+    try:
+        assert last_after(lambda: model.write_text("name: m\n"), ends=True) is True  # written, closed
+        assert last_after(atomic, ends=True) is True  # an atomic save: its rename ends it
+        with open(model, "w") as handle:
+            assert last_after(lambda: (handle.write("name: m3\n"), handle.flush()), ends=False) is False
+        assert last_after(model.unlink, ends=True) is True
+    finally:
+        observer.stop()
+        observer.join()
+
+
+def test_the_quiet_spell_is_short_once_a_write_ended_and_starts_again_with_each_event():
+    """:func:`mdof.report.serve.quiet`: the spell it waits for after each event is the settle
+    after a write that ended and the full quiet spell otherwise; an event within it starts it
+    again, with the spell of its own kind."""
+    state = serve.State()
+    asked: list[float] = []
+    events = iter([(True, False), (True, True), (False, None)])  # (another event came, it settled)
+
+    class Changed:
+        def clear(self):
+            pass
+
+        def wait(self, spell):
+            asked.append(spell)
+            came, settled = next(events)
+            if came:
+                state.settled = settled
+            return came
+
+    state.changed = Changed()
+    state.settled = True
+    serve.quiet(state, quiet_spell=0.15, settle=0.03)
+    assert asked == [0.03, 0.15, 0.03]

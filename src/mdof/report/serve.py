@@ -2,11 +2,12 @@
 
 * a watcher (watchdog) follows the model files and sources (``derivations/``), the handwritten
   pages (``docs/``), the engine and the report (``src/mdof/``) and ``mkdocs.yml``;
-* after an edit (and a short quiet spell: an editor's several writes make one rebuild) a
-  *build server* rebuilds: a child process that imported the builder and mkdocs once and keeps
-  kernels ready (:class:`mdof.report.execute.KernelPool`: started, set up, the imports of
-  sympy, numpy, scipy, matplotlib and mdof done), so that an edited source runs at once in a
-  kernel of its own, which is then stopped and replaced in the background. The cache reruns only
+* after an edit (and a short quiet spell: an editor's several writes make one rebuild; shorter
+  once a write has ended, :func:`quiet`) a *build server* rebuilds: a child process that
+  imported the builder and mkdocs once and keeps kernels ready
+  (:class:`mdof.report.execute.KernelPool`: started, set up, the imports of sympy, numpy,
+  scipy, matplotlib and mdof done), so that an edited source runs at once in a kernel of its
+  own, which is then stopped and replaced in the background. The cache reruns only
   the sources whose inputs changed and skips mkdocs when nothing on the site changed; the site
   engine converts and indexes again only the pages whose text changed since its last build in
   this process (:func:`mdof.report.engine.rendered_once`, :func:`~mdof.report.engine.indexed_once`);
@@ -43,6 +44,7 @@ import threading
 import time
 import urllib.parse
 from pathlib import Path
+from typing import Any
 
 #: The script added to every page: it asks ``/__livereload`` for the number of the last good build,
 #: then again with that number (``?v=``), which the server answers when the number changes (or
@@ -62,13 +64,46 @@ class State:
         self.version = 0
         self.changed = threading.Event()
         self.first_change: float | None = None
+        self.settled = False  # whether the last edit's last event ended a write (settles)
         self.lock = threading.Lock()
 
-    def touch(self) -> None:
+    def touch(self, settled: bool | None = False) -> None:
+        """An edit's event: ``settled`` if it ends a write (:func:`settles`), ``None`` for a
+        folder's own change, which follows its files' events and leaves the last one's say."""
         with self.lock:
             if self.first_change is None:
                 self.first_change = time.monotonic()
+            if settled is not None:
+                self.settled = settled
         self.changed.set()
+
+
+#: The quiet spell after an event that ended a write (:func:`settles`): the editor's save is
+#: whole, and what its other writes of the same save (a backup removed, a rename) still add
+#: comes within milliseconds. After any other event the builder waits the full quiet spell
+#: (``--quiet-spell``), as a file being written may be half written.
+SETTLE_SECONDS = 0.03
+
+
+def settles(event: Any) -> bool | None:
+    """Whether a watcher's ``event`` ends a write: a file closed after writing, moved into place
+    (an atomic save's rename) or removed. ``None`` for a folder's own change (its entries changed,
+    and their own events say how), ``False`` for the rest (created, modified: more may follow)."""
+    if getattr(event, "is_directory", False) and event.event_type == "modified":
+        return None
+    return event.event_type in ("closed", "moved", "deleted")
+
+
+def quiet(state: State, quiet_spell: float, settle: float = SETTLE_SECONDS) -> None:
+    """Wait, after a first event, until no other comes for a spell: ``settle`` seconds when the
+    last event ended a write, ``quiet_spell`` otherwise (several writes of one save make one
+    rebuild)."""
+    while True:
+        state.changed.clear()
+        with state.lock:
+            spell = settle if state.settled else quiet_spell
+        if not state.changed.wait(spell):
+            return
 
 
 #: The longest request target answered, in bytes (query included): over ten times the longest address
@@ -328,7 +363,7 @@ def watch(state: State, folders: list[Path], files: list[Path], outputs: list[Pa
                     continue
                 if self.only is not None and path.resolve() not in self.only:
                     continue
-                state.touch()
+                state.touch(settles(event))
                 return
 
     observer = Observer()
@@ -451,6 +486,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--root", type=Path, default=Path.cwd(), help="the project (default: the current folder)")
     parser.add_argument("--quiet-spell", type=float, default=0.15, metavar="S",
                         help="seconds without edits before a rebuild starts (default: 0.15)")
+    parser.add_argument("--settle", type=float, default=SETTLE_SECONDS, metavar="S",
+                        help=f"the same after a file closed, moved into place or removed: its write "
+                             f"is whole (default: {SETTLE_SECONDS})")
     parser.add_argument("--warm", type=int, default=3, metavar="N",
                         help="kernels kept ready, imports done (default: 3, what an edited model file "
                              "runs: its chapter, comparison and results)")
@@ -478,10 +516,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"serve: http://127.0.0.1:{server.server_address[1]}/ — watching {watched} (Ctrl-C stops)", flush=True)
         while True:
             state.changed.wait()
-            while True:  # a quiet spell: several writes of one save make one rebuild
-                state.changed.clear()
-                if not state.changed.wait(args.quiet_spell):
-                    break
+            quiet(state, args.quiet_spell, args.settle)
             with state.lock:
                 since, state.first_change = state.first_change, None
             before = stamp(stamp_path)
