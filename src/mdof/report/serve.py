@@ -352,19 +352,21 @@ def watch(state: State, folders: list[Path], files: list[Path], outputs: list[Pa
         def __init__(self, only: list[Path] | None = None):
             self.only = only
 
+        def followed(self, name: str) -> bool:
+            path = Path(name)
+            if any(part in IGNORED for part in path.parts) or path.name.startswith(".#") or name.endswith("~"):
+                return False
+            if any(path.is_relative_to(out) for out in outputs):
+                return False
+            return self.only is None or path.resolve() in self.only
+
         def on_any_event(self, event):
             if event.event_type in ("opened", "closed_no_write"):
                 return
-            for name in filter(None, [getattr(event, "src_path", ""), getattr(event, "dest_path", "")]):
-                path = Path(name)
-                if any(part in IGNORED for part in path.parts) or path.name.startswith(".#") or name.endswith("~"):
-                    continue
-                if any(path.is_relative_to(out) for out in outputs):
-                    continue
-                if self.only is not None and path.resolve() not in self.only:
-                    continue
-                state.touch(settles(event))
-                return
+            dest = getattr(event, "dest_path", "")
+            if any(self.followed(name) for name in filter(None, [getattr(event, "src_path", ""), dest])):
+                # a file moved away (an editor's backup, file~, at the start of its save) ends nothing
+                state.touch(settles(event) and (event.event_type != "moved" or self.followed(dest)))
 
     observer = Observer()
     for folder in folders:
