@@ -272,8 +272,11 @@ def test_failing_cells_stop_the_build_and_keep_the_site(built):
     assert re.search(r"failing/warns\.py: cell 2 .*UserWarning: this is only a warning", errors), errors
     # Two sources stopped by one model's mistake: the mistake said once, then where each met it.
     lines = errors.splitlines()
-    said = [i for i, line in enumerate(lines) if "systems/shared.yaml: bodies: the mass matrix is singular" in line]
-    assert len(said) == 1 and lines[said[0]] == "report: error: systems/shared.yaml: bodies: the mass matrix is singular", errors
+    # The file named from the project (the builder's folder), as its own check of the model files
+    # names one, not from the sources folder the kernels run in (models/shared.yaml).
+    shared = (FIXTURES / "failing" / "models" / "shared.yaml").relative_to(ROOT).as_posix()
+    said = [i for i, line in enumerate(lines) if "shared.yaml: bodies: the mass matrix is singular" in line]
+    assert len(said) == 1 and lines[said[0]] == f"report: error: {shared}: bodies: the mass matrix is singular", errors
     for line, stem in zip(lines[said[0] + 1:said[0] + 3], ["singular_a", "singular_b"], strict=True):
         assert re.fullmatch(rf"    in \S*failing/{stem}\.py: cell 2 \(line 7: from mdof\.errors import ModelError\) "
                             r"failed at line 10: raise ModelError\(.*\)", line), errors

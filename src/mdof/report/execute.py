@@ -429,6 +429,31 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
     return {"ok": False, "error": error, **({"model": model} if model else {})}
 
 
+#: The model file a :class:`~mdof.model.ModelError`'s message starts with (``FILE: ...``).
+_MODEL_FILE = re.compile(r"[^\s:][^:\n]*\.ya?ml(?=: )")
+
+
+def from_project(message: str, cwd: str | Path) -> str:
+    """A model's mistake met in a kernel, its file named as the builder's own lines name it:
+    from the project (``derivations/systems/x.yaml``), not from the sources folder the kernel
+    runs in (``systems/x.yaml``). A message whose file is not there is left as it is.
+
+    >>> import tempfile; folder = Path(tempfile.mkdtemp()); (folder / "systems").mkdir()
+    >>> _ = (folder / "systems" / "x.yaml").write_text("name: x")
+    >>> from_project("systems/x.yaml: bodies: the mass matrix is singular", folder).endswith(
+    ...     f"{folder.name}/systems/x.yaml: bodies: the mass matrix is singular")
+    True
+    >>> from_project("systems/gone.yaml: bodies: bad", folder)
+    'systems/gone.yaml: bodies: bad'
+    """
+    from mdof.report.messages import rel
+
+    found = _MODEL_FILE.match(message)
+    if found and not os.path.isabs(found.group()) and (Path(cwd) / found.group()).is_file():
+        return rel(Path(cwd) / found.group()) + message[found.end():]
+    return message
+
+
 def said_once(results: list[dict[str, Any]]) -> list[str]:
     """The messages of failed jobs, a model's mistake said once: when several sources stop on
     the same :class:`~mdof.model.ModelError` (a model file every summary reads, found wrong only
@@ -520,14 +545,15 @@ async def execute(source: Source, job: dict[str, Any], figures: Path, kernel: Ke
             line = source.lines[number - 1] if number else None
             tb = next((o.get("traceback", []) for o in cell.outputs if o.output_type == "error"), [])
             at = kernel_error_line(tb, line)
-            value = f"{exc.ename}: {exc.evalue}" if exc.evalue else exc.ename
+            evalue = from_project(exc.evalue, job["cwd"]) if exc.ename == "ModelError" and exc.evalue else exc.evalue
+            value = f"{exc.ename}: {evalue}" if evalue else exc.ename
             message = f"failed{at}: {value}"
             if job["traceback"] and tb:
                 message += "\n" + textwrap.indent(ANSI.sub("", "\n".join(tb)), "    ")
             error = fail(number, message)
             if exc.ename == "ModelError" and exc.evalue and not job["traceback"]:
                 # the model's mistake and where this source met it, said once for every source (said_once)
-                error = BuildError(str(error), model=(exc.evalue, f"{source.name}: {source.where(number)} failed{at}"))
+                error = BuildError(str(error), model=(evalue, f"{source.name}: {source.where(number)} failed{at}"))
             raise error from None
         except CellTimeoutError:
             raise fail(number, f"did not finish within {job['timeout']} s (--timeout)") from None
