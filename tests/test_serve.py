@@ -685,9 +685,9 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
 
 def test_a_save_that_ended_settles_the_quiet_spell_and_a_half_written_file_does_not(tmp_path):
     """The watcher (watchdog's inotify, as make serve follows a folder) says of each edit whether
-    its write ended: a file written and closed, an atomic save's rename and a removal settle it;
-    a file still open for writing, or renamed away as an editor's backup, does not, so the
-    builder waits the full quiet spell for it."""
+    its write ended: a file written and closed (its mode set after, as vim does), an atomic
+    save's rename and a removal settle it; a file still open for writing, or renamed away as an
+    editor's backup, does not, so the builder waits the full quiet spell for it."""
     said: list[bool | None] = []
 
     class Heard(serve.State):
@@ -718,6 +718,8 @@ def test_a_save_that_ended_settles_the_quiet_spell_and_a_half_written_file_does_
 
     try:
         assert last_after(lambda: model.write_text("name: m\n"), ends=True) is True  # written, closed
+        # vim's save: written, closed, then its mode set (an attribute's change says nothing)
+        assert last_after(lambda: (model.write_text("name: m1\n"), model.chmod(0o644)), ends=True) is True
         assert last_after(atomic, ends=True) is True  # an atomic save: its rename ends it
         # an editor's backup (the file renamed to m.yaml~ before the new one is written) ends nothing
         assert last_after(lambda: model.replace(folder / "m.yaml~"), ends=False) is False

@@ -87,9 +87,11 @@ SETTLE_SECONDS = 0.03
 
 def settles(event: Any) -> bool | None:
     """Whether a watcher's ``event`` ends a write: a file closed after writing, moved into place
-    (an atomic save's rename) or removed. ``None`` for a folder's own change (its entries changed,
-    and their own events say how), ``False`` for the rest (created, modified: more may follow)."""
-    if getattr(event, "is_directory", False) and event.event_type == "modified":
+    (an atomic save's rename) or removed. ``None`` for an event that says nothing of it: a
+    folder's own change (its entries changed, and their own events say how) and a change of a
+    file's attributes (vim sets the file's mode after closing it); ``False`` for the rest
+    (created, modified: more may follow)."""
+    if event.event_type == "attrib" or (getattr(event, "is_directory", False) and event.event_type == "modified"):
         return None
     return event.event_type in ("closed", "moved", "deleted")
 
