@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from mdof.report import cache
-from mdof.report.messages import BuildError, say
+from mdof.report.messages import BuildError, model_file_from, say
 from mdof.report.sources import ENV_FIGURES, ENV_STEM, ENV_SVG_STORE, Source, convert
 
 ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
@@ -429,31 +429,6 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
     return {"ok": False, "error": error, **({"model": model} if model else {})}
 
 
-#: The model file a :class:`~mdof.model.ModelError`'s message starts with (``FILE: ...``).
-_MODEL_FILE = re.compile(r"[^\s:][^:\n]*\.ya?ml(?=: )")
-
-
-def from_project(message: str, cwd: str | Path) -> str:
-    """A model's mistake met in a kernel, its file named as the builder's own lines name it:
-    from the project (``derivations/systems/x.yaml``), not from the sources folder the kernel
-    runs in (``systems/x.yaml``). A message whose file is not there is left as it is.
-
-    >>> import tempfile; folder = Path(tempfile.mkdtemp()); (folder / "systems").mkdir()
-    >>> _ = (folder / "systems" / "x.yaml").write_text("name: x")
-    >>> from_project("systems/x.yaml: bodies: the mass matrix is singular", folder).endswith(
-    ...     f"{folder.name}/systems/x.yaml: bodies: the mass matrix is singular")
-    True
-    >>> from_project("systems/gone.yaml: bodies: bad", folder)
-    'systems/gone.yaml: bodies: bad'
-    """
-    from mdof.report.messages import rel
-
-    found = _MODEL_FILE.match(message)
-    if found and not os.path.isabs(found.group()) and (Path(cwd) / found.group()).is_file():
-        return rel(Path(cwd) / found.group()) + message[found.end():]
-    return message
-
-
 def said_once(results: list[dict[str, Any]]) -> list[str]:
     """The messages of failed jobs, a model's mistake said once: when several sources stop on
     the same :class:`~mdof.model.ModelError` (a model file every summary reads, found wrong only
@@ -545,13 +520,15 @@ async def execute(source: Source, job: dict[str, Any], figures: Path, kernel: Ke
             line = source.lines[number - 1] if number else None
             tb = next((o.get("traceback", []) for o in cell.outputs if o.output_type == "error"), [])
             at = kernel_error_line(tb, line)
-            evalue = from_project(exc.evalue, job["cwd"]) if exc.ename == "ModelError" and exc.evalue else exc.evalue
+            model_error = exc.ename == "ModelError" and bool(exc.evalue)
+            # its file named from the project, as the builder's own check of the model files names it
+            evalue = model_file_from(exc.evalue, job["cwd"]) if model_error else exc.evalue
             value = f"{exc.ename}: {evalue}" if evalue else exc.ename
             message = f"failed{at}: {value}"
             if job["traceback"] and tb:
                 message += "\n" + textwrap.indent(ANSI.sub("", "\n".join(tb)), "    ")
             error = fail(number, message)
-            if exc.ename == "ModelError" and exc.evalue and not job["traceback"]:
+            if model_error and not job["traceback"]:
                 # the model's mistake and where this source met it, said once for every source (said_once)
                 error = BuildError(str(error), model=(evalue, f"{source.name}: {source.where(number)} failed{at}"))
             raise error from None

@@ -1,8 +1,11 @@
 """How the builder talks to the user: one failure, one message (:class:`BuildError`); progress
-lines prefixed ``report:`` (:func:`say`); paths shown relative to the current folder (:func:`rel`).
+lines prefixed ``report:`` (:func:`say`); paths shown relative to the current folder (:func:`rel`),
+that of a model's mistake met in a kernel too (:func:`model_file_from`).
 """
 from __future__ import annotations
 
+import os
+import re
 import sys
 from pathlib import Path
 
@@ -31,3 +34,26 @@ def rel(path: Path) -> str:
         return str(Path(path).resolve().relative_to(Path.cwd()))
     except ValueError:
         return str(path)
+
+
+#: The model file a :class:`~mdof.model.ModelError`'s message starts with (``FILE: ...``).
+_MODEL_FILE = re.compile(r"[^\s:][^:\n]*\.ya?ml(?=: )")
+
+
+def model_file_from(message: str, folder: str | Path) -> str:
+    """A model's mistake met in a kernel that runs in ``folder`` (the sources folder), its file
+    named as :func:`rel` names it, from the current folder (``derivations/systems/x.yaml``, not
+    ``systems/x.yaml``). A message whose file is not there is left as it is.
+
+    >>> import tempfile; folder = Path(tempfile.mkdtemp()); (folder / "systems").mkdir()
+    >>> _ = (folder / "systems" / "x.yaml").write_text("name: x")
+    >>> model_file_from("systems/x.yaml: bodies: the mass matrix is singular", folder).endswith(
+    ...     f"{folder.name}/systems/x.yaml: bodies: the mass matrix is singular")
+    True
+    >>> model_file_from("systems/gone.yaml: bodies: bad", folder)
+    'systems/gone.yaml: bodies: bad'
+    """
+    found = _MODEL_FILE.match(message)
+    if found and not os.path.isabs(found.group()) and (Path(folder) / found.group()).is_file():
+        return rel(Path(folder) / found.group()) + message[found.end():]
+    return message

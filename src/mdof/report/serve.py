@@ -44,7 +44,7 @@ import threading
 import time
 import urllib.parse
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 #: The script added to every page: it asks ``/__livereload`` for the number of the last good build,
 #: then again with that number (``?v=``), which the server answers when the number changes (or
@@ -68,8 +68,8 @@ class State:
         self.lock = threading.Lock()
 
     def touch(self, settled: bool | None = False) -> None:
-        """An edit's event: ``settled`` if it ends a write (:func:`settles`), ``None`` for a
-        folder's own change, which follows its files' events and leaves the last one's say."""
+        """An edit's event: ``settled`` if it ends a write (:func:`settles`); ``None`` for one
+        that says nothing of it, which leaves the last event's say."""
         with self.lock:
             if self.first_change is None:
                 self.first_change = time.monotonic()
@@ -85,15 +85,18 @@ class State:
 SETTLE_SECONDS = 0.03
 
 
-def settles(event: Any) -> bool | None:
+def settles(event: Any, followed: Callable[[str], bool] = lambda path: True) -> bool | None:
     """Whether a watcher's ``event`` ends a write: a file closed after writing, moved into place
-    (an atomic save's rename) or removed. ``None`` for an event that says nothing of it: a
-    folder's own change (its entries changed, and their own events say how) and a change of a
-    file's attributes (vim sets the file's mode after closing it); ``False`` for the rest
-    (created, modified: more may follow)."""
+    (an atomic save's rename: its destination ``followed``) or removed. ``None`` for an event
+    that says nothing of it: a folder's own change (its entries changed, and their own events
+    say how) and a change of a file's attributes (vim sets the file's mode after closing it);
+    ``False`` for the rest: created, modified (more may follow), moved away (an editor's
+    backup, ``file~``, at the start of its save)."""
     if event.event_type == "attrib" or (getattr(event, "is_directory", False) and event.event_type == "modified"):
         return None
-    return event.event_type in ("closed", "moved", "deleted")
+    if event.event_type == "moved":
+        return followed(getattr(event, "dest_path", "") or "")
+    return event.event_type in ("closed", "deleted")
 
 
 def quiet(state: State, quiet_spell: float, settle: float = SETTLE_SECONDS) -> None:
@@ -365,10 +368,8 @@ def watch(state: State, folders: list[Path], files: list[Path], outputs: list[Pa
         def on_any_event(self, event):
             if event.event_type in ("opened", "closed_no_write"):
                 return
-            dest = getattr(event, "dest_path", "")
-            if any(self.followed(name) for name in filter(None, [getattr(event, "src_path", ""), dest])):
-                # a file moved away (an editor's backup, file~, at the start of its save) ends nothing
-                state.touch(settles(event) and (event.event_type != "moved" or self.followed(dest)))
+            if any(self.followed(name) for name in filter(None, [getattr(event, "src_path", ""), getattr(event, "dest_path", "")])):
+                state.touch(settles(event, self.followed))
 
     observer = Observer()
     for folder in folders:
