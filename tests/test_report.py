@@ -45,6 +45,26 @@ def test_every_figure_a_page_references_exists(report):
     assert count >= 2 * 2 * 5
 
 
+def test_a_figure_s_alternative_text_reads_its_formulas_as_words(report):
+    """A screen reader reads a figure's ``alt``: its caption with each formula as plain text
+    (x₁(0) = 0,01 m), never the names of the TeX commands the caption typesets (``mathrm``,
+    ``mathbf``, ``omega``) or their braces and backslashes."""
+    from mdof.report.tex_plain import _OPERATORS
+
+    formula = re.compile(r'<span class="arithmatex">\\\((.*?)\\\)</span>', re.S)
+    checked = 0
+    for page in html_pages(report):
+        text = page.read_text(encoding="utf-8")
+        captions = "".join(re.findall(r"<figcaption>(.*?)</figcaption>", text, re.S))
+        names = {name for tex in formula.findall(captions) for name in re.findall(r"\\([A-Za-z]{2,})", tex)}
+        names -= _OPERATORS  # \cos is read "cos"
+        for alt in re.findall(r'<img [^>]*alt="([^"]*)"[^>]*src="[^"]*figures/', text):
+            assert not re.search(r"[\\${}]", alt), (page, alt)
+            assert not [name for name in names if name in alt], (page, alt, names)
+            checked += 1
+    assert checked >= 2 * 2 * 5
+
+
 def test_tapping_a_figure_enlarges_it_alone(report):
     """Every figure opens in the tap-to-enlarge view (glightbox) as a gallery of its own: one
     gallery per page swiped through the arrangements the screen hides (a figure wide on a

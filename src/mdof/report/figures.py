@@ -38,8 +38,16 @@ def _figures_dir() -> Path:
 
 
 def _alt(caption: str) -> str:
-    """A plain-text alternative for an image from its (Markdown) caption."""
-    text = re.sub(r"\$([^$]*)\$", r"\1", caption)
+    """A plain-text alternative for an image from its (Markdown) caption: each formula as a
+    reader without MathJax reads it (:func:`~mdof.report.tex_plain.tex_text`), so that a screen
+    reader says "x₁(0) = 0,01 m", not "x1(0) = 0,01,mathrmm".
+
+    >>> _alt(r"Free response from $x_1(0) = 0{,}01\\,\\mathrm{m}$, with the damping $\\mathbf{C}$")
+    'Free response from x₁(0) = 0,01 m, with the damping C'
+    """
+    from mdof.report.tex_plain import tex_text
+
+    text = re.sub(r"\$([^$]*)\$", lambda formula: tex_text(formula.group(1)), caption)
     text = re.sub(r"[\\*_`\[\]{}]", "", text)
     return " ".join(text.split()).replace('"', "'")
 
