@@ -197,7 +197,7 @@ def test_the_preview_rebuilds_the_bytes_of_a_cold_build_and_restarts_for_a_new_e
         assert "the engine changed" in capfd.readouterr().out
         demo = sources / "demo.py"
         demo.write_text(demo.read_text(encoding="utf-8").replace("La ecuación", "La ecuación editada"), encoding="utf-8")
-        assert builder.build()  # in a warm kernel of the same build server
+        assert builder.build() and builder.rebuilt  # in a warm kernel of the same build server
         assert "the engine changed" not in capfd.readouterr().out
         # a new model file: its pages and figures join the site's files, which change no other
         # page's links (those pages' conversions are reused: mdof.report.engine.Looked)
@@ -613,13 +613,16 @@ class Conn:  # the supervisor's side of the pipe: two builds, the page edited be
             page.write_text(page.read_text(encoding="utf-8").replace(*json.loads(sys.argv[5])), encoding="utf-8")
             converted.clear()
         return self.asks.pop(0)
-    def send(self, message):
-        self.sent.append(message)
+    def send(self, message):  # with whether the build's record was written when it was answered
+        self.sent.append([message, (tmp / "build" / "site.stamp").is_file()])
 
 conn = Conn()
 serve.build_server(conn, str(root), extra, 0, serve.engine_digest())
+from mdof.report import cache
+stamp = json.loads((tmp / "build" / "site.stamp").read_text())
 print(json.dumps({"answers": conn.sent[1:], "warmed": warmed, "converted": sorted(converted),
-                  "reader": "mdof.reader" in sys.modules and "mdof.analysis" in sys.modules}))
+                  "reader": "mdof.reader" in sys.modules and "mdof.analysis" in sys.modules,
+                  "recorded": stamp["site"] == cache.hash_tree(tmp / "site").hexdigest()}))
 """
 
 
@@ -655,7 +658,8 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
     runs no engine, so its stores are empty; it then builds the staged pages once, its output
     discarded (build.warm_engine), and the first edit converts only the page it changed and the
     print page that holds it (cold, it converts every page) and gives a cold build's bytes, site/ untouched by the warming;
-    and it has imported the model reader for the first edit of a model file."""
+    it answers before it writes the build's record, then writes it; and it has imported the
+    model reader for the first edit of a model file."""
     import subprocess
     import sys
 
@@ -669,7 +673,10 @@ def test_the_build_server_warms_its_engine_when_its_first_build_finds_nothing_ch
                             capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert result.returncode == 0, result.stderr
     seen = json.loads(result.stdout.splitlines()[-1])
-    assert seen["answers"] == [0, 0]
+    # the first build changed nothing; the edit's put a new site in place, and its answer came
+    # before its record (the stamps, figures/: serve.recorded), which was written after it
+    assert seen["answers"] == [[{"status": 0, "rebuilt": False}, True], [{"status": 0, "rebuilt": True}, False]]
+    assert seen["recorded"]
     assert seen["warmed"] == ([True] if warm == "warm" else [None])  # after the first build only
     # the model readers imported after a build (systems.read_models_ahead), though no build read
     # a model file: the first edit of one does not wait for it

@@ -13,6 +13,7 @@ import hashlib
 import html.parser
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path, PurePosixPath
@@ -202,8 +203,6 @@ def test_nothing_changed_stops_before_staging_running_or_importing_the_engine(bu
 
 
 def test_an_edit_of_a_page_or_a_lost_figure_is_built_again(built, tmp_path):
-    import shutil
-
     docs = tmp_path / "docs"
     shutil.copytree(FIXTURES / "docs", docs)
     for part in ("build", "site", "figures"):
@@ -299,6 +298,29 @@ def test_mkdocs_is_strict_by_default(built, tmp_path):
     from mdof.report.build import parse_args
 
     assert parse_args([]).strict is True
+
+
+def test_a_build_the_site_engine_fails_leaves_figures_as_they_were(built, tmp_path):
+    """A source whose figure changed, built with a page the strict site engine refuses: the build
+    fails after the figure was drawn, and ``figures/`` keeps the last good build's, as ``site/``
+    does (figures/ is updated once the new site is in place)."""
+    work = tmp_path / "work"
+    for part in ("build", "figures", "site"):
+        shutil.copytree(built.tmp / part, work / part)
+    sources, docs = tmp_path / "sources", tmp_path / "docs"
+    shutil.copytree(FIXTURES / "sources", sources)
+    demo = sources / "demo.py"
+    demo.write_text(demo.read_text(encoding="utf-8").replace("np.cos(time)", "np.sin(time)"), encoding="utf-8")
+    docs.mkdir()
+    for lang in LANGUAGES:
+        text = (FIXTURES / "docs" / f"index.{lang}.md").read_text(encoding="utf-8")
+        (docs / f"index.{lang}.md").write_text(text + "\n[roto](no_such_page.md)\n", encoding="utf-8")
+    before_site, before_figures = tree(work / "site"), tree(work / "figures")
+    result = run_builder(work, sources, docs=docs)
+    assert result.returncode != 0 and "no_such_page.md" in result.stderr, result.stderr
+    assert "demo.py: ran in" in result.stdout  # the figure was drawn anew
+    assert tree(work / "site") == before_site
+    assert tree(work / "figures") == before_figures
 
 
 def test_cell_before_any_page_marker_is_an_error(tmp_path):

@@ -14,8 +14,8 @@
    kernel from this virtual environment, with ``cwd`` = the sources folder
    (:mod:`mdof.report.execute`), unless the cache holds its result (:mod:`mdof.report.cache`);
 3. write the pages they produced, ``<page>.<lang>.md``, into ``build/docs``, each system's
-   downloads (:mod:`mdof.report.downloads`), figures into ``figures/<stem>/`` and
-   ``build/docs/figures/``; the navigation from the systems (unless the MkDocs configuration
+   downloads (:mod:`mdof.report.downloads`), figures into ``build/docs/figures/`` (and into
+   ``figures/<stem>/`` once the site is in place); the navigation from the systems (unless the MkDocs configuration
    has a ``nav:``), and the print page of each language;
 4. give the site's pages the screen form of the formulas broken by hand for paper
    (:mod:`mdof.report.screen`; the print pages keep the rows); MathJax is vendored under
@@ -189,7 +189,7 @@ def build_report(args: argparse.Namespace) -> None:
     site.write_generated(staged, generated, origin, drawn, numbers)
     site.check_languages(staged, docs)
     site.write_print_pages(staged, config)
-    site.update_figures(figures_dir, list(entries.values()), staged)
+    site.stage_figures(list(entries.values()), staged)
 
     # 4. the screen form of the formulas broken by hand, on every page but the print pages
     screen.write_screen_forms(staged, skip={f"{site.PRINT_PAGE}.{lang}.md" for lang in LANGUAGES})
@@ -204,6 +204,7 @@ def build_report(args: argparse.Namespace) -> None:
     site_inputs = digest.hexdigest()
     stamp_path = build / "site.stamp"
     if not args.force and cache.site_is_current(stamp_path, site_inputs, site_dir):
+        site.update_figures(figures_dir, list(entries.values()))
         if inputs is not None:
             cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
         say(f"nothing changed since the last build: {rel(site_dir)} is up to date ({engine.name} skipped)")
@@ -223,9 +224,24 @@ def build_report(args: argparse.Namespace) -> None:
         site.swap(tmp, site_dir, site.discard_later if pool is not None else None)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    cache.write_stamp(stamp_path, site_inputs, site_dir)
-    if inputs is not None:
-        cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
+
+    def record() -> None:
+        """What the next build reads of this one: ``figures/`` and the stamps (the site's digest
+        among them, which hashes every file of ``site/``)."""
+        site.update_figures(figures_dir, list(entries.values()))
+        cache.write_stamp(stamp_path, site_inputs, site_dir)
+        if inputs is not None:
+            cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
+
+    # The live preview reloads the open pages once the new site is in place; the record is
+    # nothing they show, so it waits for the preview's answer (args.later; 40–70 ms of hashing
+    # and copying on the real site). Until it is written the site counts as not built: a build
+    # that stops meanwhile runs the site engine again next time.
+    later = getattr(args, "later", None)
+    if later is None:
+        record()
+    else:
+        later.append(record)
     count = len(site.page_files(staged))
     say(f"{engine.name} took {time.monotonic() - t0:.1f} s")
     say(f"{rel(site_dir)} updated: {count} pages in each of {', '.join(LANGUAGES)}; done in {time.monotonic() - started:.1f} s")

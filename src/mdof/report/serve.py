@@ -409,15 +409,17 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
     conn.send({"folders": [str(args.sources.resolve()), str(args.docs.resolve()), str(ENGINE)],
                "files": [str(args.config.resolve())],
                "outputs": [str(p.resolve()) for p in (args.build, args.site, args.figures)],
-               "site": str(args.site.resolve()), "stamp": str(args.build.resolve() / "site.stamp")})
+               "site": str(args.site.resolve())})
     pool = args.pool = execute.KernelPool(warm)
     try:
         while conn.recv() == "build":
             if engine_digest() != digest:
                 conn.send("restart")
                 return
+            args.later = []  # a build that swaps site/ leaves its record here (build.build_report)
             status = build.run(args)
-            conn.send(status)
+            conn.send({"status": status, "rebuilt": bool(args.later)})
+            recorded(args.later)  # after the answer: the open pages reload meanwhile
             pool.refill()  # the next edit finds its kernels ready
             if status == 0 and engines.builds == 0:  # the first build found nothing changed: its engine's stores are empty
                 build.warm_engine(args)  # after the answer, while the first page is shown
@@ -428,11 +430,26 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
         pool.close()
 
 
+def recorded(later: list[Callable[[], None]]) -> None:
+    """Run a build's record (``figures/`` and the stamps, :func:`mdof.report.build.build_report`)
+    after the preview's answer. One that fails says so in one line: the site stays in place, and
+    the next build, finding no stamp, runs the site engine again."""
+    for step in later:
+        try:
+            step()
+        except Exception as exc:  # noqa: BLE001 - never the build server's end
+            print(f"serve: the build's record was not written ({type(exc).__name__}: {exc}); "
+                  "the next build runs the site engine again", file=sys.stderr, flush=True)
+            return
+
+
 class Builder:
-    """The supervisor's side of the build server (:func:`build_server`)."""
+    """The supervisor's side of the build server (:func:`build_server`): :meth:`build` says
+    whether a build succeeded, and :attr:`rebuilt` whether it put a new ``site/`` in place."""
 
     def __init__(self, root: Path, extra: list[str], warm: int):
         self.root, self.extra, self.warm = root, extra, warm
+        self.rebuilt = False
         self.start()
 
     def start(self) -> None:
@@ -450,14 +467,16 @@ class Builder:
             self.info = {"error": "the build server stopped (see above)"}
 
     def build(self) -> bool:
+        self.rebuilt = False
         for _ in range(2):
             try:
                 self.conn.send("build")
                 reply = self.conn.recv()
             except (EOFError, OSError):
                 reply = None
-            if reply not in ("restart", None):
-                return reply == 0
+            if isinstance(reply, dict):
+                self.rebuilt = bool(reply["rebuilt"])
+                return reply["status"] == 0
             if reply is None:  # it died (killed, out of memory, a bug above): a fresh one builds
                 print("serve: the build server stopped; starting a fresh one", file=sys.stderr, flush=True)
             else:
@@ -477,10 +496,6 @@ class Builder:
         if self.process.is_alive():
             self.process.terminate()
             self.process.join(timeout=10)
-
-
-def stamp(path: Path) -> str:
-    return path.read_text() if path.is_file() else ""
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -507,7 +522,7 @@ def main(argv: list[str] | None = None) -> int:
         builder.stop()
         return 2
     info = builder.info
-    site, stamp_path = Path(info["site"]), Path(info["stamp"])
+    site = Path(info["site"])
     observer = server = None
     try:
         observer = watch(state, [Path(p) for p in info["folders"]], [Path(p) for p in info["files"]],
@@ -524,13 +539,12 @@ def main(argv: list[str] | None = None) -> int:
             quiet(state, args.quiet_spell, args.settle)
             with state.lock:
                 since, state.first_change = state.first_change, None
-            before = stamp(stamp_path)
             ok = builder.build()
             elapsed = time.monotonic() - (since or time.monotonic())
             if not ok:
                 print(f"serve: the build failed (above); the last good site stays in place "
                       f"({elapsed:.1f} s after the edit)", file=sys.stderr, flush=True)
-            elif stamp(stamp_path) != before:
+            elif builder.rebuilt:
                 state.version += 1
                 print(f"serve: site rebuilt {elapsed:.1f} s after the edit; open pages reload", flush=True)
             else:

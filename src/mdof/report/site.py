@@ -124,9 +124,18 @@ def check_languages(staged: Path, docs: Path) -> None:
             raise BuildError(f"{rel(docs)}: page {name!r} has no {missing} version ({name}.{missing}.md)")
 
 
-def update_figures(figures_dir: Path, entries: list[Path], staged: Path) -> None:
+def stage_figures(entries: list[Path], staged: Path) -> None:
+    """The figures the cache ``entries`` hold, copied into ``staged/figures`` for the site engine."""
+    for entry in entries:
+        produced = cache.figures(entry) / entry.name
+        if produced.is_dir():
+            copy_tree(produced, staged / "figures" / entry.name)
+
+
+def update_figures(figures_dir: Path, entries: list[Path]) -> None:
     """``figures/<stem>/`` as the cache ``entries`` hold them (a folder changes only when its
-    figures did; a source that is gone loses its folder), and a copy in ``staged/figures``."""
+    figures did; a source that is gone loses its folder). Done once the site is in place, so
+    that a failed build leaves ``figures/`` as it was, with ``site/``."""
     figures_dir.mkdir(parents=True, exist_ok=True)
     stems = {entry.name for entry in entries}
     for old in figures_dir.iterdir():
@@ -139,7 +148,6 @@ def update_figures(figures_dir: Path, entries: list[Path], staged: Path) -> None
             if not target.is_dir() or cache.hash_tree(produced).digest() != cache.hash_tree(target).digest():
                 shutil.rmtree(target, ignore_errors=True)
                 shutil.copytree(produced, target)
-            copy_tree(produced, staged / "figures" / entry.name)
         else:
             shutil.rmtree(target, ignore_errors=True)
 
