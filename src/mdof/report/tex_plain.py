@@ -1,8 +1,9 @@
 """TeX as plain Unicode text: one inline formula as a reader without MathJax sees it
 (``\\mathcal{L} = T - V`` → ``ℒ = T - V``, ``\\dot\\theta`` → θ̇, ``\\tfrac L2`` → L/2). Its
-users: the search snippets (:mod:`mdof.report.search_split`) and the model's words that spell one
-of its symbols (:func:`mdof.report.narration.symbol_spellings`). A module of its own so that a
-literate source, which needs the second, does not import the site engine's hooks (and MkDocs
+users: the search snippets (:mod:`mdof.report.search_split`), a figure's alternative text
+(:mod:`mdof.report.figures`) and the model's words that spell one of its symbols
+(:func:`mdof.report.narration.symbol_spellings`). A module of its own so that a
+literate source, which needs the last two, does not import the site engine's hooks (and MkDocs
 with them) for it.
 
 >>> tex_text(r"\\frac{1}{2} m \\dot{x}_{1}^{2}")
