@@ -15,8 +15,8 @@
    (:mod:`mdof.report.execute`), unless the cache holds its result (:mod:`mdof.report.cache`);
 3. write the pages they produced, ``<page>.<lang>.md``, into ``build/docs``, each system's
    downloads (:mod:`mdof.report.downloads`), figures into ``build/docs/figures/`` (and into
-   ``figures/<stem>/`` once the site is in place); the navigation from the systems (unless the MkDocs configuration
-   has a ``nav:``), and the print page of each language;
+   ``figures/<stem>/`` once the site is in place); the navigation from the systems (unless the
+   MkDocs configuration has a ``nav:``), and the print page of each language;
 4. give the site's pages the screen form of the formulas broken by hand for paper
    (:mod:`mdof.report.screen`; the print pages keep the rows); MathJax is vendored under
    ``docs/assets/javascripts/mathjax/`` and staged with the other assets;
