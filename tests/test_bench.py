@@ -231,7 +231,7 @@ def test_every_preview_edit_finds_its_text():
     for name, (rel, old, new) in bench.PREVIEW_EDITS.items():
         text = (ROOT / rel).read_text(encoding="utf-8")
         assert text.count(old) == 1 and new not in text, name
-    assert set(bench.PREVIEW_ROWS) == {*bench.PREVIEW_EDITS, "new"}
+    assert set(bench.PREVIEW_ROWS) == {*bench.PREVIEW_EDITS, "new", "new_whole"}
     for repeat in range(3):
         assert not (ROOT / "derivations" / "systems" / f"{bench.new_stem(repeat)}.yaml").exists()
 
@@ -262,12 +262,14 @@ def test_bench_preview_waits_only_for_the_kernels_it_is_owed(tmp_path, monkeypat
                 if not self.pending:
                     now = snapshot()
                     changed = [p for p in set(now) | set(self.seen) if now.get(p) != self.seen.get(p)]
-                    added.extend(p.name for p in changed if p not in self.seen)
+                    new = [p.stem for p in changed if p not in self.seen]  # a new model file: its first pages first
+                    added.extend(f"{stem}.yaml" for stem in new)
                     self.seen = now
                     if not changed:  # nothing more will come: serve's silence, the real wait's timeout
                         raise SystemExit("bench: make serve stopped or did not answer")
                     ran = any("docs" not in p.relative_to(tmp_path).parts for p in changed)
                     self.pending = (["report: derivations/sistema_1.py: running ...\n"] if ran else []) + \
+                        ([f"{bench.FIRST_PAGES} {new[0]} in place 0.05 s after the edit\n"] if new else []) + \
                         ["serve: site rebuilt 0.1 s after the edit; open pages reload\n"] + \
                         (["serve: 3 kernels ready (started, imports done)\n"] if ran else [])
                 line = self.pending.pop(0)
@@ -282,7 +284,9 @@ def test_bench_preview_waits_only_for_the_kernels_it_is_owed(tmp_path, monkeypat
     monkeypatch.setattr(bench, "Preview", Serve)
     monkeypatch.setattr(bench.time, "sleep", lambda seconds: None)
     live = bench.preview(str(tmp_path), [*bench.PREVIEW_EDITS, "new"], repeats=2)
-    assert sorted(live) == sorted([*bench.PREVIEW_EDITS, "new"]) == sorted(bench.PREVIEW_ROWS)
+    assert sorted(live) == sorted([*bench.PREVIEW_EDITS, "new", "new_whole"]) == sorted(bench.PREVIEW_ROWS)
+    # a new model file: its row stops at its first pages, its whole chapter comes after
+    assert live["new"]["wall"] < live["new_whole"]["wall"]
     # each write of the "new" row is a model file never built before (one stem written twice
     # was found in the cache the second time, and the row took that cached write)
     assert added == [f"{bench.new_stem(0)}.yaml", f"{bench.new_stem(1)}.yaml"]

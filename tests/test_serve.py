@@ -175,6 +175,27 @@ def test_stored_derivations_print_the_same_as_fresh_ones(tmp_path, monkeypatch):
     assert not file.exists()  # replaced, not kept beside the new one
 
 
+#: A bob on a link above its pivot, no spring: its ``analysis:`` reads, and its results page
+#: fails when the modes find the equilibrium unstable (after its first pages were built).
+INVERTED = """\
+name: inverted
+title: {es: "Péndulo invertido", en: "Inverted pendulum"}
+parameters: {m: {latex: m}, L: {latex: L}, g: {latex: g}}
+coordinates: {theta: {latex: \\theta}}
+gravity: g
+bodies:
+  bob: {mass: m, position: ["L*sin(theta)", "L*cos(theta)"], shape: {type: bob}}
+points:
+  O: {at: [0, 0]}
+joints:
+  T: {type: link, body: bob, at: O}
+analysis:
+  values: {m: 1 kg, L: 0.5 m, g: 9.81 m/s^2}
+  initial: {theta: 0.1}
+  duration: 2
+"""
+
+
 def test_the_preview_rebuilds_the_bytes_of_a_cold_build_and_restarts_for_a_new_engine(tmp_path, monkeypatch, capfd):
     sources, docs = tmp_path / "sources", tmp_path / "docs"
     shutil.copytree(FIXTURES / "sources", sources)
@@ -200,10 +221,24 @@ def test_the_preview_rebuilds_the_bytes_of_a_cold_build_and_restarts_for_a_new_e
         assert builder.build() and builder.rebuilt  # in a warm kernel of the same build server
         assert "the engine changed" not in capfd.readouterr().out
         # a new model file: its pages and figures join the site's files, which change no other
-        # page's links (those pages' conversions are reused: mdof.report.engine.Looked)
+        # page's links (those pages' conversions are reused: mdof.report.engine.Looked); its
+        # first pages are in place before its last one (mdof.report.first_pages)
         (sources / "systems").mkdir()
         shutil.copy(ROOT / "tests" / "fixtures" / "systems" / "simple_pendulum.yaml", sources / "systems")
-        assert builder.build()
+        shown: list[str] = []
+        assert builder.build(shown.extend) and builder.rebuilt
+        assert shown == ["simple_pendulum"]
+        # a new model file whose last page fails (an unstable analysis:): its first pages were
+        # shown, and the failed build puts the site from before it back
+        before = tree(tmp_path / "preview" / "site")
+        (sources / "systems" / "inverted.yaml").write_text(INVERTED, encoding="utf-8")
+        shown.clear()
+        assert not builder.build(shown.extend)
+        assert shown == ["inverted"]
+        assert "inverted.yaml: analysis.values: the stiffness matrix is not positive semi-definite" in capfd.readouterr().err
+        assert tree(tmp_path / "preview" / "site") == before
+        (sources / "systems" / "inverted.yaml").unlink()
+        assert builder.build() and not builder.rebuilt  # the site from before is the site of these sources
     finally:
         builder.stop()
     assert not builder.process.is_alive()

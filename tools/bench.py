@@ -400,7 +400,12 @@ PREVIEW_ROWS = {
     "title": "sistema_1's title (every page's navigation)",
     "docs": "a page of docs/ (index.es.md)",
     "new": "a new model file, to its first pages",
+    "new_whole": "a new model file, to its whole chapter",
 }
+#: The line the preview prints when a new chapter's first pages are in place, before the whole
+#: site: the "new" row stops there (its CPU, in brackets, is the whole build's), "new_whole" at
+#: the whole site.
+FIRST_PAGES = "serve: the first pages of"
 #: The model files the "new" row adds: what ``mdof new`` writes, under a stem of its own, one
 #: stem for each repeat (:func:`new_stem`). Written again under one stem, the second write found
 #: the chapter's result in the cache of the first (its source did not run: 4.1 s beside the
@@ -435,6 +440,8 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
             raise SystemExit(f"bench: {old!r} is not in {rel}; update tools/bench.py")
     run = Preview(tmp)
     runs: dict[str, list[dict[str, float]]] = {name: [] for name in edits}
+    if "new" in edits:
+        runs["new_whole"] = []
     texts = dict(originals)
     # The preview says its kernels are ready once for each build that took some (it starts new
     # ones then): the first build, and every rebuild that ran a source. A rebuild that ran none (a
@@ -454,10 +461,15 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
         else:
             with open(path, "w", encoding="utf-8") as f:
                 f.write(text)
-        w1 = run.wait_for("serve: site rebuilt", "serve: nothing on the site changed")
+        first = None  # a new chapter's first pages, in place before the whole site (mdof.report.first_pages)
+        while True:
+            w1 = run.wait_for("serve: site rebuilt", "serve: nothing on the site changed", FIRST_PAGES)
+            if not run.log[-1].startswith(FIRST_PAGES):
+                break
+            first = w1
         if any(line.startswith("report: ") and line.rstrip().endswith(": running ...") for line in run.log[seen:]):
             owed[0] += 1
-        return {"wall": w1 - w0, "cpu": _tree_cpu(run.proc.pid) - c0}
+        return {"wall": w1 - w0, "cpu": _tree_cpu(run.proc.pid) - c0, **({"first": first - w0} if first else {})}
 
     def measured(name: str, result: dict[str, float]) -> None:  # as it goes: a long run shows where it is
         runs[name].append(result)
@@ -476,7 +488,9 @@ def preview(tmp: str, edits: list[str], repeats: int = 2) -> dict[str, dict[str,
                 for i in range(repeats):  # each a file never built: the first write of a new system
                     new = os.path.join(tmp, "derivations", "systems", f"{new_stem(i)}.yaml")
                     ready()
-                    measured(name, write(new, template(new_stem(i))))
+                    result = write(new, template(new_stem(i)))
+                    measured(name, {"wall": result.get("first", result["wall"]), "cpu": result["cpu"]})
+                    measured("new_whole", {"wall": result["wall"], "cpu": result["cpu"]})
                     ready()
                     write(new, None)
                 continue

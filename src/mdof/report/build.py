@@ -48,13 +48,15 @@ from mdof.report.messages import BuildError, rel, say
 
 
 def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
-                generated: list[Path] = (), plan: str = "", common: str | None = None) -> dict[Path, Path]:
+                generated: list[Path] = (), plan: str = "", common: str | None = None,
+                first: Any = None) -> dict[Path, Path]:
     """Run every source whose result is not cached; ``{source: its cache entry}``.
 
     ``generated`` are the chapters written for model files alone (:mod:`mdof.report.systems`);
     they run like the sources, from the sources folder. ``plan`` is the list of systems (what
     the sources that list every system depend on); ``common`` the dependencies' digest
-    (:func:`mdof.report.cache.dependencies_digest`), when the caller has taken it.
+    (:func:`mdof.report.cache.dependencies_digest`), when the caller has taken it; ``first``
+    the live preview's first pages of the new chapters (:class:`mdof.report.first_pages.FirstPages`).
     """
     paths = all_sources(sources_dir, generated)
     if not paths:
@@ -83,6 +85,11 @@ def run_sources(sources_dir: Path, cache_dir: Path, args: argparse.Namespace,
                      "traceback": args.traceback,
                      "env": {cache.ENV_DERIVED: str(store), cache.ENV_DERIVED_KEY: common,
                              sources.ENV_SVG_STORE: str(cache_dir / cache.SVG_STORE)}})
+    if jobs and first is not None:  # a chapter never run before is new to the site
+        new = [Path(job["path"]) for job in jobs if Path(job["path"]) in generated and not Path(job["entry"]).exists()]
+        first.plan(new, [Path(job["path"]) for job in jobs if Path(job["path"]) not in new], entries)
+        for job in jobs:
+            job.update(first.hooks(Path(job["path"])))
     if jobs:
         share = str(Path(sys.prefix) / "share" / "jupyter")
         path_list = [p for p in os.environ.get("JUPYTER_PATH", "").split(os.pathsep) if p]
@@ -153,6 +160,37 @@ def build_report(args: argparse.Namespace) -> None:
     # 2. the systems: a chapter generated for each model file without a source of its own;
     #    run (or reuse) every literate source
     assets = args.root / "docs" / "assets"
+    stamp_path = build / "site.stamp"
+
+    def stage(entries: dict[Path, Path], origin: dict[str, str]) -> Any:
+        """3. and 4.: the pages, downloads, print pages and figures of ``entries`` into build/docs;
+        the loaded configuration."""
+        generated: dict[str, dict[str, str]] = {}
+        for path, entry in entries.items():
+            for name, texts in cache.read_pages(entry).items():
+                if name in origin:
+                    raise BuildError(f"{rel(path)}: page {name!r} is also produced by {origin[name]}")
+                origin[name] = rel(path)
+                generated[name] = texts
+        # The navigation first: its chapters number the equations and figures of the whole report.
+        navs = systems.navigation(found, set(site.page_files(staged)) | set(generated))
+        config = site.load_config(config_path, staged, tmp, args.strict, navs=navs, engine=engine)
+        numbers = site.document_numbers(generated, config, origin)
+        by_stem = {path.stem: (path, entry) for path, entry in entries.items()}
+        for system in found:
+            path, entry = by_stem[system.stem]
+            downloads.stage(staged, system, path, entry, generated, numbers)
+        drawn = {p.relative_to(cache.figures(entry)).as_posix()
+                 for entry in entries.values() for p in cache.figures(entry).rglob("*") if p.is_file()}
+        site.write_generated(staged, generated, origin, drawn, numbers)
+        site.check_languages(staged, docs)
+        site.write_print_pages(staged, config)
+        site.stage_figures(list(entries.values()), staged)
+        # 4. the screen form of the formulas broken by hand, on every page but the print pages
+        screen.write_screen_forms(staged, skip={f"{site.PRINT_PAGE}.{lang}.md" for lang in LANGUAGES})
+        return config
+
+    first = None
     if pool is None:
         origin = site.stage_docs(docs, assets, staged)
         entries = run_sources(sources_dir, build / "cache", args, generated_sources, plan, common)
@@ -161,90 +199,99 @@ def build_report(args: argparse.Namespace) -> None:
 
         with ThreadPoolExecutor(1, thread_name_prefix="mdof-stage") as stager:
             staging = stager.submit(site.stage_docs, docs, assets, staged)
+            shown = getattr(args, "shown", None)
+            if shown is not None:  # the live preview: a new chapter's first pages ahead of its last
+                from mdof.report.first_pages import FirstPages
+
+                def publish_first(entries: dict[Path, Path]) -> Path | None:
+                    """The first pages' site in place of site/; the site it replaced, kept aside."""
+                    config = stage(entries, dict(staging.result()))
+                    shutil.rmtree(tmp, ignore_errors=True)
+                    # The stamps stay: they hold the digest of the site they were written for, so
+                    # the first pages' site is never taken for a built one, and the site put back
+                    # after a failure is that site again.
+                    before = tmp.with_name(f".{site_dir.name}.before-{os.getpid()}")
+                    shutil.rmtree(before, ignore_errors=True)
+                    kept: list[Path] = []
+                    try:
+                        site.run_engine(config, engine)
+                        site.swap(tmp, site_dir, lambda old: kept.append(old.rename(before)))
+                    finally:
+                        shutil.rmtree(tmp, ignore_errors=True)
+                    return kept[0] if kept else None
+
+                first = FirstPages({s.stem: s for s in found}, build / "cache", publish_first, shown)
             try:
-                entries = run_sources(sources_dir, build / "cache", args, generated_sources, plan, common)
+                entries = run_sources(sources_dir, build / "cache", args, generated_sources, plan, common, first)
             except BaseException:
                 staging.exception()  # waited for: the sources' error is the one said
+                if first is not None:
+                    first.join()
+                    first.restore(site_dir, lambda old, target: site.swap(old, target, site.discard_later))
                 raise
             origin = staging.result()
-
-    # 3. generated pages, downloads, the print pages and figures into build/docs (and figures/)
-    generated: dict[str, dict[str, str]] = {}
-    for path, entry in entries.items():
-        for name, texts in cache.read_pages(entry).items():
-            if name in origin:
-                raise BuildError(f"{rel(path)}: page {name!r} is also produced by {origin[name]}")
-            origin[name] = rel(path)
-            generated[name] = texts
-    # The navigation first: its chapters number the equations and figures of the whole report.
-    navs = systems.navigation(found, set(site.page_files(staged)) | set(generated))
-    config = site.load_config(config_path, staged, tmp, args.strict, navs=navs, engine=engine)
-    numbers = site.document_numbers(generated, config, origin)
-    by_stem = {path.stem: (path, entry) for path, entry in entries.items()}
-    for system in found:
-        path, entry = by_stem[system.stem]
-        downloads.stage(staged, system, path, entry, generated, numbers)
-    drawn = {p.relative_to(cache.figures(entry)).as_posix()
-             for entry in entries.values() for p in cache.figures(entry).rglob("*") if p.is_file()}
-    site.write_generated(staged, generated, origin, drawn, numbers)
-    site.check_languages(staged, docs)
-    site.write_print_pages(staged, config)
-    site.stage_figures(list(entries.values()), staged)
-
-    # 4. the screen form of the formulas broken by hand, on every page but the print pages
-    screen.write_screen_forms(staged, skip={f"{site.PRINT_PAGE}.{lang}.md" for lang in LANGUAGES})
-
-    # 5. the site engine, unless nothing on the site changed
-    digest = cache.hash_tree(staged)
-    digest.update(f"\nstrict={args.strict}\nengine={engine.name}\n".encode())
-    digest.update(site.config_digest(config_path, engine).encode())
-    digest.update(json.dumps(site.effective_navs(config), sort_keys=True).encode())
-    cache.hash_tree(cache.PACKAGE / "report", digest)  # the hooks run by the engine, among others
-    cache.hash_tree(cache.PACKAGE / "i18n", digest)  # the languages mkdocs.yml takes
-    site_inputs = digest.hexdigest()
-    stamp_path = build / "site.stamp"
-    if not args.force and cache.site_is_current(stamp_path, site_inputs, site_dir):
-        site.update_figures(figures_dir, list(entries.values()))
-        if inputs is not None:
-            cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
-        say(f"nothing changed since the last build: {rel(site_dir)} is up to date ({engine.name} skipped)")
-        say(f"done in {time.monotonic() - started:.1f} s")
-        return
-
-    site_dir.parent.mkdir(parents=True, exist_ok=True)
-    shutil.rmtree(tmp, ignore_errors=True)
-    t0 = time.monotonic()
-    say(f"{engine.name} build{' --strict' if args.strict else ''} ({rel(config_path)}) ...")
-    (build / cache.INPUTS_STAMP).unlink(missing_ok=True)
+            if first is not None:
+                first.join()
     try:
-        site.run_engine(config, engine)
-        stamp_path.unlink(missing_ok=True)
-        # The previous site, in the live preview, is removed after the reload (a tenth of a
-        # second per thousand files): the edit's wait ends with the swap.
-        site.swap(tmp, site_dir, site.discard_later if pool is not None else None)
-    finally:
+        config = stage(entries, origin)
+        # 5. the site engine, unless nothing on the site changed
+        digest = cache.hash_tree(staged)
+        digest.update(f"\nstrict={args.strict}\nengine={engine.name}\n".encode())
+        digest.update(site.config_digest(config_path, engine).encode())
+        digest.update(json.dumps(site.effective_navs(config), sort_keys=True).encode())
+        cache.hash_tree(cache.PACKAGE / "report", digest)  # the hooks run by the engine, among others
+        cache.hash_tree(cache.PACKAGE / "i18n", digest)  # the languages mkdocs.yml takes
+        site_inputs = digest.hexdigest()
+        if not args.force and cache.site_is_current(stamp_path, site_inputs, site_dir):
+            site.update_figures(figures_dir, list(entries.values()))
+            if inputs is not None:
+                cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
+            say(f"nothing changed since the last build: {rel(site_dir)} is up to date ({engine.name} skipped)")
+            say(f"done in {time.monotonic() - started:.1f} s")
+            if first is not None:
+                first.discard(site.discard_later)
+            return
+
+        site_dir.parent.mkdir(parents=True, exist_ok=True)
         shutil.rmtree(tmp, ignore_errors=True)
+        t0 = time.monotonic()
+        say(f"{engine.name} build{' --strict' if args.strict else ''} ({rel(config_path)}) ...")
+        (build / cache.INPUTS_STAMP).unlink(missing_ok=True)
+        try:
+            site.run_engine(config, engine)
+            stamp_path.unlink(missing_ok=True)
+            # The previous site, in the live preview, is removed after the reload (a tenth of a
+            # second per thousand files): the edit's wait ends with the swap.
+            site.swap(tmp, site_dir, site.discard_later if pool is not None else None)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
 
-    def record() -> None:
-        """What the next build reads of this one: ``figures/`` and the stamps (the site's digest
-        among them, which hashes every file of ``site/``)."""
-        site.update_figures(figures_dir, list(entries.values()))
-        cache.write_stamp(stamp_path, site_inputs, site_dir)
-        if inputs is not None:
-            cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
+        def record() -> None:
+            """What the next build reads of this one: ``figures/`` and the stamps (the site's digest
+            among them, which hashes every file of ``site/``)."""
+            site.update_figures(figures_dir, list(entries.values()))
+            cache.write_stamp(stamp_path, site_inputs, site_dir)
+            if inputs is not None:
+                cache.write_inputs_stamp(build, inputs, site_inputs, figures_dir)
 
-    # The live preview reloads the open pages once the new site is in place; the record is
-    # nothing they show, so it waits for the preview's answer (args.later; 40–70 ms of hashing
-    # and copying on the real site). Until it is written the site counts as not built: a build
-    # that stops meanwhile runs the site engine again next time.
-    later = getattr(args, "later", None)
-    if later is None:
-        record()
-    else:
-        later.append(record)
-    count = len(site.page_files(staged))
-    say(f"{engine.name} took {time.monotonic() - t0:.1f} s")
-    say(f"{rel(site_dir)} updated: {count} pages in each of {', '.join(LANGUAGES)}; done in {time.monotonic() - started:.1f} s")
+        # The live preview reloads the open pages once the new site is in place; the record is
+        # nothing they show, so it waits for the preview's answer (args.later; 40–70 ms of hashing
+        # and copying on the real site). Until it is written the site counts as not built: a build
+        # that stops meanwhile runs the site engine again next time.
+        later = getattr(args, "later", None)
+        if later is None:
+            record()
+        else:
+            later.append(record)
+        count = len(site.page_files(staged))
+        say(f"{engine.name} took {time.monotonic() - t0:.1f} s")
+        say(f"{rel(site_dir)} updated: {count} pages in each of {', '.join(LANGUAGES)}; done in {time.monotonic() - started:.1f} s")
+    except BaseException:
+        if first is not None:  # the site from before the edit back in place of its first pages
+            first.restore(site_dir, lambda old, target: site.swap(old, target, site.discard_later))
+        raise
+    if first is not None:
+        first.discard(site.discard_later)
 
 
 def scratch_site(build: Path, site_dir: Path) -> Path:

@@ -26,7 +26,7 @@ from mdof.i18n import LANGUAGES
 from mdof.model import ModelError, dot_names
 from mdof.report import narration as R
 from mdof.report.literate import figure, say
-from mdof.report.systems import discover, words
+from mdof.report.systems import HEADINGS, discover, words
 
 #: The ``analysis:`` section the note of a chapter without one shows (indented for the note).
 EXAMPLE = """\
@@ -43,11 +43,6 @@ def model_path(stem: str) -> str:
     """``systems/<stem>.yaml`` when it exists (the project), else ``<stem>.yaml`` (a download)."""
     here = Path("systems") / f"{stem}.yaml"
     return here.as_posix() if here.is_file() else f"{stem}.yaml"
-
-
-#: The catalogue keys of each generated page's title and of the words under it.
-HEADINGS = {"fbd": ("fbd_title", "fbd_intro"), "lagrange": ("lagrange_title", "lagrange_intro"),
-            "results": ("results_title", None)}
 
 
 def heading(d, kind: str) -> None:

@@ -424,6 +424,8 @@ async def run_source(pool: KernelPool, job: dict[str, Any]) -> dict[str, Any]:
     else:
         seconds = time.monotonic() - started
         say(f"{job['name']}: ran in {seconds:.1f} s")
+        if job.get("on_done"):
+            job["on_done"]()
         return {"ok": True, "seconds": seconds}
     say(f"{job['name']}: FAILED")
     return {"ok": False, "error": error, **({"model": model} if model else {})}
@@ -543,6 +545,8 @@ async def execute(source: Source, job: dict[str, Any], figures: Path, kernel: Ke
             stderr = ANSI.sub("", stderr).rstrip()
             text = textwrap.indent(stderr if len(stderr) <= 800 else "..." + stderr[-800:], "    ")
             raise fail(number, f"wrote to stderr (warnings and stderr output fail the build):\n{text}")
+        if number and job.get("on_cell"):  # the live preview's first pages (mdof.report.first_pages)
+            job["on_cell"](source, number, notebook, figures)
     return notebook
 
 

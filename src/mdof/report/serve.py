@@ -411,6 +411,8 @@ def build_server(conn, root: str, extra: list[str], warm: int, digest: str) -> N
                "outputs": [str(p.resolve()) for p in (args.build, args.site, args.figures)],
                "site": str(args.site.resolve())})
     pool = args.pool = execute.KernelPool(warm)
+    # a new chapter's first pages, in place while its last one is computed (mdof.report.first_pages)
+    args.shown = lambda stems: conn.send({"first": stems})
     try:
         while conn.recv() == "build":
             if engine_digest() != digest:
@@ -466,12 +468,18 @@ class Builder:
         except EOFError:
             self.info = {"error": "the build server stopped (see above)"}
 
-    def build(self) -> bool:
+    def build(self, shown: Callable[[list[str]], None] | None = None) -> bool:
+        """One build; ``shown(stems)`` when the first pages of these new chapters are in place
+        before the whole site (:mod:`mdof.report.first_pages`)."""
         self.rebuilt = False
         for _ in range(2):
             try:
                 self.conn.send("build")
                 reply = self.conn.recv()
+                while isinstance(reply, dict) and "first" in reply:
+                    if shown is not None:
+                        shown(reply["first"])
+                    reply = self.conn.recv()
             except (EOFError, OSError):
                 reply = None
             if isinstance(reply, dict):
@@ -539,9 +547,20 @@ def main(argv: list[str] | None = None) -> int:
             quiet(state, args.quiet_spell, args.settle)
             with state.lock:
                 since, state.first_change = state.first_change, None
-            ok = builder.build()
+            early: list[str] = []
+
+            def shown(stems: list[str]) -> None:
+                early.extend(stems)
+                state.version += 1
+                print(f"serve: the first pages of {', '.join(stems)} in place "
+                      f"{time.monotonic() - (since or time.monotonic()):.1f} s after the edit; "
+                      "open pages reload, and again once its last page is computed", flush=True)
+
+            ok = builder.build(shown)
             elapsed = time.monotonic() - (since or time.monotonic())
             if not ok:
+                if early:  # the site from before the edit is back in place of the first pages
+                    state.version += 1
                 print(f"serve: the build failed (above); the last good site stays in place "
                       f"({elapsed:.1f} s after the edit)", file=sys.stderr, flush=True)
             elif builder.rebuilt:

@@ -104,10 +104,13 @@ class Source:
         return BuildError(f"{self.name}: {self.where(number)} {message}")
 
 
-def convert(source: Source) -> dict[str, dict[str, str]]:
-    """The Markdown of each page produced by an executed ``source``: ``{page: {lang: text}}``."""
+def convert(source: Source, only: set[str] | None = None) -> dict[str, dict[str, str]]:
+    """The Markdown of each page produced by an executed ``source``: ``{page: {lang: text}}``
+    (``only``: of these pages alone, the live preview's first pages of a source still running)."""
     chunks: dict[str, dict[str, list[str]]] = {}
     for number, cell in enumerate(source.nb.cells, 1):
+        if only is not None and source.pages[number - 1] not in only:
+            continue
         page = chunks.setdefault(source.pages[number - 1], {lang: [] for lang in LANGUAGES})
         if cell.cell_type == "markdown":
             if cell.source.strip():

@@ -43,6 +43,11 @@ from mdof.report.messages import BuildError, rel
 
 #: Where each kind of page of a system goes, in the navigation's sections.
 SECTIONS = ("fbd", "lagrange", "results", "examples")
+#: The catalogue keys of each generated page's title and of the words under it (the chapter's
+#: headings, :func:`mdof.report.chapter.heading`; a page still computed in the live preview,
+#: :func:`mdof.report.first_pages.pending_page`).
+HEADINGS = {"fbd": ("fbd_title", "fbd_intro"), "lagrange": ("lagrange_title", "lagrange_intro"),
+            "results": ("results_title", None)}
 #: The first page of a section (``fbd/index``) and of the site.
 INDEX = "index"
 #: The suffix of a model file; a file with another YAML suffix is named, not skipped.

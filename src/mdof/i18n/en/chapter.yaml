@@ -21,6 +21,7 @@ lagrange_title: "{title} — Lagrange's equations"
 lagrange_intro: 'The same model ([description and sketch]({fbd})), now by energies.'
 fbd_heading: '## Free-body diagrams'
 results_title: '{title}: results'
+page_pending: 'This page is being computed; it reloads by itself in a few seconds.'
 results_intro: 'Linear analysis with the numeric values of the model: natural frequencies, mode shapes, free vibration and frequency response.'
 units_line: 'SI units: {units}.'
 no_analysis: |-

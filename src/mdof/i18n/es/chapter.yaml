@@ -21,6 +21,7 @@ lagrange_title: '{title} — ecuaciones de Lagrange'
 lagrange_intro: 'El mismo modelo ([descripción y esquema]({fbd})), ahora por energías.'
 fbd_heading: '## Diagramas de cuerpo libre'
 results_title: '{title}: resultados'
+page_pending: 'Esta página se está calculando; se recargará sola en unos segundos.'
 results_intro: 'Análisis lineal con los valores numéricos del modelo: frecuencias naturales, formas modales, vibración libre y respuesta en frecuencia.'
 units_line: 'Unidades SI: {units}.'
 no_analysis: |-
