@@ -162,9 +162,9 @@ def build_report(args: argparse.Namespace) -> None:
     assets = args.root / "docs" / "assets"
     stamp_path = build / "site.stamp"
 
-    def stage(entries: dict[Path, Path], origin: dict[str, str]) -> Any:
-        """3. and 4.: the pages, downloads, print pages and figures of ``entries`` into build/docs;
-        the loaded configuration."""
+    def stage(entries: dict[Path, Path], origin: dict[str, str], print_pages: bool = True) -> Any:
+        """3. and 4.: the pages, downloads, print pages (unless not ``print_pages``) and figures of
+        ``entries`` into build/docs; the loaded configuration."""
         generated: dict[str, dict[str, str]] = {}
         for path, entry in entries.items():
             for name, texts in cache.read_pages(entry).items():
@@ -184,7 +184,8 @@ def build_report(args: argparse.Namespace) -> None:
                  for entry in entries.values() for p in cache.figures(entry).rglob("*") if p.is_file()}
         site.write_generated(staged, generated, origin, drawn, numbers)
         site.check_languages(staged, docs)
-        site.write_print_pages(staged, config)
+        if print_pages:
+            site.write_print_pages(staged, config)
         site.stage_figures(list(entries.values()), staged)
         # 4. the screen form of the formulas broken by hand, on every page but the print pages
         screen.write_screen_forms(staged, skip={f"{site.PRINT_PAGE}.{lang}.md" for lang in LANGUAGES})
@@ -205,7 +206,9 @@ def build_report(args: argparse.Namespace) -> None:
 
                 def publish_first(entries: dict[Path, Path]) -> Path | None:
                     """The first pages' site in place of site/; the site it replaced, kept aside."""
-                    config = stage(entries, dict(staging.result()))
+                    # no print pages: no page links them (make pdf prints the whole site's), and
+                    # converting the new chapter's parts of them was a third of the engine's time
+                    config = stage(entries, dict(staging.result()), print_pages=False)
                     shutil.rmtree(tmp, ignore_errors=True)
                     # The stamps stay: they hold the digest of the site they were written for, so
                     # the first pages' site is never taken for a built one, and the site put back
