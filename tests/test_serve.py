@@ -797,3 +797,50 @@ def test_the_quiet_spell_is_short_once_a_write_ended_and_starts_again_with_each_
     state.settled = True
     serve.quiet(state, quiet_spell=0.15, settle=0.03)
     assert asked == [0.03, 0.15, 0.03]
+
+
+def test_a_new_chapter_s_first_pages_are_published_once_every_other_source_is_done(tmp_path):
+    """mdof.report.first_pages on a real source (the fixtures' demo.py, pages fbd/sistema_1,
+    results/index, comparison): its hook fires at the last code cell before its last page; the
+    first pages' site is published once the other source is done, with the last page as the
+    note under its title; not when the chapter is done before the others, nor for a source whose
+    last page's cells are not together."""
+    from types import SimpleNamespace
+
+    import nbformat
+
+    from mdof.report import cache
+    from mdof.report.first_pages import FirstPages, pending_page
+    from mdof.report.sources import Source
+
+    path, other = FIXTURES / "sources" / "demo.py", tmp_path / "other.py"
+    systems = {"demo": SimpleNamespace(titles={"es": "Demostración", "en": "Demo"}, stem="demo")}
+
+    def run(pages: list[str] | None = None, chapter_first: bool = False):
+        source = Source(path)
+        source.pages = pages or source.pages
+        published, shown = [], []
+        first = FirstPages(systems, tmp_path / "cache", lambda entries: published.append(
+            {p: cache.read_pages(e) for p, e in entries.items() if p == path}) or None, shown.extend)
+        first.plan([path], [other], {path: tmp_path / "cache" / "demo", other: tmp_path / "cache" / "other"})
+        notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(""), *source.nb.cells])
+        for number, cell in enumerate(source.nb.cells, 1):
+            if cell.cell_type == "code":
+                first.hooks(path)["on_cell"](source, number, notebook, tmp_path / "figures")
+                assert not published  # the other source still runs
+        if chapter_first:
+            first.hooks(path)["on_done"]()
+        first.hooks(other)["on_done"]()
+        first.join()
+        assert not (tmp_path / "cache" / ".first" / "demo").exists()  # the first pages' entry goes
+        return published, shown
+
+    published, shown = run()
+    assert shown == ["demo"] and len(published) == 1
+    pages = published[0][path]
+    assert pages["comparison"] == pending_page("comparison", systems["demo"].titles, "demo")
+    assert "Sistema de prueba" in pages["fbd/sistema_1"]["es"] and "Test system" in pages["fbd/sistema_1"]["en"]
+    assert run(chapter_first=True) == ([], [])
+    split = Source(path).pages
+    split[6] = "comparison"  # the last page's cells: one before results/index, two after
+    assert run(pages=split) == ([], [])

@@ -84,7 +84,7 @@ class FirstPages:
         last = source.pages[-1]
         first_of_last = source.pages.index(last) + 1
         code = [n for n in range(1, first_of_last) if source.nb.cells[n - 1].cell_type == "code"]
-        if not code or number != code[-1] or any(page == last for page in source.pages[:first_of_last - 1]):
+        if not code or number != code[-1] or any(page != last for page in source.pages[first_of_last - 1:]):
             return  # not the last cell before the last page (or a last page whose cells are not together)
         from mdof.report.execute import portable_notebook
         from mdof.report.sources import convert
