@@ -175,6 +175,27 @@ def test_stored_derivations_print_the_same_as_fresh_ones(tmp_path, monkeypatch):
     assert not file.exists()  # replaced, not kept beside the new one
 
 
+#: A bob on a link above its pivot, no spring: its ``analysis:`` reads, and its results page
+#: fails when the modes find the equilibrium unstable (after its first pages were built).
+INVERTED = """\
+name: inverted
+title: {es: "Péndulo invertido", en: "Inverted pendulum"}
+parameters: {m: {latex: m}, L: {latex: L}, g: {latex: g}}
+coordinates: {theta: {latex: \\theta}}
+gravity: g
+bodies:
+  bob: {mass: m, position: ["L*sin(theta)", "L*cos(theta)"], shape: {type: bob}}
+points:
+  O: {at: [0, 0]}
+joints:
+  T: {type: link, body: bob, at: O}
+analysis:
+  values: {m: 1 kg, L: 0.5 m, g: 9.81 m/s^2}
+  initial: {theta: 0.1}
+  duration: 2
+"""
+
+
 def test_the_preview_rebuilds_the_bytes_of_a_cold_build_and_restarts_for_a_new_engine(tmp_path, monkeypatch, capfd):
     sources, docs = tmp_path / "sources", tmp_path / "docs"
     shutil.copytree(FIXTURES / "sources", sources)
@@ -200,10 +221,24 @@ def test_the_preview_rebuilds_the_bytes_of_a_cold_build_and_restarts_for_a_new_e
         assert builder.build() and builder.rebuilt  # in a warm kernel of the same build server
         assert "the engine changed" not in capfd.readouterr().out
         # a new model file: its pages and figures join the site's files, which change no other
-        # page's links (those pages' conversions are reused: mdof.report.engine.Looked)
+        # page's links (those pages' conversions are reused: mdof.report.engine.Looked); its
+        # first pages are in place before its last one (mdof.report.first_pages)
         (sources / "systems").mkdir()
         shutil.copy(ROOT / "tests" / "fixtures" / "systems" / "simple_pendulum.yaml", sources / "systems")
-        assert builder.build()
+        shown: list[str] = []
+        assert builder.build(shown.extend) and builder.rebuilt
+        assert shown == ["simple_pendulum"]
+        # a new model file whose last page fails (an unstable analysis:): its first pages were
+        # shown, and the failed build puts the site from before it back
+        before = tree(tmp_path / "preview" / "site")
+        (sources / "systems" / "inverted.yaml").write_text(INVERTED, encoding="utf-8")
+        shown.clear()
+        assert not builder.build(shown.extend)
+        assert shown == ["inverted"]
+        assert "inverted.yaml: analysis.values: the stiffness matrix is not positive semi-definite" in capfd.readouterr().err
+        assert tree(tmp_path / "preview" / "site") == before
+        (sources / "systems" / "inverted.yaml").unlink()
+        assert builder.build() and not builder.rebuilt  # the site from before is the site of these sources
     finally:
         builder.stop()
     assert not builder.process.is_alive()
@@ -762,3 +797,50 @@ def test_the_quiet_spell_is_short_once_a_write_ended_and_starts_again_with_each_
     state.settled = True
     serve.quiet(state, quiet_spell=0.15, settle=0.03)
     assert asked == [0.03, 0.15, 0.03]
+
+
+def test_a_new_chapter_s_first_pages_are_published_once_every_other_source_is_done(tmp_path):
+    """mdof.report.first_pages on a real source (the fixtures' demo.py, pages fbd/sistema_1,
+    results/index, comparison): its hook fires at the last code cell before its last page; the
+    first pages' site is published once the other source is done, with the last page as the
+    note under its title; not when the chapter is done before the others, nor for a source whose
+    last page's cells are not together."""
+    from types import SimpleNamespace
+
+    import nbformat
+
+    from mdof.report import cache
+    from mdof.report.first_pages import FirstPages, pending_page
+    from mdof.report.sources import Source
+
+    path, other = FIXTURES / "sources" / "demo.py", tmp_path / "other.py"
+    systems = {"demo": SimpleNamespace(titles={"es": "Demostración", "en": "Demo"}, stem="demo")}
+
+    def run(pages: list[str] | None = None, chapter_first: bool = False):
+        source = Source(path)
+        source.pages = pages or source.pages
+        published, shown = [], []
+        first = FirstPages(systems, tmp_path / "cache", lambda entries: published.append(
+            {p: cache.read_pages(e) for p, e in entries.items() if p == path}) or None, shown.extend)
+        first.plan([path], [other], {path: tmp_path / "cache" / "demo", other: tmp_path / "cache" / "other"})
+        notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(""), *source.nb.cells])
+        for number, cell in enumerate(source.nb.cells, 1):
+            if cell.cell_type == "code":
+                first.hooks(path)["on_cell"](source, number, notebook, tmp_path / "figures")
+                assert not published  # the other source still runs
+        if chapter_first:
+            first.hooks(path)["on_done"]()
+        first.hooks(other)["on_done"]()
+        first.join()
+        assert not (tmp_path / "cache" / ".first" / "demo").exists()  # the first pages' entry goes
+        return published, shown
+
+    published, shown = run()
+    assert shown == ["demo"] and len(published) == 1
+    pages = published[0][path]
+    assert pages["comparison"] == pending_page("comparison", systems["demo"].titles, "demo")
+    assert "Sistema de prueba" in pages["fbd/sistema_1"]["es"] and "Test system" in pages["fbd/sistema_1"]["en"]
+    assert run(chapter_first=True) == ([], [])
+    split = Source(path).pages
+    split[6] = "comparison"  # the last page's cells: one before results/index, two after
+    assert run(pages=split) == ([], [])
