@@ -25,7 +25,11 @@
   overlong one, 404 for a missing file, a folder without ``index.html`` (none is listed) and
   anything outside ``site/``; a refused request prints one line, never a traceback;
 * a failing edit prints the builder's error in the terminal and leaves the last good ``site/``
-  (the builder swaps ``site/`` only after a successful build), so the page stays as it was.
+  (the builder swaps ``site/`` only after a successful build), so the page stays as it was;
+* a model file just added shows its first pages (free-body and Lagrange) while its results page
+  is computed (:mod:`mdof.report.first_pages`): the open pages reload then and again once the
+  whole site is in place; the record of a build (``figures/``, the stamps) is written after
+  the answer (:func:`recorded`), so the reload does not wait for it.
 
 Each rebuild prints the time from the edit to the new site, i.e. to the reload. This module
 itself (the watcher and the server) is not reloaded: after editing it, restart ``make serve``.
