@@ -230,7 +230,7 @@ def build_report(args: argparse.Namespace) -> None:
                 staging.exception()  # waited for: the sources' error is the one said
                 if first is not None:
                     first.join()
-                    first.restore(site_dir, lambda old, target: site.swap(old, target, site.discard_later))
+                    first.restore(site_dir)
                 raise
             origin = staging.result()
             if first is not None:
@@ -252,7 +252,7 @@ def build_report(args: argparse.Namespace) -> None:
             say(f"nothing changed since the last build: {rel(site_dir)} is up to date ({engine.name} skipped)")
             say(f"done in {time.monotonic() - started:.1f} s")
             if first is not None:
-                first.discard(site.discard_later)
+                first.discard()
             return
 
         site_dir.parent.mkdir(parents=True, exist_ok=True)
@@ -291,10 +291,10 @@ def build_report(args: argparse.Namespace) -> None:
         say(f"{rel(site_dir)} updated: {count} pages in each of {', '.join(LANGUAGES)}; done in {time.monotonic() - started:.1f} s")
     except BaseException:
         if first is not None:  # the site from before the edit back in place of its first pages
-            first.restore(site_dir, lambda old, target: site.swap(old, target, site.discard_later))
+            first.restore(site_dir)
         raise
     if first is not None:
-        first.discard(site.discard_later)
+        first.discard()
 
 
 def scratch_site(build: Path, site_dir: Path) -> Path:

@@ -51,7 +51,7 @@ class FirstPages:
     ``systems`` are the build's, by stem (:class:`mdof.report.systems.System`: a pending page's
     title); ``folder`` is where the first pages' entries are written; ``publish(entries)`` builds
     and swaps in a site from such entries (the builder's stages 3–5 without the stamps) and
-    returns the folder of the site it replaced, kept until :meth:`discard` or :meth:`restore`;
+    returns the folder of the site it replaced, kept aside until :meth:`discard` or :meth:`restore`;
     ``shown(stems)`` tells the preview that the first pages of these chapters are in place."""
 
     def __init__(self, systems: dict[str, Any], folder: Path, publish: Callable[[dict[Path, Path]], Path | None],
@@ -103,7 +103,7 @@ class FirstPages:
                 shutil.copytree(figures / path.stem, entry / "figures" / path.stem)
             cache.notebook(entry).write_text(portable_notebook(notebook), encoding="utf-8")
         except Exception as exc:  # noqa: BLE001 - the source goes on, and the build publishes it whole
-            say(f"the first pages were not shown ahead ({type(exc).__name__}: {exc}); the whole site follows")
+            _left_out(exc)
             return
         with self.lock:
             self.ready[path] = entry
@@ -135,7 +135,7 @@ class FirstPages:
         try:
             self.previous = self.publish(entries)
         except Exception as exc:  # noqa: BLE001 - the build goes on and publishes the whole site
-            say(f"the first pages were not shown ahead ({type(exc).__name__}: {exc}); the whole site follows")
+            _left_out(exc)
             return
         self.shown([self.new[path].stem for path in paths])
 
@@ -146,14 +146,22 @@ class FirstPages:
         for entry in self.ready.values():
             shutil.rmtree(entry, ignore_errors=True)
 
-    def discard(self, discard: Callable[[Path], Any]) -> None:
-        """The whole site is in place: the one from before the edit goes."""
+    def discard(self) -> None:
+        """The whole site is in place: the one from before the edit goes (in the background)."""
+        from mdof.report.site import discard_later
+
         if self.previous is not None and self.previous.exists():
-            discard(self.previous)
+            discard_later(self.previous)
         self.previous = None
 
-    def restore(self, site_dir: Path, swap: Callable[[Path, Path], None]) -> None:
+    def restore(self, site_dir: Path) -> None:
         """The build failed after its first pages were shown: the site from before the edit back."""
+        from mdof.report.site import discard_later, swap
+
         if self.previous is not None and self.previous.exists():
-            swap(self.previous, site_dir)
+            swap(self.previous, site_dir, discard_later)
         self.previous = None
+
+
+def _left_out(exc: Exception) -> None:
+    say(f"the first pages were not shown ahead ({type(exc).__name__}: {exc}); the whole site follows")
